@@ -1,0 +1,110 @@
+"""``make bench``: wall times of the notebooks and of the timings later issues name.
+
+For each notebook it records the time under papermill (kernel start-up and
+cell-by-cell execution included) beside the time of the same code run as a
+plain Python script, and then every timing registered in :data:`TIMINGS`
+(a callable and the target it is held against).  Results go to a CSV
+(``build/bench.csv``).  This is a benchmark, not a test: nothing fails on a
+slow machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+#: name -> (callable taking no argument, target in seconds, what it measures)
+TIMINGS: dict = {}
+
+
+def notebook_script(nb_path, output_dir) -> str:
+    """Return a notebook's code cells as one script, with ``output_dir`` set after the parameters cell.
+
+    IPython magics are not allowed in the workbook's notebooks, so the code runs as plain Python.
+    """
+    import nbformat
+    nb = nbformat.read(nb_path, as_version=4)
+    parts = []
+    for c in nb.cells:
+        if c.cell_type != "code":
+            continue
+        parts.append(c.source)
+        if "parameters" in c.metadata.get("tags", []):
+            parts.append(f"output_dir = {str(output_dir)!r}")
+    return "\n\n".join(parts) + "\n"
+
+
+def _timed(cmd, cwd, env) -> float:
+    t0 = time.perf_counter()
+    r = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
+    dt = time.perf_counter() - t0
+    if r.returncode != 0:
+        raise RuntimeError(f"{' '.join(map(str, cmd))} failed:\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}")
+    return dt
+
+
+def best_of(fn, repeat=5) -> float:
+    """Best wall time of ``repeat`` calls of ``fn`` (seconds).
+
+    Examples
+    --------
+    >>> best_of(lambda: sum(range(10)), repeat=2) >= 0
+    True
+    """
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def run(notebooks, out_csv) -> list[dict]:
+    env = dict(os.environ, MPLBACKEND="Agg")
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for nb in notebooks:
+            nb = Path(nb).resolve()
+            out = Path(tmp) / nb.stem
+            t_pm = _timed([sys.executable, "-m", "papermill", "-k", "python3", "--cwd", str(nb.parent),
+                           "--no-progress-bar", "--log-level", "WARNING", "--execution-timeout", "900",
+                           str(nb), str(out / "executed.ipynb"), "-p", "output_dir", str(out / "pm")], nb.parent, env)
+            script = out / "script.py"
+            script.write_text(notebook_script(nb, out / "script"))
+            t_py = _timed([sys.executable, str(script)], nb.parent, env)
+            rows.append({"what": f"notebook {nb.name}", "seconds": f"{t_pm:.3f}", "script_seconds": f"{t_py:.3f}",
+                         "target_seconds": "", "note": "papermill vs the same code as a plain script"})
+            print(f"{nb.name}: papermill {t_pm:.2f} s, script {t_py:.2f} s")
+    for name, (fn, target, note) in TIMINGS.items():
+        t = best_of(fn)
+        rows.append({"what": name, "seconds": f"{t:.4f}", "script_seconds": "", "target_seconds": f"{target:g}",
+                     "note": note})
+        print(f"{name}: {t:.4f} s (target {target:g} s)")
+    out_csv = Path(out_csv)
+    out_csv.parent.mkdir(parents=True, exist_ok=True)
+    with out_csv.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=["what", "seconds", "script_seconds", "target_seconds", "note"],
+                           lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+    print(f"-> {out_csv}")
+    return rows
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m rgo.bench", description=__doc__.splitlines()[0])
+    p.add_argument("notebooks", nargs="*")
+    p.add_argument("--out", default="build/bench.csv")
+    a = p.parse_args(argv)
+    run(a.notebooks, a.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,347 @@
+"""Finding and reading the workbook's data: the thesis's transcribed numbers and the synthetic recordings.
+
+Every file is found through :func:`path`, never through a path relative to a
+notebook.  The transcribed thesis data in ``data/thesis/`` are small CSV files:
+lines starting with ``#`` say what the file is and where it comes from, the
+first other line is the header.  Columns named in :data:`TEXT_COLUMNS` hold
+text; every other column must hold a number in every row, and a file that
+breaks this is reported by name and line.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+from functools import lru_cache
+from pathlib import Path
+
+import pandas as pd
+
+#: Columns that hold text; all other columns of a thesis CSV must be numeric.
+TEXT_COLUMNS = frozenset(
+    {"id", "chapter", "quantity", "unit", "source", "note", "name", "kind", "direction",
+     "controller", "symbol", "poly"}
+)
+
+
+class DataFileError(ValueError):
+    """A file in ``data/`` is missing or malformed; the message names the file and line."""
+
+
+def root() -> Path:
+    """Return the workbook's ``data/`` folder.
+
+    The folder beside the installed ``rgo`` package is used, unless the
+    environment variable ``RGO_DATA`` names another one.
+
+    Examples
+    --------
+    >>> (root() / "thesis").is_dir()
+    True
+    """
+    env = os.environ.get("RGO_DATA")
+    base = Path(env) if env else Path(__file__).resolve().parent.parent / "data"
+    if not base.is_dir():
+        raise DataFileError(f"data folder not found: {base} (set RGO_DATA to the workbook's data/ folder)")
+    return base
+
+
+def path(*parts: str) -> Path:
+    """Return the path of a file under ``data/``, checking that it exists.
+
+    Parameters
+    ----------
+    *parts : str
+        Path components below ``data/``, e.g. ``("thesis", "table_3_2.csv")``.
+
+    Examples
+    --------
+    >>> path("thesis", "table_3_2.csv").name
+    'table_3_2.csv'
+    >>> path("thesis", "no_such_file.csv")
+    Traceback (most recent call last):
+    ...
+    rgo.data.DataFileError: data file not found: data/thesis/no_such_file.csv
+    """
+    p = root().joinpath(*parts)
+    if not p.is_file():
+        raise DataFileError(f"data file not found: data/{'/'.join(parts)}")
+    return p
+
+
+def _number(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(text)
+    return value
+
+
+def read_csv(file: str | os.PathLike, *, display_name: str | None = None) -> pd.DataFrame:
+    """Read one transcribed CSV, checking every line.
+
+    Parameters
+    ----------
+    file : str or path-like
+        The CSV file.  Lines starting with ``#`` are comments.
+    display_name : str, optional
+        The name used in error messages (default: the file's path).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Text columns (:data:`TEXT_COLUMNS`) as ``str``, the others as ``float``.
+        ``df.attrs["comments"]`` holds the comment lines, ``df.attrs["lines"]``
+        the file line number of each row.
+
+    Raises
+    ------
+    DataFileError
+        The file is missing, empty, has a row of the wrong length, an empty or
+        non-numeric cell in a numeric column, or a duplicated column name.
+    """
+    p = Path(file)
+    name = display_name or str(p)
+    if not p.is_file():
+        raise DataFileError(f"{name}: file not found")
+    comments, header, rows, lines = [], None, [], []
+    with p.open(newline="", encoding="utf-8") as fh:
+        for lineno, fields in enumerate(csv.reader(fh), start=1):
+            if not fields or (len(fields) == 1 and not fields[0].strip()):
+                continue
+            if fields[0].lstrip().startswith("#"):
+                comments.append(",".join(fields).lstrip("# ").rstrip())
+                continue
+            fields = [f.strip() for f in fields]
+            if header is None:
+                if len(set(fields)) != len(fields):
+                    raise DataFileError(f"{name} line {lineno}: duplicated column name in header {fields}")
+                header = fields
+                continue
+            if len(fields) != len(header):
+                raise DataFileError(
+                    f"{name} line {lineno}: {len(fields)} fields, the header has {len(header)}")
+            row = {}
+            for col, text in zip(header, fields):
+                if col in TEXT_COLUMNS:
+                    row[col] = text
+                    continue
+                try:
+                    row[col] = _number(text)
+                except ValueError:
+                    raise DataFileError(
+                        f"{name} line {lineno}: column '{col}' holds {text!r}, which is not a finite number"
+                    ) from None
+            rows.append(row)
+            lines.append(lineno)
+    if header is None:
+        raise DataFileError(f"{name}: no header line")
+    if not rows:
+        raise DataFileError(f"{name}: header but no data rows")
+    df = pd.DataFrame(rows, columns=header)
+    df.attrs["comments"] = comments
+    df.attrs["lines"] = lines
+    df.attrs["file"] = name
+    return df
+
+
+def thesis_table(name: str) -> pd.DataFrame:
+    """Read a transcribed thesis table from ``data/thesis/<name>.csv``.
+
+    Parameters
+    ----------
+    name : str
+        File stem, e.g. ``"table_3_2"`` or ``"chapter3_inputs"``.
+
+    Examples
+    --------
+    >>> t = thesis_table("table_3_2")
+    >>> list(t.columns)
+    ['lever_radius_mm', 'hip_torque_Nm', 'line']
+    >>> t.lever_radius_mm.tolist()
+    [50.0, 60.0, 70.0, 80.0, 100.0]
+    """
+    if not isinstance(name, str) or not name:
+        raise ValueError(f"name must be a non-empty file stem, got {name!r}")
+    return read_csv(path("thesis", f"{name}.csv"), display_name=f"data/thesis/{name}.csv").copy()
+
+
+class Printed(float):
+    """A number as the thesis prints it: a float that remembers its source.
+
+    Attributes
+    ----------
+    text : str
+        The digits as printed (used for the printed-precision tolerance).
+    source : str
+        Where the thesis prints it (section, equation or table, and OCR line).
+    unit, quantity : str
+        Its unit and what it is.
+
+    Examples
+    --------
+    >>> v = Printed("574.5", source="§3.13 b", unit="N", quantity="axial force")
+    >>> float(v), v.half_ulp
+    (574.5, 0.05)
+    """
+
+    def __new__(cls, text, *, source, unit="", quantity=""):
+        obj = super().__new__(cls, _number(str(text)))
+        obj.text, obj.source, obj.unit, obj.quantity = str(text).strip(), source, unit, quantity
+        return obj
+
+    @property
+    def half_ulp(self) -> float:
+        """Half a unit in the last printed digit: how far a value may be and still print the same."""
+        mantissa = self.text.lower().split("e")[0]
+        exp = int(self.text.lower().split("e")[1]) if "e" in self.text.lower() else 0
+        decimals = len(mantissa.split(".")[1]) if "." in mantissa else 0
+        return 0.5 * 10.0 ** (exp - decimals)
+
+
+@lru_cache(maxsize=None)
+def _printed_rows() -> dict:
+    file = path("thesis", "printed_values.csv")
+    out = {}
+    with file.open(newline="", encoding="utf-8") as fh:
+        rows = [r for r in csv.reader(fh)]
+    header = None
+    for lineno, fields in enumerate(rows, start=1):
+        if not fields or fields[0].lstrip().startswith("#"):
+            continue
+        fields = [f.strip() for f in fields]
+        if header is None:
+            header = fields
+            need = {"id", "chapter", "quantity", "value", "unit", "source"}
+            if not need <= set(header):
+                raise DataFileError(
+                    f"data/thesis/printed_values.csv line {lineno}: header lacks {sorted(need - set(header))}")
+            continue
+        if len(fields) != len(header):
+            raise DataFileError(
+                f"data/thesis/printed_values.csv line {lineno}: {len(fields)} fields, the header has {len(header)}")
+        rec = dict(zip(header, fields))
+        try:
+            _number(rec["value"])
+        except ValueError:
+            raise DataFileError(
+                f"data/thesis/printed_values.csv line {lineno}: value {rec['value']!r} is not a finite number"
+            ) from None
+        if rec["id"] in out:
+            raise DataFileError(f"data/thesis/printed_values.csv line {lineno}: id {rec['id']!r} repeated")
+        rec["file_line"] = lineno
+        out[rec["id"]] = rec
+    return out
+
+
+def printed(claim_id: str) -> Printed:
+    """Return a scalar the thesis prints, from ``data/thesis/printed_values.csv``.
+
+    Parameters
+    ----------
+    claim_id : str
+        The value's id in that file, e.g. ``"3.13-axial-force"``.
+
+    Examples
+    --------
+    >>> v = printed("3.13-axial-force")
+    >>> float(v), v.unit
+    (574.5, 'N')
+    """
+    rows = _printed_rows()
+    if claim_id not in rows:
+        raise KeyError(f"no printed value with id {claim_id!r} in data/thesis/printed_values.csv")
+    r = rows[claim_id]
+    return Printed(r["value"], source=r["source"], unit=r["unit"], quantity=r["quantity"])
+
+
+def printed_ids(chapter: str | int | None = None) -> list[str]:
+    """List the ids in ``printed_values.csv`` (of one chapter if given).
+
+    Examples
+    --------
+    >>> "3.13-axial-force" in printed_ids(3)
+    True
+    """
+    rows = _printed_rows()
+    return [k for k, r in rows.items() if chapter is None or r["chapter"] == str(chapter)]
+
+
+def cell(table: str, column: str, **where) -> Printed:
+    """Return one printed cell of a transcribed thesis table, as a :class:`Printed`.
+
+    Parameters
+    ----------
+    table : str
+        File stem in ``data/thesis/``.
+    column : str
+        The column holding the value.
+    **where
+        Column values that select exactly one row.
+
+    Examples
+    --------
+    >>> v = cell("table_3_2", "hip_torque_Nm", lever_radius_mm=70)
+    >>> float(v), v.source
+    (43.7, 'Table 3.2 (OCR line 549)')
+    """
+    file = path("thesis", f"{table}.csv")
+    df = thesis_table(table)
+    if column not in df.columns:
+        raise KeyError(f"data/thesis/{table}.csv has no column {column!r}; it has {list(df.columns)}")
+    mask = pd.Series(True, index=df.index)
+    for k, v in where.items():
+        if k not in df.columns:
+            raise KeyError(f"data/thesis/{table}.csv has no column {k!r}")
+        mask &= df[k] == v
+    hits = df.index[mask].tolist()
+    if len(hits) != 1:
+        raise KeyError(f"data/thesis/{table}.csv: {where} selects {len(hits)} rows, not one")
+    i = hits[0]
+    # the raw printed text, for the printed-precision tolerance
+    lineno = df.attrs["lines"][i]
+    with file.open(newline="", encoding="utf-8") as fh:
+        raw = list(csv.reader(fh))[lineno - 1]
+    header = [c for c in df.columns]
+    text = raw[header.index(column)].strip()
+    title = next((c for c in df.attrs["comments"] if c), table)
+    src = title.split(":")[0]
+    where_line = f" (OCR line {int(df['line'][i])})" if "line" in df.columns else ""
+    at = ", ".join(f"{k}={v:g}" if isinstance(v, (int, float)) else f"{k}={v}" for k, v in where.items())
+    return Printed(text, source=f"{src}{where_line}", unit=_unit_of(column), quantity=f"{column} at {at}")
+
+
+def _unit_of(column: str) -> str:
+    units = {"mm": "mm", "Nm": "N m", "N": "N", "rpm": "rpm", "V": "V", "A": "A", "rad_s": "rad/s",
+             "s": "s", "Hz": "Hz", "dB": "dB", "deg": "deg", "Nms_rad": "N m s/rad"}
+    for suffix, unit in sorted(units.items(), key=lambda kv: -len(kv[0])):
+        if column.endswith("_" + suffix):
+            return unit
+    return ""
+
+
+def inputs(name: str) -> dict:
+    """Read a ``name,value,unit,source,line`` file of thesis inputs into ``{name: Printed}``.
+
+    Examples
+    --------
+    >>> p = inputs("chapter3_inputs")
+    >>> float(p["motor_no_load_speed_rpm"]), p["motor_no_load_speed_rpm"].source
+    (4450.0, '§3.13 (EC 040/70/38), OCR line 447')
+    """
+    df = thesis_table(name)
+    missing = {"name", "value", "unit", "source", "line"} - set(df.columns)
+    if missing:
+        raise DataFileError(f"data/thesis/{name}.csv line 1: header lacks {sorted(missing)}")
+    file = path("thesis", f"{name}.csv")
+    with file.open(newline="", encoding="utf-8") as fh:
+        raw = list(csv.reader(fh))
+    col = [c.strip() for c in raw[[i for i, r in enumerate(raw) if r and not r[0].startswith("#")][0]]].index("value")
+    out = {}
+    for i, r in df.iterrows():
+        lineno = df.attrs["lines"][i]
+        if r["name"] in out:
+            raise DataFileError(f"data/thesis/{name}.csv line {lineno}: name {r['name']!r} repeated")
+        out[r["name"]] = Printed(raw[lineno - 1][col], source=f"{r['source']}, OCR line {int(r['line'])}",
+                                 unit=r["unit"], quantity=r["name"])
+    return out

@@ -1,0 +1,106 @@
+"""Saving figures and tables under their thesis numbers, byte-identical on re-run.
+
+Figures go to ``<output_dir>/figures/fig_<chapter>_<n>.png`` and ``.svg``;
+tables to ``<output_dir>/tables/table_<chapter>_<n>.csv``.  A number is the
+thesis's (``"4.27"``, ``"4.27b"``); a figure or table the thesis does not have
+takes the chapter and an ``x`` label (``"3.x1"``).
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.rcParams["svg.hashsalt"] = "rgo-workbook"   # fixed ids in SVG output
+matplotlib.rcParams["figure.dpi"] = 100
+matplotlib.rcParams["savefig.dpi"] = 100
+matplotlib.rcParams["figure.figsize"] = (7.0, 4.0)
+matplotlib.rcParams["axes.grid"] = True
+
+_NUMBER = re.compile(r"^(\d+)\.(x?\d+[a-z]?)$")
+_UNIT_COLUMN = re.compile(r"^.+ \[[^\[\]]+\]$")
+_METADATA = {"png": {"Software": None},
+             "svg": {"Date": None, "Creator": None, "Format": None, "Type": None}}
+
+
+def _stem(kind: str, number: str) -> str:
+    if not isinstance(number, str) or not _NUMBER.match(number):
+        raise ValueError(f"number must look like a thesis {kind} number, e.g. '4.27', '4.27b' or '3.x1', got {number!r}")
+    ch, n = _NUMBER.match(number).groups()
+    return f"{kind}_{ch}_{n}"
+
+
+def save_figure(fig, number: str, output_dir) -> list[Path]:
+    """Save a matplotlib figure as ``fig_<chapter>_<n>.png`` and ``.svg``.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    number : str
+        Thesis figure number (``"3.7"``) or an extra one (``"3.x1"``).
+    output_dir : str or path-like
+        The build folder.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The PNG and SVG written.
+
+    Examples
+    --------
+    >>> import tempfile, matplotlib.pyplot as plt
+    >>> fig, ax = plt.subplots(); _ = ax.plot([0, 1], [0, 1])
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     [p.name for p in save_figure(fig, "3.x1", d)]
+    ['fig_3_x1.png', 'fig_3_x1.svg']
+    >>> save_figure(fig, "Figure 3", "build")
+    Traceback (most recent call last):
+    ...
+    ValueError: number must look like a thesis figure number, e.g. '4.27', '4.27b' or '3.x1', got 'Figure 3'
+    """
+    stem = _stem("fig", number)
+    out = Path(output_dir) / "figures"
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for ext in ("png", "svg"):
+        p = out / f"{stem}.{ext}"
+        fig.savefig(p, format=ext, metadata=_METADATA[ext], bbox_inches="tight")
+        paths.append(p)
+    return paths
+
+
+def save_table(df, number: str, output_dir) -> Path:
+    """Write a reproduced table as ``table_<chapter>_<n>.csv``, with units in the column names.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Every column named ``"<what> [<unit>]"`` (``[-]`` for a pure number).
+    number : str
+        Thesis table number (``"3.2"``) or an extra one (``"3.x1"``).
+    output_dir : str or path-like
+
+    Examples
+    --------
+    >>> import pandas as pd, tempfile
+    >>> df = pd.DataFrame({"lever radius [mm]": [50.0], "hip torque [N m]": [28.7]})
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     save_table(df, "3.2", d).name
+    'table_3_2.csv'
+    >>> save_table(pd.DataFrame({"radius": [1]}), "3.2", "build")
+    Traceback (most recent call last):
+    ...
+    ValueError: table 3.2: column 'radius' has no unit; name columns '<what> [<unit>]' ('[-]' for a pure number)
+    """
+    stem = _stem("table", number)
+    for col in df.columns:
+        if not isinstance(col, str) or not _UNIT_COLUMN.match(col):
+            raise ValueError(f"table {number}: column {col!r} has no unit; name columns "
+                             "'<what> [<unit>]' ('[-]' for a pure number)")
+    out = Path(output_dir) / "tables"
+    out.mkdir(parents=True, exist_ok=True)
+    p = out / f"{stem}.csv"
+    df.to_csv(p, index=False, float_format="%.10g", lineterminator="\n")
+    return p

@@ -1,0 +1,342 @@
+"""The claims ledger: every thesis number the workbook recomputes, with its status.
+
+A notebook opens one :class:`Ledger`, records each number through
+:meth:`Ledger.claim` and writes its part with :meth:`Ledger.save`; ``make
+figures`` gathers the parts into ``build/ledger.csv`` and ``build/ledger.md``
+with ``python -m rgo.ledger gather``.
+
+The thesis value of a claim comes from ``data/thesis/``: by default the row of
+``printed_values.csv`` with the claim's id, or a :class:`rgo.data.Printed`
+taken from a transcribed table with :func:`rgo.data.cell`.
+
+Status
+------
+``reproduced``
+    the recomputed value agrees with the printed one within the tolerance;
+    a claim expected to reproduce that does not raises :class:`ClaimError`,
+    so the notebook (and ``make figures``, ``make test``) fails.
+``discrepancy``
+    it does not agree, and a note gives the likely cause and the evidence; a
+    claim expected as a discrepancy that does agree also raises, so a stale
+    explanation cannot survive a fix.
+``unverifiable``
+    the thesis states it but nothing in ``data/`` can recompute it (a design
+    choice, a measurement); a note says why.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import numbers
+import re
+import sys
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import data as _data
+
+STATUSES = ("reproduced", "discrepancy", "unverifiable")
+COLUMNS = ["id", "chapter", "source", "quantity", "unit", "thesis_value", "reproduced_value",
+           "rel_error", "tolerance", "status", "note"]
+_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9.\-_]*$")
+
+
+class ClaimError(AssertionError):
+    """A claim does not hold as expected (or is malformed)."""
+
+
+def _finite_number(value, what: str, claim_id: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        try:
+            import numpy as np
+            if isinstance(value, np.ndarray) and value.shape == ():
+                value = value.item()
+            else:
+                raise TypeError
+        except TypeError:
+            raise ClaimError(f"claim {claim_id!r}: {what} must be a real number, got {value!r}") from None
+    value = float(value)
+    if not math.isfinite(value):
+        raise ClaimError(f"claim {claim_id!r}: {what} must be finite, got {value!r}")
+    return value
+
+
+@dataclass
+class Claim:
+    """One row of the ledger."""
+
+    id: str
+    chapter: str
+    source: str
+    quantity: str
+    unit: str
+    thesis_value: float
+    reproduced_value: float | None
+    rel_error: float | None
+    tolerance: str
+    status: str
+    note: str = ""
+
+    def row(self) -> dict:
+        def fmt(x):
+            return "" if x is None else f"{x:.10g}"
+        return {"id": self.id, "chapter": self.chapter, "source": self.source, "quantity": self.quantity,
+                "unit": self.unit, "thesis_value": fmt(self.thesis_value),
+                "reproduced_value": fmt(self.reproduced_value), "rel_error": fmt(self.rel_error),
+                "tolerance": self.tolerance, "status": self.status, "note": self.note}
+
+
+@dataclass
+class Ledger:
+    """The claims of one notebook.
+
+    Parameters
+    ----------
+    name : str
+        The notebook's name (``"03_mechanics"``); names the ledger part.
+    chapter : str or int
+        The thesis chapter the claims belong to.
+    output_dir : str or path-like
+        The build folder; the part goes to ``<output_dir>/ledger.d/<name>.csv``.
+
+    Examples
+    --------
+    >>> L = Ledger("demo", chapter=3, output_dir="unused")
+    >>> c = L.claim("3.13-mechanical-ratio", reproduced=4450 / 16)
+    >>> c.status, c.thesis_value
+    ('reproduced', 278.0)
+    >>> L.claim("3.13-screw-speed-limit", reproduced=5000.0)
+    Traceback (most recent call last):
+    ...
+    rgo.ledger.ClaimError: claim '3.13-screw-speed-limit' (maximum allowable screw speed N, §3.13 a (OCR line 466)): expected to reproduce, but thesis 6000 rpm, reproduced 5000 rpm, |error| 1000 > tolerance 0.5 (printed precision)
+    """
+
+    name: str
+    chapter: str | int
+    output_dir: str = "build"
+    claims: list = field(default_factory=list)
+
+    def claim(self, claim_id: str, *, reproduced=None, thesis=None, expect: str = "reproduced",
+              rel_tol: float | None = None, abs_tol: float | None = None, note: str = "",
+              source: str | None = None, unit: str | None = None, quantity: str | None = None) -> Claim:
+        """Record one thesis number and check it.
+
+        Parameters
+        ----------
+        claim_id : str
+            Ledger id (letters, digits, ``.-_``), unique in the notebook.
+        reproduced : float, optional
+            The workbook's recomputed value (required unless ``expect="unverifiable"``).
+        thesis : rgo.data.Printed or float, optional
+            The printed value.  Default: the row of ``data/thesis/printed_values.csv``
+            with id ``claim_id``.  A plain number needs ``source``.
+        expect : {"reproduced", "discrepancy", "unverifiable"}
+            What the workbook expects the comparison to give.
+        rel_tol, abs_tol : float, optional
+            Tolerance on the relative / absolute error.  When neither is given
+            the printed precision is used: half a unit in the printed value's
+            last digit (the value rounds to what the thesis prints).
+        note : str
+            Required for discrepancies and unverifiable claims: the likely cause and the evidence.
+        source, unit, quantity : str, optional
+            Override or supply what the printed value carries.
+
+        Returns
+        -------
+        Claim
+
+        Raises
+        ------
+        ClaimError
+            The claim is malformed, or its outcome is not the expected one.
+        """
+        if not isinstance(claim_id, str) or not _ID.match(claim_id):
+            raise ClaimError(f"claim id must be a string of letters, digits and .-_, got {claim_id!r}")
+        if any(c.id == claim_id for c in self.claims):
+            raise ClaimError(f"claim {claim_id!r} recorded twice in ledger {self.name!r}")
+        if expect not in STATUSES:
+            raise ClaimError(f"claim {claim_id!r}: expect must be one of {STATUSES}, got {expect!r}")
+        if thesis is None:
+            try:
+                thesis = _data.printed(claim_id)
+            except KeyError as exc:
+                raise ClaimError(f"claim {claim_id!r}: no thesis value given and {exc.args[0]}") from None
+        src = source if source is not None else getattr(thesis, "source", None)
+        if not src or not str(src).strip():
+            raise ClaimError(f"claim {claim_id!r}: a claim needs a source (section, equation or table of the thesis)")
+        thesis_value = _finite_number(thesis, "the thesis value", claim_id)
+        unit = unit if unit is not None else getattr(thesis, "unit", "")
+        quantity = quantity if quantity is not None else getattr(thesis, "quantity", "")
+        label = f"claim {claim_id!r} ({quantity}, {src})" if quantity else f"claim {claim_id!r} ({src})"
+        if expect != "reproduced" and not note.strip():
+            raise ClaimError(f"{label}: a claim expected as {expect!r} needs a note with the likely cause")
+
+        if reproduced is None:
+            if expect != "unverifiable":
+                raise ClaimError(f"{label}: no reproduced value; only an 'unverifiable' claim may omit it")
+            c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, None, None, "",
+                      "unverifiable", note)
+            self.claims.append(c)
+            return c
+        value = _finite_number(reproduced, "the reproduced value", claim_id)
+        err = abs(value - thesis_value)
+        rel = err / abs(thesis_value) if thesis_value != 0 else None
+        for name, tol in (("rel_tol", rel_tol), ("abs_tol", abs_tol)):
+            if tol is not None and (isinstance(tol, bool) or not isinstance(tol, numbers.Real) or not tol > 0):
+                raise ClaimError(f"{label}: {name} must be a positive number, got {tol!r}")
+        if rel_tol is None and abs_tol is None:
+            if not isinstance(thesis, _data.Printed):
+                raise ClaimError(f"{label}: give rel_tol or abs_tol (a plain number has no printed precision)")
+            abs_tol, tol_text = thesis.half_ulp, f"{thesis.half_ulp:g} (printed precision)"
+        else:
+            tol_text = " or ".join(t for t in (f"rel {rel_tol:g}" if rel_tol else "",
+                                                f"abs {abs_tol:g}" if abs_tol else "") if t)
+        within = (rel_tol is not None and rel is not None and rel <= rel_tol) or \
+                 (abs_tol is not None and err <= abs_tol * (1 + 1e-12))
+        u = f" {unit}" if unit and unit != "-" else ""
+        detail = (f"thesis {thesis_value:.6g}{u}, reproduced {value:.6g}{u}, |error| {err:.3g}"
+                  + (f" ({rel:.2%})" if rel is not None and rel_tol is not None else ""))
+        if expect == "reproduced" and not within:
+            raise ClaimError(f"{label}: expected to reproduce, but {detail} > tolerance {tol_text}")
+        if expect == "discrepancy" and within:
+            raise ClaimError(f"{label}: expected a discrepancy, but it reproduces ({detail}, tolerance "
+                             f"{tol_text}); update the expectation and its note")
+        status = "unverifiable" if expect == "unverifiable" else ("reproduced" if within else "discrepancy")
+        c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, value, rel, tol_text,
+                  status, note)
+        self.claims.append(c)
+        return c
+
+    def table(self):
+        """Return the claims so far as a pandas DataFrame (for display in the notebook)."""
+        import pandas as pd
+        return pd.DataFrame([c.row() for c in self.claims], columns=COLUMNS)
+
+    def save(self) -> Path:
+        """Write ``<output_dir>/ledger.d/<name>.csv`` and return its path."""
+        if not self.claims:
+            raise ClaimError(f"ledger {self.name!r} has no claims to save")
+        out = Path(self.output_dir) / "ledger.d"
+        out.mkdir(parents=True, exist_ok=True)
+        target = out / f"{self.name}.csv"
+        tmp = target.with_suffix(".csv.tmp")
+        with tmp.open("w", newline="", encoding="utf-8") as fh:
+            w = csv.DictWriter(fh, fieldnames=COLUMNS, lineterminator="\n")
+            w.writeheader()
+            for c in self.claims:
+                w.writerow(c.row())
+        tmp.replace(target)
+        return target
+
+
+def read(file) -> list[dict]:
+    """Read a ledger CSV (a part or the gathered ledger) into a list of rows.
+
+    Raises
+    ------
+    rgo.data.DataFileError
+        The file is missing, its header is not the ledger's, or a status is unknown.
+    """
+    p = Path(file)
+    if not p.is_file():
+        raise _data.DataFileError(f"{p}: ledger file not found")
+    with p.open(newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+        fh.seek(0)
+        header = next(csv.reader(fh), [])
+    if header != COLUMNS:
+        raise _data.DataFileError(f"{p} line 1: not a ledger header: {header}")
+    for i, r in enumerate(rows, start=2):
+        if r["status"] not in STATUSES:
+            raise _data.DataFileError(f"{p} line {i}: unknown status {r['status']!r}")
+    return rows
+
+
+def gather(parts, csv_out, md_out) -> list[dict]:
+    """Gather ledger parts into one CSV and one Markdown report.
+
+    Parts are taken in the order of their file names (the chapter-ordered
+    notebook names), so a parallel build gives the same ledger as a serial one.
+    """
+    rows, seen = [], {}
+    for part in sorted(Path(p) for p in parts):
+        for r in read(part):
+            if r["id"] in seen:
+                raise ClaimError(f"claim id {r['id']!r} appears in both {seen[r['id']]} and {part.name}")
+            seen[r["id"]] = part.name
+            rows.append(r)
+    csv_out, md_out = Path(csv_out), Path(md_out)
+    csv_out.parent.mkdir(parents=True, exist_ok=True)
+    with csv_out.open("w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=COLUMNS, lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+    md_out.write_text(markdown(rows), encoding="utf-8")
+    return rows
+
+
+def _chapter_key(ch: str):
+    return (int(ch), ch) if ch.isdigit() else (10 ** 6, ch)
+
+
+def markdown(rows: list[dict]) -> str:
+    """Render ledger rows as a readable Markdown report with counts per chapter.
+
+    Examples
+    --------
+    >>> print(markdown([]).splitlines()[0])
+    # Claims ledger
+    """
+    chapters = sorted({r["chapter"] for r in rows}, key=_chapter_key)
+    count = Counter((r["chapter"], r["status"]) for r in rows)
+    out = ["# Claims ledger", "",
+           "Every number of the thesis that the workbook recomputes, with its status: "
+           "`reproduced` (agrees within the stated tolerance), `discrepancy` (does not; the note gives the "
+           "likely cause), `unverifiable` (stated by the thesis, not recomputable from `data/`).", "",
+           "| chapter | " + " | ".join(STATUSES) + " | total |", "|---|" + "---:|" * (len(STATUSES) + 1)]
+    for ch in chapters:
+        n = [count[(ch, s)] for s in STATUSES]
+        out.append(f"| {ch} | " + " | ".join(map(str, n)) + f" | {sum(n)} |")
+    n = [sum(count[(ch, s)] for ch in chapters) for s in STATUSES]
+    out.append("| **all** | " + " | ".join(map(str, n)) + f" | {sum(n)} |")
+
+    def esc(s):
+        return s.replace("|", "\\|").replace("\n", " ")
+    for ch in chapters:
+        out += ["", f"## Chapter {ch}", "",
+                "| id | source | quantity | thesis | reproduced | rel. error | status | note |",
+                "|---|---|---|---:|---:|---:|---|---|"]
+        for r in rows:
+            if r["chapter"] != ch:
+                continue
+            unit = "" if r["unit"] in ("", "-") else " " + r["unit"]
+            rel = f"{float(r['rel_error']):.2%}" if r["rel_error"] else ""
+            rep = r["reproduced_value"] + unit if r["reproduced_value"] else ""
+            out.append(f"| {r['id']} | {esc(r['source'])} | {esc(r['quantity'])} | {r['thesis_value']}{unit} | "
+                       f"{rep} | {rel} | {r['status']} | {esc(r['note'])} |")
+    return "\n".join(out) + "\n"
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m rgo.ledger", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    g = sub.add_parser("gather", help="gather ledger parts into ledger.csv and ledger.md")
+    g.add_argument("parts", nargs="+", help="ledger part CSV files (build/ledger.d/*.csv)")
+    g.add_argument("--csv", required=True)
+    g.add_argument("--md", required=True)
+    a = p.parse_args(argv)
+    try:
+        rows = gather(a.parts, a.csv, a.md)
+    except (ClaimError, _data.DataFileError) as exc:
+        print(f"rgo.ledger: {exc}", file=sys.stderr)
+        return 1
+    c = Counter(r["status"] for r in rows)
+    print(f"ledger: {len(rows)} claims (" + ", ".join(f"{c[s]} {s}" for s in STATUSES) + f") -> {a.csv}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
