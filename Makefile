@@ -33,14 +33,17 @@ $(STAMP): environment.txt pyproject.toml
 	$(PY) -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (rgo workbook)" > /dev/null
 	touch $@
 
-figures: $(BUILD)/ledger.csv
+figures: $(EXECUTED) $(BUILD)/ledger.csv
+
+# executed notebooks are results, not intermediates to delete
+.SECONDARY: $(EXECUTED)
 
 # one executed notebook per chapter notebook; written under a temporary name and
 # renamed on success, so a failed run leaves no output that looks up to date
 $(BUILD)/notebooks/%.ipynb: notebooks/%.ipynb $(RGO_SRC) $(DATA_FILES) $(STAMP)
 	@mkdir -p $(BUILD)/notebooks
 	@echo "papermill $< -> $@"
-	@rm -f $(BUILD)/ledger.d/$*.csv $(BUILD)/ledger.csv $(BUILD)/ledger.md
+	@rm -f $@ $(BUILD)/ledger.d/$*.csv $(BUILD)/ledger.csv $(BUILD)/ledger.md
 	@$(PAPERMILL) $< $@.tmp.ipynb -p output_dir ../$(BUILD) \
 	  || { rm -f $@.tmp.ipynb $(BUILD)/ledger.d/$*.csv; echo "FAILED: $< (see the traceback above)"; exit 1; }
 	@mv $@.tmp.ipynb $@

@@ -10,8 +10,16 @@ Modules, named by what they do:
 - :mod:`rgo.synthetic`: the generators behind ``make data``
 """
 
-from . import data, figures, ledger, mechanics, notebook
-from .ledger import Ledger
+import importlib
 
-__all__ = ["data", "figures", "ledger", "mechanics", "notebook", "Ledger"]
+__all__ = ["bench", "book", "data", "figures", "ledger", "mechanics", "notebook", "synthetic", "Ledger"]
 __version__ = "0.1.0"
+
+
+def __getattr__(name):
+    # submodules load on first use, so `python -m rgo.ledger` and friends run without a double import
+    if name == "Ledger":
+        return importlib.import_module(".ledger", __name__).Ledger
+    if name in __all__:
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'rgo' has no attribute {name!r}")

@@ -27,7 +27,8 @@ _METADATA = {"png": {"Software": None},
 
 def _stem(kind: str, number: str) -> str:
     if not isinstance(number, str) or not _NUMBER.match(number):
-        raise ValueError(f"number must look like a thesis {kind} number, e.g. '4.27', '4.27b' or '3.x1', got {number!r}")
+        what = {"fig": "figure"}.get(kind, kind)
+        raise ValueError(f"number must look like a thesis {what} number, e.g. '4.27', '4.27b' or '3.x1', got {number!r}")
     ch, n = _NUMBER.match(number).groups()
     return f"{kind}_{ch}_{n}"
 

@@ -197,7 +197,7 @@ class Ledger:
         within = (rel_tol is not None and rel is not None and rel <= rel_tol) or \
                  (abs_tol is not None and err <= abs_tol * (1 + 1e-12))
         u = f" {unit}" if unit and unit != "-" else ""
-        detail = (f"thesis {thesis_value:.6g}{u}, reproduced {value:.6g}{u}, |error| {err:.3g}"
+        detail = (f"thesis {thesis_value:.6g}{u}, reproduced {value:.6g}{u}, |error| {err:.4g}"
                   + (f" ({rel:.2%})" if rel is not None and rel_tol is not None else ""))
         if expect == "reproduced" and not within:
             raise ClaimError(f"{label}: expected to reproduce, but {detail} > tolerance {tol_text}")

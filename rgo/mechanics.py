@@ -27,7 +27,7 @@ def rpm_to_rad_s(speed_rpm):
 
     Examples
     --------
-    >>> round(rpm_to_rad_s(16), 4)
+    >>> round(float(rpm_to_rad_s(16)), 4)
     1.6755
     """
     return np.asarray(speed_rpm, dtype=float) * 2 * np.pi / 60
