@@ -72,6 +72,7 @@ def run(notebooks, out_csv) -> list[dict]:
         for nb in notebooks:
             nb = Path(nb).resolve()
             out = Path(tmp) / nb.stem
+            out.mkdir(parents=True)
             t_pm = _timed([sys.executable, "-m", "papermill", "-k", "python3", "--cwd", str(nb.parent),
                            "--no-progress-bar", "--log-level", "WARNING", "--execution-timeout", "900",
                            str(nb), str(out / "executed.ipynb"), "-p", "output_dir", str(out / "pm")], nb.parent, env)

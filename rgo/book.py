@@ -41,7 +41,7 @@ def chapters(notebook_dir) -> list[dict]:
 
 def _key(name: str):
     parts = re.split(r"[_.]", name)
-    return [int(x) if x.isdigit() else x for x in parts]
+    return [(0, int(x), "") if x.isdigit() else (1, 0, x) for x in parts]
 
 
 def index_html(build) -> str:
