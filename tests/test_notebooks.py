@@ -132,6 +132,16 @@ def test_executing_notebooks_never_writes_into_data(executed):
     assert _data_digest() == executed[2], "running the notebooks changed data/"
 
 
+def test_every_printed_value_is_claimed(executed):
+    out, results, _ = executed
+    failed = [n for n, r in results.items() if r is not None]
+    if failed:
+        pytest.skip(f"{failed} failed; reported by their own tests")
+    ids = {r["id"] for p in (out / "ledger.d").glob("*.csv") for r in ledger.read(p)}
+    missing = set(data.printed_ids()) - ids
+    assert not missing, f"printed values in data/thesis/printed_values.csv never claimed: {sorted(missing)}"
+
+
 def test_chapter_3_ledger_covers_the_printed_values(executed):
     out, results, _ = executed
     if results.get("03_mechanics.ipynb") is not None:
