@@ -23,6 +23,40 @@ from pathlib import Path
 TIMINGS: dict = {}
 
 
+def timing(name, target_s, note):
+    """Register a timing for ``make bench`` (a decorator)."""
+    def deco(fn):
+        TIMINGS[name] = (fn, target_s, note)
+        return fn
+    return deco
+
+
+def _arx_data(n, seed=1):
+    from . import ident
+    A = [1, -1.7167, 0.7520, 0.3061, -0.3341]
+    B = [0, 0, 0.0743, 0.0285, 0.0291, 0.0432]
+    u = ident.prbs(n, seed=seed)
+    rng = __import__("numpy").random.default_rng(seed)
+    return u, ident.simulate(A, B, u) + ident.simulate(A, [1.0], rng.normal(0, 0.02, n))
+
+
+@timing("arx, 100000 samples, na = nb = 4, nk = 2", 0.05, "issue: rgo.ident.arx under 50 ms")
+def _bench_arx():
+    from . import ident
+    if not hasattr(_bench_arx, "data"):
+        _bench_arx.data = _arx_data(100_000)
+    ident.arx(*_bench_arx.data, 4, 4, 2)
+
+
+@timing("order scan, 2000 samples, na, nb 1-6, nk 1-3", 2.0, "issue: rgo.ident.order_scan under 2 s")
+def _bench_scan():
+    from . import ident
+    if not hasattr(_bench_scan, "data"):
+        _bench_scan.data = _arx_data(2000)
+    u, y = _bench_scan.data
+    ident.order_scan(u[:1000], y[:1000], u[1000:], y[1000:], range(1, 7), range(1, 7), range(1, 4))
+
+
 def notebook_script(nb_path, output_dir) -> str:
     """Return a notebook's code cells as one script, with ``output_dir`` set after the parameters cell.
 

@@ -105,3 +105,25 @@ def save_table(df, number: str, output_dir) -> Path:
     p = out / f"{stem}.csv"
     df.to_csv(p, index=False, float_format="%.10g", lineterminator="\n")
     return p
+
+
+def residual_plot(test, title: str):
+    """The two panels of MATLAB's ``resid``: residual autocorrelation and input cross-correlation with the band.
+
+    Parameters
+    ----------
+    test : rgo.ident.ResidualTest
+    title : str
+    """
+    import matplotlib.pyplot as plt
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.0, 5.0))
+    a1.stem(test.lags, test.autocorr, basefmt=" ")
+    a2.stem(test.cross_lags, test.crosscorr, basefmt=" ")
+    for ax, what in ((a1, "autocorrelation of residuals"), (a2, "cross-correlation of input and residuals")):
+        ax.axhspan(-test.band, test.band, color="C1", alpha=0.2, label=f"{test.level:.0%} band")
+        ax.set(ylabel="[-]", title=what)
+    a2.set(xlabel="lag [samples]")
+    a1.legend(loc="upper right", fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig

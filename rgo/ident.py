@@ -1,0 +1,492 @@
+"""Chapter 5: ARX identification, the thesis's (and MATLAB's) least-squares workflow.
+
+Polynomials follow the workbook convention: 1-D arrays of coefficients in
+ascending powers of z^-1, ``A[0] == 1`` and ``B`` carrying its delay as
+``nk`` leading zeros, so that ``len(B) == nk + nb``.  The model is
+
+    A(q^-1) y(t) = B(q^-1) u(t) + e(t).
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+import control
+import numpy as np
+import pandas as pd
+from scipy import signal, stats
+
+#: feedback taps of maximum-length linear feedback shift registers, by register length
+_LFSR_TAPS = {2: (2, 1), 3: (3, 2), 4: (4, 3), 5: (5, 3), 6: (6, 5), 7: (7, 6), 8: (8, 6, 5, 4), 9: (9, 5),
+              10: (10, 7), 11: (11, 9), 12: (12, 11, 10, 4), 13: (13, 12, 11, 8), 14: (14, 13, 12, 2),
+              15: (15, 14), 16: (16, 15, 13, 4), 17: (17, 14), 18: (18, 11)}
+
+
+def _order(name, value, minimum):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer, got {value!r}")
+    if value < minimum:
+        raise ValueError(f"{name} must be >= {minimum}, got {value}")
+    return int(value)
+
+
+def prbs(n, amplitude=1.0, clock=1, seed=0, register=None):
+    """A pseudo-random binary sequence of +-amplitude, in the spirit of MATLAB's ``idinput(n, 'prbs')``.
+
+    Parameters
+    ----------
+    n : int
+        Number of samples.
+    amplitude : float
+        The two levels are +amplitude and -amplitude (zero mean over a period).
+    clock : int
+        Samples per bit (the clock period): the signal can switch only every ``clock`` samples.
+    seed : int
+        Chooses the shift register's non-zero starting state.
+    register : int, optional
+        Length of the maximum-length shift register (period 2^register - 1 bits);
+        default: the shortest whose period covers ``n / clock`` bits, at least 6.
+
+    Examples
+    --------
+    >>> u = prbs(12, amplitude=2.0, clock=3, seed=1)
+    >>> sorted(set(u.tolist())), len(u)
+    ([-2.0, 2.0], 12)
+    >>> bool(np.all(u[0:3] == u[0]))
+    True
+    """
+    n = _order("n", n, 1)
+    clock = _order("clock", clock, 1)
+    if not np.isfinite(amplitude) or amplitude <= 0:
+        raise ValueError(f"amplitude must be a positive finite number, got {amplitude!r}")
+    bits = -(-n // clock)
+    if register is None:
+        register = max(6, int(np.ceil(np.log2(bits + 1))))
+    if register not in _LFSR_TAPS:
+        raise ValueError(f"register must be one of {sorted(_LFSR_TAPS)}, got {register!r}")
+    taps = _LFSR_TAPS[register]
+    rng = np.random.default_rng(seed)
+    state = [int(b) for b in rng.integers(0, 2, register)]
+    if not any(state):
+        state[0] = 1
+    out = np.empty(bits)
+    for i in range(bits):
+        out[i] = state[-1]
+        fb = 0
+        for tp in taps:
+            fb ^= state[tp - 1]
+        state = [fb] + state[:-1]
+    return np.repeat(amplitude * (2 * out - 1), clock)[:n]
+
+
+def _check_data(u, y):
+    u = np.asarray(u, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if u.ndim != 1 or y.ndim != 1:
+        raise ValueError(f"u and y must be 1-D signals, got shapes {u.shape} and {y.shape}")
+    if u.size != y.size:
+        raise ValueError(f"u and y must have the same length, got {u.size} and {y.size}")
+    for name, v in (("u", u), ("y", y)):
+        if not np.all(np.isfinite(v)):
+            raise ValueError(f"{name} holds NaN or inf at sample {int(np.flatnonzero(~np.isfinite(v))[0])}")
+    return u, y
+
+
+def regressors(u, y, na, nb, nk):
+    """The ARX regression: rows phi(t) = [-y(t-1) .. -y(t-na), u(t-nk) .. u(t-nk-nb+1)] and targets y(t).
+
+    Built with array slices (no Python loop over samples).
+
+    Examples
+    --------
+    >>> Phi, Y = regressors(np.arange(5.0), np.arange(5.0) * 10, 1, 1, 1)
+    >>> Phi.tolist(), Y.tolist()
+    ([[-0.0, 0.0], [-10.0, 1.0], [-20.0, 2.0], [-30.0, 3.0]], [10.0, 20.0, 30.0, 40.0])
+    """
+    start = max(na, nk + nb - 1)
+    n = len(y)
+    cols = [-y[start - i:n - i] for i in range(1, na + 1)] + [u[start - nk - j:n - nk - j] for j in range(nb)]
+    return np.column_stack(cols), y[start:]
+
+
+@dataclass
+class ARXModel:
+    """An identified ARX model with its statistics.
+
+    Attributes
+    ----------
+    A, B : numpy.ndarray
+        Polynomials in z^-1 (``A[0] == 1``; ``B`` with ``nk`` leading zeros).
+    Ts : float
+        Sampling time (s).
+    na, nb, nk : int
+    cov : numpy.ndarray
+        Covariance of the parameters [a1..ana, b(nk)..b(nk+nb-1)].
+    loss : float
+        Mean squared equation error (MATLAB's loss function V).
+    n : int
+        Number of equations used.
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    Ts: float
+    na: int
+    nb: int
+    nk: int
+    cov: np.ndarray
+    loss: float
+    n: int
+    residuals: np.ndarray = field(repr=False, default=None)
+
+    @property
+    def theta(self) -> np.ndarray:
+        return np.concatenate([self.A[1:], self.B[self.nk:]])
+
+    @property
+    def se(self) -> np.ndarray:
+        """Standard errors of :attr:`theta`."""
+        return np.sqrt(np.diag(self.cov))
+
+    @property
+    def n_params(self) -> int:
+        return self.na + self.nb
+
+    @property
+    def fpe(self) -> float:
+        """Akaike's final prediction error V (1 + d/N) / (1 - d/N)."""
+        d, N = self.n_params, self.n
+        return self.loss * (1 + d / N) / (1 - d / N)
+
+    @property
+    def aic(self) -> float:
+        """Akaike's information criterion N log V + 2 d."""
+        return self.n * np.log(self.loss) + 2 * self.n_params
+
+    def tf(self) -> control.TransferFunction:
+        """The model as a python-control discrete transfer function B/A in z."""
+        return to_tf(self.A, self.B, self.Ts)
+
+    def poles(self):
+        return self.tf().poles()
+
+    def zeros(self):
+        return self.tf().zeros()
+
+    def dcgain(self) -> float:
+        return dc_gain(self.A, self.B)
+
+    def simulate(self, u):
+        """Simulated (noise-free) output to input ``u``: y = B/A u from rest."""
+        return simulate(self.A, self.B, u)
+
+
+def arx(u, y, na, nb, nk, Ts=0.04) -> ARXModel:
+    """Least-squares ARX fit of A(q^-1) y = B(q^-1) u + e.
+
+    Parameters
+    ----------
+    u, y : array_like
+        Input and output, 1-D, same length, finite.
+    na : int
+        Number of A coefficients after the leading 1 (>= 0).
+    nb : int
+        Number of B coefficients (>= 1).
+    nk : int
+        Input delay in samples (>= 1: the workbook's models are strictly proper).
+    Ts : float
+        Sampling time (s), 0.04 for the orthosis.
+
+    Returns
+    -------
+    ARXModel
+
+    Raises
+    ------
+    ValueError
+        Different lengths, NaN or inf, negative orders, nk = 0, too few samples,
+        or an input that does not excite the system (a singular regression).
+
+    Examples
+    --------
+    >>> A, B = np.array([1, -0.5]), np.array([0, 1.0, 0.3])
+    >>> u = prbs(200, seed=3)
+    >>> m = arx(u, simulate(A, B, u), na=1, nb=2, nk=1)
+    >>> np.allclose(m.A, A) and np.allclose(m.B, B) and len(m.B) == m.nk + m.nb
+    True
+    >>> arx(np.ones(50), np.ones(50), 1, 2, 1)
+    Traceback (most recent call last):
+    ...
+    ValueError: u is constant: it cannot excite the system
+    """
+    na, nb = _order("na", na, 0), _order("nb", nb, 1)
+    if isinstance(nk, (int, np.integer)) and not isinstance(nk, bool) and nk == 0:
+        raise ValueError("nk must be >= 1: the workbook's convention has at least one sample of delay (B[0] == 0)")
+    nk = _order("nk", nk, 1)
+    if not np.isfinite(Ts) or Ts <= 0:
+        raise ValueError(f"Ts must be a positive sampling time, got {Ts!r}")
+    u, y = _check_data(u, y)
+    d = na + nb
+    start = max(na, nk + nb - 1)
+    if y.size - start <= d:
+        raise ValueError(f"too few samples: {y.size} samples give {y.size - start} equations for {d} parameters")
+    if np.ptp(u) == 0:
+        raise ValueError("u is constant: it cannot excite the system")
+    Phi, Y = regressors(u, y, na, nb, nk)
+    theta, _, rank, sv = np.linalg.lstsq(Phi, Y, rcond=None)
+    if rank < d or sv[-1] < 1e-10 * sv[0]:
+        raise ValueError(f"the regression is singular (rank {rank} of {d}): the input does not excite the system "
+                         "enough for this structure")
+    resid = Y - Phi @ theta
+    N = Y.size
+    loss = float(resid @ resid / N)
+    s2 = resid @ resid / (N - d)
+    cov = s2 * np.linalg.inv(Phi.T @ Phi)
+    A = np.concatenate([[1.0], theta[:na]])
+    B = np.concatenate([np.zeros(nk), theta[na:]])
+    return ARXModel(A, B, float(Ts), na, nb, nk, cov, loss, N, resid)
+
+
+def _poly(name, p, lead_one=False):
+    p = np.asarray(p, dtype=float)
+    if p.ndim != 1 or p.size == 0:
+        raise ValueError(f"{name} must be a non-empty 1-D coefficient array")
+    if not np.all(np.isfinite(p)):
+        raise ValueError(f"{name} holds NaN or inf")
+    if lead_one and p[0] != 1:
+        raise ValueError(f"{name}[0] must be 1 (a monic polynomial in z^-1), got {p[0]!r}")
+    return p
+
+
+def simulate(A, B, u):
+    """Output of B/A (polynomials in z^-1) to input u from rest, with scipy's ``lfilter``.
+
+    Examples
+    --------
+    >>> simulate([1, -0.5], [0, 1], [1, 0, 0, 0]).tolist()
+    [0.0, 1.0, 0.5, 0.25]
+    """
+    A, B = _poly("A", A, lead_one=True), _poly("B", B)
+    u = np.asarray(u, dtype=float)
+    if u.ndim != 1 or not np.all(np.isfinite(u)):
+        raise ValueError("u must be a finite 1-D signal")
+    return signal.lfilter(B, A, u)
+
+
+def to_tf(A, B, Ts) -> control.TransferFunction:
+    """B(z^-1)/A(z^-1) as a python-control transfer function in z (both padded to one length).
+
+    Examples
+    --------
+    >>> g = to_tf([1, -0.5], [0, 2], 0.04)
+    >>> g.poles().real.tolist(), g.dt
+    ([0.5], 0.04)
+    """
+    A, B = _poly("A", A, lead_one=True), _poly("B", B)
+    n = max(A.size, B.size)
+    return control.tf(np.pad(B, (0, n - B.size)), np.pad(A, (0, n - A.size)), Ts)
+
+
+def dc_gain(A, B) -> float:
+    """B(1)/A(1), the steady-state gain of B/A.
+
+    Examples
+    --------
+    >>> round(dc_gain([1, -0.0495], [0, 0.8387, -0.0412]), 4)
+    0.839
+    """
+    A, B = _poly("A", A, lead_one=True), _poly("B", B)
+    if A.sum() == 0:
+        raise ValueError("A(1) = 0: the model has a pole at z = 1 (an integrator), no finite DC gain")
+    return float(B.sum() / A.sum())
+
+
+def fit_percent(y, yhat) -> float:
+    """MATLAB ``compare``'s fit: 100 (1 - ||y - yhat|| / ||y - mean(y)||).
+
+    Examples
+    --------
+    >>> fit_percent([0.0, 1, 2, 3], [0.0, 1, 2, 3])
+    100.0
+    """
+    y, yhat = np.asarray(y, dtype=float), np.asarray(yhat, dtype=float)
+    if y.shape != yhat.shape:
+        raise ValueError(f"y and yhat must have the same length, got {y.size} and {yhat.size}")
+    return float(100 * (1 - np.linalg.norm(y - yhat) / np.linalg.norm(y - y.mean())))
+
+
+def order_scan(u_est, y_est, u_val, y_val, na_range=range(1, 7), nb_range=range(1, 7), nk_range=range(1, 4), Ts=0.04):
+    """Loss on estimation and validation data over a grid of (na, nb, nk), like ``arxstruc``.
+
+    The validation loss is the mean squared one-step prediction error of the
+    model estimated on the estimation data.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns na, nb, nk, n_params, loss_est, loss_val, sorted by loss_val.
+    """
+    u_est, y_est = _check_data(u_est, y_est)
+    u_val, y_val = _check_data(u_val, y_val)
+    rows = []
+    for na, nb, nk in itertools.product(na_range, nb_range, nk_range):
+        m = arx(u_est, y_est, na, nb, nk, Ts)
+        Phi, Y = regressors(u_val, y_val, na, nb, nk)
+        e = Y - Phi @ m.theta
+        rows.append((na, nb, nk, na + nb, m.loss, float(e @ e / e.size)))
+    return pd.DataFrame(rows, columns=["na", "nb", "nk", "n_params", "loss_est", "loss_val"]).sort_values(
+        ["loss_val", "n_params"], ignore_index=True)
+
+
+def select_structure(scan: pd.DataFrame, tolerance: float = 0.05):
+    """The smallest structure whose validation loss is within ``tolerance`` of the best (``selstruc`` by hand)."""
+    best = scan.loss_val.min()
+    ok = scan[scan.loss_val <= best * (1 + tolerance)].sort_values(["n_params", "loss_val"])
+    r = ok.iloc[0]
+    return int(r.na), int(r.nb), int(r.nk)
+
+
+@dataclass(frozen=True)
+class ResidualTest:
+    """Residual autocorrelation and input cross-correlation with a confidence band."""
+
+    lags: np.ndarray
+    autocorr: np.ndarray
+    cross_lags: np.ndarray
+    crosscorr: np.ndarray
+    band: float
+    level: float
+
+    @property
+    def autocorr_ok(self) -> bool:
+        """True when every residual autocorrelation at lags >= 1 lies inside the band."""
+        return bool(np.all(np.abs(self.autocorr[1:]) <= self.band))
+
+    @property
+    def crosscorr_ok(self) -> bool:
+        return bool(np.all(np.abs(self.crosscorr) <= self.band))
+
+
+def residual_test(model: ARXModel, u, y, max_lag=25, level=0.95) -> ResidualTest:
+    """Whiteness of the residuals and their independence of the input (MATLAB's ``resid``).
+
+    Parameters
+    ----------
+    level : float
+        Confidence level of the band +- z / sqrt(N); the thesis used 95 %, MATLAB's default is 99 %.
+    """
+    if not 0 < level < 1:
+        raise ValueError(f"level must be in (0, 1), got {level!r}")
+    u, y = _check_data(u, y)
+    Phi, Y = regressors(u, y, model.na, model.nb, model.nk)
+    e = Y - Phi @ model.theta
+    uu = u[len(u) - len(e):]
+    e0, u0 = e - e.mean(), uu - uu.mean()
+    N = e.size
+    lags = np.arange(max_lag + 1)
+    re = np.array([e0[k:] @ e0[:N - k] for k in lags]) / (e0 @ e0)
+    cl = np.arange(-max_lag, max_lag + 1)
+    norm = np.sqrt((e0 @ e0) * (u0 @ u0))
+    rue = np.array([(e0[k:] @ u0[:N - k]) if k >= 0 else (e0[:N + k] @ u0[-k:]) for k in cl]) / norm
+    band = stats.norm.ppf(0.5 + level / 2) / np.sqrt(N)
+    return ResidualTest(lags, re, cl, rue, float(band), level)
+
+
+def rounding_study(A, B, half_ulp=5e-5, n=20000, seed=0) -> pd.DataFrame:
+    """What rounding to the printed digits can do: coefficients perturbed uniformly by up to +-half_ulp.
+
+    The leading 1 of A and B's leading zeros are exact.  Poles and DC gains are
+    computed on a stack of companion matrices (no Python loop over draws).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per draw: ``max_pole`` (largest pole magnitude), ``dc_gain`` and
+        ``zero0``, ``zero1``... (zero magnitudes, largest first).
+    """
+    A, B = _poly("A", A, lead_one=True), _poly("B", B)
+    rng = np.random.default_rng(seed)
+    dA = rng.uniform(-half_ulp, half_ulp, (n, A.size - 1))
+    nzb = np.flatnonzero(B != 0)
+    dB = np.zeros((n, B.size))
+    dB[:, nzb] = rng.uniform(-half_ulp, half_ulp, (n, nzb.size))
+    a = A[1:] + dA
+    b = B + dB
+    k = a.shape[1]
+    comp = np.zeros((n, k, k))
+    comp[:, 0, :] = -a
+    comp[:, np.arange(1, k), np.arange(k - 1)] = 1.0
+    maxp = np.abs(np.linalg.eigvals(comp)).max(axis=1)
+    a1 = 1 + a.sum(axis=1)
+    out = {"max_pole": maxp, "dc_gain": b.sum(axis=1) / a1}
+    bz = b[:, nzb[0]:nzb[-1] + 1] if nzb.size else b
+    if bz.shape[1] > 1:   # zeros: companion matrices of B / its leading coefficient
+        m = bz.shape[1] - 1
+        cz = np.zeros((n, m, m))
+        cz[:, 0, :] = -bz[:, 1:] / bz[:, :1]
+        cz[:, np.arange(1, m), np.arange(m - 1)] = 1.0
+        zm = np.sort(np.abs(np.linalg.eigvals(cz)), axis=1)[:, ::-1]
+        for k in range(m):
+            out[f"zero{k}"] = zm[:, k]
+    return pd.DataFrame(out)
+
+
+def _digit_edits(x: float, decimals: int = 4):
+    """Single-typo variants of a printed number: a sign flip, two adjacent digits swapped, one digit changed."""
+    text = f"{abs(x):.{decimals}f}"
+    sign = -1.0 if x < 0 else 1.0
+    out = {("sign flip", -x)}
+    digits = [i for i, ch in enumerate(text) if ch.isdigit()]
+    for i, j in zip(digits, digits[1:]):
+        if text[i] != text[j]:
+            s = list(text)
+            s[i], s[j] = s[j], s[i]
+            out.add((f"digits {text[i]}{text[j]} swapped", sign * float("".join(s))))
+    for i in digits:
+        for d in "0123456789":
+            if d != text[i]:
+                s = list(text)
+                s[i] = d
+                out.add((f"digit {text[i]} -> {d}", sign * float("".join(s))))
+    return sorted(out, key=lambda kv: (kv[0], kv[1]))
+
+
+def typo_candidates(A, B, pole_magnitudes, dc_gain_printed, names=None, top=5) -> pd.DataFrame:
+    """Search single-coefficient typos that would make a printed model agree with its printed poles and DC gain.
+
+    Each coefficient of A (after the 1) and of B (non-zero entries) is edited
+    one at a time by :func:`_digit_edits`; the mismatch is the largest relative
+    difference between the sorted pole magnitudes and the printed ones, and the
+    relative DC-gain difference.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The ``top`` edits by combined mismatch, the printed model's own row first.
+    """
+    A, B = _poly("A", A, lead_one=True), _poly("B", B)
+    target = np.sort(np.asarray(pole_magnitudes, dtype=float))[::-1]
+    names = names or ([f"a{i}" for i in range(1, A.size)] + [f"b{i}" for i in range(B.size)])
+
+    def score(a, b):
+        p = np.sort(np.abs(np.roots(a)))[::-1][:target.size]
+        g = b.sum() / a.sum()
+        return float(np.max(np.abs(p - target) / np.maximum(target, 1e-3))), float(abs(g - dc_gain_printed) / abs(dc_gain_printed)), p, g
+
+    rows = []
+    base = score(A, B)
+    rows.append({"edit": "as printed", "coefficient": "", "printed": np.nan, "edited": np.nan,
+                 "pole_mismatch": base[0], "dc_mismatch": base[1], "max_pole": base[2][0], "dc_gain": base[3]})
+    coeffs = [("A", i) for i in range(1, A.size)] + [("B", i) for i in np.flatnonzero(B)]
+    for which, i in coeffs:
+        src = A if which == "A" else B
+        for label, v in _digit_edits(src[i]):
+            a, b = A.copy(), B.copy()
+            (a if which == "A" else b)[i] = v
+            pm, dm, p, g = score(a, b)
+            rows.append({"edit": label, "coefficient": f"{which}[{i}]", "printed": src[i], "edited": v,
+                         "pole_mismatch": pm, "dc_mismatch": dm, "max_pole": p[0], "dc_gain": g})
+    df = pd.DataFrame(rows)
+    df["mismatch"] = df[["pole_mismatch", "dc_mismatch"]].max(axis=1)
+    return pd.concat([df.iloc[:1], df.iloc[1:].sort_values("mismatch").head(top)], ignore_index=True)

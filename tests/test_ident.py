@@ -1,0 +1,100 @@
+"""ARX identification: exact on noise-free data, honest standard errors on noisy data, clear refusals."""
+import numpy as np
+import pytest
+
+from rgo import ident
+
+A1 = np.array([1, -1.7167, 0.7520, 0.3061, -0.3341])      # Table 5.3, model 1
+B1 = np.array([0, 0, 0.0743, 0.0285, 0.0291, 0.0432])
+
+
+def test_prbs_is_binary_zero_mean_and_clocked():
+    u = ident.prbs(1270, amplitude=3.0, clock=10, seed=2, register=7)
+    assert set(np.unique(u)) == {-3.0, 3.0}
+    assert abs(u.mean()) < 3.0 * 2 / 127 + 1e-12          # one bit of imbalance per m-sequence period
+    assert np.all(u.reshape(-1, 10) == u.reshape(-1, 10)[:, :1])
+    assert not np.array_equal(ident.prbs(100, seed=1), ident.prbs(100, seed=2))
+    assert np.array_equal(ident.prbs(100, seed=1), ident.prbs(100, seed=1))
+
+
+def test_noise_free_arx_gives_coefficients_back():
+    u = ident.prbs(600, clock=2, seed=5)
+    m = ident.arx(u, ident.simulate(A1, B1, u), 4, 4, 2)
+    assert np.allclose(m.A, A1, atol=1e-9) and np.allclose(m.B, B1, atol=1e-9)
+    assert len(m.B) == m.nk + m.nb and m.B[:2].tolist() == [0, 0] and m.A[0] == 1
+    assert m.loss < 1e-20
+
+
+def test_noisy_arx_coefficients_within_their_standard_errors():
+    rng = np.random.default_rng(11)
+    u = ident.prbs(4000, amplitude=4.0, clock=3, seed=7)
+    y = ident.simulate(A1, B1, u) + ident.simulate(A1, [1.0], rng.normal(0, 0.02, u.size))
+    m = ident.arx(u, y, 4, 4, 2)
+    z = (m.theta - np.r_[A1[1:], B1[2:]]) / m.se
+    assert np.all(np.abs(z) < 4), z
+    assert np.mean(np.abs(z) < 2) >= 0.6
+    assert m.fpe > m.loss and np.isfinite(m.aic)
+
+
+def test_dc_gain_poles_and_frequency_response_through_control():
+    g = ident.to_tf(A1, B1, 0.04)
+    assert float(g.dcgain()) == pytest.approx(ident.dc_gain(A1, B1))
+    assert np.max(np.abs(g.poles())) == pytest.approx(0.9886, abs=1e-4)
+    assert g.dt == 0.04
+
+
+def test_compare_fit_and_residual_test():
+    rng = np.random.default_rng(3)
+    u = ident.prbs(2000, clock=3, seed=1)
+    y = ident.simulate([1, -0.8], [0, 0.5], u) + ident.simulate([1, -0.8], [1.0], rng.normal(0, 0.05, u.size))
+    m = ident.arx(u, y, 1, 1, 1)
+    assert ident.fit_percent(y, m.simulate(u)) > 80
+    r = ident.residual_test(m, u, y, level=0.95)
+    assert r.band == pytest.approx(1.959964 / np.sqrt(r.lags.size and m.n), rel=1e-3)
+    assert r.autocorr[0] == pytest.approx(1.0)
+    assert np.mean(np.abs(r.autocorr[1:]) <= r.band) > 0.85
+    assert ident.residual_test(m, u, y, level=0.99).band > r.band
+    # a model of the wrong order leaves coloured residuals
+    wrong = ident.arx(u, ident.simulate([1, -1.5, 0.7], [0, 1.0], u) + rng.normal(0, 0.05, u.size), 1, 1, 1)
+    assert not ident.residual_test(wrong, u, ident.simulate([1, -1.5, 0.7], [0, 1.0], u), level=0.95).autocorr_ok
+
+
+def test_order_scan_finds_the_generating_structure():
+    rng = np.random.default_rng(8)
+    u = ident.prbs(2000, amplitude=3.0, clock=3, seed=4)
+    y = ident.simulate(A1, B1, u) + ident.simulate(A1, [1.0], rng.normal(0, 0.01, u.size))
+    scan = ident.order_scan(u[:1000], y[:1000], u[1000:], y[1000:], range(1, 7), range(1, 7), range(1, 4))
+    assert len(scan) == 108
+    na, nb, nk = ident.select_structure(scan, tolerance=0.02)
+    assert (na, nk) == (4, 2) and nb >= 3
+
+
+def test_rounding_study_and_typo_search():
+    rs = ident.rounding_study(A1, B1, n=2000)
+    assert rs.max_pole.between(0.988, 0.990).all()
+    A5 = np.array([1, -1.0412, 0.1343, -0.1374, 0.0386])        # Table 5.3 model 5 as printed
+    B5 = np.array([0, 0, 0.1209, 0.0649, 0.0400, 0.0282])
+    cand = ident.typo_candidates(A5, B5, [0.9793, 0.3943, 0.3943, 0.2535], 11.97, top=1)
+    assert cand.loc[1, "coefficient"] == "A[1]" and cand.loc[1, "edited"] == pytest.approx(-1.0143, abs=2e-4)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda u: ident.arx(u, u[:-1], 1, 1, 1), "same length"),
+    (lambda u: ident.arx(np.r_[u[:-1], np.nan], u, 1, 1, 1), "u holds NaN or inf at sample 99"),
+    (lambda u: ident.arx(u, np.r_[u[:-1], np.inf], 1, 1, 1), "y holds NaN or inf"),
+    (lambda u: ident.arx(u[:5], u[:5], 2, 2, 1), "too few samples"),
+    (lambda u: ident.arx(u, u, -1, 1, 1), "na must be >= 0"),
+    (lambda u: ident.arx(u, u, 1, 0, 1), "nb must be >= 1"),
+    (lambda u: ident.arx(u, u, 1, 1, 0), "nk must be >= 1"),
+    (lambda u: ident.arx(u, u, 1.5, 1, 1), "na must be an integer"),
+    (lambda u: ident.arx(np.ones(100), u, 1, 1, 1), "u is constant"),
+    (lambda u: ident.arx(u, u, 1, 1, 1, Ts=0), "Ts must be"),
+    (lambda u: ident.prbs(10, amplitude=-1), "amplitude"),
+    (lambda u: ident.residual_test(ident.arx(u, ident.simulate([1, -0.5], [0, 1], u), 1, 1, 1), u, u, level=95), "level"),
+    (lambda u: ident.fit_percent(u, u[:-1]), "same length"),
+    (lambda u: ident.dc_gain([1, -1], [0, 1]), "pole at z = 1"),
+])
+def test_bad_input_is_refused_clearly(call, message):
+    u = ident.prbs(100, seed=9) + np.linspace(0, 1, 100)
+    with pytest.raises((ValueError, TypeError), match=message):
+        call(u)
