@@ -141,5 +141,17 @@ def main(argv=None) -> int:
     return 0
 
 
+
+@timing("design the 8 controllers of Tables 6.1-6.3", 0.01, "issue: minimal order + n_p = 0..7 under 10 ms")
+def _bench_design():
+    from . import design
+    A = design.with_integrator([1, -1.7167, 0.7520, 0.3061, -0.3341])
+    B = [0, 0, 0.0743, 0.0285, 0.0291, 0.0432]
+    T = design.poly_from_roots([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j])
+    F0, G0 = design.diophantine(A, B, T)
+    for n_p in range(8):
+        design.youla(A, B, F0, G0, n_p)
+
+
 if __name__ == "__main__":
     sys.exit(main())

@@ -1,0 +1,433 @@
+"""Chapter 6: pole-placement design through the Diophantine equation, and Youla's parameterisation.
+
+Polynomials are 1-D arrays of coefficients in ascending powers of z^-1
+(``A[0] == 1``; ``B`` carries its delay as leading zeros).  The plant is
+B/A, the controller F u = H r - G y, and the closed loop has the
+characteristic polynomial A F + B G = T (eq 6.9).  Degrees follow the
+thesis: na = deg A, nb = deg B (counting B's delay), and the minimal-order
+controller has deg F = nb - 1, deg G = na - 1 (eq 6.13).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import control
+import numpy as np
+
+_TOL = 1e-6
+
+
+def _poly(name, p, *, monic=False, strictly_proper=False):
+    try:
+        p = np.asarray(p, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be an array of numbers") from None
+    if p.ndim != 1 or p.size == 0:
+        raise ValueError(f"{name} must be a non-empty 1-D array of coefficients (ascending powers of z^-1)")
+    if not np.all(np.isfinite(p)):
+        raise ValueError(f"{name} holds NaN or inf")
+    if monic and p[0] != 1:
+        raise ValueError(f"{name} must be monic ({name}[0] == 1), got {name}[0] = {p[0]!r}")
+    if strictly_proper and p[0] != 0:
+        raise ValueError(f"{name} must be strictly proper ({name}[0] == 0: at least one sample of delay)")
+    return p
+
+
+def degree(p) -> int:
+    """Degree in z^-1 of a coefficient array (trailing zeros ignored).
+
+    Examples
+    --------
+    >>> degree([0, 0, 1.0, 2.0, 0.0])
+    3
+    """
+    p = np.asarray(p, dtype=float)
+    nz = np.flatnonzero(p)
+    return int(nz[-1]) if nz.size else 0
+
+
+def roots_z(p) -> np.ndarray:
+    """Roots in z of a polynomial in z^-1 (multiply by z^deg; leading zeros give no roots).
+
+    Examples
+    --------
+    >>> np.round(np.sort(roots_z([1, -1.065, 0.0833])), 4).tolist()
+    [0.0851, 0.9799]
+    """
+    p = np.trim_zeros(np.asarray(p, dtype=float), "b")
+    p = np.trim_zeros(p, "f")
+    return np.roots(p) if p.size > 1 else np.array([])
+
+
+def poly_from_roots(roots) -> np.ndarray:
+    """The monic polynomial in z^-1 with the given roots in z (complex roots in conjugate pairs).
+
+    Examples
+    --------
+    >>> poly_from_roots([0.8, 0.6 + 0.4j, 0.6 - 0.4j]).round(4).tolist()
+    [1.0, -2.0, 1.48, -0.416]
+    """
+    r = np.asarray(roots, dtype=complex)
+    c = np.poly(r)
+    if np.max(np.abs(c.imag)) > 1e-9:
+        raise ValueError("roots must come in complex-conjugate pairs for a real polynomial")
+    return c.real
+
+
+def common_roots(A, B, tol=_TOL) -> list:
+    """The roots (in z) that A and B share, to a relative tolerance.
+
+    Examples
+    --------
+    >>> common_roots([1, -1.5, 0.5], [0, 1, -0.5])
+    [0.5]
+    """
+    ra, rb = roots_z(A), roots_z(B)
+    out = []
+    for a in ra:
+        for b in rb:
+            if abs(a - b) <= tol * max(1.0, abs(a)):
+                out.append(complex(a) if abs(a.imag) > 0 else float(a.real))
+    return out
+
+
+def solution_case(na, nb, nt, nf=None, ng=None) -> dict:
+    """The thesis's three cases for A F + B G = T (§6.1), by counting unknowns and equations.
+
+    Parameters
+    ----------
+    na, nb, nt : int
+        Degrees of A, B (delay included) and T.
+    nf, ng : int, optional
+        Degrees of F and G (default: the minimal order nb - 1, na - 1).
+
+    Returns
+    -------
+    dict
+        ``unknowns`` (nf + ng + 1), ``equations`` (max(na + nf, nb + ng)) and
+        ``case``: "approximate", "unique" or "infinitely many".
+
+    Examples
+    --------
+    >>> solution_case(4, 5, 8)["case"]
+    'unique'
+    >>> solution_case(4, 5, 8, nf=6, ng=5)["case"]
+    'infinitely many'
+    >>> solution_case(4, 5, 10)["case"]
+    'approximate'
+    """
+    nf = nb - 1 if nf is None else nf
+    ng = max(na - 1, 0) if ng is None else ng
+    for name, v in (("na", na), ("nb", nb), ("nt", nt), ("nf", nf), ("ng", ng)):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
+            raise ValueError(f"{name} must be a non-negative integer, got {v!r}")
+    unknowns = nf + ng + 1
+    equations = max(na + nf, nb + ng)
+    if unknowns < equations or nt > equations:
+        case = "approximate"
+    elif unknowns == equations:
+        case = "unique"
+    else:
+        case = "infinitely many"
+    return {"unknowns": unknowns, "equations": equations, "nf": nf, "ng": ng, "case": case}
+
+
+def sylvester(A, B, nf=None, ng=None) -> np.ndarray:
+    """The matrix of A F + B G in the unknowns (f1..f_nf, g0..g_ng), rows the powers z^-1 .. z^-n.
+
+    Examples
+    --------
+    >>> sylvester([1, -1.065, 0.0833], [0, 1, -0.1]).round(4).tolist()
+    [[1.0, 1.0, 0.0], [-1.065, -0.1, 1.0], [0.0833, 0.0, -0.1]]
+    """
+    A, B = _poly("A", A, monic=True), _poly("B", B)
+    na, nb = degree(A), degree(B)
+    nf = nb - 1 if nf is None else nf
+    ng = max(na - 1, 0) if ng is None else ng
+    n = max(na + nf, nb + ng)
+    M = np.zeros((n, nf + ng + 1))
+    for i in range(1, nf + 1):                   # f_i multiplies A shifted by i
+        seg = A[: na + 1]
+        M[i - 1: i - 1 + seg.size, i - 1] = seg[: n - i + 1]
+    for j in range(ng + 1):                      # g_j multiplies B shifted by j
+        seg = B[: nb + 1]
+        rows = np.arange(seg.size) + j - 1       # row k holds z^-(k+1)
+        ok = (rows >= 0) & (rows < n)
+        M[rows[ok], nf + j] = seg[ok]
+    return M
+
+
+def diophantine(A, B, T, tol=_TOL):
+    """Minimal-order solution (F monic, deg F = nb - 1, deg G = na - 1) of A F + B G = T (eq 6.9, 6.13).
+
+    Parameters
+    ----------
+    A : array_like
+        Plant denominator, monic.
+    B : array_like
+        Plant numerator with its delay (B[0] == 0).
+    T : array_like
+        Desired closed-loop polynomial, monic, deg T <= na + nb - 1.
+    tol : float
+        Relative tolerance for the common-root test.
+
+    Returns
+    -------
+    (F, G) : tuple of numpy.ndarray
+
+    Raises
+    ------
+    ValueError
+        Non-monic A or T, B not strictly proper, empty or non-finite input, T of
+        too high a degree, or A and B with a common root (named).
+
+    Examples
+    --------
+    >>> F, G = diophantine([1, -1.065, 0.0833], [0, 1, -0.1], [1, -2, 1.48, -0.416])
+    >>> F.round(4).tolist(), G.round(4).tolist()
+    ([1.0, 21.6424], [-22.5774, 22.1881])
+    >>> diophantine([1, -1.5, 0.5], [0, 1, -0.5], [1, -0.5])
+    Traceback (most recent call last):
+    ...
+    ValueError: A and B have a common root at z = 0.5: A F + B G = T has no solution for a general T (cancel it first)
+    """
+    A = _poly("A", A, monic=True)
+    B = _poly("B", B, strictly_proper=True)
+    T = _poly("T", T, monic=True)
+    na, nb, nt = degree(A), degree(B), degree(T)
+    if nb < 1 or not np.any(B):
+        raise ValueError("B must have a non-zero coefficient")
+    n_eq = max(na + nb - 1, nb)
+    if nt > n_eq:
+        raise ValueError(f"T has degree {nt}, more than na + nb - 1 = {n_eq}: no minimal-order solution "
+                         "(raise the controller order or lower T's degree)")
+    shared = common_roots(A, B, tol)
+    if shared:
+        z = ", ".join(f"{r:.6g}" for r in shared)
+        raise ValueError(f"A and B have a common root at z = {z}: A F + B G = T has no solution for a general T "
+                         "(cancel it first)")
+    M = sylvester(A, B)
+    n = M.shape[0]
+    rhs = np.zeros(n)
+    rhs[: nt] = T[1: nt + 1]
+    rhs[: na] -= A[1: na + 1]
+    x = np.linalg.solve(M, rhs)
+    nf = nb - 1
+    return np.concatenate([[1.0], x[:nf]]), x[nf:]
+
+
+def youla(A, B, F0, G0, n_p):
+    """Raise the controller order: F = F0 + B P, G = G0 - A P with P of degree n_p minimising ||G||_2 (eq 6.17-6.28).
+
+    The minimisation is linear least squares in P's coefficients (||G0 - A P||_2
+    is the Euclidean norm of G's coefficients).
+
+    Returns
+    -------
+    (F, G, P) : tuple of numpy.ndarray
+
+    Examples
+    --------
+    >>> A, B = [1, -1.065, 0.0833], [0, 1, -0.1]
+    >>> F0, G0 = diophantine(A, B, [1, -2, 1.48, -0.416])
+    >>> F, G, P = youla(A, B, F0, G0, 1)
+    >>> P.round(3).tolist(), F.round(3).tolist()
+    ([-22.542, -1.783], [1.0, -0.899, 0.471, 0.178])
+    """
+    A = _poly("A", A, monic=True)
+    B = _poly("B", B, strictly_proper=True)
+    F0, G0 = _poly("F0", F0, monic=True), _poly("G0", G0)
+    if isinstance(n_p, bool) or not isinstance(n_p, (int, np.integer)) or n_p < 0:
+        raise ValueError(f"n_p must be a non-negative integer, got {n_p!r}")
+    na = degree(A)
+    m = max(G0.size, na + n_p + 1)
+    C = np.zeros((m, n_p + 1))
+    for k in range(n_p + 1):
+        C[k: k + na + 1, k] = A[: na + 1]
+    g0 = np.pad(G0, (0, m - G0.size))
+    P, *_ = np.linalg.lstsq(C, g0, rcond=None)
+    G = g0 - C @ P
+    F = padd(F0, np.convolve(B, P))
+    return F, G, P
+
+
+def padd(p, q) -> np.ndarray:
+    """Sum of two polynomials of different lengths.
+
+    Examples
+    --------
+    >>> padd([1, 2], [0, 0, 3]).tolist()
+    [1.0, 2.0, 3.0]
+    """
+    p, q = np.asarray(p, dtype=float), np.asarray(q, dtype=float)
+    n = max(p.size, q.size)
+    return np.pad(p, (0, n - p.size)) + np.pad(q, (0, n - q.size))
+
+
+def with_integrator(A) -> np.ndarray:
+    """A (1 - z^-1): the plant seen by a design whose integrator belongs to the controller (§6.8).
+
+    Examples
+    --------
+    >>> with_integrator([1, -0.5]).tolist()
+    [1.0, -1.5, 0.5]
+    """
+    return np.convolve(_poly("A", A, monic=True), [1.0, -1.0])
+
+
+def characteristic(A, B, F, G) -> np.ndarray:
+    """A F + B G, the closed-loop polynomial the controller actually gives."""
+    return padd(np.convolve(_poly("A", A), _poly("F", F)), np.convolve(_poly("B", B), _poly("G", G)))
+
+
+def closed_loop_roots(A, B, F, G, tol=1e-10) -> np.ndarray:
+    """Roots in z of A F + B G, with coefficients below ``tol`` (relative) treated as zero (roots at the origin dropped).
+
+    Examples
+    --------
+    >>> A, B = [1, -1.065, 0.0833], [0, 1, -0.1]
+    >>> F, G = diophantine(A, B, [1, -2, 1.48, -0.416])
+    >>> np.round(np.sort_complex(closed_loop_roots(A, B, F, G)), 4).tolist()
+    [(0.6-0.4j), (0.6+0.4j), (0.8+0j)]
+    """
+    c = characteristic(A, B, F, G)
+    c = np.where(np.abs(c) < tol * np.abs(c).max(), 0.0, c)
+    return roots_z(c)
+
+
+def precompensator(B, T) -> float:
+    """H = T(1) / B(1) for unit DC gain from r to y (eq 6.12).
+
+    Examples
+    --------
+    >>> round(precompensator([0, 1, -0.1], [1, -2, 1.48, -0.416]), 4)
+    0.0711
+    """
+    B, T = _poly("B", B), _poly("T", T)
+    if B.sum() == 0:
+        raise ValueError("B(1) = 0: the plant has a zero at z = 1, no precompensator gives unit DC gain")
+    return float(T.sum() / B.sum())
+
+
+def integrator_precompensator(G) -> float:
+    """H = G(1), the precompensator when the loop holds an integrator (eq 6.12's remark; Appendix A's H = sum G)."""
+    return float(_poly("G", G).sum())
+
+
+def l2_norm(p) -> float:
+    """Euclidean norm of a polynomial's coefficients, its L2 norm on the unit circle (eq 6.26, Appendix B)."""
+    return float(np.linalg.norm(_poly("p", p)))
+
+
+def closed_loop(A, B, F, G, H, Ts=0.04) -> dict:
+    """The four closed-loop transfer functions of eq 6.10-6.11 (python-control, in z).
+
+    Returns
+    -------
+    dict
+        ``"r->y"`` = B H / (A F + B G), ``"e->y"`` = F / (..), ``"r->u"`` = A H / (..), ``"e->u"`` = -G / (..).
+    """
+    Tc = characteristic(A, B, F, G)
+    Tc = Tc / Tc[0]
+
+    def mk(num):
+        return _tf(num, Tc, Ts)
+    return {"r->y": mk(H * np.asarray(B, dtype=float)), "e->y": mk(np.asarray(F, dtype=float)),
+            "r->u": mk(H * np.asarray(A, dtype=float)), "e->u": mk(-np.asarray(G, dtype=float))}
+
+
+def _tf(num, den, Ts):
+    num, den = np.asarray(num, dtype=float), np.asarray(den, dtype=float)
+    n = max(num.size, den.size)
+    return control.tf(np.pad(num, (0, n - num.size)), np.pad(den, (0, n - den.size)), Ts)
+
+
+def loop_gain(A, B, F, G, Ts=0.04) -> control.TransferFunction:
+    """B G / (A F), the open loop broken at the plant input (A includes the integrator if the design did)."""
+    return _tf(np.convolve(B, G), np.convolve(A, F), Ts)
+
+
+def mismatch_condition(A_hat, B_hat, A, B, G, T, n=2048):
+    """Both sides of eq 6.23 on the unit circle: |G| and |T/Â| / |B/A - B̂/Â|.
+
+    The closed loop with the true plant B/A is stable if |G| < the right-hand side
+    at every frequency (with the theorem's other conditions: Ŝ stable, the same
+    number of unstable open-loop poles).
+
+    Returns
+    -------
+    (w, lhs, rhs) : frequencies in rad/sample on [0, pi] and both sides.
+    """
+    w = np.linspace(0, np.pi, n)
+    z1 = np.exp(-1j * w)                          # z^-1 on the unit circle
+    ev = lambda p: np.polyval(np.asarray(p, dtype=float)[::-1], z1)
+    lhs = np.abs(ev(G))
+    err = np.abs(ev(B) / ev(A) - ev(B_hat) / ev(A_hat))
+    with np.errstate(divide="ignore"):
+        rhs = np.abs(ev(T) / ev(A_hat)) / err
+    return w, lhs, rhs
+
+
+def export_controller(F, G, path, *, name="controller") -> dict:
+    """Write a controller in the form the Appendix A C program loads: the F and G arrays and h = sum G.
+
+    The C loop computes e = h r - G[0] y[0] - sum G[i] y[i], w = e - sum F[i] w[i],
+    u += w (the integrator), so ``F`` and ``G`` are the design's polynomials with
+    the integrator kept out of F.  Writes JSON (``.json``) or CSV (any other suffix).
+    """
+    F, G = _poly("F", F, monic=True), _poly("G", G)
+    rec = {"name": name, "F": [float(v) for v in F], "G": [float(v) for v in G], "h": float(G.sum()),
+           "note": "Appendix A: e = h*ref - sum G[i] y[i]; w = e - sum_{i>=1} F[i] w[i]; u = u + w, clamped to +-10 V"}
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    if p.suffix == ".json":
+        p.write_text(json.dumps(rec, indent=1) + "\n")
+    else:
+        n = max(F.size, G.size)
+        lines = ["index,F,G"] + [f"{i},{F[i] if i < F.size else ''},{G[i] if i < G.size else ''}" for i in range(n)]
+        p.write_text("\n".join(lines) + f"\n# h = sum G = {G.sum():.10g}\n")
+    return rec
+
+
+def reconstruct_plant(A, B, T, F_printed, G_printed, *, half_ulp=5e-5, integrator=True):
+    """A plant that rounds to the printed (A, B) and whose minimal-order design gives the printed (F0, G0).
+
+    The thesis designed on its unrounded identified model; Table 5.3 prints it
+    to four decimals, and the minimal-order controller is sensitive to that
+    rounding.  This finds coefficients within +-``half_ulp`` of the printed ones
+    (so that they print the same) whose design reproduces the printed F0 and G0,
+    by bounded least squares (scipy).  Higher-order controllers designed on it
+    are then predictions, not fits.
+
+    Returns
+    -------
+    (A_rec, B_rec, info) : the reconstructed polynomials and a dict with the
+    residual of the fit (``max_misfit``) and the shift from the printed model.
+    """
+    from scipy.optimize import least_squares
+    A = _poly("A", A, monic=True)
+    B = _poly("B", B, strictly_proper=True)
+    T = _poly("T", T, monic=True)
+    Fp, Gp = _poly("F_printed", F_printed, monic=True), _poly("G_printed", G_printed)
+    ia = np.arange(1, A.size)
+    ib = np.flatnonzero(B)
+    lim = half_ulp * (1 - 1e-6)
+
+    def build(x):
+        a, b = A.copy(), B.copy()
+        a[ia] += x[: ia.size]
+        b[ib] += x[ia.size:]
+        return a, b
+
+    def resid(x):
+        a, b = build(x)
+        F0, G0 = diophantine(with_integrator(a) if integrator else a, b, T)
+        return np.concatenate([F0[1:] - Fp[1:], G0 - Gp, 1e-7 * x / half_ulp])
+
+    n = ia.size + ib.size
+    sol = least_squares(resid, np.zeros(n), bounds=(-lim * np.ones(n), lim * np.ones(n)), xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    a, b = build(sol.x)
+    misfit = float(np.abs(resid(sol.x)[: Fp.size - 1 + Gp.size]).max())
+    return a, b, {"max_misfit": misfit, "shift": sol.x, "at_bound": bool(np.any(np.abs(sol.x) > 0.99 * lim))}

@@ -1,0 +1,112 @@
+"""The design toolkit: the Diophantine solver, Youla's parameterisation, and their refusals (with hypothesis)."""
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
+
+from rgo import design
+
+SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+@st.composite
+def plants(draw):
+    """Random coprime A (monic, stable or not) and strictly proper B, and a random stable T of admissible degree."""
+    na = draw(st.integers(1, 5))
+    nb = draw(st.integers(1, 5))
+    delay = draw(st.integers(1, 3))
+    ra = draw(st.lists(st.floats(-1.5, 1.5), min_size=na, max_size=na))
+    rb = draw(st.lists(st.floats(-1.5, 1.5), min_size=max(nb - delay, 0), max_size=max(nb - delay, 0)))
+    gain = draw(st.floats(0.1, 5.0))
+    A = design.poly_from_roots(ra)
+    B = np.concatenate([np.zeros(delay), gain * design.poly_from_roots(rb)]) if rb else np.r_[np.zeros(delay), gain]
+    nt_max = max(design.degree(A) + design.degree(B) - 1, design.degree(B))
+    nt = draw(st.integers(1, nt_max))
+    rt = draw(st.lists(st.floats(-0.9, 0.9), min_size=nt, max_size=nt))
+    T = design.poly_from_roots(rt)
+    # keep well-conditioned, coprime draws only
+    gap = min((abs(a - b) for a in design.roots_z(A) for b in design.roots_z(B)), default=1.0)
+    return A, B, T, gap
+
+
+@SETTINGS
+@given(plants())
+def test_diophantine_solves_the_equation(p):
+    A, B, T, gap = p
+    if gap < 0.05:
+        return
+    F, G = design.diophantine(A, B, T)
+    lhs = design.characteristic(A, B, F, G)
+    T_pad = np.pad(T, (0, lhs.size - T.size))
+    assert F[0] == 1 and design.degree(F) <= design.degree(B) - 1 and design.degree(G) <= max(design.degree(A) - 1, 0)
+    assert np.allclose(lhs, T_pad, rtol=1e-9, atol=1e-9 * np.abs(T).max())
+
+
+@SETTINGS
+@given(plants(), st.integers(0, 6))
+def test_every_youla_controller_gives_the_same_closed_loop_and_the_norm_never_grows(p, max_np):
+    A, B, T, gap = p
+    if gap < 0.05:
+        return
+    F0, G0 = design.diophantine(A, B, T)
+    norms = [design.l2_norm(G0)]
+    for n_p in range(max_np + 1):
+        F, G, P = design.youla(A, B, F0, G0, n_p)
+        lhs = design.characteristic(A, B, F, G)
+        assert np.allclose(lhs, np.pad(T, (0, lhs.size - T.size)), rtol=1e-9, atol=1e-8 * max(1.0, np.abs(F).max()))
+        norms.append(design.l2_norm(G))
+    assert all(a >= b - 1e-9 * max(1.0, a) for a, b in zip(norms, norms[1:]))
+
+
+@SETTINGS
+@given(st.lists(st.floats(-0.95, 0.95), min_size=1, max_size=3), st.floats(-0.95, 0.95), st.lists(st.floats(-0.9, 0.9), min_size=0, max_size=2))
+def test_a_planted_common_root_is_refused_and_named(ra, shared, rb):
+    if min((abs(shared - r) for r in ra), default=1) < 1e-3 or abs(shared) < 0.05:
+        return   # a "root" at z = 0 only lowers a polynomial's degree in z^-1
+    A = design.poly_from_roots(ra + [shared])
+    B = np.r_[0, design.poly_from_roots(rb + [shared])]
+    T = np.r_[1.0, -0.5]
+    with pytest.raises(ValueError, match="common root at z = "):
+        design.diophantine(A, B, T)
+
+
+def test_worked_example_of_section_6_5():
+    A, B = [1, -1.065, 0.0833], [0, 1, -0.1]
+    T = design.poly_from_roots([0.8, 0.6 + 0.4j, 0.6 - 0.4j])
+    F0, G0 = design.diophantine(A, B, T)
+    assert F0[1] == pytest.approx(21.6424, abs=1e-4) and G0 == pytest.approx([-22.5774, 22.1881], abs=1e-4)
+    assert design.precompensator(B, T) == pytest.approx(T.sum() / 0.9)
+    cl = design.closed_loop(A, B, F0, G0, design.precompensator(B, T), 1.0)
+    assert float(cl["r->y"].dcgain()) == pytest.approx(1.0)
+
+
+def test_solution_cases_and_sylvester_shape():
+    assert design.solution_case(2, 2, 3)["case"] == "unique"
+    assert design.sylvester([1, -2.5757, 2.5753, -1.2444, 0.2446], [0, 0, 0, 0, 1.177e-3, 1.5332e-3]).shape == (8, 8)
+
+
+def test_integrator_precompensator_and_export(tmp_path):
+    G = np.array([2.0, -1.0, 0.5])
+    assert design.integrator_precompensator(G) == 1.5
+    rec = design.export_controller([1, 0.3], G, tmp_path / "c.json")
+    assert rec["h"] == 1.5 and (tmp_path / "c.json").read_text().startswith("{")
+    design.export_controller([1, 0.3], G, tmp_path / "c.csv")
+    assert (tmp_path / "c.csv").read_text().splitlines()[0] == "index,F,G"
+
+
+@pytest.mark.parametrize("args, message", [
+    (([2, -1], [0, 1], [1, -0.5]), "A must be monic"),
+    (([1, -1], [0, 1], [2, -0.5]), "T must be monic"),
+    (([1, -1], [1, 1], [1, -0.5]), "B must be strictly proper"),
+    (([1, -0.5], [0, 1], [1, -0.5, 0.1, 0.2]), "T has degree 3, more than na \\+ nb - 1 = 1"),
+    (([], [0, 1], [1]), "A must be a non-empty"),
+    (([1, np.nan], [0, 1], [1]), "A holds NaN or inf"),
+    (([1, -0.5], [0, np.inf], [1]), "B holds NaN or inf"),
+])
+def test_diophantine_refuses_bad_input(args, message):
+    with pytest.raises(ValueError, match=message):
+        design.diophantine(*args)
+
+
+def test_youla_refuses_bad_order():
+    with pytest.raises(ValueError, match="n_p must be a non-negative integer"):
+        design.youla([1, -0.5], [0, 1], [1], [0.5], -1)
