@@ -153,5 +153,15 @@ def _bench_design():
         design.youla(A, B, F0, G0, n_p)
 
 
+
+@timing("Monte Carlo, 10000 plants x 9 controllers", 5.0, "issue: 10,000 plants under 5 s (vectorised eigvals)")
+def _bench_monte_carlo():
+    import numpy as np
+    from . import robust
+    Ai, B, T, C = robust.thesis_design()
+    theta = np.r_[-1.7167, 0.7520, 0.3061, -0.3341, 0.0743, 0.0285, 0.0291, 0.0432]
+    robust.monte_carlo(theta, np.diag((theta * 0.01) ** 2), C, n=10000, seed=0)
+
+
 if __name__ == "__main__":
     sys.exit(main())

@@ -358,9 +358,9 @@ def mismatch_condition(A_hat, B_hat, A, B, G, T, n=2048):
 
     Returns
     -------
-    (w, lhs, rhs) : frequencies in rad/sample on [0, pi] and both sides.
+    (w, lhs, rhs) : frequencies in rad/sample on (0, pi] and both sides.
     """
-    w = np.linspace(0, np.pi, n)
+    w = np.linspace(np.pi / n, np.pi, n)           # from just above 0: an integrator makes both sides infinite at z = 1
     z1 = np.exp(-1j * w)                          # z^-1 on the unit circle
     ev = lambda p: np.polyval(np.asarray(p, dtype=float)[::-1], z1)
     lhs = np.abs(ev(G))

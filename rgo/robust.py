@@ -1,0 +1,191 @@
+"""Chapter 7a: robustness of the pole-placement loops: margins, sensitivity, noise, mismatch, Monte Carlo.
+
+The loop is L = B G / (Â F), Â = A (1 - z^-1) the design plant with the
+controller's integrator, sampled at Ts = 0.04 s.  Frequencies are returned in
+Hz unless a name says otherwise.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import control
+import numpy as np
+import pandas as pd
+
+from . import design
+
+TS = 0.04
+
+
+@lru_cache(maxsize=1)
+def thesis_design():
+    """The §6.8 design: (Â, B̂, T, controllers) with controllers {"min", "np0".."np7"} -> (F, G, P).
+
+    Â and B̂ are model 1 of Table 5.3 as reconstructed in Chapter 6 (it prints
+    as Table 5.3 and reproduces Tables 6.1-6.3), Â with the integrator.
+    """
+    from . import data
+    t = data.thesis_table("table_5_3").iloc[0]
+    A1 = np.array([1, t.a2, t.a3, t.a4, t.a5])
+    B1 = np.array([0, 0, t.b2, t.b3, t.b4, t.b5])
+    T = design.poly_from_roots([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j])
+    tab = data.thesis_table("tables_6_1_to_6_3")
+    mn = tab[tab.controller == "min"]
+    pF, pG = (mn[mn.poly == k].sort_values("index").value.to_numpy() for k in ("F", "G"))
+    A_r, B_r, _ = design.reconstruct_plant(A1, B1, T, pF, pG)
+    Ai = design.with_integrator(A_r)
+    F0, G0 = design.diophantine(Ai, B_r, T)
+    ctrl = {"min": (F0, G0, np.array([]))}
+    for n_p in range(8):
+        ctrl[f"np{n_p}"] = design.youla(Ai, B_r, F0, G0, n_p)
+    return Ai, B_r, T, ctrl
+
+
+def loop(Ai, B, F, G, Ts=TS) -> control.TransferFunction:
+    """The loop gain B G / (Â F) as a python-control transfer function.
+
+    Raises
+    ------
+    ValueError
+        A non-proper loop (more zeros than poles in z).
+    """
+    num = np.convolve(design._poly("B", B), design._poly("G", G))
+    den = np.convolve(design._poly("Ai", Ai, monic=True), design._poly("F", F, monic=True))
+    if num[0] != 0 and den[0] == 0:
+        raise ValueError("the loop B G / (A F) is not proper")
+    return design._tf(num, den, Ts)
+
+
+def _freq(L, f_Hz):
+    z = np.exp(1j * 2 * np.pi * np.asarray(f_Hz) * L.dt)
+    return np.asarray(L(z)).ravel()
+
+
+def margins(L, f_Hz=None) -> dict:
+    """Every gain- and phase-margin crossing of a discrete loop, plus modulus and delay margins.
+
+    Uses python-control's ``stability_margins(L, returnall=True)`` for the
+    crossings (dropping the phase crossing at w = 0 that an integrator produces); the modulus margin 1/||S||_inf is computed on a dense grid up to
+    the Nyquist frequency, and the delay margin is min(pm / wc) over the
+    gain crossings (in seconds and samples).
+
+    Returns
+    -------
+    dict
+        ``gm_dB``, ``gm_f_Hz`` (lists), ``pm_deg``, ``pm_f_Hz`` (lists),
+        ``modulus_margin``, ``delay_margin_s``, ``delay_margin_samples``.
+    """
+    if not isinstance(L, control.TransferFunction) or not L.isdtime(strict=True):
+        raise ValueError("L must be a discrete-time python-control TransferFunction")
+    poles = L.poles()
+    if np.any(np.abs(poles) > 1 + 1e-9):
+        raise ValueError("the loop has open-loop poles outside the unit circle: margins are not meaningful here")
+    gm, pm, sm, wpc, wgc, wms = control.stability_margins(L, returnall=True)
+    Ts = L.dt
+    gm, pm, wpc, wgc = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (gm, pm, wpc, wgc))
+    keep_g = np.isfinite(gm) & (gm > 0) & (wpc > 1e-6)     # a phase crossing at w = 0 is an integrator's artefact
+    keep_p = np.isfinite(pm)
+    f = np.linspace(1e-4, 0.5 / Ts, 20000) if f_Hz is None else np.asarray(f_Hz)
+    S = 1 / (1 + _freq(L, f))
+    pm_rad = np.radians(pm[keep_p])
+    wc = wgc[keep_p]
+    dm = pm_rad / wc
+    dm = dm[dm > 0]
+    dms = float(dm.min()) if dm.size else float("inf")
+    return {"gm_dB": (20 * np.log10(gm[keep_g])).tolist(), "gm_f_Hz": (wpc[keep_g] / (2 * np.pi)).tolist(),
+            "pm_deg": pm[keep_p].tolist(), "pm_f_Hz": (wgc[keep_p] / (2 * np.pi)).tolist(),
+            "modulus_margin": float(1 / np.abs(S).max()), "delay_margin_s": dms, "delay_margin_samples": dms / Ts}
+
+
+def noise_responses(Ai, B, F, G, f_Hz, Ts=TS) -> dict:
+    """|e -> u| = |G / T| and |e -> y| = |F (1 - z^-1) / T| with T = Â F + B G, on a frequency grid (Hz).
+
+    Here e is the ARX equation error of A y = B u + e and the controller is
+    F (1 - z^-1) u = H r - G y, so Â F = A (1 - z^-1) F.
+    """
+    z1 = np.exp(-1j * 2 * np.pi * np.asarray(f_Hz) * Ts)
+    ev = lambda p: np.polyval(np.asarray(p, dtype=float)[::-1], z1)
+    Tc = ev(design.characteristic(Ai, B, F, G))
+    Fint = np.convolve(F, [1.0, -1.0])
+    return {"e->u": np.abs(ev(G) / Tc), "e->y": np.abs(ev(Fint) / Tc)}
+
+
+def max_root_magnitude(A, B, F, G) -> float:
+    """Largest |root| of (A (1 - z^-1)) F + B G: the loop with the true plant B/A under a designed controller.
+
+    Examples
+    --------
+    >>> F, G = design.diophantine([1, -0.5], [0, 1], [1, -0.2])
+    >>> round(max_root_magnitude([1], [0, 1], F, G), 3) >= 0
+    True
+    """
+    Ai = design.with_integrator(A)
+    return float(np.abs(design.closed_loop_roots(Ai, B, F, G)).max())
+
+
+def _stack_conv(P, q):
+    """Convolve each row of P (n x k) with the 1-D q."""
+    n, k = P.shape
+    out = np.zeros((n, k + q.size - 1))
+    for j, c in enumerate(q):
+        out[:, j:j + k] += c * P
+    return out
+
+
+def stacked_max_roots(A_stack, B_stack, F, G) -> np.ndarray:
+    """Largest closed-loop root magnitude for a stack of plants, by companion matrices and one batched ``eigvals``.
+
+    Parameters
+    ----------
+    A_stack : (n, na + 1) array, rows monic A (without integrator)
+    B_stack : (n, nb + 1) array
+    F, G : the controller
+
+    Returns
+    -------
+    numpy.ndarray of shape (n,)
+    """
+    A_stack, B_stack = np.atleast_2d(A_stack), np.atleast_2d(B_stack)
+    if A_stack.shape[0] != B_stack.shape[0]:
+        raise ValueError(f"A_stack and B_stack must have the same number of rows, got {A_stack.shape[0]} and {B_stack.shape[0]}")
+    if not np.allclose(A_stack[:, 0], 1):
+        raise ValueError("every A in A_stack must be monic")
+    Ai = _stack_conv(A_stack, np.array([1.0, -1.0]))
+    c1 = _stack_conv(Ai, np.asarray(F, dtype=float))
+    c2 = _stack_conv(B_stack, np.asarray(G, dtype=float))
+    m = max(c1.shape[1], c2.shape[1])
+    c = np.pad(c1, ((0, 0), (0, m - c1.shape[1]))) + np.pad(c2, ((0, 0), (0, m - c2.shape[1])))
+    # drop trailing columns that are zero for every plant (exact roots at the origin)
+    nz = np.flatnonzero(np.abs(c).max(axis=0) > 1e-12)
+    c = c[:, : nz[-1] + 1]
+    c = c / c[:, :1]
+    k = c.shape[1] - 1
+    comp = np.zeros((c.shape[0], k, k))
+    comp[:, 0, :] = -c[:, 1:]
+    comp[:, np.arange(1, k), np.arange(k - 1)] = 1.0
+    return np.abs(np.linalg.eigvals(comp)).max(axis=1)
+
+
+def monte_carlo(theta, cov, controllers, n=10000, seed=0, na=4, nk=2) -> pd.DataFrame:
+    """Fraction of plants drawn from N(theta, cov) (ARX parameters [a.., b..]) that each controller keeps stable.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per controller: ``controller``, ``stable_fraction``, ``median_max_root``.
+    """
+    theta, cov = np.asarray(theta, dtype=float), np.asarray(cov, dtype=float)
+    if cov.shape != (theta.size, theta.size):
+        raise ValueError(f"cov must be {theta.size} x {theta.size}, got {cov.shape}")
+    if not isinstance(n, (int, np.integer)) or n < 1:
+        raise ValueError(f"n must be a positive integer, got {n!r}")
+    rng = np.random.default_rng(seed)
+    draws = rng.multivariate_normal(theta, cov, size=n, method="eigh")
+    A_stack = np.column_stack([np.ones(n), draws[:, :na]])
+    B_stack = np.column_stack([np.zeros((n, nk)), draws[:, na:]])
+    rows = []
+    for name, (F, G, _) in controllers.items():
+        r = stacked_max_roots(A_stack, B_stack, F, G)
+        rows.append({"controller": name, "stable_fraction": float(np.mean(r < 1)), "median_max_root": float(np.median(r))})
+    return pd.DataFrame(rows)
