@@ -42,6 +42,27 @@ def thesis_design():
     return Ai, B_r, T, ctrl
 
 
+def controller(order):
+    """One controller of Tables 6.1-6.3: ``"min"`` (or ``"minimal"``) or n_p = 0..7; returns (F, G, P).
+
+    Examples
+    --------
+    >>> F, G, P = controller(6)
+    >>> len(G), len(P)
+    (12, 7)
+    >>> controller(9)
+    Traceback (most recent call last):
+    ...
+    ValueError: no controller of order n_p = 9: Tables 6.1-6.3 have the minimal order ('min') and n_p = 0..7
+    """
+    C = thesis_design()[3]
+    if order in ("min", "minimal"):
+        return C["min"]
+    if isinstance(order, (int, np.integer)) and not isinstance(order, bool) and f"np{order}" in C:
+        return C[f"np{order}"]
+    raise ValueError(f"no controller of order n_p = {order}: Tables 6.1-6.3 have the minimal order ('min') and n_p = 0..7")
+
+
 def loop(Ai, B, F, G, Ts=TS) -> control.TransferFunction:
     """The loop gain B G / (Â F) as a python-control transfer function.
 

@@ -1,0 +1,75 @@
+"""§5.1.2: why 10 ms sampling gave no consistent model and 40 ms did, shown by simulation.
+
+A continuous plant with model 1's poles (each z-pole p mapped to s = ln(p) / 0.04)
+and a 40 ms transport delay is driven by a PRBS; the leg's vibration, a lightly
+damped mode shaken by random forces, and white pot noise are added to the output;
+the 28 Hz RC filter is in front of the sampler.  The same experiment is sampled at
+10 ms and at 40 ms, repeated with fresh noise, and identified by the order scan
+each time.  What varies from repeat to repeat is what the thesis saw.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+import pandas as pd
+from scipy import signal
+
+from . import ident
+
+FINE_S = 0.002      # integration step of the "continuous" experiment
+
+
+def continuous_plant(A, B, Ts=0.04, delay_s=0.04):
+    """A continuous transfer function with the poles of the discrete model B/A and its DC gain (delay separate)."""
+    zp = np.roots(np.asarray(A, dtype=float))
+    zp = zp[np.abs(zp) > 1e-9]
+    sp = np.log(zp.astype(complex)) / Ts
+    den = np.real(np.poly(sp))
+    dc = ident.dc_gain(A, B)
+    return control.tf([dc * den[-1]], den), delay_s
+
+
+def experiment(Ts, seed, *, A, B, duration_s=120.0, amplitude=4.0, clock_s=0.12, vibration_Hz=7.0, vibration_zeta=0.03,
+               vibration_V=0.3, noise_V=0.02, filter_Hz=28.4):
+    """One synthetic identification run sampled at Ts: returns (u, y) at Ts (SYNTHETIC, not stored)."""
+    rng = np.random.default_rng(seed)
+    G, delay = continuous_plant(A, B)
+    n_fine = int(round(duration_s / FINE_S))
+    t = np.arange(n_fine) * FINE_S
+    u = ident.prbs(n_fine, amplitude, clock=int(round(clock_s / FINE_S)), seed=seed)
+    d = int(round(delay / FINE_S))
+    y = control.forced_response(control.c2d(G, FINE_S, "zoh"), T=t, U=np.r_[np.zeros(d), u[:-d]]).outputs
+    w = 2 * np.pi * vibration_Hz
+    vib = control.c2d(control.tf([w * w], [1, 2 * vibration_zeta * w, w * w]), FINE_S, "zoh")
+    shake = control.forced_response(vib, T=t, U=rng.normal(0, 1, n_fine)).outputs
+    shake = vibration_V * shake / shake.std()
+    rc = control.c2d(control.tf([1], [1 / (2 * np.pi * filter_Hz), 1]), FINE_S, "zoh")
+    meas = control.forced_response(rc, T=t, U=y + shake).outputs
+    step = int(round(Ts / FINE_S))
+    return u[::step], meas[::step] + rng.normal(0, noise_V, meas[::step].size)
+
+
+def repeat_study(A, B, sampling_times=(0.01, 0.04), repeats=5, seed=0, na_range=range(1, 7), nb_range=range(1, 7),
+                 nk_range=range(1, 6)):
+    """Identify repeated runs at each sampling time; report the chosen structure and the model's time constants.
+
+    The dominant pole of each identified model is mapped to a continuous time
+    constant, tau = -Ts / ln|p|, so that 10 ms and 40 ms models can be compared.
+    """
+    rows = []
+    for Ts in sampling_times:
+        for r in range(repeats):
+            u, y = experiment(Ts, seed + r, A=A, B=B)
+            h = len(u) // 2
+            scan = ident.order_scan(u[:h], y[:h], u[h:], y[h:], na_range, nb_range, nk_range, Ts=Ts)
+            na, nb, nk = ident.select_structure(scan, tolerance=0.02)
+            m = ident.arx(u, y, na, nb, nk, Ts=Ts)
+            p = np.abs(m.poles())
+            p = p[(p > 1e-6) & (p < 1)]
+            tau = float(-Ts / np.log(p.max())) if p.size else float("nan")
+            rows.append({"Ts [s]": Ts, "repeat [-]": r, "na [-]": na, "nb [-]": nb, "nk [-]": nk,
+                         "dominant time constant [s]": tau, "DC gain [-]": m.dcgain() if m.A.sum() != 0 else np.nan,
+                         "max |pole| [-]": float(np.abs(m.poles()).max()),
+                         "fit on other half [%]": ident.fit_percent(y[h:], ident.simulate(m.A, m.B, u)[h:])})
+    return pd.DataFrame(rows)
