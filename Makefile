@@ -20,7 +20,7 @@ PARTS       := $(patsubst notebooks/%.ipynb,$(BUILD)/ledger.d/%.csv,$(NOTEBOOKS)
 RGO_SRC     := $(wildcard rgo/*.py) pyproject.toml
 DATA_FILES  := $(shell find data -type f -not -name '*.md' 2>/dev/null)
 
-.PHONY: figures test html lab data bench clean distclean venv
+.PHONY: figures test html lab data bench clean distclean venv exercises report
 
 venv: $(STAMP)
 
@@ -33,7 +33,7 @@ $(STAMP): environment.txt pyproject.toml
 	$(PY) -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (rgo workbook)" > /dev/null
 	touch $@
 
-figures: $(EXECUTED) $(BUILD)/ledger.csv
+figures: $(EXECUTED) $(BUILD)/ledger.csv $(BUILD)/REPRODUCING.md
 
 # executed notebooks are results, not intermediates to delete
 .SECONDARY: $(EXECUTED)
@@ -55,12 +55,21 @@ $(BUILD)/ledger.d/%.csv: $(BUILD)/notebooks/%.ipynb
 $(BUILD)/ledger.csv: $(PARTS)
 	$(PY) -m rgo.ledger gather $(PARTS) --csv $@ --md $(BUILD)/ledger.md
 
+$(BUILD)/REPRODUCING.md: $(BUILD)/ledger.csv
+	$(PY) -m rgo.report --ledger $< --out $@
+
+report: $(BUILD)/REPRODUCING.md
+
+exercises: $(STAMP)
+	$(PY) -m rgo.kit notebooks/exercises --out $(BUILD)/exercises
+
 test: $(STAMP)
 	$(PY) -m pytest
 
-html: figures
-	@mkdir -p $(BUILD)/html
+html: figures exercises
+	@mkdir -p $(BUILD)/html/exercises
 	$(PY) -m jupyter nbconvert --to html --output-dir $(BUILD)/html --log-level WARN $(EXECUTED)
+	$(PY) -m jupyter nbconvert --to html --output-dir $(BUILD)/html/exercises --log-level WARN $(BUILD)/exercises/*.ipynb
 	$(PY) -m rgo.book $(BUILD)
 	@echo "open $(BUILD)/html/index.html"
 

@@ -16,7 +16,7 @@ from pathlib import Path
 import control
 import numpy as np
 
-_TOL = 1e-6
+_TOL = 1e-4   # relative: a root of multiplicity 3 is only found to about 1e-5 by numpy.roots
 
 
 def _poly(name, p, *, monic=False, strictly_proper=False):
@@ -213,7 +213,16 @@ def diophantine(A, B, T, tol=_TOL):
     rhs = np.zeros(n)
     rhs[: nt] = T[1: nt + 1]
     rhs[: na] -= A[1: na + 1]
-    x = np.linalg.solve(M, rhs)
+    try:
+        if np.linalg.cond(M) > 1e12:
+            raise np.linalg.LinAlgError
+        x = np.linalg.solve(M, rhs)
+    except np.linalg.LinAlgError:
+        pairs = [(abs(a - b), a) for a in roots_z(A) for b in roots_z(B)]
+        near = min(pairs, key=lambda p: p[0])[1] if pairs else None
+        where = f" (nearest pair of roots at z = {near:.6g})" if near is not None else ""
+        raise ValueError(f"the Sylvester matrix is singular: A and B (nearly) share a root{where}; "
+                         "A F + B G = T has no reliable solution") from None
     nf = nb - 1
     return np.concatenate([[1.0], x[:nf]]), x[nf:]
 

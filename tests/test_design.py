@@ -60,12 +60,12 @@ def test_every_youla_controller_gives_the_same_closed_loop_and_the_norm_never_gr
 @SETTINGS
 @given(st.lists(st.floats(-0.95, 0.95), min_size=1, max_size=3), st.floats(-0.95, 0.95), st.lists(st.floats(-0.9, 0.9), min_size=0, max_size=2))
 def test_a_planted_common_root_is_refused_and_named(ra, shared, rb):
-    if min((abs(shared - r) for r in ra), default=1) < 1e-3 or abs(shared) < 0.05:
+    if min((abs(shared - r) for r in ra), default=1) < 1e-3 or abs(shared) < 0.05 or min(abs(r) for r in ra) < 0.05:
         return   # a "root" at z = 0 only lowers a polynomial's degree in z^-1
     A = design.poly_from_roots(ra + [shared])
     B = np.r_[0, design.poly_from_roots(rb + [shared])]
     T = np.r_[1.0, -0.5]
-    with pytest.raises(ValueError, match="common root at z = "):
+    with pytest.raises(ValueError, match="common root at z = |share a root"):
         design.diophantine(A, B, T)
 
 

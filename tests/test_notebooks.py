@@ -106,8 +106,10 @@ def executed(tmp_path_factory):
     for path in NOTEBOOKS:
         target = out / "notebooks" / path.name
         target.parent.mkdir(parents=True, exist_ok=True)
+        declared = pm.inspect_notebook(str(path))
+        params = {"output_dir": str(out), **({"strict": True} if "strict" in declared else {})}
         try:
-            pm.execute_notebook(str(path), str(target), parameters={"output_dir": str(out)}, kernel_name="python3",
+            pm.execute_notebook(str(path), str(target), parameters=params, kernel_name="python3",
                                 cwd=str(path.parent), execution_timeout=TIMEOUT_S, progress_bar=False)
             results[path.name] = None
         except pm.PapermillExecutionError as exc:
@@ -121,6 +123,8 @@ def test_notebook_executes_and_writes_its_ledger(executed, path):
     out, results, _ = executed
     if results[path.name] is not None:
         pytest.fail(f"{path.name}: {results[path.name]}", pytrace=False)
+    if path.parent != NOTEBOOK_DIR:
+        return       # the course kit's notebooks check answers, not thesis numbers: they keep no ledger
     rows = ledger.read(out / "ledger.d" / f"{path.stem}.csv")
     assert rows, "no claims recorded"
     for r in rows:
@@ -162,9 +166,22 @@ def test_misspelt_parameter_is_rejected(tmp_path):
                             progress_bar=False)
 
 
+def test_report_lists_every_discrepancy(executed, tmp_path):
+    from rgo import report
+    out, results, _ = executed
+    parts = sorted((out / "ledger.d").glob("*.csv"))
+    ledger.gather(parts, tmp_path / "ledger.csv", tmp_path / "ledger.md")
+    text = report.write(tmp_path / "ledger.csv", tmp_path / "REPRODUCING.md").read_text()
+    rows = ledger.read(tmp_path / "ledger.csv")
+    for r in rows:
+        if r["status"] == "discrepancy":
+            assert f"**{r['id']}**" in text, f"REPRODUCING.md does not list the discrepancy {r['id']}"
+    assert "## Environment" in text and "numpy" in text and "SYNTHETIC" in text
+
+
 def test_readme_chapter_map_lists_every_notebook():
     readme = (ROOT / "README.md").read_text()
-    for p in NOTEBOOKS:
+    for p in [p for p in NOTEBOOKS if p.parent == NOTEBOOK_DIR]:
         assert p.name in readme, f"README chapter map does not list {p.name}"
     assert "make figures" in readme and "make test" in readme
 

@@ -1,0 +1,88 @@
+"""The interactive pole-placement explorer of the course kit.
+
+:func:`draw` designs a controller for one choice of closed-loop roots, Youla
+order and plant model (Table 5.3, 1-5; model 5 with its corrected a2) and draws
+the step response, the control effort, the loop's Bode magnitude and Nyquist
+plot, with ||G||_2 and the margins.  :func:`widget` puts ipywidgets controls
+in front of it; under papermill only :func:`draw` needs to run.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from . import design, robust, synthetic
+
+
+def design_for(roots, n_p, model):
+    """(Ai, B, T, F, G) for closed-loop ``roots``, Youla order ``n_p`` (-1: minimal) and Table 5.3 ``model``."""
+    if model not in (1, 2, 3, 4, 5):
+        raise ValueError(f"model must be one of 1-5 (Table 5.3), got {model!r}")
+    if not isinstance(n_p, (int, np.integer)) or n_p < -1:
+        raise ValueError(f"n_p must be -1 (minimal order) or a non-negative integer, got {n_p!r}")
+    roots = np.asarray([complex(r) for r in roots])
+    if np.any(np.abs(roots) >= 1):
+        raise ValueError("every closed-loop root must lie inside the unit circle")
+    A, B = synthetic.orthosis_truth(model)
+    Ai = design.with_integrator(A)
+    T = design.poly_from_roots(roots)
+    F, G = design.diophantine(Ai, B, T)
+    if n_p >= 0:
+        F, G, _ = design.youla(Ai, B, F, G, n_p)
+    return Ai, B, T, F, G
+
+
+def draw(roots, n_p=6, model=1, seconds=4.0):
+    """Draw the four plots for one design; returns (figure, metrics)."""
+    Ai, B, T, F, G = design_for(roots, n_p, model)
+    H = design.integrator_precompensator(G)
+    cl = design.closed_loop(Ai, B, F, G, H, robust.TS)
+    import control
+    t = np.arange(0, seconds, robust.TS)
+    y = np.asarray(control.step_response(cl["r->y"], T=t).outputs).ravel()
+    u = np.asarray(control.step_response(cl["r->u"], T=t).outputs).ravel()
+    L = robust.loop(Ai, B, F, G)
+    f = np.logspace(-2, np.log10(12.49), 800)
+    resp = robust._freq(L, f)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = robust.margins(L)
+    metrics = {"||G||_2": design.l2_norm(G), "gain margin [dB]": m["gm_dB"][0] if m["gm_dB"] else float("inf"),
+               "phase margin [deg]": m["pm_deg"][0] if m["pm_deg"] else float("inf"), "modulus margin": m["modulus_margin"],
+               "delay margin [samples]": m["delay_margin_samples"]}
+    fig, ax = plt.subplots(2, 2, figsize=(9, 6))
+    ax[0, 0].step(t, y, where="post"); ax[0, 0].set(title="step response r -> y", xlabel="t [s]")
+    ax[0, 1].step(t, u, where="post"); ax[0, 1].set(title="control effort r -> u", xlabel="t [s]")
+    ax[1, 0].semilogx(f, 20 * np.log10(np.abs(resp))); ax[1, 0].axhline(0, color="0.6", lw=0.8)
+    ax[1, 0].set(title="loop gain B G / (Â F)", xlabel="frequency [Hz]", ylabel="[dB]")
+    ax[1, 1].plot(resp.real, resp.imag); ax[1, 1].plot(resp.real, -resp.imag, ":", color="C0"); ax[1, 1].plot(-1, 0, "r+")
+    ax[1, 1].set(xlim=(-3, 1.5), ylim=(-2.5, 2.5), aspect="equal", title="Nyquist")
+    fig.suptitle(f"model {model}, n_p = {'minimal' if n_p < 0 else n_p}: " + ", ".join(
+        f"{k} {v:.3g}" for k, v in metrics.items()), fontsize=9)
+    fig.tight_layout()
+    return fig, metrics
+
+
+def widget(roots, n_p=6, model=1):
+    """ipywidgets controls (real roots, the complex pair as magnitude and angle, n_p, model) in front of :func:`draw`."""
+    import ipywidgets as W
+    roots = [complex(r) for r in roots]
+    real = [r.real for r in roots if abs(r.imag) < 1e-12]
+    pair = next((r for r in roots if r.imag > 1e-12), 0.6 + 0.5j)
+    sliders = {f"r{i + 1}": W.FloatSlider(value=v, min=-0.95, max=0.95, step=0.01, description=f"real root {i + 1}")
+               for i, v in enumerate(real)}
+    sliders["mag"] = W.FloatSlider(value=abs(pair), min=0.0, max=0.95, step=0.01, description="pair |z|")
+    sliders["ang"] = W.FloatSlider(value=float(np.degrees(np.angle(pair))), min=0, max=180, step=1, description="pair angle")
+    sliders["n_p"] = W.IntSlider(value=n_p, min=-1, max=7, description="n_p")
+    sliders["model"] = W.Dropdown(options=[1, 2, 3, 4, 5], value=model, description="model")
+
+    def update(**kw):
+        z = kw["mag"] * np.exp(1j * np.radians(kw["ang"]))
+        rr = [kw[k] for k in sliders if k.startswith("r")] + [z, np.conj(z)]
+        fig, _ = draw(rr, kw["n_p"], kw["model"])
+        plt.show()
+
+    return W.interactive(update, **sliders)

@@ -1,0 +1,59 @@
+"""``make exercises``: the students' versions of the exercise notebooks, without their solutions.
+
+Cells tagged ``solution`` are removed; the answer cells (``answer = None``) and
+the graders stay.  The output is written to ``build/exercises/``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import nbformat
+
+SOLUTION_TAG = "solution"
+
+
+def student_version(nb):
+    """A copy of a notebook without its solution cells.
+
+    Examples
+    --------
+    >>> nb = nbformat.v4.new_notebook()
+    >>> nb.cells = [nbformat.v4.new_code_cell("answer = None"), nbformat.v4.new_code_cell("answer = 42")]
+    >>> nb.cells[1].metadata["tags"] = ["solution"]
+    >>> [c.source for c in student_version(nb).cells]
+    ['answer = None']
+    """
+    out = nbformat.from_dict(nb)
+    out.cells = [c for c in out.cells if SOLUTION_TAG not in c.get("metadata", {}).get("tags", [])]
+    return out
+
+
+def write_student_versions(src_dir, out_dir) -> list[Path]:
+    """Write every notebook of ``src_dir`` to ``out_dir`` without its solutions; returns the files written."""
+    src_dir, out_dir = Path(src_dir), Path(out_dir)
+    if not src_dir.is_dir():
+        raise FileNotFoundError(f"no exercise folder {src_dir}")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for p in sorted(src_dir.glob("*.ipynb")):
+        target = out_dir / p.name
+        nbformat.write(student_version(nbformat.read(p, as_version=4)), target)
+        written.append(target)
+    return written
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m rgo.kit", description=__doc__.splitlines()[0])
+    p.add_argument("src", nargs="?", default="notebooks/exercises")
+    p.add_argument("--out", default="build/exercises")
+    a = p.parse_args(argv)
+    files = write_student_versions(a.src, a.out)
+    print(f"{len(files)} student notebooks -> {a.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
