@@ -19,7 +19,16 @@ import numpy as np
 _TOL = 1e-4   # relative: a root of multiplicity 3 is only found to about 1e-5 by numpy.roots
 
 
-def _poly(name, p, *, monic=False, strictly_proper=False):
+def check_poly(name, p, *, monic=False, strictly_proper=False):
+    """Validate a polynomial in z^-1 (1-D, non-empty, finite; optionally monic or strictly proper), naming it in errors.
+
+    Examples
+    --------
+    >>> check_poly("A", [2, 1], monic=True)
+    Traceback (most recent call last):
+    ...
+    ValueError: A must be monic (A[0] == 1), got A[0] = 2
+    """
     try:
         p = np.asarray(p, dtype=float)
     except (TypeError, ValueError):
@@ -29,10 +38,13 @@ def _poly(name, p, *, monic=False, strictly_proper=False):
     if not np.all(np.isfinite(p)):
         raise ValueError(f"{name} holds NaN or inf")
     if monic and p[0] != 1:
-        raise ValueError(f"{name} must be monic ({name}[0] == 1), got {name}[0] = {p[0]!r}")
+        raise ValueError(f"{name} must be monic ({name}[0] == 1), got {name}[0] = {p[0]:g}")
     if strictly_proper and p[0] != 0:
         raise ValueError(f"{name} must be strictly proper ({name}[0] == 0: at least one sample of delay)")
     return p
+
+
+_poly = check_poly
 
 
 def degree(p) -> int:

@@ -249,14 +249,8 @@ def arx(u, y, na, nb, nk, Ts=0.04) -> ARXModel:
 
 
 def _poly(name, p, lead_one=False):
-    p = np.asarray(p, dtype=float)
-    if p.ndim != 1 or p.size == 0:
-        raise ValueError(f"{name} must be a non-empty 1-D coefficient array")
-    if not np.all(np.isfinite(p)):
-        raise ValueError(f"{name} holds NaN or inf")
-    if lead_one and p[0] != 1:
-        raise ValueError(f"{name}[0] must be 1 (a monic polynomial in z^-1), got {p[0]!r}")
-    return p
+    from .design import check_poly   # one validator for every polynomial of the workbook
+    return check_poly(name, p, monic=lead_one)
 
 
 def simulate(A, B, u):
