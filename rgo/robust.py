@@ -102,7 +102,10 @@ def margins(L, f_Hz=None) -> dict:
     poles = L.poles()
     if np.any(np.abs(poles) > 1 + 1e-9):
         raise ValueError("the loop has open-loop poles outside the unit circle: margins are not meaningful here")
-    gm, pm, sm, wpc, wgc, wms = control.stability_margins(L, returnall=True)
+    import warnings
+    with warnings.catch_warnings():   # python-control falls back to its 'frd' method near integrators; that is fine here
+        warnings.simplefilter("ignore", UserWarning)
+        gm, pm, sm, wpc, wgc, wms = control.stability_margins(L, returnall=True)
     Ts = L.dt
     gm, pm, wpc, wgc = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (gm, pm, wpc, wgc))
     keep_g = np.isfinite(gm) & (gm > 0) & (wpc > 1e-6)     # a phase crossing at w = 0 is an integrator's artefact

@@ -88,6 +88,17 @@ def test_no_absolute_paths_magics_or_typed_thesis_values(path):
         assert "sys.path" not in c.source, f"cell {i}: sys.path hack"
 
 
+def test_no_two_notebooks_write_the_same_figure_or_table():
+    seen = {}
+    for path in NOTEBOOKS:
+        src = "\n".join(c.source for c in _read(path).cells if c.cell_type == "code")
+        for kind, number in re.findall(r"save_(figure|table)\([^\n]*?\"(\d+\.x?\d+[a-z]?)\"", src):
+            key = (kind, number)
+            assert key not in seen or seen[key] == path.name, f"{kind} {number} is written by {seen.get(key)} and {path.name}"
+            seen[key] = path.name
+    assert ("table", "3.2") in seen and ("figure", "3.7") in seen   # literal numbers only; loops are checked by their names
+
+
 def _data_digest():
     h = hashlib.sha256()
     for p in sorted(data.root().rglob("*")):
