@@ -70,7 +70,7 @@ def test_grader_refuses_an_ungradable_answer():
 def test_book_index_links_everything(tmp_path):
     (tmp_path / "figures").mkdir()
     html = book.index_html(tmp_path)
-    for link in ("03_mechanics.html", "exercises/05_arx_structure.html", "exercises/06_explorer.html", "reproducing.html",
+    for link in ("03_mechanics.html", "exercises/05_arx_structure.html", "exercises/06d_explorer.html", "reproducing.html",
                  "api.html", "ledger.html"):
         assert link in html, link
     api = book.api_html()
