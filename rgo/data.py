@@ -92,7 +92,7 @@ def read_csv(file: str | os.PathLike, *, display_name: str | None = None) -> pd.
     pandas.DataFrame
         Text columns (:data:`TEXT_COLUMNS`) as ``str``, the others as ``float``.
         ``df.attrs["comments"]`` holds the comment lines, ``df.attrs["lines"]``
-        the file line number of each row.
+        the file line number of each row and ``df.attrs["raw"]`` each row's text.
 
     Raises
     ------
@@ -104,7 +104,7 @@ def read_csv(file: str | os.PathLike, *, display_name: str | None = None) -> pd.
     name = display_name or str(p)
     if not p.is_file():
         raise DataFileError(f"{name}: file not found")
-    comments, header, rows, lines = [], None, [], []
+    comments, header, rows, lines, raw = [], None, [], [], []
     with p.open(newline="", encoding="utf-8") as fh:
         for lineno, fields in enumerate(csv.reader(fh), start=1):
             if not fields or (len(fields) == 1 and not fields[0].strip()):
@@ -134,6 +134,7 @@ def read_csv(file: str | os.PathLike, *, display_name: str | None = None) -> pd.
                     ) from None
             rows.append(row)
             lines.append(lineno)
+            raw.append(fields)
     if header is None:
         raise DataFileError(f"{name}: no header line")
     if not rows:
@@ -141,6 +142,7 @@ def read_csv(file: str | os.PathLike, *, display_name: str | None = None) -> pd.
     df = pd.DataFrame(rows, columns=header)
     df.attrs["comments"] = comments
     df.attrs["lines"] = lines
+    df.attrs["raw"] = raw          # the cells' text as printed (for the printed-precision tolerance)
     df.attrs["file"] = name
     return df
 
@@ -285,7 +287,6 @@ def cell(table: str, column: str, **where) -> Printed:
     >>> float(v), v.source
     (43.7, 'Table 3.2 (OCR line 549)')
     """
-    file = path("thesis", f"{table}.csv")
     df = thesis_table(table)
     if column not in df.columns:
         raise KeyError(f"data/thesis/{table}.csv has no column {column!r}; it has {list(df.columns)}")
@@ -298,12 +299,7 @@ def cell(table: str, column: str, **where) -> Printed:
     if len(hits) != 1:
         raise KeyError(f"data/thesis/{table}.csv: {where} selects {len(hits)} rows, not one")
     i = hits[0]
-    # the raw printed text, for the printed-precision tolerance
-    lineno = df.attrs["lines"][i]
-    with file.open(newline="", encoding="utf-8") as fh:
-        raw = list(csv.reader(fh))[lineno - 1]
-    header = [c for c in df.columns]
-    text = raw[header.index(column)].strip()
+    text = df.attrs["raw"][i][list(df.columns).index(column)]
     title = next((c for c in df.attrs["comments"] if c), table)
     src = title.split(":")[0]
     where_line = f" (OCR line {int(df['line'][i])})" if "line" in df.columns else ""
@@ -333,15 +329,11 @@ def inputs(name: str) -> dict:
     missing = {"name", "value", "unit", "source", "line"} - set(df.columns)
     if missing:
         raise DataFileError(f"data/thesis/{name}.csv line 1: header lacks {sorted(missing)}")
-    file = path("thesis", f"{name}.csv")
-    with file.open(newline="", encoding="utf-8") as fh:
-        raw = list(csv.reader(fh))
-    col = [c.strip() for c in raw[[i for i, r in enumerate(raw) if r and not r[0].startswith("#")][0]]].index("value")
+    col = list(df.columns).index("value")
     out = {}
     for i, r in df.iterrows():
-        lineno = df.attrs["lines"][i]
         if r["name"] in out:
-            raise DataFileError(f"data/thesis/{name}.csv line {lineno}: name {r['name']!r} repeated")
-        out[r["name"]] = Printed(raw[lineno - 1][col], source=f"{r['source']}, OCR line {int(r['line'])}",
+            raise DataFileError(f"data/thesis/{name}.csv line {df.attrs['lines'][i]}: name {r['name']!r} repeated")
+        out[r["name"]] = Printed(df.attrs["raw"][i][col], source=f"{r['source']}, OCR line {int(r['line'])}",
                                  unit=r["unit"], quantity=r["name"])
     return out
