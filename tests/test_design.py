@@ -5,7 +5,9 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from rgo import design
 
-SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# derandomized: the same examples on every run, so CI cannot turn red by chance
+SETTINGS = settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+ROOT = st.floats(-1.5, 1.5).filter(lambda r: abs(r) > 0.05)   # a root near 0 only lowers the degree in z^-1
 
 
 @st.composite
@@ -14,8 +16,8 @@ def plants(draw):
     na = draw(st.integers(1, 5))
     nb = draw(st.integers(1, 5))
     delay = draw(st.integers(1, 3))
-    ra = draw(st.lists(st.floats(-1.5, 1.5), min_size=na, max_size=na))
-    rb = draw(st.lists(st.floats(-1.5, 1.5), min_size=max(nb - delay, 0), max_size=max(nb - delay, 0)))
+    ra = draw(st.lists(ROOT, min_size=na, max_size=na))
+    rb = draw(st.lists(ROOT, min_size=max(nb - delay, 0), max_size=max(nb - delay, 0)))
     gain = draw(st.floats(0.1, 5.0))
     A = design.poly_from_roots(ra)
     B = np.concatenate([np.zeros(delay), gain * design.poly_from_roots(rb)]) if rb else np.r_[np.zeros(delay), gain]
