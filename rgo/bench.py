@@ -33,8 +33,8 @@ def timing(name, target_s, note):
 
 def _arx_data(n, seed=1):
     from . import ident
-    A = [1, -1.7167, 0.7520, 0.3061, -0.3341]
-    B = [0, 0, 0.0743, 0.0285, 0.0291, 0.0432]
+    from . import data
+    A, B = data.table_5_3_model(1)
     u = ident.prbs(n, seed=seed)
     rng = __import__("numpy").random.default_rng(seed)
     return u, ident.simulate(A, B, u) + ident.simulate(A, [1.0], rng.normal(0, 0.02, n))
@@ -141,25 +141,22 @@ def main(argv=None) -> int:
     return 0
 
 
-
 @timing("design the 8 controllers of Tables 6.1-6.3", 0.01, "issue: minimal order + n_p = 0..7 under 10 ms")
 def _bench_design():
-    from . import design
-    A = design.with_integrator([1, -1.7167, 0.7520, 0.3061, -0.3341])
-    B = [0, 0, 0.0743, 0.0285, 0.0291, 0.0432]
-    T = design.poly_from_roots([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j])
-    F0, G0 = design.diophantine(A, B, T)
-    for n_p in range(8):
-        design.youla(A, B, F0, G0, n_p)
-
+    from . import data, design
+    if not hasattr(_bench_design, "plant"):
+        A1, B = data.table_5_3_model(1)
+        _bench_design.plant = (design.with_integrator(A1), B, design.poly_from_roots([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]))
+    design.controller_family(*_bench_design.plant)
 
 
 @timing("Monte Carlo, 10000 plants x 9 controllers", 5.0, "issue: 10,000 plants under 5 s (vectorised eigvals)")
 def _bench_monte_carlo():
     import numpy as np
-    from . import robust
+    from . import data, robust
     Ai, B, T, C = robust.thesis_design()
-    theta = np.r_[-1.7167, 0.7520, 0.3061, -0.3341, 0.0743, 0.0285, 0.0291, 0.0432]
+    A1, B1 = data.table_5_3_model(1)
+    theta = np.r_[A1[1:], B1[2:]]
     robust.monte_carlo(theta, np.diag((theta * 0.01) ** 2), C, n=10000, seed=0)
 
 

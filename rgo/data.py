@@ -337,3 +337,52 @@ def inputs(name: str) -> dict:
         out[r["name"]] = Printed(df.attrs["raw"][i][col], source=f"{r['source']}, OCR line {int(r['line'])}",
                                  unit=r["unit"], quantity=r["name"])
     return out
+
+
+def table_5_3_model(exp: int, corrections: dict | None = None):
+    """Model ``exp`` (1-5) of Table 5.3 as (A, B) in the workbook's convention: A = 1 + a2 z^-1 + ..., B = b2 z^-2 + ...
+
+    Parameters
+    ----------
+    corrections : dict, optional
+        Coefficients to replace, e.g. ``{"a2": -1.0143}``.
+
+    Examples
+    --------
+    >>> A, B = table_5_3_model(1)
+    >>> A.tolist(), B.tolist()
+    ([1.0, -1.7167, 0.752, 0.3061, -0.3341], [0.0, 0.0, 0.0743, 0.0285, 0.0291, 0.0432])
+    """
+    t = thesis_table("table_5_3")
+    if exp not in t.exp.tolist():
+        raise ValueError(f"exp must be one of the models of Table 5.3 (1-5), got {exp!r}")
+    r = t[t.exp == exp].iloc[0].to_dict()
+    r.update(corrections or {})
+    import numpy as np
+    return (np.array([1.0, r["a2"], r["a3"], r["a4"], r["a5"]]),
+            np.array([0.0, 0.0, r["b2"], r["b3"], r["b4"], r["b5"]]))
+
+
+def printed_controller(name: str):
+    """A controller of Tables 6.1-6.3 as printed: (F, G, P) arrays (``name`` "min" or "np0".."np7").
+
+    Entries the OCR lost are NaN.
+
+    Examples
+    --------
+    >>> F, G, P = printed_controller("min")
+    >>> F.tolist(), P.size
+    ([1.0, 0.3867, 0.2367, 0.1606, 0.0957], 0)
+    """
+    import numpy as np
+    t = thesis_table("tables_6_1_to_6_3")
+    sub = t[t.controller == name]
+    if sub.empty:
+        raise ValueError(f"no controller {name!r} in Tables 6.1-6.3 (use 'min' or 'np0'..'np7')")
+    out = []
+    for poly in ("F", "G", "P"):
+        s = sub[sub.poly == poly]
+        arr = np.full(int(s["index"].max()) + 1 if len(s) else 0, np.nan)
+        arr[s["index"].astype(int).to_numpy()] = s.value.to_numpy()
+        out.append(arr)
+    return tuple(out)

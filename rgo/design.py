@@ -287,6 +287,22 @@ def padd(p, q) -> np.ndarray:
     return np.pad(p, (0, n - p.size)) + np.pad(q, (0, n - q.size))
 
 
+def controller_family(A, B, T, max_np=7) -> dict:
+    """The minimal-order controller and the L2-optimal ones of n_p = 0..max_np: {"min", "np0", ...} -> (F, G, P).
+
+    Examples
+    --------
+    >>> C = controller_family([1, -1.065, 0.0833], [0, 1, -0.1], [1, -2, 1.48, -0.416], max_np=1)
+    >>> sorted(C), C["np1"][2].round(3).tolist()
+    (['min', 'np0', 'np1'], [-22.542, -1.783])
+    """
+    F0, G0 = diophantine(A, B, T)
+    out = {"min": (F0, G0, np.array([]))}
+    for n_p in range(max_np + 1):
+        out[f"np{n_p}"] = youla(A, B, F0, G0, n_p)
+    return out
+
+
 def with_integrator(A) -> np.ndarray:
     """A (1 - z^-1): the plant seen by a design whose integrator belongs to the controller (§6.8).
 

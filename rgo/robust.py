@@ -26,20 +26,12 @@ def thesis_design():
     as Table 5.3 and reproduces Tables 6.1-6.3), Â with the integrator.
     """
     from . import data
-    t = data.thesis_table("table_5_3").iloc[0]
-    A1 = np.array([1, t.a2, t.a3, t.a4, t.a5])
-    B1 = np.array([0, 0, t.b2, t.b3, t.b4, t.b5])
+    A1, B1 = data.table_5_3_model(1)
     T = design.poly_from_roots([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j])
-    tab = data.thesis_table("tables_6_1_to_6_3")
-    mn = tab[tab.controller == "min"]
-    pF, pG = (mn[mn.poly == k].sort_values("index").value.to_numpy() for k in ("F", "G"))
+    pF, pG, _ = data.printed_controller("min")
     A_r, B_r, _ = design.reconstruct_plant(A1, B1, T, pF, pG)
     Ai = design.with_integrator(A_r)
-    F0, G0 = design.diophantine(Ai, B_r, T)
-    ctrl = {"min": (F0, G0, np.array([]))}
-    for n_p in range(8):
-        ctrl[f"np{n_p}"] = design.youla(Ai, B_r, F0, G0, n_p)
-    return Ai, B_r, T, ctrl
+    return Ai, B_r, T, design.controller_family(Ai, B_r, T)
 
 
 def controller(order):

@@ -187,10 +187,7 @@ TRUTH["orthosis"] = {"dt_s": 0.04, "n": 1500, "clock": 3, "noise_V": 0.02, "ampl
 def orthosis_truth(exp):
     """(A, B) generating synthetic orthosis experiment ``exp`` (1-5): Table 5.3's row, corrected where listed."""
     from . import data
-    t = data.thesis_table("table_5_3")
-    r = t[t.exp == exp].iloc[0].to_dict()
-    r.update(TRUTH["orthosis"]["corrections"].get(exp, {}))
-    return np.array([1.0, r["a2"], r["a3"], r["a4"], r["a5"]]), np.array([0, 0, r["b2"], r["b3"], r["b4"], r["b5"]])
+    return data.table_5_3_model(exp, TRUTH["orthosis"]["corrections"].get(exp))
 
 
 def _bench(k):
