@@ -375,6 +375,73 @@ def closed_loop(A, B, F, G, H, Ts=0.04) -> dict:
             "r->u": mk(H * np.asarray(A, dtype=float)), "e->u": mk(-np.asarray(G, dtype=float))}
 
 
+def settling_time(t, y, band=0.02, final=1.0) -> float:
+    """When ``y`` enters and stays within ``band`` (relative) of ``final``.
+
+    Parameters
+    ----------
+    t, y : array_like
+        Sample times and the response.
+    band : float
+        The relative band (0.02: 2 %).
+    final : float
+        The final value.
+
+    Returns
+    -------
+    float
+        The time of the first sample after the last one outside the band; ``t[0]`` if no sample is outside;
+        ``inf`` if the last sample is still outside (not settled within ``t``).
+
+    Examples
+    --------
+    >>> settling_time([0, 1, 2, 3], [0.5, 0.9, 0.99, 1.0])
+    2.0
+    >>> settling_time([0, 1, 2], [0.5, 0.9, 0.95])
+    inf
+    """
+    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    if t.shape != y.shape or t.ndim != 1 or t.size == 0:
+        raise ValueError(f"t and y must be 1-D arrays of the same non-zero length, got shapes {t.shape} and {y.shape}")
+    if not band > 0:
+        raise ValueError(f"band must be positive, got {band!r}")
+    outside = np.flatnonzero(np.abs(y - final) > band * abs(final))
+    if not outside.size:
+        return float(t[0])
+    if outside[-1] + 1 >= t.size:
+        return float("inf")
+    return float(t[outside[-1] + 1])
+
+
+def bandwidth_Hz(G, Ts=0.04, f_Hz=None) -> float:
+    """The -3 dB frequency of a discrete transfer function: the first frequency where |G| < 1/sqrt(2).
+
+    Parameters
+    ----------
+    G : control.TransferFunction or callable
+        Evaluated at ``exp(j 2 pi f Ts)``.
+    Ts : float
+        Sampling time [s].
+    f_Hz : array_like, optional
+        The frequency grid (default: 2000 points, log-spaced from 0.01 Hz to Nyquist).
+
+    Returns
+    -------
+    float
+        The frequency in Hz, or ``inf`` if |G| stays above 1/sqrt(2) up to the last frequency.
+
+    Examples
+    --------
+    >>> import control
+    >>> round(bandwidth_Hz(control.tf([0.2], [1, -0.8], 0.04)), 2)
+    0.89
+    """
+    f_Hz = np.logspace(-2, np.log10(0.5 / Ts), 2000) if f_Hz is None else np.asarray(f_Hz, dtype=float)
+    mag = np.abs(G(np.exp(1j * 2 * np.pi * f_Hz * Ts)))
+    below = np.flatnonzero(mag < 1 / np.sqrt(2))
+    return float(f_Hz[below[0]]) if below.size else float("inf")
+
+
 def _tf(num, den, Ts):
     num, den = np.asarray(num, dtype=float), np.asarray(den, dtype=float)
     n = max(num.size, den.size)

@@ -67,21 +67,39 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
 
 
 def widget(roots, n_p=6, model=1):
-    """ipywidgets controls (real roots, the complex pair as magnitude and angle, n_p, model) in front of :func:`draw`."""
+    """ipywidgets controls in front of :func:`draw`: a slider per real root, magnitude and angle per complex pair, n_p, model.
+
+    Parameters
+    ----------
+    roots : sequence of complex
+        The starting closed-loop roots (complex ones in conjugate pairs).
+    n_p : int
+        The starting Youla order (-1: minimal).
+    model : int
+        The starting model of Table 5.3 (1-5).
+
+    Returns
+    -------
+    ipywidgets.interactive
+    """
     import ipywidgets as W
     roots = [complex(r) for r in roots]
     real = [r.real for r in roots if abs(r.imag) < 1e-12]
-    pair = next((r for r in roots if r.imag > 1e-12), 0.6 + 0.5j)
+    pairs = [r for r in roots if r.imag > 1e-12]
     sliders = {f"r{i + 1}": W.FloatSlider(value=v, min=-0.95, max=0.95, step=0.01, description=f"real root {i + 1}")
                for i, v in enumerate(real)}
-    sliders["mag"] = W.FloatSlider(value=abs(pair), min=0.0, max=0.95, step=0.01, description="pair |z|")
-    sliders["ang"] = W.FloatSlider(value=float(np.degrees(np.angle(pair))), min=0, max=180, step=1, description="pair angle")
-    sliders["n_p"] = W.IntSlider(value=n_p, min=-1, max=7, description="n_p")
+    for k, z in enumerate(pairs, start=1):
+        sliders[f"mag{k}"] = W.FloatSlider(value=abs(z), min=0.0, max=0.95, step=0.01, description=f"pair {k} |z|")
+        sliders[f"ang{k}"] = W.FloatSlider(value=float(np.degrees(np.angle(z))), min=0, max=180, step=1,
+                                           description=f"pair {k} angle")
+    sliders["n_p"] = W.IntSlider(value=n_p, min=-1, max=max(7, n_p), description="n_p")
     sliders["model"] = W.Dropdown(options=[1, 2, 3, 4, 5], value=model, description="model")
 
     def update(**kw):
-        z = kw["mag"] * np.exp(1j * np.radians(kw["ang"]))
-        rr = [kw[k] for k in sliders if k.startswith("r")] + [z, np.conj(z)]
+        rr = [kw[k] for k in sliders if k.startswith("r")]
+        for k in range(1, len(pairs) + 1):
+            z = kw[f"mag{k}"] * np.exp(1j * np.radians(kw[f"ang{k}"]))
+            rr += [z, np.conj(z)]
         fig, _ = draw(rr, kw["n_p"], kw["model"])
         plt.show()
 

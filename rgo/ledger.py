@@ -22,12 +22,27 @@ Status
 ``unverifiable``
     the thesis states it but nothing in ``data/`` can recompute it (a design
     choice, a measurement); a note says why.
+
+Thesis runs and variant runs
+----------------------------
+The rule for which claims are enforced lives here and nowhere else.  A
+notebook run with the thesis's parameter values (a *thesis run*,
+:func:`rgo.notebook.start`) enforces every expectation: a claim that misses it
+raises.  A run with the reader's own values (a *variant run*, ``variant``
+given) enforces none: each comparison is still made and recorded with the
+status it comes out with, its note opens with ``VARIANT`` and the parameters
+that differ, and the part is written beside a ``<name>.run.json`` that
+:func:`gather` refuses, so a variant can never enter the thesis's ledger.
+:meth:`Ledger.require` applies the same rule to a notebook's own checks.
+Malformed claims (no source, a non-finite value, a duplicate id) raise in
+either kind of run.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import json
 import math
 import numbers
 import re
@@ -112,12 +127,62 @@ class Ledger:
     Traceback (most recent call last):
     ...
     rgo.ledger.ClaimError: claim '3.13-screw-speed-limit' (maximum allowable screw speed N, §3.13 a (OCR line 466)): expected to reproduce, but thesis 6000 rpm, reproduced 5000 rpm, |error| 1000 > tolerance 0.5 (printed precision)
+
+    A variant run reports the same comparison without enforcing it:
+
+    >>> V = Ledger("demo", chapter=3, output_dir="unused", variant={"x": {"thesis": 1, "given": 2}})
+    >>> c = V.claim("3.13-screw-speed-limit", reproduced=5000.0)
+    >>> c.status, c.note
+    ('discrepancy', 'VARIANT run, not enforced (x = 2 instead of 1)')
     """
 
     name: str
     chapter: str | int
     output_dir: str = "build"
     claims: list = field(default_factory=list)
+    variant: dict | None = None
+
+    @property
+    def enforcing(self) -> bool:
+        """True in a thesis run (every expectation enforced), False in a variant run."""
+        return not self.variant
+
+    def _variant_note(self) -> str:
+        diffs = "; ".join(f"{k} = {json.dumps(v['given'])} instead of {json.dumps(v['thesis'])}"
+                          for k, v in self.variant.items())
+        return f"VARIANT run, not enforced ({diffs})"
+
+    def require(self, condition: bool, message: str) -> bool:
+        """A notebook's own check, under the ledger's rule: raise in a thesis run, report in a variant run.
+
+        Parameters
+        ----------
+        condition : bool
+            What must hold in a thesis run.
+        message : str
+            What failed, and the evidence.
+
+        Returns
+        -------
+        bool
+            ``condition``.
+
+        Raises
+        ------
+        ClaimError
+            In a thesis run, when ``condition`` is false.
+
+        Examples
+        --------
+        >>> Ledger("demo", chapter=3).require(1 + 1 == 2, "arithmetic")
+        True
+        """
+        if condition:
+            return True
+        if self.enforcing:
+            raise ClaimError(f"ledger {self.name!r}: {message}")
+        print(f"{self._variant_note()}: {message}")
+        return False
 
     def claim(self, claim_id: str, *, reproduced=None, thesis=None, expect: str = "reproduced",
               rel_tol: float | None = None, abs_tol: float | None = None, note: str = "",
@@ -174,9 +239,17 @@ class Ledger:
         if expect != "reproduced" and not note.strip():
             raise ClaimError(f"{label}: a claim expected as {expect!r} needs a note with the likely cause")
 
+        if reproduced is not None and not self.enforcing:
+            try:
+                _finite_number(reproduced, "the reproduced value", claim_id)
+            except ClaimError as exc:   # e.g. a step that does not settle within the simulated time
+                note = f"no finite value in this variant ({exc}){'; ' + note if note else ''}"
+                reproduced, expect = None, "unverifiable"
         if reproduced is None:
             if expect != "unverifiable":
                 raise ClaimError(f"{label}: no reproduced value; only an 'unverifiable' claim may omit it")
+            if not self.enforcing:
+                note = self._variant_note() + f": {note}"
             c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, None, None, "",
                       "unverifiable", note)
             self.claims.append(c)
@@ -199,12 +272,14 @@ class Ledger:
         u = f" {unit}" if unit and unit != "-" else ""
         detail = (f"thesis {thesis_value:.6g}{u}, reproduced {value:.6g}{u}, |error| {err:.4g}"
                   + (f" ({rel:.2%})" if rel is not None and rel_tol is not None else ""))
-        if expect == "reproduced" and not within:
+        if self.enforcing and expect == "reproduced" and not within:
             raise ClaimError(f"{label}: expected to reproduce, but {detail} > tolerance {tol_text}")
-        if expect == "discrepancy" and within:
+        if self.enforcing and expect == "discrepancy" and within:
             raise ClaimError(f"{label}: expected a discrepancy, but it reproduces ({detail}, tolerance "
                              f"{tol_text}); update the expectation and its note")
         status = "unverifiable" if expect == "unverifiable" else ("reproduced" if within else "discrepancy")
+        if not self.enforcing:
+            note = self._variant_note() + (f": {note}" if note else "")
         c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, value, rel, tol_text,
                   status, note)
         self.claims.append(c)
@@ -216,12 +291,18 @@ class Ledger:
         return pd.DataFrame([c.row() for c in self.claims], columns=COLUMNS)
 
     def save(self) -> Path:
-        """Write ``<output_dir>/ledger.d/<name>.csv`` and return its path."""
+        """Write ``<output_dir>/ledger.d/<name>.csv`` and return its path.
+
+        A thesis run also removes a ``<name>.run.json`` left in the same folder by an earlier variant run
+        (:func:`rgo.notebook.start` writes it), so the part is again one that :func:`gather` accepts.
+        """
         if not self.claims:
             raise ClaimError(f"ledger {self.name!r} has no claims to save")
         out = Path(self.output_dir) / "ledger.d"
         out.mkdir(parents=True, exist_ok=True)
         target = out / f"{self.name}.csv"
+        if self.enforcing:
+            (out / f"{self.name}.run.json").unlink(missing_ok=True)
         tmp = target.with_suffix(".csv.tmp")
         with tmp.open("w", newline="", encoding="utf-8") as fh:
             w = csv.DictWriter(fh, fieldnames=COLUMNS, lineterminator="\n")
@@ -263,6 +344,9 @@ def gather(parts, csv_out, md_out) -> list[dict]:
     """
     rows, seen = [], {}
     for part in sorted(Path(p) for p in parts):
+        if part.with_name(part.stem + ".run.json").exists():
+            raise ClaimError(f"{part} comes from a variant run (see {part.stem}.run.json): its claims were not "
+                             "enforced, so it cannot enter the thesis's ledger; re-run the notebook with the defaults")
         for r in read(part):
             if r["id"] in seen:
                 raise ClaimError(f"claim id {r['id']!r} appears in both {seen[r['id']]} and {part.name}")

@@ -1,25 +1,58 @@
-"""Helpers for the notebooks themselves: rejecting misspelt papermill parameters.
+"""Helpers for the notebooks themselves: their parameters, checked up front, and the kind of run.
 
-Papermill only warns about a parameter that the notebook does not declare, so
-``-p sed 3`` would silently run with the default seed.  Each notebook calls
-:func:`check_parameters` in the cell after its ``parameters`` cell; it reads
-the kernel's input history, finds the cell papermill injected (it starts with
-``# Parameters``) and refuses any name that the ``parameters`` cell (the cell
-just before it) does not assign.
+Every notebook calls :func:`start` in the cell right after its ``parameters``
+cell::
+
+    run = rgo.notebook.start("06_pole_placement", globals())
+    output_dir = run.output_dir
+    L = run.ledger(chapter=6)
+
+:func:`start` does three things, in one place for every notebook:
+
+1. it refuses a parameter the notebook does not declare (papermill only warns
+   about one, so ``-p sed 3`` would silently run with the default seed), by
+   reading the kernel's input history for the cell papermill injected;
+2. it checks every parameter against the notebook's entry in :data:`SPECS`
+   and raises :class:`ParameterError` naming the parameter, the value and what
+   is allowed (a root outside the unit disc, a list that arrived as a string,
+   a count that is not an integer...);
+3. it compares the values with the defaults, which are the thesis's values (or
+   the workbook's own choice where the thesis has none, e.g. a seed).  With the
+   defaults the run is a **thesis run**: every claim is enforced.  With any
+   other value it is a **variant run**: the notebook runs to the end with the
+   reader's numbers, its ledger reports every comparison with the thesis but
+   enforces none (:class:`rgo.ledger.Ledger` with ``variant``), and its outputs
+   never go to the thesis build: a variant run left on the default
+   ``output_dir`` writes to ``<output_dir>/variants/<notebook>/`` instead.
 """
 
 from __future__ import annotations
 
 import ast
 import difflib
+import json
+import math
+import numbers
+from dataclasses import dataclass, field
+from pathlib import Path
 
 
-class ParameterError(NameError):
-    """A notebook was given a parameter it does not declare."""
+class ParameterError(ValueError):
+    """A notebook parameter is unknown or has a value the notebook cannot run with."""
 
 
+# ---------------------------------------------------------------------------------------------- reading the cells
 def assigned_names(source: str) -> list[str]:
     """Return the names assigned at top level in a cell's source, in order.
+
+    Parameters
+    ----------
+    source : str
+        The cell's code.
+
+    Returns
+    -------
+    list of str
 
     Examples
     --------
@@ -44,6 +77,13 @@ def assigned_names(source: str) -> list[str]:
 def check_names(declared, given) -> None:
     """Raise :class:`ParameterError` if ``given`` holds a name not in ``declared``.
 
+    Parameters
+    ----------
+    declared : iterable of str
+        The names the notebook's parameters cell assigns.
+    given : iterable of str
+        The names papermill injected.
+
     Examples
     --------
     >>> check_names(["output_dir", "seed"], ["seed"])
@@ -64,8 +104,12 @@ def check_names(declared, given) -> None:
 def check_parameters(shell=None) -> list[str]:
     """Refuse papermill parameters that the notebook's ``parameters`` cell does not declare.
 
-    Call it in the cell right after the ``parameters`` cell.  Outside
-    papermill (no injected cell) it does nothing.
+    :func:`start` calls it; outside papermill (no injected cell) it does nothing.
+
+    Parameters
+    ----------
+    shell : IPython.core.interactiveshell.InteractiveShell, optional
+        The kernel's shell (default: the running one).
 
     Returns
     -------
@@ -89,3 +133,603 @@ def check_parameters(shell=None) -> list[str]:
     declared = assigned_names(history[i - 1]) if i > 0 else []
     check_names(declared, given)
     return given
+
+
+# ---------------------------------------------------------------------------------------------- the checks
+def _fail(name, value, allowed):
+    shown = repr(value)
+    if len(shown) > 120:
+        shown = shown[:117] + "..."
+    raise ParameterError(f"parameter {name!r} = {shown}: {allowed}")
+
+
+def _real(name, value, what="a real number"):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        if isinstance(value, str):
+            _fail(name, value, f"must be {what}, got a string (papermill -p passes numbers as numbers; "
+                               f"quote nothing, or pass it with -y)")
+        _fail(name, value, f"must be {what}, got {type(value).__name__}")
+    value = float(value)
+    if not math.isfinite(value):
+        _fail(name, value, f"must be {what}, finite")
+    return value
+
+
+def _as_list(name, value, what):
+    if isinstance(value, str):
+        _fail(name, value, f"must be a list ({what}), but arrived as a string: pass lists with -y, "
+                           f"e.g. -y \"{name.split('[')[0]}: [...]\" (papermill's -p hands lists over as text)")
+    if isinstance(value, tuple):
+        value = list(value)
+    if not isinstance(value, list):
+        _fail(name, value, f"must be a list ({what}), got {type(value).__name__}")
+    return value
+
+
+@dataclass(frozen=True)
+class Check:
+    """Base of the parameter checks: ``check(name, value)`` returns the value, converted, or raises."""
+
+    def check(self, name, value):  # pragma: no cover - overridden
+        """Return ``value`` checked and converted, or raise :class:`ParameterError` naming ``name``."""
+        raise NotImplementedError
+
+    def describe(self) -> str:  # pragma: no cover - overridden
+        """What the check allows, in words."""
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class Text(Check):
+    """A non-empty string (a folder, a name).
+
+    Examples
+    --------
+    >>> Text().check("output_dir", "../build")
+    '../build'
+    >>> Text().check("output_dir", "")
+    Traceback (most recent call last):
+    ...
+    rgo.notebook.ParameterError: parameter 'output_dir' = '': must be a non-empty string (a folder)
+    """
+
+    what: str = "a folder"
+
+    def check(self, name, value):
+        """Return the string, or raise :class:`ParameterError`."""
+        if not isinstance(value, (str, Path)) or not str(value).strip():
+            _fail(name, value, f"must be a non-empty string ({self.what})")
+        return str(value)
+
+    def describe(self):
+        """What the check allows."""
+        return f"a non-empty string ({self.what})"
+
+
+@dataclass(frozen=True)
+class Flag(Check):
+    """True or False.
+
+    Examples
+    --------
+    >>> Flag().check("strict", True)
+    True
+    >>> Flag().check("strict", "yes")
+    Traceback (most recent call last):
+    ...
+    rgo.notebook.ParameterError: parameter 'strict' = 'yes': must be True or False, got a string (pass -p strict True)
+    """
+
+    def check(self, name, value):
+        """Return the flag, or raise :class:`ParameterError`."""
+        if isinstance(value, str):
+            _fail(name, value, f"must be True or False, got a string (pass -p {name} True)")
+        if not isinstance(value, bool):
+            _fail(name, value, f"must be True or False, got {type(value).__name__}")
+        return value
+
+    def describe(self):
+        """What the check allows."""
+        return "True or False"
+
+
+@dataclass(frozen=True)
+class Integer(Check):
+    """An integer in ``[low, high]`` (a whole-valued float such as 5.0 is accepted as 5).
+
+    Examples
+    --------
+    >>> Integer(0, 7, "the Youla order").check("max_np", 3)
+    3
+    >>> Integer(0, 7, "the Youla order").check("max_np", 9)
+    Traceback (most recent call last):
+    ...
+    rgo.notebook.ParameterError: parameter 'max_np' = 9: must be an integer from 0 to 7 (the Youla order)
+    >>> Integer(0, None, "a seed").check("seed", 2.5)
+    Traceback (most recent call last):
+    ...
+    rgo.notebook.ParameterError: parameter 'seed' = 2.5: must be an integer of at least 0 (a seed), not a fraction
+    """
+
+    low: int | None = None
+    high: int | None = None
+    what: str = ""
+
+    def describe(self):
+        """What the check allows."""
+        if self.low is not None and self.high is not None:
+            rng = f"from {self.low} to {self.high}"
+        elif self.low is not None:
+            rng = f"of at least {self.low}"
+        elif self.high is not None:
+            rng = f"of at most {self.high}"
+        else:
+            rng = ""
+        return " ".join(p for p in ("an integer", rng, f"({self.what})" if self.what else "") if p)
+
+    def check(self, name, value):
+        """Return the integer, or raise :class:`ParameterError`."""
+        allowed = f"must be {self.describe()}"
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            extra = ", got a string" if isinstance(value, str) else f", got {type(value).__name__}"
+            _fail(name, value, allowed + extra)
+        if not math.isfinite(float(value)) or float(value) != int(value):
+            _fail(name, value, allowed + ", not a fraction")
+        v = int(value)
+        if (self.low is not None and v < self.low) or (self.high is not None and v > self.high):
+            _fail(name, value, allowed)
+        return v
+
+
+@dataclass(frozen=True)
+class Real(Check):
+    """A finite real number in an interval; ``open_low``/``open_high`` exclude the ends.
+
+    Examples
+    --------
+    >>> Real(0, 1, "a confidence level", open_low=True, open_high=True).check("confidence_level", 0.99)
+    0.99
+    >>> Real(0, None, "a duration", open_low=True, unit="s").check("duration_s", -1)
+    Traceback (most recent call last):
+    ...
+    rgo.notebook.ParameterError: parameter 'duration_s' = -1: must be a number above 0 s (a duration)
+    """
+
+    low: float | None = None
+    high: float | None = None
+    what: str = ""
+    open_low: bool = False
+    open_high: bool = False
+    unit: str = ""
+
+    def describe(self):
+        """What the check allows."""
+        u = f" {self.unit}" if self.unit else ""
+        lo = None if self.low is None else (f"above {self.low:g}{u}" if self.open_low else f"at least {self.low:g}{u}")
+        hi = None if self.high is None else (f"below {self.high:g}{u}" if self.open_high else f"at most {self.high:g}{u}")
+        if lo and hi and self.open_low and self.open_high:
+            rng = f"strictly between {self.low:g} and {self.high:g}{u}"
+        else:
+            rng = " and ".join(p for p in (lo, hi) if p)
+        return " ".join(p for p in ("a number", rng, f"({self.what})" if self.what else "") if p)
+
+    def check(self, name, value):
+        """Return the number as a float, or raise :class:`ParameterError`."""
+        v = _real(name, value, self.describe())
+        bad = (self.low is not None and (v < self.low or (self.open_low and v == self.low))) or \
+              (self.high is not None and (v > self.high or (self.open_high and v == self.high)))
+        if bad:
+            _fail(name, value, f"must be {self.describe()}")
+        return v
+
+
+@dataclass(frozen=True)
+class Sequence(Check):
+    """A list of ``min_len`` to ``max_len`` items, each checked by ``item`` (named ``name[i]`` in errors).
+
+    Examples
+    --------
+    >>> Sequence(Real(0, None, open_low=True), 1, 4, "frequencies").check("frequencies_Hz", [0.1, 0.2])
+    [0.1, 0.2]
+    >>> Sequence(Real(0, None, open_low=True), 1, 4, "frequencies").check("frequencies_Hz", "[0.1, 0.2]")
+    Traceback (most recent call last):
+    ...
+    rgo.notebook.ParameterError: parameter 'frequencies_Hz' = '[0.1, 0.2]': must be a list (frequencies), but arrived as a string: pass lists with -y, e.g. -y "frequencies_Hz: [...]" (papermill's -p hands lists over as text)
+    """
+
+    item: Check = None
+    min_len: int = 1
+    max_len: int | None = None
+    what: str = ""
+    increasing: bool = False
+
+    def describe(self):
+        """What the check allows."""
+        n = f"{self.min_len} to {self.max_len}" if self.max_len is not None else f"at least {self.min_len}"
+        order = ", in increasing order" if self.increasing else ""
+        return f"a list of {n} items ({self.what}{order}), each {self.item.describe()}"
+
+    def check(self, name, value):
+        """Return the list with every item checked, or raise :class:`ParameterError`."""
+        value = _as_list(name, value, self.what)
+        if len(value) < self.min_len or (self.max_len is not None and len(value) > self.max_len):
+            _fail(name, value, f"must be {self.describe()}; got {len(value)} items")
+        out = [self.item.check(f"{name}[{i}]", v) for i, v in enumerate(value)]
+        if self.increasing and any(b <= a for a, b in zip(out, out[1:])):
+            _fail(name, value, f"must be {self.describe()}")
+        return out
+
+
+@dataclass(frozen=True)
+class Pair(Check):
+    """Two numbers, ``[first, second]``, each checked by its own check.
+
+    Examples
+    --------
+    >>> Pair(Real(0, None, open_low=True), Real(0, None, open_low=True), "[Kp, Ki]").check("trials[0]", [12, 20000])
+    [12.0, 20000.0]
+    """
+
+    first: Check = None
+    second: Check = None
+    what: str = "a pair"
+
+    def describe(self):
+        """What the check allows."""
+        return f"{self.what}: [{self.first.describe()}, {self.second.describe()}]"
+
+    def check(self, name, value):
+        """Return the pair as a list of two, or raise :class:`ParameterError`."""
+        value = _as_list(name, value, self.what)
+        if len(value) != 2:
+            _fail(name, value, f"must be {self.what}, two numbers; got {len(value)}")
+        return [self.first.check(f"{name}[0]", value[0]), self.second.check(f"{name}[1]", value[1])]
+
+
+@dataclass(frozen=True)
+class Roots(Check):
+    """Closed-loop roots in z: a list of ``[re, im]`` pairs (or plain real numbers), returned as complex numbers.
+
+    Every root must lie in the open unit disc, every complex root must come with
+    its conjugate, and their number must suit the design's degree.
+
+    Examples
+    --------
+    >>> Roots(1, 9).check("closed_loop_roots", [[0.9, 0], [0.6, 0.5], [0.6, -0.5]])
+    [(0.9+0j), (0.6+0.5j), (0.6-0.5j)]
+    >>> Roots(1, 9).check("closed_loop_roots", [[1.2, 0], [0.5, 0]])
+    Traceback (most recent call last):
+    ...
+    rgo.notebook.ParameterError: parameter 'closed_loop_roots' = [[1.2, 0], [0.5, 0]]: root 0 = 1.2 has |z| = 1.2, outside the open unit disc; every closed-loop root must satisfy |z| < 1 (inside the unit circle) for a stable loop
+    >>> Roots(1, 9).check("closed_loop_roots", [[0.6, 0.5]])
+    Traceback (most recent call last):
+    ...
+    rgo.notebook.ParameterError: parameter 'closed_loop_roots' = [[0.6, 0.5]]: root 0 = 0.6+0.5j has no conjugate 0.6-0.5j in the list; complex roots must come in conjugate pairs (a real T)
+    """
+
+    min_count: int = 1
+    max_count: int | None = None
+    what: str = "the design's degree"
+
+    def describe(self):
+        """What the check allows."""
+        n = f"{self.min_count} to {self.max_count}" if self.max_count is not None else f"at least {self.min_count}"
+        return (f"a list of {n} roots ({self.what}) as [re, im] pairs, each with |z| < 1, complex ones in "
+                "conjugate pairs")
+
+    def check(self, name, value):
+        """Return the roots as a list of complex numbers, or raise :class:`ParameterError`."""
+        value = _as_list(name, value, "closed-loop roots as [re, im] pairs")
+        if len(value) < self.min_count or (self.max_count is not None and len(value) > self.max_count):
+            many = "too few" if len(value) < self.min_count else "too many"
+            _fail(name, value, f"{many} roots ({len(value)}): must be {self.describe()}")
+        roots = []
+        for i, r in enumerate(value):
+            if isinstance(r, (list, tuple)):
+                if len(r) != 2:
+                    _fail(name, value, f"root {i} = {r!r} must be an [re, im] pair (two numbers)")
+                re_, im_ = _real(f"{name}[{i}][0]", r[0]), _real(f"{name}[{i}][1]", r[1])
+            else:
+                re_, im_ = _real(f"{name}[{i}]", r, "a real root or an [re, im] pair"), 0.0
+            roots.append(complex(re_, im_))
+        for i, z in enumerate(roots):
+            if abs(z) >= 1:
+                _fail(name, value, f"root {i} = {_show(z)} has |z| = {abs(z):.4g}, outside the open unit disc; every "
+                                   "closed-loop root must satisfy |z| < 1 (inside the unit circle) for a stable loop")
+        unmatched = [z for z in roots if z.imag != 0]
+        for z in list(unmatched):
+            if z not in unmatched:
+                continue
+            unmatched.remove(z)
+            partner = next((w for w in unmatched if abs(w - z.conjugate()) <= 1e-9 * max(1.0, abs(z))), None)
+            if partner is None:
+                i = roots.index(z)
+                _fail(name, value, f"root {i} = {_show(z)} has no conjugate {_show(z.conjugate())} in the list; complex "
+                                   "roots must come in conjugate pairs (a real T)")
+            unmatched.remove(partner)
+        return roots
+
+
+def _show(z: complex) -> str:
+    return f"{z.real:g}" if z.imag == 0 else f"{z.real:g}{z.imag:+g}j"
+
+
+# ---------------------------------------------------------------------------------------------- the notebooks' parameters
+@dataclass(frozen=True)
+class Parameter:
+    """One notebook parameter: its check, its default (the thesis's value where it has one) and where that comes from."""
+
+    check: Check
+    default: object
+    source: str = "the workbook's choice"
+    #: False for a setting that changes how a run reports, not what it computes (``output_dir``, ``strict``):
+    #: changing it does not make a variant run.
+    results: bool = True
+
+
+_OUT = Parameter(Text(), "../build", "the thesis build folder", results=False)
+_OUT_KIT = Parameter(Text(), "../../build", "the thesis build folder", results=False)
+_STRICT = Parameter(Flag(), False, "self-check mode (True: a grader that rejects the answer stops the notebook)", results=False)
+_SEED = "the workbook's fixed seed"
+_POS_V = dict(open_low=True, unit="V")
+_MAX_NP = 10
+_MAX_ROOTS = 9      # deg T <= deg(A (1 - z^-1)) + deg B - 1 = 5 + 5 - 1 for the Table 5.3 models (na = nb = 4, nk = 2)
+_THESIS_ROOTS = [[0.86, 0], [0.77, 0], [-0.5, 0], [0.6, 0.5], [0.6, -0.5]]
+
+#: Every notebook's parameters: name -> :class:`Parameter`, in the order of its parameters cell.
+SPECS = {
+    "03_mechanics": {"output_dir": _OUT},
+    "04a_motor_calibration": {"output_dir": _OUT},
+    "04b_pi_gains": {
+        "output_dir": _OUT,
+        "trials": Parameter(Sequence(Pair(Real(0, None, "Kp", open_low=True), Real(0, None, "Ki", open_low=True, unit="1/s"),
+                                          "[Kp, Ki]"), 1, 12, "the PI gains tried"),
+                            [[10, 15000], [10, 18000], [10, 20000], [12, 18000], [12, 20000]], "Figs 4.14-4.18"),
+        "contour_points": Parameter(Integer(3, 101, "grid points per axis of the misfit contour"), 17),
+    },
+    "04c_leg_pendulum": {
+        "output_dir": _OUT,
+        "fit_window_s": Parameter(Real(0.5, 15, "the part of the 15 s swing recording fitted", unit="s"), 5.0, "§4.11 (first 5 s)"),
+        "release_angles_deg": Parameter(Sequence(Real(0, 90, "a release angle", open_low=True, unit="deg"), 2, 20,
+                                                 "release angles", increasing=True),
+                                        [5, 10, 15, 20, 30, 40, 50, 60], "the workbook's choice around §4.11's 30 deg"),
+    },
+    "05a_bench_identification": {
+        "output_dir": _OUT,
+        "confidence_level": Parameter(Real(0, 1, "the residual tests' confidence level", open_low=True, open_high=True),
+                                      0.95, "§5.3 (95 % bands)"),
+        "max_lag": Parameter(Integer(1, 100, "lags of the residual correlations, of 600 samples"), 25, "Figs 5.4-5.9"),
+    },
+    "05b_orthosis_identification": {
+        "output_dir": _OUT,
+        "seed": Parameter(Integer(0, 2 ** 32 - 1, "a random seed"), 5, _SEED),
+        "rounding_draws": Parameter(Integer(10, 10 ** 6, "Monte Carlo draws of the rounding study"), 20000),
+        "confidence_level": Parameter(Real(0, 1, "the residual tests' confidence level", open_low=True, open_high=True),
+                                      0.95, "§5.7 (95 % bands)"),
+        "sampling_repeats": Parameter(Integer(1, 50, "repeats of the §5.1.2 sampling study"), 4),
+    },
+    "06_pole_placement": {
+        "output_dir": _OUT,
+        "closed_loop_roots": Parameter(Roots(1, _MAX_ROOTS, f"deg T <= {_MAX_ROOTS} for model 1 with an integrator"),
+                                       _THESIS_ROOTS, "§6.8"),
+        "max_np": Parameter(Integer(0, _MAX_NP, "the largest Youla order n_p designed"), 7, "Tables 6.1-6.3 (n_p = 0...7)"),
+    },
+    "07a_robustness": {
+        "output_dir": _OUT,
+        "seed": Parameter(Integer(0, 2 ** 32 - 1, "a random seed"), 7, _SEED),
+        "monte_carlo_plants": Parameter(Integer(1, 10 ** 6, "plants drawn per covariance scale"), 10000),
+        "covariance_scales": Parameter(Sequence(Real(0, 1000, "a factor on the standard errors", open_low=True), 1, 8,
+                                                "factors on the standard errors"), [1, 10, 30, 60]),
+        "quantisation_noise_V": Parameter(Real(0, 10, "a noise amplitude", open_low=True, unit="V"), 0.005, "§7.2 (5 mV)"),
+    },
+    "07b_closed_loop_replay": {
+        "output_dir": _OUT,
+        "seed": Parameter(Integer(0, 2 ** 32 - 1, "a random seed"), 3, _SEED),
+        "duration_s": Parameter(Real(5, 3600, "the length of each replay", unit="s"), 60.0, "§7.4 (60 s runs)"),
+        "sine_amplitude_V": Parameter(Real(0, 10, "an amplitude within the +-10 V converters", **_POS_V), 2.0),
+        "square_amplitude_V": Parameter(Real(0, 10, "an amplitude within the +-10 V converters", **_POS_V), 4.0),
+        "coulomb_V": Parameter(Real(0, 10, "a friction level", unit="V"), 0.15),
+        "stiction_V": Parameter(Real(0, 10, "a friction level", unit="V"), 0.4),
+        "noise_V": Parameter(Real(0, 1, "a noise level", unit="V"), 0.002),
+        "frequencies_Hz": Parameter(Sequence(Real(0, 12.5, "a reference frequency below Nyquist", open_low=True,
+                                                  open_high=True, unit="Hz"), 1, 4,
+                                             "reference frequencies, one figure each of Figs 7.11-7.18"),
+                                    [0.04, 0.13, 0.25, 0.33], "Figs 7.11-7.18"),
+    },
+    "exercises/05_arx_structure": {"output_dir": _OUT_KIT, "strict": _STRICT},
+    "exercises/06a_sylvester_by_hand": {"output_dir": _OUT_KIT, "strict": _STRICT},
+    "exercises/06b_closed_loop_poles": {"output_dir": _OUT_KIT, "strict": _STRICT},
+    "exercises/06c_youla_order": {"output_dir": _OUT_KIT, "strict": _STRICT},
+    "exercises/06d_explorer": {
+        "output_dir": _OUT_KIT,
+        "poles": Parameter(Roots(1, _MAX_ROOTS, f"deg T <= {_MAX_ROOTS} for the Table 5.3 models with an integrator"),
+                           _THESIS_ROOTS, "§6.8"),
+        "n_p": Parameter(Integer(-1, _MAX_NP, "the Youla order, -1 for the minimal order"), 6, "§7.2 (the selected controller)"),
+        "model": Parameter(Integer(1, 5, "a model of Table 5.3"), 1, "§6.8 (model 1)"),
+    },
+    "exercises/07a_model_mismatch": {"output_dir": _OUT_KIT, "strict": _STRICT},
+    "exercises/07b_realtime_replay": {"output_dir": _OUT_KIT, "strict": _STRICT},
+}
+
+
+def _plain(value):
+    """A value as JSON-able plain data (complex roots back to [re, im] pairs)."""
+    if isinstance(value, complex):
+        return [value.real, value.imag]
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _same(a, b) -> bool:
+    return json.dumps(_plain(a)) == json.dumps(_plain(b))
+
+
+@dataclass
+class Run:
+    """One run of a notebook: its checked parameters and whether they are the thesis's.
+
+    Attributes
+    ----------
+    name : str
+        The notebook (``"06_pole_placement"``).
+    values : dict
+        Every parameter, checked and converted (roots as complex numbers).
+    changed : dict
+        ``name -> (default, given)`` for every parameter that differs from its default (settings such as
+        ``output_dir`` and ``strict`` excepted: they change where and how a run reports, not what it computes).
+    output_dir : str
+        Where this run writes: the given folder, or ``<folder>/variants/<name>`` for a variant run left on
+        the thesis build folder.
+    """
+
+    name: str
+    values: dict
+    changed: dict = field(default_factory=dict)
+    output_dir: str = "../build"
+
+    @property
+    def thesis(self) -> bool:
+        """True when every parameter has its default (the thesis's) value: every claim is enforced."""
+        return not self.changed
+
+    def __getitem__(self, key):
+        return self.values[key]
+
+    def default(self, key):
+        """The default (the thesis's) value of parameter ``key``, converted like ``values``."""
+        p = SPECS[self.name][key]
+        return p.check.check(key, p.default)
+
+    def describe(self) -> str:
+        """One paragraph saying what kind of run this is."""
+        if self.thesis:
+            return (f"{self.name}: thesis run (every parameter at the thesis's value); every claim is enforced; "
+                    f"outputs to {self.output_dir}")
+        diffs = "; ".join(f"{k} = {_fmt(g)} instead of {_fmt(d)} ({SPECS[self.name][k].source})"
+                          for k, (d, g) in self.changed.items())
+        return (f"{self.name}: VARIANT run ({diffs}). Every comparison with the thesis is reported, none is "
+                f"enforced; outputs to {self.output_dir} (never the thesis build's ledger)")
+
+    def _repr_markdown_(self):
+        return self.describe()
+
+    def ledger(self, chapter):
+        """The notebook's :class:`rgo.ledger.Ledger`, enforcing its claims only in a thesis run."""
+        from .ledger import Ledger
+        return Ledger(self.name.split("/")[-1], chapter=chapter, output_dir=self.output_dir,
+                      variant={k: {"thesis": _plain(d), "given": _plain(g), "source": SPECS[self.name][k].source}
+                               for k, (d, g) in self.changed.items()} or None)
+
+
+def _fmt(v) -> str:
+    return json.dumps(_plain(v))
+
+
+def check_values(name: str, values: dict) -> dict:
+    """Check every parameter of notebook ``name`` (a key of :data:`SPECS`) and return them converted.
+
+    Parameters
+    ----------
+    name : str
+        The notebook, as its path under ``notebooks/`` without ``.ipynb`` (``"exercises/06d_explorer"``).
+    values : dict
+        Parameter name -> value; every parameter of the notebook must be present.
+
+    Returns
+    -------
+    dict
+
+    Raises
+    ------
+    ParameterError
+        A parameter is missing, unknown or has a value outside what is allowed.
+
+    Examples
+    --------
+    >>> check_values("06_pole_placement", {"output_dir": "x", "closed_loop_roots": [[0.5, 0]], "max_np": 2})["closed_loop_roots"]
+    [(0.5+0j)]
+    >>> check_values("06_pole_placement", {"output_dir": "x", "closed_loop_roots": [[0.5, 0]], "max_np": 11})
+    Traceback (most recent call last):
+    ...
+    rgo.notebook.ParameterError: parameter 'max_np' = 11: must be an integer from 0 to 10 (the largest Youla order n_p designed)
+    """
+    if name not in SPECS:
+        raise ParameterError(f"no parameter specification for notebook {name!r}; known: {', '.join(SPECS)}")
+    spec = SPECS[name]
+    check_names(spec, values)
+    missing = [k for k in spec if k not in values]
+    if missing:
+        raise ParameterError(f"notebook {name!r}: parameter(s) {', '.join(missing)} missing from the parameters cell")
+    return {k: p.check.check(k, values[k]) for k, p in spec.items()}
+
+
+def start(name: str, namespace: dict, *, shell=None) -> Run:
+    """Check a notebook's parameters and say what kind of run this is; call it right after the parameters cell.
+
+    Parameters
+    ----------
+    name : str
+        The notebook, as its path under ``notebooks/`` without ``.ipynb``.
+    namespace : dict
+        The notebook's ``globals()``, where the parameters cell (and papermill) put the values.
+    shell : IPython shell, optional
+        For :func:`check_parameters` (default: the running kernel's).
+
+    Returns
+    -------
+    Run
+
+    Raises
+    ------
+    ParameterError
+        A parameter is misspelt, missing, or its value is not allowed (the message names it, the value and what
+        is allowed).
+
+    Examples
+    --------
+    >>> run = start("03_mechanics", {"output_dir": "../build"})
+    03_mechanics: thesis run (every parameter at the thesis's value); every claim is enforced; outputs to ../build
+    >>> run.thesis
+    True
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     run = start("07a_robustness", {"output_dir": d, "seed": 7, "monte_carlo_plants": 200,
+    ...                                    "covariance_scales": [1, 10, 30, 60], "quantisation_noise_V": 0.005})
+    ...     print(run.thesis, run.changed)  # doctest: +ELLIPSIS
+    07a_robustness: VARIANT run (monte_carlo_plants = 200 instead of 10000 (the workbook's choice)). ...
+    False {'monte_carlo_plants': (10000, 200)}
+    """
+    check_parameters(shell)
+    spec = SPECS.get(name)
+    if spec is None:
+        raise ParameterError(f"no parameter specification for notebook {name!r}; known: {', '.join(SPECS)}")
+    values = check_values(name, {k: namespace[k] for k in spec if k in namespace})
+    changed = {}
+    for k, p in spec.items():
+        if not p.results:
+            continue
+        d = p.check.check(k, p.default)
+        if not _same(d, values[k]):
+            changed[k] = (d, values[k])
+    out = values["output_dir"]
+    if changed and Path(out).resolve() == Path(spec["output_dir"].default).resolve():
+        out = str(Path(out) / "variants" / name.split("/")[-1])
+    run = Run(name, values, changed, out)
+    if changed:
+        Path(out).mkdir(parents=True, exist_ok=True)
+        _write_run(run)
+    print(run.describe())
+    return run
+
+
+def _write_run(run: Run) -> Path:
+    """Write ``<output_dir>/ledger.d/<notebook>.run.json``: the parameters that differ from the thesis's."""
+    d = Path(run.output_dir) / "ledger.d"
+    d.mkdir(parents=True, exist_ok=True)
+    p = d / f"{run.name.split('/')[-1]}.run.json"
+    p.write_text(json.dumps({"notebook": run.name, "run": "variant", "enforced": False,
+                             "changed": {k: {"thesis": _plain(a), "given": _plain(b), "source": SPECS[run.name][k].source}
+                                         for k, (a, b) in run.changed.items()}},
+                            ensure_ascii=False) + "\n", encoding="utf-8")
+    return p

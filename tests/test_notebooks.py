@@ -60,8 +60,8 @@ def test_one_parameters_cell_of_literals(path):
     if re.search(r"random|default_rng|seed", code.replace(cell.source, "")):
         assert "seed" in names, "a notebook that uses randomness takes `seed` as a parameter"
     after = nb.cells[idx[0] + 1]
-    assert "rgo.notebook.check_parameters()" in after.source, \
-        "the cell after the parameters cell must call rgo.notebook.check_parameters()"
+    assert "rgo.notebook.start(" in after.source, \
+        "the cell after the parameters cell must call rgo.notebook.start(<notebook>, globals())"
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)

@@ -1,0 +1,297 @@
+"""Every notebook off its defaults: valid variants run to the end, invalid values are refused clearly.
+
+Three layers:
+
+- the checks of :mod:`rgo.notebook` themselves, value by value (fast);
+- every parameter of every notebook given one invalid value, executed in a real kernel (one kernel for all
+  notebooks: each value runs the parameters cell, papermill's injected cell and the setup cell), and the error
+  must be a ``ParameterError`` naming the parameter and saying what is allowed;
+- every notebook run to the end by papermill with every parameter changed (small values, to keep it short): it
+  must complete, write its figures and ledger part to its own folder, record which parameters differed, and
+  leave the thesis build alone.
+"""
+import json
+from pathlib import Path
+
+import nbformat
+import papermill as pm
+import pytest
+from nbclient import NotebookClient
+from nbclient.exceptions import CellExecutionError
+from papermill.translators import PythonTranslator
+
+from conftest import NOTEBOOK_DIR, chapter_notebooks
+from rgo import ledger, notebook
+from rgo.notebook import ParameterError
+
+NOTEBOOKS = chapter_notebooks()
+KEYS = {str(p.relative_to(NOTEBOOK_DIR).with_suffix("")): p for p in NOTEBOOKS}
+TIMEOUT_S = 600
+
+# one run per notebook with every parameter changed (output_dir always is: each run writes to its own folder)
+VARIANTS = {
+    "03_mechanics": {},
+    "04a_motor_calibration": {},
+    "04b_pi_gains": {"trials": [[11, 19000], [13, 21000]], "contour_points": 5},
+    "04c_leg_pendulum": {"fit_window_s": 4.0, "release_angles_deg": [10, 30, 45]},
+    "05a_bench_identification": {"confidence_level": 0.99, "max_lag": 15},
+    "05b_orthosis_identification": {"seed": 11, "rounding_draws": 300, "confidence_level": 0.9, "sampling_repeats": 1},
+    "06_pole_placement": {"closed_loop_roots": [[0.9, 0], [0.8, 0], [-0.5, 0], [0.6, 0.5], [0.6, -0.5]], "max_np": 3},
+    "07a_robustness": {"seed": 8, "monte_carlo_plants": 300, "covariance_scales": [1, 40], "quantisation_noise_V": 0.01},
+    "07b_closed_loop_replay": {"seed": 4, "duration_s": 12.0, "sine_amplitude_V": 1.5, "square_amplitude_V": 3.0,
+                               "coulomb_V": 0.1, "stiction_V": 0.3, "noise_V": 0.003, "frequencies_Hz": [0.13, 0.5]},
+    "exercises/05_arx_structure": {"strict": True},
+    "exercises/06a_sylvester_by_hand": {"strict": True},
+    "exercises/06b_closed_loop_poles": {"strict": True},
+    "exercises/06c_youla_order": {"strict": True},
+    "exercises/06d_explorer": {"poles": [[0.8, 0], [0.7, 0], [0.5, 0.3], [0.5, -0.3]], "n_p": 2, "model": 3},
+    "exercises/07a_model_mismatch": {"strict": True},
+    "exercises/07b_realtime_replay": {"strict": True},
+}
+
+# one invalid value (at least) per parameter: (parameter, value, a phrase the error must contain)
+INVALID = {
+    "output_dir": [("output_dir", "", "non-empty string")],
+    "trials": [("trials", "[[10, 15000]]", "pass lists with -y"), ("trials", [[10, -5]], "above 0")],
+    "contour_points": [("contour_points", 2.5, "not a fraction")],
+    "fit_window_s": [("fit_window_s", -1.0, "at least 0.5 s")],
+    "release_angles_deg": [("release_angles_deg", [30, 10], "increasing order")],
+    "confidence_level": [("confidence_level", 1.5, "strictly between 0 and 1")],
+    "max_lag": [("max_lag", 0, "from 1 to 100")],
+    "seed": [("seed", 1.5, "not a fraction"), ("seed", "7", "an integer")],
+    "rounding_draws": [("rounding_draws", -3, "from 10 to")],
+    "sampling_repeats": [("sampling_repeats", 0, "from 1 to 50")],
+    "closed_loop_roots": [("closed_loop_roots", [[1.2, 0], [0.8, 0]], "unit circle"),
+                          ("closed_loop_roots", [[0.6, 0.5], [0.5, 0]], "conjugate"),
+                          ("closed_loop_roots", [[0.5, 0]] * 10, "too many roots"),
+                          ("closed_loop_roots", [], "too few roots"),
+                          ("closed_loop_roots", "[[0.86, 0], [0.77, 0]]", "pass lists with -y"),
+                          ("closed_loop_roots", [[0.5, 0, 0]], "[re, im] pair")],
+    "max_np": [("max_np", 11, "from 0 to 10"), ("max_np", -1, "from 0 to 10")],
+    "monte_carlo_plants": [("monte_carlo_plants", 0, "from 1 to")],
+    "covariance_scales": [("covariance_scales", "[1, 10]", "pass lists with -y"), ("covariance_scales", [1, 0], "above 0")],
+    "quantisation_noise_V": [("quantisation_noise_V", 0, "above 0 V")],
+    "duration_s": [("duration_s", 0, "at least 5 s")],
+    "sine_amplitude_V": [("sine_amplitude_V", -2.0, "above 0 V")],
+    "square_amplitude_V": [("square_amplitude_V", 0.0, "above 0 V")],
+    "coulomb_V": [("coulomb_V", -0.1, "at least 0 V")],
+    "stiction_V": [("stiction_V", float("nan"), "finite")],
+    "noise_V": [("noise_V", -0.001, "at least 0 V")],
+    "frequencies_Hz": [("frequencies_Hz", [20.0], "between 0 and 12.5 Hz"), ("frequencies_Hz", [0.1] * 5, "1 to 4 items")],
+    "strict": [("strict", "yes", "True or False")],
+    "poles": [("poles", [[1.0, 0]], "unit circle")],
+    "n_p": [("n_p", -2, "from -1 to 10")],
+    "model": [("model", 6, "from 1 to 5")],
+}
+
+
+def _parameters_index(nb):
+    return next(i for i, c in enumerate(nb.cells) if "parameters" in c.metadata.get("tags", []))
+
+
+# ------------------------------------------------------------------------------------------ the specification
+def test_every_notebook_has_a_specification_matching_its_parameters_cell():
+    assert set(KEYS) == set(notebook.SPECS), "rgo.notebook.SPECS and notebooks/ disagree"
+    for key, path in KEYS.items():
+        nb = nbformat.read(path, as_version=4)
+        cell = nb.cells[_parameters_index(nb)]
+        ns = {}
+        exec(cell.source, ns)   # literals only (test_notebooks checks it)
+        ns.pop("__builtins__")
+        spec = notebook.SPECS[key]
+        assert list(ns) == list(spec), f"{key}: parameters cell {list(ns)} against rgo.notebook.SPECS {list(spec)}"
+        for name, p in spec.items():
+            assert ns[name] == p.default, f"{key}: {name} = {ns[name]!r} in the cell, {p.default!r} in SPECS"
+        setup = nb.cells[_parameters_index(nb) + 1].source
+        assert f'rgo.notebook.start("{key}", globals())' in setup, \
+            f"{key}: the cell after the parameters cell must call rgo.notebook.start({key!r}, globals())"
+
+
+def test_every_parameter_has_a_variant_and_an_invalid_value():
+    for key, spec in notebook.SPECS.items():
+        for name in spec:
+            assert name in INVALID, f"{key}: no invalid value tested for {name}"
+            if name != "output_dir":
+                assert name in VARIANTS[key], f"{key}: no changed value tested for {name}"
+        for name, value in VARIANTS[key].items():
+            notebook.check_values(key, {**{k: p.default for k, p in spec.items()}, name: value})
+
+
+def test_defaults_make_a_thesis_run_and_any_change_a_variant(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "build").mkdir()
+    (tmp_path / "nb").mkdir()
+    monkeypatch.chdir(tmp_path / "nb")
+    spec = notebook.SPECS["06_pole_placement"]
+    values = {k: p.default for k, p in spec.items()}
+    run = notebook.start("06_pole_placement", dict(values))
+    assert run.thesis and run.output_dir == "../build" and run.ledger(6).enforcing
+    # the same roots written differently are still the thesis's
+    run = notebook.start("06_pole_placement", {**values, "closed_loop_roots": [[0.86, 0.0], [0.77, 0], [-0.5, 0],
+                                                                              [0.6, 0.5], [0.6, -0.5]]})
+    assert run.thesis
+    run = notebook.start("06_pole_placement", {**values, "max_np": 3})
+    assert not run.thesis and run.changed == {"max_np": (7, 3)}
+    assert Path(run.output_dir) == Path("../build/variants/06_pole_placement"), "a variant must not write the thesis build"
+    info = json.loads((tmp_path / "build" / "variants" / "06_pole_placement" / "ledger.d" /
+                       "06_pole_placement.run.json").read_text())
+    assert info["changed"] == {"max_np": {"thesis": 7, "given": 3, "source": spec["max_np"].source}}
+    L = run.ledger(6)
+    assert not L.enforcing
+    c = L.claim("6.8-bandwidth", reproduced=0.9)        # would raise in a thesis run
+    assert c.status == "discrepancy" and c.note.startswith("VARIANT run, not enforced (max_np = 3 instead of 7)")
+    assert L.require(False, "a check of the notebook's own") is False
+    part = L.save()
+    with pytest.raises(ledger.ClaimError, match="comes from a variant run"):
+        ledger.gather([part], tmp_path / "l.csv", tmp_path / "l.md")
+
+
+@pytest.mark.parametrize("value, phrase", [
+    ([[0.5, 0], [0.2, 0.1], [0.2, -0.1]], None),
+    ([0.5, 0.2], None),
+    ([[0.999999, 0]], None),
+    ([[1.0, 0]], "outside the open unit disc"),
+    ([[0, 1.0], [0, -1.0]], "outside the open unit disc"),
+    ([[0.2, 0.1], [0.2, 0.1]], "no conjugate"),
+    ([[0.2, 0.1], [0.2, -0.1], [0.2, 0.1]], "no conjugate"),
+    ([["a", 0]], "must be a real number"),
+    ([[True, 0]], "must be a real number"),
+    ("0.5", "pass lists with -y"),
+    (0.5, "must be a list"),
+])
+def test_roots_check(value, phrase):
+    check = notebook.Roots(1, 9)
+    if phrase is None:
+        roots = check.check("closed_loop_roots", value)
+        assert all(isinstance(r, complex) for r in roots)
+    else:
+        with pytest.raises(ParameterError, match="closed_loop_roots") as exc:
+            check.check("closed_loop_roots", value)
+        assert phrase in str(exc.value)
+
+
+@pytest.mark.parametrize("check, value, expected", [
+    (notebook.Integer(0, 7), 5.0, 5),
+    (notebook.Integer(0, 7), True, ParameterError),
+    (notebook.Integer(0, 7), float("inf"), ParameterError),
+    (notebook.Real(0, 1, open_low=True, open_high=True), 0.0, ParameterError),
+    (notebook.Real(0, 1, open_low=True, open_high=True), 1, ParameterError),
+    (notebook.Real(0, None, open_low=True), 3, 3.0),
+    (notebook.Flag(), 1, ParameterError),
+    (notebook.Sequence(notebook.Real(0, None), 1, 2), (1, 2), [1.0, 2.0]),
+    (notebook.Sequence(notebook.Real(0, None), 1, 2), [1, 2, 3], ParameterError),
+    (notebook.Pair(notebook.Real(), notebook.Real()), [1], ParameterError),
+])
+def test_scalar_and_list_checks(check, value, expected):
+    if expected is ParameterError:
+        with pytest.raises(ParameterError, match="'x'"):
+            check.check("x", value)
+    else:
+        assert check.check("x", value) == expected
+
+
+def test_missing_and_unknown_parameters_are_named():
+    with pytest.raises(ParameterError, match="max_np.*missing"):
+        notebook.check_values("06_pole_placement", {"output_dir": "x", "closed_loop_roots": [[0.5, 0]]})
+    with pytest.raises(ParameterError, match="unknown notebook parameter 'max_n'"):
+        notebook.check_values("06_pole_placement", {"output_dir": "x", "closed_loop_roots": [[0.5, 0]], "max_np": 1,
+                                                    "max_n": 2})
+    with pytest.raises(ParameterError, match="no parameter specification"):
+        notebook.check_values("99_nothing", {})
+
+
+# ------------------------------------------------------------------------------------------ invalid values, in a kernel
+def _invalid_cases():
+    for key, path in KEYS.items():
+        for name in notebook.SPECS[key]:
+            for pname, value, phrase in INVALID[name]:
+                yield key, path, pname, value, phrase
+
+
+@pytest.fixture(scope="module")
+def invalid_results():
+    """Run every invalid value through its notebook's first cells, all in one kernel; collect the errors."""
+    cases = list(_invalid_cases())
+    shell = nbformat.v4.new_notebook()
+    client = NotebookClient(shell, kernel_name="python3", timeout=120, resources={"metadata": {"path": str(NOTEBOOK_DIR)}})
+    results = {}
+    with client.setup_kernel():
+        for n, (key, path, name, value, phrase) in enumerate(cases):
+            nb = nbformat.read(path, as_version=4)
+            i = _parameters_index(nb)
+            injected = nbformat.v4.new_code_cell(PythonTranslator.codify({name: value}))   # as papermill injects it
+            cells = [nb.cells[i], injected, nb.cells[i + 1]]
+            shell.cells = cells
+            error = None
+            for k, cell in enumerate(cells):
+                try:
+                    client.execute_cell(cell, k)
+                except CellExecutionError as exc:
+                    error = exc
+                    break
+            results[(key, name, repr(value))] = error
+    return results
+
+
+@pytest.mark.parametrize("key, path, name, value, phrase", list(_invalid_cases()),
+                         ids=[f"{k}-{n}={v!r}" for k, _, n, v, _ in _invalid_cases()])
+def test_invalid_value_is_refused_clearly(invalid_results, key, path, name, value, phrase):
+    error = invalid_results[(key, name, repr(value))]
+    assert error is not None, f"{key}: {name} = {value!r} was accepted"
+    assert error.ename == "ParameterError", f"{key}: {name} = {value!r} gave {error.ename}: {error.evalue}"
+    assert f"'{name}" in error.evalue, f"the error does not name the parameter: {error.evalue}"
+    assert phrase in error.evalue, f"the error does not say {phrase!r}: {error.evalue}"
+
+
+# ------------------------------------------------------------------------------------------ variants, run to the end
+@pytest.fixture(scope="module")
+def variant_runs(tmp_path_factory):
+    out = tmp_path_factory.mktemp("variants")
+    results = {}
+    for key, path in KEYS.items():
+        folder = out / key.replace("/", "_")
+        folder.mkdir()
+        params = {"output_dir": str(folder), **VARIANTS[key]}
+        try:
+            pm.execute_notebook(str(path), str(folder / "run.ipynb"), parameters=params, kernel_name="python3",
+                                cwd=str(path.parent), execution_timeout=TIMEOUT_S, progress_bar=False)
+            results[key] = (folder, None)
+        except pm.PapermillExecutionError as exc:
+            results[key] = (folder, f"cell {exc.cell_index} failed:\n{exc.source}\n\n{exc.ename}: {exc.evalue}\n"
+                            + "".join(exc.traceback))
+    return results
+
+
+@pytest.mark.parametrize("key", list(KEYS))
+def test_variant_runs_to_the_end_in_its_own_folder(variant_runs, key, root):
+    folder, error = variant_runs[key]
+    if error:
+        pytest.fail(f"{key} with {VARIANTS[key]}: {error}", pytrace=False)
+    assert not (folder / "variants").exists(), "a run given its own output_dir must write there, not to variants/"
+    stem = key.split("/")[-1]
+    run_json = folder / "ledger.d" / f"{stem}.run.json"
+    changed = {k: v for k, v in VARIANTS[key].items() if notebook.SPECS[key][k].results}
+    if changed:
+        info = json.loads(run_json.read_text())
+        assert set(info["changed"]) == set(changed), f"{run_json.name} records {sorted(info['changed'])}"
+        for name, value in changed.items():
+            assert info["changed"][name]["given"] == json.loads(json.dumps(notebook._plain(
+                notebook.SPECS[key][name].check.check(name, value))))
+    else:
+        assert not run_json.exists(), "a run with the thesis's values is a thesis run"
+    if key.startswith("exercises/"):
+        return              # the course kit keeps no ledger and saves no figure (strict=True: the solutions pass)
+    rows = ledger.read(folder / "ledger.d" / f"{stem}.csv")
+    assert rows
+    if changed:
+        assert all(r["note"].startswith("VARIANT run, not enforced (") for r in rows)
+        for name in changed:
+            assert name in rows[0]["note"], f"the ledger part does not say that {name} differs"
+    assert list((folder / "figures").glob("fig_*.png")), "no figure written to the run's own folder"
+
+
+def test_variants_leave_the_thesis_build_alone(variant_runs, root):
+    build = root / "build" / "ledger.d"
+    for key in KEYS:
+        stem = key.split("/")[-1]
+        assert not (build / f"{stem}.run.json").exists(), f"a variant run of {key} wrote into build/ledger.d"
