@@ -10,8 +10,13 @@ STAMP       := $(VENV)/.stamp
 BUILD       := build
 # the venv's own kernelspec comes first, whatever the user has installed elsewhere
 export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
-export MPLBACKEND := Agg
-PAPERMILL   := $(PY) -m papermill -k python3 --cwd notebooks --execution-timeout 900 --no-progress-bar --log-level WARNING
+# the Agg backend is for batch runs only (papermill, pytest); `make lab` must not hand it to its kernels
+BATCH       := MPLBACKEND=Agg
+PAPERMILL   := $(BATCH) $(PY) -m papermill -k python3 --cwd notebooks --execution-timeout 900 --no-progress-bar --log-level WARNING
+# JupyterLab: on notebooks/ by default; LAB_ARGS adds options (the browser test passes --no-browser, a port, a token)
+LAB_DIR     ?= notebooks
+LAB_ARGS    ?=
+ALLOW_ROOT  := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
 # chapter-ordered notebooks, found by name (NN[a-z]_title.ipynb)
 NOTEBOOKS   := $(sort $(wildcard notebooks/[0-9][0-9]*.ipynb))
@@ -53,34 +58,35 @@ $(BUILD)/ledger.d/%.csv: $(BUILD)/notebooks/%.ipynb
 	@touch $@
 
 $(BUILD)/ledger.csv: $(PARTS)
-	$(PY) -m rgo.ledger gather $(PARTS) --csv $@ --md $(BUILD)/ledger.md
+	$(BATCH) $(PY) -m rgo.ledger gather $(PARTS) --csv $@ --md $(BUILD)/ledger.md
 
 $(BUILD)/REPRODUCING.md: $(BUILD)/ledger.csv
-	$(PY) -m rgo.report --ledger $< --out $@
+	$(BATCH) $(PY) -m rgo.report --ledger $< --out $@
 
 report: $(BUILD)/REPRODUCING.md
 
 exercises: $(STAMP)
-	$(PY) -m rgo.kit notebooks/exercises --out $(BUILD)/exercises
+	$(BATCH) $(PY) -m rgo.kit notebooks/exercises --out $(BUILD)/exercises
 
 test: $(STAMP)
-	$(PY) -m pytest
+	$(BATCH) $(PY) -m pytest
 
 html: figures exercises
 	@mkdir -p $(BUILD)/html/exercises
-	$(PY) -m jupyter nbconvert --to html --output-dir $(BUILD)/html --log-level WARN $(EXECUTED)
-	$(PY) -m jupyter nbconvert --to html --output-dir $(BUILD)/html/exercises --log-level WARN $(BUILD)/exercises/*.ipynb
-	$(PY) -m rgo.book $(BUILD)
+	$(BATCH) $(PY) -m jupyter nbconvert --to html --output-dir $(BUILD)/html --log-level WARN $(EXECUTED)
+	$(BATCH) $(PY) -m jupyter nbconvert --to html --output-dir $(BUILD)/html/exercises --log-level WARN $(BUILD)/exercises/*.ipynb
+	$(BATCH) $(PY) -m rgo.book $(BUILD)
 	@echo "open $(BUILD)/html/index.html"
 
+# the kernels get the inline backend (MPLBACKEND removed from their environment); root may run it (containers)
 lab: $(STAMP)
-	$(PY) -m jupyter lab notebooks/
+	env -u MPLBACKEND $(PY) -m jupyter lab $(ALLOW_ROOT) $(LAB_ARGS) $(LAB_DIR)
 
 data: $(STAMP)
-	$(PY) -m rgo.synthetic
+	$(BATCH) $(PY) -m rgo.synthetic
 
 bench: $(STAMP)
-	$(PY) -m rgo.bench --out $(BUILD)/bench.csv $(NOTEBOOKS)
+	$(BATCH) $(PY) -m rgo.bench --out $(BUILD)/bench.csv $(NOTEBOOKS)
 
 clean:
 	rm -rf $(BUILD)

@@ -35,6 +35,30 @@ def design_for(roots, n_p, model):
     return Ai, B, T, F, G
 
 
+def margins_line(metrics, n_p, model) -> str:
+    """The one line the explorer prints under its plots: the design, ||G||_2 and the margins.
+
+    Parameters
+    ----------
+    metrics : dict
+        As returned by :func:`draw`.
+    n_p : int
+        The Youla order (-1: minimal).
+    model : int
+        The model of Table 5.3.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> margins_line({"||G||_2": 4.5171, "gain margin [dB]": 11.7}, -1, 1)
+    'model 1, n_p = minimal: ||G||_2 4.52, gain margin [dB] 11.7'
+    """
+    return f"model {model}, n_p = {'minimal' if n_p < 0 else n_p}: " + ", ".join(f"{k} {v:.3g}" for k, v in metrics.items())
+
+
 def draw(roots, n_p=6, model=1, seconds=4.0):
     """Draw the four plots for one design; returns (figure, metrics)."""
     Ai, B, T, F, G = design_for(roots, n_p, model)
@@ -49,10 +73,12 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
     resp = robust._freq(L, f)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        m = robust.margins(L)
-    metrics = {"||G||_2": design.l2_norm(G), "gain margin [dB]": m["gm_dB"][0] if m["gm_dB"] else float("inf"),
-               "phase margin [deg]": m["pm_deg"][0] if m["pm_deg"] else float("inf"), "modulus margin": m["modulus_margin"],
-               "delay margin [samples]": m["delay_margin_samples"]}
+        m = robust.margin_summary(Ai, B, {"design": (F, G)}).iloc[0]
+    none = float("nan") if m["note [-]"] else float("inf")     # nan: not meaningful (unstable F); inf: no crossing
+    metrics = {"||G||_2": design.l2_norm(G),
+               "gain margin [dB]": none if np.isnan(m["gain margin [dB]"]) else float(m["gain margin [dB]"]),
+               "phase margin [deg]": none if np.isnan(m["phase margin [deg]"]) else float(m["phase margin [deg]"]),
+               "modulus margin": float(m["modulus margin [-]"]), "delay margin [samples]": float(m["delay margin [samples]"])}
     fig, ax = plt.subplots(2, 2, figsize=(9, 6))
     ax[0, 0].step(t, y, where="post"); ax[0, 0].set(title="step response r -> y", xlabel="t [s]")
     ax[0, 1].step(t, u, where="post"); ax[0, 1].set(title="control effort r -> u", xlabel="t [s]")
@@ -60,8 +86,7 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
     ax[1, 0].set(title="loop gain B G / (Â F)", xlabel="frequency [Hz]", ylabel="[dB]")
     ax[1, 1].plot(resp.real, resp.imag); ax[1, 1].plot(resp.real, -resp.imag, ":", color="C0"); ax[1, 1].plot(-1, 0, "r+")
     ax[1, 1].set(xlim=(-3, 1.5), ylim=(-2.5, 2.5), aspect="equal", title="Nyquist")
-    fig.suptitle(f"model {model}, n_p = {'minimal' if n_p < 0 else n_p}: " + ", ".join(
-        f"{k} {v:.3g}" for k, v in metrics.items()), fontsize=9)
+    fig.suptitle(margins_line(metrics, n_p, model), fontsize=9)
     fig.tight_layout()
     return fig, metrics
 
@@ -89,8 +114,9 @@ def widget(roots, n_p=6, model=1):
     sliders = {f"r{i + 1}": W.FloatSlider(value=v, min=-0.95, max=0.95, step=0.01, description=f"real root {i + 1}")
                for i, v in enumerate(real)}
     for k, z in enumerate(pairs, start=1):
-        sliders[f"mag{k}"] = W.FloatSlider(value=abs(z), min=0.0, max=0.95, step=0.01, description=f"pair {k} |z|")
-        sliders[f"ang{k}"] = W.FloatSlider(value=float(np.degrees(np.angle(z))), min=0, max=180, step=1,
+        sliders[f"mag{k}"] = W.FloatSlider(value=abs(z), min=0.0, max=0.95, step=0.001, readout_format=".3f",
+                                           description=f"pair {k} |z|")
+        sliders[f"ang{k}"] = W.FloatSlider(value=float(np.degrees(np.angle(z))), min=0, max=180, step=0.1, readout_format=".1f",
                                            description=f"pair {k} angle")
     sliders["n_p"] = W.IntSlider(value=n_p, min=-1, max=max(7, n_p), description="n_p")
     sliders["model"] = W.Dropdown(options=[1, 2, 3, 4, 5], value=model, description="model")
@@ -100,7 +126,8 @@ def widget(roots, n_p=6, model=1):
         for k in range(1, len(pairs) + 1):
             z = kw[f"mag{k}"] * np.exp(1j * np.radians(kw[f"ang{k}"]))
             rr += [z, np.conj(z)]
-        fig, _ = draw(rr, kw["n_p"], kw["model"])
+        fig, metrics = draw(rr, kw["n_p"], kw["model"])
         plt.show()
+        print("margins:", margins_line(metrics, kw["n_p"], kw["model"]))
 
     return W.interactive(update, **sliders)

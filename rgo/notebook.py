@@ -604,8 +604,8 @@ class Run:
     def describe(self) -> str:
         """One paragraph saying what kind of run this is."""
         if self.thesis:
-            return (f"{self.name}: thesis run (every parameter at the thesis's value); every claim is enforced; "
-                    f"outputs to {self.output_dir}")
+            return (f"{self.name}: thesis run (every parameter at its default, the thesis's value); every claim "
+                    f"and check is enforced; outputs to {self.output_dir}")
         diffs = "; ".join(f"{k} = {_fmt(g)} instead of {_fmt(d)} ({SPECS[self.name][k].source})"
                           for k, (d, g) in self.changed.items())
         return (f"{self.name}: VARIANT run ({diffs}). Every comparison with the thesis is reported, none is "
@@ -689,7 +689,7 @@ def start(name: str, namespace: dict, *, shell=None) -> Run:
     Examples
     --------
     >>> run = start("03_mechanics", {"output_dir": "../build"})
-    03_mechanics: thesis run (every parameter at the thesis's value); every claim is enforced; outputs to ../build
+    03_mechanics: thesis run (every parameter at its default, the thesis's value); every claim and check is enforced; outputs to ../build
     >>> run.thesis
     True
     >>> import tempfile

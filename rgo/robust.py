@@ -114,6 +114,54 @@ def margins(L, f_Hz=None) -> dict:
             "modulus_margin": float(1 / np.abs(S).max()), "delay_margin_s": dms, "delay_margin_samples": dms / Ts}
 
 
+def margin_summary(Ai, B, controllers) -> pd.DataFrame:
+    """The first gain and phase crossings, modulus and delay margins of each controller's loop, one row each.
+
+    For a reader's own design: a controller whose F has a root outside the unit circle makes the loop open-loop
+    unstable, and the classical margins are then not meaningful (python-control's crossings say nothing about the
+    encirclements the Nyquist criterion needs); such a row keeps its modulus margin and says why the rest is empty.
+
+    Parameters
+    ----------
+    Ai, B : array_like
+        The design plant with its integrator, Â = A (1 - z^-1), and B̂.
+    controllers : dict
+        name -> (F, G, P), as :func:`rgo.design.controller_family` returns.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``controller [-]``, ``gain margin [dB]``, ``gm at [Hz]``, ``phase margin [deg]``, ``pm at [Hz]``,
+        ``modulus margin [-]``, ``delay margin [samples]``, ``note [-]``.
+
+    Examples
+    --------
+    >>> Ai, B, T, C = thesis_design()
+    >>> row = margin_summary(Ai, B, {"min": C["min"]}).iloc[0]
+    >>> round(float(row["gain margin [dB]"]), 1), round(float(row["phase margin [deg]"]), 1)
+    (11.7, 47.7)
+    """
+    rows = []
+    for name, (F, G, *_) in controllers.items():
+        L = loop(Ai, B, F, G)
+        row = {"controller [-]": name, "gain margin [dB]": np.nan, "gm at [Hz]": np.nan, "phase margin [deg]": np.nan,
+               "pm at [Hz]": np.nan, "modulus margin [-]": np.nan, "delay margin [samples]": np.nan, "note [-]": ""}
+        unstable = np.abs(design.roots_z(F)).max(initial=0.0) >= 1
+        if unstable:
+            f = np.linspace(1e-4, 0.5 / TS, 20000)
+            row["modulus margin [-]"] = float(1 / np.abs(1 / (1 + _freq(L, f))).max())
+            row["note [-]"] = "F has a root outside the unit circle: open-loop unstable, classical margins not meaningful"
+        else:
+            m = margins(L)
+            if m["gm_dB"]:
+                row["gain margin [dB]"], row["gm at [Hz]"] = m["gm_dB"][0], m["gm_f_Hz"][0]
+            if m["pm_deg"]:
+                row["phase margin [deg]"], row["pm at [Hz]"] = m["pm_deg"][0], m["pm_f_Hz"][0]
+            row["modulus margin [-]"], row["delay margin [samples]"] = m["modulus_margin"], m["delay_margin_samples"]
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def noise_responses(Ai, B, F, G, f_Hz, Ts=TS) -> dict:
     """|e -> u| = |G / T| and |e -> y| = |F (1 - z^-1) / T| with T = Â F + B G, on a frequency grid (Hz).
 

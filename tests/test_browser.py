@@ -1,0 +1,167 @@
+"""JupyterLab as students use it: started by `make lab`, driven by Playwright on Debian's Chromium.
+
+The test starts JupyterLab exactly as ``make lab`` does (the same recipe, on a copy of ``notebooks/`` so that
+nothing is written into the repository), opens a chapter notebook, runs all its cells and checks that its figures
+appear; then it opens the explorer, moves a slider and checks that the plots and the margins line change.
+
+Playwright comes from PyPI (``environment.txt``) and is launched on the Chromium that ``apt-get install chromium``
+installs; it never downloads a browser.  Without Chromium the tests are skipped, and the skip says why.
+"""
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import tempfile
+import time
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+from conftest import NOTEBOOK_DIR, ROOT
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+REQUIRED = os.environ.get("RGO_REQUIRE_BROWSER") == "1"    # set by .ci/run: in CI a missing browser is a failure
+if CHROMIUM is None and REQUIRED:
+    raise RuntimeError("RGO_REQUIRE_BROWSER=1 but Chromium is not installed (apt-get install chromium)")
+pytestmark = pytest.mark.skipif(
+    CHROMIUM is None,
+    reason="browser test skipped: Chromium is not installed (apt-get install chromium); .ci/run installs it in CI")
+
+# how the machine's notes say Chromium runs here: headless, as root, with no background traffic
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+TOKEN = "rgo-browser-test"
+RUN_TIMEOUT_MS = 120_000
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def lab(tmp_path_factory):
+    """`make lab` on a copy of the notebooks; yields the base URL."""
+    work = tmp_path_factory.mktemp("lab")
+    shutil.copytree(NOTEBOOK_DIR, work / "notebooks")
+    port = _free_port()
+    args = f"--no-browser --port={port} --ServerApp.ip=127.0.0.1 --IdentityProvider.token={TOKEN}"
+    log = (work / "lab.log").open("w")
+    # the environment of `make test` (MPLBACKEND=Agg among it): `make lab` must not pass the batch backend on
+    proc = subprocess.Popen(["make", "-s", "--no-print-directory", "lab", f"LAB_DIR={work / 'notebooks'}",
+                             f"LAB_ARGS={args}"], cwd=ROOT, stdout=log, stderr=subprocess.STDOUT,
+                            start_new_session=True, env={**os.environ, "MAKEFLAGS": ""})
+    base = f"http://127.0.0.1:{port}"
+    deadline = time.monotonic() + 90
+    while True:
+        try:
+            urllib.request.urlopen(f"{base}/api/status?token={TOKEN}", timeout=2)
+            break
+        except OSError:
+            if proc.poll() is not None or time.monotonic() > deadline:
+                log.flush()
+                pytest.fail(f"`make lab` did not start:\n{(work / 'lab.log').read_text()[-3000:]}", pytrace=False)
+            time.sleep(0.5)
+    yield base
+    os.killpg(proc.pid, signal.SIGTERM)
+    try:
+        proc.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+    log.close()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        yield b
+        b.close()
+
+
+def _poll(page, condition, arg=None, timeout_ms=RUN_TIMEOUT_MS, what="the condition"):
+    """Wait until the JavaScript ``condition`` holds, answering JupyterLab's kernel dialog if it comes up.
+
+    JupyterLab asks which kernel to start when its kernel list arrives after the notebook (it can, on a fresh
+    server); the kernel it proposes is the workbook's python3, so the test takes it, as a student would.
+    """
+    select = page.get_by_role("button", name="Select", exact=True)
+    deadline = time.monotonic() + timeout_ms / 1000
+    while True:
+        if select.count() and select.first.is_visible():
+            select.first.click()
+        if page.evaluate(condition, arg):
+            return
+        if time.monotonic() > deadline:
+            shot = Path(tempfile.gettempdir()) / "rgo-browser-failure.png"
+            page.screenshot(path=str(shot))
+            pytest.fail(f"timed out after {timeout_ms / 1000:g} s waiting for {what} (screenshot: {shot})", pytrace=False)
+        page.wait_for_timeout(300)
+
+
+PANEL = "document.querySelector('.jp-NotebookPanel:not(.lm-mod-hidden)')"
+IDLE = f"() => {{ const p = {PANEL}; return !!p && !!document.querySelector(\".jp-Notebook-ExecutionIndicator[data-status='idle']\"); }}"
+# every code cell has run when none shows the busy prompt [*] or the empty one [ ]
+# the explorer's margins line, once it differs from ``before``
+MARGINS = f"""before => {{
+    const p = {PANEL};
+    const out = p && [...p.querySelectorAll('.widget-interact .jp-OutputArea-output')].find(e => e.innerText.includes('margins:'));
+    return !!out && out.innerText !== before;
+}}"""
+ALL_RUN = f"""() => {{
+    const p = {PANEL};
+    if (!p) return false;
+    const prompts = [...p.querySelectorAll('.jp-CodeCell .jp-InputPrompt')].map(e => e.textContent);
+    return prompts.length > 0 && prompts.every(t => /\\[\\d+\\]/.test(t));
+}}"""
+
+
+def _open_and_run_all(browser, lab, notebook, workspace):
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    # a fresh workspace, so that no tab of an earlier test is restored beside this one
+    page.goto(f"{lab}/lab/workspaces/{workspace}/tree/{notebook}?reset&token={TOKEN}")
+    _poll(page, IDLE, timeout_ms=90_000, what=f"an idle kernel for {notebook}")
+    page.get_by_role("menuitem", name="Run", exact=True).click()
+    page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
+    return page, page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)")
+
+
+def test_chapter_notebook_shows_its_figures(browser, lab):
+    page, panel = _open_and_run_all(browser, lab, "03_mechanics.ipynb", "chapter")
+    _poll(page, ALL_RUN, what="every cell of 03_mechanics.ipynb to run")
+    errors = panel.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']")
+    tracebacks = [t for t in errors.all_inner_texts() if "Traceback" in t or "Error" in t]
+    assert not tracebacks, f"the notebook failed in JupyterLab:\n{tracebacks[0][-2000:]}"
+    images = panel.locator(".jp-OutputArea-output img")
+    # Chapter 3 draws Fig 3.7 and Fig 3.x1; with MPLBACKEND=Agg inherited by the kernel, none would appear
+    assert images.count() >= 2, f"{images.count()} figures shown in 03_mechanics.ipynb, expected Figs 3.7 and 3.x1"
+    for i in range(images.count()):
+        assert images.nth(i).get_attribute("src").startswith("data:image/png;base64,")
+    page.close()
+
+
+def test_explorer_slider_redraws_plots_and_margins(browser, lab):
+    page, panel = _open_and_run_all(browser, lab, "exercises/06d_explorer.ipynb", "explorer")
+    interact = panel.locator(".widget-interact")
+    margins = interact.locator(".jp-OutputArea-output", has_text="margins:")
+    _poll(page, MARGINS, "", what="the explorer's margins line")
+    assert interact.locator("img").count() >= 1, "the explorer shows no plot (is MPLBACKEND=Agg reaching the kernel?)"
+    before_text = margins.first.inner_text()
+    before_img = interact.locator("img").first.get_attribute("src")
+    handle = interact.locator(".noUi-handle").first          # the first real root's slider
+    handle.scroll_into_view_if_needed()
+    handle.focus()
+    for _ in range(5):
+        page.keyboard.press("ArrowLeft")
+    _poll(page, MARGINS, before_text, timeout_ms=60_000, what="the margins line to change after the slider moved")
+    after_text = margins.first.inner_text()
+    interact.locator("img").first.wait_for(state="attached", timeout=60_000)
+    after_img = interact.locator("img").first.get_attribute("src")
+    assert after_text != before_text, "the margins line did not change"
+    assert after_img != before_img, "the plots did not change when the slider moved"
+    assert "gain margin" in after_text and "||G||_2" in after_text
+    page.close()
