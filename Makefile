@@ -7,69 +7,80 @@ PYTHON_BASE ?= python3
 VENV        := .venv
 PY          := $(VENV)/bin/python
 STAMP       := $(VENV)/.stamp
-BUILD       := build
+BUILD       ?= build
 # the venv's own kernelspec comes first, whatever the user has installed elsewhere
 export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
-# the Agg backend is for batch runs only (papermill, pytest); `make lab` must not hand it to its kernels
-BATCH       := MPLBACKEND=Agg
-PAPERMILL   := $(BATCH) $(PY) -m papermill -k python3 --cwd notebooks --execution-timeout 900 --no-progress-bar --log-level WARNING
+# the Agg backend is for batch runs only (papermill, pytest); `make lab` must not hand it to its kernels.
+# SVG=1 also writes every figure as SVG (rgo.figures.formats); by default only the PNG is rendered.
+BATCH       := MPLBACKEND=Agg RGO_SVG=$(SVG)
 # JupyterLab: on notebooks/ by default; LAB_ARGS adds options (the browser test passes --no-browser, a port, a token)
 LAB_DIR     ?= notebooks
 LAB_ARGS    ?=
 ALLOW_ROOT  := $(if $(filter 0,$(shell id -u)),--allow-root,)
+# pytest's workers: the notebook tests run in parallel on the machine's cores
+TEST_JOBS   ?= 2
 
 # chapter-ordered notebooks, found by name (NN[a-z]_title.ipynb)
 NOTEBOOKS   := $(sort $(wildcard notebooks/[0-9][0-9]*.ipynb))
-EXECUTED    := $(patsubst notebooks/%.ipynb,$(BUILD)/notebooks/%.ipynb,$(NOTEBOOKS))
-PARTS       := $(patsubst notebooks/%.ipynb,$(BUILD)/ledger.d/%.csv,$(NOTEBOOKS))
+NAMES       := $(patsubst notebooks/%.ipynb,%,$(NOTEBOOKS))
+EXECUTED    := $(patsubst %,$(BUILD)/notebooks/%.ipynb,$(NAMES))
+PARTS       := $(patsubst %,$(BUILD)/ledger.d/%.csv,$(NAMES))
 RGO_SRC     := $(wildcard rgo/*.py) pyproject.toml
 DATA_FILES  := $(shell find data -type f -not -name '*.md' 2>/dev/null)
 
-.PHONY: figures test html lab data bench clean distclean venv exercises report
+.PHONY: figures test html lab data bench clean distclean venv exercises report FORCE
 
 venv: $(STAMP)
 
-# (re)built when missing or when environment.txt or pyproject.toml changes
+# (re)built when missing or when environment.txt or pyproject.toml changes. rfc3987-syntax (an optional format
+# checker of jsonschema, pulled in by jupyter-events' extras, which nothing here validates with) compiles a grammar
+# for 2.3 s at every import of nbformat, i.e. in every papermill, nbconvert and JupyterLab start: it is removed.
 $(STAMP): environment.txt pyproject.toml
 	rm -rf $(VENV)
 	$(PYTHON_BASE) -m venv $(VENV)
 	$(PY) -m pip install --quiet -r environment.txt
 	$(PY) -m pip install --quiet --no-deps -e .
+	$(PY) -m pip uninstall --quiet --yes rfc3987-syntax lark
 	$(PY) -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (rgo workbook)" > /dev/null
 	touch $@
 
 figures: $(EXECUTED) $(BUILD)/ledger.csv $(BUILD)/REPRODUCING.md
+	@$(PY) -m rgo.runner summary $(BUILD)
 
 # executed notebooks are results, not intermediates to delete
 .SECONDARY: $(EXECUTED)
 
-# one executed notebook per chapter notebook; written under a temporary name and
-# renamed on success, so a failed run leaves no output that looks up to date
-$(BUILD)/notebooks/%.ipynb: notebooks/%.ipynb $(RGO_SRC) $(DATA_FILES) $(STAMP)
-	@mkdir -p $(BUILD)/notebooks
-	@echo "papermill $< -> $@"
-	@rm -f $@ $(BUILD)/ledger.d/$*.csv $(BUILD)/ledger.csv $(BUILD)/ledger.md
-	@$(PAPERMILL) $< $@.tmp.ipynb -p output_dir ../$(BUILD) \
-	  || { rm -f $@.tmp.ipynb $(BUILD)/ledger.d/$*.csv; echo "FAILED: $< (see the traceback above)"; exit 1; }
-	@mv $@.tmp.ipynb $@
+# One executed notebook per chapter notebook, by rgo.runner: written under a temporary name and renamed on success,
+# so a failed run leaves no output that looks up to date. Each run also writes $(BUILD)/deps/<name>.mk: the rgo
+# modules it imported (directly or through other rgo modules), the data it read and the files it wrote, so that
+# touching a module re-runs only the notebooks that use it and a deleted figure or table brings its notebook back.
+# A notebook that has not run yet depends on every rgo module and data file.
+$(BUILD)/notebooks/%.ipynb: notebooks/%.ipynb $(STAMP)
+	@$(BATCH) $(PY) -m rgo.runner run $< $@ --build $(BUILD)
+
+$(foreach n,$(NAMES),$(eval $(BUILD)/notebooks/$(n).ipynb: $(if $(wildcard $(BUILD)/deps/$(n).mk),,$(RGO_SRC) $(DATA_FILES))))
+-include $(wildcard $(BUILD)/deps/*.mk)
+FORCE:
 
 $(BUILD)/ledger.d/%.csv: $(BUILD)/notebooks/%.ipynb
 	@test -f $@ || { echo "$< ran but wrote no ledger part $@ (does it end with L.save()?)"; exit 1; }
 	@touch $@
 
 $(BUILD)/ledger.csv: $(PARTS)
-	$(BATCH) $(PY) -m rgo.ledger gather $(PARTS) --csv $@ --md $(BUILD)/ledger.md
+	@$(PY) -m rgo.ledger gather $(PARTS) --csv $@ --md $(BUILD)/ledger.md --quiet
 
 $(BUILD)/REPRODUCING.md: $(BUILD)/ledger.csv
-	$(BATCH) $(PY) -m rgo.report --ledger $< --out $@
+	@$(PY) -m rgo.report --ledger $< --out $@ > /dev/null
 
 report: $(BUILD)/REPRODUCING.md
 
 exercises: $(STAMP)
 	$(BATCH) $(PY) -m rgo.kit notebooks/exercises --out $(BUILD)/exercises
 
-test: $(STAMP)
-	$(BATCH) $(PY) -m pytest
+# the thesis runs are those of `make figures` (not paid twice): the tests check build/, then run every notebook
+# off its defaults, the invalid values, the unit tests and the browser test, on $(TEST_JOBS) workers
+test: figures
+	@$(BATCH) RGO_BUILD=$(abspath $(BUILD)) $(PY) -m pytest -n $(TEST_JOBS) --dist loadgroup
 
 html: figures exercises
 	@mkdir -p $(BUILD)/html/exercises

@@ -99,32 +99,116 @@ def best_of(fn, repeat=5) -> float:
     return best
 
 
-def run(notebooks, out_csv) -> list[dict]:
+def trivial_notebook(path) -> Path:
+    """Write the floor notebook T0 is timed on: a parameters cell and one cell importing what every chapter imports.
+
+    Parameters
+    ----------
+    path : path-like
+        Where to write it.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    import nbformat
+    nb = nbformat.v4.new_notebook()
+    params = nbformat.v4.new_code_cell('output_dir = "../build"')
+    params.metadata["tags"] = ["parameters"]
+    nb.cells = [params, nbformat.v4.new_code_cell("import numpy\nimport scipy\nimport pandas\nimport matplotlib.pyplot\n"
+                                                  "import control\n\nimport rgo")]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    path = Path(path)
+    nbformat.write(nb, path)
+    return path
+
+
+def _time_notebook(nb, out, env):
+    t_pm = _timed([sys.executable, "-m", "papermill", "-k", "python3", "--cwd", str(nb.parent),
+                   "--no-progress-bar", "--log-level", "WARNING", "--execution-timeout", "900",
+                   str(nb), str(out / "executed.ipynb"), "-p", "output_dir", str(out / "pm")], nb.parent, env)
+    script = out / "script.py"
+    script.write_text(notebook_script(nb, out / "script"))
+    t_py = _timed([sys.executable, str(script)], nb.parent, env)
+    return t_pm, t_py
+
+
+def _row(what, seconds, t0, *, script="", target="", note=""):
+    return {"what": what, "seconds": f"{seconds:.3f}", "T0_multiple": f"{seconds / t0:.2f}",
+            "script_seconds": script, "target_seconds": target, "note": note}
+
+
+def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
+    """Time everything ``make bench`` reports and write it to ``out_csv``; every time also as a multiple of T0.
+
+    T0 is the trivial notebook (:func:`trivial_notebook`) under papermill, timed first in the same run, so that
+    numbers from different machines can be compared. Then each notebook under papermill beside the same code as
+    a plain script; with ``make_targets``, ``make -j2 figures`` from an empty build folder and ``make test`` after
+    it (the reviewer's two commands, the venv present); and the timings registered in :data:`TIMINGS`.
+
+    Parameters
+    ----------
+    notebooks : list of path-like
+        The chapter notebooks.
+    out_csv : path-like
+        The CSV to write.
+    make_targets : bool
+        Also time ``make -j2 figures`` and ``make test`` (a few minutes).
+
+    Returns
+    -------
+    list of dict
+    """
     env = dict(os.environ, MPLBACKEND="Agg")
+    env.pop("MAKEFLAGS", None)
+    env.pop("MFLAGS", None)
+    env.pop("MAKELEVEL", None)
+    repo = Path(__file__).resolve().parent.parent
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        t0_dir = tmp / "t0"
+        t0_dir.mkdir()
+        t0_nb = trivial_notebook(t0_dir / "t0.ipynb")
+        runs = [_time_notebook(t0_nb, t0_dir, env) for _ in range(3)]
+        t0, t0_py = min(r[0] for r in runs), min(r[1] for r in runs)
+        rows.append(_row("T0: trivial notebook (parameters cell + imports of numpy, scipy, pandas, matplotlib, "
+                         "control, rgo)", t0, t0, script=f"{t0_py:.3f}", note="papermill, best of 3; the unit"))
+        print(f"T0 = {t0:.2f} s under papermill ({t0_py:.2f} s as a script)")
+        total_pm = total_py = 0.0
+        worst = ("", 0.0)
         for nb in notebooks:
             nb = Path(nb).resolve()
-            out = Path(tmp) / nb.stem
+            out = tmp / nb.stem
             out.mkdir(parents=True)
-            t_pm = _timed([sys.executable, "-m", "papermill", "-k", "python3", "--cwd", str(nb.parent),
-                           "--no-progress-bar", "--log-level", "WARNING", "--execution-timeout", "900",
-                           str(nb), str(out / "executed.ipynb"), "-p", "output_dir", str(out / "pm")], nb.parent, env)
-            script = out / "script.py"
-            script.write_text(notebook_script(nb, out / "script"))
-            t_py = _timed([sys.executable, str(script)], nb.parent, env)
-            rows.append({"what": f"notebook {nb.name}", "seconds": f"{t_pm:.3f}", "script_seconds": f"{t_py:.3f}",
-                         "target_seconds": "", "note": "papermill vs the same code as a plain script"})
-            print(f"{nb.name}: papermill {t_pm:.2f} s, script {t_py:.2f} s")
+            t_pm, t_py = _time_notebook(nb, out, env)
+            total_pm, total_py = total_pm + t_pm, total_py + t_py
+            worst = max(worst, (nb.name, t_pm), key=lambda w: w[1])
+            rows.append(_row(f"notebook {nb.name}", t_pm, t0, script=f"{t_py:.3f}", target=f"{2.5 * t0:.3f}",
+                             note="papermill vs the same code as a plain script; target 2.5 T0"))
+            print(f"{nb.name}: papermill {t_pm:.2f} s = {t_pm / t0:.2f} T0, script {t_py:.2f} s")
+        if notebooks:
+            rows.append(_row("all notebooks, papermill total", total_pm, t0, script=f"{total_py:.3f}",
+                             note=f"papermill / script = {total_pm / total_py:.2f} (target 1.5); slowest {worst[0]}"))
+            print(f"papermill total {total_pm:.1f} s, script total {total_py:.1f} s: ratio {total_pm / total_py:.2f}")
+        if make_targets:
+            build = tmp / "build"
+            t_fig = _timed(["make", "-s", "-j2", "figures", f"BUILD={build}"], repo, env)
+            rows.append(_row("make -j2 figures, empty build, venv present", t_fig, t0, target=f"{7 * t0:.3f}",
+                             note="target 7 T0"))
+            print(f"make -j2 figures: {t_fig:.1f} s = {t_fig / t0:.2f} T0")
+            t_test = _timed(["make", "-s", "test", f"BUILD={build}"], repo, env)
+            rows.append(_row("make test, after make figures, venv present", t_test, t0, target=f"{20 * t0:.3f}",
+                             note="target 20 T0; every test it runs, the off-default runs and the browser test included"))
+            print(f"make test: {t_test:.1f} s = {t_test / t0:.2f} T0")
     for name, (fn, target, note) in TIMINGS.items():
         t = best_of(fn)
-        rows.append({"what": name, "seconds": f"{t:.4f}", "script_seconds": "", "target_seconds": f"{target:g}",
-                     "note": note})
+        rows.append(_row(name, t, t0, target=f"{target:g}", note=note))
         print(f"{name}: {t:.4f} s (target {target:g} s)")
     out_csv = Path(out_csv)
     out_csv.parent.mkdir(parents=True, exist_ok=True)
     with out_csv.open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=["what", "seconds", "script_seconds", "target_seconds", "note"],
+        w = csv.DictWriter(fh, fieldnames=["what", "seconds", "T0_multiple", "script_seconds", "target_seconds", "note"],
                            lineterminator="\n")
         w.writeheader()
         w.writerows(rows)
@@ -136,8 +220,9 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m rgo.bench", description=__doc__.splitlines()[0])
     p.add_argument("notebooks", nargs="*")
     p.add_argument("--out", default="build/bench.csv")
+    p.add_argument("--no-make", action="store_true", help="skip timing make -j2 figures and make test")
     a = p.parse_args(argv)
-    run(a.notebooks, a.out)
+    run(a.notebooks, a.out, make_targets=not a.no_make)
     return 0
 
 
@@ -150,7 +235,7 @@ def _bench_design():
     design.controller_family(*_bench_design.plant)
 
 
-@timing("Monte Carlo, 10000 plants x 9 controllers", 5.0, "issue: 10,000 plants under 5 s (vectorised eigvals)")
+@timing("Monte Carlo, 10000 plants x 9 controllers", 5.0, "issue: 10,000 plants under 5 s (Schur-Cohn, no eigenvalues)")
 def _bench_monte_carlo():
     import numpy as np
     from . import data, robust

@@ -58,8 +58,9 @@ def index_html(build) -> str:
     for c in chapters(nb_dir / "exercises"):
         what = "explorer" if "explorer" in c["stem"] else "exercise"
         kit_li += f'<li><a href="exercises/{e(c["stem"])}.html">{e(c["title"])}</a> <small>({what}; student version)</small></li>'
-    fig_li = "".join(f'<li><a href="../figures/{e(p.name)}">{e(p.stem)}</a> (<a href="../figures/{e(p.stem)}.svg">svg</a>)</li>'
-                     for p in figs)
+    fig_li = "".join(f'<li><a href="../figures/{e(p.name)}">{e(p.stem)}</a>'
+                     + (f' (<a href="../figures/{e(p.stem)}.svg">svg</a>)' if p.with_suffix(".svg").is_file() else "")
+                     + "</li>" for p in figs)
     tab_li = "".join(f'<li><a href="../tables/{e(p.name)}">{e(p.stem)}</a></li>' for p in tabs)
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>Powered RGO thesis workbook</title>

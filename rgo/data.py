@@ -67,7 +67,36 @@ def path(*parts: str) -> Path:
     p = root().joinpath(*parts)
     if not p.is_file():
         raise DataFileError(f"data file not found: data/{'/'.join(parts)}")
+    if p not in USED:
+        USED.append(p)
     return p
+
+
+#: Every file of ``data/`` this process found through :func:`path`, in order: a run's inputs (``make`` re-runs a
+#: notebook when one of them changes; :func:`rgo.notebook.write_deps`).
+USED: list = []
+#: Every file a notebook wrote (figures, tables, controllers, its ledger part), recorded by :func:`wrote`.
+WRITTEN: list = []
+
+
+def wrote(*paths) -> None:
+    """Record files a run wrote, so that ``make`` knows a notebook's outputs and re-runs it when one is deleted.
+
+    Parameters
+    ----------
+    *paths : str or path-like
+        The files written.
+
+    Examples
+    --------
+    >>> wrote("build/figures/fig_3_7.png")
+    >>> WRITTEN[-1].name
+    'fig_3_7.png'
+    """
+    for q in paths:
+        q = Path(q).resolve()
+        if q not in WRITTEN:
+            WRITTEN.append(q)
 
 
 def _number(text: str) -> float:

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import control
 import numpy as np
+from scipy import signal
 from scipy import optimize
 
 
@@ -111,10 +112,14 @@ def closed_loop(Kp, Ki, p: MotorParameters, *, with_filter: bool = True) -> cont
     return control.ss(A, B, C, D)
 
 
-def simulate(Kp, Ki, p: MotorParameters, t, vref, hum=None):
+def simulate(Kp, Ki, p: MotorParameters, t, vref, hum=None, *, method="modal"):
     """Simulate the filtered closed loop on a time grid; returns the outputs (4 x len(t)).
 
-    The inputs are held between samples (exact for set points that switch on the grid).
+    The inputs are held between samples (exact for set points that switch on the grid).  ``method="modal"``
+    (the default) runs the recursion through :func:`ss_response`, vectorised; ``"loop"`` steps through it one
+    sample at a time with python-control's ``forced_response``.  The two agree to about 1e-12 of the signal; the
+    gain fit uses the loop, because its iterations amplify such differences into the ninth digit of the fitted
+    gains that the ledger records.
     """
     t = np.asarray(t, dtype=float)
     vref = np.asarray(vref, dtype=float)
@@ -129,8 +134,55 @@ def simulate(Kp, Ki, p: MotorParameters, t, vref, hum=None):
         raise ValueError("t and vref must not hold NaN or inf")
     hum = np.zeros_like(t) if hum is None else np.asarray(hum, dtype=float)
     sysd = control.c2d(closed_loop(Kp, Ki, p), dt[0], "zoh")
-    resp = control.forced_response(sysd, T=np.arange(t.size) * dt[0], U=np.vstack([vref, hum]))
-    return np.asarray(resp.outputs)
+    if method == "loop":
+        return np.asarray(control.forced_response(sysd, T=np.arange(t.size) * dt[0], U=np.vstack([vref, hum])).outputs)
+    if method != "modal":
+        raise ValueError(f"method must be 'modal' or 'loop', got {method!r}")
+    return ss_response(sysd.A, sysd.B, sysd.C, sysd.D, np.vstack([vref, hum]))
+
+
+def ss_response(A, B, C, D, U):
+    """Response from rest of x[k+1] = A x[k] + B u[k], y = C x + D u to the inputs ``U`` (n_inputs x n_samples).
+
+    The recursion runs mode by mode through ``scipy.signal.lfilter`` (A = V diag(lambda) V^-1): one vectorised
+    first-order filter per eigenvalue instead of a Python loop over the samples.  If A is (nearly) defective the
+    eigenvectors are ill-conditioned, and the response is computed from the transfer functions instead.
+
+    Parameters
+    ----------
+    A, B, C, D : array_like
+        The discrete state-space matrices.
+    U : array_like
+        The inputs, one row per input.
+
+    Returns
+    -------
+    numpy.ndarray
+        The outputs, one row per output.
+
+    Examples
+    --------
+    >>> y = ss_response([[0.5]], [[1.0]], [[1.0]], [[0.0]], [[1.0, 1.0, 1.0, 1.0]])
+    >>> y.round(3).tolist()
+    [[0.0, 1.0, 1.5, 1.75]]
+    """
+    A, B, C, D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (A, B, C, D))
+    U = np.atleast_2d(np.asarray(U, dtype=float))
+    if U.shape[0] != B.shape[1]:
+        raise ValueError(f"U must have one row per input ({B.shape[1]}), got {U.shape[0]}")
+    lam, V = np.linalg.eig(A)
+    if np.linalg.cond(V) < 1e8:
+        f = np.linalg.solve(V, B @ U)
+        z = np.zeros_like(f)
+        for m in range(lam.size):
+            z[m, 1:] = signal.lfilter([1.0], [1.0, -lam[m]], f[m, :-1])
+        return np.real(C @ V @ z) + D @ U
+    y = np.zeros((C.shape[0], U.shape[1]))
+    for i in range(B.shape[1]):
+        num, den = signal.ss2tf(A, B, C, D, input=i)
+        for j in range(C.shape[0]):
+            y[j] += signal.lfilter(num[j], den, U[i])
+    return y
 
 
 @dataclass(frozen=True)
@@ -168,7 +220,7 @@ def fit_gains(t, vref, tacho_V, p: MotorParameters, *, start=(10.0, 15000.0)) ->
     scale = np.array([10.0, 1e4])
 
     def resid(theta):
-        return simulate(*(theta * scale), p, t, vref)[3] - y
+        return simulate(*(theta * scale), p, t, vref, method="loop")[3] - y   # the loop: see simulate
 
     sol = optimize.least_squares(resid, np.asarray(start, dtype=float) / scale, bounds=([0.1, 0.1], [100, 100]),
                                  x_scale="jac")

@@ -8,10 +8,13 @@ takes the chapter and an ``x`` label (``"3.x1"``).
 
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 
 import matplotlib
+
+from . import data as _data
 
 matplotlib.rcParams["svg.hashsalt"] = "rgo-workbook"   # fixed ids in SVG output
 matplotlib.rcParams["figure.dpi"] = 100
@@ -33,12 +36,31 @@ def _stem(kind: str, number: str) -> str:
     return f"{kind}_{ch}_{n}"
 
 
+def formats() -> tuple[str, ...]:
+    """The formats :func:`save_figure` writes: PNG always, SVG too when the environment sets ``RGO_SVG=1``.
+
+    Each format costs a full rendering (SVG about as much as PNG); the book, the notebooks and a reviewer comparing
+    with the thesis need the PNG, so SVG is written only on request (``make figures SVG=1``).
+
+    Returns
+    -------
+    tuple of str
+
+    Examples
+    --------
+    >>> formats()[0]
+    'png'
+    """
+    return ("png", "svg") if os.environ.get("RGO_SVG") == "1" else ("png",)
+
+
 def save_figure(fig, number: str, output_dir) -> list[Path]:
-    """Save a matplotlib figure as ``fig_<chapter>_<n>.png`` and ``.svg``.
+    """Save a matplotlib figure as ``fig_<chapter>_<n>.png`` (and ``.svg`` with ``RGO_SVG=1``, see :func:`formats`).
 
     Parameters
     ----------
     fig : matplotlib.figure.Figure
+        The figure.
     number : str
         Thesis figure number (``"3.7"``) or an extra one (``"3.x1"``).
     output_dir : str or path-like
@@ -47,15 +69,15 @@ def save_figure(fig, number: str, output_dir) -> list[Path]:
     Returns
     -------
     list of pathlib.Path
-        The PNG and SVG written.
+        The files written.
 
     Examples
     --------
     >>> import tempfile, matplotlib.pyplot as plt
     >>> fig, ax = plt.subplots(); _ = ax.plot([0, 1], [0, 1])
     >>> with tempfile.TemporaryDirectory() as d:
-    ...     [p.name for p in save_figure(fig, "3.x1", d)]
-    ['fig_3_x1.png', 'fig_3_x1.svg']
+    ...     [p.name for p in save_figure(fig, "3.x1", d)][0]
+    'fig_3_x1.png'
     >>> save_figure(fig, "Figure 3", "build")
     Traceback (most recent call last):
     ...
@@ -65,10 +87,11 @@ def save_figure(fig, number: str, output_dir) -> list[Path]:
     out = Path(output_dir) / "figures"
     out.mkdir(parents=True, exist_ok=True)
     paths = []
-    for ext in ("png", "svg"):
+    for ext in formats():
         p = out / f"{stem}.{ext}"
         fig.savefig(p, format=ext, metadata=_METADATA[ext], bbox_inches="tight")
         paths.append(p)
+    _data.wrote(*paths)
     return paths
 
 
@@ -104,6 +127,7 @@ def save_table(df, number: str, output_dir) -> Path:
     out.mkdir(parents=True, exist_ok=True)
     p = out / f"{stem}.csv"
     df.to_csv(p, index=False, float_format="%.10g", lineterminator="\n")
+    _data.wrote(p)
     return p
 
 

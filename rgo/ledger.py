@@ -310,6 +310,7 @@ class Ledger:
             for c in self.claims:
                 w.writerow(c.row())
         tmp.replace(target)
+        _data.wrote(target)
         return target
 
 
@@ -411,6 +412,7 @@ def main(argv=None) -> int:
     g.add_argument("parts", nargs="+", help="ledger part CSV files (build/ledger.d/*.csv)")
     g.add_argument("--csv", required=True)
     g.add_argument("--md", required=True)
+    g.add_argument("--quiet", action="store_true", help="print nothing on success")
     a = p.parse_args(argv)
     try:
         rows = gather(a.parts, a.csv, a.md)
@@ -418,6 +420,8 @@ def main(argv=None) -> int:
         print(f"rgo.ledger: {exc}", file=sys.stderr)
         return 1
     c = Counter(r["status"] for r in rows)
+    if a.quiet:
+        return 0
     print(f"ledger: {len(rows)} claims (" + ", ".join(f"{c[s]} {s}" for s in STATUSES) + f") -> {a.csv}")
     return 0
 

@@ -489,7 +489,8 @@ SPECS = {
     },
     "04c_leg_pendulum": {
         "output_dir": _OUT,
-        "fit_window_s": Parameter(Real(0.5, 15, "the part of the 15 s swing recording fitted", unit="s"), 5.0, "§4.11 (first 5 s)"),
+        "fit_window_s": Parameter(Real(2, 15, "the part of the 15 s swing recording fitted, at least one 1.65 s period",
+                                       unit="s"), 5.0, "§4.11 (first 5 s)"),
         "release_angles_deg": Parameter(Sequence(Real(0, 90, "a release angle", open_low=True, unit="deg"), 2, 20,
                                                  "release angles", increasing=True),
                                         [5, 10, 15, 20, 30, 40, 50, 60], "the workbook's choice around §4.11's 30 deg"),
@@ -732,4 +733,89 @@ def _write_run(run: Run) -> Path:
                              "changed": {k: {"thesis": _plain(a), "given": _plain(b), "source": SPECS[run.name][k].source}
                                          for k, (a, b) in run.changed.items()}},
                             ensure_ascii=False) + "\n", encoding="utf-8")
+    return p
+
+
+# ---------------------------------------------------------------------------------------------- what a run used and made
+def _repo_path(p, repo: Path) -> str:
+    p = Path(p).resolve()
+    try:
+        return p.relative_to(repo).as_posix()
+    except ValueError:
+        return p.as_posix()
+
+
+def run_record(target, repo=None) -> dict:
+    """What this process's notebook run imported from ``rgo``, read from ``data/`` and wrote, as repository paths.
+
+    Parameters
+    ----------
+    target : str or path-like
+        The executed notebook that ``make`` builds from this run.
+    repo : path-like, optional
+        The repository's top folder (default: the parent of ``data/``).
+
+    Returns
+    -------
+    dict
+        ``target``, ``modules`` (the ``rgo`` source files in ``sys.modules``, so those imported through other
+        ``rgo`` modules too), ``inputs`` (the files found through :func:`rgo.data.path`) and ``outputs``.
+
+    Examples
+    --------
+    >>> rec = run_record("build/notebooks/x.ipynb")
+    >>> "rgo/notebook.py" in rec["modules"]
+    True
+    """
+    import sys
+    from . import data
+    repo = Path(repo).resolve() if repo is not None else data.root().resolve().parent
+    pkg = Path(__file__).resolve().parent
+    modules = sorted({_repo_path(m.__file__, repo) for name, m in list(sys.modules.items())
+                      if (name == "rgo" or name.startswith("rgo.")) and getattr(m, "__file__", None)
+                      and Path(m.__file__).resolve().parent == pkg})
+    return {"target": _repo_path(target, repo), "modules": modules,
+            "inputs": [_repo_path(p, repo) for p in data.USED],
+            "outputs": [_repo_path(p, repo) for p in data.WRITTEN]}
+
+
+def write_deps(name: str, target, deps_dir, repo=None) -> Path:
+    """Write ``<deps_dir>/<name>.mk``: the make rules that tie a notebook's executed copy to what its run used and made.
+
+    The executed notebook depends on the ``rgo`` modules the run actually imported (directly or through other
+    ``rgo`` modules), the data files it read and ``pyproject.toml``; and on ``FORCE`` whenever one of the files it
+    wrote is missing, so that deleting a figure and running ``make figures`` brings it back.  Every prerequisite also
+    gets an empty rule, so that a deleted module or data file re-runs the notebook instead of stopping make (as
+    ``gcc -MP`` does).
+
+    Parameters
+    ----------
+    name : str
+        The notebook's name (its file name without ``.ipynb``).
+    target : str or path-like
+        The executed notebook make builds.
+    deps_dir : str or path-like
+        Where to write (``build/deps``).
+    repo : path-like, optional
+        The repository's top folder.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    rec = run_record(target, repo)
+    var = "OUTPUTS_" + "".join(c if c.isalnum() else "_" for c in name)
+    prereqs = rec["modules"] + rec["inputs"] + ["pyproject.toml"]
+    lines = [f"# {name}: what its last run imported, read and wrote (rgo.notebook.write_deps); included by the Makefile",
+             f"{rec['target']}: " + " ".join(prereqs),
+             f"{var} := " + " ".join(rec["outputs"]),
+             f"{rec['target']}: $(if $(filter-out $(wildcard $({var})),$({var})),FORCE)",
+             " ".join(prereqs) + ":"]
+    d = Path(deps_dir)
+    d.mkdir(parents=True, exist_ok=True)
+    p = d / f"{name}.mk"
+    tmp = p.with_suffix(".mk.tmp")
+    tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    tmp.replace(p)
+    (d / f"{name}.json").write_text(json.dumps(rec, indent=1) + "\n", encoding="utf-8")
     return p

@@ -197,20 +197,9 @@ def _stack_conv(P, q):
     return out
 
 
-def stacked_max_roots(A_stack, B_stack, F, G) -> np.ndarray:
-    """Largest closed-loop root magnitude for a stack of plants, by companion matrices and one batched ``eigvals``.
-
-    Parameters
-    ----------
-    A_stack : (n, na + 1) array, rows monic A (without integrator)
-    B_stack : (n, nb + 1) array
-    F, G : the controller
-
-    Returns
-    -------
-    numpy.ndarray of shape (n,)
-    """
-    A_stack, B_stack = np.atleast_2d(A_stack), np.atleast_2d(B_stack)
+def _stacked_characteristic(A_stack, B_stack, F, G):
+    """Rows of (A_i (1 - z^-1)) F + B_i G, normalised to a leading 1, with all-zero trailing columns dropped."""
+    A_stack, B_stack = np.atleast_2d(np.asarray(A_stack, dtype=float)), np.atleast_2d(np.asarray(B_stack, dtype=float))
     if A_stack.shape[0] != B_stack.shape[0]:
         raise ValueError(f"A_stack and B_stack must have the same number of rows, got {A_stack.shape[0]} and {B_stack.shape[0]}")
     if not np.allclose(A_stack[:, 0], 1):
@@ -223,7 +212,28 @@ def stacked_max_roots(A_stack, B_stack, F, G) -> np.ndarray:
     # drop trailing columns that are zero for every plant (exact roots at the origin)
     nz = np.flatnonzero(np.abs(c).max(axis=0) > 1e-12)
     c = c[:, : nz[-1] + 1]
-    c = c / c[:, :1]
+    return c / c[:, :1]
+
+
+def stacked_max_roots(A_stack, B_stack, F, G) -> np.ndarray:
+    """Largest closed-loop root magnitude for a stack of plants, by companion matrices and one batched ``eigvals``.
+
+    Use it where the largest root itself is wanted; for stable or not, :func:`stacked_stable` needs no eigenvalues.
+
+    Parameters
+    ----------
+    A_stack : (n, na + 1) array
+        Rows monic A (without integrator).
+    B_stack : (n, nb + 1) array
+        Rows B, with their delay.
+    F, G : array_like
+        The controller.
+
+    Returns
+    -------
+    numpy.ndarray of shape (n,)
+    """
+    c = _stacked_characteristic(A_stack, B_stack, F, G)
     k = c.shape[1] - 1
     comp = np.zeros((c.shape[0], k, k))
     comp[:, 0, :] = -c[:, 1:]
@@ -231,13 +241,86 @@ def stacked_max_roots(A_stack, B_stack, F, G) -> np.ndarray:
     return np.abs(np.linalg.eigvals(comp)).max(axis=1)
 
 
-def monte_carlo(theta, cov, controllers, n=10000, seed=0, na=4, nk=2) -> pd.DataFrame:
+def schur_cohn_stable(c) -> np.ndarray:
+    """Whether every root of each row's polynomial lies strictly inside the unit circle (Schur-Cohn-Jury test).
+
+    Each row holds c_0 + c_1 z^-1 + ... + c_k z^-k (the workbook's convention), i.e. the polynomial
+    c_0 z^k + ... + c_k in z.  The test needs no roots: with the reflection coefficient r = c_k / c_0, the
+    polynomial is Schur stable iff |r| < 1 and the degree-(k-1) polynomial (c_0 p(z) - c_k p*(z)) / z (p* the
+    reversed polynomial) is Schur stable.  All rows are reduced together, one degree per step.
+
+    Parameters
+    ----------
+    c : array_like, (n, k + 1) or (k + 1,)
+        Polynomial coefficients, ascending powers of z^-1, c_0 != 0.
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (n,)
+
+    Examples
+    --------
+    >>> schur_cohn_stable([[1, -1.5, 0.56], [1, -2.1, 1.1], [1, 0, 0.25]]).tolist()   # 0.7, 0.8 | 1.1, 1.0 | +-0.5j
+    [True, False, True]
+    """
+    c = np.atleast_2d(np.asarray(c, dtype=float)).copy()
+    if c.shape[1] == 0 or np.any(c[:, 0] == 0) or not np.all(np.isfinite(c)):
+        raise ValueError("each row needs a non-zero leading coefficient c_0 and finite coefficients")
+    stable = np.ones(c.shape[0], dtype=bool)
+    while c.shape[1] > 1:
+        r = c[:, -1] / c[:, 0]
+        stable &= np.abs(r) < 1
+        c = (c - r[:, None] * c[:, ::-1])[:, :-1]     # c_0 p - c_k p*, divided by z (its constant term cancels)
+        c[~stable] = 1.0                               # rows already unstable: keep them finite
+    return stable
+
+
+def stacked_stable(A_stack, B_stack, F, G) -> np.ndarray:
+    """For a stack of plants, whether the closed loop under the controller (F, G) is stable (Schur-Cohn, no eigenvalues).
+
+    Parameters
+    ----------
+    A_stack : (n, na + 1) array
+        Rows monic A (without integrator).
+    B_stack : (n, nb + 1) array
+        Rows B, with their delay.
+    F, G : array_like
+        The controller.
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (n,)
+    """
+    return schur_cohn_stable(_stacked_characteristic(A_stack, B_stack, F, G))
+
+
+def monte_carlo(theta, cov, controllers, n=10000, seed=0, na=4, nk=2, max_roots=False) -> pd.DataFrame:
     """Fraction of plants drawn from N(theta, cov) (ARX parameters [a.., b..]) that each controller keeps stable.
+
+    Stability is decided by the Schur-Cohn test on the whole stack at once (:func:`stacked_stable`); the roots
+    themselves are computed only when ``max_roots`` asks for their median.
+
+    Parameters
+    ----------
+    theta : array_like
+        The ARX parameters [a_1..a_na, b_nk..].
+    cov : array_like
+        Their covariance.
+    controllers : dict
+        name -> (F, G, P).
+    n : int
+        Plants drawn.
+    seed : int
+        The random seed.
+    na, nk : int
+        Degree of A and delay of B.
+    max_roots : bool
+        Also report the median of the largest closed-loop root (companion matrices and ``eigvals``; slower).
 
     Returns
     -------
     pandas.DataFrame
-        One row per controller: ``controller``, ``stable_fraction``, ``median_max_root``.
+        One row per controller: ``controller``, ``stable_fraction`` (and ``median_max_root``).
     """
     theta, cov = np.asarray(theta, dtype=float), np.asarray(cov, dtype=float)
     if cov.shape != (theta.size, theta.size):
@@ -250,6 +333,8 @@ def monte_carlo(theta, cov, controllers, n=10000, seed=0, na=4, nk=2) -> pd.Data
     B_stack = np.column_stack([np.zeros((n, nk)), draws[:, na:]])
     rows = []
     for name, (F, G, _) in controllers.items():
-        r = stacked_max_roots(A_stack, B_stack, F, G)
-        rows.append({"controller": name, "stable_fraction": float(np.mean(r < 1)), "median_max_root": float(np.median(r))})
+        row = {"controller": name, "stable_fraction": float(np.mean(stacked_stable(A_stack, B_stack, F, G)))}
+        if max_roots:
+            row["median_max_root"] = float(np.median(stacked_max_roots(A_stack, B_stack, F, G)))
+        rows.append(row)
     return pd.DataFrame(rows)

@@ -20,6 +20,23 @@ from . import ident
 FINE_S = 0.002      # integration step of the "continuous" experiment
 
 
+def _filter(sysd, u):
+    """The response of a discrete SISO transfer function to ``u`` from rest, by ``scipy.signal.lfilter``.
+
+    The same difference equation that ``control.forced_response`` steps through one sample at a time, in one call.
+
+    Examples
+    --------
+    >>> sysd = control.c2d(control.tf([1.0], [1.0, 1.0]), 0.1, "zoh")
+    >>> y = _filter(sysd, np.ones(50))
+    >>> bool(np.allclose(y, control.forced_response(sysd, T=np.arange(50) * 0.1, U=np.ones(50)).outputs))
+    True
+    """
+    num, den = (np.asarray(v, dtype=float).ravel() for v in control.tfdata(sysd))
+    num = np.r_[np.zeros(den.size - num.size), num]      # both in descending powers of z: pad num to den's length
+    return signal.lfilter(num, den, np.asarray(u, dtype=float))
+
+
 def continuous_plant(A, B, Ts=0.04, delay_s=0.04):
     """A continuous transfer function with the poles of the discrete model B/A and its DC gain (delay separate)."""
     zp = np.roots(np.asarray(A, dtype=float))
@@ -36,16 +53,15 @@ def experiment(Ts, seed, *, A, B, duration_s=120.0, amplitude=4.0, clock_s=0.12,
     rng = np.random.default_rng(seed)
     G, delay = continuous_plant(A, B)
     n_fine = int(round(duration_s / FINE_S))
-    t = np.arange(n_fine) * FINE_S
     u = ident.prbs(n_fine, amplitude, clock=int(round(clock_s / FINE_S)), seed=seed)
     d = int(round(delay / FINE_S))
-    y = control.forced_response(control.c2d(G, FINE_S, "zoh"), T=t, U=np.r_[np.zeros(d), u[:-d]]).outputs
+    y = _filter(control.c2d(G, FINE_S, "zoh"), np.r_[np.zeros(d), u[:-d]])
     w = 2 * np.pi * vibration_Hz
     vib = control.c2d(control.tf([w * w], [1, 2 * vibration_zeta * w, w * w]), FINE_S, "zoh")
-    shake = control.forced_response(vib, T=t, U=rng.normal(0, 1, n_fine)).outputs
+    shake = _filter(vib, rng.normal(0, 1, n_fine))
     shake = vibration_V * shake / shake.std()
     rc = control.c2d(control.tf([1], [1 / (2 * np.pi * filter_Hz), 1]), FINE_S, "zoh")
-    meas = control.forced_response(rc, T=t, U=y + shake).outputs
+    meas = _filter(rc, y + shake)
     step = int(round(Ts / FINE_S))
     return u[::step], meas[::step] + rng.normal(0, noise_V, meas[::step].size)
 

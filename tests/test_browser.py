@@ -25,9 +25,10 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 REQUIRED = os.environ.get("RGO_REQUIRE_BROWSER") == "1"    # set by .ci/run: in CI a missing browser is a failure
 if CHROMIUM is None and REQUIRED:
     raise RuntimeError("RGO_REQUIRE_BROWSER=1 but Chromium is not installed (apt-get install chromium)")
-pytestmark = pytest.mark.skipif(
+pytestmark = [pytest.mark.skipif(
     CHROMIUM is None,
-    reason="browser test skipped: Chromium is not installed (apt-get install chromium); .ci/run installs it in CI")
+    reason="browser test skipped: Chromium is not installed (apt-get install chromium); .ci/run installs it in CI"),
+    pytest.mark.xdist_group("browser")]     # one JupyterLab and one browser for both tests (make test: --dist loadgroup)
 
 # how the machine's notes say Chromium runs here: headless, as root, with no background traffic
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -83,7 +84,7 @@ def browser():
         b.close()
 
 
-def _poll(page, condition, arg=None, timeout_ms=RUN_TIMEOUT_MS, what="the condition"):
+def _poll(page, condition, arg=None, timeout_ms=RUN_TIMEOUT_MS, what="the condition", fail=True):
     """Wait until the JavaScript ``condition`` holds, answering JupyterLab's kernel dialog if it comes up.
 
     JupyterLab asks which kernel to start when its kernel list arrives after the notebook (it can, on a fresh
@@ -95,8 +96,10 @@ def _poll(page, condition, arg=None, timeout_ms=RUN_TIMEOUT_MS, what="the condit
         if select.count() and select.first.is_visible():
             select.first.click()
         if page.evaluate(condition, arg):
-            return
+            return True
         if time.monotonic() > deadline:
+            if not fail:
+                return False
             shot = Path(tempfile.gettempdir()) / "rgo-browser-failure.png"
             page.screenshot(path=str(shot))
             pytest.fail(f"timed out after {timeout_ms / 1000:g} s waiting for {what} (screenshot: {shot})", pytrace=False)
@@ -106,6 +109,11 @@ def _poll(page, condition, arg=None, timeout_ms=RUN_TIMEOUT_MS, what="the condit
 PANEL = "document.querySelector('.jp-NotebookPanel:not(.lm-mod-hidden)')"
 IDLE = f"() => {{ const p = {PANEL}; return !!p && !!document.querySelector(\".jp-Notebook-ExecutionIndicator[data-status='idle']\"); }}"
 # every code cell has run when none shows the busy prompt [*] or the empty one [ ]
+# Run All has started once some code cell shows [*] or a number
+STARTED = f"""() => {{
+    const p = {PANEL};
+    return !!p && [...p.querySelectorAll('.jp-CodeCell .jp-InputPrompt')].some(e => /\\[(\\*|\\d+)\\]/.test(e.textContent));
+}}"""
 # the explorer's margins line, once it differs from ``before``
 MARGINS = f"""before => {{
     const p = {PANEL};
@@ -122,11 +130,19 @@ ALL_RUN = f"""() => {{
 
 def _open_and_run_all(browser, lab, notebook, workspace):
     page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    # JupyterLab may ask which kernel to start, at any moment while it loads: take the one it proposes (python3)
+    page.add_locator_handler(page.get_by_role("button", name="Select", exact=True), lambda button: button.click())
     # a fresh workspace, so that no tab of an earlier test is restored beside this one
     page.goto(f"{lab}/lab/workspaces/{workspace}/tree/{notebook}?reset&token={TOKEN}")
     _poll(page, IDLE, timeout_ms=90_000, what=f"an idle kernel for {notebook}")
-    page.get_by_role("menuitem", name="Run", exact=True).click()
-    page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
+    # on a busy machine the first Run All can reach a kernel that is not connected yet and be dropped: try again
+    for attempt in range(3):
+        page.get_by_role("menuitem", name="Run", exact=True).click()
+        page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
+        if _poll(page, STARTED, timeout_ms=15_000, fail=False):
+            break
+    else:
+        _poll(page, STARTED, timeout_ms=1, what=f"Run All to start {notebook}")
     return page, page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)")
 
 

@@ -19,10 +19,12 @@ def _figure():
     return fig
 
 
-def test_figures_are_byte_identical_on_rerun(tmp_path):
+@pytest.mark.parametrize("svg", ["", "1"])
+def test_figures_are_byte_identical_on_rerun(tmp_path, monkeypatch, svg):
+    monkeypatch.setenv("RGO_SVG", svg)
     a = figures.save_figure(_figure(), "4.27b", tmp_path / "a")
     b = figures.save_figure(_figure(), "4.27b", tmp_path / "b")
-    assert [p.name for p in a] == ["fig_4_27b.png", "fig_4_27b.svg"]
+    assert [p.name for p in a] == ["fig_4_27b.png", "fig_4_27b.svg"][: 1 + (svg == "1")]
     for pa, pb in zip(a, b):
         assert pa.read_bytes() == pb.read_bytes(), pa.name
     plt.close("all")

@@ -1,11 +1,13 @@
-"""Notebook conventions (each enforced here) and every notebook executed with papermill."""
+"""Notebook conventions (each enforced here) and the thesis runs of every chapter notebook checked."""
 import ast
-import hashlib
+import json
+import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import nbformat
-import papermill as pm
 import pytest
 
 from conftest import NOTEBOOK_DIR, ROOT, chapter_notebooks
@@ -14,7 +16,6 @@ from rgo import data, ledger
 NOTEBOOKS = chapter_notebooks()
 IDS = [str(p.relative_to(NOTEBOOK_DIR)) for p in NOTEBOOKS]
 NAME = re.compile(r"^\d\d[a-z]?_[a-z0-9_]+\.ipynb$")
-TIMEOUT_S = 600
 
 
 def _read(p):
@@ -99,56 +100,59 @@ def test_no_two_notebooks_write_the_same_figure_or_table():
     assert ("table", "3.2") in seen and ("figure", "3.7") in seen   # literal numbers only; loops are checked by their names
 
 
-def _data_digest():
-    h = hashlib.sha256()
-    for p in sorted(data.root().rglob("*")):
-        if p.is_file():
-            h.update(str(p.relative_to(data.root())).encode())
-            h.update(p.read_bytes())
-    return h.hexdigest()
-
-
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def executed(tmp_path_factory):
-    """Execute every notebook once with papermill into a temporary build folder."""
-    before = _data_digest()
-    out = tmp_path_factory.mktemp("build")
+    """The thesis runs of the chapter notebooks: those of `make figures` (RGO_BUILD), or run here if there are none.
+
+    `make test` runs `make figures` first, so the tests check its build instead of paying for every notebook twice.
+    Run alone (`pytest` without make), the fixture executes the chapter notebooks itself with rgo.runner, as make
+    does, into a temporary build folder. The course kit's notebooks are run by tests/test_parameters.py.
+    """
+    build = os.environ.get("RGO_BUILD")
+    chapters = [p for p in NOTEBOOKS if p.parent == NOTEBOOK_DIR]
     results = {}
-    for path in NOTEBOOKS:
-        target = out / "notebooks" / path.name
-        target.parent.mkdir(parents=True, exist_ok=True)
-        declared = pm.inspect_notebook(str(path))
-        params = {"output_dir": str(out), **({"strict": True} if "strict" in declared else {})}
-        try:
-            pm.execute_notebook(str(path), str(target), parameters=params, kernel_name="python3",
-                                cwd=str(path.parent), execution_timeout=TIMEOUT_S, progress_bar=False)
-            results[path.name] = None
-        except pm.PapermillExecutionError as exc:
-            results[path.name] = (f"cell {exc.cell_index} (execution count {exc.exec_count}) failed:\n"
-                                  f"{exc.source}\n\n{exc.ename}: {exc.evalue}\n" + "".join(exc.traceback))
-    return out, results, before
+    if build and all((Path(build) / "notebooks" / p.name).is_file() for p in chapters):
+        out = Path(build)
+        for p in chapters:
+            results[p.name] = None
+        return out, results
+    out = tmp_path_factory.mktemp("build")
+    for p in chapters:
+        r = subprocess.run([sys.executable, "-m", "rgo.runner", "run", str(p), str(out / "notebooks" / p.name),
+                            "--build", str(out)], capture_output=True, text=True)
+        results[p.name] = None if r.returncode == 0 else r.stdout + r.stderr
+    return out, results
 
 
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)
+@pytest.mark.parametrize("path", [p for p in NOTEBOOKS if p.parent == NOTEBOOK_DIR],
+                         ids=[p.name for p in NOTEBOOKS if p.parent == NOTEBOOK_DIR])
 def test_notebook_executes_and_writes_its_ledger(executed, path):
-    out, results, _ = executed
+    out, results = executed
     if results[path.name] is not None:
         pytest.fail(f"{path.name}: {results[path.name]}", pytrace=False)
-    if path.parent != NOTEBOOK_DIR:
-        return       # the course kit's notebooks check answers, not thesis numbers: they keep no ledger
+    nb = nbformat.read(out / "notebooks" / path.name, as_version=4)
+    errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
+    assert not errors, f"{path.name}: the executed notebook holds an error: {errors[0].ename}"
+    assert not (out / "ledger.d" / f"{path.stem}.run.json").exists(), "the build holds a variant run"
     rows = ledger.read(out / "ledger.d" / f"{path.stem}.csv")
     assert rows, "no claims recorded"
     for r in rows:
         if r["status"] != "reproduced":
             assert r["note"].strip(), f"{r['id']}: a {r['status']} without a note"
+        assert not r["note"].startswith("VARIANT"), f"{r['id']}: a variant claim in the thesis build"
 
 
-def test_executing_notebooks_never_writes_into_data(executed):
-    assert _data_digest() == executed[2], "running the notebooks changed data/"
+def test_runs_write_nothing_into_data(executed, root):
+    out, results = executed
+    for p in sorted((out / "deps").glob("*.json")):
+        rec = json.loads(p.read_text())
+        inside = [o for o in rec["outputs"] if Path(o).parts[:1] == ("data",) or o.startswith(str(root / "data"))]
+        assert not inside, f"{p.stem} wrote into data/: {inside}"
+        assert rec["outputs"], f"{p.stem} recorded no outputs"
 
 
 def test_every_printed_value_is_claimed(executed):
-    out, results, _ = executed
+    out, results = executed
     failed = [n for n, r in results.items() if r is not None]
     if failed:
         pytest.skip(f"{failed} failed; reported by their own tests")
@@ -158,7 +162,7 @@ def test_every_printed_value_is_claimed(executed):
 
 
 def test_chapter_3_ledger_covers_the_printed_values(executed):
-    out, results, _ = executed
+    out, results = executed
     if results.get("03_mechanics.ipynb") is not None:
         pytest.skip("03_mechanics failed; reported by its own test")
     ids = {r["id"] for r in ledger.read(out / "ledger.d" / "03_mechanics.csv")}
@@ -166,20 +170,12 @@ def test_chapter_3_ledger_covers_the_printed_values(executed):
     assert not missing, f"printed Chapter 3 values never claimed: {sorted(missing)}"
     assert {f"table-3.2-R{r}" for r in (50, 60, 70, 80, 100)} <= ids
     assert (out / "tables" / "table_3_2.csv").is_file()
-    assert (out / "figures" / "fig_3_7.png").is_file() and (out / "figures" / "fig_3_7.svg").is_file()
-
-
-def test_misspelt_parameter_is_rejected(tmp_path):
-    nb = NOTEBOOK_DIR / "03_mechanics.ipynb"
-    with pytest.raises(pm.PapermillExecutionError, match="unknown notebook parameter 'ouput_dir'"):
-        pm.execute_notebook(str(nb), str(tmp_path / "out.ipynb"), parameters={"ouput_dir": str(tmp_path)},
-                            kernel_name="python3", cwd=str(nb.parent), execution_timeout=TIMEOUT_S,
-                            progress_bar=False)
+    assert (out / "figures" / "fig_3_7.png").is_file()
 
 
 def test_report_lists_every_discrepancy(executed, tmp_path):
     from rgo import report
-    out, results, _ = executed
+    out, results = executed
     parts = sorted((out / "ledger.d").glob("*.csv"))
     ledger.gather(parts, tmp_path / "ledger.csv", tmp_path / "ledger.md")
     text = report.write(tmp_path / "ledger.csv", tmp_path / "REPRODUCING.md").read_text()

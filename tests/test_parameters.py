@@ -10,7 +10,9 @@ Three layers:
   must complete, write its figures and ledger part to its own folder, record which parameters differed, and
   leave the thesis build alone.
 """
+import hashlib
 import json
+import os
 from pathlib import Path
 
 import nbformat
@@ -21,7 +23,7 @@ from nbclient.exceptions import CellExecutionError
 from papermill.translators import PythonTranslator
 
 from conftest import NOTEBOOK_DIR, chapter_notebooks
-from rgo import ledger, notebook
+from rgo import data, ledger, notebook
 from rgo.notebook import ParameterError
 
 NOTEBOOKS = chapter_notebooks()
@@ -54,7 +56,7 @@ INVALID = {
     "output_dir": [("output_dir", "", "non-empty string")],
     "trials": [("trials", "[[10, 15000]]", "pass lists with -y"), ("trials", [[10, -5]], "above 0")],
     "contour_points": [("contour_points", 2.5, "not a fraction")],
-    "fit_window_s": [("fit_window_s", -1.0, "at least 0.5 s")],
+    "fit_window_s": [("fit_window_s", -1.0, "at least 2 s"), ("fit_window_s", 1.0, "at least 2 s")],
     "release_angles_deg": [("release_angles_deg", [30, 10], "increasing order")],
     "confidence_level": [("confidence_level", 1.5, "strictly between 0 and 1")],
     "max_lag": [("max_lag", 0, "from 1 to 100")],
@@ -206,17 +208,22 @@ def _invalid_cases():
         for name in notebook.SPECS[key]:
             for pname, value, phrase in INVALID[name]:
                 yield key, path, pname, value, phrase
+    # and a misspelt name, which papermill itself would only warn about
+    yield "03_mechanics", KEYS["03_mechanics"], "ouput_dir", "x", "unknown notebook parameter 'ouput_dir' (did you mean"
 
 
-@pytest.fixture(scope="module")
-def invalid_results():
-    """Run every invalid value through its notebook's first cells, all in one kernel; collect the errors."""
-    cases = list(_invalid_cases())
+def test_every_invalid_value_is_refused_clearly():
+    """Each invalid value runs its notebook's parameters cell, papermill's injected cell and the setup cell.
+
+    One kernel serves every case (the setup cell stops at rgo.notebook.start, before any computation); the error
+    must be a ParameterError that names the parameter and says what is allowed.
+    """
     shell = nbformat.v4.new_notebook()
     client = NotebookClient(shell, kernel_name="python3", timeout=120, resources={"metadata": {"path": str(NOTEBOOK_DIR)}})
-    results = {}
+    problems, n = [], 0
     with client.setup_kernel():
-        for n, (key, path, name, value, phrase) in enumerate(cases):
+        for key, path, name, value, phrase in _invalid_cases():
+            n += 1
             nb = nbformat.read(path, as_version=4)
             i = _parameters_index(nb)
             injected = nbformat.v4.new_code_cell(PythonTranslator.codify({name: value}))   # as papermill injects it
@@ -229,44 +236,41 @@ def invalid_results():
                 except CellExecutionError as exc:
                     error = exc
                     break
-            results[(key, name, repr(value))] = error
-    return results
-
-
-@pytest.mark.parametrize("key, path, name, value, phrase", list(_invalid_cases()),
-                         ids=[f"{k}-{n}={v!r}" for k, _, n, v, _ in _invalid_cases()])
-def test_invalid_value_is_refused_clearly(invalid_results, key, path, name, value, phrase):
-    error = invalid_results[(key, name, repr(value))]
-    assert error is not None, f"{key}: {name} = {value!r} was accepted"
-    assert error.ename == "ParameterError", f"{key}: {name} = {value!r} gave {error.ename}: {error.evalue}"
-    assert f"'{name}" in error.evalue, f"the error does not name the parameter: {error.evalue}"
-    assert phrase in error.evalue, f"the error does not say {phrase!r}: {error.evalue}"
+            case = f"{key}: {name} = {value!r}"
+            if error is None:
+                problems.append(f"{case} was accepted")
+            elif error.ename != "ParameterError":
+                problems.append(f"{case} gave {error.ename}: {error.evalue}")
+            elif f"'{name}" not in error.evalue or phrase not in error.evalue:
+                problems.append(f"{case}: the error does not name {name!r} or say {phrase!r}: {error.evalue}")
+    assert n > 40
+    assert not problems, f"{len(problems)} of {n} invalid values not refused clearly:\n" + "\n".join(problems)
 
 
 # ------------------------------------------------------------------------------------------ variants, run to the end
-@pytest.fixture(scope="module")
-def variant_runs(tmp_path_factory):
-    out = tmp_path_factory.mktemp("variants")
-    results = {}
-    for key, path in KEYS.items():
-        folder = out / key.replace("/", "_")
-        folder.mkdir()
-        params = {"output_dir": str(folder), **VARIANTS[key]}
-        try:
-            pm.execute_notebook(str(path), str(folder / "run.ipynb"), parameters=params, kernel_name="python3",
-                                cwd=str(path.parent), execution_timeout=TIMEOUT_S, progress_bar=False)
-            results[key] = (folder, None)
-        except pm.PapermillExecutionError as exc:
-            results[key] = (folder, f"cell {exc.cell_index} failed:\n{exc.source}\n\n{exc.ename}: {exc.evalue}\n"
-                            + "".join(exc.traceback))
-    return results
+def _data_digest():
+    h = hashlib.sha256()
+    for p in sorted(data.root().rglob("*")):
+        if p.is_file():
+            h.update(str(p.relative_to(data.root())).encode())
+            h.update(p.read_bytes())
+    return h.hexdigest()
 
 
 @pytest.mark.parametrize("key", list(KEYS))
-def test_variant_runs_to_the_end_in_its_own_folder(variant_runs, key, root):
-    folder, error = variant_runs[key]
-    if error:
-        pytest.fail(f"{key} with {VARIANTS[key]}: {error}", pytrace=False)
+def test_variant_runs_to_the_end_in_its_own_folder(key, tmp_path):
+    path = KEYS[key]
+    folder = tmp_path / "out"
+    folder.mkdir()
+    before = _data_digest()
+    params = {"output_dir": str(folder), **VARIANTS[key]}
+    try:
+        pm.execute_notebook(str(path), str(folder / "run.ipynb"), parameters=params, kernel_name="python3",
+                            cwd=str(path.parent), execution_timeout=TIMEOUT_S, progress_bar=False)
+    except pm.PapermillExecutionError as exc:
+        pytest.fail(f"{key} with {VARIANTS[key]}: cell {exc.cell_index} failed:\n{exc.source}\n\n{exc.ename}: "
+                    f"{exc.evalue}\n" + "".join(exc.traceback), pytrace=False)
+    assert _data_digest() == before, f"running {key} changed data/"
     assert not (folder / "variants").exists(), "a run given its own output_dir must write there, not to variants/"
     stem = key.split("/")[-1]
     run_json = folder / "ledger.d" / f"{stem}.run.json"
@@ -290,8 +294,8 @@ def test_variant_runs_to_the_end_in_its_own_folder(variant_runs, key, root):
     assert list((folder / "figures").glob("fig_*.png")), "no figure written to the run's own folder"
 
 
-def test_variants_leave_the_thesis_build_alone(variant_runs, root):
-    build = root / "build" / "ledger.d"
+def test_variants_leave_the_thesis_build_alone(root):
+    build = Path(os.environ.get("RGO_BUILD", root / "build")) / "ledger.d"
     for key in KEYS:
         stem = key.split("/")[-1]
-        assert not (build / f"{stem}.run.json").exists(), f"a variant run of {key} wrote into build/ledger.d"
+        assert not (build / f"{stem}.run.json").exists(), f"a variant run of {key} wrote into the thesis build"

@@ -1,0 +1,205 @@
+"""``make figures``'s notebook runner: one notebook through papermill, quietly, with what it made and used.
+
+``python -m rgo.runner run NOTEBOOK TARGET --build BUILD`` executes ``NOTEBOOK`` with papermill (kernel
+``python3``, working directory the notebook's folder, ``output_dir`` the build folder) into ``TARGET``, written
+under a temporary name and renamed only on success.  It adds one last cell to the run that writes
+``BUILD/deps/<name>.mk`` (:func:`rgo.notebook.write_deps`: the ``rgo`` modules the run imported, the data it read,
+the files it wrote) and removes that cell again from the executed notebook.  The kernel's own chatter on stderr
+(its TCP warning, the interrupt it logs while shutting down) is kept out of the terminal; on success the runner
+prints one line, on failure the failing cell's traceback and whatever the kernel printed.
+
+``python -m rgo.runner summary BUILD`` prints the totals over every notebook run recorded in ``BUILD/runs/``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import re
+import sys
+import tempfile
+import time
+from collections import Counter
+from pathlib import Path
+
+MANIFEST_TAG = "rgo-manifest"
+_ANSI = re.compile(r"\x1b\[[0-9;]*m")
+#: kernel stderr lines that say nothing about the notebook (ipykernel's notices on a local TCP kernel)
+_NOISE = ("Kernel is running over TCP without encryption", "KeyboardInterrupt caught in kernel")
+
+
+def _manifest_cell(name, target, build, repo):
+    import nbformat
+    src = (f"# {MANIFEST_TAG}: added by rgo.runner and removed from the executed notebook\n"
+           "import rgo.notebook as _rgo_notebook\n"
+           f"_rgo_notebook.write_deps({name!r}, {str(target)!r}, {str(Path(build) / 'deps')!r}, {str(repo)!r})\n")
+    cell = nbformat.v4.new_code_cell(src)
+    cell.metadata["tags"] = [MANIFEST_TAG]
+    return cell
+
+
+def _claims(part: Path) -> Counter:
+    if not part.is_file():
+        return Counter()
+    with part.open(newline="", encoding="utf-8") as fh:
+        return Counter(r["status"] for r in csv.DictReader(fh))
+
+
+def describe(name, seconds, outputs, claims) -> str:
+    """The one line ``make`` prints for a notebook that ran.
+
+    Parameters
+    ----------
+    name : str
+        The notebook.
+    seconds : float
+        Its wall time.
+    outputs : list of str
+        The files it wrote.
+    claims : collections.Counter
+        Its claims by status.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> describe("03_mechanics", 3.21, ["build/figures/fig_3_7.png", "build/tables/table_3_2.csv"],
+    ...          Counter(reproduced=30, discrepancy=20))
+    '03_mechanics            3.2 s   1 figure, 1 table, 50 claims (30 reproduced, 20 discrepancy)'
+    """
+    figs = sum(1 for o in outputs if "/figures/" in o and o.endswith(".png"))
+    tabs = sum(1 for o in outputs if "/tables/" in o)
+    ctrl = sum(1 for o in outputs if "/controllers/" in o and o.endswith(".json"))
+    parts = [f"{figs} figure{'s' * (figs != 1)}", f"{tabs} table{'s' * (tabs != 1)}"]
+    if ctrl:
+        parts.append(f"{ctrl} controllers")
+    n = sum(claims.values())
+    if n:
+        parts.append(f"{n} claims (" + ", ".join(f"{claims[s]} {s}" for s in ("reproduced", "discrepancy", "unverifiable")
+                                                if claims[s]) + ")")
+    return f"{name:<22} {seconds:5.1f} s   " + ", ".join(parts)
+
+
+def run(notebook, target, build, *, timeout=900) -> int:
+    """Execute one notebook for ``make``; returns the exit status (0 on success).
+
+    Parameters
+    ----------
+    notebook : path-like
+        The committed notebook.
+    target : path-like
+        The executed notebook to write.
+    build : path-like
+        The build folder (the notebook's ``output_dir``).
+    timeout : int
+        Seconds a cell may take.
+
+    Returns
+    -------
+    int
+    """
+    import nbformat
+    import papermill as pm
+    notebook, target, build = Path(notebook).resolve(), Path(target).resolve(), Path(build).resolve()
+    repo = Path(__file__).resolve().parent.parent
+    name = notebook.stem
+    part = build / "ledger.d" / f"{name}.csv"
+    for stale in (target, part, build / "ledger.csv", build / "ledger.md"):
+        stale.unlink(missing_ok=True)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    nb = nbformat.read(notebook, as_version=4)
+    nb.cells.append(_manifest_cell(name, target, build, repo))
+    tmp = target.with_name(target.name + ".tmp.ipynb")
+    output_dir = os.path.relpath(build, notebook.parent)
+    t0 = time.perf_counter()
+    error = None
+    with tempfile.TemporaryFile(mode="w+b") as err:
+        saved = os.dup(2)
+        os.dup2(err.fileno(), 2)           # the kernel inherits this stderr
+        try:
+            pm.execute_notebook(nb, str(tmp), parameters={"output_dir": output_dir}, kernel_name="python3",
+                                cwd=str(notebook.parent), execution_timeout=timeout, progress_bar=False,
+                                log_output=False, request_save_on_cell_execute=False)
+        except pm.PapermillExecutionError as exc:
+            error = exc
+        except Exception as exc:           # a kernel that died, a timeout: report it the same way
+            error = exc
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+        err.seek(0)
+        kernel_err = [ln for ln in err.read().decode("utf-8", "replace").splitlines()
+                      if ln.strip() and not any(n in ln for n in _NOISE)]
+    seconds = time.perf_counter() - t0
+    if error is not None:
+        tmp.unlink(missing_ok=True)
+        part.unlink(missing_ok=True)
+        print(f"FAILED {name} after {seconds:.1f} s", file=sys.stderr)
+        if isinstance(error, pm.PapermillExecutionError):
+            print(f"cell {error.cell_index} (execution count {error.exec_count}):\n{error.source}\n", file=sys.stderr)
+            print(_ANSI.sub("", "\n".join(error.traceback)), file=sys.stderr)
+        else:
+            print(f"{type(error).__name__}: {error}", file=sys.stderr)
+        if kernel_err:
+            print("kernel stderr:\n" + "\n".join(kernel_err), file=sys.stderr)
+        return 1
+    out = nbformat.read(tmp, as_version=4)
+    out.cells = [c for c in out.cells if MANIFEST_TAG not in c.get("metadata", {}).get("tags", [])]
+    nbformat.write(out, tmp)
+    tmp.replace(target)
+    rec = json.loads((build / "deps" / f"{name}.json").read_text(encoding="utf-8"))
+    claims = _claims(part)
+    runs = build / "runs"
+    runs.mkdir(parents=True, exist_ok=True)
+    (runs / f"{name}.json").write_text(json.dumps({"notebook": name, "seconds": round(seconds, 3),
+                                                   "outputs": rec["outputs"], "claims": dict(claims)}, indent=1) + "\n")
+    print(describe(name, seconds, rec["outputs"], claims), flush=True)
+    for ln in kernel_err:                  # a successful run that printed to stderr: show it, it is news
+        print(f"  {name} stderr: {ln}")
+    return 0
+
+
+def summary(build) -> str:
+    """One paragraph over every run recorded in ``<build>/runs/``: notebooks, figures, tables, claims.
+
+    Parameters
+    ----------
+    build : path-like
+        The build folder.
+
+    Returns
+    -------
+    str
+    """
+    recs = [json.loads(p.read_text()) for p in sorted(Path(build, "runs").glob("*.json"))]
+    outputs = [o for r in recs for o in r["outputs"]]
+    claims = Counter()
+    for r in recs:
+        claims.update(r["claims"])
+    line = describe(f"{len(recs)} notebooks", sum(r["seconds"] for r in recs), outputs, claims)
+    return line.replace(" s   ", " s of notebook time   ", 1)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m rgo.runner", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="execute one notebook for make")
+    r.add_argument("notebook")
+    r.add_argument("target")
+    r.add_argument("--build", required=True)
+    r.add_argument("--timeout", type=int, default=900)
+    s = sub.add_parser("summary", help="totals over the runs recorded in BUILD/runs")
+    s.add_argument("build")
+    a = p.parse_args(argv)
+    if a.cmd == "run":
+        return run(a.notebook, a.target, a.build, timeout=a.timeout)
+    print(summary(a.build))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
