@@ -18,6 +18,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import math
+
 import numpy as np
 from scipy import signal
 
@@ -37,6 +39,19 @@ def quantise(v, bits=12, full_scale=FULL_SCALE_V):
     """
     lsb = 2 * full_scale / 2 ** bits
     code = np.clip(np.round(np.asarray(v, dtype=float) / lsb) + 2 ** (bits - 1), 0, 2 ** bits - 1)
+    return (code - 2 ** (bits - 1)) * lsb
+
+
+def _quantise_scalar(v: float, bits: int) -> float:
+    """:func:`quantise` of one finite number with plain floats (the loop calls it twice a sample).
+
+    Python's ``round`` rounds half to even like ``np.round``, and the other steps are the same float operations,
+    so the result is the same number.
+    """
+    if not math.isfinite(v):
+        return float(quantise(v, bits))
+    lsb = 2 * FULL_SCALE_V / 2 ** bits
+    code = min(max(round(v / lsb) + 2 ** (bits - 1), 0), 2 ** bits - 1)
     return (code - 2 ** (bits - 1)) * lsb
 
 
@@ -135,7 +150,7 @@ class FrictionLeg:
         return self._lin.output() + (self._rng.normal(0, self.noise_V) if self.noise_V else 0.0)
 
     def step(self, u: float) -> float:
-        u = float(np.clip(u, -self.u_max, self.u_max))
+        u = min(max(float(u), -self.u_max), self.u_max)
         if self.stuck and abs(u) <= self.stiction_V:
             # stiction holds the leg: the output and the plant's memory stay where they are
             self._lin.u[:] = 0.0                     # no drive gets through
@@ -196,8 +211,8 @@ def realtime_loop(plant, F, G, ref, *, u_limit=10.0, adc_bits=12, dac_bits=12):
     ref = np.asarray(ref, dtype=float)
     if ref.ndim != 1 or ref.size < 2 or not np.all(np.isfinite(ref)):
         raise ValueError("ref must be a finite 1-D reference of at least 2 samples")
-    adc = (lambda v: float(quantise(v, adc_bits))) if adc_bits else float
-    dac = (lambda v: float(quantise(v, dac_bits))) if dac_bits else float
+    adc = (lambda v: _quantise_scalar(float(v), adc_bits)) if adc_bits else float
+    dac = (lambda v: _quantise_scalar(float(v), dac_bits)) if dac_bits else float
     h = float(G.sum())
     d1 = adc(plant.output())
     yl = np.full(G.size, d1)                  # "the same value in t=0 and all the previous values"
@@ -215,7 +230,7 @@ def realtime_loop(plant, F, G, ref, *, u_limit=10.0, adc_bits=12, dac_bits=12):
         u = u + wl[0]
         if abs(u) > u_limit:
             sat += 1
-            u = float(np.clip(u, -u_limit, u_limit))
+            u = min(max(u, -u_limit), u_limit)
         Y[k], U[k] = yl[0], u
         plant.step(dac(u))
         wl[1:] = wl[:-1].copy()
