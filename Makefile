@@ -77,9 +77,11 @@ report: $(BUILD)/REPRODUCING.md
 exercises: $(STAMP)
 	$(BATCH) $(PY) -m rgo.kit notebooks/exercises --out $(BUILD)/exercises
 
-# the thesis runs are those of `make figures` (not paid twice): the tests check build/, then run every notebook
-# off its defaults, the invalid values, the unit tests and the browser test, on $(TEST_JOBS) workers
-test: figures
+# the thesis runs are those of `make figures` (brought up to date first, $(TEST_JOBS) notebooks at a time, and not
+# paid for twice): the tests check build/, then run every notebook off its defaults, the invalid values, the unit
+# tests and the browser test, on $(TEST_JOBS) workers
+test: $(STAMP)
+	@$(MAKE) --no-print-directory -j$(TEST_JOBS) figures BUILD=$(BUILD)
 	@$(BATCH) RGO_BUILD=$(abspath $(BUILD)) $(PY) -m pytest -n $(TEST_JOBS) --dist loadgroup
 
 html: figures exercises

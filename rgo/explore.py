@@ -12,6 +12,7 @@ from __future__ import annotations
 import warnings
 
 import matplotlib.pyplot as plt
+from matplotlib.ticker import FuncFormatter, NullFormatter
 import numpy as np
 
 from . import design, robust, synthetic
@@ -84,6 +85,10 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
     ax[0, 1].step(t, u, where="post"); ax[0, 1].set(title="control effort r -> u", xlabel="t [s]")
     ax[1, 0].semilogx(f, 20 * np.log10(np.abs(resp))); ax[1, 0].axhline(0, color="0.6", lw=0.8)
     ax[1, 0].set(title="loop gain B G / (Â F)", xlabel="frequency [Hz]", ylabel="[dB]")
+    # plain tick labels: the log axis's default ones are mathtext, whose parser (pyparsing 3.3) has been seen to
+    # fail with "exception raised in parse action" after a few redraws in a long-lived kernel
+    ax[1, 0].xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    ax[1, 0].xaxis.set_minor_formatter(NullFormatter())
     ax[1, 1].plot(resp.real, resp.imag); ax[1, 1].plot(resp.real, -resp.imag, ":", color="C0"); ax[1, 1].plot(-1, 0, "r+")
     ax[1, 1].set(xlim=(-3, 1.5), ylim=(-2.5, 2.5), aspect="equal", title="Nyquist")
     fig.suptitle(margins_line(metrics, n_p, model), fontsize=9)

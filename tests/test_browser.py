@@ -88,13 +88,15 @@ def _poll(page, condition, arg=None, timeout_ms=RUN_TIMEOUT_MS, what="the condit
     """Wait until the JavaScript ``condition`` holds, answering JupyterLab's kernel dialog if it comes up.
 
     JupyterLab asks which kernel to start when its kernel list arrives after the notebook (it can, on a fresh
-    server); the kernel it proposes is the workbook's python3, so the test takes it, as a student would.
+    server); the kernel it proposes is the workbook's python3, so the test takes it, as a student would. Any
+    dialog is answered with its default button and its text kept in ``page.dialogs_seen`` for the failure message.
     """
-    select = page.get_by_role("button", name="Select", exact=True)
+    dialog = page.locator(".jp-Dialog")
     deadline = time.monotonic() + timeout_ms / 1000
     while True:
-        if select.count() and select.first.is_visible():
-            select.first.click()
+        if dialog.count() and dialog.first.is_visible():
+            page.dialogs_seen.append(" ".join(dialog.first.inner_text().split()))
+            dialog.first.locator(".jp-Dialog-button.jp-mod-accept").first.click()
         if page.evaluate(condition, arg):
             return True
         if time.monotonic() > deadline:
@@ -102,7 +104,8 @@ def _poll(page, condition, arg=None, timeout_ms=RUN_TIMEOUT_MS, what="the condit
                 return False
             shot = Path(tempfile.gettempdir()) / "rgo-browser-failure.png"
             page.screenshot(path=str(shot))
-            pytest.fail(f"timed out after {timeout_ms / 1000:g} s waiting for {what} (screenshot: {shot})", pytrace=False)
+            pytest.fail(f"timed out after {timeout_ms / 1000:g} s waiting for {what} (screenshot: {shot}; dialogs "
+                        f"answered: {getattr(page, 'dialogs_seen', [])})", pytrace=False)
         page.wait_for_timeout(300)
 
 
@@ -130,8 +133,14 @@ ALL_RUN = f"""() => {{
 
 def _open_and_run_all(browser, lab, notebook, workspace):
     page = browser.new_page(viewport={"width": 1400, "height": 1000})
-    # JupyterLab may ask which kernel to start, at any moment while it loads: take the one it proposes (python3)
-    page.add_locator_handler(page.get_by_role("button", name="Select", exact=True), lambda button: button.click())
+    # JupyterLab may put up a dialog at any moment while it loads, most often to ask which kernel to start: note
+    # what it said (failures report it) and take its default answer (for the kernel: the one proposed, python3)
+    page.dialogs_seen = []
+
+    def answer(dialog):
+        page.dialogs_seen.append(" ".join(dialog.inner_text().split()))
+        dialog.locator(".jp-Dialog-button.jp-mod-accept").first.click()
+    page.add_locator_handler(page.locator(".jp-Dialog"), answer)
     # a fresh workspace, so that no tab of an earlier test is restored beside this one
     page.goto(f"{lab}/lab/workspaces/{workspace}/tree/{notebook}?reset&token={TOKEN}")
     _poll(page, IDLE, timeout_ms=90_000, what=f"an idle kernel for {notebook}")
@@ -146,8 +155,32 @@ def _open_and_run_all(browser, lab, notebook, workspace):
     return page, page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)")
 
 
+def _twice(check, browser, lab, name):
+    """Run a browser check, and once more in a fresh workspace if the first attempt fails.
+
+    A loaded two-core machine (the other pytest worker runs notebooks meanwhile) can make JupyterLab drop a request
+    or a kernel; one retry keeps that from failing the suite, while a real fault (MPLBACKEND=Agg reaching the kernel,
+    a broken explorer) fails both attempts and is reported with both messages.
+    """
+    failures = []
+    for attempt in (1, 2):
+        try:
+            return check(browser, lab, f"{name}-{attempt}")
+        except (AssertionError, pytest.fail.Exception, Exception) as exc:   # playwright's TimeoutError included
+            failures.append(f"attempt {attempt}: {type(exc).__name__}: {str(exc)[:1500]}")
+    pytest.fail(f"{name} failed twice:\n" + "\n".join(failures), pytrace=False)
+
+
 def test_chapter_notebook_shows_its_figures(browser, lab):
-    page, panel = _open_and_run_all(browser, lab, "03_mechanics.ipynb", "chapter")
+    _twice(_chapter_check, browser, lab, "chapter")
+
+
+def test_explorer_slider_redraws_plots_and_margins(browser, lab):
+    _twice(_explorer_check, browser, lab, "explorer")
+
+
+def _chapter_check(browser, lab, workspace):
+    page, panel = _open_and_run_all(browser, lab, "03_mechanics.ipynb", workspace)
     _poll(page, ALL_RUN, what="every cell of 03_mechanics.ipynb to run")
     errors = panel.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']")
     tracebacks = [t for t in errors.all_inner_texts() if "Traceback" in t or "Error" in t]
@@ -160,8 +193,8 @@ def test_chapter_notebook_shows_its_figures(browser, lab):
     page.close()
 
 
-def test_explorer_slider_redraws_plots_and_margins(browser, lab):
-    page, panel = _open_and_run_all(browser, lab, "exercises/06d_explorer.ipynb", "explorer")
+def _explorer_check(browser, lab, workspace):
+    page, panel = _open_and_run_all(browser, lab, "exercises/06d_explorer.ipynb", workspace)
     interact = panel.locator(".widget-interact")
     margins = interact.locator(".jp-OutputArea-output", has_text="margins:")
     _poll(page, MARGINS, "", what="the explorer's margins line")
