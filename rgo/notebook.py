@@ -599,8 +599,12 @@ class Run:
 
     def default(self, key):
         """The default (the thesis's) value of parameter ``key``, converted like ``values``."""
-        p = SPECS[self.name][key]
-        return p.check.check(key, p.default)
+        return _default(self.name, key)
+
+    def variant(self) -> dict | None:
+        """``name -> {"thesis", "given", "source"}`` for each parameter that differs (JSON-able), or None."""
+        return {k: {"thesis": _plain(d), "given": _plain(g), "source": SPECS[self.name][k].source}
+                for k, (d, g) in self.changed.items()} or None
 
     def describe(self) -> str:
         """One paragraph saying what kind of run this is."""
@@ -618,9 +622,12 @@ class Run:
     def ledger(self, chapter):
         """The notebook's :class:`rgo.ledger.Ledger`, enforcing its claims only in a thesis run."""
         from .ledger import Ledger
-        return Ledger(self.name.split("/")[-1], chapter=chapter, output_dir=self.output_dir,
-                      variant={k: {"thesis": _plain(d), "given": _plain(g), "source": SPECS[self.name][k].source}
-                               for k, (d, g) in self.changed.items()} or None)
+        return Ledger(self.name.split("/")[-1], chapter=chapter, output_dir=self.output_dir, variant=self.variant())
+
+
+def _default(name, key):
+    p = SPECS[name][key]
+    return p.check.check(key, p.default)
 
 
 def _fmt(v) -> str:
@@ -702,17 +709,10 @@ def start(name: str, namespace: dict, *, shell=None) -> Run:
     False {'monte_carlo_plants': (10000, 200)}
     """
     check_parameters(shell)
-    spec = SPECS.get(name)
-    if spec is None:
-        raise ParameterError(f"no parameter specification for notebook {name!r}; known: {', '.join(SPECS)}")
-    values = check_values(name, {k: namespace[k] for k in spec if k in namespace})
-    changed = {}
-    for k, p in spec.items():
-        if not p.results:
-            continue
-        d = p.check.check(k, p.default)
-        if not _same(d, values[k]):
-            changed[k] = (d, values[k])
+    values = check_values(name, {k: namespace[k] for k in SPECS.get(name, {}) if k in namespace})
+    spec = SPECS[name]
+    changed = {k: (_default(name, k), values[k]) for k, p in spec.items()
+               if p.results and not _same(_default(name, k), values[k])}
     out = values["output_dir"]
     if changed and Path(out).resolve() == Path(spec["output_dir"].default).resolve():
         out = str(Path(out) / "variants" / name.split("/")[-1])
@@ -729,9 +729,7 @@ def _write_run(run: Run) -> Path:
     d = Path(run.output_dir) / "ledger.d"
     d.mkdir(parents=True, exist_ok=True)
     p = d / f"{run.name.split('/')[-1]}.run.json"
-    p.write_text(json.dumps({"notebook": run.name, "run": "variant", "enforced": False,
-                             "changed": {k: {"thesis": _plain(a), "given": _plain(b), "source": SPECS[run.name][k].source}
-                                         for k, (a, b) in run.changed.items()}},
+    p.write_text(json.dumps({"notebook": run.name, "run": "variant", "enforced": False, "changed": run.variant()},
                             ensure_ascii=False) + "\n", encoding="utf-8")
     return p
 

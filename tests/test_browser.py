@@ -84,6 +84,12 @@ def browser():
         b.close()
 
 
+def _answer(page, dialog):
+    """Note a JupyterLab dialog's text in ``page.dialogs_seen`` and press its default button."""
+    page.dialogs_seen.append(" ".join(dialog.inner_text().split()))
+    dialog.locator(".jp-Dialog-button.jp-mod-accept").first.click()
+
+
 def _poll(page, condition, arg=None, timeout_ms=RUN_TIMEOUT_MS, what="the condition", fail=True):
     """Wait until the JavaScript ``condition`` holds, answering JupyterLab's kernel dialog if it comes up.
 
@@ -95,8 +101,7 @@ def _poll(page, condition, arg=None, timeout_ms=RUN_TIMEOUT_MS, what="the condit
     deadline = time.monotonic() + timeout_ms / 1000
     while True:
         if dialog.count() and dialog.first.is_visible():
-            page.dialogs_seen.append(" ".join(dialog.first.inner_text().split()))
-            dialog.first.locator(".jp-Dialog-button.jp-mod-accept").first.click()
+            _answer(page, dialog.first)
         if page.evaluate(condition, arg):
             return True
         if time.monotonic() > deadline:
@@ -136,11 +141,7 @@ def _open_and_run_all(browser, lab, notebook, workspace):
     # JupyterLab may put up a dialog at any moment while it loads, most often to ask which kernel to start: note
     # what it said (failures report it) and take its default answer (for the kernel: the one proposed, python3)
     page.dialogs_seen = []
-
-    def answer(dialog):
-        page.dialogs_seen.append(" ".join(dialog.inner_text().split()))
-        dialog.locator(".jp-Dialog-button.jp-mod-accept").first.click()
-    page.add_locator_handler(page.locator(".jp-Dialog"), answer)
+    page.add_locator_handler(page.locator(".jp-Dialog"), lambda dialog: _answer(page, dialog))
     # a fresh workspace, so that no tab of an earlier test is restored beside this one
     page.goto(f"{lab}/lab/workspaces/{workspace}/tree/{notebook}?reset&token={TOKEN}")
     _poll(page, IDLE, timeout_ms=90_000, what=f"an idle kernel for {notebook}")
