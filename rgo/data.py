@@ -106,6 +106,20 @@ def _number(text: str) -> float:
     return value
 
 
+class _Shared(tuple):
+    """An immutable ``attrs`` entry that pandas need not copy.
+
+    pandas deep-copies a frame's ``attrs`` into every frame derived from it (each column taken, each slice); for a
+    recording of thousands of rows, copying its rows' text cost seconds a notebook.
+    """
+
+    def __copy__(self):
+        return self
+
+    def __deepcopy__(self, memo):
+        return self
+
+
 def read_csv(file: str | os.PathLike, *, display_name: str | None = None) -> pd.DataFrame:
     """Read one transcribed CSV, checking every line.
 
@@ -169,9 +183,9 @@ def read_csv(file: str | os.PathLike, *, display_name: str | None = None) -> pd.
     if not rows:
         raise DataFileError(f"{name}: header but no data rows")
     df = pd.DataFrame(rows, columns=header)
-    df.attrs["comments"] = comments
-    df.attrs["lines"] = lines
-    df.attrs["raw"] = raw          # the cells' text as printed (for the printed-precision tolerance)
+    df.attrs["comments"] = _Shared(comments)
+    df.attrs["lines"] = _Shared(lines)
+    df.attrs["raw"] = _Shared(tuple(r) for r in raw)   # the cells' text as printed (for the printed-precision tolerance)
     df.attrs["file"] = name
     return df
 

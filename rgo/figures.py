@@ -86,13 +86,40 @@ def save_figure(fig, number: str, output_dir) -> list[Path]:
     stem = _stem("fig", number)
     out = Path(output_dir) / "figures"
     out.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for ext in formats():
-        p = out / f"{stem}.{ext}"
-        fig.savefig(p, format=ext, metadata=_METADATA[ext], bbox_inches="tight")
-        paths.append(p)
+    paths = [out / f"{stem}.png"]
+    paths[0].write_bytes(png_bytes(fig))
+    if "svg" in formats():
+        paths.append(out / f"{stem}.svg")
+        fig.savefig(paths[1], format="svg", metadata=_METADATA["svg"], bbox_inches="tight")
     _data.wrote(*paths)
     return paths
+
+
+def png_bytes(fig) -> bytes:
+    """The figure as PNG, cropped to its tight bounding box: the bytes :func:`save_figure` writes.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+
+    Returns
+    -------
+    bytes
+        Byte-identical from run to run (no date or software tag).
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig, ax = plt.subplots(); _ = ax.plot([0, 1], [0, 1])
+    >>> png_bytes(fig)[:8] == b"\\x89PNG\\r\\n\\x1a\\n"
+    True
+    >>> png_bytes(fig) == png_bytes(fig)
+    True
+    """
+    import io
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", metadata=_METADATA["png"], bbox_inches="tight")
+    return buf.getvalue()
 
 
 def save_table(df, number: str, output_dir) -> Path:

@@ -63,7 +63,7 @@ class Leg:
         return (np.array([[0.0, 1.0], [-self.P / self.M, -self.N / self.M]]), np.array([[0.0], [1.0 / self.M]]))
 
 
-def swing(t, theta0, k, c, coulomb=0.0, *, linear=False, omega0=0.0):
+def swing(t, theta0, k, c, coulomb=0.0, *, linear=False, omega0=0.0, max_step=0.005):
     """Free swing released from rest at ``theta0`` (rad): theta(t).
 
     Parameters
@@ -78,6 +78,11 @@ def swing(t, theta0, k, c, coulomb=0.0, *, linear=False, omega0=0.0):
         Coulomb (and stiction) friction per unit M (rad/s^2); 0 for none.
     linear : bool
         Use theta for sin(theta) (the thesis's model).
+    omega0 : float
+        Speed at the release (rad/s).
+    max_step : float
+        Longest integration step (s).  The default is the one the synthetic recording was generated with;
+        :func:`fit_swing` passes ``inf`` (a third of the steps, the same swing to 1e-8 rad).
 
     Examples
     --------
@@ -109,7 +114,7 @@ def swing(t, theta0, k, c, coulomb=0.0, *, linear=False, omega0=0.0):
             return [0.0, -om / 1e-3]   # stuck: stiction holds it
         return [om, drive - coulomb * np.sign(om if abs(om) >= eps else drive)]
 
-    sol = integrate.solve_ivp(rhs, (t[0], t[-1]), [theta0, omega0], t_eval=t, max_step=0.005, rtol=1e-8, atol=1e-10)
+    sol = integrate.solve_ivp(rhs, (t[0], t[-1]), [theta0, omega0], t_eval=t, max_step=max_step, rtol=1e-8, atol=1e-10)
     if not sol.success:
         raise RuntimeError(f"the swing simulation failed: {sol.message}")
     return sol.y[0]
@@ -129,6 +134,34 @@ class SwingFit:
 
     def error(self, name):
         return float(self.se[self.names.index(name)])
+
+
+def _swings(t, params, linear):
+    """Free swings for several parameter rows ``(theta0, k, c, coulomb)`` in one integration, shape (rows, len(t)).
+
+    The rows share the integrator's steps, so their differences (a finite-difference Jacobian) carry no step-size
+    noise; the model is :func:`swing`'s, written over arrays, integrated as :func:`fit_swing` integrates it (no step
+    limit).
+    """
+    p = np.asarray(params, dtype=float)
+    th0, k, c, mu = p.T
+    m = p.shape[0]
+    restoring = (lambda th: k * th) if linear else (lambda th: k * np.sin(th))
+    eps = 1e-3
+
+    def rhs(_, x):
+        th, om = x[:m], x[m:]
+        drive = -restoring(th) - c * om
+        slow = np.abs(om) < eps
+        stuck = slow & (np.abs(drive) <= mu)
+        moving = drive - mu * np.sign(np.where(slow, drive, om))
+        return np.concatenate([np.where(stuck, 0.0, om), np.where(stuck, -om / 1e-3, moving)])
+
+    sol = integrate.solve_ivp(rhs, (t[0], t[-1]), np.concatenate([th0, np.zeros(m)]), t_eval=t,
+                              rtol=1e-8, atol=1e-10)
+    if not sol.success:
+        raise RuntimeError(f"the swing simulation failed: {sol.message}")
+    return sol.y[:m]
 
 
 def fit_swing(t, angle, *, linear=True, with_coulomb=False, start=(14.0, 0.5, 0.05)) -> SwingFit:
@@ -152,12 +185,20 @@ def fit_swing(t, angle, *, linear=True, with_coulomb=False, start=(14.0, 0.5, 0.
     x0 = [y[0] - y.mean(), start[0], start[1], y.mean()] + ([start[2]] if with_coulomb else [])
 
     def model(x):
-        return swing(t, x[0], x[1], x[2], x[4] if with_coulomb else 0.0, linear=linear) + x[3]
+        return swing(t, x[0], x[1], x[2], x[4] if with_coulomb else 0.0, linear=linear, max_step=np.inf) + x[3]
 
     lo = [-np.pi, 0.1, 0.0, -np.inf] + ([0.0] if with_coulomb else [])
     hi = [np.pi, 1e3, 50.0, np.inf] + ([10.0] if with_coulomb else [])
-    sol = optimize.least_squares(lambda x: model(x) - y, x0, bounds=(lo, hi), x_scale="jac",
-                                 diff_step=1e-6 if with_coulomb else None)
+    jac = "2-point"
+    if with_coulomb:
+        # forward differences with a relative step of 1e-6, all five columns from one integration (see _swings)
+        def jac(x):
+            h = 1e-6 * np.where(x >= 0, 1.0, -1.0) * np.maximum(1.0, np.abs(x))
+            rows = np.array([x] + [x + h[i] * np.eye(len(x))[i] for i in range(len(x))])
+            rows = np.where(rows > np.array(hi), x - (rows - x), rows)   # step backwards at an upper bound
+            runs = _swings(t, rows[:, [0, 1, 2, 4]], linear) + rows[:, [3]]
+            return ((runs[1:] - runs[0]) / (rows[1:] - x).sum(axis=1)[:, None]).T
+    sol = optimize.least_squares(lambda x: model(x) - y, x0, bounds=(lo, hi), x_scale="jac", jac=jac)
     if not sol.success:
         raise ValueError(f"the swing fit did not converge: {sol.message}")
     s2 = sol.fun @ sol.fun / (y.size - len(x0))

@@ -109,9 +109,11 @@ class ARXPlant:
 
     def step(self, u: float) -> float:
         """Apply u(k); return y(k+1)."""
-        self.u = np.r_[u, self.u[:-1]]
+        self.u[1:] = self.u[:-1]   # shifted in place: np.r_ cost more than the arithmetic
+        self.u[0] = u
         ynew = -self.A[1:] @ self.y[: self.A.size - 1] + self.B[1:] @ self.u[: self.B.size - 1]
-        self.y = np.r_[ynew, self.y[:-1]]
+        self.y[1:] = self.y[:-1]
+        self.y[0] = ynew
         return float(ynew)
 
 
