@@ -82,14 +82,20 @@ exercises: $(STAMP)
 # tests and the browser test, on $(TEST_JOBS) workers
 test: $(STAMP)
 	@$(MAKE) --no-print-directory -j$(TEST_JOBS) figures BUILD=$(BUILD)
+	@$(MAKE) --no-print-directory html BUILD=$(BUILD) > /dev/null
 	@$(BATCH) RGO_BUILD=$(abspath $(BUILD)) $(PY) -m pytest -n $(TEST_JOBS) --dist loadgroup
 
-html: figures exercises
-	@mkdir -p $(BUILD)/html/exercises
-	$(BATCH) $(PY) -m jupyter nbconvert --to html --output-dir $(BUILD)/html --log-level WARN $(EXECUTED)
-	$(BATCH) $(PY) -m jupyter nbconvert --to html --output-dir $(BUILD)/html/exercises --log-level WARN $(BUILD)/exercises/*.ipynb
-	$(BATCH) $(PY) -m rgo.book $(BUILD)
+# the book: Sphinx with MyST-NB renders the notebooks make figures executed (without running them again), the
+# students' exercises, the report, the ledger, the figure gallery and the API reference (rgo.book); rebuilt when
+# one of them, an rgo module (the API pages) or an exercise changes
+BOOK_INPUTS := $(EXECUTED) $(BUILD)/ledger.csv $(BUILD)/REPRODUCING.md $(RGO_SRC) $(wildcard rgo/_static/*) \
+               $(wildcard notebooks/exercises/*.ipynb)
+html: $(BUILD)/html/index.html
 	@echo "open $(BUILD)/html/index.html"
+
+$(BUILD)/html/index.html: $(BOOK_INPUTS) $(STAMP)
+	@$(BATCH) $(PY) -m rgo.kit notebooks/exercises --out $(BUILD)/exercises > /dev/null
+	@$(BATCH) $(PY) -m rgo.book $(BUILD) --jobs $(TEST_JOBS)
 
 # the kernels get the inline backend (MPLBACKEND removed from their environment); root may run it (containers)
 lab: $(STAMP)

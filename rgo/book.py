@@ -1,24 +1,75 @@
-"""``make html``: the index page of the HTML book, built from the notebooks' file names.
+"""``make html``: the HTML book, built by Sphinx with MyST-NB and the book theme from what ``make figures`` made.
 
-No list of chapters is kept by hand: the chapter-ordered notebook names
-(``03_mechanics.ipynb``, ``04a_...``) give the order, each notebook's first
-heading gives its title, and the figures and tables are found in the build
-folder by their thesis numbers.
+The book renders the executed notebooks of ``build/notebooks/`` (MyST-NB does not run them again), the students'
+versions of the exercises (``make exercises``), the reviewer's report, the claims ledger, a figure gallery and the
+API reference (Sphinx's autodoc, through numpydoc).  This module writes only the book's *source*, as Markdown
+pages and a ``conf.py``, into ``<build>/book/``; Sphinx writes the HTML into ``<build>/html/``.
+
+No list of chapters is kept by hand: the chapter-ordered notebook names (``03_mechanics.ipynb``, ``04a_...``) give
+the order, each notebook's first heading its title; the figures are found in the build folder with what
+:func:`rgo.figures.save_figure` recorded of them, the claims in the ledger parts.
 """
 
 from __future__ import annotations
 
 import argparse
-import html
+import json
 import re
+import shutil
 import sys
 from pathlib import Path
 
 _NB = re.compile(r"^(\d\d)([a-z]?)_(.+)\.ipynb$")
 
+#: The thesis, as a reader holding it cites it (its author is not named in the surviving text).
+REFERENCE = ("*Design and implementation of a control system for a powered reciprocating gait orthosis*, "
+             "PhD thesis, University of Salford, Salford, UK, 1997 (the author's name is not legible in the "
+             "surviving copy)")
+
+#: The API reference's modules, in the order a reader meets them.
+API_MODULES = ("data", "ledger", "figures", "notebook", "mechanics", "motor", "driver", "pendulum", "ident",
+               "design", "robust", "sim", "sampling", "synthetic", "grade", "explore", "kit", "report", "runner",
+               "bench", "book")
+
+_CONF = '''# written by rgo.book: the workbook's HTML book (make html)
+project = "Powered RGO thesis workbook"
+author = "the workbook's authors"
+copyright = "the workbook's authors; the numbers it checks are the thesis's"
+extensions = ["myst_nb", "sphinx.ext.autodoc", "numpydoc"]
+nb_execution_mode = "off"          # the notebooks were executed by make figures
+nb_output_stderr = "show"
+myst_enable_extensions = ["colon_fence"]
+myst_heading_anchors = 3
+numpydoc_show_class_members = False
+numpydoc_class_members_toctree = False
+autodoc_member_order = "bysource"
+html_theme = "sphinx_book_theme"
+html_title = "Powered RGO thesis workbook"
+html_static_path = ["_static"]
+html_favicon = "_static/favicon.png"
+html_css_files = ["rgo.css"]
+html_js_files = ["claims.js", "ledger.js"]
+html_theme_options = {"home_page_in_toc": True, "show_navbar_depth": 1, "use_download_button": False,
+                      "show_toc_level": 2}
+html_last_updated_fmt = None
+html_context = {"default_mode": "light"}   # the theme logs an error for an unset mode
+exclude_patterns = ["_build", "_extra"]
+suppress_warnings = ["myst.header", "mystnb.unknown_mime_type", "toc.not_included"]
+'''
+
 
 def chapters(notebook_dir) -> list[dict]:
     """List the chapter notebooks in order with their titles.
+
+    Parameters
+    ----------
+    notebook_dir : path-like
+        A folder of notebooks named ``NN[a-z]_title.ipynb``.
+
+    Returns
+    -------
+    list of dict
+        ``stem``, ``chapter`` (int) and ``title`` (the first heading) of each notebook, in name order.
 
     Examples
     --------
@@ -44,97 +95,247 @@ def _key(name: str):
     return [(0, int(x), "") if x.isdigit() else (1, 0, x) for x in parts]
 
 
-def index_html(build) -> str:
-    build = Path(build)
-    from . import data
-    nb_dir = data.root().parent / "notebooks"
-    e = html.escape
-    li = []
-    for c in chapters(nb_dir):
-        li.append(f'<li><a href="{e(c["stem"])}.html">{e(c["title"])}</a> <small>({e(c["stem"])}.ipynb)</small></li>')
-    figs = sorted((build / "figures").glob("*.png"), key=lambda p: _key(p.stem))
-    tabs = sorted((build / "tables").glob("*.csv"), key=lambda p: _key(p.stem))
-    kit_li = ""
-    for c in chapters(nb_dir / "exercises"):
-        what = "explorer" if "explorer" in c["stem"] else "exercise"
-        kit_li += f'<li><a href="exercises/{e(c["stem"])}.html">{e(c["title"])}</a> <small>({what}; student version)</small></li>'
-    fig_li = "".join(f'<li><a href="../figures/{e(p.name)}">{e(p.stem)}</a>'
-                     + (f' (<a href="../figures/{e(p.stem)}.svg">svg</a>)' if p.with_suffix(".svg").is_file() else "")
-                     + "</li>" for p in figs)
-    tab_li = "".join(f'<li><a href="../tables/{e(p.name)}">{e(p.stem)}</a></li>' for p in tabs)
-    return f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>Powered RGO thesis workbook</title>
-<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}} table{{border-collapse:collapse}}
-td,th{{border:1px solid #ccc;padding:2px 6px;font-size:90%}}</style></head><body>
-<h1>Powered RGO thesis workbook</h1>
-<p>A chapter-by-chapter reproduction of <em>Design and implementation of a control system for a powered reciprocating
-gait orthosis</em> (PhD thesis, University of Salford, 1997).</p>
-<h2>Chapters</h2><ol>{''.join(li)}</ol>
-<h2>Claims ledger and reviewer's report</h2><p><a href="ledger.html">ledger (table)</a> · <a href="../ledger.csv">ledger.csv</a> ·
-<a href="../ledger.md">ledger.md</a> · <a href="reproducing.html">the reviewer's report</a> (<a href="../REPRODUCING.md">REPRODUCING.md</a>)</p>
-<h2>Course kit</h2><ul>{kit_li}</ul>
-<h2>API reference</h2><p><a href="api.html">the rgo package, from its docstrings</a></p>
-<h2>Figures</h2><ul>{fig_li}</ul>
-<h2>Tables</h2><ul>{tab_li}</ul>
-</body></html>
-"""
+def figures(build) -> list[dict]:
+    """The figures of a build, in thesis order, with what :func:`rgo.figures.save_figure` recorded of each.
+
+    Parameters
+    ----------
+    build : path-like
+
+    Returns
+    -------
+    list of dict
+        ``number``, ``notebook``, ``title``, ``kind``, ``in_thesis``, ``png`` (the file) and ``anchor``.
+    """
+    from . import figures as _fig
+    out = []
+    for png in sorted((Path(build) / "figures").glob("fig_*.png"), key=lambda p: _key(p.stem)):
+        meta = png.with_suffix(".json")
+        if not meta.is_file():
+            raise FileNotFoundError(f"{png} has no {meta.name}: run make figures (rgo.figures.save_figure writes it)")
+        info = json.loads(meta.read_text(encoding="utf-8"))
+        info.update(png=png, anchor=_fig.anchor(info["number"]))
+        out.append(info)
+    return out
 
 
-def write(build) -> Path:
-    """Write ``<build>/html/index.html`` and ``<build>/html/ledger.html``."""
+def caption(info: dict) -> str:
+    """The gallery's caption of a figure, in the workbook's words: what is drawn and what it reproduces.
+
+    Parameters
+    ----------
+    info : dict
+        One entry of :func:`figures`.
+
+    Returns
+    -------
+    str
+        Markdown.
+
+    Examples
+    --------
+    >>> caption({"number": "4.26", "title": "Fig 4.26: leg released, model against recording", "kind": "SYNTHETIC",
+    ...          "in_thesis": True, "notebook": "04c_leg_pendulum"})
+    '**Figure 4.26** · SYNTHETIC data. Leg released, model against recording. Redraws the thesis’s Figure 4.26 (Chapter 4).'
+    """
+    number = info["number"]
+    title = re.sub(r"^\s*Fig(ure)?\.?\s*[\dx.]+[a-z]?\s*(\([^)]*\))?\s*[:.,-]?\s*", "", info["title"] or "").strip()
+    title = title[:1].upper() + title[1:] if title else "(untitled)"
+    kind = {"SYNTHETIC": " · SYNTHETIC data", "SIMULATION": " · SIMULATION"}.get(info["kind"], "")
+    ch = number.split(".")[0]
+    what = (f"Redraws the thesis’s Figure {number} (Chapter {ch})." if info["in_thesis"]
+            else f"Not in the thesis: the workbook’s own figure for Chapter {ch}.")
+    return f"**Figure {number}**{kind}. {title.rstrip('.')}. {what}"
+
+
+def claim_pages(build) -> dict:
+    """Where each claim is recorded: claim id -> ``chapters/<notebook>.html#claim-<id>``, from the ledger parts."""
+    import csv
+
+    from . import ledger as _ledger
+    out = {}
+    for part in sorted((Path(build) / "ledger.d").glob("*.csv")):
+        with part.open(encoding="utf-8", newline="") as fh:
+            for row in csv.DictReader(fh):
+                out[row["id"]] = f"chapters/{part.stem}.html#{_ledger.claim_anchor(row['id'])}"
+    return out
+
+
+def _gallery(build, figs) -> str:
+    lines = ["# Figure gallery", "",
+             f"Every figure `make figures` draws ({len(figs)} of them), under its thesis number, in the order of the "
+             "thesis. A thumbnail opens its chapter at the cell that draws it. Figures marked **SYNTHETIC** draw the "
+             "synthetic recordings of `data/synthetic/` (the thesis's own recordings are lost); **SIMULATION** marks "
+             "a simulation. A number with an `x` is a figure the thesis does not have.", ""]
+    chapter = None
+    for f in figs:
+        ch = f["number"].split(".")[0]
+        if ch != chapter:
+            chapter = ch
+            lines += [f"## Chapter {ch}", ""]
+        rel = f"figures/{f['png'].name}"
+        lines += [f":::{{figure}} {rel}", f":target: chapters/{f['notebook']}.html#{f['anchor']}",
+                  ":figclass: rgo-thumb", f":alt: Figure {f['number']}", "", caption(f), ":::", ""]
+    return "\n".join(lines)
+
+
+def _ledger_page(build, pages) -> str:
+    import html
+
     import pandas as pd
-    build = Path(build)
-    out = build / "html"
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "index.html").write_text(index_html(build), encoding="utf-8")
-    ledger = build / "ledger.csv"
-    if ledger.is_file():
-        df = pd.read_csv(ledger, dtype=str, keep_default_na=False)
-        (out / "ledger.html").write_text(
-            "<!DOCTYPE html><html><head><meta charset='utf-8'><title>Claims ledger</title></head><body>"
-            "<h1>Claims ledger</h1>" + df.to_html(index=False, escape=True) + "</body></html>", encoding="utf-8")
-    (out / "api.html").write_text(api_html(), encoding="utf-8")
-    report = build / "REPRODUCING.md"
-    if report.is_file():
-        (out / "reproducing.html").write_text(
-            "<!DOCTYPE html><html><head><meta charset='utf-8'><title>REPRODUCING</title></head><body><pre style='white-space:pre-wrap'>"
-            + html.escape(report.read_text(encoding="utf-8")) + "</pre></body></html>", encoding="utf-8")
-    return out / "index.html"
-
-
-def api_html() -> str:
-    """An API reference of rgo's public modules and functions, from their docstrings."""
-    import importlib
-    import inspect
     e = html.escape
-    mods = ["data", "ledger", "figures", "notebook", "mechanics", "motor", "driver", "pendulum", "ident", "design",
-            "robust", "sim", "sampling", "synthetic", "grade", "explore", "kit", "report", "bench", "book"]
-    parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'><title>rgo API</title>"
-             "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto} pre{background:#f6f6f6;padding:6px}</style>"
-             "</head><body><h1>rgo API reference</h1><ul>"]
-    parts += [f"<li><a href='#{m}'>rgo.{m}</a></li>" for m in mods]
-    parts.append("</ul>")
-    for m in mods:
-        mod = importlib.import_module(f"rgo.{m}")
-        parts.append(f"<h2 id='{m}'>rgo.{m}</h2><pre>{e(inspect.getdoc(mod) or '')}</pre>")
-        for name, obj in inspect.getmembers(mod):
-            if name.startswith("_") or getattr(obj, "__module__", None) != mod.__name__:
-                continue
-            if inspect.isfunction(obj) or inspect.isclass(obj):
-                try:
-                    sig = str(inspect.signature(obj))
-                except (TypeError, ValueError):
-                    sig = ""
-                parts.append(f"<h3>{e(name)}{e(sig)}</h3><pre>{e(inspect.getdoc(obj) or '')}</pre>")
-    parts.append("</body></html>")
-    return "\n".join(parts)
+    df = pd.read_csv(Path(build) / "ledger.csv", dtype=str, keep_default_na=False)
+    counts = df.status.value_counts()
+
+    def num(text, digits):
+        return "" if text == "" else f"{float(text):.{digits}g}"
+
+    table = pd.DataFrame({
+        "claim": [f'<a href="{e(pages[i])}">{e(i)}</a>' if i in pages else e(i) for i in df.id],
+        "chapter": df.chapter.map(e), "source": df.source.map(e), "quantity": df.quantity.map(e),
+        "unit": df.unit.map(e), "thesis": df.thesis_value.map(e),
+        "reproduced": df.reproduced_value.map(lambda t: num(t, 6)),
+        "error [%]": df.rel_error.map(lambda t: "" if t == "" else f"{100 * float(t):.3g}"),
+        "status": df.status.map(e), "note": df.note.map(e)})
+    body = table.to_html(index=False, escape=False, table_id="ledger", classes="rgo-ledger", border=0)
+    summary = ", ".join(f"{counts.get(s, 0)} {s}" for s in ("reproduced", "discrepancy", "unverifiable"))
+    return "\n".join([
+        "# Claims ledger", "",
+        f"Every number of the thesis the workbook recomputes: **{len(df)} claims: {summary}**. The thesis value is "
+        "as printed (OCR digits kept), the reproduced value to six significant digits, the error relative to the "
+        "thesis value. Each claim's source is the thesis's chapter, section, table, equation or figure (the OCR "
+        "line after it is a secondary key); its id opens the cell of the chapter that records it. Filter by chapter "
+        "and status, search, or click a column's header to sort by it. The same ledger as "
+        "{download}`CSV <_extra/ledger.csv>` and {download}`Markdown <_extra/ledger.md>`.", "",
+        "```{raw} html", body, "```", ""])
+
+
+def _api_page() -> str:
+    lines = ["# API reference: the `rgo` package", "",
+             "The helper package the notebooks share, from its numpydoc docstrings (whose examples run as doctests "
+             "in `make test`).", ""]
+    for m in API_MODULES:
+        # autodoc writes reStructuredText, so its directive goes through eval-rst (MyST would read it as Markdown)
+        lines += [f"## `rgo.{m}`", "", "```{eval-rst}", f".. automodule:: rgo.{m}", "   :members:", "```", ""]
+    return "\n".join(lines)
+
+
+def _index(chs, kit, figs, n_claims) -> str:
+    def toc(caption, entries):
+        return ["```{toctree}", f":caption: {caption}", ":maxdepth: 1", ""] + entries + ["```", ""]
+    exercises = [f"exercises/{c['stem']}" for c in kit if "explorer" not in c["stem"]]
+    explorer = [f"exercises/{c['stem']}" for c in kit if "explorer" in c["stem"]]
+    return "\n".join(
+        ["# Powered RGO thesis workbook", "",
+         "A chapter-by-chapter reproduction of the thesis", "", f"> {REFERENCE}.", "",
+         "Its arithmetic, models, tables and figures are recomputed from the numbers it prints; every printed number "
+         f"the workbook recomputes is a claim of the [ledger](ledger.md) ({n_claims} claims) with the thesis's "
+         "chapter, section, table, equation or figure it comes from. The thesis's recordings are lost: where a "
+         "chapter needs measured signals it uses synthetic ones generated from the thesis's own models, labelled "
+         "SYNTHETIC wherever they appear.", "",
+         f"The chapters are the notebooks `make figures` executed, with their {len(figs)} figures drawn where they "
+         "are made; the [gallery](gallery.md) shows them all. The [reviewer's report](reproducing.md) sums up what "
+         "reproduces and what does not, and why.", ""]
+        + toc("Chapters", [f"chapters/{c['stem']}" for c in chs])
+        + toc("Course kit", exercises)
+        + toc("Explorer", explorer)
+        + toc("Results", ["reproducing", "ledger", "gallery"])
+        + toc("Reference", ["api"]))
+
+
+def source_tree(build) -> Path:
+    """Write the book's Sphinx source into ``<build>/book/`` from the build folder; returns that folder.
+
+    Parameters
+    ----------
+    build : path-like
+        The build folder of ``make figures`` (with ``notebooks/``, ``figures/``, ``ledger.csv``,
+        ``REPRODUCING.md``) and ``make exercises`` (``exercises/``).
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    from . import data
+    build = Path(build)
+    src = build / "book"
+    if src.exists():
+        shutil.rmtree(src)
+    for sub in ("chapters", "exercises", "figures", "_static", "_extra"):
+        (src / sub).mkdir(parents=True)
+    repo = data.root().parent
+    chs = chapters(repo / "notebooks")
+    kit = chapters(repo / "notebooks" / "exercises")
+    for c in chs:
+        nb = build / "notebooks" / f"{c['stem']}.ipynb"
+        if not nb.is_file():
+            raise FileNotFoundError(f"{nb} is missing: run make figures first")
+        shutil.copy2(nb, src / "chapters" / nb.name)
+    for c in kit:
+        nb = build / "exercises" / f"{c['stem']}.ipynb"
+        if not nb.is_file():
+            raise FileNotFoundError(f"{nb} is missing: run make exercises first")
+        shutil.copy2(nb, src / "exercises" / nb.name)
+    figs = figures(build)
+    for f in figs:
+        shutil.copy2(f["png"], src / "figures" / f["png"].name)
+    static = Path(__file__).with_name("_static")
+    for f in ("ledger.js", "rgo.css", "favicon.png"):
+        shutil.copy2(static / f, src / "_static" / f)
+    pages = claim_pages(build)
+    (src / "_static" / "claims.js").write_text(
+        "// claim id -> the cell that records it (rgo.book)\nwindow.RGO_CLAIMS = "
+        + json.dumps(pages, indent=0, sort_keys=True) + ";\n", encoding="utf-8")
+    for f in ("ledger.csv", "ledger.md"):
+        shutil.copy2(build / f, src / "_extra" / f)
+    report = (build / "REPRODUCING.md").read_text(encoding="utf-8")
+    (src / "reproducing.md").write_text(report, encoding="utf-8")
+    (src / "ledger.md").write_text(_ledger_page(build, pages), encoding="utf-8")
+    (src / "gallery.md").write_text(_gallery(build, figs), encoding="utf-8")
+    (src / "api.md").write_text(_api_page(), encoding="utf-8")
+    n_claims = len(pages)
+    (src / "index.md").write_text(_index(chs, kit, figs, n_claims), encoding="utf-8")
+    (src / "conf.py").write_text(_CONF, encoding="utf-8")
+    return src
+
+
+def write(build, *, jobs: int = 1) -> Path:
+    """Write the book's source (:func:`source_tree`) and build it with Sphinx into ``<build>/html/``.
+
+    Parameters
+    ----------
+    build : path-like
+    jobs : int
+        Sphinx's parallel jobs.
+
+    Returns
+    -------
+    pathlib.Path
+        ``<build>/html/index.html``.
+
+    Raises
+    ------
+    RuntimeError
+        Sphinx failed.
+    """
+    from sphinx.cmd.build import build_main
+    build = Path(build)
+    src = source_tree(build)
+    out = build / "html"
+    if out.exists():
+        shutil.rmtree(out)
+    status = build_main(["-b", "html", "-q", "-W", "--keep-going", "-j", str(jobs), "-d", str(build / "book-doctrees"), str(src), str(out)])
+    if status:
+        raise RuntimeError(f"sphinx-build failed with status {status}")
+    return out / "index.html"
 
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m rgo.book", description=__doc__.splitlines()[0])
     p.add_argument("build", nargs="?", default="build")
+    p.add_argument("-j", "--jobs", type=int, default=1)
     a = p.parse_args(argv)
-    print(f"-> {write(a.build)}")
+    print(f"-> {write(a.build, jobs=a.jobs)}")
     return 0
 
 

@@ -77,6 +77,8 @@ def path(*parts: str) -> Path:
 USED: list = []
 #: Every file a notebook wrote (figures, tables, controllers, its ledger part), recorded by :func:`wrote`.
 WRITTEN: list = []
+#: The notebook running (set by :func:`rgo.notebook.start`), for outputs that say where they were drawn.
+RUN: dict = {"notebook": None}
 
 
 def wrote(*paths) -> None:

@@ -414,7 +414,7 @@ def settling_time(t, y, band=0.02, final=1.0) -> float:
 
 
 def bandwidth_Hz(G, Ts=0.04, f_Hz=None) -> float:
-    """The -3 dB frequency of a discrete transfer function: the first frequency where |G| < 1/sqrt(2).
+    """The -3 dB frequency of a discrete transfer function: the first frequency where ``|G| < 1/sqrt(2)``.
 
     Parameters
     ----------
@@ -428,7 +428,7 @@ def bandwidth_Hz(G, Ts=0.04, f_Hz=None) -> float:
     Returns
     -------
     float
-        The frequency in Hz, or ``inf`` if |G| stays above 1/sqrt(2) up to the last frequency.
+        The frequency in Hz, or ``inf`` if ``|G|`` stays above 1/sqrt(2) up to the last frequency.
 
     Examples
     --------
@@ -454,9 +454,9 @@ def loop_gain(A, B, F, G, Ts=0.04) -> control.TransferFunction:
 
 
 def mismatch_condition(A_hat, B_hat, A, B, G, T, n=2048):
-    """Both sides of eq 6.23 on the unit circle: |G| and |T/Â| / |B/A - B̂/Â|.
+    """Both sides of eq 6.23 on the unit circle: ``|G|`` and ``|T/Â| / |B/A - B̂/Â|``.
 
-    The closed loop with the true plant B/A is stable if |G| < the right-hand side
+    The closed loop with the true plant B/A is stable if ``|G|`` < the right-hand side
     at every frequency (with the theorem's other conditions: Ŝ stable, the same
     number of unstable open-loop poles).
 

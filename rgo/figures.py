@@ -8,6 +8,7 @@ takes the chapter and an ``x`` label (``"3.x1"``).
 
 from __future__ import annotations
 
+import json
 import os
 import re
 from pathlib import Path
@@ -87,12 +88,83 @@ def save_figure(fig, number: str, output_dir) -> list[Path]:
     out = Path(output_dir) / "figures"
     out.mkdir(parents=True, exist_ok=True)
     paths = [out / f"{stem}.png"]
-    paths[0].write_bytes(png_bytes(fig))
+    png = png_bytes(fig)
+    paths[0].write_bytes(png)
     if "svg" in formats():
         paths.append(out / f"{stem}.svg")
         fig.savefig(paths[1], format="svg", metadata=_METADATA["svg"], bbox_inches="tight")
+    info = describe_figure(fig, number)
+    paths.append(out / f"{stem}.json")
+    paths[-1].write_text(json.dumps(info, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
     _data.wrote(*paths)
+    _show(fig, png, info)
     return paths
+
+
+def anchor(number: str) -> str:
+    """The HTML id of a figure where its notebook draws it (``"4.26"`` -> ``"fig-4-26"``).
+
+    Examples
+    --------
+    >>> anchor("4.27b")
+    'fig-4-27b'
+    """
+    return _stem("fig", number).replace("_", "-")
+
+
+def describe_figure(fig, number: str) -> dict:
+    """What the gallery says of a figure: its number, the notebook that drew it, its title and its kind.
+
+    The kind is ``"SYNTHETIC"`` when the figure's own text says it draws synthetic data, ``"SIMULATION"`` when it
+    says it draws a simulation, and ``""`` otherwise; a figure number with an ``x`` is not in the thesis.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    number : str
+
+    Returns
+    -------
+    dict
+        ``number``, ``notebook``, ``title``, ``kind``, ``in_thesis``.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> fig, ax = plt.subplots(); _ = ax.plot([0, 1], label="recording (SYNTHETIC)"); _ = ax.legend()
+    >>> _ = ax.set_title("Fig 4.26: leg released")
+    >>> d = describe_figure(fig, "4.26"); d["title"], d["kind"], d["in_thesis"]
+    ('Fig 4.26: leg released', 'SYNTHETIC', True)
+    """
+    from matplotlib.text import Text
+    texts = [t.get_text() for t in fig.findobj(Text) if t.get_text().strip()]
+    titles = [fig._suptitle.get_text()] if getattr(fig, "_suptitle", None) is not None else []
+    titles += [ax.get_title() for ax in fig.axes if ax.get_title()]
+    joined = " ".join(texts)
+    kind = "SYNTHETIC" if "SYNTHETIC" in joined else ("SIMULATION" if "simulat" in joined.lower() else "")
+    return {"number": number, "notebook": _data.RUN["notebook"], "title": " · ".join(titles), "kind": kind,
+            "in_thesis": "x" not in number.split(".")[1]}
+
+
+def _show(fig, png: bytes, info: dict) -> None:
+    """In a notebook, show the figure exactly as saved, under its number, and close it (no second rendering)."""
+    try:
+        from IPython import get_ipython
+    except ImportError:   # pragma: no cover - IPython comes with the kernel
+        return
+    shell = get_ipython()
+    if shell is None or not hasattr(shell, "kernel"):
+        return
+    import html
+
+    import matplotlib.pyplot as plt
+    from IPython.display import HTML, Image, display
+    number = info["number"]
+    tag = f" · {info['kind']}" if info["kind"] else ""
+    display(HTML(f'<p id="{anchor(number)}" class="rgo-figure"><b>Figure {html.escape(number)}</b>'
+                 f'{"" if info["in_thesis"] else " (not in the thesis)"}{tag} · saved as {_stem("fig", number)}.png</p>'))
+    display(Image(data=png, format="png"))
+    plt.close(fig)
 
 
 def png_bytes(fig) -> bytes:

@@ -141,6 +141,8 @@ class Ledger:
     output_dir: str = "build"
     claims: list = field(default_factory=list)
     variant: dict | None = None
+    _shown: int = field(default=0, init=False, repr=False, compare=False)
+    _hooked: bool = field(default=False, init=False, repr=False, compare=False)
 
     @property
     def enforcing(self) -> bool:
@@ -253,6 +255,7 @@ class Ledger:
             c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, None, None, "",
                       "unverifiable", note)
             self.claims.append(c)
+            self._recorded()
             return c
         value = _finite_number(reproduced, "the reproduced value", claim_id)
         err = abs(value - thesis_value)
@@ -283,7 +286,28 @@ class Ledger:
         c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, value, rel, tol_text,
                   status, note)
         self.claims.append(c)
+        self._recorded()
         return c
+
+    def _recorded(self) -> None:
+        """In a notebook, have the claims of each cell listed under it when the cell ends (see :func:`claims_html`)."""
+        if self._hooked:
+            return
+        try:
+            from IPython import get_ipython
+        except ImportError:   # pragma: no cover - IPython comes with the kernel
+            return
+        shell = get_ipython()
+        if shell is None or not hasattr(shell, "kernel"):
+            return
+        shell.events.register("post_run_cell", self._show_new)
+        self._hooked = True
+
+    def _show_new(self, *_):
+        new, self._shown = self.claims[self._shown:], len(self.claims)
+        if new:
+            from IPython.display import HTML, display
+            display(HTML(claims_html(new)))
 
     def table(self):
         """Return the claims so far as a pandas DataFrame (for display in the notebook)."""
@@ -312,6 +336,55 @@ class Ledger:
         tmp.replace(target)
         _data.wrote(target)
         return target
+
+
+def claim_anchor(claim_id: str) -> str:
+    """The HTML id under which a notebook lists a claim (``"claim-" + id``).
+
+    Examples
+    --------
+    >>> claim_anchor("6.2-g0")
+    'claim-6.2-g0'
+    """
+    return f"claim-{claim_id}"
+
+
+def claims_html(claims) -> str:
+    """The claims a cell recorded, as the line under it: counts by status, then each claim (id, status, values).
+
+    Every claim gets its anchor (:func:`claim_anchor`) on the summary line, which stays visible with the list
+    folded, so the ledger's links land on the cell that recorded the claim.
+
+    Parameters
+    ----------
+    claims : list of Claim
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> L = Ledger("demo", chapter=3, output_dir="unused")
+    >>> html = claims_html([L.claim("3.13-mechanical-ratio", reproduced=4450 / 16)])
+    >>> 'id="claim-3.13-mechanical-ratio"' in html, "1 claim recorded: 1 reproduced" in html
+    (True, True)
+    """
+    import html as _html
+    e = _html.escape
+    counts = Counter(c.status for c in claims)
+    what = ", ".join(f"{counts[s]} {s}" for s in STATUSES if counts[s])
+    spans = "".join(f'<span id="{e(claim_anchor(c.id))}"></span>' for c in claims)
+    rows = []
+    for c in claims:
+        rep = "" if c.reproduced_value is None else f"{c.reproduced_value:.6g}"
+        err = "" if c.rel_error is None else f"{100 * c.rel_error:.3g} %"
+        rows.append(f'<tr class="rgo-{e(c.status)}"><td><code>{e(c.id)}</code></td><td>{e(c.status)}</td>'
+                    f"<td>{c.thesis_value:.10g}</td><td>{rep}</td><td>{err}</td><td>{e(c.source)}</td></tr>")
+    n = len(claims)
+    return (f'<details class="rgo-claims"><summary>{spans}{n} claim{"s" if n != 1 else ""} recorded: {what}'
+            "</summary><table><tr><th>claim</th><th>status</th><th>thesis</th><th>reproduced</th><th>error</th>"
+            f"<th>source</th></tr>{''.join(rows)}</table></details>")
 
 
 def read(file) -> list[dict]:

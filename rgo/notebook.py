@@ -36,6 +36,8 @@ import numbers
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from . import data as _data
+
 
 class ParameterError(ValueError):
     """A notebook parameter is unknown or has a value the notebook cannot run with."""
@@ -717,6 +719,7 @@ def start(name: str, namespace: dict, *, shell=None) -> Run:
     if changed and Path(out).resolve() == Path(spec["output_dir"].default).resolve():
         out = str(Path(out) / "variants" / name.split("/")[-1])
     run = Run(name, values, changed, out)
+    _data.RUN["notebook"] = name
     if changed:
         Path(out).mkdir(parents=True, exist_ok=True)
         _write_run(run)

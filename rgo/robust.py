@@ -163,7 +163,7 @@ def margin_summary(Ai, B, controllers) -> pd.DataFrame:
 
 
 def noise_responses(Ai, B, F, G, f_Hz, Ts=TS) -> dict:
-    """|e -> u| = |G / T| and |e -> y| = |F (1 - z^-1) / T| with T = Â F + B G, on a frequency grid (Hz).
+    """``|e -> u| = |G / T|`` and ``|e -> y| = |F (1 - z^-1) / T|`` with T = Â F + B G, on a frequency grid (Hz).
 
     Here e is the ARX equation error of A y = B u + e and the controller is
     F (1 - z^-1) u = H r - G y, so Â F = A (1 - z^-1) F.
@@ -176,7 +176,7 @@ def noise_responses(Ai, B, F, G, f_Hz, Ts=TS) -> dict:
 
 
 def max_root_magnitude(A, B, F, G) -> float:
-    """Largest |root| of (A (1 - z^-1)) F + B G: the loop with the true plant B/A under a designed controller.
+    """Largest ``|root|`` of (A (1 - z^-1)) F + B G: the loop with the true plant B/A under a designed controller.
 
     Examples
     --------
@@ -246,7 +246,7 @@ def schur_cohn_stable(c) -> np.ndarray:
 
     Each row holds c_0 + c_1 z^-1 + ... + c_k z^-k (the workbook's convention), i.e. the polynomial
     c_0 z^k + ... + c_k in z.  The test needs no roots: with the reflection coefficient r = c_k / c_0, the
-    polynomial is Schur stable iff |r| < 1 and the degree-(k-1) polynomial (c_0 p(z) - c_k p*(z)) / z (p* the
+    polynomial is Schur stable iff ``|r| < 1`` and the degree-(k-1) polynomial (c_0 p(z) - c_k p*(z)) / z (p* the
     reversed polynomial) is Schur stable.  All rows are reduced together, one degree per step.
 
     Parameters

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import hashlib
 import json
 import os
 import re
@@ -84,6 +85,45 @@ def describe(name, seconds, outputs, claims) -> str:
     return f"{name:<22} {seconds:5.1f} s   " + ", ".join(parts)
 
 
+def reproducible(nb):
+    """Drop what makes an executed notebook differ from run to run: papermill's and the kernel's timestamps.
+
+    Kept: the outputs, execution counts, the parameters papermill injected and their defaults; the cells' ids
+    are made from their place and source.
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        An executed notebook, changed in place.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        The same notebook.
+
+    Examples
+    --------
+    >>> import nbformat
+    >>> nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1")])
+    >>> nb.cells[0].metadata["execution"] = {"iopub.status.busy": "2026-12-13T05:08:43Z"}
+    >>> nb.metadata["papermill"] = {"duration": 2.5, "parameters": {"output_dir": "../build"}}
+    >>> nb = reproducible(nb)
+    >>> dict(nb.cells[0].metadata), dict(nb.metadata["papermill"])
+    ({}, {'parameters': {'output_dir': '../build'}})
+    """
+    for i, cell in enumerate(nb.cells):
+        cell.metadata.pop("execution", None)
+        cell.metadata.pop("papermill", None)
+        # nbformat gives a notebook read without cell ids random ones: here they follow from the cell
+        cell.id = hashlib.sha1(f"{i}\n{cell.cell_type}\n{cell.source}".encode()).hexdigest()[:12]
+    pm_meta = nb.metadata.get("papermill")
+    if pm_meta is not None:
+        for key in list(pm_meta):
+            if key not in ("parameters", "default_parameters", "version"):
+                del pm_meta[key]
+    return nb
+
+
 def run(notebook, target, build, *, timeout=900) -> int:
     """Execute one notebook for ``make``; returns the exit status (0 on success).
 
@@ -149,7 +189,7 @@ def run(notebook, target, build, *, timeout=900) -> int:
         return 1
     out = nbformat.read(tmp, as_version=4)
     out.cells = [c for c in out.cells if MANIFEST_TAG not in c.get("metadata", {}).get("tags", [])]
-    nbformat.write(out, tmp)
+    nbformat.write(reproducible(out), tmp)
     tmp.replace(target)
     rec = json.loads((build / "deps" / f"{name}.json").read_text(encoding="utf-8"))
     claims = _claims(part)

@@ -124,7 +124,7 @@ class FrictionLeg:
     The drive voltage u is limited to +-``u_max``; while the leg moves, Coulomb
     friction takes ``coulomb_V`` off the drive; once it is at rest (its output
     changed by less than ``rest_V`` in a sample), stiction holds it where it is
-    until |u| exceeds ``stiction_V``.  The pot reading gets white noise of
+    until ``|u|`` exceeds ``stiction_V``.  The pot reading gets white noise of
     ``noise_V``.  Voltages are in the plant's input units (the drive command).
     """
 

@@ -24,7 +24,7 @@ def test_figures_are_byte_identical_on_rerun(tmp_path, monkeypatch, svg):
     monkeypatch.setenv("RGO_SVG", svg)
     a = figures.save_figure(_figure(), "4.27b", tmp_path / "a")
     b = figures.save_figure(_figure(), "4.27b", tmp_path / "b")
-    assert [p.name for p in a] == ["fig_4_27b.png", "fig_4_27b.svg"][: 1 + (svg == "1")]
+    assert [p.name for p in a] == ["fig_4_27b.png"] + ["fig_4_27b.svg"] * (svg == "1") + ["fig_4_27b.json"]
     for pa, pb in zip(a, b):
         assert pa.read_bytes() == pb.read_bytes(), pa.name
     plt.close("all")
@@ -48,3 +48,15 @@ def test_table_written_with_units(tmp_path):
 def test_table_column_without_unit_refused(tmp_path):
     with pytest.raises(ValueError, match="column 'torque' has no unit"):
         figures.save_table(pd.DataFrame({"radius [mm]": [1], "torque": [2]}), "3.2", tmp_path)
+
+
+def test_save_figure_records_what_the_gallery_says(tmp_path):
+    import json
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1], label="closed loop (simulation)")
+    ax.set_title("Fig 6.x9: a simulated step")
+    paths = figures.save_figure(fig, "6.x9", tmp_path)
+    info = json.loads(paths[-1].read_text())
+    assert info["number"] == "6.x9" and info["kind"] == "SIMULATION" and info["in_thesis"] is False
+    assert info["title"] == "Fig 6.x9: a simulated step"
+    plt.close("all")

@@ -67,11 +67,20 @@ def test_grader_refuses_an_ungradable_answer():
         grade.mismatch_verdicts([True, False])
 
 
-def test_book_index_links_everything(tmp_path):
-    (tmp_path / "figures").mkdir()
-    html = book.index_html(tmp_path)
-    for link in ("03_mechanics.html", "exercises/05_arx_structure.html", "exercises/06d_explorer.html", "reproducing.html",
-                 "api.html", "ledger.html"):
-        assert link in html, link
-    api = book.api_html()
-    assert "rgo.design" in api and "diophantine" in api and "Sylvester" in api
+def test_book_index_lists_everything_in_order():
+    from conftest import NOTEBOOK_DIR
+    chs, kit = book.chapters(NOTEBOOK_DIR), book.chapters(NOTEBOOK_DIR / "exercises")
+    index = book._index(chs, kit, [], 0)
+    entries = [ln for ln in index.splitlines() if ln.startswith(("chapters/", "exercises/")) or ln in
+               ("reproducing", "ledger", "gallery", "api")]
+    assert entries == ([f"chapters/{c['stem']}" for c in chs]
+                       + [f"exercises/{c['stem']}" for c in kit if "explorer" not in c["stem"]]
+                       + ["exercises/06d_explorer", "reproducing", "ledger", "gallery", "api"])
+    assert "University of Salford" in index and "1997" in index
+
+
+def test_book_api_page_documents_every_module():
+    from conftest import ROOT
+    modules = {p.stem for p in (ROOT / "rgo").glob("*.py") if not p.stem.startswith("_")}
+    assert modules == set(book.API_MODULES)
+    assert "automodule:: rgo.design" in book._api_page()

@@ -195,3 +195,32 @@ def test_readme_chapter_map_lists_every_notebook():
 
 def test_ci_runs_what_the_readme_says():
     assert "make test" in (ROOT / ".ci" / "run").read_text()
+
+
+def test_every_figure_is_shown_in_its_notebook_exactly_as_saved(executed):
+    """Each figure appears in the executed notebook at the cell that draws it, under its number, as the PNG file."""
+    import base64
+    out, results = executed
+    shown = {}
+    for p in sorted((out / "notebooks").glob("*.ipynb")):
+        nb = nbformat.read(p, as_version=4)
+        for c in nb.cells:
+            outs = [o for o in c.get("outputs", []) if o.output_type == "display_data"]
+            for label, image in zip(outs, outs[1:]):
+                m = re.search(r'id="fig-([0-9a-z-]+)"', label.data.get("text/html", ""))
+                if m and "image/png" in image.data:
+                    shown[f"fig_{m.group(1).replace('-', '_')}"] = (p.stem, base64.b64decode(image.data["image/png"]))
+    saved = sorted((out / "figures").glob("fig_*.png"))
+    assert len(saved) >= 90
+    for png in saved:
+        meta = json.loads(png.with_suffix(".json").read_text(encoding="utf-8"))
+        assert png.stem in shown, f"{png.name} is not shown in {meta['notebook']}"
+        where, data = shown[png.stem]
+        assert where == meta["notebook"] and data == png.read_bytes(), f"{png.name} differs from what {where} shows"
+
+
+def test_executed_notebooks_carry_no_timestamps(executed):
+    out, results = executed
+    for p in sorted((out / "notebooks").glob("*.ipynb")):
+        text = p.read_text(encoding="utf-8")
+        assert '"start_time"' not in text and "iopub.status.busy" not in text, f"{p.name} holds run timestamps"

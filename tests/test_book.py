@@ -1,0 +1,218 @@
+"""The HTML book as readers and reviewers use it: `make html`'s output, served over HTTP and driven by Playwright.
+
+``make test`` builds the book (``make html``, which reuses the executed notebooks of ``make figures``) and points
+``RGO_BUILD`` at the build folder.  Checked here: every link and image of the book resolves (file and anchor);
+every figure is drawn in its chapter page under its anchor; in Chromium, the index loads without a console error,
+a search for "Youla" finds Chapter 6, filtering the ledger to ``discrepancy`` shows as many rows as the ledger has
+discrepancies, a claim's link lands on the cell that records it and a gallery thumbnail opens its chapter at the
+figure.  Without a built book or without Chromium the tests are skipped and say why (``RGO_REQUIRE_BROWSER=1``,
+set by ``.ci/run``, makes a missing book or browser a failure).
+"""
+import csv
+import functools
+import html.parser
+import http.server
+import json
+import os
+import shutil
+import threading
+from pathlib import Path
+from urllib.parse import unquote, urljoin, urlparse
+
+import pytest
+
+from test_browser import CHROMIUM, CHROMIUM_ARGS, REQUIRED
+
+BUILD = Path(os.environ["RGO_BUILD"]) if os.environ.get("RGO_BUILD") else None
+BOOK = BUILD / "html" if BUILD else None
+if REQUIRED and not (BOOK and (BOOK / "index.html").is_file()):
+    raise RuntimeError("RGO_REQUIRE_BROWSER=1 but there is no built book: run make test (it runs make html)")
+pytestmark = [pytest.mark.skipif(not (BOOK and (BOOK / "index.html").is_file()),
+                                 reason="book tests skipped: no $RGO_BUILD/html (make test builds it with make html)"),
+              pytest.mark.xdist_group("book")]
+needs_browser = pytest.mark.skipif(CHROMIUM is None, reason="browser test skipped: Chromium is not installed "
+                                   "(apt-get install chromium); .ci/run installs it in CI")
+
+
+class _Links(html.parser.HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.refs, self.ids = [], set()
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if a.get("id"):
+            self.ids.add(a["id"])
+        if tag == "a" and a.get("name"):
+            self.ids.add(a["name"])
+        for key in ("href", "src"):
+            if a.get(key) and not (tag == "link" and a.get("rel") in ("preconnect", "dns-prefetch")):
+                self.refs.append((tag, a[key]))
+
+
+@functools.lru_cache(maxsize=None)
+def _parse(page: Path) -> _Links:
+    p = _Links()
+    p.feed(page.read_text(encoding="utf-8"))
+    return p
+
+
+def _pages():
+    # the pages of the book (the theme also ships Jinja macro files named .html under _static/: not pages)
+    return sorted(p for p in BOOK.rglob("*.html") if "_static" not in p.relative_to(BOOK).parts)
+
+
+def test_every_link_and_image_of_the_book_resolves():
+    broken, checked = [], 0
+    for page in _pages():
+        for tag, ref in _parse(page).refs:
+            url = urlparse(ref)
+            if url.scheme in ("http", "https", "mailto", "javascript", "data") or ref.startswith("#") and not url.fragment:
+                continue
+            target = (page.parent / unquote(url.path)).resolve() if url.path else page
+            checked += 1
+            if not target.is_file():
+                broken.append(f"{page.relative_to(BOOK)}: <{tag}> {ref} -> no file")
+            elif url.fragment and target.suffix == ".html" and unquote(url.fragment) not in _parse(target).ids:
+                broken.append(f"{page.relative_to(BOOK)}: <{tag}> {ref} -> no id {url.fragment!r} in {target.name}")
+    assert checked > 1000, f"only {checked} links checked: is the book complete?"
+    assert not broken, f"{len(broken)} broken links, e.g.\n" + "\n".join(broken[:20])
+
+
+def test_no_page_points_outside_the_book():
+    outside = [f"{p.relative_to(BOOK)}: {ref}" for p in _pages() for _, ref in _parse(p).refs
+               if not urlparse(ref).scheme and (p.parent / unquote(urlparse(ref).path)).resolve() != BOOK
+               and BOOK not in (p.parent / unquote(urlparse(ref).path)).resolve().parents]
+    assert not outside, "links leaving the book folder:\n" + "\n".join(outside[:20])
+
+
+def test_every_figure_is_drawn_in_its_chapter_page_under_its_number():
+    figs = sorted((BUILD / "figures").glob("fig_*.json"))
+    assert len(figs) >= 90
+    missing = []
+    for meta in figs:
+        info = json.loads(meta.read_text(encoding="utf-8"))
+        page = BOOK / "chapters" / f"{info['notebook']}.html"
+        text = page.read_text(encoding="utf-8")
+        anchor = "fig-" + meta.stem[4:].replace("_", "-")
+        at = text.find(f'id="{anchor}"')
+        if at < 0 or "<img" not in text[at:at + 3000]:
+            missing.append(f"{meta.stem} in {page.name}")
+    assert not missing, "figures not drawn where their chapter makes them: " + ", ".join(missing)
+
+
+# ------------------------------------------------------------------------------------------------ in the browser
+@pytest.fixture(scope="module")
+def site():
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=str(BOOK)))
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{server.server_address[1]}/"
+    server.shutdown()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    if CHROMIUM is None:
+        pytest.skip("Chromium is not installed")
+    from playwright.sync_api import sync_playwright
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=shutil.which("chromium") or CHROMIUM, args=CHROMIUM_ARGS)
+        yield b
+        b.close()
+
+
+@pytest.fixture
+def page(browser):
+    pg = browser.new_page(viewport={"width": 1280, "height": 900})
+    pg.errors = []
+    pg.on("console", lambda m: pg.errors.append(m.text) if m.type == "error" else None)
+    pg.on("pageerror", lambda e: pg.errors.append(str(e)))
+    yield pg
+    pg.close()
+
+
+def _in_view(page, element_id):
+    return page.evaluate("""id => { const el = document.getElementById(id); if (!el) return null;
+        const r = el.getBoundingClientRect(); return r.bottom > 0 && r.top < window.innerHeight; }""", element_id)
+
+
+@needs_browser
+def test_index_loads_without_console_errors(site, page):
+    page.goto(site + "index.html")
+    page.wait_for_load_state("load")
+    assert "Powered RGO thesis workbook" in page.title()
+    toc = page.locator("nav.bd-links a").all_inner_texts()
+    assert any("Chapter 3" in t for t in toc) and any("Claims ledger" in t for t in toc), toc
+    assert not page.errors, page.errors
+
+
+@needs_browser
+def test_search_for_youla_finds_chapter_6(site, page):
+    page.goto(site + "search.html?q=Youla")
+    results = page.locator("#search-results a")
+    results.first.wait_for(timeout=20_000)
+    hrefs = [results.nth(i).get_attribute("href") for i in range(results.count())]
+    assert any("06_pole_placement" in h for h in hrefs), hrefs
+    assert not page.errors, page.errors
+
+
+def _ledger_counts():
+    with (BUILD / "ledger.csv").open(encoding="utf-8", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    return rows
+
+
+@needs_browser
+def test_ledger_filters_to_its_discrepancies(site, page):
+    rows = _ledger_counts()
+    page.goto(site + "ledger.html")
+    page.locator("select.rgo-filter-status").select_option("discrepancy")
+    shown = page.locator("table#ledger tbody tr:visible").count()
+    assert shown == sum(r["status"] == "discrepancy" for r in rows) > 0
+    page.locator("select.rgo-filter-chapter").select_option("6")
+    both = page.locator("table#ledger tbody tr:visible").count()
+    assert both == sum(r["status"] == "discrepancy" and r["chapter"] == "6" for r in rows) > 0
+    assert not page.errors, page.errors
+
+
+@needs_browser
+def test_ledger_sorts_by_a_column(site, page):
+    page.goto(site + "ledger.html")
+    page.locator("table#ledger th", has_text="error [%]").click()   # ascending
+    page.locator("table#ledger th", has_text="error [%]").click()   # descending
+    first = page.locator("table#ledger tbody tr").first.locator("td").nth(7).inner_text()
+    errors = [float(r["rel_error"]) * 100 for r in _ledger_counts() if r["rel_error"]]
+    assert float(first) == pytest.approx(max(errors), rel=1e-2)
+
+
+@needs_browser
+def test_a_claim_link_lands_on_the_cell_that_records_it(site, page):
+    claim = next(r for r in _ledger_counts() if r["chapter"] == "6" and r["status"] == "discrepancy")
+    page.goto(site + "ledger.html")
+    page.locator("table#ledger a", has_text=claim["id"]).first.click()
+    page.wait_for_load_state("load")
+    assert "/chapters/06_pole_placement.html#claim-" in page.url, page.url
+    anchor = f"claim-{claim['id']}"
+    assert _in_view(page, anchor), f"{anchor} is not on screen at {page.url}"
+    code = page.evaluate("""id => { const cell = document.getElementById(id).closest('.cell');
+        return cell ? cell.querySelector('.cell_input').innerText : null; }""", anchor)
+    assert code and "claim" in code, "the anchor is not under a code cell that records claims"
+    assert not page.errors, page.errors
+
+
+@needs_browser
+def test_a_gallery_thumbnail_opens_its_chapter_at_the_figure(site, page):
+    page.goto(site + "gallery.html")
+    link = page.locator("figure.rgo-thumb a[href*='#fig-4-26']").first
+    link.click()
+    page.wait_for_load_state("load")
+    assert page.url.endswith("chapters/04c_leg_pendulum.html#fig-4-26"), page.url
+    assert _in_view(page, "fig-4-26")
+    assert page.evaluate("""() => { const p = document.getElementById('fig-4-26');
+        const img = p.closest('.cell_output').querySelector('img'); return img && img.naturalWidth > 100; }""")
+    assert not page.errors, page.errors
