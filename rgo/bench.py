@@ -143,7 +143,7 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
 
     T0 is the trivial notebook (:func:`trivial_notebook`) under papermill, timed first in the same run, so that
     numbers from different machines can be compared. Then each notebook under papermill beside the same code as
-    a plain script; with ``make_targets``, ``make -j2 figures`` from an empty build folder and ``make test`` after
+    a plain script; with ``make_targets``, ``make -j2 figures`` from an empty build folder and ``make html`` and ``make test`` after
     it (the reviewer's two commands, the venv present); and the timings registered in :data:`TIMINGS`.
 
     Parameters
@@ -197,9 +197,15 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
             rows.append(_row("make -j2 figures, empty build, venv present", t_fig, t0, target=f"{7 * t0:.3f}",
                              note="target 7 T0"))
             print(f"make -j2 figures: {t_fig:.1f} s = {t_fig / t0:.2f} T0")
+            t_html = _timed(["make", "-s", "html", f"BUILD={build}"], repo, env)
+            rows.append(_row("make html, after make figures", t_html, t0,
+                             note="the book: make exercises, then Sphinx on the executed notebooks (not run again)"))
+            print(f"make html: {t_html:.1f} s = {t_html / t0:.2f} T0")
             t_test = _timed(["make", "-s", "test", f"BUILD={build}"], repo, env)
-            rows.append(_row("make test, after make figures, venv present", t_test, t0, target=f"{20 * t0:.3f}",
-                             note="target 20 T0; every test it runs, the off-default runs and the browser test included"))
+            rows.append(_row("make test, after make figures and make html, venv present", t_test, t0,
+                             target=f"{20 * t0:.3f}",
+                             note="target 20 T0; every test it runs, the off-default runs, the JupyterLab and the book "
+                                  "browser tests included"))
             print(f"make test: {t_test:.1f} s = {t_test / t0:.2f} T0")
     for name, (fn, target, note) in TIMINGS.items():
         t = best_of(fn)
