@@ -80,3 +80,11 @@ def test_cell_needs_exactly_one_row():
         data.cell("table_3_2", "hip_torque_Nm", lever_radius_mm=55)
     with pytest.raises(KeyError, match="no column 'torque'"):
         data.cell("table_3_2", "torque", lever_radius_mm=50)
+
+
+def test_no_data_file_points_outside_the_repository():
+    from conftest import ROOT
+    for f in sorted((ROOT / "data").rglob("*")):
+        if f.is_file():
+            text = f.read_text(encoding="utf-8")
+            assert "../" not in text and "shared/thesis" not in text, f"{f.relative_to(ROOT)} points outside the repository"
