@@ -28,7 +28,7 @@ PARTS       := $(patsubst %,$(BUILD)/ledger.d/%.csv,$(NAMES))
 RGO_SRC     := $(wildcard rgo/*.py) pyproject.toml
 DATA_FILES  := $(shell find data -type f -not -name '*.md' 2>/dev/null)
 
-.PHONY: figures test html lab data bench clean distclean venv exercises report FORCE
+.PHONY: figures test html lab data bench clean distclean venv exercises report sync FORCE
 
 venv: $(STAMP)
 
@@ -100,6 +100,10 @@ $(BUILD)/html/index.html: $(BOOK_INPUTS) $(STAMP)
 # the kernels get the inline backend (MPLBACKEND removed from their environment); root may run it (containers)
 lab: $(STAMP)
 	env -u MPLBACKEND $(PY) -m jupyter lab $(ALLOW_ROOT) $(LAB_ARGS) $(LAB_DIR)
+
+# each notebook and its text twin (notebooks/text/<name>.py): whichever was edited last updates the other
+sync: $(STAMP)
+	$(PY) -m jupytext --sync $(NOTEBOOKS) $(wildcard notebooks/exercises/*.ipynb)
 
 data: $(STAMP)
 	$(BATCH) $(PY) -m rgo.synthetic

@@ -32,8 +32,7 @@ def timing(name, target_s, note):
 
 
 def _arx_data(n, seed=1):
-    from . import ident
-    from . import data
+    from . import data, ident
     A, B = data.table_5_3_model(1)
     u = ident.prbs(n, seed=seed)
     rng = __import__("numpy").random.default_rng(seed)
@@ -244,6 +243,7 @@ def _bench_design():
 @timing("Monte Carlo, 10000 plants x 9 controllers", 5.0, "issue: 10,000 plants under 5 s (Schur-Cohn, no eigenvalues)")
 def _bench_monte_carlo():
     import numpy as np
+
     from . import data, robust
     Ai, B, T, C = robust.thesis_design()
     A1, B1 = data.table_5_3_model(1)

@@ -85,7 +85,7 @@ def chapters(notebook_dir) -> list[dict]:
             continue
         nb = nbformat.read(p, as_version=4)
         first = next((c.source for c in nb.cells if c.cell_type == "markdown"), "")
-        title = next((l.lstrip("# ").strip() for l in first.splitlines() if l.startswith("#")), p.stem)
+        title = next((ln.lstrip("# ").strip() for ln in first.splitlines() if ln.startswith("#")), p.stem)
         out.append({"stem": p.stem, "chapter": int(m.group(1)), "title": title})
     return out
 

@@ -384,13 +384,57 @@ def inputs(name: str) -> dict:
     return out
 
 
+#: The workbook's corrections of Table 5.3's printed models, with the evidence for each (the ledger records the
+#: finding under the claim named): only model 5 needs one.
+TABLE_5_3_CORRECTIONS = {
+    5: {"coefficients": {"a2": -1.0143}, "claim": "table-5.5-model5-pole0",
+        "reason": "the printed model 5 is unstable (a pole at 1.0056); with a2 = -1.0143, the printed -1.0412 with two "
+                  "digits swapped, its poles and DC gain are exactly those of Table 5.5"},
+}
+
+
+def orthosis_model(exp: int, *, corrected: bool = True):
+    """Model ``exp`` (1-5) of Table 5.3 as (A, B): as printed, or with the workbook's correction where it has one.
+
+    The one home of the thesis's orthosis models: the chapters, the explorer, the graders and the synthetic
+    recordings (:mod:`rgo.synthetic`) all take them from here.  The corrections and their reasons are
+    :data:`TABLE_5_3_CORRECTIONS`.
+
+    Parameters
+    ----------
+    exp : int
+        The experiment (1-5).
+    corrected : bool
+        Apply the correction listed for this model (default); ``False`` gives the row exactly as printed.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``A`` (monic, ascending powers of z^-1) and ``B`` (its two-sample delay as leading zeros).
+
+    Examples
+    --------
+    >>> float(orthosis_model(5)[0][1]), float(orthosis_model(5, corrected=False)[0][1])
+    (-1.0143, -1.0412)
+    """
+    fix = TABLE_5_3_CORRECTIONS.get(exp)
+    return table_5_3_model(exp, fix["coefficients"] if (fix and corrected) else None)
+
+
 def table_5_3_model(exp: int, corrections: dict | None = None):
     """Model ``exp`` (1-5) of Table 5.3 as (A, B) in the workbook's convention: A = 1 + a2 z^-1 + ..., B = b2 z^-2 + ...
 
     Parameters
     ----------
+    exp : int
+        The experiment (1-5).
     corrections : dict, optional
-        Coefficients to replace, e.g. ``{"a2": -1.0143}``.
+        Coefficients to replace, e.g. ``{"a2": -1.0143}`` (:func:`orthosis_model` applies the workbook's own).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``A`` and ``B``.
 
     Examples
     --------

@@ -13,8 +13,7 @@ from dataclasses import dataclass
 
 import control
 import numpy as np
-from scipy import signal
-from scipy import optimize
+from scipy import optimize, signal
 
 
 @dataclass(frozen=True)

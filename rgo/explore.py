@@ -12,10 +12,10 @@ from __future__ import annotations
 import warnings
 
 import matplotlib.pyplot as plt
-from matplotlib.ticker import FuncFormatter, NullFormatter
 import numpy as np
+from matplotlib.ticker import FuncFormatter, NullFormatter
 
-from . import design, robust, synthetic
+from . import data, design, robust
 
 
 def design_for(roots, n_p, model):
@@ -27,7 +27,7 @@ def design_for(roots, n_p, model):
     roots = np.asarray([complex(r) for r in roots])
     if np.any(np.abs(roots) >= 1):
         raise ValueError("every closed-loop root must lie inside the unit circle")
-    A, B = synthetic.orthosis_truth(model)
+    A, B = data.orthosis_model(model)
     Ai = design.with_integrator(A)
     T = design.poly_from_roots(roots)
     F, G = design.diophantine(Ai, B, T)

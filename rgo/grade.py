@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import design, ident, robust, sim, synthetic
+from . import data, design, ident, robust, sim
 
 
 class AnswerError(TypeError):
@@ -41,7 +41,7 @@ class Feedback:
         return "\n".join(lines)
 
     def _repr_markdown_(self):
-        return "\n\n".join(["**" + str(self).splitlines()[0] + "**"] + [f"`{l.strip()}`" for l in str(self).splitlines()[1:]])
+        return "\n\n".join(["**" + str(self).splitlines()[0] + "**"] + [f"`{ln.strip()}`" for ln in str(self).splitlines()[1:]])
 
     def require(self):
         """Raise AssertionError unless the answer is right (the solution notebooks call this under test)."""
@@ -131,7 +131,7 @@ def sylvester_matrix(answer, A, B) -> Feedback:
 
 # ---------------------------------------------------------------- exercise 3: choose closed-loop poles
 def _design_plant():
-    A1, B1 = synthetic.orthosis_truth(1)
+    A1, B1 = data.orthosis_model(1)
     return design.with_integrator(A1), B1
 
 
@@ -235,7 +235,7 @@ def mismatch_verdicts(answer, controller="np6") -> Feedback:
             cond, stable = (bool(v) for v in given)
         except (TypeError, ValueError):
             raise AnswerError("each value must be a pair of booleans (condition_holds, stable)") from None
-        A_t, B_t = synthetic.orthosis_truth(exp)
+        A_t, B_t = data.orthosis_model(exp)
         w, lhs, rhs = design.mismatch_condition(Ai, B, design.with_integrator(A_t), B_t, G, T)
         true_cond = bool(np.all(lhs < rhs))
         true_stable = robust.max_root_magnitude(A_t, B_t, F, G) < 1
@@ -259,7 +259,7 @@ REPLAY = {"kind": "square", "f_Hz": 0.13, "amplitude": 4.0, "seconds": 60.0}
 
 def replay_total_variation(order):
     Ai, B, T, C = robust.thesis_design()
-    A1, B1 = synthetic.orthosis_truth(1)
+    A1, B1 = data.orthosis_model(1)
     n = int(REPLAY["seconds"] / sim.TS)
     ref = sim.reference(n, REPLAY["kind"], REPLAY["f_Hz"], REPLAY["amplitude"])
     run = sim.realtime_loop(sim.FrictionLeg(A1, B1), *C[order][:2], ref)

@@ -249,7 +249,7 @@ def arx(u, y, na, nb, nk, Ts=0.04) -> ARXModel:
 
 
 def _poly(name, p, lead_one=False):
-    from .design import check_poly   # one validator for every polynomial of the workbook
+    from .design import check_poly  # one validator for every polynomial of the workbook
     return check_poly(name, p, monic=lead_one)
 
 

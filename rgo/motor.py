@@ -113,8 +113,8 @@ def viscous_friction(current_A, speed_rad_s, torque_constant_Nm_A) -> LineFit:
     5e-05
     """
     K = _positive("torque_constant_Nm_A", torque_constant_Nm_A)
-    I, W = _vectors(current_A=current_A, speed_rad_s=speed_rad_s)
-    return fit_line(W, K * I, through_origin=True)
+    current, W = _vectors(current_A=current_A, speed_rad_s=speed_rad_s)
+    return fit_line(W, K * current, through_origin=True)
 
 
 def reflected_inertia(motor_inertia, load_inertia, ratio, efficiency):

@@ -769,6 +769,7 @@ def run_record(target, repo=None) -> dict:
     True
     """
     import sys
+
     from . import data
     repo = Path(repo).resolve() if repo is not None else data.root().resolve().parent
     pkg = Path(__file__).resolve().parent

@@ -16,9 +16,8 @@ follows ``u2`` and the right leg ``-u2`` (antiphase).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy import signal

@@ -15,9 +15,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from . import data as _data
-
 import numpy as np
+
+from . import data as _data
 
 #: the generating parameters of each synthetic recording
 TRUTH = {
@@ -179,15 +179,17 @@ def main(argv=None) -> int:
 TRUTH["bench"] = {"dt_s": 0.01, "n": 600, "clock": 1, "noise_V": 0.02, "amplitudes_V": [1.0, 4.0, 7.0], "seed": 501}
 TRUTH["orthosis"] = {"dt_s": 0.04, "n": 1500, "clock": 3, "noise_V": 0.02, "amplitudes_V": [4.0, 3.0, 2.0, 2.0, 3.0],
                      "seed": 510,
-                     # the printed model 5 is unstable (pole 1.0056); with a2 = -1.0143 (the printed -1.0412 with two
-                     # digits swapped) its poles and DC gain are exactly those of Table 5.5, so that model is the truth
-                     "corrections": {5: {"a2": -1.0143}}}
+                     # the models come from rgo.data (orthosis_model), corrected where rgo.data.TABLE_5_3_CORRECTIONS
+                     # says why: the printed model 5 is unstable, so the corrected one generates experiment 5
+                     "corrections": {e: c["coefficients"] for e, c in _data.TABLE_5_3_CORRECTIONS.items()}}
 
 
 def orthosis_truth(exp):
-    """(A, B) generating synthetic orthosis experiment ``exp`` (1-5): Table 5.3's row, corrected where listed."""
-    from . import data
-    return data.table_5_3_model(exp, TRUTH["orthosis"]["corrections"].get(exp))
+    """(A, B) generating synthetic orthosis experiment ``exp`` (1-5): :func:`rgo.data.orthosis_model`'s, corrected.
+
+    Kept for notebooks written against it; the workbook itself calls :func:`rgo.data.orthosis_model`.
+    """
+    return _data.orthosis_model(exp)
 
 
 def _bench(k):
@@ -219,7 +221,7 @@ def _orthosis(exp):
     tr = TRUTH["orthosis"]
     amp = tr["amplitudes_V"][exp - 1]
     rng = np.random.default_rng(tr["seed"] + exp)
-    A, B = orthosis_truth(exp)
+    A, B = _data.orthosis_model(exp)
     u = ident.prbs(tr["n"], amp, tr["clock"], seed=tr["seed"] + exp)
     e = rng.normal(0, tr["noise_V"], tr["n"])
     y = ident.simulate(A, B, u) + ident.simulate(A, [1.0], e)

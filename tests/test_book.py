@@ -17,10 +17,9 @@ import os
 import shutil
 import threading
 from pathlib import Path
-from urllib.parse import unquote, urljoin, urlparse
+from urllib.parse import unquote, urlparse
 
 import pytest
-
 from test_browser import CHROMIUM, CHROMIUM_ARGS, REQUIRED
 
 BUILD = Path(os.environ["RGO_BUILD"]) if os.environ.get("RGO_BUILD") else None

@@ -18,7 +18,6 @@ import urllib.request
 from pathlib import Path
 
 import pytest
-
 from conftest import NOTEBOOK_DIR, ROOT
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -146,7 +145,7 @@ def _open_and_run_all(browser, lab, notebook, workspace):
     page.goto(f"{lab}/lab/workspaces/{workspace}/tree/{notebook}?reset&token={TOKEN}")
     _poll(page, IDLE, timeout_ms=90_000, what=f"an idle kernel for {notebook}")
     # on a busy machine the first Run All can reach a kernel that is not connected yet and be dropped: try again
-    for attempt in range(3):
+    for _attempt in range(3):
         page.get_by_role("menuitem", name="Run", exact=True).click()
         page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
         if _poll(page, STARTED, timeout_ms=15_000, fail=False):

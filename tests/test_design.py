@@ -1,7 +1,8 @@
 """The design toolkit: the Diophantine solver, Youla's parameterisation, and their refusals (with hypothesis)."""
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from rgo import design
 

@@ -2,8 +2,8 @@
 import nbformat
 import numpy as np
 import pytest
-
 from conftest import NOTEBOOK_DIR
+
 from rgo import book, design, grade, kit
 
 EXERCISES = sorted(p for p in (NOTEBOOK_DIR / "exercises").glob("*.ipynb") if "explorer" not in p.name)

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import nbformat
 import pytest
-
 from conftest import NOTEBOOK_DIR, ROOT, chapter_notebooks
+
 from rgo import data, ledger
 
 NOTEBOOKS = chapter_notebooks()

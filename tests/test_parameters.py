@@ -18,11 +18,11 @@ from pathlib import Path
 import nbformat
 import papermill as pm
 import pytest
+from conftest import NOTEBOOK_DIR, chapter_notebooks
 from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 from papermill.translators import PythonTranslator
 
-from conftest import NOTEBOOK_DIR, chapter_notebooks
 from rgo import data, ledger, notebook
 from rgo.notebook import ParameterError
 

@@ -1,7 +1,7 @@
 """Robustness helpers: margins against a hand-checked loop, stacked roots against numpy.roots, refusals."""
+import control
 import numpy as np
 import pytest
-import control
 
 from rgo import design, robust
 

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from rgo import design, robust, sim, synthetic
+from rgo import robust, sim, synthetic
 
 
 @pytest.fixture(scope="module")

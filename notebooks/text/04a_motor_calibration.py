@@ -1,0 +1,196 @@
+# %% [markdown]
+# # Chapter 4a — motor calibration
+#
+# Reproduces **§4.3** (the no-load speeds at 18 V and 30 V; Tables 4.1–4.2, set-point voltage against speed in both
+# directions, Fig 4.10), **§4.6** (the straight-line fit and H3, eq 4.17–4.18), **§4.4** and **§4.9** (viscous friction by
+# least squares from Tables 4.4 and 4.5, eq 4.5–4.6; the open-loop state-space motor model eq 4.4 from Table 4.3, without
+# and with the gearbox) and **§4.12** (Table 4.6, Figs 4.27 and 4.27b; Tables 4.7–4.9 under the PI driver, Figs 4.29–4.34,
+# and the claims about the no-load current). All inputs are the thesis's printed tables (`data/thesis/`); no synthetic data.
+
+# %% tags=["parameters"]
+output_dir = "../build"
+
+# %%
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+import rgo
+from rgo import motor
+
+run = rgo.notebook.start("04a_motor_calibration", globals())   # checks every parameter; a thesis run or a variant
+output_dir = run.output_dir
+L = run.ledger(chapter=4)
+m = motor.table_4_3_si()                   # Table 4.3 in SI units
+p4 = rgo.data.inputs("chapter4_inputs")    # tacho constant, choke, gearbox
+Kt = float(p4["tacho_constant_V_per_rad_s"])
+
+# %% [markdown]
+# ## §4.3 — no-load speeds
+#
+# 18 V → 4500 rpm → 471 rad/s, and scaled to the 30 V supply, 7500 rpm → 785 rad/s.
+
+# %%
+n18 = m["no_load_speed_rpm"]
+n30 = n18 * 30 / m["Vn"]
+L.claim("4.3-speed-18V", reproduced=n18 * 2 * np.pi / 60)
+L.claim("4.3-speed-30V-rpm", reproduced=n30)
+L.claim("4.3-speed-30V", reproduced=n30 * 2 * np.pi / 60)
+
+# %% [markdown]
+# ## Tables 4.1–4.2 and Fig 4.10 — set-point voltage against speed
+#
+# Each speed is W = V_tacho/K_t with K_t = 41.1 mV/(rad/s). The printed speeds are whole rad/s with a ".0" appended
+# (Table 4.4 gives the same readings unrounded, e.g. 717.76), so each row is checked to ±0.5 rad/s.
+
+# %%
+rows = []
+for name, sign in (("table_4_1", 1.0), ("table_4_2", -1.0)):
+    t = rgo.data.thesis_table(name)
+    W = sign * motor.tacho_speed(t.tacho_V, Kt)
+    for v, w in zip(t.input_V, W):
+        L.claim(f"table-{name[6:].replace('_', '.')}-W-{v:g}V", thesis=rgo.data.cell(name, "speed_rad_s", input_V=v),
+                reproduced=w, abs_tol=0.5, note="printed as whole rad/s with a trailing .0")
+    rows.append(pd.DataFrame({"V": t.input_V, "W": W}))
+cal = pd.concat(rows, ignore_index=True)
+line = motor.fit_line(cal.V, cal.W)
+print(f"W = {line.slope:.3f} (± {line.slope_se:.3f}) V + {line.intercept:.3g}  rad/s, rms residual {line.rms_residual:.2f} rad/s")
+
+# %% [markdown]
+# The thesis reads the gradient of this line as 72.99 rad/s per volt and takes H3 = 1/72.99 = 0.0137 V/(rad/s)
+# (eq 4.18, where the units are printed inverted). Least squares over the twenty points of Tables 4.1–4.2 gives a
+# gradient of 72.2 (72.3 from the printed, rounded speeds), and the printed 72.99 is not the gradient of either table
+# alone. H3 = 1/72.2 = 0.0138 then differs from the printed 0.0137 in the last digit, which also moves the 27.4 K_P of
+# eq 4.19 (2000 H3) to 27.7.
+
+# %%
+ccw = motor.fit_line(cal.V[cal.V > 0], cal.W[cal.V > 0]).slope
+note = (f"least squares over Tables 4.1-4.2 gives {line.slope:.2f} (+- {line.slope_se:.2f}); "
+        f"the CCW table alone {ccw:.2f}; 72.99 is {(72.99 / line.slope - 1):.1%} above: a misreading of the graph or a slip")
+L.claim("4.6-gradient", reproduced=line.slope, expect="discrepancy", note=note)
+H3 = 1 / line.slope
+L.claim("4.6-H3", reproduced=H3, expect="discrepancy",
+        note=f"1/{line.slope:.2f} = {H3:.5f}; the printed 0.0137 = 1/72.99 follows from the printed gradient")
+L.claim("4.6-Kp-term", reproduced=2000 * H3, expect="discrepancy",
+        note=f"2000 H3 = {2000 * H3:.2f}; the printed 27.4 = 2000 x 0.0137 inherits the gradient")
+fig, ax = plt.subplots()
+ax.plot(cal.V, cal.W, "ko", label="Tables 4.1-4.2 (V_tacho / K_t)")
+v = np.linspace(-10, 10, 3)
+ax.plot(v, line.slope * v + line.intercept, label=f"least squares: {line.slope:.2f} rad/s per V")
+ax.plot(v, 72.99 * v, "--", label="gradient printed in eq 4.18 (72.99)")
+ax.set(xlabel="set-point voltage [V]", ylabel="speed W [rad/s]", title="Fig 4.10: set-point voltage against speed")
+ax.legend()
+rgo.figures.save_figure(fig, "4.10", output_dir);
+
+# %% [markdown]
+# ## §4.4, §4.9 — viscous friction (eq 4.5–4.6) and Table 4.6
+#
+# In steady state with no load K·I = B_f·W, so B_f is the least-squares slope of K·I on W: Table 4.4 for the unloaded
+# motor, Table 4.5 with the gearbox. §4.4 prints 2.045e-5 and §4.9 prints 2.046e-5 for the same estimate: the fit is
+# 2.0457e-5, so §4.9 rounds it and §4.4 truncates it.
+
+# %%
+t44, t45 = rgo.data.thesis_table("table_4_4"), rgo.data.thesis_table("table_4_5")
+Bf = motor.viscous_friction(t44.current_A, t44.speed_rad_s, m["K"])
+Beq = motor.viscous_friction(t45.current_A, t45.speed_rad_s, m["K"])
+L.claim("4.4-Bf", reproduced=Bf.slope, expect="discrepancy",
+        note=f"the fit is {Bf.slope:.5g} N m s/rad: 2.045e-5 truncates it (§4.9 prints the rounded 2.046e-5)")
+L.claim("4.9-Bf", reproduced=Bf.slope)
+L.claim("4.9-Beq", reproduced=Beq.slope)
+L.claim("4.9-friction-ratio", reproduced=Beq.slope / Bf.slope, expect="discrepancy",
+        note=f"{Beq.slope:.3g}/{Bf.slope:.4g} = {Beq.slope / Bf.slope:.2f}: 'approximately 3.5' overstates it")
+fits = pd.DataFrame({"parameter [-]": ["Bf unloaded", "Beq with gearbox"],
+                     "value [N m s/rad]": [Bf.slope, Beq.slope], "standard error [N m s/rad]": [Bf.slope_se, Beq.slope_se]})
+rgo.figures.save_table(fits, "4.x1", output_dir)
+fits
+
+# %% [markdown]
+# Table 4.6 is K·I and B·W for every row of Tables 4.4 and 4.5. All forty printed cells come back to their fourth
+# decimal except one: the loaded viscous torque at 8 V is printed 0.380 where the row gives 0.0380 (a dropped zero).
+
+# %%
+K = m["K"]
+t46 = pd.DataFrame({"reference voltage [V]": t45.input_V,
+                    "loaded motor torque [N m]": K * t45.current_A, "loaded viscous torque [N m]": Beq.slope * t45.speed_rad_s,
+                    "unloaded motor torque [N m]": K * t44.current_A, "unloaded viscous torque [N m]": Bf.slope * t44.speed_rad_s})
+columns = dict(zip(t46.columns[1:], ["loaded_torque_Nm", "loaded_viscous_torque_Nm", "unloaded_torque_Nm",
+                                     "unloaded_viscous_torque_Nm"]))
+for col, src in columns.items():
+    for v, value in zip(t46["reference voltage [V]"], t46[col]):
+        slip = src == "loaded_viscous_torque_Nm" and v == 8
+        L.claim(f"table-4.6-{src[:-3]}-{v:g}V", thesis=rgo.data.cell("table_4_6", src, input_V=v), reproduced=value,
+                expect="discrepancy" if slip else "reproduced",
+                note=f"the row gives {value:.4f}; 0.380 drops the zero after the point" if slip else "")
+rgo.figures.save_table(t46, "4.6", output_dir)
+ratio = t46["unloaded motor torque [N m]"][0] / t46["unloaded viscous torque [N m]"][0]
+L.claim("4.12-low-speed-torque-ratio", reproduced=ratio, expect="discrepancy",
+        note=f"at 1 V the unloaded K I / (Bf W) = {ratio:.2f} (loaded {t46.iloc[0, 1] / t46.iloc[0, 2]:.2f}): 'three times' understates it")
+for number, t, B, what in (("4.27", t44, Bf, "unloaded motor"), ("4.27b", t45, Beq, "motor with gearbox")):
+    fig, ax = plt.subplots()
+    ax.plot(t.speed_rad_s, K * t.current_A, "o-", label="torque K·I")
+    ax.plot(t.speed_rad_s, B.slope * t.speed_rad_s, "s--", label=f"viscous torque B·W, B = {B.slope:.3g} N m s/rad")
+    ax.set(xlabel="speed [rad/s]", ylabel="torque [N m]", title=f"Fig {number}: torque against speed, {what}")
+    ax.legend()
+    rgo.figures.save_figure(fig, number, output_dir)
+
+# %% [markdown]
+# ## §4.4, §4.9 — the open-loop motor model (eq 4.4, 4.31–4.32)
+#
+# With L = L_m + L_c = 0.3 + 0.2 mH and Table 4.3, the matrices are recomputed term by term. The printed A[1][1] of
+# §4.4 is **+2.41**: eq 4.3 gives dW/dt = K I/J − B_f W/J, so the entry is −B_f/J = −2.41 (the sign is lost in eq 4.4
+# already, and the §4.9 model prints its counterpart with the right sign, −7.811). With the gearbox, J_eq = J_m + J_L/(ηN²).
+
+# %%
+Lh = m["Lm"] + p4["choke_mH"] / 1000
+A, B, C, D = motor.motor_state_space(m["R"], Lh, m["Ea"], m["K"], m["J"], Bf.slope)
+for cid, value in (("4.4-A11", A[0, 0]), ("4.4-A12", A[0, 1]), ("4.4-A21", A[1, 0]), ("4.4-B1", B[0, 0])):
+    L.claim(cid, reproduced=value)
+L.claim("4.4-A22", reproduced=A[1, 1], expect="discrepancy",
+        note=f"-Bf/J = {A[1, 1]:.3f}: the magnitude is right, the printed + sign is not (eq 4.3 has -Bf W/J; §4.9 prints -7.811)")
+Jeq = motor.reflected_inertia(m["J"], p4["load_inertia_kg_m2"], p4["gearbox_ratio"], p4["gearbox_efficiency"])
+L.claim("4.9-Jeq", reproduced=Jeq)
+A9, *_ = motor.motor_state_space(m["R"], Lh, m["Ea"], m["K"], Jeq, Beq.slope)
+L.claim("4.9-A21", reproduced=A9[1, 0])
+L.claim("4.9-A22", reproduced=A9[1, 1], expect="discrepancy",
+        note=f"-Beq/Jeq = {A9[1, 1]:.4f} with the fitted Beq, {-float(rgo.data.printed('4.9-Beq')) / Jeq:.4f} with the printed 6.64e-5: "
+             "both round to -7.812; -7.811 truncates, as 2.045e-5 does in §4.4")
+sys_m = motor.motor_ss(m["R"], Lh, m["Ea"], m["K"], m["J"], Bf.slope)
+print("eq 4.4:\n", A.round(3), "\npoles", np.round(sys_m.poles(), 2), "1/s; DC gain", round(float(sys_m.dcgain()), 2), "rad/s per V")
+
+# %% [markdown]
+# ## §4.12 — Tables 4.7–4.9 under the PI driver (Figs 4.29–4.34)
+#
+# Through the 50:1 gearbox into a dynamometer, the PI driver holds the speed while the current rises with the load
+# torque. The speeds recompute from the tacho readings (the 5 V table truncates 364.96 to 364.9). The thesis notes
+# that the first (no-load) currents, 0.85, 0.6 and 0.38 A, are well above the unloaded currents of Table 4.4 at the same
+# voltages and above the "theoretical" 150 mA, which it attributes to the friction the gearbox and coupling add. The
+# 150 mA is not derivable from the printed tables (it is a data-sheet value; Appendix D is not transcribed).
+
+# %%
+fig_no = {10: ("4.29", "4.30"), 5: ("4.32", "4.31"), 2: ("4.33", "4.34")}
+for name in ("table_4_7", "table_4_8", "table_4_9"):
+    t = rgo.data.thesis_table(name)
+    V = float(t.input_V[0])
+    W = motor.tacho_speed(t.tacho_V, Kt)
+    for tq, w in zip(t.torque_Nm, W):
+        trunc = name == "table_4_8"
+        L.claim(f"table-{name[6:].replace('_', '.')}-W-{tq:g}Nm", thesis=rgo.data.cell(name, "speed_rad_s", torque_Nm=tq), reproduced=w,
+                expect="discrepancy" if trunc else "reproduced", note=f"15.0 V / Kt = {w:.2f}, truncated to 364.9" if trunc else "")
+    unloaded = float(t44.current_A[t44.input_V == V].iloc[0])
+    print(f"{V:g} V: no-load current {t.current_A[0]:.2f} A with gearbox and dynamometer, {unloaded:.2f} A unloaded (Table 4.4); "
+          f"current rises {motor.fit_line(t.torque_Nm, t.current_A).slope:.2f} A per N m of output torque")
+    for number, col, lab in ((fig_no[V][0], W, "speed [rad/s]"), (fig_no[V][1], t.current_A, "current [A]")):
+        fig, ax = plt.subplots()
+        ax.plot(t.torque_Nm, col, "o-")
+        ax.set(xlabel="load torque at the gearbox output [N m]", ylabel=lab, title=f"Fig {number}: {V:g} V set point (Table {name[6:].replace('_', '.')})")
+        rgo.figures.save_figure(fig, number, output_dir)
+        plt.close(fig)
+L.claim("4.12-no-load-current", expect="unverifiable",
+        note="a data-sheet value (Appendix D, not transcribed); Table 4.4's unloaded currents at 2-10 V are 0.16-0.34 A")
+
+# %% [markdown]
+# ## The ledger of this notebook
+
+# %%
+L.save()
+L.table().status.value_counts()

@@ -1,0 +1,283 @@
+# %% [markdown]
+# # Chapter 5b — identification of the orthosis
+#
+# Reproduces **§5.5–5.8** (and the sampling-time story of **§5.1.2**): the five ARX(4,4,2) models of Table 5.3 at
+# Ts = 0.04 s; Tables 5.4 and 5.5 (zero and pole magnitudes, DC gains) recomputed from the printed coefficients, with what
+# rounding to four decimals can and cannot explain, and a stability check of every printed model; the frequency responses
+# of Figs 5.12–5.16 and the "crossover near 1.2 Hz"; synthetic experiments 1–5 identified back with `rgo.ident.arx`,
+# with standard errors; the loss-against-order scan behind na = 4, nb = 4, nk = 2; and the cross-validation of model 1
+# on experiments 2–5 (Figs 5.17–5.32).
+#
+# **The orthosis recordings are SYNTHETIC** (`data/synthetic/synthetic_orthosis_exp*.csv`): PRBS at the printed
+# amplitudes (4, 3, 2, 2, 3 V), 40 ms sampling, the printed models as ARX truth with equation noise, except model 5,
+# which is unstable as printed and is replaced by the corrected model found below.
+
+# %% tags=["parameters"]
+output_dir = "../build"
+seed = 5
+rounding_draws = 20000
+confidence_level = 0.95
+sampling_repeats = 4
+
+# %%
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+import rgo
+from rgo import ident
+
+run = rgo.notebook.start("05b_orthosis_identification", globals())   # checks every parameter; a thesis run or a variant
+output_dir = run.output_dir
+L = run.ledger(chapter=5)
+t53, t54, t55 = (rgo.data.thesis_table(n) for n in ("table_5_3", "table_5_4", "table_5_5"))
+Ts = 0.04
+
+
+printed_model = rgo.data.table_5_3_model
+
+# %% [markdown]
+# ## Tables 5.4–5.5 from Table 5.3, and what rounding can do
+#
+# For each printed model: the pole and zero magnitudes and the DC gain B(1)/A(1), against the printed ones, and a Monte
+# Carlo of the coefficients perturbed within their printed precision (±0.00005) showing the range of the largest pole
+# and of the DC gain that rounding alone allows. A(1) is a small difference of numbers near 1 (0.0073 for model 1), so
+# the DC gain is very sensitive to rounding. Then a search over single-digit typos for the models whose printed poles
+# do not follow.
+
+# %%
+rows, rng_rows, studies = [], [], {}
+for exp in range(1, 6):
+    A, B = printed_model(exp)
+    g = ident.to_tf(A, B, Ts)
+    rs = ident.rounding_study(A, B, n=rounding_draws, seed=seed + exp)
+    studies[exp] = rs
+    p_pr = np.sort(t55[t55.exp == exp].pole_magnitude.to_numpy())[::-1]
+    rng_rows.append({"model [-]": exp, "A(1) [-]": A.sum(), "max pole [-]": np.abs(g.poles()).max(),
+                     "max pole, rounding range [-]": f"{rs.max_pole.min():.4f}-{rs.max_pole.max():.4f}",
+                     "printed max pole [-]": p_pr[0], "stable [-]": bool(np.abs(g.poles()).max() < 1),
+                     "DC gain [-]": ident.dc_gain(A, B), "DC gain, rounding 1-99 % [-]": f"{rs.dc_gain.quantile(0.01):.2f} to {rs.dc_gain.quantile(0.99):.2f}",
+                     "printed DC gain [-]": t55[t55.exp == exp].dc_gain.iloc[0], "unstable under rounding [%]": 100 * (rs.max_pole >= 1).mean()})
+rounding = pd.DataFrame(rng_rows)
+rgo.figures.save_table(rounding, "5.x1", output_dir)
+rounding
+
+# %%
+typos = {}
+for exp in (1, 3, 5):
+    A, B = printed_model(exp)
+    pm = t55[(t55.exp == exp) & (t55.pole_magnitude > 0)].pole_magnitude.to_numpy()
+    typos[exp] = ident.typo_candidates(A, B, pm, t55[t55.exp == exp].dc_gain.iloc[0], top=3)
+# model 5: tune the implicated coefficient to the printed poles
+A5, B5 = printed_model(5)
+best = typos[5].iloc[1]
+grid = np.round(best.edited + np.arange(-3, 4) * 1e-4, 4)
+target = np.sort(t55[(t55.exp == 5) & (t55.pole_magnitude > 0)].pole_magnitude.to_numpy())[::-1]
+miss = [np.abs(np.sort(np.abs(np.roots(np.r_[1, a, A5[2:]])))[::-1] - target).max() for a in grid]
+a2_fixed = float(grid[int(np.argmin(miss))])
+print(f"model 5: best single edit {best.edit} of {best.coefficient}; a2 = {a2_fixed} reproduces the printed poles to {min(miss):.1e}")
+pd.concat({f"model {k}": v[["edit", "coefficient", "printed", "edited", "max_pole", "dc_gain", "mismatch"]] for k, v in typos.items()})
+
+# %% [markdown]
+# The findings, which the claims below record:
+#
+# - **Model 5 is unstable as printed** (a pole at 1.0056; A(1) < 0, so its DC gain is negative), whatever rounding did.
+#   The typo search implicates a₂: the best single edit swaps two digits (−1.0412 → −1.0142), and tuning a₂ to the
+#   printed poles gives −1.0143 ± 0.0001, with which the poles are exactly the printed 0.9793, 0.3943, 0.3943, 0.2535 and
+#   the DC gain 11.98 against the printed 11.97. So Table 5.3 misprints a₂ of model 5; Table 5.5 was computed from the
+#   right model.
+# - **Model 3's** printed poles, zeros and DC gain belong to another model than its Table 5.3 row: no single-digit
+#   typo reconciles them (the best edit still misses the poles), so Table 5.5 column 3 and Table 5.3 row 3 do not agree.
+# - **DC gains**: rounding explains small differences, but the printed 22.30 (model 1) and 23.82 (model 2) are outside
+#   what rounding of the printed coefficients allows; the gains were probably computed from the unrounded models
+#   and the table's coefficients rounded afterwards, or from different models.
+# - The zeros of models 1, 2 and 4 differ from the printed ones in the third or fourth decimal, beyond the printed
+#   precision of a single coefficient but within what four-decimal rounding of four B coefficients can move them.
+
+# %%
+known = {3: "the printed poles, zeros and DC gain of model 3 are not those of its Table 5.3 row; no single-digit typo reconciles them",
+         5: f"model 5 as printed is unstable (a pole at 1.0056); with a2 = {a2_fixed} for the printed -1.0412 (two digits swapped gives -1.0142) "
+            "the printed poles and DC gain follow"}
+rows = []
+for exp in range(1, 6):
+    A, B = printed_model(exp)
+    g = ident.to_tf(A, B, Ts)
+    poles = np.sort(np.abs(g.poles()))[::-1]
+    zeros = np.sort(np.abs(g.zeros()[np.abs(g.zeros()) > 1e-9]))[::-1]
+    rs = rounding.iloc[exp - 1]
+    p_rows = t55[t55.exp == exp].sort_values("pole_magnitude", ascending=False)
+    z_rows = t54[t54.exp == exp].sort_values("zero_magnitude", ascending=False)
+    for k, (pole, (_, pr)) in enumerate(zip(poles, p_rows.iterrows())):
+        th = rgo.data.cell("table_5_5", "pole_magnitude", exp=exp, index=pr["index"])
+        bad = exp in known and k < 4 or (exp == 1 and k == 0)
+        L.claim(f"table-5.5-model{exp}-pole{k}", thesis=th, reproduced=pole, expect="discrepancy" if bad else "reproduced",
+                note=known.get(exp, f"|pole| = {pole:.5f} from the rounded coefficients; rounding allows {rs['max pole, rounding range [-]']}, "
+                                    "which contains the printed value") if bad else "")
+    zero_off = {1: (2,), 2: (0, 1, 2), 3: (0, 1, 2), 4: (0, 1, 2)}.get(exp, ())
+    for k, (zero, (_, zr)) in enumerate(zip(zeros, z_rows.iterrows())):
+        th = rgo.data.cell("table_5_4", "zero_magnitude", exp=exp, index=zr["index"])
+        lo, hi = studies[exp][f"zero{k}"].min(), studies[exp][f"zero{k}"].max()
+        inside = "inside" if lo <= float(th) <= hi else "outside"
+        L.claim(f"table-5.4-model{exp}-zero{k}", thesis=th, reproduced=zero, expect="discrepancy" if k in zero_off else "reproduced",
+                note=(known[3] if exp == 3 else f"|zero| = {zero:.5f}; rounding the coefficients allows {lo:.4f}-{hi:.4f}, "
+                      f"{inside} which the printed value lies") if k in zero_off else "")
+    dc = ident.dc_gain(A, B)
+    th = rgo.data.cell("table_5_5", "dc_gain", exp=exp, index=0)
+    L.claim(f"table-5.5-model{exp}-dc-gain", thesis=th, reproduced=dc, expect="discrepancy",
+            note=known.get(exp, f"B(1)/A(1) = {dc:.2f} with A(1) = {A.sum():.4f}; rounding of the printed coefficients allows "
+                                f"{rs['DC gain, rounding 1-99 % [-]']} (1-99 %), so {float(th):g} was computed from other (unrounded?) coefficients"))
+    rows.append({"model [-]": exp, "|poles| [-]": ", ".join(f"{v:.4f}" for v in poles), "|zeros| [-]": ", ".join(f"{v:.4f}" for v in zeros),
+                 "DC gain [-]": dc})
+L.claim("5.7-dc-gain-model1", reproduced=ident.dc_gain(*printed_model(1)), expect="discrepancy",
+        note="the same number as Table 5.5: B(1)/A(1) of the printed model 1 is 23.99")
+t_5_5 = pd.DataFrame(rows)
+rgo.figures.save_table(t_5_5, "5.5", output_dir)
+rgo.figures.save_table(t_5_5[["model [-]", "|zeros| [-]"]], "5.4", output_dir)
+t_5_5
+
+# %% [markdown]
+# ## Frequency responses (Figs 5.12–5.16) and the crossover near 1.2 Hz
+#
+# Bode magnitudes of the five models (model 5 with the corrected a₂), through python-control. The thesis reads a
+# crossover of about 1.2 Hz for all, with the Nyquist frequency 12.5 Hz and the sampling frequency 25 Hz. The crossover
+# is taken here as the frequency where |G| falls through 1 (0 dB).
+
+# %%
+f_Hz = np.logspace(-2, np.log10(12.5), 400)
+cross = {}
+for exp in range(1, 6):
+    A, B = rgo.data.orthosis_model(exp)
+    g = ident.to_tf(A, B, Ts)
+    mag = np.abs(g(np.exp(1j * 2 * np.pi * f_Hz * Ts)))
+    below = np.flatnonzero((mag[:-1] >= 1) & (mag[1:] < 1))
+    cross[exp] = float(f_Hz[below[0]]) if below.size else float("nan")
+    fig, ax = plt.subplots()
+    ax.semilogx(f_Hz, 20 * np.log10(mag))
+    ax.axhline(0, color="0.5", lw=0.8)
+    ax.axvline(cross[exp], color="C3", ls="--", label=f"0 dB at {cross[exp]:.2f} Hz")
+    ax.set(xlabel="frequency [Hz]", ylabel="|G| [dB]", title=f"Fig 5.{11 + exp}: frequency response of model {exp}" + (" (a2 corrected)" if exp == 5 else ""))
+    ax.legend()
+    rgo.figures.save_figure(fig, f"5.{11 + exp}", output_dir); plt.close(fig)
+L.claim("5.13-crossover", reproduced=cross[1], rel_tol=0.25,
+        note="'approximately': the 0 dB crossings of the five models are " + ", ".join(f"{v:.2f}" for v in cross.values()) + " Hz")
+L.claim("5.13-nyquist", reproduced=1 / (2 * Ts))
+L.claim("5.13-sampling-frequency", reproduced=1 / Ts)
+L.claim("5.1.2-sampling-frequency-10ms", reproduced=1 / 0.01)
+L.claim("5.1.2-bandwidth-40ms", reproduced=0.1 / Ts)
+cross
+
+# %% [markdown]
+# ## Synthetic experiments 1–5, identified back (Figs 5.17–5.32)
+#
+# Each SYNTHETIC experiment is identified with `arx(u, y, 4, 4, 2)`; the recovered coefficients are set against Table 5.3
+# (and against the generating model, which for model 5 is the corrected one) with their standard errors. Model 1,
+# identified from experiment 1, then predicts experiments 2–5, as the thesis cross-checked it.
+
+# %%
+names = ["a2", "a3", "a4", "a5", "b2", "b3", "b4", "b5"]
+exps, coef_rows = {}, []
+for exp in range(1, 6):
+    d = rgo.data.read_csv(rgo.data.path("synthetic", f"synthetic_orthosis_exp{exp}.csv"))
+    m = ident.arx(d.u_V, d.y_V, 4, 4, 2, Ts=Ts)
+    exps[exp] = (d, m)
+    At, Bt = rgo.data.orthosis_model(exp)
+    truth = np.r_[At[1:], Bt[2:]]
+    r = t53[t53.exp == exp].iloc[0]
+    for name, est, se, tv in zip(names, m.theta, m.se, truth):
+        coef_rows.append({"model [-]": exp, "coefficient [-]": name, "Table 5.3 [-]": r[name], "generating [-]": tv,
+                          "identified [-]": est, "standard error [-]": se, "(identified - generating)/se [-]": (est - tv) / se})
+coefs = pd.DataFrame(coef_rows)
+worst = coefs["(identified - generating)/se [-]"].abs().max()
+if worst > 4:
+    raise AssertionError(f"an identified coefficient is {worst:.1f} standard errors from the generating value")
+rgo.figures.save_table(coefs, "5.x2", output_dir)
+coefs.pivot(index="coefficient [-]", columns="model [-]", values="(identified - generating)/se [-]").round(2)
+
+# %%
+m1 = exps[1][1]
+fig_no = {1: (17, 18, 19), 2: (20, 21, 22), 3: (23, 24, 25), 4: (26, 29, 30), 5: (31, 32, None)}
+cv = []
+for exp, (d, m) in exps.items():
+    own, by1 = m.simulate(d.u_V), m1.simulate(d.u_V)
+    cv.append({"experiment [-]": exp, "own model fit [%]": ident.fit_percent(d.y_V, own), "model 1 fit [%]": ident.fit_percent(d.y_V, by1)})
+    fin, fcmp, fres = fig_no[exp]
+    fig, ax = plt.subplots()
+    ax.step(d.t_s, d.u_V, where="post")
+    ax.set(xlim=(0, 10), xlabel="t [s]", ylabel="u [V]", title=f"Fig 5.{fin}: PRBS input, experiment {exp} (SYNTHETIC)")
+    rgo.figures.save_figure(fig, f"5.{fin}", output_dir); plt.close(fig)
+    fig, ax = plt.subplots()
+    ax.plot(d.t_s, d.y_V, lw=0.8, label="data (SYNTHETIC)")
+    ax.plot(d.t_s, own, lw=0.8, label=f"model {exp}, fit {cv[-1]['own model fit [%]']:.1f} %")
+    if exp > 1:
+        ax.plot(d.t_s, by1, lw=0.8, label=f"model 1, fit {cv[-1]['model 1 fit [%]']:.1f} %")
+    ax.set(xlim=(0, 30), xlabel="t [s]", ylabel="y [V]", title=f"Fig 5.{fcmp}: experiment {exp}, data against models")
+    ax.legend(fontsize=8)
+    rgo.figures.save_figure(fig, f"5.{fcmp}", output_dir); plt.close(fig)
+    if fres:
+        fig = rgo.figures.residual_plot(ident.residual_test(m, d.u_V, d.y_V, level=confidence_level),
+                                        f"Fig 5.{fres}: residual tests, experiment {exp} ({confidence_level:.0%} band, SYNTHETIC recording)")
+        rgo.figures.save_figure(fig, f"5.{fres}", output_dir); plt.close(fig)
+d4 = exps[4][0]
+fig, ax = plt.subplots()
+ax.plot(d4.t_s, d4.y_V, lw=0.8, label="data (SYNTHETIC)")
+ax.plot(d4.t_s, exps[4][1].simulate(d4.u_V), lw=0.8, label="model 4")
+ax.set(xlim=(0, 30), xlabel="t [s]", ylabel="y [V]", title="Fig 5.27: experiment 4 (loaded), data against model 4")
+ax.legend()
+rgo.figures.save_figure(fig, "5.27", output_dir); plt.close(fig)
+fig = rgo.figures.residual_plot(ident.residual_test(m1, d4.u_V, d4.y_V, level=confidence_level), "Fig 5.28: residuals of model 1 on experiment 4 (SYNTHETIC recording)")
+rgo.figures.save_figure(fig, "5.28", output_dir); plt.close(fig)
+pd.DataFrame(cv)
+
+# %% [markdown]
+# With the printed models as the truth, model 1 predicts experiment 2 well but experiments 3–5 markedly worse than their
+# own models do (the fits above). The thesis's statement that model 1 "also managed to capture the behaviour of the
+# Orthosis when it was loaded" is therefore not borne out by its own printed models; it may have held for its real
+# recordings, which are lost.
+
+# %% [markdown]
+# ## Why na = 4, nb = 4, nk = 2: the loss against the number of parameters
+#
+# As MATLAB's `arxstruc`/`selstruc`: every structure with na, nb in 1…6 and nk in 1…3, estimated on the first half of
+# experiment 1 and scored on the second half. The smallest structure within 2 % of the best validation loss is taken.
+# Since the synthetic data were generated by an ARX(4,4,2) model this checks the procedure, not the thesis's choice.
+
+# %%
+d, _ = exps[1]
+half = len(d) // 2
+scan = ident.order_scan(d.u_V[:half], d.y_V[:half], d.u_V[half:], d.y_V[half:], range(1, 7), range(1, 7), range(1, 4), Ts=Ts)
+chosen = ident.select_structure(scan, tolerance=0.02)
+best_per_n = scan.groupby("n_params")[["loss_est", "loss_val"]].min()
+fig, ax = plt.subplots()
+ax.semilogy(best_per_n.index, best_per_n.loss_est, "o-", label="estimation half")
+ax.semilogy(best_per_n.index, best_per_n.loss_val, "s--", label="validation half")
+ax.set(xlabel="number of parameters na + nb", ylabel="loss [V²]", title=f"Fig 5.x1: loss against order, experiment 1 (SYNTHETIC); chosen {chosen}")
+ax.legend()
+rgo.figures.save_figure(fig, "5.x1", output_dir)
+print("chosen (na, nb, nk):", chosen)
+scan.head(8)
+
+# %% [markdown]
+# ## §5.1.2 — why 10 ms failed and 40 ms worked
+#
+# The thesis spent two months failing to find a consistent model at 10 ms and succeeded at 40 ms. `rgo.sampling`
+# replays the situation: a continuous plant with model 1's poles and a 40 ms delay, the leg's vibration (a lightly
+# damped 7 Hz mode shaken by random forces) and pot noise through the 28 Hz filter, sampled at 10 ms and at 40 ms,
+# repeated with fresh noise and identified by the order scan each time (all SYNTHETIC, generated on the fly).
+
+# %%
+from rgo import sampling
+
+A1t, B1t = rgo.data.orthosis_model(1)
+study = sampling.repeat_study(A1t, B1t, repeats=sampling_repeats, seed=seed)
+rgo.figures.save_table(study, "5.x3", output_dir)
+L.save()
+study.round(3)
+
+# %% [markdown]
+# In this simulation the 10 ms models are not so much inconsistent from run to run as consistently wrong: the vibration
+# is coloured noise inside the band, and least squares, which assumes white equation error, is biased by it (a DC gain
+# near 15 instead of 24, simulation fits near 60 %), and the structure runs to the edge of the scanned orders. At 40 ms
+# the same experiment gives the right model every time (fits above 95 %): each sample now carries four times the plant's
+# motion against the same noise and vibration, which is the "improved signal-to-noise ratio" the thesis credits. The
+# run-to-run scatter the thesis describes needs more than this simulation has (a vibration that changes between runs,
+# the leg's nonlinearity); the direction of the effect is the same.

@@ -1,0 +1,211 @@
+# %% [markdown]
+# # Chapter 7a — robustness: Bode, Nyquist, margins, noise and modelling errors
+#
+# Reproduces **§7.1–7.3**: the loop gain B̂G/(ÂF) of each controller of Chapter 6 (integrator included), its Bode plots
+# (Figs 7.1–7.2), |G| per order (Fig 7.3), Nyquist plots (Figs 7.4–7.6); **Table 7.1** (gain and phase margins with
+# their frequencies) with *every* crossing reported by python-control's `stability_margins(..., returnall=True)`; beyond
+# the thesis, the modulus margin 1/‖S‖∞ and the delay margin; noise transmission e → u and e → y (Figs 7.7–7.9, with
+# the 5 mV quantisation case); the sufficient condition of eq 6.23 with the other models of Table 5.3 as the true
+# plant (Fig 7.10) and the exact answer, the largest closed-loop root of every model under every controller; and a Monte
+# Carlo study of plants drawn from the identification's parameter covariance.
+#
+# The controllers are those of the Chapter 6 notebook (`rgo.robust.thesis_design()`: model 1 as reconstructed there,
+# which prints as Table 5.3 and reproduces Tables 6.1–6.3). The thesis counts orders "above the minimum": the degree of
+# F and G grows by n_p + 1, so "2 above" is n_p = 1 and the selected "7 above" is **n_p = 6**, which the margins confirm.
+
+# %% tags=["parameters"]
+output_dir = "../build"
+seed = 7
+monte_carlo_plants = 10000
+covariance_scales = [1, 10, 30, 60]
+quantisation_noise_V = 0.005
+
+# %%
+import warnings
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+import rgo
+from rgo import design, ident, robust
+
+run = rgo.notebook.start("07a_robustness", globals())   # checks every parameter; a thesis run or a variant
+output_dir = run.output_dir
+warnings.filterwarnings("ignore", message="stability_margins")
+L = run.ledger(chapter=7)
+Ai, B, T, C = robust.thesis_design()
+above = {"min": 0, **{f"np{k}": k + 1 for k in range(8)}}          # orders above the minimum
+loops = {name: robust.loop(Ai, B, F, G) for name, (F, G, P) in C.items()}
+f_Hz = np.logspace(-2, np.log10(12.49), 1500)
+
+# %%
+fig1, ax1 = plt.subplots(); fig2, ax2 = plt.subplots(); fig3, ax3 = plt.subplots()
+z1 = np.exp(-1j * 2 * np.pi * f_Hz * robust.TS)
+for name, Lg in loops.items():
+    resp = robust._freq(Lg, f_Hz)
+    lab = "minimal" if name == "min" else f"{above[name]}+min (n_p={name[2:]})"
+    ax1.semilogx(f_Hz, 20 * np.log10(np.abs(resp)), lw=0.9, label=lab)
+    ax2.semilogx(f_Hz, np.degrees(np.unwrap(np.angle(resp))), lw=0.9, label=lab)
+    ax3.semilogx(f_Hz, np.abs(np.polyval(C[name][1][::-1], z1)), lw=0.9, label=lab)
+ax1.set(xlabel="frequency [Hz]", ylabel="|B̂G/ÂF| [dB]", title="Fig 7.1: loop gain per controller order")
+ax2.set(xlabel="frequency [Hz]", ylabel="phase [deg]", title="Fig 7.2: phase of the loop gain")
+ax3.set(xlabel="frequency [Hz]", ylabel="|G| [-]", yscale="log", title="Fig 7.3: |G| per controller order")
+for ax in (ax1, ax2, ax3):
+    ax.legend(fontsize=7, ncol=2)
+for fig, n in ((fig1, "7.1"), (fig2, "7.2"), (fig3, "7.3")):
+    rgo.figures.save_figure(fig, n, output_dir)
+hf = {name: float(20 * np.log10(np.abs(robust._freq(Lg, [12.49]))[0])) for name, Lg in loops.items()}
+L.claim("7.1-hf-attenuation-min", reproduced=hf["min"], abs_tol=10,
+        note=f"|L| at the Nyquist frequency: {hf['min']:.1f} dB ('approximately -20 dB')")
+L.claim("7.1-hf-attenuation-selected", reproduced=hf["np6"], abs_tol=10,
+        note=f"|L| at the Nyquist frequency with n_p = 6: {hf['np6']:.1f} dB (n_p = 7: {hf['np7']:.1f} dB)")
+
+# %% [markdown]
+# ## Table 7.1 — every crossing
+#
+# Some loops cross unity gain, or −180°, more than once. The thesis's numbers are the **first** (lowest-frequency)
+# gain and phase crossings; the higher-order loops cross unity gain again near 2.8 Hz, where the phase is beyond −180°,
+# and a single "minimum margin" would report a negative phase margin for a closed loop that is stable by design.
+
+# %%
+rows, all_cross = [], []
+for name, Lg in loops.items():
+    m = robust.margins(Lg)
+    gm = list(zip(m["gm_dB"], m["gm_f_Hz"]))
+    pm = list(zip(m["pm_deg"], m["pm_f_Hz"]))
+    rows.append({"controller [-]": name, "above minimum [-]": above[name], "gain margin [dB]": gm[0][0], "at [Hz]": gm[0][1],
+                 "phase margin [deg]": pm[0][0], "at  [Hz]": pm[0][1], "modulus margin [-]": m["modulus_margin"],
+                 "delay margin [s]": m["delay_margin_s"], "delay margin [samples]": m["delay_margin_samples"],
+                 "all gain crossings [Hz]": " ".join(f"{f:.2f}" for g, f in gm), "all phase crossings [Hz]": " ".join(f"{f:.2f}" for p, f in pm),
+                 "all phase margins [deg]": " ".join(f"{p:.1f}" for p, f in pm)})
+margin_table = pd.DataFrame(rows)
+by_above = margin_table.set_index("above minimum [-]")
+for k in (0, 2, 4, 6, 7):
+    r = by_above.loc[k]
+    for col, tcol, what in (("gain margin [dB]", "gain_margin_dB", "gm"), ("at [Hz]", "gm_frequency_Hz", "gm-f"),
+                            ("phase margin [deg]", "phase_margin_deg", "pm"), ("at  [Hz]", "pm_frequency_Hz", "pm-f")):
+        th = rgo.data.cell("table_7_1", tcol, extra_order=k)
+        read_off = what.endswith("f")
+        L.claim(f"table-7.1-{k}above-{what}", thesis=th, reproduced=r[col], abs_tol=0.05 if read_off else None,
+                rel_tol=None if read_off else 0.005,
+                note="the thesis read its margins off the Bode plots of Figs 7.1-7.2 ('working out the margins from these two "
+                     "figures'): frequencies to 0.05 Hz on a log axis, margins to 0.5 %; the first crossing")
+rgo.figures.save_table(margin_table, "7.1", output_dir)
+margin_table[["controller [-]", "above minimum [-]", "gain margin [dB]", "at [Hz]", "phase margin [deg]", "at  [Hz]",
+              "modulus margin [-]", "delay margin [samples]", "all phase margins [deg]"]]
+
+
+# %% [markdown]
+# **In which sense does a higher order improve robustness?** The numbers say: the gain margin falls from 11.7 dB to
+# 6.6 dB, the phase margin from 47.7° to 39.7°, and the modulus margin from 0.62 to 0.50 (n_p = 6 is just below the
+# usual 0.5; n_p = 7 further below): by every classical margin, robustness *degrades* with order, as the thesis's own
+# Fig 7.4 shows. What improves is the high-frequency behaviour: |G| and the loop gain at high frequency fall by some
+# 60 dB, so the loop tolerates large high-frequency model errors (eq 6.23) and transmits less noise to u; the delay
+# margin also grows slightly (from 3.7 to 4.3 samples, all above the one-sample guidance).
+#
+# ## Nyquist plots (Figs 7.4–7.6)
+
+# %%
+def nyq(ax, names):
+    for name in names:
+        resp = robust._freq(loops[name], f_Hz[f_Hz > 0.05])
+        ax.plot(resp.real, resp.imag, lw=0.9, label=name)
+        ax.plot(resp.real, -resp.imag, lw=0.5, ls=":", color=ax.lines[-1].get_color())
+    ax.plot(-1, 0, "r+", ms=12)
+    ax.add_patch(plt.Circle((-1, 0), 0.5, fill=False, ls="--", color="0.5"))
+    ax.set(xlim=(-3, 1.5), ylim=(-2.5, 2.5), aspect="equal", xlabel="Re", ylabel="Im")
+    ax.legend(fontsize=7)
+
+
+for number, names, title in (("7.4", list(loops), "all orders"), ("7.5", ["np6"], "the selected controller (n_p = 6)"),
+                             ("7.6", ["min", "np6"], "minimal order against the selected controller")):
+    fig, ax = plt.subplots(figsize=(6, 5))
+    nyq(ax, names)
+    ax.set_title(f"Fig {number}: Nyquist plot, {title} (circle: modulus margin 0.5)")
+    rgo.figures.save_figure(fig, number, output_dir)
+    plt.close(fig)
+
+# %% [markdown]
+# ## Noise transmission (Figs 7.7–7.9)
+#
+# e is the ARX equation error; with the controller F(1 − z⁻¹)u = Hr − Gy, e → u is G/T and e → y is F(1 − z⁻¹)/T.
+# Fig 7.9 scales e → y by a 5 mV quantisation-noise amplitude for the selected controller.
+
+# %%
+fig7, ax7 = plt.subplots(); fig8, ax8 = plt.subplots()
+noise = {}
+for name, (F, G, _P) in C.items():
+    nr = robust.noise_responses(Ai, B, F, G, f_Hz)
+    noise[name] = nr
+    ax7.semilogx(f_Hz, 20 * np.log10(nr["e->u"]), lw=0.9, label=name)
+    ax8.semilogx(f_Hz, 20 * np.log10(nr["e->y"]), lw=0.9, label=name)
+ax7.set(xlabel="frequency [Hz]", ylabel="|e -> u| [dB]", title="Fig 7.7: noise to the control signal")
+ax8.set(xlabel="frequency [Hz]", ylabel="|e -> y| [dB]", title="Fig 7.8: noise to the output, F(1-z^-1)/T")
+ax7.legend(fontsize=7, ncol=3); ax8.legend(fontsize=7, ncol=3)
+rgo.figures.save_figure(fig7, "7.7", output_dir); rgo.figures.save_figure(fig8, "7.8", output_dir)
+fig9, ax9 = plt.subplots()
+ax9.semilogx(f_Hz, 1e3 * quantisation_noise_V * noise["np6"]["e->y"])
+ax9.set(xlabel="frequency [Hz]", ylabel="output amplitude [mV]", title=f"Fig 7.9: {1e3 * quantisation_noise_V:g} mV noise to the output, n_p = 6")
+rgo.figures.save_figure(fig9, "7.9", output_dir)
+pd.DataFrame({name: {"peak e->u [dB]": 20 * np.log10(v["e->u"].max()), "e->u at Nyquist [dB]": 20 * np.log10(v["e->u"][-1]),
+                     "peak e->y [-]": v["e->y"].max()} for name, v in noise.items()}).T
+
+# %% [markdown]
+# ## Modelling errors (§7.3, Fig 7.10) and the exact answer
+#
+# The thesis plots eq 6.23 for "one of the models derived for the Orthosis during identification... not used anywhere
+# else", and reads that it fails between about 0.8 and 1.7 Hz for the selected controller. That model is not printed, so
+# each of the other models of Table 5.3 (model 5 with its corrected a₂) is taken in turn as the true plant; the band
+# edges the thesis quotes are therefore `unverifiable`, with the bands each printed model gives in the note. Then the
+# exact answer: the largest closed-loop root of each model under each controller.
+
+# %%
+bands, fig10 = {}, plt.figure()
+ax10 = fig10.gca()
+for exp in (2, 3, 4, 5):
+    A_t, B_t = rgo.data.orthosis_model(exp)
+    w, lhs, rhs = design.mismatch_condition(Ai, B, design.with_integrator(A_t), B_t, C["np6"][1], T)
+    f = w / (2 * np.pi * robust.TS)
+    fail = f[(lhs >= rhs) & (f > 0)]
+    bands[exp] = (fail.min(), fail.max()) if fail.size else (np.nan, np.nan)
+    ax10.semilogy(f, rhs, lw=0.9, label=f"|T/Â| / |B/A - B̂/Â|, model {exp}")
+ax10.semilogy(f, np.abs(np.polyval(C["min"][1][::-1], np.exp(-1j * w))), "g", label="|G| minimal order")
+ax10.semilogy(f, lhs, "r", label="|G| n_p = 6")
+ax10.set(xlabel="frequency [Hz]", ylabel="[-]", title="Fig 7.10: eq 6.23 with models 2-5 as the true plant")
+ax10.legend(fontsize=7)
+rgo.figures.save_figure(fig10, "7.10", output_dir)
+txt = "; ".join(f"model {k}: {lo:.2f}-{hi:.2f} Hz" if np.isfinite(lo) else f"model {k}: holds everywhere" for k, (lo, hi) in bands.items())
+L.claim("7.3-band-low", expect="unverifiable", note=f"the thesis's plant is not printed; with n_p = 6 eq 6.23 fails on {txt}")
+L.claim("7.3-band-high", expect="unverifiable", note=f"the thesis's plant is not printed; with n_p = 6 eq 6.23 fails on {txt}")
+roots_table = pd.DataFrame({name: {f"model {exp}": robust.max_root_magnitude(*rgo.data.orthosis_model(exp), F, G) for exp in range(1, 6)}
+                            for name, (F, G, P) in C.items()})
+roots_table.index.name = "true plant"
+rgo.figures.save_table(roots_table.reset_index().rename(columns={"true plant": "true plant [-]", **{c: f"{c} max |root| [-]" for c in roots_table.columns}}),
+                       "7.x1", output_dir)
+roots_table.round(4)
+
+# %% [markdown]
+# ## Monte Carlo: plants from the identification's parameter covariance
+#
+# Model 1 as identified from the (SYNTHETIC) experiment 1 of Chapter 5, with its parameter covariance; 10,000 plants
+# drawn from N(θ, cov), and for each controller the fraction whose closed loop is stable (all roots inside the unit
+# circle), computed on a stack of companion matrices with one batched `eigvals` per controller (`make bench` times it).
+# Since the covariance is that of a synthetic experiment, the fractions show the method and the ordering of the
+# controllers, not the thesis's real uncertainty; the standard errors are also scaled up (×10, ×30, ×60) to find where
+# plants start to fail and which orders fail first.
+
+# %%
+d = rgo.data.read_csv(rgo.data.path("synthetic", "synthetic_orthosis_exp1.csv"))
+m1 = ident.arx(d.u_V, d.y_V, 4, 4, 2)
+theta = np.r_[m1.A[1:], m1.B[2:]]
+studies = []
+for scale in covariance_scales:
+    mc = robust.monte_carlo(theta, m1.cov * scale ** 2, C, n=monte_carlo_plants, seed=seed)
+    studies.append(mc.assign(**{"standard errors x": scale}))
+mc = pd.concat(studies, ignore_index=True)
+stable = mc.pivot(index="controller", columns="standard errors x", values="stable_fraction").loc[list(C)]
+rgo.figures.save_table(stable.reset_index().rename(columns={"controller": "controller [-]",
+                       **{s: f"stable fraction, se x {s:g} [-]" for s in covariance_scales}}), "7.x2", output_dir)
+L.save()
+stable
