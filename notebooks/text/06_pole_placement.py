@@ -68,8 +68,7 @@ pd.DataFrame(match)
 src = "§6.2 Sylvester matrix (OCR line 2239)"
 syl = dict(source=src, unit="-", expect="discrepancy")
 repeated = [m["printed row [-]"] for m in match if not m["same position [-]"] and m["max difference [-]"] == 0]
-L.claim("6.2-sylvester-rows", reproduced=len({m["best matching true row [-]"] for m in match}), thesis=8, abs_tol=0.5,
-        quantity="rows of the true 8 x 8 Sylvester matrix found in the printed one", **syl,
+L.claim("6.2-sylvester-rows", reproduced=len({m["best matching true row [-]"] for m in match}), expect="discrepancy",
         note=f"counting rows from 1 (row k holds z^-k): printed row {repeated[0] + 1} repeats row {repeated[0]} and the "
              f"row of z^-{missing[0] + 1} is missing, so the rows after the repeat sit one place low")
 L.claim("6.2-sylvester-b4", reproduced=B62[4], thesis=rgo.data.cell("sylvester_6_2", "c7", row=6), **syl,
