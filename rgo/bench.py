@@ -24,7 +24,22 @@ TIMINGS: dict = {}
 
 
 def timing(name, target_s, note):
-    """Register a timing for ``make bench`` (a decorator)."""
+    """Register a timing for ``make bench`` (a decorator).
+
+    Parameters
+    ----------
+    name : str
+        The row's name in bench.csv.
+    target_s : float
+        The target (s).
+    note : str
+        Where the target comes from.
+
+    Returns
+    -------
+    callable
+        The decorator.
+    """
     def deco(fn):
         TIMINGS[name] = (fn, target_s, note)
         return fn
@@ -60,6 +75,18 @@ def notebook_script(nb_path, output_dir) -> str:
     """Return a notebook's code cells as one script, with ``output_dir`` set after the parameters cell.
 
     IPython magics are not allowed in the workbook's notebooks, so the code runs as plain Python.
+
+    Parameters
+    ----------
+    nb_path : path-like
+        The notebook.
+    output_dir : str
+        Its output folder.
+
+    Returns
+    -------
+    str
+        The script.
     """
     import nbformat
     nb = nbformat.read(nb_path, as_version=4)
@@ -85,6 +112,18 @@ def _timed(cmd, cwd, env) -> float:
 def best_of(fn, repeat=5) -> float:
     """Best wall time of ``repeat`` calls of ``fn`` (seconds).
 
+    Parameters
+    ----------
+    fn : callable
+        What to time.
+    repeat : int
+        Calls.
+
+    Returns
+    -------
+    float
+        Seconds.
+
     Examples
     --------
     >>> best_of(lambda: sum(range(10)), repeat=2) >= 0
@@ -109,6 +148,7 @@ def trivial_notebook(path) -> Path:
     Returns
     -------
     pathlib.Path
+        The notebook written.
     """
     import nbformat
     nb = nbformat.v4.new_notebook()
@@ -157,6 +197,7 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
     Returns
     -------
     list of dict
+        The rows written to ``out_csv``.
     """
     env = dict(os.environ, MPLBACKEND="Agg")
     env.pop("MAKEFLAGS", None)
@@ -222,6 +263,19 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
 
 
 def main(argv=None) -> int:
+    """Command line: ``python -m rgo.bench`` (``make bench``).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status (0 on success).
+
+    """
     p = argparse.ArgumentParser(prog="python -m rgo.bench", description=__doc__.splitlines()[0])
     p.add_argument("notebooks", nargs="*")
     p.add_argument("--out", default="build/bench.csv")

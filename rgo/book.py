@@ -101,6 +101,7 @@ def figures(build) -> list[dict]:
     Parameters
     ----------
     build : path-like
+        The build folder of ``make figures``.
 
     Returns
     -------
@@ -149,7 +150,18 @@ def caption(info: dict) -> str:
 
 
 def claim_pages(build) -> dict:
-    """Where each claim is recorded: claim id -> ``chapters/<notebook>.html#claim-<id>``, from the ledger parts."""
+    """Where each claim is recorded: claim id -> ``chapters/<notebook>.html#claim-<id>``, from the ledger parts.
+
+    Parameters
+    ----------
+    build : path-like
+        The build folder (with ``ledger.d/``).
+
+    Returns
+    -------
+    dict
+        Claim id -> page and anchor.
+    """
     import csv
 
     from . import ledger as _ledger
@@ -255,6 +267,7 @@ def source_tree(build) -> Path:
     Returns
     -------
     pathlib.Path
+        ``<build>/book/``.
     """
     from . import data
     build = Path(build)
@@ -305,6 +318,7 @@ def write(build, *, jobs: int = 1) -> Path:
     Parameters
     ----------
     build : path-like
+        The build folder of ``make figures``.
     jobs : int
         Sphinx's parallel jobs.
 
@@ -331,6 +345,19 @@ def write(build, *, jobs: int = 1) -> Path:
 
 
 def main(argv=None) -> int:
+    """Command line: ``python -m rgo.book`` (``make html``).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status (0 on success).
+
+    """
     p = argparse.ArgumentParser(prog="python -m rgo.book", description=__doc__.splitlines()[0])
     p.add_argument("build", nargs="?", default="build")
     p.add_argument("-j", "--jobs", type=int, default=1)

@@ -35,6 +35,11 @@ def root() -> Path:
     The folder beside the installed ``rgo`` package is used, unless the
     environment variable ``RGO_DATA`` names another one.
 
+    Returns
+    -------
+    pathlib.Path
+        The ``data/`` folder of the repository.
+
     Examples
     --------
     >>> (root() / "thesis").is_dir()
@@ -54,6 +59,11 @@ def path(*parts: str) -> Path:
     ----------
     *parts : str
         Path components below ``data/``, e.g. ``("thesis", "table_3_2.csv")``.
+
+    Returns
+    -------
+    pathlib.Path
+        The file's absolute path.
 
     Examples
     --------
@@ -200,6 +210,11 @@ def thesis_table(name: str) -> pd.DataFrame:
     name : str
         File stem, e.g. ``"table_3_2"`` or ``"chapter3_inputs"``.
 
+    Returns
+    -------
+    pandas.DataFrame
+        The rows as printed, with the file's comments in ``attrs``.
+
     Examples
     --------
     >>> t = thesis_table("table_3_2")
@@ -215,6 +230,17 @@ def thesis_table(name: str) -> pd.DataFrame:
 
 class Printed(float):
     """A number as the thesis prints it: a float that remembers its source.
+
+    Parameters
+    ----------
+    text : str or float
+        The number as printed (its digits give the printed precision).
+    source : str
+        Where the thesis prints it (chapter, section, table or equation; OCR line).
+    unit : str
+        Its unit as printed (``""`` for none).
+    quantity : str
+        What the number is.
 
     Attributes
     ----------
@@ -289,6 +315,11 @@ def printed(claim_id: str) -> Printed:
     claim_id : str
         The value's id in that file, e.g. ``"3.13-axial-force"``.
 
+    Returns
+    -------
+    Printed
+        The value with its source, unit and quantity.
+
     Examples
     --------
     >>> v = printed("3.13-axial-force")
@@ -304,6 +335,16 @@ def printed(claim_id: str) -> Printed:
 
 def printed_ids(chapter: str | int | None = None) -> list[str]:
     """List the ids in ``printed_values.csv`` (of one chapter if given).
+
+    Parameters
+    ----------
+    chapter : str or int, optional
+        Only this chapter's ids.
+
+    Returns
+    -------
+    list of str
+        The ids, in file order.
 
     Examples
     --------
@@ -325,6 +366,11 @@ def cell(table: str, column: str, **where) -> Printed:
         The column holding the value.
     **where
         Column values that select exactly one row.
+
+    Returns
+    -------
+    Printed
+        The cell's value with its source, unit and quantity.
 
     Examples
     --------
@@ -363,6 +409,16 @@ def _unit_of(column: str) -> str:
 
 def inputs(name: str) -> dict:
     """Read a ``name,value,unit,source,line`` file of thesis inputs into ``{name: Printed}``.
+
+    Parameters
+    ----------
+    name : str
+        File stem in ``data/thesis/`` (``"chapter3_inputs"``).
+
+    Returns
+    -------
+    dict
+        ``{name: Printed}``, one entry per row.
 
     Examples
     --------
@@ -456,6 +512,16 @@ def printed_controller(name: str):
     """A controller of Tables 6.1-6.3 as printed: (F, G, P) arrays (``name`` "min" or "np0".."np7").
 
     Entries the OCR lost are NaN.
+
+    Parameters
+    ----------
+    name : str
+        ``"min"`` or ``"np0"`` .. ``"np7"``.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (F, G, P) as printed; P is empty for the minimal order.
 
     Examples
     --------

@@ -22,6 +22,22 @@ _TOL = 1e-4   # relative: a root of multiplicity 3 is only found to about 1e-5 b
 def check_poly(name, p, *, monic=False, strictly_proper=False):
     """Validate a polynomial in z^-1 (1-D, non-empty, finite; optionally monic or strictly proper), naming it in errors.
 
+    Parameters
+    ----------
+    name : str
+        The polynomial's name, for messages.
+    p : array_like
+        Its coefficients.
+    monic : bool
+        Require p[0] == 1.
+    strictly_proper : bool
+        Require p[0] == 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        p as a float array.
+
     Examples
     --------
     >>> check_poly("A", [2, 1], monic=True)
@@ -50,6 +66,16 @@ _poly = check_poly
 def degree(p) -> int:
     """Degree in z^-1 of a coefficient array (trailing zeros ignored).
 
+    Parameters
+    ----------
+    p : array_like
+        Coefficients in ascending powers of z^-1.
+
+    Returns
+    -------
+    int
+        The degree.
+
     Examples
     --------
     >>> degree([0, 0, 1.0, 2.0, 0.0])
@@ -63,6 +89,16 @@ def degree(p) -> int:
 def roots_z(p) -> np.ndarray:
     """Roots in z of a polynomial in z^-1 (multiply by z^deg; leading zeros give no roots).
 
+    Parameters
+    ----------
+    p : array_like
+        Coefficients in ascending powers of z^-1.
+
+    Returns
+    -------
+    numpy.ndarray
+        The roots in z.
+
     Examples
     --------
     >>> np.round(np.sort(roots_z([1, -1.065, 0.0833])), 4).tolist()
@@ -75,6 +111,16 @@ def roots_z(p) -> np.ndarray:
 
 def poly_from_roots(roots) -> np.ndarray:
     """The monic polynomial in z^-1 with the given roots in z (complex roots in conjugate pairs).
+
+    Parameters
+    ----------
+    roots : array_like
+        Roots in z.
+
+    Returns
+    -------
+    numpy.ndarray
+        The polynomial, real.
 
     Examples
     --------
@@ -90,6 +136,20 @@ def poly_from_roots(roots) -> np.ndarray:
 
 def common_roots(A, B, tol=_TOL) -> list:
     """The roots (in z) that A and B share, to a relative tolerance.
+
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    tol : float
+        Relative tolerance.
+
+    Returns
+    -------
+    list of complex
+        The shared roots.
 
     Examples
     --------
@@ -149,6 +209,20 @@ def solution_case(na, nb, nt, nf=None, ng=None) -> dict:
 def sylvester(A, B, nf=None, ng=None) -> np.ndarray:
     """The matrix of A F + B G in the unknowns (f1..f_nf, g0..g_ng), rows the powers z^-1 .. z^-n.
 
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    nf, ng : int, optional
+        Degrees of F and G (default: the minimal order).
+
+    Returns
+    -------
+    numpy.ndarray
+        The matrix.
+
     Examples
     --------
     >>> sylvester([1, -1.065, 0.0833], [0, 1, -0.1]).round(4).tolist()
@@ -187,7 +261,8 @@ def diophantine(A, B, T, tol=_TOL):
 
     Returns
     -------
-    (F, G) : tuple of numpy.ndarray
+    tuple of numpy.ndarray
+        (F, G).
 
     Raises
     ------
@@ -245,9 +320,21 @@ def youla(A, B, F0, G0, n_p):
     The minimisation is linear least squares in P's coefficients (||G0 - A P||_2
     is the Euclidean norm of G's coefficients).
 
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    F0, G0 : array_like
+        The minimal-order solution.
+    n_p : int
+        Degree of P.
+
     Returns
     -------
-    (F, G, P) : tuple of numpy.ndarray
+    tuple of numpy.ndarray
+        (F, G, P).
 
     Examples
     --------
@@ -277,6 +364,16 @@ def youla(A, B, F0, G0, n_p):
 def padd(p, q) -> np.ndarray:
     """Sum of two polynomials of different lengths.
 
+    Parameters
+    ----------
+    p, q : array_like
+        The polynomials.
+
+    Returns
+    -------
+    numpy.ndarray
+        p + q.
+
     Examples
     --------
     >>> padd([1, 2], [0, 0, 3]).tolist()
@@ -289,6 +386,22 @@ def padd(p, q) -> np.ndarray:
 
 def controller_family(A, B, T, max_np=7) -> dict:
     """The minimal-order controller and the L2-optimal ones of n_p = 0..max_np: {"min", "np0", ...} -> (F, G, P).
+
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    T : array_like
+        The desired closed-loop polynomial T(z^-1), monic.
+    max_np : int
+        Highest Youla order designed.
+
+    Returns
+    -------
+    dict
+        ``{"min": (F, G, P), "np0": ..., ...}``.
 
     Examples
     --------
@@ -306,6 +419,16 @@ def controller_family(A, B, T, max_np=7) -> dict:
 def with_integrator(A) -> np.ndarray:
     """A (1 - z^-1): the plant seen by a design whose integrator belongs to the controller (§6.8).
 
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+
+    Returns
+    -------
+    numpy.ndarray
+        A (1 - z^-1).
+
     Examples
     --------
     >>> with_integrator([1, -0.5]).tolist()
@@ -315,12 +438,47 @@ def with_integrator(A) -> np.ndarray:
 
 
 def characteristic(A, B, F, G) -> np.ndarray:
-    """A F + B G, the closed-loop polynomial the controller actually gives."""
+    """A F + B G, the closed-loop polynomial the controller actually gives.
+
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    F : array_like
+        The controller's F(z^-1), monic.
+    G : array_like
+        The controller's G(z^-1).
+
+    Returns
+    -------
+    numpy.ndarray
+        A F + B G.
+    """
     return padd(np.convolve(_poly("A", A), _poly("F", F)), np.convolve(_poly("B", B), _poly("G", G)))
 
 
 def closed_loop_roots(A, B, F, G, tol=1e-10) -> np.ndarray:
     """Roots in z of A F + B G, with coefficients below ``tol`` (relative) treated as zero (roots at the origin dropped).
+
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    F : array_like
+        The controller's F(z^-1), monic.
+    G : array_like
+        The controller's G(z^-1).
+    tol : float
+        Relative size below which a coefficient counts as zero.
+
+    Returns
+    -------
+    numpy.ndarray
+        The roots in z.
 
     Examples
     --------
@@ -337,6 +495,18 @@ def closed_loop_roots(A, B, F, G, tol=1e-10) -> np.ndarray:
 def precompensator(B, T) -> float:
     """H = T(1) / B(1) for unit DC gain from r to y (eq 6.12).
 
+    Parameters
+    ----------
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    T : array_like
+        The desired closed-loop polynomial T(z^-1), monic.
+
+    Returns
+    -------
+    float
+        H.
+
     Examples
     --------
     >>> round(precompensator([0, 1, -0.1], [1, -2, 1.48, -0.416]), 4)
@@ -349,17 +519,54 @@ def precompensator(B, T) -> float:
 
 
 def integrator_precompensator(G) -> float:
-    """H = G(1), the precompensator when the loop holds an integrator (eq 6.12's remark; Appendix A's H = sum G)."""
+    """H = G(1), the precompensator when the loop holds an integrator (eq 6.12's remark; Appendix A's H = sum G).
+
+    Parameters
+    ----------
+    G : array_like
+        The controller's G(z^-1).
+
+    Returns
+    -------
+    float
+        H = G(1).
+    """
     return float(_poly("G", G).sum())
 
 
 def l2_norm(p) -> float:
-    """Euclidean norm of a polynomial's coefficients, its L2 norm on the unit circle (eq 6.26, Appendix B)."""
+    """Euclidean norm of a polynomial's coefficients, its L2 norm on the unit circle (eq 6.26, Appendix B).
+
+    Parameters
+    ----------
+    p : array_like
+        Coefficients.
+
+    Returns
+    -------
+    float
+        The norm.
+    """
     return float(np.linalg.norm(_poly("p", p)))
 
 
 def closed_loop(A, B, F, G, H, Ts=0.04) -> dict:
     """The four closed-loop transfer functions of eq 6.10-6.11 (python-control, in z).
+
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    F : array_like
+        The controller's F(z^-1), monic.
+    G : array_like
+        The controller's G(z^-1).
+    H : float
+        The precompensator.
+    Ts : float
+        Sampling time (s).
 
     Returns
     -------
@@ -449,7 +656,26 @@ def _tf(num, den, Ts):
 
 
 def loop_gain(A, B, F, G, Ts=0.04) -> control.TransferFunction:
-    """B G / (A F), the open loop broken at the plant input (A includes the integrator if the design did)."""
+    """B G / (A F), the open loop broken at the plant input (A includes the integrator if the design did).
+
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    F : array_like
+        The controller's F(z^-1), monic.
+    G : array_like
+        The controller's G(z^-1).
+    Ts : float
+        Sampling time (s).
+
+    Returns
+    -------
+    control.TransferFunction
+        B G / (A F).
+    """
     return _tf(np.convolve(B, G), np.convolve(A, F), Ts)
 
 
@@ -460,9 +686,23 @@ def mismatch_condition(A_hat, B_hat, A, B, G, T, n=2048):
     at every frequency (with the theorem's other conditions: Ŝ stable, the same
     number of unstable open-loop poles).
 
+    Parameters
+    ----------
+    A_hat, B_hat : array_like
+        The design model.
+    A, B : array_like
+        The true plant.
+    G : array_like
+        The controller's G(z^-1).
+    T : array_like
+        The desired closed-loop polynomial T(z^-1), monic.
+    n : int
+        Points on the upper half of the unit circle.
+
     Returns
     -------
-    (w, lhs, rhs) : frequencies in rad/sample on (0, pi] and both sides.
+    tuple of numpy.ndarray
+        (w, lhs, rhs): frequencies in rad/sample on (0, pi] and the two sides of eq 6.23.
     """
     w = np.linspace(np.pi / n, np.pi, n)           # from just above 0: an integrator makes both sides infinite at z = 1
     z1 = np.exp(-1j * w)                          # z^-1 on the unit circle
@@ -480,6 +720,22 @@ def export_controller(F, G, path, *, name="controller") -> dict:
     The C loop computes e = h r - G[0] y[0] - sum G[i] y[i], w = e - sum F[i] w[i],
     u += w (the integrator), so ``F`` and ``G`` are the design's polynomials with
     the integrator kept out of F.  Writes JSON (``.json``) or CSV (any other suffix).
+
+    Parameters
+    ----------
+    F : array_like
+        The controller's F(z^-1), monic.
+    G : array_like
+        The controller's G(z^-1).
+    path : path-like
+        The JSON file to write (a CSV beside it).
+    name : str
+        The controller's name in the file.
+
+    Returns
+    -------
+    dict
+        What was written.
     """
     F, G = _poly("F", F, monic=True), _poly("G", G)
     rec = {"name": name, "F": [float(v) for v in F], "G": [float(v) for v in G], "h": float(G.sum()),
@@ -507,10 +763,25 @@ def reconstruct_plant(A, B, T, F_printed, G_printed, *, half_ulp=5e-5, integrato
     by bounded least squares (scipy).  Higher-order controllers designed on it
     are then predictions, not fits.
 
+    Parameters
+    ----------
+    A, B : array_like
+        The printed model.
+    T : array_like
+        The desired closed-loop polynomial T(z^-1), monic.
+    F_printed, G_printed : array_like
+        The printed minimal-order controller.
+    half_ulp : float
+        Half a unit in the last printed digit of A and B.
+    integrator : bool
+        The design includes an integrator.
+
     Returns
     -------
-    (A_rec, B_rec, info) : the reconstructed polynomials and a dict with the
-    residual of the fit (``max_misfit``) and the shift from the printed model.
+    tuple
+        (A_rec, B_rec, info): the reconstructed polynomials and a dict with the residual of the fit
+        (``max_misfit``), the shift from the printed model (``shift``) and whether a coefficient reached its
+        bound (``at_bound``).
     """
     from scipy.optimize import least_squares
     A = _poly("A", A, monic=True)

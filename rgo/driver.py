@@ -18,7 +18,27 @@ from scipy import optimize, signal
 
 @dataclass(frozen=True)
 class MotorParameters:
-    """The physical constants of the motor + load as the driver model needs them (SI)."""
+    """The physical constants of the motor + load as the driver model needs them (SI).
+
+    Parameters
+    ----------
+    R, L : float
+        Resistance (ohm) and inductance with the choke (H).
+    Ea : float
+        Back-emf constant (V s/rad).
+    K : float
+        Torque constant (N m/A).
+    J : float
+        Inertia seen by the motor (kg m^2).
+    B : float
+        Viscous friction (N m s/rad).
+    H3 : float
+        Tacho feedback gain of the driver.
+    Kt : float
+        Tacho constant (V per rad/s).
+    tau_filter : float
+        Time constant of the RC filter (s).
+    """
 
     R: float
     L: float
@@ -63,6 +83,22 @@ def _gain(name, v) -> float:
 def closed_loop_matrices(Kp, Ki, p: MotorParameters, *, with_filter: bool = True):
     """A, B of the motor + PI driver (eq 4.13, 4.22), states (I, W, Z[, y]), inputs (Vref, hum).
 
+    Parameters
+    ----------
+    Kp : float
+        Proportional gain of the PI driver.
+    Ki : float
+        Integral gain of the PI driver (1/s).
+    p : MotorParameters
+        The motor and load constants.
+    with_filter : bool
+        Include the RC filter state y.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (A, B).
+
     Examples
     --------
     >>> p = MotorParameters.thesis(gearbox=True)
@@ -90,6 +126,22 @@ def closed_loop(Kp, Ki, p: MotorParameters, *, with_filter: bool = True) -> cont
 
     Outputs: current I [A], the control signal Vt [V], speed W [rad/s] and,
     with the filter, the filtered tacho voltage Kt y [V].
+
+    Parameters
+    ----------
+    Kp : float
+        Proportional gain of the PI driver.
+    Ki : float
+        Integral gain of the PI driver (1/s).
+    p : MotorParameters
+        The motor and load constants.
+    with_filter : bool
+        Include the RC filter on the tacho.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs (Vref, hum); outputs as :func:`simulate`'s.
 
     Examples
     --------
@@ -119,6 +171,28 @@ def simulate(Kp, Ki, p: MotorParameters, t, vref, hum=None, *, method="modal"):
     sample at a time with python-control's ``forced_response``.  The two agree to about 1e-12 of the signal; the
     gain fit uses the loop, because its iterations amplify such differences into the ninth digit of the fitted
     gains that the ledger records.
+
+    Parameters
+    ----------
+    Kp : float
+        Proportional gain of the PI driver.
+    Ki : float
+        Integral gain of the PI driver (1/s).
+    p : MotorParameters
+        The motor and load constants.
+    t : array_like
+        Sample times (s), evenly spaced.
+    vref : array_like
+        The set-point voltage per sample (V).
+    hum : array_like, optional
+        Mains hum added to the tacho (V).
+    method : {'modal', 'loop'}
+        Mode by mode through ``lfilter`` (fast) or python-control's per-sample loop.
+
+    Returns
+    -------
+    numpy.ndarray
+        The outputs (4 x len(t)): current, speed, driver state and filtered tacho.
     """
     t = np.asarray(t, dtype=float)
     vref = np.asarray(vref, dtype=float)
@@ -186,7 +260,19 @@ def ss_response(A, B, C, D, U):
 
 @dataclass(frozen=True)
 class GainFit:
-    """Kp and Ki fitted by nonlinear least squares, with standard errors and 95 % intervals."""
+    """Kp and Ki fitted by nonlinear least squares, with standard errors and 95 % intervals.
+
+    Parameters
+    ----------
+    Kp, Ki : float
+        The fitted gains.
+    Kp_se, Ki_se : float
+        Their standard errors.
+    rms_residual_V : float
+        Root-mean-square misfit (V).
+    nfev : int
+        Model evaluations the fit took.
+    """
 
     Kp: float
     Ki: float
@@ -205,6 +291,24 @@ def fit_gains(t, vref, tacho_V, p: MotorParameters, *, start=(10.0, 15000.0)) ->
 
     The gains are scaled (Kp/10, Ki/10^4) for the optimiser; standard errors come
     from the Jacobian at the optimum, s^2 (J^T J)^-1.
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times (s), evenly spaced.
+    vref : array_like
+        The set-point voltage per sample (V).
+    tacho_V : array_like
+        The filtered tacho recording per sample (V).
+    p : MotorParameters
+        The motor and load constants.
+    start : tuple of float
+        Starting (Kp, Ki).
+
+    Returns
+    -------
+    GainFit
+        The fit.
 
     Raises
     ------
@@ -234,12 +338,47 @@ def fit_gains(t, vref, tacho_V, p: MotorParameters, *, start=(10.0, 15000.0)) ->
 
 
 def cost(Kp, Ki, p, t, vref, tacho_V) -> float:
-    """Root-mean-square misfit (V) of the simulated filtered tacho against a recording."""
+    """Root-mean-square misfit (V) of the simulated filtered tacho against a recording.
+
+    Parameters
+    ----------
+    Kp : float
+        Proportional gain of the PI driver.
+    Ki : float
+        Integral gain of the PI driver (1/s).
+    p : MotorParameters
+        The motor and load constants.
+    t : array_like
+        Sample times (s), evenly spaced.
+    vref : array_like
+        The set-point voltage per sample (V).
+    tacho_V : array_like
+        The filtered tacho recording per sample (V).
+
+    Returns
+    -------
+    float
+        The rms misfit (V).
+    """
     return float(np.sqrt(np.mean((simulate(Kp, Ki, p, t, vref)[3] - np.asarray(tacho_V)) ** 2)))
 
 
 def discretise(A, B, Ts):
     """Exact zero-order-hold discretisation (scipy) of x' = A x + B u: returns (Ad, Bd).
+
+    Parameters
+    ----------
+    A : array_like
+        The continuous state matrix.
+    B : array_like
+        The continuous input matrix.
+    Ts : float
+        Sampling time (s).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (Ad, Bd).
 
     Examples
     --------
@@ -256,7 +395,24 @@ def discretise(A, B, Ts):
 
 
 def series_discretise(A, B, Ts, terms: int = 4):
-    """The truncated series of eq 4.36: Ad = I + AT + A^2T^2/2 + ..., Bd = (IT + AT^2/2 + ...) B."""
+    """The truncated series of eq 4.36: Ad = I + AT + A^2T^2/2 + ..., Bd = (IT + AT^2/2 + ...) B.
+
+    Parameters
+    ----------
+    A : array_like
+        The continuous state matrix.
+    B : array_like
+        The continuous input matrix.
+    Ts : float
+        Sampling time (s).
+    terms : int
+        Terms of the series kept.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (Ad, Bd).
+    """
     A, B = np.asarray(A, dtype=float), np.asarray(B, dtype=float)
     Ts = _gain("Ts", Ts)
     n = A.shape[0]

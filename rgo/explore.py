@@ -19,7 +19,22 @@ from . import data, design, robust
 
 
 def design_for(roots, n_p, model):
-    """(Ai, B, T, F, G) for closed-loop ``roots``, Youla order ``n_p`` (-1: minimal) and Table 5.3 ``model``."""
+    """(Ai, B, T, F, G) for closed-loop ``roots``, Youla order ``n_p`` (-1: minimal) and Table 5.3 ``model``.
+
+    Parameters
+    ----------
+    roots : array_like
+        Closed-loop roots in z.
+    n_p : int
+        Youla order (-1: minimal).
+    model : int
+        Table 5.3 model (1-5).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (Ai, B, T, F, G).
+    """
     if model not in (1, 2, 3, 4, 5):
         raise ValueError(f"model must be one of 1-5 (Table 5.3), got {model!r}")
     if not isinstance(n_p, (int, np.integer)) or n_p < -1:
@@ -51,6 +66,7 @@ def margins_line(metrics, n_p, model) -> str:
     Returns
     -------
     str
+        The line.
 
     Examples
     --------
@@ -61,7 +77,24 @@ def margins_line(metrics, n_p, model) -> str:
 
 
 def draw(roots, n_p=6, model=1, seconds=4.0):
-    """Draw the four plots for one design; returns (figure, metrics)."""
+    """Draw the four plots for one design; returns (figure, metrics).
+
+    Parameters
+    ----------
+    roots : array_like
+        Closed-loop roots in z.
+    n_p : int
+        Youla order (-1: minimal).
+    model : int
+        Table 5.3 model (1-5).
+    seconds : float
+        Length of the step response (s).
+
+    Returns
+    -------
+    tuple
+        (matplotlib.figure.Figure, dict of metrics).
+    """
     Ai, B, T, F, G = design_for(roots, n_p, model)
     H = design.integrator_precompensator(G)
     cl = design.closed_loop(Ai, B, F, G, H, robust.TS)
@@ -111,6 +144,7 @@ def widget(roots, n_p=6, model=1):
     Returns
     -------
     ipywidgets.interactive
+        The controls with the plots they drive.
     """
     import ipywidgets as W
     roots = [complex(r) for r in roots]

@@ -46,6 +46,7 @@ def formats() -> tuple[str, ...]:
     Returns
     -------
     tuple of str
+        ``("png",)`` or ``("png", "svg")``.
 
     Examples
     --------
@@ -104,6 +105,16 @@ def save_figure(fig, number: str, output_dir) -> list[Path]:
 def anchor(number: str) -> str:
     """The HTML id of a figure where its notebook draws it (``"4.26"`` -> ``"fig-4-26"``).
 
+    Parameters
+    ----------
+    number : str
+        Thesis figure number or an extra one.
+
+    Returns
+    -------
+    str
+        The HTML id.
+
     Examples
     --------
     >>> anchor("4.27b")
@@ -121,7 +132,9 @@ def describe_figure(fig, number: str) -> dict:
     Parameters
     ----------
     fig : matplotlib.figure.Figure
+        The figure.
     number : str
+        Thesis figure number (``"4.26"``) or an extra one (``"4.x3"``).
 
     Returns
     -------
@@ -173,6 +186,7 @@ def png_bytes(fig) -> bytes:
     Parameters
     ----------
     fig : matplotlib.figure.Figure
+        The figure.
 
     Returns
     -------
@@ -204,6 +218,12 @@ def save_table(df, number: str, output_dir) -> Path:
     number : str
         Thesis table number (``"3.2"``) or an extra one (``"3.x1"``).
     output_dir : str or path-like
+        The build folder.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
 
     Examples
     --------
@@ -236,7 +256,14 @@ def residual_plot(test, title: str):
     Parameters
     ----------
     test : rgo.ident.ResidualTest
+        The residual test to draw.
     title : str
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The two-panel figure.
     """
     import matplotlib.pyplot as plt
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.0, 5.0))

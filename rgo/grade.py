@@ -22,7 +22,17 @@ class AnswerError(TypeError):
 
 @dataclass
 class Feedback:
-    """A grader's verdict."""
+    """A grader's verdict.
+
+    Parameters
+    ----------
+    exercise : str
+        The exercise.
+    right, wrong : list of str
+        What was right and wrong.
+    hint : str
+        A hint for the next try.
+    """
 
     exercise: str
     right: list = field(default_factory=list)
@@ -56,7 +66,18 @@ def _no_answer(name):
 
 # ---------------------------------------------------------------- exercise 1: choose an ARX structure
 def exercise_data(exp=1):
-    """The SYNTHETIC PRBS recording of orthosis experiment ``exp`` (Chapter 5): (u, y)."""
+    """The SYNTHETIC PRBS recording of orthosis experiment ``exp`` (Chapter 5): (u, y).
+
+    Parameters
+    ----------
+    exp : int
+        The experiment (1-5).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (u, y).
+    """
     from . import data
     d = data.read_csv(data.path("synthetic", f"synthetic_orthosis_exp{exp}.csv"))
     return d.u_V.to_numpy(), d.y_V.to_numpy()
@@ -68,6 +89,20 @@ def arx_structure(answer, exp=1, tolerance=0.02) -> Feedback:
     Right when its validation loss is within ``tolerance`` of the best structure
     of the scan (na, nb in 1..6, nk in 1..3) and it uses no more parameters than
     needed to get there (at most one more than the smallest such structure).
+
+    Parameters
+    ----------
+    answer : tuple of int
+        (na, nb, nk).
+    exp : int
+        The experiment (1-5).
+    tolerance : float
+        Allowed relative excess of validation loss.
+
+    Returns
+    -------
+    Feedback
+        The verdict.
     """
     name = "Exercise 1 (ARX structure)"
     if answer is None:
@@ -106,7 +141,22 @@ def arx_structure(answer, exp=1, tolerance=0.02) -> Feedback:
 
 # ---------------------------------------------------------------- exercise 2: the Sylvester matrix by hand
 def sylvester_matrix(answer, A, B) -> Feedback:
-    """Exercise 2: the student's Sylvester matrix of A F + B G (unknowns f1..f_nf, g0..g_ng, rows z^-1..)."""
+    """Exercise 2: the student's Sylvester matrix of A F + B G (unknowns f1..f_nf, g0..g_ng, rows z^-1..).
+
+    Parameters
+    ----------
+    answer : array_like
+        The student's matrix.
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+
+    Returns
+    -------
+    Feedback
+        The verdict.
+    """
     name = "Exercise 2 (Sylvester matrix)"
     if answer is None:
         return _no_answer(name)
@@ -136,7 +186,20 @@ def _design_plant():
 
 
 def step_metrics(roots, Ts=0.04):
-    """Bandwidth (-3 dB, Hz), 2 % settling time (s) and overshoot (%) of B H / T for model 1 with an integrator."""
+    """Bandwidth (-3 dB, Hz), 2 % settling time (s) and overshoot (%) of B H / T for model 1 with an integrator.
+
+    Parameters
+    ----------
+    roots : array_like
+        Closed-loop roots in z.
+    Ts : float
+        Sampling time (s).
+
+    Returns
+    -------
+    dict
+        ``bandwidth_Hz``, ``settling_s`` and ``overshoot_pct``.
+    """
     Ai, B = _design_plant()
     T = design.poly_from_roots(roots)
     H = design.precompensator(B, T)
@@ -154,7 +217,24 @@ def step_metrics(roots, Ts=0.04):
 
 
 def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5.0) -> Feedback:
-    """Exercise 3: five closed-loop roots (complex in conjugate pairs) for a 0.5 Hz, smooth design on model 1."""
+    """Exercise 3: five closed-loop roots (complex in conjugate pairs) for a 0.5 Hz, smooth design on model 1.
+
+    Parameters
+    ----------
+    answer : list
+        Five roots (complex in conjugate pairs).
+    bandwidth_Hz : tuple of float
+        Allowed bandwidth range (Hz).
+    settling_s : float
+        Longest 2 % settling time (s).
+    overshoot_pct : float
+        Largest overshoot (%).
+
+    Returns
+    -------
+    Feedback
+        The verdict.
+    """
     name = "Exercise 3 (closed-loop poles)"
     if answer is None:
         return _no_answer(name)
@@ -190,7 +270,20 @@ def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5
 
 # ---------------------------------------------------------------- exercise 4: Youla order and ||G||
 def youla_norms(answer, max_np=3) -> Feedback:
-    """Exercise 4: ||G||_2 of the L2-optimal controllers n_p = 0..max_np for the §6.8 design."""
+    """Exercise 4: ||G||_2 of the L2-optimal controllers n_p = 0..max_np for the §6.8 design.
+
+    Parameters
+    ----------
+    answer : list of float
+        ||G||_2 for n_p = 0..max_np.
+    max_np : int
+        The highest order asked for.
+
+    Returns
+    -------
+    Feedback
+        The verdict.
+    """
     name = "Exercise 4 (Youla's parameterisation)"
     if answer is None:
         return _no_answer(name)
@@ -221,7 +314,20 @@ def youla_norms(answer, max_np=3) -> Feedback:
 
 # ---------------------------------------------------------------- exercise 5: a controller against other plants
 def mismatch_verdicts(answer, controller="np6") -> Feedback:
-    """Exercise 5: for models 2-5 as the true plant, (does eq 6.23 hold everywhere?, is the closed loop stable?)."""
+    """Exercise 5: for models 2-5 as the true plant, (does eq 6.23 hold everywhere?, is the closed loop stable?).
+
+    Parameters
+    ----------
+    answer : dict
+        ``{model: (holds, stable)}`` for models 2-5.
+    controller : str
+        The controller (``"min"``, ``"np0"``..).
+
+    Returns
+    -------
+    Feedback
+        The verdict.
+    """
     name = "Exercise 5 (model mismatch)"
     if answer is None:
         return _no_answer(name)
@@ -258,6 +364,19 @@ REPLAY = {"kind": "square", "f_Hz": 0.13, "amplitude": 4.0, "seconds": 60.0}
 
 
 def replay_total_variation(order):
+    """Total variation of u when model 1 is replayed under a Tables 6.1-6.3 controller.
+
+    Parameters
+    ----------
+    order : str or int
+        ``"min"`` or n_p.
+
+    Returns
+    -------
+    float
+        The total variation of u over the replay (V).
+
+    """
     Ai, B, T, C = robust.thesis_design()
     A1, B1 = data.orthosis_model(1)
     n = int(REPLAY["seconds"] / sim.TS)
@@ -267,7 +386,18 @@ def replay_total_variation(order):
 
 
 def replay_effort(answer) -> Feedback:
-    """Exercise 6: the total variation of u for the minimal-order and the n_p = 6 controller, and which is smoother."""
+    """Exercise 6: the total variation of u for the minimal-order and the n_p = 6 controller, and which is smoother.
+
+    Parameters
+    ----------
+    answer : dict
+        Total variations and the smoother controller.
+
+    Returns
+    -------
+    Feedback
+        The verdict.
+    """
     name = "Exercise 6 (real-time loop replay)"
     if answer is None:
         return _no_answer(name)

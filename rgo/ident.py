@@ -48,6 +48,11 @@ def prbs(n, amplitude=1.0, clock=1, seed=0, register=None):
         Length of the maximum-length shift register (period 2^register - 1 bits);
         default: the shortest whose period covers ``n / clock`` bits, at least 6.
 
+    Returns
+    -------
+    numpy.ndarray
+        n samples of +-amplitude.
+
     Examples
     --------
     >>> u = prbs(12, amplitude=2.0, clock=3, seed=1)
@@ -98,6 +103,18 @@ def regressors(u, y, na, nb, nk):
 
     Built with array slices (no Python loop over samples).
 
+    Parameters
+    ----------
+    u, y : array_like
+        Input and output.
+    na, nb, nk : int
+        The structure.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (Phi, y): the regression matrix and its targets.
+
     Examples
     --------
     >>> Phi, Y = regressors(np.arange(5.0), np.arange(5.0) * 10, 1, 1, 1)
@@ -113,6 +130,23 @@ def regressors(u, y, na, nb, nk):
 @dataclass
 class ARXModel:
     """An identified ARX model with its statistics.
+
+    Parameters
+    ----------
+    A, B : numpy.ndarray
+        The identified polynomials.
+    Ts : float
+        Sampling time (s).
+    na, nb, nk : int
+        The structure.
+    cov : numpy.ndarray
+        Covariance of the parameters.
+    loss : float
+        Mean squared equation error.
+    n : int
+        Samples used.
+    residuals : numpy.ndarray, optional
+        The equation errors.
 
     Attributes
     ----------
@@ -201,6 +235,7 @@ def arx(u, y, na, nb, nk, Ts=0.04) -> ARXModel:
     Returns
     -------
     ARXModel
+        The identified model with its covariance and loss.
 
     Raises
     ------
@@ -256,6 +291,20 @@ def _poly(name, p, lead_one=False):
 def simulate(A, B, u):
     """Output of B/A (polynomials in z^-1) to input u from rest, with scipy's ``lfilter``.
 
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    u : array_like
+        The input.
+
+    Returns
+    -------
+    numpy.ndarray
+        The output.
+
     Examples
     --------
     >>> simulate([1, -0.5], [0, 1], [1, 0, 0, 0]).tolist()
@@ -271,6 +320,20 @@ def simulate(A, B, u):
 def to_tf(A, B, Ts) -> control.TransferFunction:
     """B(z^-1)/A(z^-1) as a python-control transfer function in z (both padded to one length).
 
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    Ts : float
+        Sampling time (s).
+
+    Returns
+    -------
+    control.TransferFunction
+        B/A in z.
+
     Examples
     --------
     >>> g = to_tf([1, -0.5], [0, 2], 0.04)
@@ -285,6 +348,18 @@ def to_tf(A, B, Ts) -> control.TransferFunction:
 def dc_gain(A, B) -> float:
     """B(1)/A(1), the steady-state gain of B/A.
 
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+
+    Returns
+    -------
+    float
+        B(1)/A(1).
+
     Examples
     --------
     >>> round(dc_gain([1, -0.0495], [0, 0.8387, -0.0412]), 4)
@@ -298,6 +373,18 @@ def dc_gain(A, B) -> float:
 
 def fit_percent(y, yhat) -> float:
     """MATLAB ``compare``'s fit: 100 (1 - ||y - yhat|| / ||y - mean(y)||).
+
+    Parameters
+    ----------
+    y : array_like
+        The measured output.
+    yhat : array_like
+        The model's output.
+
+    Returns
+    -------
+    float
+        The fit (%).
 
     Examples
     --------
@@ -315,6 +402,17 @@ def order_scan(u_est, y_est, u_val, y_val, na_range=range(1, 7), nb_range=range(
 
     The validation loss is the mean squared one-step prediction error of the
     model estimated on the estimation data.
+
+    Parameters
+    ----------
+    u_est, y_est : array_like
+        Estimation data.
+    u_val, y_val : array_like
+        Validation data.
+    na_range, nb_range, nk_range : iterable of int
+        The structures tried.
+    Ts : float
+        Sampling time (s).
 
     Returns
     -------
@@ -334,7 +432,20 @@ def order_scan(u_est, y_est, u_val, y_val, na_range=range(1, 7), nb_range=range(
 
 
 def select_structure(scan: pd.DataFrame, tolerance: float = 0.05):
-    """The smallest structure whose validation loss is within ``tolerance`` of the best (``selstruc`` by hand)."""
+    """The smallest structure whose validation loss is within ``tolerance`` of the best (``selstruc`` by hand).
+
+    Parameters
+    ----------
+    scan : pandas.DataFrame
+        :func:`order_scan`'s table.
+    tolerance : float
+        Relative margin over the best validation loss.
+
+    Returns
+    -------
+    tuple of int
+        (na, nb, nk).
+    """
     best = scan.loss_val.min()
     ok = scan[scan.loss_val <= best * (1 + tolerance)].sort_values(["n_params", "loss_val"])
     r = ok.iloc[0]
@@ -343,7 +454,19 @@ def select_structure(scan: pd.DataFrame, tolerance: float = 0.05):
 
 @dataclass(frozen=True)
 class ResidualTest:
-    """Residual autocorrelation and input cross-correlation with a confidence band."""
+    """Residual autocorrelation and input cross-correlation with a confidence band.
+
+    Parameters
+    ----------
+    lags, cross_lags : numpy.ndarray
+        The lags of the two correlations.
+    autocorr, crosscorr : numpy.ndarray
+        The normalised correlations.
+    band : float
+        Half-width of the confidence band.
+    level : float
+        Its confidence level.
+    """
 
     lags: np.ndarray
     autocorr: np.ndarray
@@ -369,6 +492,17 @@ def residual_test(model: ARXModel, u, y, max_lag=25, level=0.95) -> ResidualTest
     ----------
     level : float
         Confidence level of the band +- z / sqrt(N); the thesis used 95 %, MATLAB's default is 99 %.
+    model : ARXModel
+        The model.
+    u, y : array_like
+        The data to test it on.
+    max_lag : int
+        Largest lag.
+
+    Returns
+    -------
+    ResidualTest
+        The correlations and the band.
     """
     if not 0 < level < 1:
         raise ValueError(f"level must be in (0, 1), got {level!r}")
@@ -392,6 +526,19 @@ def rounding_study(A, B, half_ulp=5e-5, n=20000, seed=0) -> pd.DataFrame:
 
     The leading 1 of A and B's leading zeros are exact.  Poles and DC gains are
     computed on a stack of companion matrices (no Python loop over draws).
+
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    half_ulp : float
+        Half a unit in the last printed digit.
+    n : int
+        Perturbed models drawn.
+    seed : int
+        Random seed.
 
     Returns
     -------
@@ -453,6 +600,21 @@ def typo_candidates(A, B, pole_magnitudes, dc_gain_printed, names=None, top=5) -
     one at a time by :func:`_digit_edits`; the mismatch is the largest relative
     difference between the sorted pole magnitudes and the printed ones, and the
     relative DC-gain difference.
+
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    pole_magnitudes : array_like
+        The printed pole magnitudes.
+    dc_gain_printed : float
+        The printed DC gain.
+    names : list of str, optional
+        Names of the coefficients (default a2.., b2..).
+    top : int
+        Candidates kept.
 
     Returns
     -------

@@ -18,6 +18,16 @@ SOLUTION_TAG = "solution"
 def student_version(nb):
     """A copy of a notebook without its solution cells.
 
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        A notebook with its solution cells.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        A copy without them.
+
     Examples
     --------
     >>> nb = nbformat.v4.new_notebook()
@@ -32,7 +42,20 @@ def student_version(nb):
 
 
 def write_student_versions(src_dir, out_dir) -> list[Path]:
-    """Write every notebook of ``src_dir`` to ``out_dir`` without its solutions; returns the files written."""
+    """Write every notebook of ``src_dir`` to ``out_dir`` without its solutions; returns the files written.
+
+    Parameters
+    ----------
+    src_dir : path-like
+        The exercises.
+    out_dir : path-like
+        Where to write.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     src_dir, out_dir = Path(src_dir), Path(out_dir)
     if not src_dir.is_dir():
         raise FileNotFoundError(f"no exercise folder {src_dir}")
@@ -46,6 +69,19 @@ def write_student_versions(src_dir, out_dir) -> list[Path]:
 
 
 def main(argv=None) -> int:
+    """Command line: ``python -m rgo.kit`` (``make exercises``).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status (0 on success).
+
+    """
     p = argparse.ArgumentParser(prog="python -m rgo.kit", description=__doc__.splitlines()[0])
     p.add_argument("src", nargs="?", default="notebooks/exercises")
     p.add_argument("--out", default="build/exercises")

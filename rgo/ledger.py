@@ -81,7 +81,33 @@ def _finite_number(value, what: str, claim_id: str) -> float:
 
 @dataclass
 class Claim:
-    """One row of the ledger."""
+    """One row of the ledger.
+
+    Parameters
+    ----------
+    id : str
+        The ledger id.
+    chapter : str
+        The thesis chapter.
+    source : str
+        Where the thesis prints the number.
+    quantity : str
+        What it is.
+    unit : str
+        Its unit.
+    thesis_value : float
+        The number as printed.
+    reproduced_value : float or None
+        The workbook's value (None when unverifiable).
+    rel_error : float or None
+        ``|reproduced - thesis| / |thesis|``.
+    tolerance : str
+        The tolerance applied, in words.
+    status : str
+        ``reproduced``, ``discrepancy`` or ``unverifiable``.
+    note : str
+        The likely cause and the evidence.
+    """
 
     id: str
     chapter: str
@@ -116,6 +142,10 @@ class Ledger:
         The thesis chapter the claims belong to.
     output_dir : str or path-like
         The build folder; the part goes to ``<output_dir>/ledger.d/<name>.csv``.
+    claims : list of Claim
+        The claims recorded so far (normally left empty).
+    variant : dict, optional
+        For a variant run, what differs from the thesis's defaults (:meth:`rgo.notebook.Run.variant`): claims are then reported, not enforced.
 
     Examples
     --------
@@ -341,6 +371,16 @@ class Ledger:
 def claim_anchor(claim_id: str) -> str:
     """The HTML id under which a notebook lists a claim (``"claim-" + id``).
 
+    Parameters
+    ----------
+    claim_id : str
+        The ledger id.
+
+    Returns
+    -------
+    str
+        The HTML id.
+
     Examples
     --------
     >>> claim_anchor("6.2-g0")
@@ -358,10 +398,12 @@ def claims_html(claims) -> str:
     Parameters
     ----------
     claims : list of Claim
+        The claims one cell recorded.
 
     Returns
     -------
     str
+        HTML: a folded ``<details>`` line with one anchor per claim.
 
     Examples
     --------
@@ -390,6 +432,16 @@ def claims_html(claims) -> str:
 def read(file) -> list[dict]:
     """Read a ledger CSV (a part or the gathered ledger) into a list of rows.
 
+    Parameters
+    ----------
+    file : path-like
+        A ledger CSV.
+
+    Returns
+    -------
+    list of dict
+        One dict per claim, the columns as keys.
+
     Raises
     ------
     rgo.data.DataFileError
@@ -415,6 +467,20 @@ def gather(parts, csv_out, md_out) -> list[dict]:
 
     Parts are taken in the order of their file names (the chapter-ordered
     notebook names), so a parallel build gives the same ledger as a serial one.
+
+    Parameters
+    ----------
+    parts : list of path-like
+        The notebooks' ledger parts (``ledger.d/<nb>.csv``).
+    csv_out : path-like
+        The gathered ledger to write.
+    md_out : path-like
+        Its Markdown report to write.
+
+    Returns
+    -------
+    list of dict
+        The gathered rows.
     """
     rows, seen = [], {}
     for part in sorted(Path(p) for p in parts):
@@ -442,6 +508,16 @@ def _chapter_key(ch: str):
 
 def markdown(rows: list[dict]) -> str:
     """Render ledger rows as a readable Markdown report with counts per chapter.
+
+    Parameters
+    ----------
+    rows : list of dict
+        Ledger rows (:func:`read`).
+
+    Returns
+    -------
+    str
+        The report.
 
     Examples
     --------
@@ -479,6 +555,19 @@ def markdown(rows: list[dict]) -> str:
 
 
 def main(argv=None) -> int:
+    """Command line: ``python -m rgo.ledger gather ...``.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status (0 on success).
+
+    """
     p = argparse.ArgumentParser(prog="python -m rgo.ledger", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     g = sub.add_parser("gather", help="gather ledger parts into ledger.csv and ledger.md")

@@ -25,6 +25,16 @@ def _positive(name: str, value) -> float:
 def rpm_to_rad_s(speed_rpm):
     """Convert a speed in rpm to rad/s.
 
+    Parameters
+    ----------
+    speed_rpm : float or array_like
+        Speed (rpm).
+
+    Returns
+    -------
+    numpy.ndarray
+        Speed (rad/s).
+
     Examples
     --------
     >>> round(float(rpm_to_rad_s(16)), 4)
@@ -35,6 +45,18 @@ def rpm_to_rad_s(speed_rpm):
 
 def mechanical_ratio(motor_speed_rpm, hip_speed_rpm):
     """Reduction between motor and hip needed for a hip speed (§3.13).
+
+    Parameters
+    ----------
+    motor_speed_rpm : float
+        Motor speed (rpm).
+    hip_speed_rpm : float
+        Hip speed (rpm).
+
+    Returns
+    -------
+    float
+        The reduction ratio.
 
     Examples
     --------
@@ -47,6 +69,18 @@ def mechanical_ratio(motor_speed_rpm, hip_speed_rpm):
 def screw_speed_limit(speed_product_rpm_mm, diameter_mm):
     """Maximum screw speed from the N x Dn rating (§3.13 a).
 
+    Parameters
+    ----------
+    speed_product_rpm_mm : float
+        The rated N x Dn product (rpm mm).
+    diameter_mm : float
+        Nominal diameter Dn (mm).
+
+    Returns
+    -------
+    float
+        The maximum screw speed (rpm).
+
     Examples
     --------
     >>> screw_speed_limit(60000, 10)
@@ -57,6 +91,20 @@ def screw_speed_limit(speed_product_rpm_mm, diameter_mm):
 
 def screw_theoretical_efficiency(K, diameter_mm, lead_mm):
     """Theoretical direct efficiency rho = 1 / (1 + K Dn / S) of a ball screw (§3.13 b).
+
+    Parameters
+    ----------
+    K : float
+        The screw's friction constant.
+    diameter_mm : float
+        Nominal diameter Dn (mm).
+    lead_mm : float
+        Lead S (mm).
+
+    Returns
+    -------
+    float
+        The efficiency (between 0 and 1).
 
     Examples
     --------
@@ -78,6 +126,11 @@ def screw_axial_force(torque_Nm, lead_mm, efficiency):
     efficiency : float
         Practical direct efficiency rho_P as a fraction (0 < rho_P <= 1).
 
+    Returns
+    -------
+    float
+        The axial force (N).
+
     Examples
     --------
     >>> round(screw_axial_force(0.23, 2, 0.795), 2)
@@ -96,6 +149,22 @@ def screw_axial_force(torque_Nm, lead_mm, efficiency):
 def buckling_load(constant, root_diameter_mm, length_mm, support_factor=1.0):
     """Maximum compression load of a screw, eq 3.2: F = 34000 b do^4 / L^2 (N, with mm).
 
+    Parameters
+    ----------
+    constant : float
+        The constant of eq 3.2 (34000).
+    root_diameter_mm : float
+        Root diameter of the screw do (mm).
+    length_mm : float
+        Unsupported length L (mm).
+    support_factor : float
+        End-support factor b.
+
+    Returns
+    -------
+    float
+        The buckling load (N).
+
     Examples
     --------
     >>> round(buckling_load(34000, 8.3, 150, 1))
@@ -107,6 +176,18 @@ def buckling_load(constant, root_diameter_mm, length_mm, support_factor=1.0):
 
 def hip_torque(force_N, lever_radius_mm):
     """Torque at the hip from the nut force on a lever of radius R (§3.13 d), in N m.
+
+    Parameters
+    ----------
+    force_N : float
+        Nut force (N).
+    lever_radius_mm : float
+        Lever radius R (mm).
+
+    Returns
+    -------
+    float
+        Hip torque (N m).
 
     Examples
     --------
@@ -125,6 +206,18 @@ def nut_stroke(lever_radius_mm, angle_deg):
     Returns the arc; the chord 2 R sin(theta/2) is what a straight nut path
     would give exactly, and differs by under 1 mm here.
 
+    Parameters
+    ----------
+    lever_radius_mm : float
+        Lever radius R (mm).
+    angle_deg : float
+        Hip rotation (deg).
+
+    Returns
+    -------
+    float
+        The nut travel (mm).
+
     Examples
     --------
     >>> round(nut_stroke(70, 35), 2)
@@ -135,6 +228,20 @@ def nut_stroke(lever_radius_mm, angle_deg):
 
 def stroke_time(stroke_mm, lead_mm, motor_speed_rpm):
     """Time for the nut to travel a stroke with the motor at a speed, in s (§3.13 e).
+
+    Parameters
+    ----------
+    stroke_mm : float
+        Nut travel (mm).
+    lead_mm : float
+        Lead S (mm).
+    motor_speed_rpm : float
+        Motor speed (rpm).
+
+    Returns
+    -------
+    float
+        The time (s).
 
     Examples
     --------
@@ -148,6 +255,26 @@ def stroke_time(stroke_mm, lead_mm, motor_speed_rpm):
 def supply_voltage(nominal_V, no_load_speed_rpm, operating_speed_rpm, gradient_rpm_per_mNm,
                    operating_torque_mNm, driver_drop_V):
     """Driver supply voltage by the Maxon rule of §4.2.6: Vs = Un/n0 (nB + dn/dM MB) + drop.
+
+    Parameters
+    ----------
+    nominal_V : float
+        Nominal voltage Un (V).
+    no_load_speed_rpm : float
+        No-load speed n0 (rpm).
+    operating_speed_rpm : float
+        Operating speed nB (rpm).
+    gradient_rpm_per_mNm : float
+        Speed-torque gradient dn/dM (rpm/mN m).
+    operating_torque_mNm : float
+        Operating torque MB (mN m).
+    driver_drop_V : float
+        Voltage lost in the driver (V).
+
+    Returns
+    -------
+    float
+        The supply voltage (V).
 
     Examples
     --------
@@ -164,6 +291,18 @@ def supply_voltage(nominal_V, no_load_speed_rpm, operating_speed_rpm, gradient_r
 def rc_cutoff_Hz(R_ohm, C_F):
     """Cut-off frequency 1/(2 pi R C) of a first-order RC low-pass filter (§4.7).
 
+    Parameters
+    ----------
+    R_ohm : float
+        Resistance (ohm).
+    C_F : float
+        Capacitance (F).
+
+    Returns
+    -------
+    float
+        The cut-off frequency (Hz).
+
     Examples
     --------
     >>> round(rc_cutoff_Hz(56e3, 0.1e-6), 2)
@@ -174,6 +313,18 @@ def rc_cutoff_Hz(R_ohm, C_F):
 
 def pot_gain(supply_V, travel_deg):
     """Gain of a potentiometer across its supply, in V/rad (§6.7).
+
+    Parameters
+    ----------
+    supply_V : float
+        Supply across the potentiometer (V).
+    travel_deg : float
+        Its electrical travel (deg).
+
+    Returns
+    -------
+    float
+        The gain (V/rad).
 
     Examples
     --------
@@ -186,9 +337,17 @@ def pot_gain(supply_V, travel_deg):
 def gait_frequency_Hz(step_rad, hip_speed_rad_s):
     """Frequency of a gait cycle of one step forward and one back at a hip speed (§6.7).
 
+    Parameters
+    ----------
+    step_rad : float
+        Hip rotation of one step (rad).
+    hip_speed_rad_s : float
+        Hip speed (rad/s).
+
     Returns
     -------
-    (step_time_s, cycle_time_s, frequency_Hz)
+    tuple of float
+        (step time in s, cycle time in s, gait frequency in Hz).
 
     Examples
     --------
@@ -201,6 +360,18 @@ def gait_frequency_Hz(step_rad, hip_speed_rad_s):
 
 def fit_force_from_torques(lever_radius_mm, hip_torque_Nm):
     """Least-squares force F of T = F R / 1000 through the origin, from a torque table (N).
+
+    Parameters
+    ----------
+    lever_radius_mm : array_like
+        Lever radii R (mm).
+    hip_torque_Nm : array_like
+        Hip torques T (N m).
+
+    Returns
+    -------
+    float
+        The force F (N).
 
     Examples
     --------

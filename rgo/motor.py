@@ -43,7 +43,17 @@ def _positive(name, value) -> float:
 
 @dataclass(frozen=True)
 class LineFit:
-    """A least-squares straight line y = slope x + intercept, with standard errors."""
+    """A least-squares straight line y = slope x + intercept, with standard errors.
+
+    Parameters
+    ----------
+    slope, intercept : float
+        The line's coefficients.
+    slope_se, intercept_se : float
+        Their standard errors.
+    rms_residual : float
+        Root-mean-square residual.
+    """
 
     slope: float
     intercept: float
@@ -65,6 +75,7 @@ def fit_line(x, y, *, through_origin: bool = False) -> LineFit:
     Returns
     -------
     LineFit
+        The line with the standard errors of its coefficients.
 
     Examples
     --------
@@ -95,6 +106,18 @@ def fit_line(x, y, *, through_origin: bool = False) -> LineFit:
 def tacho_speed(tacho_V, Kt_V_per_rad_s):
     """Speed in rad/s from a tacho voltage, W = V / Kt (Tables 4.1-4.2, 4.7-4.9).
 
+    Parameters
+    ----------
+    tacho_V : float or array_like
+        Tacho voltage (V).
+    Kt_V_per_rad_s : float
+        Tacho constant (V per rad/s).
+
+    Returns
+    -------
+    numpy.ndarray
+        Speed (rad/s).
+
     Examples
     --------
     >>> round(float(tacho_speed(29.5, 41.1e-3)), 2)
@@ -105,6 +128,20 @@ def tacho_speed(tacho_V, Kt_V_per_rad_s):
 
 def viscous_friction(current_A, speed_rad_s, torque_constant_Nm_A) -> LineFit:
     """Viscous friction Bf from steady-state currents and speeds, K I = Bf W by least squares (eq 4.5-4.6).
+
+    Parameters
+    ----------
+    current_A : array_like
+        Steady-state currents (A).
+    speed_rad_s : array_like
+        The matching speeds (rad/s).
+    torque_constant_Nm_A : float
+        Torque constant K (N m/A).
+
+    Returns
+    -------
+    LineFit
+        The fit through the origin; its slope is Bf (N m s/rad).
 
     Examples
     --------
@@ -120,6 +157,22 @@ def viscous_friction(current_A, speed_rad_s, torque_constant_Nm_A) -> LineFit:
 def reflected_inertia(motor_inertia, load_inertia, ratio, efficiency):
     """Inertia seen by the motor through a gearbox, Jeq = Jm + JL / (eta N^2) (§4.9).
 
+    Parameters
+    ----------
+    motor_inertia : float
+        Jm (kg m^2).
+    load_inertia : float
+        JL (kg m^2).
+    ratio : float
+        Gear ratio N.
+    efficiency : float
+        Gearbox efficiency eta.
+
+    Returns
+    -------
+    float
+        Jeq (kg m^2).
+
     Examples
     --------
     >>> round(reflected_inertia(85e-7, 2.118e-7, 50, 0.5) * 1e7, 5)
@@ -134,6 +187,24 @@ def motor_state_space(R, L, Ea, K, J, Bf):
     """The open-loop motor model of eq 4.4 (states I, W; input Vt) as (A, B, C, D) arrays.
 
     C selects the speed W.
+
+    Parameters
+    ----------
+    R, L : float
+        Armature resistance (ohm) and inductance (H).
+    Ea : float
+        Back-emf constant (V s/rad).
+    K : float
+        Torque constant (N m/A).
+    J : float
+        Inertia (kg m^2).
+    Bf : float
+        Viscous friction (N m s/rad).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (A, B, C, D).
 
     Examples
     --------
@@ -154,6 +225,24 @@ def motor_state_space(R, L, Ea, K, J, Bf):
 
 def motor_ss(R, L, Ea, K, J, Bf) -> control.StateSpace:
     """:func:`motor_state_space` as a python-control StateSpace (input Vt, output W).
+
+    Parameters
+    ----------
+    R, L : float
+        Armature resistance (ohm) and inductance (H).
+    Ea : float
+        Back-emf constant (V s/rad).
+    K : float
+        Torque constant (N m/A).
+    J : float
+        Inertia (kg m^2).
+    Bf : float
+        Viscous friction (N m s/rad).
+
+    Returns
+    -------
+    control.StateSpace
+        The model.
 
     Examples
     --------

@@ -55,6 +55,7 @@ def assigned_names(source: str) -> list[str]:
     Returns
     -------
     list of str
+        The names, first assignment first.
 
     Examples
     --------
@@ -185,6 +186,11 @@ class Check:
 class Text(Check):
     """A non-empty string (a folder, a name).
 
+    Parameters
+    ----------
+    what : str
+        What the string is, for messages.
+
     Examples
     --------
     >>> Text().check("output_dir", "../build")
@@ -239,6 +245,13 @@ class Flag(Check):
 class Integer(Check):
     """An integer in ``[low, high]`` (a whole-valued float such as 5.0 is accepted as 5).
 
+    Parameters
+    ----------
+    low, high : int, optional
+        The bounds, inclusive (None: unbounded).
+    what : str
+        What the number is, for messages.
+
     Examples
     --------
     >>> Integer(0, 7, "the Youla order").check("max_np", 3)
@@ -287,6 +300,17 @@ class Integer(Check):
 class Real(Check):
     """A finite real number in an interval; ``open_low``/``open_high`` exclude the ends.
 
+    Parameters
+    ----------
+    low, high : float, optional
+        The bounds (None: unbounded).
+    what : str
+        What the number is, for messages.
+    open_low, open_high : bool
+        Exclude the lower / upper bound.
+    unit : str
+        The unit, for messages.
+
     Examples
     --------
     >>> Real(0, 1, "a confidence level", open_low=True, open_high=True).check("confidence_level", 0.99)
@@ -329,6 +353,17 @@ class Real(Check):
 class Sequence(Check):
     """A list of ``min_len`` to ``max_len`` items, each checked by ``item`` (named ``name[i]`` in errors).
 
+    Parameters
+    ----------
+    item : Check
+        The check of each item.
+    min_len, max_len : int
+        How many items are allowed (max None: no limit).
+    what : str
+        What the list is, for messages.
+    increasing : bool
+        Require strictly increasing items.
+
     Examples
     --------
     >>> Sequence(Real(0, None, open_low=True), 1, 4, "frequencies").check("frequencies_Hz", [0.1, 0.2])
@@ -366,6 +401,13 @@ class Sequence(Check):
 class Pair(Check):
     """Two numbers, ``[first, second]``, each checked by its own check.
 
+    Parameters
+    ----------
+    first, second : Check
+        The checks of the two numbers.
+    what : str
+        What the pair is, for messages.
+
     Examples
     --------
     >>> Pair(Real(0, None, open_low=True), Real(0, None, open_low=True), "[Kp, Ki]").check("trials[0]", [12, 20000])
@@ -394,6 +436,13 @@ class Roots(Check):
 
     Every root must lie in the open unit disc, every complex root must come with
     its conjugate, and their number must suit the design's degree.
+
+    Parameters
+    ----------
+    min_count, max_count : int
+        How many roots are allowed (max None: no limit).
+    what : str
+        What fixes the count, for messages.
 
     Examples
     --------
@@ -459,7 +508,19 @@ def _show(z: complex) -> str:
 # ---------------------------------------------------------------------------------------------- the notebooks' parameters
 @dataclass(frozen=True)
 class Parameter:
-    """One notebook parameter: its check, its default (the thesis's value where it has one) and where that comes from."""
+    """One notebook parameter: its check, its default (the thesis's value where it has one) and where that comes from.
+
+    Parameters
+    ----------
+    check : Check
+        The rule a value must follow.
+    default : object
+        The value in the notebook's parameters cell.
+    source : str
+        Where the default comes from (the thesis's section, or the workbook's choice).
+    results : bool
+        Whether the value changes results (a setting such as ``output_dir`` does not make a run a variant).
+    """
 
     check: Check
     default: object
@@ -572,6 +633,17 @@ def _same(a, b) -> bool:
 class Run:
     """One run of a notebook: its checked parameters and whether they are the thesis's.
 
+    Parameters
+    ----------
+    name : str
+        The notebook, as its path under ``notebooks/`` without ``.ipynb``.
+    values : dict
+        The checked parameter values.
+    changed : dict
+        ``{name: (default, given)}`` for every result parameter off its default.
+    output_dir : str
+        Where this run writes.
+
     Attributes
     ----------
     name : str
@@ -649,6 +721,7 @@ def check_values(name: str, values: dict) -> dict:
     Returns
     -------
     dict
+        Every parameter's value, converted (roots as complex numbers).
 
     Raises
     ------
@@ -689,6 +762,7 @@ def start(name: str, namespace: dict, *, shell=None) -> Run:
     Returns
     -------
     Run
+        The run: its values, what differs from the thesis's defaults, where it writes.
 
     Raises
     ------
@@ -804,6 +878,7 @@ def write_deps(name: str, target, deps_dir, repo=None) -> Path:
     Returns
     -------
     pathlib.Path
+        The ``.mk`` file written.
     """
     rec = run_record(target, repo)
     var = "OUTPUTS_" + "".join(c if c.isalnum() else "_" for c in name)

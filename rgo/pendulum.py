@@ -25,6 +25,19 @@ G = 9.81
 class Leg:
     """Physical parameters of the leg (SI).
 
+    Parameters
+    ----------
+    m : float
+        Mass (kg).
+    a1 : float
+        Centre of gravity below the hip (m).
+    J1 : float
+        Own inertia (kg m^2).
+    C1 : float
+        Viscous friction (N m s/rad).
+    g : float
+        Gravity (m/s^2).
+
     Examples
     --------
     >>> leg = Leg(m=13, a1=0.73, J1=0.849, C1=0.283)
@@ -84,6 +97,11 @@ def swing(t, theta0, k, c, coulomb=0.0, *, linear=False, omega0=0.0, max_step=0.
         Longest integration step (s).  The default is the one the synthetic recording was generated with;
         :func:`fit_swing` passes ``inf`` (a third of the steps, the same swing to 1e-8 rad).
 
+    Returns
+    -------
+    numpy.ndarray
+        theta at the times t (rad).
+
     Examples
     --------
     >>> t = np.linspace(0, 1, 5)
@@ -122,7 +140,17 @@ def swing(t, theta0, k, c, coulomb=0.0, *, linear=False, omega0=0.0, max_step=0.
 
 @dataclass(frozen=True)
 class SwingFit:
-    """Fitted swing parameters with standard errors (95 % interval = value +- 1.96 se)."""
+    """Fitted swing parameters with standard errors (95 % interval = value +- 1.96 se).
+
+    Parameters
+    ----------
+    names : tuple of str
+        The fitted parameters' names.
+    values, se : numpy.ndarray
+        Their values and standard errors.
+    rms_residual : float
+        Root-mean-square residual (rad).
+    """
 
     names: tuple
     values: np.ndarray
@@ -169,6 +197,24 @@ def fit_swing(t, angle, *, linear=True, with_coulomb=False, start=(14.0, 0.5, 0.
 
     The thesis's fit is ``linear=True, with_coulomb=False``: the envelope of a
     linear damped oscillator matched over the first seconds.
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times (s), starting at the release.
+    angle : array_like
+        The hip angle per sample (rad).
+    linear : bool
+        Fit the linear model (the thesis's).
+    with_coulomb : bool
+        Also fit Coulomb friction.
+    start : tuple of float
+        Starting (k, c, coulomb).
+
+    Returns
+    -------
+    SwingFit
+        The fit.
 
     Raises
     ------

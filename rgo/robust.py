@@ -37,6 +37,16 @@ def thesis_design():
 def controller(order):
     """One controller of Tables 6.1-6.3: ``"min"`` (or ``"minimal"``) or n_p = 0..7; returns (F, G, P).
 
+    Parameters
+    ----------
+    order : str or int
+        ``"min"`` or n_p = 0..7.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (F, G, P).
+
     Examples
     --------
     >>> F, G, P = controller(6)
@@ -57,6 +67,24 @@ def controller(order):
 
 def loop(Ai, B, F, G, Ts=TS) -> control.TransferFunction:
     """The loop gain B G / (Â F) as a python-control transfer function.
+
+    Parameters
+    ----------
+    Ai : array_like
+        The design model with its integrator, A(z^-1) (1 - z^-1).
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    F : array_like
+        The controller's F(z^-1), monic.
+    G : array_like
+        The controller's G(z^-1).
+    Ts : float
+        Sampling time (s).
+
+    Returns
+    -------
+    control.TransferFunction
+        The loop gain.
 
     Raises
     ------
@@ -82,6 +110,13 @@ def margins(L, f_Hz=None) -> dict:
     crossings (dropping the phase crossing at w = 0 that an integrator produces); the modulus margin 1/||S||_inf is computed on a dense grid up to
     the Nyquist frequency, and the delay margin is min(pm / wc) over the
     gain crossings (in seconds and samples).
+
+    Parameters
+    ----------
+    L : control.TransferFunction
+        A discrete loop gain.
+    f_Hz : array_like, optional
+        The frequency grid (Hz) for the modulus margin.
 
     Returns
     -------
@@ -167,6 +202,26 @@ def noise_responses(Ai, B, F, G, f_Hz, Ts=TS) -> dict:
 
     Here e is the ARX equation error of A y = B u + e and the controller is
     F (1 - z^-1) u = H r - G y, so Â F = A (1 - z^-1) F.
+
+    Parameters
+    ----------
+    Ai : array_like
+        The design model with its integrator, A(z^-1) (1 - z^-1).
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    F : array_like
+        The controller's F(z^-1), monic.
+    G : array_like
+        The controller's G(z^-1).
+    f_Hz : array_like
+        Frequencies (Hz).
+    Ts : float
+        Sampling time (s).
+
+    Returns
+    -------
+    dict
+        ``{"e->u": magnitudes, "e->y": magnitudes}``.
     """
     z1 = np.exp(-1j * 2 * np.pi * np.asarray(f_Hz) * Ts)
     ev = lambda p: np.polyval(np.asarray(p, dtype=float)[::-1], z1)
@@ -177,6 +232,20 @@ def noise_responses(Ai, B, F, G, f_Hz, Ts=TS) -> dict:
 
 def max_root_magnitude(A, B, F, G) -> float:
     """Largest ``|root|`` of (A (1 - z^-1)) F + B G: the loop with the true plant B/A under a designed controller.
+
+    Parameters
+    ----------
+    A, B : array_like
+        The true plant (without the integrator).
+    F : array_like
+        The controller's F(z^-1), monic.
+    G : array_like
+        The controller's G(z^-1).
+
+    Returns
+    -------
+    float
+        The largest root magnitude.
 
     Examples
     --------
@@ -232,6 +301,7 @@ def stacked_max_roots(A_stack, B_stack, F, G) -> np.ndarray:
     Returns
     -------
     numpy.ndarray of shape (n,)
+        The largest root magnitude per plant.
     """
     c = _stacked_characteristic(A_stack, B_stack, F, G)
     k = c.shape[1] - 1
@@ -257,6 +327,7 @@ def schur_cohn_stable(c) -> np.ndarray:
     Returns
     -------
     numpy.ndarray of bool, shape (n,)
+        True where the row's polynomial is Schur stable.
 
     Examples
     --------
@@ -290,6 +361,7 @@ def stacked_stable(A_stack, B_stack, F, G) -> np.ndarray:
     Returns
     -------
     numpy.ndarray of bool, shape (n,)
+        True where the closed loop is stable.
     """
     return schur_cohn_stable(_stacked_characteristic(A_stack, B_stack, F, G))
 

@@ -65,6 +65,7 @@ def describe(name, seconds, outputs, claims) -> str:
     Returns
     -------
     str
+        The line.
 
     Examples
     --------
@@ -141,6 +142,7 @@ def run(notebook, target, build, *, timeout=900) -> int:
     Returns
     -------
     int
+        0 on success, 1 on a failed notebook.
     """
     import nbformat
     import papermill as pm
@@ -214,6 +216,7 @@ def summary(build) -> str:
     Returns
     -------
     str
+        The paragraph.
     """
     recs = [json.loads(p.read_text()) for p in sorted(Path(build, "runs").glob("*.json"))]
     outputs = [o for r in recs for o in r["outputs"]]
@@ -225,6 +228,19 @@ def summary(build) -> str:
 
 
 def main(argv=None) -> int:
+    """Command line: ``python -m rgo.runner run|summary`` (``make figures``).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status (0 on success).
+
+    """
     p = argparse.ArgumentParser(prog="python -m rgo.runner", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="execute one notebook for make")

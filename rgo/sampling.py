@@ -38,7 +38,24 @@ def _filter(sysd, u):
 
 
 def continuous_plant(A, B, Ts=0.04, delay_s=0.04):
-    """A continuous transfer function with the poles of the discrete model B/A and its DC gain (delay separate)."""
+    """A continuous transfer function with the poles of the discrete model B/A and its DC gain (delay separate).
+
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    Ts : float
+        Sampling time (s).
+    delay_s : float
+        The delay (s), returned separately.
+
+    Returns
+    -------
+    tuple
+        (control.TransferFunction, delay in s).
+    """
     zp = np.roots(np.asarray(A, dtype=float))
     zp = zp[np.abs(zp) > 1e-9]
     sp = np.log(zp.astype(complex)) / Ts
@@ -49,7 +66,34 @@ def continuous_plant(A, B, Ts=0.04, delay_s=0.04):
 
 def experiment(Ts, seed, *, A, B, duration_s=120.0, amplitude=4.0, clock_s=0.12, vibration_Hz=7.0, vibration_zeta=0.03,
                vibration_V=0.3, noise_V=0.02, filter_Hz=28.4):
-    """One synthetic identification run sampled at Ts: returns (u, y) at Ts (SYNTHETIC, not stored)."""
+    """One synthetic identification run sampled at Ts: returns (u, y) at Ts (SYNTHETIC, not stored).
+
+    Parameters
+    ----------
+    Ts : float
+        Sampling time of the run (s).
+    seed : int
+        Random seed.
+    A, B : array_like
+        The discrete model whose poles the plant has.
+    duration_s : float
+        Length (s).
+    amplitude : float
+        PRBS amplitude (V).
+    clock_s : float
+        PRBS clock (s).
+    vibration_Hz, vibration_zeta, vibration_V : float
+        The leg's vibration mode: frequency, damping, rms (V).
+    noise_V : float
+        Pot noise (V).
+    filter_Hz : float
+        RC filter cut-off (Hz).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (u, y) at Ts, SYNTHETIC.
+    """
     rng = np.random.default_rng(seed)
     G, delay = continuous_plant(A, B)
     n_fine = int(round(duration_s / FINE_S))
@@ -72,6 +116,24 @@ def repeat_study(A, B, sampling_times=(0.01, 0.04), repeats=5, seed=0, na_range=
 
     The dominant pole of each identified model is mapped to a continuous time
     constant, tau = -Ts / ln|p|, so that 10 ms and 40 ms models can be compared.
+
+    Parameters
+    ----------
+    A, B : array_like
+        The model whose poles the plant has.
+    sampling_times : tuple of float
+        The sampling times compared (s).
+    repeats : int
+        Runs per sampling time.
+    seed : int
+        Seed of the first run.
+    na_range, nb_range, nk_range : iterable of int
+        The structures scanned.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per run.
     """
     rows = []
     for Ts in sampling_times:

@@ -31,6 +31,20 @@ FULL_SCALE_V = 10.0
 def quantise(v, bits=12, full_scale=FULL_SCALE_V):
     """A bipolar converter's reading: v rounded to ``2 full_scale / 2^bits`` and clipped to its range (C's 0..4095).
 
+    Parameters
+    ----------
+    v : float or array_like
+        Voltage (V).
+    bits : int
+        Converter resolution.
+    full_scale : float
+        Range +-full_scale (V).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The reading (V).
+
     Examples
     --------
     >>> float(quantise(1.0)), float(quantise(20.0))
@@ -64,6 +78,14 @@ def reference(n, kind="sine", f_Hz=0.13, amplitude=2.0, Ts=TS, filtered=True):
         negative half of the sine by -4 (the printed code assigns ``ref1`` where ``refl`` was meant).
     f_Hz : float
         Frequency; the C program's increment per sample is dx = 2 pi f Ts.
+    n : int
+        Samples.
+    Ts : float
+        Sampling time (s).
+    amplitude : float
+        Amplitude (V).
+    filtered : bool
+        Apply the C program's first-order filter.
 
     Returns
     -------
@@ -95,7 +117,17 @@ def reference(n, kind="sine", f_Hz=0.13, amplitude=2.0, Ts=TS, filtered=True):
 
 
 class ARXPlant:
-    """A linear ARX plant A y = B u (no noise), stepped one sample at a time."""
+    """A linear ARX plant A y = B u (no noise), stepped one sample at a time.
+
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), strictly proper.
+    y0 : float
+        The output at rest.
+    """
 
     def __init__(self, A, B, y0=0.0):
         self.A = design._poly("A", A, monic=True)
@@ -125,6 +157,21 @@ class FrictionLeg:
     changed by less than ``rest_V`` in a sample), stiction holds it where it is
     until ``|u|`` exceeds ``stiction_V``.  The pot reading gets white noise of
     ``noise_V``.  Voltages are in the plant's input units (the drive command).
+
+    Parameters
+    ----------
+    A, B : numpy.ndarray
+        The linear model (model 1).
+    coulomb_V, stiction_V : float
+        Coulomb friction and breakaway drive (V).
+    rest_V : float
+        Output change below which the leg counts as at rest (V).
+    u_max : float
+        Drive saturation (V).
+    noise_V : float
+        Pot noise (V).
+    seed : int
+        Random seed of the noise.
     """
 
     A: np.ndarray
@@ -169,7 +216,21 @@ class FrictionLeg:
 
 @dataclass
 class Run:
-    """One replay of the real-time loop."""
+    """One replay of the real-time loop.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times (s).
+    ref : numpy.ndarray
+        The reference.
+    y : numpy.ndarray
+        The measured output (V).
+    u : numpy.ndarray
+        The control signal (V).
+    saturated : int
+        Samples where u was clipped.
+    """
 
     t: np.ndarray
     ref: np.ndarray
@@ -203,10 +264,13 @@ def realtime_loop(plant, F, G, ref, *, u_limit=10.0, adc_bits=12, dac_bits=12):
         The reference per sample.
     adc_bits, dac_bits : int or None
         Converter resolution; None for an ideal converter.
+    u_limit : float
+        Saturation of u (V).
 
     Returns
     -------
     Run
+        The replay: times, reference, output, control signal and saturated samples.
     """
     F, G = design._poly("F", F, monic=True), design._poly("G", G)
     ref = np.asarray(ref, dtype=float)
@@ -240,7 +304,26 @@ def realtime_loop(plant, F, G, ref, *, u_limit=10.0, adc_bits=12, dac_bits=12):
 
 
 def linear_response(A, B, F, G, ref):
-    """The linear closed loop of Chapter 6 for the same reference: y = B h / (A (1 - z^-1) F + B G) r, h = sum G."""
+    """The linear closed loop of Chapter 6 for the same reference: y = B h / (A (1 - z^-1) F + B G) r, h = sum G.
+
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    F : array_like
+        The controller's F(z^-1), monic.
+    G : array_like
+        The controller's G(z^-1).
+    ref : array_like
+        The reference.
+
+    Returns
+    -------
+    numpy.ndarray
+        y.
+    """
     Ai = design.with_integrator(A)
     Tc = design.characteristic(Ai, B, F, G)
     h = float(np.sum(G))

@@ -32,6 +32,19 @@ GENERATORS: dict = {}
 
 
 def register(name):
+    """Register a generator of one file of ``data/synthetic/`` (a decorator factory).
+
+    Parameters
+    ----------
+    name : str
+        The file name under ``data/synthetic/``.
+
+    Returns
+    -------
+    callable
+        A decorator registering a generator of that file.
+
+    """
     def deco(fn):
         GENERATORS[name] = fn
         return fn
@@ -51,6 +64,20 @@ def _write(path, header_lines, columns, arrays, fmt="%.6f"):
 def square_wave(t, amplitude, frequency_Hz):
     """A +-amplitude square wave starting high, switching on the sample grid.
 
+    Parameters
+    ----------
+    t : array_like
+        Times (s).
+    amplitude : float
+        Amplitude (V).
+    frequency_Hz : float
+        Frequency (Hz).
+
+    Returns
+    -------
+    numpy.ndarray
+        The wave.
+
     Examples
     --------
     >>> square_wave(np.array([0.0, 0.2, 0.3, 0.6]), 2.0, 2.0).tolist()
@@ -60,7 +87,24 @@ def square_wave(t, amplitude, frequency_Hz):
 
 
 def tacho_run(frequency_Hz, duration_s, *, gearbox=False, seed_offset=0):
-    """Simulate one tacho recording of the motor + PI driver: (t, vref, raw, filtered) in SI units."""
+    """Simulate one tacho recording of the motor + PI driver: (t, vref, raw, filtered) in SI units.
+
+    Parameters
+    ----------
+    frequency_Hz : float
+        Square-wave frequency (Hz).
+    duration_s : float
+        Length (s).
+    gearbox : bool
+        The motor with its gearbox.
+    seed_offset : int
+        Added to the recording's seed.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (t, vref, raw, filtered).
+    """
     from . import driver
     tr = TRUTH["tacho"]
     rng = np.random.default_rng(tr["seed"] + seed_offset)
@@ -112,7 +156,13 @@ def _tacho_gearbox(path):
 
 
 def leg_release():
-    """Simulate the leg released from rest and read through the hip pot: (t, pot_V, theta_rad)."""
+    """Simulate the leg released from rest and read through the hip pot: (t, pot_V, theta_rad).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (t, pot_V, theta_rad).
+    """
     from . import pendulum
     tr = TRUTH["leg"]
     rng = np.random.default_rng(tr["seed"])
@@ -150,6 +200,16 @@ def _upright(path):
 def generate(out_dir=None) -> list[Path]:
     """Run every registered generator into ``out_dir`` (default ``data/synthetic/``).
 
+    Parameters
+    ----------
+    out_dir : path-like, optional
+        The folder (default: ``data/synthetic/``).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+
     Examples
     --------
     >>> "synthetic_leg_release.csv" in GENERATORS
@@ -166,6 +226,19 @@ def generate(out_dir=None) -> list[Path]:
 
 
 def main(argv=None) -> int:
+    """Command line: ``python -m rgo.synthetic`` (``make data``).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status (0 on success).
+
+    """
     p = argparse.ArgumentParser(prog="python -m rgo.synthetic", description=__doc__.splitlines()[0])
     p.add_argument("--out", default=None, help="folder to write (default: data/synthetic/)")
     a = p.parse_args(argv)
@@ -188,6 +261,16 @@ def orthosis_truth(exp):
     """(A, B) generating synthetic orthosis experiment ``exp`` (1-5): :func:`rgo.data.orthosis_model`'s, corrected.
 
     Kept for notebooks written against it; the workbook itself calls :func:`rgo.data.orthosis_model`.
+
+    Parameters
+    ----------
+    exp : int
+        The experiment (1-5).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (A, B).
     """
     return _data.orthosis_model(exp)
 

@@ -27,3 +27,49 @@ def test_notebook_and_its_text_twin_say_the_same(path):
     expected = jupytext.writes(jupytext.read(path), fmt="py:percent", config=config)
     assert twin.read_text(encoding="utf-8") == expected, (
         f"{path.name} and {twin.relative_to(ROOT)} differ: run make sync (the one edited last wins)")
+
+
+# numpydoc's checks that make a docstring document its function: every parameter listed (PR01), none that does not
+# exist (PR02), each with a description (PR07), a Returns section when the function returns something (RT01), each
+# return value described (RT03), and a docstring at all (GL08)
+DOC_CHECKS = {"PR01", "PR02", "PR07", "RT01", "RT03", "GL08"}
+
+
+def _public_objects():
+    import importlib
+    import inspect
+
+    from rgo.book import API_MODULES
+    for m in API_MODULES:
+        mod = importlib.import_module(f"rgo.{m}")
+        for name, obj in inspect.getmembers(mod):
+            if not name.startswith("_") and getattr(obj, "__module__", None) == mod.__name__ and \
+                    (inspect.isfunction(obj) or inspect.isclass(obj)):
+                yield f"rgo.{m}.{name}"
+
+
+def test_every_public_function_documents_its_parameters_and_returns():
+    from numpydoc.validate import validate
+    names = list(_public_objects())
+    assert len(names) > 150
+    problems = [f"{n}: {code} {msg}" for n in names for code, msg in validate(n)["errors"] if code in DOC_CHECKS]
+    assert not problems, f"{len(problems)} docstring problems:\n" + "\n".join(problems[:30])
+
+
+def test_the_docstring_check_can_fail():
+    from numpydoc.validate import validate
+
+    def undocumented(a, b):
+        """Add."""
+        return a + b
+
+    import types
+    mod = types.ModuleType("rgo_doc_probe")
+    mod.undocumented = undocumented
+    undocumented.__module__ = "rgo_doc_probe"
+    sys.modules["rgo_doc_probe"] = mod
+    try:
+        codes = {code for code, _ in validate("rgo_doc_probe.undocumented")["errors"]}
+    finally:
+        del sys.modules["rgo_doc_probe"]
+    assert {"PR01", "RT01"} <= codes
