@@ -250,6 +250,59 @@ def save_table(df, number: str, output_dir) -> Path:
     return p
 
 
+def input_figure(t, u, title: str, xlim):
+    """An identification experiment's input as a staircase (Figs 5.1, 5.4, 5.17...).
+
+    Parameters
+    ----------
+    t, u : array_like
+        Sample times (s) and the input (V).
+    title : str
+        The figure's title.
+    xlim : tuple of float
+        The time window shown (s).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots()
+    ax.step(t, u, where="post")
+    ax.set(xlim=xlim, xlabel="t [s]", ylabel="u [V]", title=title)
+    return fig
+
+
+def compare_figure(t, y, models: dict, title: str, xlim, *, legend_fontsize=None):
+    """A recording against the outputs of models simulated on its input (Figs 5.2, 5.18...).
+
+    Parameters
+    ----------
+    t, y : array_like
+        Sample times (s) and the recorded output (V), drawn as "data (SYNTHETIC)".
+    models : dict
+        ``{label: simulated output}``, drawn in order.
+    title : str
+        The figure's title.
+    xlim : tuple of float
+        The time window shown (s).
+    legend_fontsize : float, optional
+        The legend's font size (default: matplotlib's).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots()
+    ax.plot(t, y, lw=0.8, label="data (SYNTHETIC)")
+    for label, series in models.items():
+        ax.plot(t, series, lw=0.8, label=label)
+    ax.set(xlim=xlim, xlabel="t [s]", ylabel="y [V]", title=title)
+    ax.legend() if legend_fontsize is None else ax.legend(fontsize=legend_fontsize)
+    return fig
+
+
 def residual_plot(test, title: str):
     """The two panels of MATLAB's ``resid``: residual autocorrelation and input cross-correlation with the band.
 

@@ -339,6 +339,53 @@ class Ledger:
             from IPython.display import HTML, display
             display(HTML(claims_html(new)))
 
+    def claim_table(self, table: str, column: str, cells, claim_id: str, *, discrepancies=None, **kwargs) -> list:
+        """Check a computed table against a transcribed one, cell by cell: one claim per cell, in order.
+
+        Parameters
+        ----------
+        table : str
+            The transcribed table, a file stem of ``data/thesis/`` (``"table_4_6"``).
+        column : str
+            The column of that table holding the printed values.
+        cells : iterable of (dict, float)
+            For each cell, the column values that select its row (as for :func:`rgo.data.cell`) and the reproduced
+            value.
+        claim_id : str
+            The claims' id, a format string over the selecting columns and ``k``, the cell's place in ``cells``
+            (``"table-4.6-W-{input_V:g}V"``, ``"table-5.5-model{exp}-pole{k}"``).
+        discrepancies : dict, optional
+            ``{claim id: note}``: the cells expected to disagree, each with its likely cause; every other cell is
+            expected to reproduce.
+        **kwargs
+            Passed to every :meth:`claim` (``rel_tol``, ``abs_tol``, ``source``, ``note``...).
+
+        Returns
+        -------
+        list of Claim
+            The claims, in the order of ``cells``.
+
+        Examples
+        --------
+        >>> L = Ledger("demo", chapter=4, output_dir="unused")
+        >>> cs = L.claim_table("table_4_6", "loaded_viscous_torque_Nm", [({"input_V": 7}, 0.0336), ({"input_V": 8}, 0.038)],
+        ...                    "demo-{input_V:g}V", discrepancies={"demo-8V": "0.380 drops the zero after the point"})
+        >>> [(c.id, c.status) for c in cs]
+        [('demo-7V', 'reproduced'), ('demo-8V', 'discrepancy')]
+        """
+        discrepancies = dict(discrepancies or {})
+        out = []
+        for k, (where, value) in enumerate(cells):
+            cid = claim_id.format(k=k, **where)
+            note = discrepancies.pop(cid, None)
+            extra = dict(kwargs)
+            if note is not None:
+                extra.update(expect="discrepancy", note=note)
+            out.append(self.claim(cid, thesis=_data.cell(table, column, **where), reproduced=value, **extra))
+        if discrepancies:
+            raise ClaimError(f"claim_table({table!r}): expected discrepancies {sorted(discrepancies)} name no cell")
+        return out
+
     def table(self):
         """Return the claims so far as a pandas DataFrame (for display in the notebook)."""
         import pandas as pd

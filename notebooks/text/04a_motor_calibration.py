@@ -115,16 +115,26 @@ t46 = pd.DataFrame({"reference voltage [V]": t45.input_V,
                     "unloaded motor torque [N m]": K * t44.current_A, "unloaded viscous torque [N m]": Bf.slope * t44.speed_rad_s})
 columns = dict(zip(t46.columns[1:], ["loaded_torque_Nm", "loaded_viscous_torque_Nm", "unloaded_torque_Nm",
                                      "unloaded_viscous_torque_Nm"]))
+volts = t46["reference voltage [V]"]
+at_8V = float(t46.loc[volts == 8, "loaded viscous torque [N m]"].iloc[0])
+slip = {"table-4.6-loaded_viscous_torque-8V": f"the row gives {at_8V:.4f}; 0.380 drops the zero after the point"}
 for col, src in columns.items():
-    for v, value in zip(t46["reference voltage [V]"], t46[col]):
-        slip = src == "loaded_viscous_torque_Nm" and v == 8
-        L.claim(f"table-4.6-{src[:-3]}-{v:g}V", thesis=rgo.data.cell("table_4_6", src, input_V=v), reproduced=value,
-                expect="discrepancy" if slip else "reproduced",
-                note=f"the row gives {value:.4f}; 0.380 drops the zero after the point" if slip else "")
-rgo.figures.save_table(t46, "4.6", output_dir)
+    L.claim_table("table_4_6", src, [({"input_V": v}, x) for v, x in zip(volts, t46[col])],
+                  f"table-4.6-{src[:-3]}-{{input_V:g}}V", discrepancies=slip if src == "loaded_viscous_torque_Nm" else None)
+rgo.figures.save_table(t46, "4.6", output_dir);
+
+# %% [markdown]
+# §4.12 says the motor torque is about three times the viscous torque at the lowest speed; at 1 V the table gives:
+
+# %%
 ratio = t46["unloaded motor torque [N m]"][0] / t46["unloaded viscous torque [N m]"][0]
 L.claim("4.12-low-speed-torque-ratio", reproduced=ratio, expect="discrepancy",
-        note=f"at 1 V the unloaded K I / (Bf W) = {ratio:.2f} (loaded {t46.iloc[0, 1] / t46.iloc[0, 2]:.2f}): 'three times' understates it")
+        note=f"at 1 V the unloaded K I / (Bf W) = {ratio:.2f} (loaded {t46.iloc[0, 1] / t46.iloc[0, 2]:.2f}): 'three times' understates it");
+
+# %% [markdown]
+# Figs 4.27 and 4.27b draw both torques against speed, without and with the gearbox:
+
+# %%
 for number, t, B, what in (("4.27", t44, Bf, "unloaded motor"), ("4.27b", t45, Beq, "motor with gearbox")):
     fig, ax = plt.subplots()
     ax.plot(t.speed_rad_s, K * t.current_A, "o-", label="torque K·I")
@@ -170,23 +180,26 @@ print("eq 4.4:\n", A.round(3), "\npoles", np.round(sys_m.poles(), 2), "1/s; DC g
 fig_no = {10: ("4.29", "4.30"), 5: ("4.32", "4.31"), 2: ("4.33", "4.34")}
 for name in ("table_4_7", "table_4_8", "table_4_9"):
     t = rgo.data.thesis_table(name)
-    V = float(t.input_V[0])
-    W = motor.tacho_speed(t.tacho_V, Kt)
-    for tq, w in zip(t.torque_Nm, W):
-        trunc = name == "table_4_8"
-        L.claim(f"table-{name[6:].replace('_', '.')}-W-{tq:g}Nm", thesis=rgo.data.cell(name, "speed_rad_s", torque_Nm=tq), reproduced=w,
-                expect="discrepancy" if trunc else "reproduced", note=f"15.0 V / Kt = {w:.2f}, truncated to 364.9" if trunc else "")
+    V, W, label = float(t.input_V[0]), motor.tacho_speed(t.tacho_V, Kt), name[6:].replace("_", ".")
+    cut = {f"table-{label}-W-{tq:g}Nm": f"15.0 V / Kt = {w:.2f}, truncated to 364.9" for tq, w in zip(t.torque_Nm, W)}
+    L.claim_table(name, "speed_rad_s", [({"torque_Nm": tq}, w) for tq, w in zip(t.torque_Nm, W)],
+                  f"table-{label}-W-{{torque_Nm:g}}Nm", discrepancies=cut if name == "table_4_8" else None)
     unloaded = float(t44.current_A[t44.input_V == V].iloc[0])
     print(f"{V:g} V: no-load current {t.current_A[0]:.2f} A with gearbox and dynamometer, {unloaded:.2f} A unloaded (Table 4.4); "
           f"current rises {motor.fit_line(t.torque_Nm, t.current_A).slope:.2f} A per N m of output torque")
     for number, col, lab in ((fig_no[V][0], W, "speed [rad/s]"), (fig_no[V][1], t.current_A, "current [A]")):
         fig, ax = plt.subplots()
         ax.plot(t.torque_Nm, col, "o-")
-        ax.set(xlabel="load torque at the gearbox output [N m]", ylabel=lab, title=f"Fig {number}: {V:g} V set point (Table {name[6:].replace('_', '.')})")
+        ax.set(xlabel="load torque at the gearbox output [N m]", ylabel=lab, title=f"Fig {number}: {V:g} V set point (Table {label})")
         rgo.figures.save_figure(fig, number, output_dir)
         plt.close(fig)
+
+# %% [markdown]
+# The 150 mA "theoretical" no-load current comes from the motor's data sheet, which the thesis does not reproduce:
+
+# %%
 L.claim("4.12-no-load-current", expect="unverifiable",
-        note="a data-sheet value (Appendix D, not transcribed); Table 4.4's unloaded currents at 2-10 V are 0.16-0.34 A")
+        note="a data-sheet value (Appendix D, not transcribed); Table 4.4's unloaded currents at 2-10 V are 0.16-0.34 A");
 
 # %% [markdown]
 # ## The ledger of this notebook

@@ -72,14 +72,19 @@ for i, (kp, ki) in enumerate(trials):
         ax.legend(loc="lower right")
         rgo.figures.save_figure(fig, f"4.{14 + i}", output_dir)
         plt.close(fig)
+pd.DataFrame(score)
+
+# %% [markdown]
+# Fig 4.19 repeats the chosen pair with the 50 Hz hum notched out of the recording:
+
+# %%
 b, a = signal.iirnotch(50.0, 5.0, fs=1 / (t[1] - t[0]))
 fig, ax = plt.subplots()
 ax.plot(t, signal.filtfilt(b, a, tacho), lw=0.8, label="recording, 50 Hz notch (SYNTHETIC)")
 ax.plot(t, driver.simulate(12, 20000, p, t, vref)[3], label="model, Kp = 12, Ki = 20000")
 ax.set(xlim=(0.2, 0.35), xlabel="t [s]", ylabel="filtered tacho [V]", title="Fig 4.19: chosen gains, signals filtered")
 ax.legend(loc="lower right")
-rgo.figures.save_figure(fig, "4.19", output_dir)
-pd.DataFrame(score)
+rgo.figures.save_figure(fig, "4.19", output_dir);
 
 # %% [markdown]
 # ## Beyond the thesis: the gains by nonlinear least squares
@@ -177,7 +182,12 @@ pg = driver.MotorParameters.thesis(gearbox=True)
 A, B = driver.closed_loop_matrices(12, 20000, pg, with_filter=False)
 L.claim("4.9-A12-loaded", reproduced=A[0, 1])
 L.claim("4.9-A13-loaded", reproduced=A[0, 2])
-L.claim("4.9-B1-loaded", reproduced=B[0, 0])
+L.claim("4.9-B1-loaded", reproduced=B[0, 0]);
+
+# %% [markdown]
+# The printed A_d and B_d of eq 4.36 against the candidates: the exact zero-order hold of eq 4.33 as printed, at 0.04 s and at 10 ms, and the truncated series of eq 4.36 at 10 ms:
+
+# %%
 A_printed = A.copy()
 A_printed[1, 0], A_printed[1, 1] = rgo.data.printed("4.9-A21"), rgo.data.printed("4.9-A22")
 Ad, Bd = driver.discretise(A_printed, B, 0.04)

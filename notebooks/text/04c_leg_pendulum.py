@@ -96,7 +96,12 @@ for name in ("k", "c"):
     if not lo <= truth[name] <= hi:
         raise AssertionError(f"the full model does not recover {name}: {truth[name]} outside [{lo:.4g}, {hi:.4g}]")
 fits = pd.DataFrame(rows)
-rgo.figures.save_table(fits, "4.x2", output_dir)
+rgo.figures.save_table(fits, "4.x2", output_dir);
+
+# %% [markdown]
+# The linear fit's k and c are the entries of eq 4.47's a_m. Fitted to a recording that eq 4.47 itself generated, they cannot confirm the thesis's numbers, so the ledger records them as unverifiable:
+
+# %%
 L.claim("4.11-am21-identified", reproduced=-lin["k"], expect="unverifiable",
         note="fitted to the SYNTHETIC recording, which eq 4.47 itself generated; the thesis's recording is lost")
 L.claim("4.11-am22-identified", reproduced=-lin["c"], expect="unverifiable",
@@ -182,9 +187,19 @@ for a in release_angles_deg:
                  "rms error / release angle [%]": 100 * np.sqrt(np.mean((lin_s - non_s) ** 2)) / np.radians(a),
                  "period lengthening [%]": 100 * (first_period(non_s) / first_period(lin_s) - 1)})
 small = pd.DataFrame(rows)
+
+# %% [markdown]
+# §4.11 takes the linear model as good up to about 30°; how far off it is there:
+
+# %%
 e30 = float(np.interp(30, small["release angle [deg]"], small["rms error / release angle [%]"]))
 L.claim("4.11-small-angle-limit", expect="unverifiable",
-        note=f"a judgement: at 30 deg the linear model's rms error over {fit_window_s:g} s is {e30:.1f} % of the release angle")
+        note=f"a judgement: at 30 deg the linear model's rms error over {fit_window_s:g} s is {e30:.1f} % of the release angle");
+
+# %% [markdown]
+# Fig 4.x3 draws both measures against the release angle:
+
+# %%
 fig, ax = plt.subplots()
 ax.plot(small["release angle [deg]"], small["rms error / release angle [%]"], "o-", label="rms error over the window")
 ax.plot(small["release angle [deg]"], small["period lengthening [%]"], "s--", label="first-period lengthening")

@@ -39,15 +39,12 @@ t51 = rgo.data.thesis_table("table_5_1")
 rows = []
 for test in (1, 2, 3):
     m = t51[t51.test == test]
-    A = m[m.poly == "A"].sort_values("index").value.to_numpy()
-    B = m[m.poly == "B"].sort_values("index").value.to_numpy()
+    A, B = (m[m.poly == p].sort_values("index").value.to_numpy() for p in ("A", "B"))
     g = ident.to_tf(A, B, 1.0)
     poles = np.sort(g.poles().real)[::-1] if test != 2 else np.sort(g.poles().real)
-    zero = float(np.real(g.zeros()[np.abs(g.zeros()) > 1e-12][0]))
-    dc = ident.dc_gain(A, B)
-    for k, pole in enumerate(poles):
-        L.claim(f"table-5.1-test{test}-pole{k}", thesis=rgo.data.cell("table_5_1", "value", test=test, poly="pole", index=k),
-                reproduced=pole)
+    zero, dc = float(np.real(g.zeros()[np.abs(g.zeros()) > 1e-12][0])), ident.dc_gain(A, B)
+    L.claim_table("table_5_1", "value", [({"test": test, "poly": "pole", "index": k}, p) for k, p in enumerate(poles)],
+                  "table-5.1-test{test}-pole{index}")
     L.claim(f"table-5.2-test{test}-zero", thesis=rgo.data.cell("table_5_1", "value", test=test, poly="zero", index=0), reproduced=zero,
             source="Table 5.2 (OCR line 1896)",
             **({"expect": "discrepancy", "note": f"-b2/b1 = {zero:.6f} rounds to {zero:.4f}: the last printed digit is one unit off, "
@@ -75,25 +72,17 @@ table
 bench, summary = {}, []
 for k in (1, 2, 3):
     d = rgo.data.read_csv(rgo.data.path("synthetic", f"synthetic_bench_test{k}.csv"))
-    Ts = float(d.t_s[1] - d.t_s[0])
-    m = ident.arx(d.u_V, d.y_V, 1, 2, 1, Ts=Ts)
+    m = ident.arx(d.u_V, d.y_V, 1, 2, 1, Ts=float(d.t_s[1] - d.t_s[0]))
     r = ident.residual_test(m, d.u_V, d.y_V, max_lag=max_lag, level=confidence_level)
-    bench[k] = (d, m)
+    bench[k], fit = (d, m), ident.fit_percent(d.y_V, m.simulate(d.u_V))
     summary.append({"test [-]": k, "a1 [-]": m.A[1], "b1 [-]": m.B[1], "b2 [-]": m.B[2], "DC gain [-]": m.dcgain(),
-                    "fit [%]": ident.fit_percent(d.y_V, m.simulate(d.u_V)), "residuals white [-]": r.autocorr_ok,
-                    "independent of input [-]": r.crosscorr_ok})
-    fig, ax = plt.subplots()
-    ax.step(d.t_s, d.u_V, where="post")
-    ax.set(xlim=(0, 1), xlabel="t [s]", ylabel="u [V]", title=f"Fig 5.{3 * k - 2}: PRBS input, test {k} (SYNTHETIC)")
-    rgo.figures.save_figure(fig, f"5.{3 * k - 2}", output_dir); plt.close(fig)
-    fig, ax = plt.subplots()
-    ax.plot(d.t_s, d.y_V, lw=0.8, label="data (SYNTHETIC)")
-    ax.plot(d.t_s, m.simulate(d.u_V), lw=0.8, label=f"ARX(1,2,1), fit {summary[-1]['fit [%]']:.1f} %")
-    ax.set(xlim=(0, 1), xlabel="t [s]", ylabel="y [V]", title=f"Fig 5.{3 * k - 1}: data against simulated model, test {k}")
-    ax.legend()
-    rgo.figures.save_figure(fig, f"5.{3 * k - 1}", output_dir); plt.close(fig)
-    fig = rgo.figures.residual_plot(r, f"Fig 5.{3 * k}: residual tests, test {k} (SYNTHETIC recording)")
-    rgo.figures.save_figure(fig, f"5.{3 * k}", output_dir); plt.close(fig)
+                    "fit [%]": fit, "residuals white [-]": r.autocorr_ok, "independent of input [-]": r.crosscorr_ok})
+    figs = {f"5.{3 * k - 2}": rgo.figures.input_figure(d.t_s, d.u_V, f"Fig 5.{3 * k - 2}: PRBS input, test {k} (SYNTHETIC)", (0, 1)),
+            f"5.{3 * k - 1}": rgo.figures.compare_figure(d.t_s, d.y_V, {f"ARX(1,2,1), fit {fit:.1f} %": m.simulate(d.u_V)},
+                                                         f"Fig 5.{3 * k - 1}: data against simulated model, test {k}", (0, 1)),
+            f"5.{3 * k}": rgo.figures.residual_plot(r, f"Fig 5.{3 * k}: residual tests, test {k} (SYNTHETIC recording)")}
+    for number, fig in figs.items():
+        rgo.figures.save_figure(fig, number, output_dir); plt.close(fig)
 pd.DataFrame(summary)
 
 # %% [markdown]

@@ -98,36 +98,34 @@ pd.concat({f"model {k}": v[["edit", "coefficient", "printed", "edited", "max_pol
 known = {3: "the printed poles, zeros and DC gain of model 3 are not those of its Table 5.3 row; no single-digit typo reconciles them",
          5: f"model 5 as printed is unstable (a pole at 1.0056); with a2 = {a2_fixed} for the printed -1.0412 (two digits swapped gives -1.0142) "
             "the printed poles and DC gain follow"}
+zero_off = {1: (2,), 2: (0, 1, 2), 3: (0, 1, 2), 4: (0, 1, 2)}   # the zeros whose printed magnitude does not follow
 rows = []
 for exp in range(1, 6):
     A, B = printed_model(exp)
-    g = ident.to_tf(A, B, Ts)
-    poles = np.sort(np.abs(g.poles()))[::-1]
-    zeros = np.sort(np.abs(g.zeros()[np.abs(g.zeros()) > 1e-9]))[::-1]
-    rs = rounding.iloc[exp - 1]
-    p_rows = t55[t55.exp == exp].sort_values("pole_magnitude", ascending=False)
-    z_rows = t54[t54.exp == exp].sort_values("zero_magnitude", ascending=False)
-    for k, (pole, (_, pr)) in enumerate(zip(poles, p_rows.iterrows())):
-        th = rgo.data.cell("table_5_5", "pole_magnitude", exp=exp, index=pr["index"])
-        bad = exp in known and k < 4 or (exp == 1 and k == 0)
-        L.claim(f"table-5.5-model{exp}-pole{k}", thesis=th, reproduced=pole, expect="discrepancy" if bad else "reproduced",
-                note=known.get(exp, f"|pole| = {pole:.5f} from the rounded coefficients; rounding allows {rs['max pole, rounding range [-]']}, "
-                                    "which contains the printed value") if bad else "")
-    zero_off = {1: (2,), 2: (0, 1, 2), 3: (0, 1, 2), 4: (0, 1, 2)}.get(exp, ())
-    for k, (zero, (_, zr)) in enumerate(zip(zeros, z_rows.iterrows())):
-        th = rgo.data.cell("table_5_4", "zero_magnitude", exp=exp, index=zr["index"])
-        lo, hi = studies[exp][f"zero{k}"].min(), studies[exp][f"zero{k}"].max()
-        inside = "inside" if lo <= float(th) <= hi else "outside"
-        L.claim(f"table-5.4-model{exp}-zero{k}", thesis=th, reproduced=zero, expect="discrepancy" if k in zero_off else "reproduced",
-                note=(known[3] if exp == 3 else f"|zero| = {zero:.5f}; rounding the coefficients allows {lo:.4f}-{hi:.4f}, "
-                      f"{inside} which the printed value lies") if k in zero_off else "")
-    dc = ident.dc_gain(A, B)
-    th = rgo.data.cell("table_5_5", "dc_gain", exp=exp, index=0)
-    L.claim(f"table-5.5-model{exp}-dc-gain", thesis=th, reproduced=dc, expect="discrepancy",
+    g, rs, st, dc = ident.to_tf(A, B, Ts), rounding.iloc[exp - 1], studies[exp], ident.dc_gain(A, B)
+    poles, zeros = np.sort(np.abs(g.poles()))[::-1], np.sort(np.abs(g.zeros()[np.abs(g.zeros()) > 1e-9]))[::-1]
+    p_at = [{"exp": exp, "index": i} for i in t55[t55.exp == exp].sort_values("pole_magnitude", ascending=False)["index"]]
+    z_at = [{"exp": exp, "index": i} for i in t54[t54.exp == exp].sort_values("zero_magnitude", ascending=False)["index"]]
+    L.claim_table("table_5_5", "pole_magnitude", list(zip(p_at, poles)), "table-5.5-model{exp}-pole{k}", discrepancies={
+        f"table-5.5-model{exp}-pole{k}": known.get(exp, f"|pole| = {p:.5f} from the rounded coefficients; rounding allows "
+                                                        f"{rs['max pole, rounding range [-]']}, which contains the printed value")
+        for k, p in enumerate(poles[:len(p_at)]) if exp in known and k < 4 or (exp == 1 and k == 0)})
+    span = {k: (st[f"zero{k}"].min(), st[f"zero{k}"].max(), float(rgo.data.cell("table_5_4", "zero_magnitude", **z_at[k])))
+            for k in zero_off.get(exp, ())}
+    L.claim_table("table_5_4", "zero_magnitude", list(zip(z_at, zeros)), "table-5.4-model{exp}-zero{k}", discrepancies={
+        f"table-5.4-model{exp}-zero{k}": known[3] if exp == 3 else f"|zero| = {zeros[k]:.5f}; rounding the coefficients allows "
+                                                                   f"{lo:.4f}-{hi:.4f}, {'inside' if lo <= th <= hi else 'outside'} which the printed value lies"
+        for k, (lo, hi, th) in span.items()})
+    L.claim(f"table-5.5-model{exp}-dc-gain", thesis=rgo.data.cell("table_5_5", "dc_gain", exp=exp, index=0), reproduced=dc, expect="discrepancy",
             note=known.get(exp, f"B(1)/A(1) = {dc:.2f} with A(1) = {A.sum():.4f}; rounding of the printed coefficients allows "
-                                f"{rs['DC gain, rounding 1-99 % [-]']} (1-99 %), so {float(th):g} was computed from other (unrounded?) coefficients"))
+                                f"{rs['DC gain, rounding 1-99 % [-]']} (1-99 %), so {float(rgo.data.cell('table_5_5', 'dc_gain', exp=exp, index=0)):g} was computed from other (unrounded?) coefficients"))
     rows.append({"model [-]": exp, "|poles| [-]": ", ".join(f"{v:.4f}" for v in poles), "|zeros| [-]": ", ".join(f"{v:.4f}" for v in zeros),
                  "DC gain [-]": dc})
+
+# %% [markdown]
+# §5.7 quotes model 1's DC gain again; then the reproduced Tables 5.4 and 5.5:
+
+# %%
 L.claim("5.7-dc-gain-model1", reproduced=ident.dc_gain(*printed_model(1)), expect="discrepancy",
         note="the same number as Table 5.5: B(1)/A(1) of the printed model 1 is 23.99")
 t_5_5 = pd.DataFrame(rows)
@@ -158,6 +156,11 @@ for exp in range(1, 6):
     ax.set(xlabel="frequency [Hz]", ylabel="|G| [dB]", title=f"Fig 5.{11 + exp}: frequency response of model {exp}" + (" (a2 corrected)" if exp == 5 else ""))
     ax.legend()
     rgo.figures.save_figure(fig, f"5.{11 + exp}", output_dir); plt.close(fig)
+
+# %% [markdown]
+# The crossover the thesis reads (about 1.2 Hz), and the Nyquist and sampling frequencies of §5.13 and §5.1.2:
+
+# %%
 L.claim("5.13-crossover", reproduced=cross[1], rel_tol=0.25,
         note="'approximately': the 0 dB crossings of the five models are " + ", ".join(f"{v:.2f}" for v in cross.values()) + " Hz")
 L.claim("5.13-nyquist", reproduced=1 / (2 * Ts))
@@ -186,6 +189,11 @@ for exp in range(1, 6):
     for name, est, se, tv in zip(names, m.theta, m.se, truth):
         coef_rows.append({"model [-]": exp, "coefficient [-]": name, "Table 5.3 [-]": r[name], "generating [-]": tv,
                           "identified [-]": est, "standard error [-]": se, "(identified - generating)/se [-]": (est - tv) / se})
+
+# %% [markdown]
+# Every identified coefficient must lie within four standard errors of the one that generated its recording:
+
+# %%
 coefs = pd.DataFrame(coef_rows)
 worst = coefs["(identified - generating)/se [-]"].abs().max()
 if worst > 4:
@@ -198,35 +206,31 @@ m1 = exps[1][1]
 fig_no = {1: (17, 18, 19), 2: (20, 21, 22), 3: (23, 24, 25), 4: (26, 29, 30), 5: (31, 32, None)}
 cv = []
 for exp, (d, m) in exps.items():
-    own, by1 = m.simulate(d.u_V), m1.simulate(d.u_V)
+    own, by1, (fin, fcmp, fres) = m.simulate(d.u_V), m1.simulate(d.u_V), fig_no[exp]
     cv.append({"experiment [-]": exp, "own model fit [%]": ident.fit_percent(d.y_V, own), "model 1 fit [%]": ident.fit_percent(d.y_V, by1)})
-    fin, fcmp, fres = fig_no[exp]
-    fig, ax = plt.subplots()
-    ax.step(d.t_s, d.u_V, where="post")
-    ax.set(xlim=(0, 10), xlabel="t [s]", ylabel="u [V]", title=f"Fig 5.{fin}: PRBS input, experiment {exp} (SYNTHETIC)")
-    rgo.figures.save_figure(fig, f"5.{fin}", output_dir); plt.close(fig)
-    fig, ax = plt.subplots()
-    ax.plot(d.t_s, d.y_V, lw=0.8, label="data (SYNTHETIC)")
-    ax.plot(d.t_s, own, lw=0.8, label=f"model {exp}, fit {cv[-1]['own model fit [%]']:.1f} %")
+    models = {f"model {exp}, fit {cv[-1]['own model fit [%]']:.1f} %": own}
     if exp > 1:
-        ax.plot(d.t_s, by1, lw=0.8, label=f"model 1, fit {cv[-1]['model 1 fit [%]']:.1f} %")
-    ax.set(xlim=(0, 30), xlabel="t [s]", ylabel="y [V]", title=f"Fig 5.{fcmp}: experiment {exp}, data against models")
-    ax.legend(fontsize=8)
-    rgo.figures.save_figure(fig, f"5.{fcmp}", output_dir); plt.close(fig)
+        models[f"model 1, fit {cv[-1]['model 1 fit [%]']:.1f} %"] = by1
+    figs = {f"5.{fin}": rgo.figures.input_figure(d.t_s, d.u_V, f"Fig 5.{fin}: PRBS input, experiment {exp} (SYNTHETIC)", (0, 10)),
+            f"5.{fcmp}": rgo.figures.compare_figure(d.t_s, d.y_V, models, f"Fig 5.{fcmp}: experiment {exp}, data against models",
+                                                   (0, 30), legend_fontsize=8)}
     if fres:
-        fig = rgo.figures.residual_plot(ident.residual_test(m, d.u_V, d.y_V, level=confidence_level),
-                                        f"Fig 5.{fres}: residual tests, experiment {exp} ({confidence_level:.0%} band, SYNTHETIC recording)")
-        rgo.figures.save_figure(fig, f"5.{fres}", output_dir); plt.close(fig)
+        figs[f"5.{fres}"] = rgo.figures.residual_plot(ident.residual_test(m, d.u_V, d.y_V, level=confidence_level),
+                                                      f"Fig 5.{fres}: residual tests, experiment {exp} ({confidence_level:.0%} band, SYNTHETIC recording)")
+    for number, fig in figs.items():
+        rgo.figures.save_figure(fig, number, output_dir); plt.close(fig)
+pd.DataFrame(cv)
+
+# %% [markdown]
+# Experiment 4 was run with a volunteer in the orthosis (loaded): Fig 5.27 sets it against its own model, Fig 5.28 tests the residuals of model 1 on it:
+
+# %%
 d4 = exps[4][0]
-fig, ax = plt.subplots()
-ax.plot(d4.t_s, d4.y_V, lw=0.8, label="data (SYNTHETIC)")
-ax.plot(d4.t_s, exps[4][1].simulate(d4.u_V), lw=0.8, label="model 4")
-ax.set(xlim=(0, 30), xlabel="t [s]", ylabel="y [V]", title="Fig 5.27: experiment 4 (loaded), data against model 4")
-ax.legend()
+fig = rgo.figures.compare_figure(d4.t_s, d4.y_V, {"model 4": exps[4][1].simulate(d4.u_V)},
+                                 "Fig 5.27: experiment 4 (loaded), data against model 4", (0, 30))
 rgo.figures.save_figure(fig, "5.27", output_dir); plt.close(fig)
 fig = rgo.figures.residual_plot(ident.residual_test(m1, d4.u_V, d4.y_V, level=confidence_level), "Fig 5.28: residuals of model 1 on experiment 4 (SYNTHETIC recording)")
 rgo.figures.save_figure(fig, "5.28", output_dir); plt.close(fig)
-pd.DataFrame(cv)
 
 # %% [markdown]
 # With the printed models as the truth, model 1 predicts experiment 2 well but experiments 3–5 markedly worse than their
