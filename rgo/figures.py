@@ -265,6 +265,7 @@ def input_figure(t, u, title: str, xlim):
     Returns
     -------
     matplotlib.figure.Figure
+        The figure, for :func:`save_figure`.
     """
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots()
@@ -292,6 +293,7 @@ def compare_figure(t, y, models: dict, title: str, xlim, *, legend_fontsize=None
     Returns
     -------
     matplotlib.figure.Figure
+        The figure, for :func:`save_figure`.
     """
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots()
