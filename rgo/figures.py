@@ -305,6 +305,64 @@ def compare_figure(t, y, models: dict, title: str, xlim, *, legend_fontsize=None
     return fig
 
 
+def replay_figure(ref, runs: dict, title: str):
+    """Replays of the real-time loop: the reference and each run's output above, each run's control effort below.
+
+    Parameters
+    ----------
+    ref : array_like
+        The reference (V), drawn in black.
+    runs : dict
+        ``{label: rgo.sim.Run}``, drawn in order; the first gives the time axis.
+    title : str
+        The upper panel's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure, for :func:`save_figure`.
+    """
+    import matplotlib.pyplot as plt
+    fig, (a, b) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    first = next(iter(runs.values()))
+    a.plot(first.t, ref, "k", lw=0.8, label="reference")
+    for label, run in runs.items():
+        a.plot(run.t, run.y, lw=0.9, label=label)
+    for run in runs.values():
+        b.plot(run.t, run.u, lw=0.8)
+    a.set(ylabel="pot [V]", title=title)
+    a.legend(fontsize=7)
+    b.set(xlabel="t [s]", ylabel="control effort [V]")
+    return fig
+
+
+def trace_figure(t, series, label: str, ylabel: str, title: str, *, ref=None):
+    """One signal of a replay against time, with the reference behind it when given.
+
+    Parameters
+    ----------
+    t, series : array_like
+        Sample times (s) and the signal.
+    label, ylabel, title : str
+        The signal's legend entry, the axis label and the title.
+    ref : array_like, optional
+        The reference, drawn in black first.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure, for :func:`save_figure`.
+    """
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots()
+    if ref is not None:
+        ax.plot(t, ref, "k", lw=0.8, label="reference")
+    ax.plot(t, series, lw=0.9, label=label)
+    ax.set(xlabel="t [s]", ylabel=ylabel, title=title)
+    ax.legend(fontsize=7)
+    return fig
+
+
 def residual_plot(test, title: str):
     """The two panels of MATLAB's ``resid``: residual autocorrelation and input cross-correlation with the band.
 

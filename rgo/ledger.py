@@ -415,6 +415,38 @@ class Ledger:
         return target
 
 
+def misprint_kind(value: float, printed) -> str | None:
+    """How a reproduced value misses a printed one, when it misses by a printing slip.
+
+    Parameters
+    ----------
+    value : float
+        The reproduced value.
+    printed : rgo.data.Printed
+        The printed value (its ``half_ulp`` is half a unit in its last printed digit).
+
+    Returns
+    -------
+    str or None
+        ``"sign slip"`` when only the sign differs (the magnitudes agree to the printed digit), ``"last digit"``
+        when the value is one unit off in the last printed digit, ``None`` when it reproduces or misses by more.
+
+    Examples
+    --------
+    >>> from rgo.data import Printed
+    >>> misprint_kind(-0.4312, Printed("0.4312", source="demo")), misprint_kind(0.43128, Printed("0.4312", source="demo"))
+    ('sign slip', 'last digit')
+    >>> misprint_kind(0.43121, Printed("0.4312", source="demo")) is None
+    True
+    """
+    err, h = abs(value - float(printed)), printed.half_ulp
+    if err <= h:
+        return None
+    if abs(abs(value) - abs(float(printed))) <= h:
+        return "sign slip"
+    return "last digit" if err <= 2 * h + 1e-12 else None
+
+
 def claim_anchor(claim_id: str) -> str:
     """The HTML id under which a notebook lists a claim (``"claim-" + id``).
 

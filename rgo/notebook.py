@@ -784,6 +784,9 @@ def start(name: str, namespace: dict, *, shell=None) -> Run:
     07a_robustness: VARIANT run (monte_carlo_plants = 200 instead of 10000 (the workbook's choice)). ...
     False {'monte_carlo_plants': (10000, 200)}
     """
+    # the workbook's figure style (rgo.figures sets it on import), before the notebook draws its first figure
+    from . import figures  # noqa: F401
+
     check_parameters(shell)
     values = check_values(name, {k: namespace[k] for k in SPECS.get(name, {}) if k in namespace})
     spec = SPECS[name]

@@ -73,3 +73,21 @@ def test_the_docstring_check_can_fail():
     finally:
         del sys.modules["rgo_doc_probe"]
     assert {"PR01", "RT01"} <= codes
+
+
+def _logical_lines(source: str) -> int:
+    """Statements in a cell's code, as Python counts logical lines (a call spread over lines is one)."""
+    import io
+    import tokenize
+    return sum(tok.type == tokenize.NEWLINE for tok in tokenize.generate_tokens(io.StringIO(source).readline))
+
+
+@pytest.mark.parametrize("path", chapter_notebooks(), ids=lambda p: str(p.relative_to(NOTEBOOK_DIR)))
+def test_no_code_cell_has_more_than_15_lines_of_logic(path):
+    nb = jupytext.read(path)
+    long = [(i, n) for i, c in enumerate(nb.cells) if c.cell_type == "code" and (n := _logical_lines(c.source)) > 15]
+    assert not long, f"{path.name}: cells {long} (index, logical lines) hold more than 15 lines of logic: move the plumbing into rgo"
+
+
+def test_logical_lines_count_statements_not_physical_lines():
+    assert _logical_lines("x = f(1,\n      2)\ny = 3\n# a comment\n") == 2

@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 import rgo
-from rgo import design, robust
+from rgo import design, ledger, robust
 
 run = rgo.notebook.start("06_pole_placement", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
@@ -47,7 +47,12 @@ for _, r in ex.iterrows():
 case = design.solution_case(design.degree(A62), design.degree(B62), 8)
 L.claim("6.2-nf", reproduced=case["nf"])
 L.claim("6.2-ng", reproduced=case["ng"])
-L.claim("6.2-nt-max", reproduced=case["equations"])
+L.claim("6.2-nt-max", reproduced=case["equations"]);
+
+# %% [markdown]
+# The printed matrix against the one `rgo.design.sylvester` builds, row by row:
+
+# %%
 M = design.sylvester(A62, B62)
 printed = rgo.data.thesis_table("sylvester_6_2")[[f"c{k}" for k in range(8)]].to_numpy()
 match = []
@@ -115,6 +120,10 @@ for cid, value in (("6.6-T-t1", T5[1]), ("6.6-T-t2", T5[2]), ("6.6-T-t3", T5[3])
 L.claim("6.6-T-t2-z", reproduced=T5[2], expect="discrepancy", note="0.8 x 1.2 + 0.52 = 1.48 exactly; 1.482 is a slip (eq 6.34 itself prints 1.48 a line above)")
 
 
+# %% [markdown]
+# §6.5 then expands the cost ‖G0 − ÂP‖² by hand into a constant, linear and quadratic terms in P0 and P1. The terms computed exactly by polynomial algebra, and by the thesis's own expansion:
+
+# %%
 def cost_terms(g):
     # ||g - A P||^2 = c + l0 P0 + l1 P1 + q00 P0^2 + q11 P1^2 + q01 P0 P1: the coefficients by exact polynomial algebra
     Cm = np.zeros((4, 2)); Cm[:3, 0] = Ah; Cm[1:, 1] = Ah
@@ -131,6 +140,10 @@ def thesis_expansion(g):
     return {"constant": gv @ gv, "P0": -2 * gv @ lin[:, 0], "P1": -2 * gv @ lin[:, 1], "P0P0": Q[0, 0], "P1P1": Q[1, 1], "P0P1": 2 * Q[0, 1]}
 
 
+# %% [markdown]
+# Each printed term against the exact one with the right g0, the exact one with the printed g0, and the printed expansion with the printed g0, which is where the typo and the expansion's own slips show:
+
+# %%
 right, with_typo, theirs = cost_terms(G0), cost_terms(typo), thesis_expansion(typo)
 costs = pd.DataFrame({"term [-]": list(right), "printed [-]": [float(rgo.data.printed(f"6.5-cost-{k}")) for k in right],
                       "exact, right g0 [-]": list(right.values()), "exact, printed g0 [-]": list(with_typo.values()),
@@ -150,6 +163,11 @@ for k, cid in ((1, "6.6-F2-f1"), (2, "6.6-F2-f2"), (3, "6.6-F2-f3")):
     L.claim(cid, reproduced=F2[k], expect="discrepancy",
             note=f"the L2-optimal P = {P2[0]:.3f} {P2[1]:+.3f} z^-1 gives F2 = {np.round(F2, 3).tolist()}; the printed F2 is that of "
                  f"P = {P_printed[0]:.2f} {P_printed[1]:+.2f} z^-1 (its f2 = {F2p[2]:.3f} checks), close to but not the optimum")
+
+# %% [markdown]
+# With the plant gain 10 % high (B = 1.1 B̂), the closed-loop poles under F0, G0 (eq 6.36) and under the printed F2, G2 (eq 6.37):
+
+# %%
 true_B = 1.1 * Bh
 cl0 = np.sort_complex(design.roots_z(design.characteristic(Ah, true_B, F0, G0)))
 cl2 = design.roots_z(design.characteristic(Ah, true_B, F2p, G2p))
@@ -212,29 +230,25 @@ pd.DataFrame({"printed model": np.r_[A1[1:], B1[2:]], "reconstructed": np.r_[A_r
              index=["a2", "a3", "a4", "a5", "b2", "b3", "b4", "b5"]).assign(**{"literal G0 misfit": np.abs(literal[1] - pG).max()})
 
 # %%
-rows, slips = [], []
+slips = []
 compared = tab[tab.controller.isin(list(controllers))]   # the printed orders this run designed
 for _, r in compared.iterrows():
     F, G, P = controllers[r.controller]
     value = {"F": F, "G": G, "P": P, "normG": np.array([design.l2_norm(G)])}[r.poly][int(r["index"])]
-    cid = f"table-6-{r.controller}-{r.poly}{int(r['index'])}"
-    th = rgo.data.cell("tables_6_1_to_6_3", "value", controller=r.controller, poly=r.poly, index=r["index"])
-    calibration = r.controller == "min" and r.poly in ("F", "G")
-    err = abs(value - float(th))
-    if calibration:
+    cid, th = (f"table-6-{r.controller}-{r.poly}{int(r['index'])}",
+               rgo.data.cell("tables_6_1_to_6_3", "value", controller=r.controller, poly=r.poly, index=r["index"]))
+    if r.controller == "min" and r.poly in ("F", "G"):   # the calibration: the reconstruction fits these
         L.claim(cid, thesis=th, reproduced=value, expect="unverifiable",
                 note=f"used to reconstruct the unrounded model; the literal printed model gives "
                      f"{(literal[0] if r.poly == 'F' else literal[1])[int(r['index'])]:.4f}")
         continue
-    sign_slip = err > th.half_ulp and abs(abs(value) - abs(float(th))) <= th.half_ulp
-    last_digit = err > th.half_ulp and not sign_slip and err <= 2 * th.half_ulp + 1e-12
-    expect = "discrepancy" if (sign_slip or last_digit) else "reproduced"
-    note = (f"sign slip: the magnitude {abs(value):.4f} is right, the sign read from the OCR's trailing +/- is not" if sign_slip else
-            f"{value:.5f}: one unit off in the last printed digit" if last_digit else "")
-    L.claim(cid, thesis=th, reproduced=value, expect=expect, note=note)
-    if expect == "discrepancy":
+    kind = ledger.misprint_kind(value, th)
+    note = {"sign slip": f"sign slip: the magnitude {abs(value):.4f} is right, the sign read from the OCR's trailing +/- is not",
+            "last digit": f"{value:.5f}: one unit off in the last printed digit"}.get(kind, "")
+    L.claim(cid, thesis=th, reproduced=value, expect="discrepancy" if kind else "reproduced", note=note)
+    if kind:
         slips.append({"controller [-]": r.controller, "term [-]": f"{r.poly}{int(r['index'])}", "printed [-]": float(th),
-                      "reproduced [-]": value, "kind [-]": "sign slip" if sign_slip else "last digit"})
+                      "reproduced [-]": value, "kind [-]": kind})
 pd.DataFrame(slips)
 
 # %% [markdown]
@@ -307,7 +321,12 @@ settle = {band: design.settling_time(t, y, band) for band in (0.05, 0.02, 0.01, 
 L.claim("6.8-settling-time", reproduced=t_settle, rel_tol=0.1, expect="discrepancy",
         note="read off a figure with no criterion stated; settling into " + ", ".join(f"{100 * b:g} %: {v:.2f} s" for b, v in settle.items()))
 L.claim("6.8-overshoot", reproduced=overshoot, abs_tol=1.0, note=f"peak {y.max():.4f}: {overshoot:.2f} %")
-L.claim("6.8-bandwidth", reproduced=f_bw, note="the -3 dB frequency of B H / T")
+L.claim("6.8-bandwidth", reproduced=f_bw, note="the -3 dB frequency of B H / T");
+
+# %% [markdown]
+# Fig 6.6 draws the step response with its 2 % settling time:
+
+# %%
 fig, ax = plt.subplots()
 ax.step(t, y, where="post")
 ax.axhline(1, color="0.6", lw=0.8)
@@ -337,7 +356,12 @@ for name, rr in variants.items():
     ax4.semilogx(w / (2 * np.pi * Ts), 20 * np.log10(np.abs(ev(B_r) * Tv.sum() / B_r.sum() / ev(Tv))), label=name)
 ax3.set(xlabel="frequency [Hz]", ylabel="|T/Â| [-]", title="Fig 6.3: |T/Â| for several T"); ax3.legend()
 ax4.set(xlabel="frequency [Hz]", ylabel="|B̂H/T| [dB]", title="Fig 6.4: B̂H/T for several T", ylim=(-60, 5)); ax4.legend()
-rgo.figures.save_figure(fig3, "6.3", output_dir); rgo.figures.save_figure(fig4, "6.4", output_dir)
+rgo.figures.save_figure(fig3, "6.3", output_dir); rgo.figures.save_figure(fig4, "6.4", output_dir);
+
+# %% [markdown]
+# Fig 6.5 draws |G| on the unit circle for each controller order; ‖G‖₂ must not rise with the order:
+
+# %%
 fig5, ax5 = plt.subplots()
 for name, (_F, G, _P) in controllers.items():
     ax5.semilogy(w / (2 * np.pi * Ts), np.abs(ev(G)), lw=0.9, label=name)

@@ -55,11 +55,16 @@ for ax in (ax1, ax2, ax3):
     ax.legend(fontsize=7, ncol=2)
 for fig, n in ((fig1, "7.1"), (fig2, "7.2"), (fig3, "7.3")):
     rgo.figures.save_figure(fig, n, output_dir)
+
+# %% [markdown]
+# §7.1 reads the loop's attenuation at high frequency off Fig 7.1 (about −20 dB at the Nyquist frequency):
+
+# %%
 hf = {name: float(20 * np.log10(np.abs(robust._freq(Lg, [12.49]))[0])) for name, Lg in loops.items()}
 L.claim("7.1-hf-attenuation-min", reproduced=hf["min"], abs_tol=10,
         note=f"|L| at the Nyquist frequency: {hf['min']:.1f} dB ('approximately -20 dB')")
 L.claim("7.1-hf-attenuation-selected", reproduced=hf["np6"], abs_tol=10,
-        note=f"|L| at the Nyquist frequency with n_p = 6: {hf['np6']:.1f} dB (n_p = 7: {hf['np7']:.1f} dB)")
+        note=f"|L| at the Nyquist frequency with n_p = 6: {hf['np6']:.1f} dB (n_p = 7: {hf['np7']:.1f} dB)");
 
 # %% [markdown]
 # ## Table 7.1 — every crossing
@@ -79,6 +84,11 @@ for name, Lg in loops.items():
                  "delay margin [s]": m["delay_margin_s"], "delay margin [samples]": m["delay_margin_samples"],
                  "all gain crossings [Hz]": " ".join(f"{f:.2f}" for g, f in gm), "all phase crossings [Hz]": " ".join(f"{f:.2f}" for p, f in pm),
                  "all phase margins [deg]": " ".join(f"{p:.1f}" for p, f in pm)})
+
+# %% [markdown]
+# Table 7.1's margins against the first crossings, order by order:
+
+# %%
 margin_table = pd.DataFrame(rows)
 by_above = margin_table.set_index("above minimum [-]")
 for k in (0, 2, 4, 6, 7):
@@ -143,7 +153,12 @@ for name, (F, G, _P) in C.items():
 ax7.set(xlabel="frequency [Hz]", ylabel="|e -> u| [dB]", title="Fig 7.7: noise to the control signal")
 ax8.set(xlabel="frequency [Hz]", ylabel="|e -> y| [dB]", title="Fig 7.8: noise to the output, F(1-z^-1)/T")
 ax7.legend(fontsize=7, ncol=3); ax8.legend(fontsize=7, ncol=3)
-rgo.figures.save_figure(fig7, "7.7", output_dir); rgo.figures.save_figure(fig8, "7.8", output_dir)
+rgo.figures.save_figure(fig7, "7.7", output_dir); rgo.figures.save_figure(fig8, "7.8", output_dir);
+
+# %% [markdown]
+# Fig 7.9 scales the n_p = 6 response from noise to output by the converters' quantisation noise:
+
+# %%
 fig9, ax9 = plt.subplots()
 ax9.semilogx(f_Hz, 1e3 * quantisation_noise_V * noise["np6"]["e->y"])
 ax9.set(xlabel="frequency [Hz]", ylabel="output amplitude [mV]", title=f"Fig 7.9: {1e3 * quantisation_noise_V:g} mV noise to the output, n_p = 6")
@@ -174,10 +189,20 @@ ax10.semilogy(f, np.abs(np.polyval(C["min"][1][::-1], np.exp(-1j * w))), "g", la
 ax10.semilogy(f, lhs, "r", label="|G| n_p = 6")
 ax10.set(xlabel="frequency [Hz]", ylabel="[-]", title="Fig 7.10: eq 6.23 with models 2-5 as the true plant")
 ax10.legend(fontsize=7)
-rgo.figures.save_figure(fig10, "7.10", output_dir)
+rgo.figures.save_figure(fig10, "7.10", output_dir);
+
+# %% [markdown]
+# Where eq 6.23 fails for each model, against the band §7.3 gives for its own plant:
+
+# %%
 txt = "; ".join(f"model {k}: {lo:.2f}-{hi:.2f} Hz" if np.isfinite(lo) else f"model {k}: holds everywhere" for k, (lo, hi) in bands.items())
 L.claim("7.3-band-low", expect="unverifiable", note=f"the thesis's plant is not printed; with n_p = 6 eq 6.23 fails on {txt}")
-L.claim("7.3-band-high", expect="unverifiable", note=f"the thesis's plant is not printed; with n_p = 6 eq 6.23 fails on {txt}")
+L.claim("7.3-band-high", expect="unverifiable", note=f"the thesis's plant is not printed; with n_p = 6 eq 6.23 fails on {txt}");
+
+# %% [markdown]
+# Eq 6.23 is sufficient, not necessary. Exactly: the largest closed-loop root of each controller with each Table 5.3 model as the true plant:
+
+# %%
 roots_table = pd.DataFrame({name: {f"model {exp}": robust.max_root_magnitude(*rgo.data.orthosis_model(exp), F, G) for exp in range(1, 6)}
                             for name, (F, G, P) in C.items()})
 roots_table.index.name = "true plant"

@@ -35,6 +35,11 @@ from rgo import robust, sim
 run = rgo.notebook.start("07b_closed_loop_replay", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=7)
+
+# %% [markdown]
+# The thesis's design (Chapter 6, as Chapter 7a selects it), model 1 as the plant, the friction leg built on it, and a first check: with ideal converters and no friction the port of the C loop must give the linear closed loop:
+
+# %%
 Ai, B, T, C = robust.thesis_design()
 A1, B1 = rgo.data.orthosis_model(1)
 n = int(round(duration_s / sim.TS))
@@ -58,27 +63,26 @@ for kind, amp in (("square", square_amplitude_V), ("sine", sine_amplitude_V)):
         ref = sim.reference(n, kind, f, amp)
         lin = sim.realtime_loop(sim.ARXPlant(A1, B1), *C[selected][:2], ref)
         fr = sim.realtime_loop(leg(), *C[selected][:2], ref)
-        fig, (a, b) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
-        a.plot(lin.t, ref, "k", lw=0.8, label="reference")
-        a.plot(lin.t, lin.y, lw=0.9, label="model 1")
-        a.plot(fr.t, fr.y, lw=0.9, label="friction leg")
-        b.plot(lin.t, lin.u, lw=0.8); b.plot(fr.t, fr.u, lw=0.8)
-        a.set(ylabel="pot [V]", title=f"Fig 7.{fig_no}: filtered {f:g} Hz {kind} wave (SIMULATION)"); a.legend(fontsize=7)
-        b.set(xlabel="t [s]", ylabel="control effort [V]")
+        fig = rgo.figures.replay_figure(ref, {"model 1": lin, "friction leg": fr},
+                                        f"Fig 7.{fig_no}: filtered {f:g} Hz {kind} wave (SIMULATION)")
         rgo.figures.save_figure(fig, f"7.{fig_no}", output_dir); plt.close(fig)
-        rows.append({"figure [-]": f"7.{fig_no}", "reference [-]": f"{kind} {f:g} Hz", "plant [-]": "model 1", "tracking rms [V]": lin.tracking_rms,
-                     "max |u| [V]": np.abs(lin.u).max(), "u peak to peak [V]": np.ptp(lin.u)})
-        rows.append({"figure [-]": f"7.{fig_no}", "reference [-]": f"{kind} {f:g} Hz", "plant [-]": "friction leg", "tracking rms [V]": fr.tracking_rms,
-                     "max |u| [V]": np.abs(fr.u).max(), "u peak to peak [V]": np.ptp(fr.u)})
+        for plant, r in (("model 1", lin), ("friction leg", fr)):
+            rows.append({"figure [-]": f"7.{fig_no}", "reference [-]": f"{kind} {f:g} Hz", "plant [-]": plant, "tracking rms [V]": r.tracking_rms,
+                         "max |u| [V]": np.abs(r.u).max(), "u peak to peak [V]": np.ptp(r.u)})
         fig_no += 1
 runs = pd.DataFrame(rows)
 rgo.figures.save_table(runs, "7.x3", output_dir)
+runs
+
+# %% [markdown]
+# §7.4 reports the control effort it measured on the orthosis; the replay's, for comparison:
+
+# %%
 sq = runs[runs["reference [-]"].str.startswith("square") & (runs["plant [-]"] == "model 1")]["max |u| [V]"]
 L.claim("7.4-control-effort", reproduced=float(sq.iloc[0]), expect="unverifiable",
         note=f"a measured effort; replayed on model 1 with a +-{square_amplitude_V:g} V square the effort peaks at "
              f"{sq.min():.2f}-{sq.max():.2f} V, on the friction leg {runs[runs['plant [-]'] == 'friction leg']['max |u| [V]'].max():.2f} V at most "
-             "(the printed reference amplitudes are not given)")
-runs
+             "(the printed reference amplitudes are not given)");
 
 # %% [markdown]
 # ## What makes the leg "stick near the peaks"?
@@ -109,7 +113,12 @@ for name, plant in variants.items():
                        "error near peaks rms [V]": float(np.sqrt(np.mean((r.y - ref)[near_peak] ** 2))),
                        "effort total variation [V]": r.effort_total_variation})
 sticking = pd.DataFrame(stick_rows)
-rgo.figures.save_table(sticking, "7.x4", output_dir)
+rgo.figures.save_table(sticking, "7.x4", output_dir);
+
+# %% [markdown]
+# Fig 7.x1 shows the leg's output for each kind of friction:
+
+# %%
 fig, ax = plt.subplots()
 win = (traces["linear model 1"].t > 5) & (traces["linear model 1"].t < 30)
 ax.plot(traces["linear model 1"].t[win], ref[win], "k", lw=0.8, label="reference")
@@ -146,13 +155,9 @@ for kind, amp in (("square", square_amplitude_V), ("sine", sine_amplitude_V)):
         cmp_rows.append({"reference [-]": f"{kind} 0.13 Hz", "controller [-]": label, "tracking rms [V]": r.tracking_rms,
                          "effort rms [V]": r.effort_rms, "effort total variation [V]": r.effort_total_variation,
                          "effort total variation, model 1 [V]": rl.effort_total_variation})
-        for which, number, series, lab in (("y", nums[kind][0] + k, r.y, "pot [V]"), ("u", nums[kind][1] + k, r.u, "control effort [V]")):
-            fig, ax = plt.subplots()
-            if which == "y":
-                ax.plot(r.t, ref, "k", lw=0.8, label="reference")
-            ax.plot(r.t, series, lw=0.9, label=label)
-            ax.set(xlabel="t [s]", ylabel=lab, title=f"Fig 7.{number}: {label} controller, {kind} (SIMULATION, friction leg)")
-            ax.legend(fontsize=7)
+        for number, series, lab, behind in ((nums[kind][0] + k, r.y, "pot [V]", ref), (nums[kind][1] + k, r.u, "control effort [V]", None)):
+            fig = rgo.figures.trace_figure(r.t, series, label, lab, f"Fig 7.{number}: {label} controller, {kind} (SIMULATION, friction leg)",
+                                           ref=behind)
             rgo.figures.save_figure(fig, f"7.{number}", output_dir); plt.close(fig)
 orders_table = pd.DataFrame(cmp_rows)
 rgo.figures.save_table(orders_table, "7.x5", output_dir)
@@ -175,12 +180,17 @@ ax.plot(left.t, left.y, label="left leg"); ax.plot(right.t, right.y, label="righ
 ax.set(xlabel="t [s]", ylabel="pot [V]", title="Fig 7.x2: both legs in antiphase (SIMULATION)")
 ax.legend(fontsize=7)
 rgo.figures.save_figure(fig, "7.x2", output_dir)
+print(f"antiphase: left + right outputs differ from a mirror image by {np.abs(left.y + right.y).max():.3f} V at most (noise, stiction)")
+
+# %% [markdown]
+# The loaded models of Table 5.3 (experiments 4 and 5, with a volunteer) as the true plant under the selected controller:
+
+# %%
 loaded = []
 for exp in (1, 4, 5):
     A_t, B_t = rgo.data.orthosis_model(exp)
     r = sim.realtime_loop(sim.FrictionLeg(A_t, B_t, coulomb_V=coulomb_V, stiction_V=stiction_V, noise_V=noise_V, seed=seed), *C[selected][:2], ref)
     loaded.append({"plant [-]": f"model {exp}" + (" (loaded)" if exp > 1 else ""), "tracking rms [V]": r.tracking_rms,
                    "max |u| [V]": np.abs(r.u).max(), "closed-loop max |root| [-]": robust.max_root_magnitude(A_t, B_t, *C[selected][:2])})
-print(f"antiphase: left + right outputs differ from a mirror image by {np.abs(left.y + right.y).max():.3f} V at most (noise, stiction)")
 L.save()
 pd.DataFrame(loaded)
