@@ -162,14 +162,11 @@ def claim_pages(build) -> dict:
     dict
         Claim id -> page and anchor.
     """
-    import csv
-
     from . import ledger as _ledger
     out = {}
     for part in sorted((Path(build) / "ledger.d").glob("*.csv")):
-        with part.open(encoding="utf-8", newline="") as fh:
-            for row in csv.DictReader(fh):
-                out[row["id"]] = f"chapters/{part.stem}.html#{_ledger.claim_anchor(row['id'])}"
+        for row in _ledger.read(part):
+            out[row["id"]] = f"chapters/{part.stem}.html#{_ledger.claim_anchor(row['id'])}"
     return out
 
 

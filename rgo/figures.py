@@ -151,8 +151,7 @@ def describe_figure(fig, number: str) -> dict:
     """
     from matplotlib.text import Text
     texts = [t.get_text() for t in fig.findobj(Text) if t.get_text().strip()]
-    titles = [fig._suptitle.get_text()] if getattr(fig, "_suptitle", None) is not None else []
-    titles += [ax.get_title() for ax in fig.axes if ax.get_title()]
+    titles = [t for t in [fig.get_suptitle()] + [ax.get_title() for ax in fig.axes] if t]
     joined = " ".join(texts)
     kind = "SYNTHETIC" if "SYNTHETIC" in joined else ("SIMULATION" if "simulat" in joined.lower() else "")
     return {"number": number, "notebook": _data.RUN["notebook"], "title": " · ".join(titles), "kind": kind,

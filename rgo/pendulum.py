@@ -169,7 +169,8 @@ def _swings(t, params, linear):
 
     The rows share the integrator's steps, so their differences (a finite-difference Jacobian) carry no step-size
     noise; the model is :func:`swing`'s, written over arrays, integrated as :func:`fit_swing` integrates it (no step
-    limit).
+    limit).  :func:`swing` keeps its own scalar right-hand side: through this one a single swing takes twice as long
+    (0.75 s against 0.37 s for 10 s of swing), and the two give the same numbers bit for bit.
     """
     p = np.asarray(params, dtype=float)
     th0, k, c, mu = p.T

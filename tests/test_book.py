@@ -8,7 +8,6 @@ discrepancies, a claim's link lands on the cell that records it and a gallery th
 figure.  Without a built book or without Chromium the tests are skipped and say why (``RGO_REQUIRE_BROWSER=1``,
 set by ``.ci/run``, makes a missing book or browser a failure).
 """
-import csv
 import functools
 import html.parser
 import http.server
@@ -161,9 +160,8 @@ def test_search_for_youla_finds_chapter_6(site, page):
 
 
 def _ledger_counts():
-    with (BUILD / "ledger.csv").open(encoding="utf-8", newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    return rows
+    from rgo import ledger
+    return ledger.read(BUILD / "ledger.csv")
 
 
 @needs_browser

@@ -102,3 +102,14 @@ def test_make_data_is_byte_reproducible(tmp_path):
         assert committed.is_file(), f"{f.name} is generated but not committed (run make data)"
         assert f.read_bytes() == committed.read_bytes(), f"{f.name} differs from the committed file: run make data"
         assert f.read_text().startswith("# SYNTHETIC"), f"{f.name} is not headed as synthetic"
+
+
+def test_batched_swings_are_the_same_model_as_swing():
+    # the fit's Jacobian integrates the friction model over arrays (pendulum._swings); swing keeps a scalar copy
+    t = np.arange(0, 8, 0.01)
+    rows = [[0.35, 14.5, 0.7, 0.06], [0.2, 12.0, 0.5, 0.0]]
+    batched = pendulum._swings(t, rows, False)
+    for row, b in zip(rows, batched):
+        single = pendulum._swings(t, [row], False)[0]
+        assert np.array_equal(single, pendulum.swing(t, *row, max_step=np.inf))
+        assert np.abs(b - single).max() < 1e-6
