@@ -74,8 +74,10 @@ $(BUILD)/REPRODUCING.md: $(BUILD)/ledger.csv
 
 report: $(BUILD)/REPRODUCING.md
 
+# the students' versions of the exercises (also written by the book's rule)
+KIT         := $(BATCH) $(PY) -m rgo.kit notebooks/exercises --out $(BUILD)/exercises
 exercises: $(STAMP)
-	$(BATCH) $(PY) -m rgo.kit notebooks/exercises --out $(BUILD)/exercises
+	$(KIT)
 
 # the thesis runs are those of `make figures` (brought up to date first, $(TEST_JOBS) notebooks at a time, and not
 # paid for twice): the tests check build/, then run every notebook off its defaults, the invalid values, the unit
@@ -94,7 +96,7 @@ html: $(BUILD)/html/index.html
 	@echo "open $(BUILD)/html/index.html"
 
 $(BUILD)/html/index.html: $(BOOK_INPUTS) $(STAMP)
-	@$(BATCH) $(PY) -m rgo.kit notebooks/exercises --out $(BUILD)/exercises > /dev/null
+	@$(KIT) > /dev/null
 	@$(BATCH) $(PY) -m rgo.book $(BUILD) --jobs $(TEST_JOBS)
 
 # the kernels get the inline backend (MPLBACKEND removed from their environment); root may run it (containers)

@@ -300,7 +300,10 @@ def compare_figure(t, y, models: dict, title: str, xlim, *, legend_fontsize=None
     for label, series in models.items():
         ax.plot(t, series, lw=0.8, label=label)
     ax.set(xlim=xlim, xlabel="t [s]", ylabel="y [V]", title=title)
-    ax.legend() if legend_fontsize is None else ax.legend(fontsize=legend_fontsize)
+    if legend_fontsize is None:
+        ax.legend()
+    else:
+        ax.legend(fontsize=legend_fontsize)
     return fig
 
 
