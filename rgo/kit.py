@@ -1,7 +1,9 @@
 """``make exercises``: the students' versions of the exercise notebooks, without their solutions.
 
-Cells tagged ``solution`` are removed; the answer cells (``answer = None``) and
-the graders stay.  The output is written to ``build/exercises/``.
+Each assignment's solutions are cut to the stub and its hidden tests removed, as ``nbgrader
+generate_assignment`` releases it (:func:`rgo.course.student_version`, nbgrader's own preprocessors, no course
+directory needed); the answer cells (``answer_a = None``) and the self-check cells stay.  The output is written
+to ``build/exercises/``.
 """
 
 from __future__ import annotations
@@ -12,33 +14,7 @@ from pathlib import Path
 
 import nbformat
 
-SOLUTION_TAG = "solution"
-
-
-def student_version(nb):
-    """A copy of a notebook without its solution cells.
-
-    Parameters
-    ----------
-    nb : nbformat.NotebookNode
-        A notebook with its solution cells.
-
-    Returns
-    -------
-    nbformat.NotebookNode
-        A copy without them.
-
-    Examples
-    --------
-    >>> nb = nbformat.v4.new_notebook()
-    >>> nb.cells = [nbformat.v4.new_code_cell("answer = None"), nbformat.v4.new_code_cell("answer = 42")]
-    >>> nb.cells[1].metadata["tags"] = ["solution"]
-    >>> [c.source for c in student_version(nb).cells]
-    ['answer = None']
-    """
-    out = nbformat.from_dict(nb)
-    out.cells = [c for c in out.cells if SOLUTION_TAG not in c.get("metadata", {}).get("tags", [])]
-    return out
+from .course import student_version
 
 
 def write_student_versions(src_dir, out_dir) -> list[Path]:

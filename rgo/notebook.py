@@ -532,7 +532,6 @@ class Parameter:
 
 _OUT = Parameter(Text(), "../build", "the thesis build folder", results=False)
 _OUT_KIT = Parameter(Text(), "../../build", "the thesis build folder", results=False)
-_STRICT = Parameter(Flag(), False, "self-check mode (True: a grader that rejects the answer stops the notebook)", results=False)
 _SEED = "the workbook's fixed seed"
 _POS_V = dict(open_low=True, unit="V")
 _MAX_NP = 10
@@ -600,10 +599,11 @@ SPECS = {
                                              "reference frequencies, one figure each of Figs 7.11-7.18"),
                                     [0.04, 0.13, 0.25, 0.33], "Figs 7.11-7.18"),
     },
-    "exercises/05_arx_structure": {"output_dir": _OUT_KIT, "strict": _STRICT},
-    "exercises/06a_sylvester_by_hand": {"output_dir": _OUT_KIT, "strict": _STRICT},
-    "exercises/06b_closed_loop_poles": {"output_dir": _OUT_KIT, "strict": _STRICT},
-    "exercises/06c_youla_order": {"output_dir": _OUT_KIT, "strict": _STRICT},
+    "exercises/04_drive_discretisation": {"output_dir": _OUT_KIT},
+    "exercises/05_arx_structure": {"output_dir": _OUT_KIT},
+    "exercises/06a_sylvester_by_hand": {"output_dir": _OUT_KIT},
+    "exercises/06b_closed_loop_poles": {"output_dir": _OUT_KIT},
+    "exercises/06c_youla_order": {"output_dir": _OUT_KIT},
     "exercises/06d_explorer": {
         "output_dir": _OUT_KIT,
         "poles": Parameter(Roots(1, _MAX_ROOTS, f"deg T <= {_MAX_ROOTS} for the Table 5.3 models with an integrator"),
@@ -611,8 +611,8 @@ SPECS = {
         "n_p": Parameter(Integer(-1, _MAX_NP, "the Youla order, -1 for the minimal order"), 6, "§7.2 (the selected controller)"),
         "model": Parameter(Integer(1, 5, "a model of Table 5.3"), 1, "§6.8 (model 1)"),
     },
-    "exercises/07a_model_mismatch": {"output_dir": _OUT_KIT, "strict": _STRICT},
-    "exercises/07b_realtime_replay": {"output_dir": _OUT_KIT, "strict": _STRICT},
+    "exercises/07a_model_mismatch": {"output_dir": _OUT_KIT},
+    "exercises/07b_realtime_replay": {"output_dir": _OUT_KIT},
 }
 
 

@@ -1,35 +1,111 @@
-# %% [markdown]
-# # Exercise 1 — choose an ARX structure
+# %% [markdown] nbgrader={"grade": false, "grade_id": "intro", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# # Assignment — ARX identification and validation
 #
-# After §5.1.3 and §5.13 of the thesis. The recording below is the (SYNTHETIC) PRBS experiment 1 of the orthosis, sampled at 40 ms. Estimate ARX models on the first half and judge them on the second, over na, nb in 1…6 and nk in 1…3 (`rgo.ident.order_scan`). Give the structure you would choose as a tuple `(na, nb, nk)`: the smallest one whose validation loss is as good as it gets.
+# *After §5.1.3 and §5.5–5.8 of the thesis; the chapter notebook is `05b_orthosis_identification.ipynb`. About 45 minutes, 7 points.*
 #
-# Write your answer in the cell marked **answer**, then run the grader cell. The grader says what is right, what is wrong, and gives a hint; it never shows the answer.
+# The thesis identified ARX models of the orthosis from PRBS experiments, chose their structure by the loss against the number of parameters, and compared the models of different experiments. Here you do it for another experiment than the one the thesis designed on, and validate the model on the other recordings. The recordings are SYNTHETIC: generated from the thesis's Table 5.3 models with documented noise (`make data`), since the thesis's own recordings are not available.
+#
+# Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell holds this assignment's variant: values other than the thesis's, so the chapter notebook does not print the answers.
 
-# %% tags=["parameters"]
+# %% nbgrader={"grade": false, "grade_id": "parameters", "locked": true, "schema_version": 3, "solution": false, "task": false} tags=["parameters"]
 output_dir = "../../build"
-strict = False
 
-# %%
+# %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
+import numpy as np
 
 import rgo
 from rgo import grade, ident
 
 run = rgo.notebook.start("exercises/05_arx_structure", globals())   # checks every parameter
-u, y = grade.exercise_data(1)
-print(len(u), 'samples')
-
-# %%
-# answer
-answer = None   # (na, nb, nk)
-
-# %% tags=["solution"]
+variant = {"exp": 2, "others": (1, 3)}   # the thesis designed on experiment 1
+u, y = grade.exercise_data(variant["exp"])   # SYNTHETIC PRBS recording, Ts = 0.04 s
 half = len(u) // 2
-scan = ident.order_scan(u[:half], y[:half], u[half:], y[half:])
-answer = ident.select_structure(scan, tolerance=0.02)
-scan.head()
+print(len(u), "samples of experiment", variant["exp"])
 
-# %%
-feedback = grade.arx_structure(answer)
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-a", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (a) choose the structure  
+# *2 points*
+#
+# Estimate ARX models on the first half of the recording and judge them by their loss on the second half, over na, nb in 1…6 and nk in 1…3 (`rgo.ident.order_scan`). Give the smallest structure whose validation loss is within 2 % of the best as a tuple `(na, nb, nk)`.
+
+# %% nbgrader={"grade": false, "grade_id": "answer-a", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (a) your answer
+answer_a = None   # (na, nb, nk)
+### BEGIN SOLUTION
+scan = ident.order_scan(u[:half], y[:half], u[half:], y[half:])
+answer_a = ident.select_structure(scan, tolerance=0.02)
+scan.sort_values("loss_val").head()
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-a", "locked": true, "points": 2, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("05_arx_structure", "a", answer_a, **variant)
 print(feedback)
-if strict:
-    feedback.require()
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-b", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (b) estimate the model  
+# *2 points*
+#
+# Estimate that structure by least squares on the first half (`rgo.ident.arx`, or the normal equations of §5.1.3 yourself). Answer `(A, B)`: A with its leading 1, B with its delay as leading zeros.
+
+# %% nbgrader={"grade": false, "grade_id": "answer-b", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (b) your answer
+answer_b = None   # (A, B) as arrays in powers of z^-1
+### BEGIN SOLUTION
+model = ident.arx(u[:half], y[:half], *answer_a)
+answer_b = (model.A, model.B)
+model.A.round(4), model.B.round(5)
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-b", "locked": true, "points": 2, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("05_arx_structure", "b", answer_b, **variant)
+print(feedback)
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-c", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (c) validate on the other experiments  
+# *2 points*
+#
+# Simulate the model (from rest, `rgo.ident.simulate`) on the input of each other experiment of the variant and give its fit to that experiment's output, 100 (1 − ‖y − ŷ‖ / ‖y − ȳ‖) (`rgo.ident.fit_percent`), as a dict `{experiment: fit}`.
+
+# %% nbgrader={"grade": false, "grade_id": "answer-c", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (c) your answer
+answer_c = None   # {1: fit %, 3: fit %}
+### BEGIN SOLUTION
+answer_c = {}
+for e in variant["others"]:
+    ue, ye = grade.exercise_data(e)
+    answer_c[e] = ident.fit_percent(ye, ident.simulate(answer_b[0], answer_b[1], ue))
+answer_c
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-c", "locked": true, "points": 2, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("05_arx_structure", "c", answer_c, **variant)
+print(feedback)
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-d", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (d) what the validation says  
+# *1 point*
+#
+# Which of the other experiments does the model explain best? Answer its number. (The experiments were run on the orthosis in different conditions, §5.5; what does a poor fit on one of them tell you about using one model for all?)
+
+# %% nbgrader={"grade": false, "grade_id": "answer-d", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (d) your answer
+answer_d = None   # an experiment number
+### BEGIN SOLUTION
+answer_d = max(answer_c, key=answer_c.get)
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-d", "locked": true, "points": 1, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("05_arx_structure", "d", answer_d, **variant)
+print(feedback)
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS

@@ -1,38 +1,151 @@
-# %% [markdown]
-# # Exercise 4 — raise the order with Youla's parameterisation
+# %% [markdown] nbgrader={"grade": false, "grade_id": "intro", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# # Assignment — raising the order with Youla's parameterisation
 #
-# After §6.3–6.5 and §7.1–7.2 of the thesis. Starting from the minimal-order controller of §6.8 (`robust.thesis_design()`), compute the L2-optimal controllers for n_p = 0, 1, 2, 3 and give ‖G‖₂ for each as a list. Then look at what else moves: the gain and phase margins (`robust.margins`) and the high-frequency noise gain to u (`robust.noise_responses`). Which way does each go?
+# *After §6.3–6.5 and §7.1–7.2 of the thesis; the chapter notebook is `06_pole_placement.ipynb`. About 60 minutes, 7 points.*
 #
-# Write your answer in the cell marked **answer**, then run the grader cell. The grader says what is right, what is wrong, and gives a hint; it never shows the answer.
+# Every controller that places the same closed-loop roots is F = F0 + B P, G = G0 − Â P for a polynomial P (Youla's parameterisation, §6.3). The thesis chose P of degree n_p to make ‖G‖₂ as small as possible, worked n_p = 1 by hand for a second-order example (§6.5), and then judged the orthosis controllers by their margins and noise gains (§7.1–7.2). Here you do it for other roots than the thesis's.
+#
+# Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell holds this assignment's variant: values other than the thesis's, so the chapter notebook does not print the answers.
 
-# %% tags=["parameters"]
+# %% nbgrader={"grade": false, "grade_id": "parameters", "locked": true, "schema_version": 3, "solution": false, "task": false} tags=["parameters"]
 output_dir = "../../build"
-strict = False
 
-# %%
+# %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
+import numpy as np
 
 import rgo
 from rgo import design, grade, robust
 
 run = rgo.notebook.start("exercises/06c_youla_order", globals())   # checks every parameter
-Ai, B, T, C = robust.thesis_design()
-F0, G0, _ = C['min']
+variant = {"small_roots": [0.7, 0.5 + 0.3j, 0.5 - 0.3j], "roots": [0.8, 0.75, -0.5, 0.6 + 0.4j, 0.6 - 0.4j],
+           "model": 1, "max_np": 4}   # the thesis: 0.86, 0.77, -0.5, 0.6 +- 0.5j on model 1, n_p up to 7
+A_s, B_s = np.array([1, -1.065, 0.0833]), np.array([0, 1, -0.1])   # the §6.5 example plant
+F0_s, G0_s = design.diophantine(A_s, B_s, design.poly_from_roots(variant["small_roots"]))
+A_m, B_m = rgo.data.orthosis_model(variant["model"])
+Ai, T = design.with_integrator(A_m), design.poly_from_roots(variant["roots"])
+F0, G0 = design.diophantine(Ai, B_m, T)
 
-# %%
-# answer
-answer = None   # [||G|| for n_p = 0, 1, 2, 3]
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-a", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (a) n_p = 1 by the §6.5 algebra  
+# *2 points*
+#
+# For the §6.5 plant and the variant's `small_roots`, F0 and G0 are above. With P = p0 + p1 z⁻¹, write the coefficients of G = G0 − A P as a linear function of (p0, p1), set the derivatives of their sum of squares to zero, and solve the two normal equations. Answer `[p0, p1]`; check it against `rgo.design.youla(A_s, B_s, F0_s, G0_s, 1)`.
 
-# %% tags=["solution"]
-answer = []
-for n_p in range(4):
-    F, G, P = design.youla(Ai, B, F0, G0, n_p)
-    m = robust.margins(robust.loop(Ai, B, F, G))
-    hf = robust.noise_responses(Ai, B, F, G, [12.4])['e->u'][0]
-    answer.append(design.l2_norm(G))
-    print(f'n_p={n_p}: ||G||={answer[-1]:.4f}  GM={m["gm_dB"][0]:.2f} dB  PM={m["pm_deg"][0]:.1f} deg  |e->u| at 12.4 Hz={hf:.3g}')
+# %% nbgrader={"grade": false, "grade_id": "answer-a", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (a) your answer
+answer_a = None   # [p0, p1]
+### BEGIN SOLUTION
+# G = G0 - A P is linear in (p0, p1): G = g - C p, with C's columns A and A shifted by one power
+m = max(G0_s.size, A_s.size + 1)
+C = np.zeros((m, 2))
+C[:A_s.size, 0], C[1:A_s.size + 1, 1] = A_s, A_s
+g = np.pad(G0_s, (0, m - G0_s.size))
+answer_a = np.linalg.solve(C.T @ C, C.T @ g)     # the normal equations of min ||g - C p||
+print("by hand:", answer_a, " rgo:", design.youla(A_s, B_s, F0_s, G0_s, 1)[2])
+### END SOLUTION
 
-# %%
-feedback = grade.youla_norms(answer)
+# %% nbgrader={"grade": true, "grade_id": "test-a", "locked": true, "points": 2, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("06c_youla_order", "a", answer_a, **variant)
 print(feedback)
-if strict:
-    feedback.require()
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-b", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (b) ‖G‖₂ order by order  
+# *2 points*
+#
+# Now for the orthosis: with `rgo.design.youla(Ai, B_m, F0, G0, n_p)` compute the L2-optimal controllers for n_p = 0 … `max_np` and give ‖G‖₂ of each as a list.
+
+# %% nbgrader={"grade": false, "grade_id": "answer-b", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (b) your answer
+answer_b = None   # [||G||_2 for n_p = 0, 1, ..., max_np]
+### BEGIN SOLUTION
+orders = [design.youla(Ai, B_m, F0, G0, k) for k in range(variant["max_np"] + 1)]
+answer_b = [design.l2_norm(G) for F, G, P in orders]
+answer_b
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-b", "locked": true, "points": 2, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("06c_youla_order", "b", answer_b, **variant)
+print(feedback)
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-c", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (c) the trend of ‖G‖₂  
+# *1 point*
+#
+# How does ‖G‖₂ move as n_p goes up?
+#
+# - `'falls'`: it falls at every step up in order
+# - `'rises'`: it rises at every step up in order
+# - `'neither'`: it does not move one way only
+
+# %% nbgrader={"grade": false, "grade_id": "answer-c", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (c) your answer
+answer_c = None   # one of 'falls', 'rises', 'neither'
+### BEGIN SOLUTION
+answer_c = grade.trend(answer_b)
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-c", "locked": true, "points": 1, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("06c_youla_order", "c", answer_c, **variant)
+print(feedback)
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-d", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (d) the trend of the gain margin  
+# *1 point*
+#
+# For each order take the first gain margin (`robust.margins(robust.loop(Ai, B_m, F, G))['gm_dB'][0]`). How does it move as n_p goes up?
+#
+# - `'falls'`: it falls at every step up in order
+# - `'rises'`: it rises at every step up in order
+# - `'neither'`: it does not move one way only
+
+# %% nbgrader={"grade": false, "grade_id": "answer-d", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (d) your answer
+answer_d = None   # one of 'falls', 'rises', 'neither'
+### BEGIN SOLUTION
+gm = [robust.margins(robust.loop(Ai, B_m, F, G))["gm_dB"][0] for F, G, P in orders]
+print("first gain margin (dB):", np.round(gm, 2))
+answer_d = grade.trend(gm)
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-d", "locked": true, "points": 1, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("06c_youla_order", "d", answer_d, **variant)
+print(feedback)
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-e", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (e) the trend of the noise gain  
+# *1 point*
+#
+# For each order take the peak of the noise gain |e → u| (`robust.noise_responses(Ai, B_m, F, G, f)['e->u']`) over 2–12.5 Hz (`f = np.linspace(2.0, 12.49, 400)`). How does it move as n_p goes up? Does a smaller ‖G‖₂ always mean less noise in u?
+#
+# - `'falls'`: it falls at every step up in order
+# - `'rises'`: it rises at every step up in order
+# - `'neither'`: it does not move one way only
+
+# %% nbgrader={"grade": false, "grade_id": "answer-e", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (e) your answer
+answer_e = None   # one of 'falls', 'rises', 'neither'
+### BEGIN SOLUTION
+f = np.linspace(2.0, 12.49, 400)
+peak = [np.max(robust.noise_responses(Ai, B_m, F, G, f)["e->u"]) for F, G, P in orders]
+print("peak |e -> u| over 2-12.5 Hz:", np.round(peak, 3))
+answer_e = grade.trend(peak)
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-e", "locked": true, "points": 1, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("06c_youla_order", "e", answer_e, **variant)
+print(feedback)
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS

@@ -1,38 +1,128 @@
-# %% [markdown]
-# # Exercise 5 — a controller against another plant
+# %% [markdown] nbgrader={"grade": false, "grade_id": "intro", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# # Assignment — a controller against other plants
 #
-# After §6.4 and §7.3 of the thesis. Take the selected controller (n_p = 6) designed on model 1, and models 2–5 of Table 5.3 as the true plant. For each, say (a) whether the sufficient condition of eq 6.23 holds at every frequency (`design.mismatch_condition`), and (b) whether the closed loop is in fact stable (the roots of A(1 − z⁻¹)F + BG). Answer as a dict `{2: (holds, stable), 3: ..., 4: ..., 5: ...}`.
+# *After §6.4 (eq 6.23) and §7.3 of the thesis; the chapter notebook is `07a_robustness.ipynb`. About 40 minutes, 7 points.*
 #
-# Write your answer in the cell marked **answer**, then run the grader cell. The grader says what is right, what is wrong, and gives a hint; it never shows the answer.
+# A controller is designed on one model but runs on the real leg. Eq 6.23 gives a sufficient condition for the closed loop with another plant B/A to stay stable: |G| below |T/Â| / |B/A − B̂/Â| at every frequency. The thesis designed on model 1 of Table 5.3 and tested the other models (§7.3). Here the design model is another one, and you compare the minimal-order controller with a raised-order one.
+#
+# Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell holds this assignment's variant: values other than the thesis's, so the chapter notebook does not print the answers.
 
-# %% tags=["parameters"]
+# %% nbgrader={"grade": false, "grade_id": "parameters", "locked": true, "schema_version": 3, "solution": false, "task": false} tags=["parameters"]
 output_dir = "../../build"
-strict = False
 
-# %%
+# %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
 import numpy as np
 
 import rgo
 from rgo import design, grade, robust
 
 run = rgo.notebook.start("exercises/07a_model_mismatch", globals())   # checks every parameter
-Ai, B, T, C = robust.thesis_design()
-F, G, _ = C['np6']
+variant = {"design_model": 4, "order": "np3", "roots": grade.THESIS_ROOTS, "others": (1, 2, 3, 5)}   # the thesis: model 1
+A_h, B_h = rgo.data.orthosis_model(variant["design_model"])
+Ai, T = design.with_integrator(A_h), design.poly_from_roots(variant["roots"])
+C = design.controller_family(Ai, B_h, T, max_np=int(variant["order"][2:]))
+print("controllers:", list(C), "designed on model", variant["design_model"])
 
-# %%
-# answer
-answer = None   # {2: (True/False, True/False), ...}
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-a", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (a) eq 6.23 for the minimal-order controller  
+# *2 points*
+#
+# For each of the other models as the true plant, does eq 6.23 hold at every frequency for the minimal-order controller `C['min']`? (`rgo.design.mismatch_condition` gives both sides.) Answer a dict `{model: True or False}`.
 
-# %% tags=["solution"]
-answer = {}
-for exp in (2, 3, 4, 5):
-    A_t, B_t = rgo.data.orthosis_model(exp)
-    w, lhs, rhs = design.mismatch_condition(Ai, B, design.with_integrator(A_t), B_t, G, T)
-    answer[exp] = (bool(np.all(lhs < rhs)), robust.max_root_magnitude(A_t, B_t, F, G) < 1)
-answer
+# %% nbgrader={"grade": false, "grade_id": "answer-a", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (a) your answer
+answer_a = None   # {1: True/False, 2: ..., 3: ..., 5: ...}
+### BEGIN SOLUTION
+def holds(G, e):
+    A_t, B_t = rgo.data.orthosis_model(e)
+    w, lhs, rhs = design.mismatch_condition(Ai, B_h, design.with_integrator(A_t), B_t, G, T)
+    return bool(np.all(lhs < rhs))
 
-# %%
-feedback = grade.mismatch_verdicts(answer)
+answer_a = {e: holds(C["min"][1], e) for e in variant["others"]}
+answer_a
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-a", "locked": true, "points": 2, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("07a_model_mismatch", "a", answer_a, **variant)
 print(feedback)
-if strict:
-    feedback.require()
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-b", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (b) stable or not, exactly  
+# *2 points*
+#
+# Eq 6.23 is only sufficient. Decide exactly: is each closed loop with the minimal-order controller stable? The roots of A (1 − z⁻¹) F + B G with the true A and B decide (`rgo.robust.max_root_magnitude(A, B, F, G)`). Answer a dict `{model: True or False}`.
+
+# %% nbgrader={"grade": false, "grade_id": "answer-b", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (b) your answer
+answer_b = None   # {1: True/False, ...}
+### BEGIN SOLUTION
+def root(order, e):
+    A_t, B_t = rgo.data.orthosis_model(e)
+    return robust.max_root_magnitude(A_t, B_t, *C[order][:2])
+
+answer_b = {e: root("min", e) < 1 for e in variant["others"]}
+answer_b
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-b", "locked": true, "points": 2, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("07a_model_mismatch", "b", answer_b, **variant)
+print(feedback)
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-c", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (c) the raised order  
+# *2 points*
+#
+# Now take the variant's raised-order controller (`C[variant['order']]`, the L2-optimal one of that n_p) and give, for each model, the largest magnitude of the closed-loop roots as a dict.
+
+# %% nbgrader={"grade": false, "grade_id": "answer-c", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (c) your answer
+answer_c = None   # {1: |z|max, ...}
+### BEGIN SOLUTION
+answer_c = {e: root(variant["order"], e) for e in variant["others"]}
+answer_c
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-c", "locked": true, "points": 2, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("07a_model_mismatch", "c", answer_c, **variant)
+print(feedback)
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-d", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (d) what raising the order did  
+# *1 point*
+#
+# Which is true?
+#
+# - `'A'`: raising the order made eq 6.23 hold for every model, and every loop is stable
+# - `'B'`: every loop is stable now, but eq 6.23 still fails for some model: it is only sufficient
+# - `'C'`: some loop is still unstable
+# - `'D'`: nothing changed: the same loops are stable as with the minimal order
+
+# %% nbgrader={"grade": false, "grade_id": "answer-d", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (d) your answer
+answer_d = None   # one of 'A', 'B', 'C', 'D'
+### BEGIN SOLUTION
+raised = {e: holds(C[variant["order"]][1], e) for e in variant["others"]}
+print("eq 6.23 with the raised order:", raised)
+if any(r >= 1 for r in answer_c.values()):
+    answer_d = "C"
+elif all((answer_c[e] < 1) == answer_b[e] for e in answer_b):
+    answer_d = "D"
+else:
+    answer_d = "A" if all(raised.values()) else 'B'
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-d", "locked": true, "points": 1, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("07a_model_mismatch", "d", answer_d, **variant)
+print(feedback)
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS

@@ -1,35 +1,114 @@
-# %% [markdown]
-# # Exercise 6 — replay a tracking run through the real-time loop
+# %% [markdown] nbgrader={"grade": false, "grade_id": "intro", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# # Assignment — a tracking run through the real-time loop
 #
-# After §7.4–7.6 and Appendix A of the thesis. Replay the filtered 0.13 Hz square wave of amplitude 4 V for 60 s (`sim.reference`) through the Appendix A loop (`sim.realtime_loop`) around the friction leg `sim.FrictionLeg(A1, B1)` (defaults), once with the minimal-order controller and once with n_p = 6. Report the total variation Σ|Δu| of the control effort for each and which one is smoother: a dict `{'min': ..., 'np6': ..., 'smoother': 'min' or 'np6'}`. Then explain, in a sentence, where the effort goes.
+# *After §7.4–7.6 and Appendix A of the thesis; the chapter notebook is `07b_closed_loop_replay.ipynb`. About 40 minutes, 6 points.*
 #
-# Write your answer in the cell marked **answer**, then run the grader cell. The grader says what is right, what is wrong, and gives a hint; it never shows the answer.
+# The thesis ran its controllers on the orthosis in a sampled loop (Appendix A): 12-bit converters, the control law in its difference-equation form, and a leg with friction. `rgo.sim.realtime_loop` is a port of that loop and `rgo.sim.FrictionLeg` a leg model with stiction and Coulomb friction. Every run here is a SIMULATION, for another reference than the thesis's runs.
+#
+# Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell holds this assignment's variant: values other than the thesis's, so the chapter notebook does not print the answers.
 
-# %% tags=["parameters"]
+# %% nbgrader={"grade": false, "grade_id": "parameters", "locked": true, "schema_version": 3, "solution": false, "task": false} tags=["parameters"]
 output_dir = "../../build"
-strict = False
 
-# %%
+# %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
+import numpy as np
 
 import rgo
 from rgo import grade, robust, sim
 
 run = rgo.notebook.start("exercises/07b_realtime_replay", globals())   # checks every parameter
-Ai, B, T, C = robust.thesis_design()
+variant = {"replay": {"kind": "square", "f_Hz": 0.2, "amplitude": 3.0, "seconds": 40.0}, "orders": ("min", "np3")}
+Ai, B, T, C = robust.thesis_design()          # the thesis's controllers (Tables 6.1-6.3)
 A1, B1 = rgo.data.orthosis_model(1)
-ref = sim.reference(int(60 / sim.TS), 'square', 0.13, 4.0)
+r = variant["replay"]                         # the thesis: 0.13 Hz, 4 V, 60 s
+ref = sim.reference(int(r["seconds"] / sim.TS), r["kind"], r["f_Hz"], r["amplitude"])
 
-# %%
-# answer
-answer = None   # {'min': ..., 'np6': ..., 'smoother': ...}
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-a", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (a) the control effort  
+# *2 points*
+#
+# Replay the reference `ref` through the real-time loop around `sim.FrictionLeg(A1, B1)` (its defaults), once with each controller of the variant (`C['min'][:2]` is its F and G). Give the total variation Σ|u(k) − u(k−1)| of each run's control signal as a dict.
 
-# %% tags=["solution"]
-tv = {k: sim.realtime_loop(sim.FrictionLeg(A1, B1), *C[k][:2], ref).effort_total_variation for k in ('min', 'np6')}
-answer = {**tv, 'smoother': min(tv, key=tv.get)}
-answer
+# %% nbgrader={"grade": false, "grade_id": "answer-a", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (a) your answer
+answer_a = None   # {'min': ..., 'np3': ...}
+### BEGIN SOLUTION
+runs = {k: sim.realtime_loop(sim.FrictionLeg(A1, B1), *C[k][:2], ref) for k in variant["orders"]}
+answer_a = {k: float(np.abs(np.diff(run.u)).sum()) for k, run in runs.items()}
+answer_a
+### END SOLUTION
 
-# %%
-feedback = grade.replay_effort(answer)
+# %% nbgrader={"grade": true, "grade_id": "test-a", "locked": true, "points": 2, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("07b_realtime_replay", "a", answer_a, **variant)
 print(feedback)
-if strict:
-    feedback.require()
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-b", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (b) the smoother effort  
+# *1 point*
+#
+# Which controller's effort is smoother (the smaller total variation)? Answer its name.
+
+# %% nbgrader={"grade": false, "grade_id": "answer-b", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (b) your answer
+answer_b = None   # 'min' or 'np3'
+### BEGIN SOLUTION
+answer_b = min(answer_a, key=answer_a.get)
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-b", "locked": true, "points": 1, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("07b_realtime_replay", "b", answer_b, **variant)
+print(feedback)
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-c", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (c) the tracking error  
+# *2 points*
+#
+# Give the RMS tracking error √mean((y − r)²) of each run as a dict. What did the smoother effort cost?
+
+# %% nbgrader={"grade": false, "grade_id": "answer-c", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (c) your answer
+answer_c = None   # {'min': ..., 'np3': ...}
+### BEGIN SOLUTION
+answer_c = {k: float(np.sqrt(np.mean((run.y - run.ref) ** 2))) for k, run in runs.items()}
+answer_c
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-c", "locked": true, "points": 2, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("07b_realtime_replay", "c", answer_c, **variant)
+print(feedback)
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "task-d", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## (d) friction against the linear loop  
+# *1 point*
+#
+# For the raised-order controller, compare with the linear closed loop of Chapter 6 on the same reference (`rgo.sim.linear_response(A1, B1, F, G, ref)`). Which is true?
+#
+# - `'worse'`: the friction leg tracks worse than the linear loop (larger RMS error)
+# - `'better'`: the friction leg tracks better than the linear loop
+# - `'same'`: they track alike (within 1 %)
+
+# %% nbgrader={"grade": false, "grade_id": "answer-d", "locked": false, "schema_version": 3, "solution": true, "task": false}
+# (d) your answer
+answer_d = None   # one of 'worse', 'better', 'same'
+### BEGIN SOLUTION
+k = variant["orders"][-1]
+linear = float(np.sqrt(np.mean((sim.linear_response(A1, B1, *C[k][:2], ref) - ref) ** 2)))
+print("RMS error, linear loop:", linear, " friction leg:", answer_c[k])
+answer_d = "same" if abs(answer_c[k] - linear) <= 0.01 * linear else "worse" if answer_c[k] > linear else 'better'
+### END SOLUTION
+
+# %% nbgrader={"grade": true, "grade_id": "test-d", "locked": true, "points": 1, "schema_version": 3, "solution": false, "task": false}
+feedback = grade.check("07b_realtime_replay", "d", answer_d, **variant)
+print(feedback)
+### BEGIN HIDDEN TESTS
+assert feedback.ok, str(feedback)
+### END HIDDEN TESTS

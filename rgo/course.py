@@ -1,0 +1,332 @@
+"""The course kit as an nbgrader course: release versions, submissions and autograding (``make course``).
+
+The assignments of ``notebooks/exercises/`` carry nbgrader's cell metadata: the task cells and the setup
+cell are locked, each part's answer cell is a solution cell (the solution between ``### BEGIN SOLUTION`` and
+``### END SOLUTION``) and each part's check cell is an autograded test cell worth the part's points (its
+``assert`` between ``### BEGIN HIDDEN TESTS`` and ``### END HIDDEN TESTS``, so the students' version only prints
+the self-check of :func:`rgo.grade.check`).  This module lays them out as an nbgrader course directory and runs
+nbgrader's own command line on it: ``nbgrader generate_assignment`` for the release versions and
+``nbgrader autograde`` for the submissions.  :func:`student_version` gives the same release version without a
+course directory or a gradebook (``make exercises``), through the same nbgrader preprocessors.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+
+#: nbgrader's configuration of the workbook's course (written to ``nbgrader_config.py`` of the course root).
+#: The stub keeps the answer cell's ``answer_x = None`` line, so a student's unanswered part reports "no answer
+#: yet" instead of raising; the autograder's timeout leaves room for the graders that replay the real-time loop.
+CONFIG = '''# nbgrader's configuration of the powered-RGO workbook's course (written by python -m rgo.course)
+c = get_config()
+c.CourseDirectory.course_id = "rgo-workbook"
+c.ClearSolutions.code_stub = {"python": "# YOUR CODE HERE"}
+c.Execute.timeout = 300
+'''
+CODE_STUB = {"python": "# YOUR CODE HERE"}
+
+
+def is_assignment(nb) -> bool:
+    """Whether a notebook is a graded assignment (it has at least one nbgrader test cell).
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        The notebook.
+
+    Returns
+    -------
+    bool
+        True for an assignment, False for the explorer or a chapter.
+
+    Examples
+    --------
+    >>> is_assignment(nbformat.v4.new_notebook())
+    False
+    """
+    return any(c.metadata.get("nbgrader", {}).get("grade") for c in nb.cells)
+
+
+def assignments(src_dir) -> list[Path]:
+    """The assignment notebooks of a folder, in name order.
+
+    Parameters
+    ----------
+    src_dir : path-like
+        The folder (``notebooks/exercises``).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The notebooks that are assignments.
+    """
+    src_dir = Path(src_dir)
+    if not src_dir.is_dir():
+        raise FileNotFoundError(f"src_dir: no folder {src_dir}")
+    return [p for p in sorted(src_dir.glob("*.ipynb")) if is_assignment(nbformat.read(p, as_version=4))]
+
+
+def points(nb) -> dict:
+    """The points of each test cell of an assignment, by grade id.
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        The assignment.
+
+    Returns
+    -------
+    dict
+        ``{"test-a": 2, ...}``.
+    """
+    return {c.metadata.nbgrader.grade_id: c.metadata.nbgrader.points for c in nb.cells
+            if c.metadata.get("nbgrader", {}).get("grade")}
+
+
+def student_version(nb):
+    """The students' version of a notebook, as ``nbgrader generate_assignment`` releases it.
+
+    Solutions are cut to the stub, hidden tests removed, outputs cleared and graded cells locked, by nbgrader's
+    own preprocessors; a notebook without nbgrader metadata (the explorer) is only cleared of outputs.
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        A notebook with its solutions.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        A copy without them.
+
+    Examples
+    --------
+    >>> nb = nbformat.v4.new_notebook()
+    >>> cell = nbformat.v4.new_code_cell("answer = None\\n### BEGIN SOLUTION\\nanswer = 42\\n### END SOLUTION")
+    >>> cell.metadata["nbgrader"] = {"solution": True, "grade": False, "locked": False, "grade_id": "a",
+    ...                              "schema_version": 3}
+    >>> nb.cells = [cell]
+    >>> print(student_version(nb).cells[0].source)
+    answer = None
+    # YOUR CODE HERE
+    """
+    from nbgrader.preprocessors import ClearHiddenTests, ClearOutput, ClearSolutions, LockCells
+
+    out, resources = nbformat.from_dict(nb), {}
+    for pp in (LockCells(), ClearSolutions(code_stub=CODE_STUB), ClearHiddenTests(), ClearOutput()):
+        out, resources = pp.preprocess(out, resources)
+    return out
+
+
+def setup(root, src_dir) -> list[str]:
+    """Lay out an nbgrader course directory: its configuration and every assignment under ``source/``.
+
+    Parameters
+    ----------
+    root : path-like
+        The course directory (created; an existing ``source/`` copy of an assignment is replaced).
+    src_dir : path-like
+        Where the assignments are (``notebooks/exercises``).
+
+    Returns
+    -------
+    list of str
+        The assignments' names.
+    """
+    root = Path(root)
+    root.mkdir(parents=True, exist_ok=True)
+    (root / "nbgrader_config.py").write_text(CONFIG, encoding="utf-8")
+    names = []
+    for p in assignments(src_dir):
+        d = root / "source" / p.stem
+        shutil.rmtree(d, ignore_errors=True)
+        d.mkdir(parents=True)
+        shutil.copy2(p, d / p.name)
+        names.append(p.stem)
+    return names
+
+
+def nbgrader(root, *args) -> str:
+    """Run nbgrader's command line in a course directory; its output, or an error that carries it.
+
+    Parameters
+    ----------
+    root : path-like
+        The course directory.
+    *args : str
+        The command and its arguments (``"autograde", "06a_sylvester_by_hand"``).
+
+    Returns
+    -------
+    str
+        What nbgrader printed.
+
+    Raises
+    ------
+    RuntimeError
+        nbgrader failed (the message holds its output).
+    """
+    bindir = Path(sys.executable).parent
+    # nbgrader runs alembic (the gradebook's migrations) from PATH: the venv's own bin comes first
+    env = {**os.environ, "PATH": f"{bindir}{os.pathsep}{os.environ.get('PATH', '')}"}
+    r = subprocess.run(["nbgrader", *args], cwd=root, capture_output=True, text=True, env=env)
+    if r.returncode != 0 or "[ERROR]" in r.stderr:
+        raise RuntimeError(f"nbgrader {' '.join(args)} failed ({r.returncode}) in {root}:\n{r.stdout}\n{r.stderr}")
+    return r.stdout + r.stderr
+
+
+def generate(root, name) -> Path:
+    """``nbgrader generate_assignment``: the release version of one assignment of the course.
+
+    Parameters
+    ----------
+    root : path-like
+        The course directory (see :func:`setup`).
+    name : str
+        The assignment.
+
+    Returns
+    -------
+    pathlib.Path
+        The released notebook (``release/<name>/<name>.ipynb``).
+    """
+    nbgrader(root, "generate_assignment", name, "--force")
+    return Path(root) / "release" / name / f"{name}.ipynb"
+
+
+def submit(root, student, name, nb) -> Path:
+    """Put a student's notebook where ``nbgrader autograde`` looks for it (as ``nbgrader collect`` would).
+
+    Parameters
+    ----------
+    root : path-like
+        The course directory.
+    student : str
+        The student's id.
+    name : str
+        The assignment.
+    nb : nbformat.NotebookNode
+        The student's notebook.
+
+    Returns
+    -------
+    pathlib.Path
+        The submitted file.
+    """
+    d = Path(root) / "submitted" / student / name
+    d.mkdir(parents=True, exist_ok=True)
+    nbformat.write(nb, d / f"{name}.ipynb")
+    return d / f"{name}.ipynb"
+
+
+def autograde(root, name, student=None) -> str:
+    """``nbgrader autograde``: execute the submissions of an assignment with the source's tests and score them.
+
+    Parameters
+    ----------
+    root : path-like
+        The course directory.
+    name : str
+        The assignment.
+    student : str, optional
+        Only this student's submission (default: all).
+
+    Returns
+    -------
+    str
+        What nbgrader printed.
+    """
+    args = ["autograde", name, "--force"] + ([f"--student={student}"] if student else [])
+    return nbgrader(root, *args)
+
+
+def scores(root, name, student) -> dict:
+    """A student's autograded score for each test cell of an assignment, from the course's gradebook.
+
+    Parameters
+    ----------
+    root : path-like
+        The course directory.
+    name : str
+        The assignment.
+    student : str
+        The student.
+
+    Returns
+    -------
+    dict
+        Grade id -> points scored (``{"test-a": 2.0, "test-b": 0.0, ...}``).
+    """
+    from nbgrader.api import Gradebook
+
+    with Gradebook(f"sqlite:///{Path(root).resolve() / 'gradebook.db'}") as gb:
+        sub = gb.find_submission_notebook(name, name, student)
+        return {g.name: float(g.score) for g in sub.grades if g.cell.max_score}
+
+
+def answered(release, source, answers=None):
+    """A submission: the release version with its answer cells filled in.
+
+    Parameters
+    ----------
+    release : nbformat.NotebookNode
+        The students' version.
+    source : nbformat.NotebookNode
+        The assignment with its solutions.
+    answers : dict, optional
+        Part label -> the code a student wrote in that part's answer cell. Without it, every answer cell gets the
+        solution's code (a full-marks submission); a part left out stays unanswered.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        The submission.
+    """
+    solutions = {c.metadata.nbgrader.grade_id: c.source for c in source.cells
+                 if c.metadata.get("nbgrader", {}).get("solution")}
+    out = nbformat.from_dict(release)
+    for c in out.cells:
+        gid = c.metadata.get("nbgrader", {}).get("grade_id", "")
+        if not c.metadata.get("nbgrader", {}).get("solution"):
+            continue
+        label = gid.removeprefix("answer-")
+        if answers is None:
+            c.source = "\n".join(ln for ln in solutions[gid].splitlines() if "### " not in ln)
+        elif label in answers:
+            c.source = c.source.replace(CODE_STUB["python"], answers[label].strip())
+    return out
+
+
+def main(argv=None) -> int:
+    """Command line: ``python -m rgo.course`` (``make course``).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status (0 on success).
+    """
+    p = argparse.ArgumentParser(prog="python -m rgo.course", description=__doc__.splitlines()[0])
+    p.add_argument("root", nargs="?", default="build/course", help="the course directory to write")
+    p.add_argument("--src", default="notebooks/exercises", help="where the assignments are")
+    a = p.parse_args(argv)
+    names = setup(a.root, a.src)
+    for name in names:
+        generate(a.root, name)
+    print(f"{len(names)} assignments -> {a.root}/source (with solutions) and {a.root}/release (for students)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
