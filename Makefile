@@ -28,7 +28,7 @@ PARTS       := $(patsubst %,$(BUILD)/ledger.d/%.csv,$(NAMES))
 RGO_SRC     := $(wildcard rgo/*.py) pyproject.toml
 DATA_FILES  := $(shell find data -type f -not -name '*.md' 2>/dev/null)
 
-.PHONY: figures test html lab data bench clean distclean venv exercises report sync FORCE
+.PHONY: figures test html lab data bench clean distclean venv exercises course report sync FORCE
 
 venv: $(STAMP)
 
@@ -79,6 +79,11 @@ KIT         := $(BATCH) $(PY) -m rgo.kit notebooks/exercises --out $(BUILD)/exer
 exercises: $(STAMP)
 	$(KIT)
 
+# the assignments as an nbgrader course in $(BUILD)/course/: source/ (with solutions), release/ (for students),
+# by nbgrader generate_assignment (rgo.course); the venv's bin on PATH, since nbgrader runs alembic from it
+course: $(STAMP)
+	PATH=$(CURDIR)/$(VENV)/bin:$$PATH $(BATCH) $(PY) -m rgo.course $(BUILD)/course --src notebooks/exercises
+
 # the thesis runs are those of `make figures` (brought up to date first, $(TEST_JOBS) notebooks at a time, and not
 # paid for twice): the tests check build/, then run every notebook off its defaults, the invalid values, the unit
 # tests and the browser test, on $(TEST_JOBS) workers
@@ -91,7 +96,7 @@ test: $(STAMP)
 # students' exercises, the report, the ledger, the figure gallery and the API reference (rgo.book); rebuilt when
 # one of them, an rgo module (the API pages) or an exercise changes
 BOOK_INPUTS := $(EXECUTED) $(BUILD)/ledger.csv $(BUILD)/REPRODUCING.md $(RGO_SRC) $(wildcard rgo/_static/*) \
-               $(wildcard notebooks/exercises/*.ipynb)
+               $(wildcard notebooks/exercises/*.ipynb) README.md
 html: $(BUILD)/html/index.html
 	@echo "open $(BUILD)/html/index.html"
 

@@ -28,7 +28,7 @@ REFERENCE = ("*Design and implementation of a control system for a powered recip
 
 #: The API reference's modules, in the order a reader meets them.
 API_MODULES = ("data", "ledger", "figures", "notebook", "mechanics", "motor", "driver", "pendulum", "ident",
-               "design", "robust", "sim", "sampling", "synthetic", "grade", "explore", "kit", "report", "runner",
+               "design", "robust", "sim", "sampling", "synthetic", "grade", "explore", "kit", "course", "report", "runner",
                "bench", "book")
 
 _CONF = '''# written by rgo.book: the workbook's HTML book (make html)
@@ -246,7 +246,7 @@ def _index(chs, kit, figs, n_claims) -> str:
          "are made; the [gallery](gallery.md) shows them all. The [reviewer's report](reproducing.md) sums up what "
          "reproduces and what does not, and why.", ""]
         + toc("Chapters", [f"chapters/{c['stem']}" for c in chs])
-        + toc("Course kit", exercises)
+        + toc("Course kit", ["teachers"] + exercises)
         + toc("Explorer", explorer)
         + toc("Results", ["reproducing", "ledger", "gallery"])
         + toc("Reference", ["api"]))
@@ -300,6 +300,8 @@ def source_tree(build) -> Path:
         shutil.copy2(build / f, src / "_extra" / f)
     report = (build / "REPRODUCING.md").read_text(encoding="utf-8")
     (src / "reproducing.md").write_text(report, encoding="utf-8")
+    from . import course
+    (src / "teachers.md").write_text(course.guide_markdown(), encoding="utf-8")
     (src / "ledger.md").write_text(_ledger_page(build, pages), encoding="utf-8")
     (src / "gallery.md").write_text(_gallery(build, figs), encoding="utf-8")
     (src / "api.md").write_text(_api_page(), encoding="utf-8")

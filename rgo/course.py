@@ -304,6 +304,68 @@ def answered(release, source, answers=None):
     return out
 
 
+def guide_rows() -> list[str]:
+    """The teacher's guide's summary table (Markdown), one row per assignment; the README carries the same rows.
+
+    Returns
+    -------
+    list of str
+        The header, the rule and one row per assignment of :data:`rgo.grade.ASSIGNMENTS`.
+
+    Examples
+    --------
+    >>> guide_rows()[0]
+    '| assignment | follows | chapter notebook | time | parts | points |'
+    """
+    from . import grade
+    rows = ["| assignment | follows | chapter notebook | time | parts | points |", "|---|---|---|---|---|---|"]
+    for a in grade.ASSIGNMENTS.values():
+        rows.append(f"| `{a.name}` — {a.title} | {a.sections} | `{a.chapter}.ipynb` | {a.minutes} min | "
+                    f"{len(a.parts)} | {a.points} |")
+    return rows
+
+
+def how_to() -> str:
+    """How to run the kit with nbgrader and without: the README's text between its ``guide:how`` markers.
+
+    Returns
+    -------
+    str
+        Markdown.
+    """
+    from . import data
+    text = (data.root().parent / "README.md").read_text(encoding="utf-8")
+    start, end = "<!-- guide:how -->", "<!-- /guide:how -->"
+    if start not in text or end not in text:
+        raise ValueError(f"README.md: the teacher's guide's markers {start} ... {end} are missing")
+    return text.split(start, 1)[1].split(end, 1)[0].strip() + "\n"
+
+
+def guide_markdown() -> str:
+    """The teacher's guide (the book's page): per assignment its goals, thesis sections, chapter notebook, time,
+    parts and points, then how to run the kit with nbgrader and without.
+
+    Returns
+    -------
+    str
+        Markdown.
+    """
+    from . import grade
+    out = ["# Teacher's guide", "",
+           f"The course kit is {len(grade.ASSIGNMENTS)} graded assignments that follow the thesis's method from the "
+           "drive model to the real-time loop, plus the explorer. Each asks about a *variant*: other gains, "
+           "experiments, plants, roots or references than the thesis printed, so the chapter notebooks do not "
+           "print its answers.", ""] + guide_rows() + [""]
+    for a in grade.ASSIGNMENTS.values():
+        out += [f"## {a.title}", "", f"`notebooks/exercises/{a.name}.ipynb`, after {a.sections} of the thesis "
+                f"(chapter notebook `{a.chapter}.ipynb`); about {a.minutes} minutes, {a.points} points.", "",
+                "Learning goals: " + "; ".join(a.goals) + ".", "",
+                "Variant: " + ", ".join(f"`{k}` = {v!r}" for k, v in a.variant.items()) + ".", "",
+                "| part | task | graded as | points |", "|---|---|---|---|"]
+        out += [f"| ({k}) | {p.task} | {p.kind} | {p.points} |" for k, p in a.parts.items()] + [""]
+    return "\n".join(out) + "\n## How to run it\n\n" + how_to()
+
+
 def main(argv=None) -> int:
     """Command line: ``python -m rgo.course`` (``make course``).
 

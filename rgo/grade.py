@@ -616,12 +616,15 @@ class Part:
         How it is graded: ``"numeric"``, ``"choice"`` or ``"design"`` (a design checked against a specification).
     grader : callable
         ``grader(answer, **variant) -> Feedback``.
+    options : dict, optional
+        A multiple-choice part's options (key -> text), as its task cell lists them.
     """
 
     task: str
     points: int
     kind: str
     grader: object
+    options: dict = None
 
 
 @dataclass(frozen=True)
@@ -661,10 +664,6 @@ class Assignment:
     @property
     def points(self) -> int:
         return sum(p.points for p in self.parts.values())
-
-
-def _trend_options():
-    return {k: v for k, v in TRENDS.items()}
 
 
 # ---------------------------------------------------------------- 04: the drive model, discretised
@@ -849,7 +848,7 @@ ASSIGNMENTS = {a.name: a for a in [
                                                    hint="the poles of A_d are exp(lambda Ts), lambda those of A")),
          "d": Part("what the four-term series of eq 4.36 gives at Ts (multiple choice)", 1, "choice",
                    lambda ans, Kp, Ki, Ts: choice(ans, SERIES, _d04(Kp, Ki, Ts), name="(d)",
-                                                  hint="compare rgo.driver.series_discretise(A, B, Ts) with A_d"))}),
+                                                  hint="compare rgo.driver.series_discretise(A, B, Ts) with A_d"), options=SERIES)}),
     Assignment(
         "05_arx_structure", "ARX identification and validation", "§5.1.3, §5.5–5.8", "05b_orthosis_identification",
         45,
@@ -915,7 +914,7 @@ ASSIGNMENTS = {a.name: a for a in [
          "c": Part("||G||_2 of the minimal-order controller for those roots", 2, "numeric",
                    lambda ans, bandwidth_Hz, settling_s, overshoot_pct, roots=None: _g06b(ans, roots)),
          "d": Part("what moving the real dominant roots towards the origin does (multiple choice)", 1, "choice",
-                   lambda ans, bandwidth_Hz, settling_s, overshoot_pct: choice(ans, DOMINANT, _d06b(), name="(d)"))}),
+                   lambda ans, bandwidth_Hz, settling_s, overshoot_pct: choice(ans, DOMINANT, _d06b(), name="(d)"), options=DOMINANT)}),
     Assignment(
         "06c_youla_order", "Raising the order with Youla's parameterisation", "§6.3–6.5, §7.1–7.2",
         "06_pole_placement", 60,
@@ -932,15 +931,16 @@ ASSIGNMENTS = {a.name: a for a in [
                    lambda ans, small_roots, roots, model, max_np: youla_norms(ans, max_np, roots, model)),
          "c": Part("the trend of ||G||_2 with n_p (multiple choice)", 1, "choice",
                    lambda ans, small_roots, roots, model, max_np: choice(
-                       ans, TRENDS, trend(_orders06c(roots, model, max_np)[:, 0]), name="(c)")),
+                       ans, TRENDS, trend(_orders06c(roots, model, max_np)[:, 0]), name="(c)"), options=TRENDS),
          "d": Part("the trend of the (first) gain margin (multiple choice)", 1, "choice",
                    lambda ans, small_roots, roots, model, max_np: choice(
                        ans, TRENDS, trend(_orders06c(roots, model, max_np)[:, 1]), name="(d)",
-                       hint="robust.margins(robust.loop(Ai, B, F, G))['gm_dB'][0] for each order")),
+                       hint="robust.margins(robust.loop(Ai, B, F, G))['gm_dB'][0] for each order"), options=TRENDS),
          "e": Part("the trend of the peak noise gain |e -> u| over 2–12.5 Hz (multiple choice)", 1, "choice",
                    lambda ans, small_roots, roots, model, max_np: choice(
                        ans, TRENDS, trend(_orders06c(roots, model, max_np)[:, 2]), name="(e)",
-                       hint="the largest of robust.noise_responses(...)['e->u'] on the band, order by order"))}),
+                       hint="the largest of robust.noise_responses(...)['e->u'] on the band, order by order"),
+                   options=TRENDS)}),
     Assignment(
         "07a_model_mismatch", "A controller against other plants", "§6.4 (eq 6.23), §7.3", "07a_robustness", 40,
         ("apply the sufficient condition of eq 6.23 to a model mismatch",
@@ -966,7 +966,7 @@ ASSIGNMENTS = {a.name: a for a in [
                        what="the root magnitudes", rtol=1e-3, hint="rgo.robust.max_root_magnitude(A, B, F, G)")),
          "d": Part("what raising the order did (multiple choice)", 1, "choice",
                    lambda ans, design_model, order, roots, others: choice(
-                       ans, MISMATCH, _d07a(design_model, order, roots, others), name="(d)"))}),
+                       ans, MISMATCH, _d07a(design_model, order, roots, others), name="(d)"), options=MISMATCH)}),
     Assignment(
         "07b_realtime_replay", "A tracking run through the real-time loop", "§7.4–7.6, Appendix A",
         "07b_closed_loop_replay", 40,
@@ -987,7 +987,7 @@ ASSIGNMENTS = {a.name: a for a in [
                        "sqrt(mean((y - ref)^2)) over the run (rgo.sim.Run.tracking_rms)"), "(c)")),
          "d": Part("friction leg against the linear loop (multiple choice)", 1, "choice",
                    lambda ans, replay, orders: choice(ans, FRICTION, _d07b(orders[-1], replay), name="(d)",
-                                                      hint="rgo.sim.linear_response gives the linear loop's y"))}),
+                                                      hint="rgo.sim.linear_response gives the linear loop's y"), options=FRICTION)}),
 ]}
 
 
@@ -1045,7 +1045,7 @@ def check(assignment, part, answer, **variant) -> Feedback:
     return fb
 
 
-def guide() -> "pd.DataFrame":
+def guide():
     """The teacher's guide as a table: one row per graded part, with its assignment, task, kind and points.
 
     Returns

@@ -525,7 +525,7 @@ class Parameter:
     check: Check
     default: object
     source: str = "the workbook's choice"
-    #: False for a setting that changes how a run reports, not what it computes (``output_dir``, ``strict``):
+    #: False for a setting that changes how a run reports, not what it computes (``output_dir``):
     #: changing it does not make a variant run.
     results: bool = True
 
@@ -652,7 +652,7 @@ class Run:
         Every parameter, checked and converted (roots as complex numbers).
     changed : dict
         ``name -> (default, given)`` for every parameter that differs from its default (settings such as
-        ``output_dir`` and ``strict`` excepted: they change where and how a run reports, not what it computes).
+        ``output_dir`` excepted: it changes where a run reports, not what it computes).
     output_dir : str
         Where this run writes: the given folder, or ``<folder>/variants/<name>`` for a variant run left on
         the thesis build folder.
@@ -682,6 +682,8 @@ class Run:
 
     def describe(self) -> str:
         """One paragraph saying what kind of run this is."""
+        if self.thesis and self.name.startswith("exercises/") and len(SPECS[self.name]) == 1:
+            return f"{self.name}: parameters checked (an assignment: it records no claim and writes no file)"
         if self.thesis:
             return (f"{self.name}: thesis run (every parameter at its default, the thesis's value); every claim "
                     f"and check is enforced; outputs to {self.output_dir}")

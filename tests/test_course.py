@@ -68,7 +68,7 @@ WRONG = {
 
 def test_every_assignment_has_a_typical_wrong_submission():
     assert {p.stem for p in ASSIGNMENTS} == set(WRONG) == set(grade.ASSIGNMENTS)
-    for name, (answers, marks) in WRONG.items():
+    for name, (_answers, marks) in WRONG.items():
         assert set(marks) == set(grade.ASSIGNMENTS[name].parts), name
         assert 0 < sum(marks.values()) < grade.ASSIGNMENTS[name].points, f"{name}: the wrong submission must lose " \
                                                                           "some points and keep some"

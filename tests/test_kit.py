@@ -1,26 +1,61 @@
-"""The course kit: graders that reject typical wrong answers, student versions without solutions, the book index."""
+"""The course kit: assignments of several graded parts in nbgrader's format, graders that reject typical wrong
+answers, student versions without solutions, the book index."""
+import ast
+
 import nbformat
 import numpy as np
 import pytest
 from conftest import NOTEBOOK_DIR
 
-from rgo import book, design, grade, kit
+from rgo import book, course, design, grade, kit
 
-EXERCISES = sorted(p for p in (NOTEBOOK_DIR / "exercises").glob("*.ipynb") if "explorer" not in p.name)
+EXERCISES = course.assignments(NOTEBOOK_DIR / "exercises")
 A_EX, B_EX = np.array([1, -1.065, 0.0833]), np.array([0, 1, -0.1])
 
 
-def test_there_are_six_to_eight_exercises():
+def _nbg(cell):
+    return cell.metadata.get("nbgrader", {})
+
+
+def test_every_exercise_but_the_explorer_is_a_graded_assignment():
+    names = {p.stem for p in (NOTEBOOK_DIR / "exercises").glob("*.ipynb")}
+    assert {p.stem for p in EXERCISES} == names - {"06d_explorer"} == set(grade.ASSIGNMENTS)
     assert 6 <= len(EXERCISES) <= 8
 
 
-@pytest.mark.parametrize("path", EXERCISES, ids=[p.name for p in EXERCISES])
-def test_each_exercise_has_an_answer_cell_a_solution_and_a_grader(path):
-    nb = nbformat.read(path, as_version=4)
-    tags = [c.metadata.get("tags", []) for c in nb.cells]
-    assert sum("solution" in t for t in tags) == 1
-    assert any(c.source.startswith("# answer") and "answer = None" in c.source for c in nb.cells)
-    assert any("grade." in c.source and "feedback" in c.source for c in nb.cells)
+@pytest.mark.parametrize("path", EXERCISES, ids=[p.stem for p in EXERCISES])
+def test_each_assignment_has_graded_parts_in_nbgraders_format(path):
+    nb, a = nbformat.read(path, as_version=4), grade.ASSIGNMENTS[path.stem]
+    assert len(a.parts) >= 3
+    ids = [_nbg(c).get("grade_id") for c in nb.cells]
+    assert all(ids) and len(set(ids)) == len(ids), "every cell needs a unique nbgrader grade_id"
+    assert course.points(nb) == {f"test-{k}": p.points for k, p in a.parts.items()}, \
+        "the test cells' points must be rgo.grade.ASSIGNMENTS's"
+    for k, part in a.parts.items():
+        i = ids.index(f"answer-{k}")
+        task, answer, test = nb.cells[i - 1], nb.cells[i], nb.cells[i + 1]
+        assert _nbg(task)["locked"] and task.cell_type == "markdown" and f"*{part.points} point" in task.source
+        assert _nbg(answer)["solution"] and not _nbg(answer)["locked"]
+        assert f"answer_{k} = None" in answer.source and "### BEGIN SOLUTION" in answer.source
+        assert _nbg(test)["grade"] and _nbg(test)["locked"] and _nbg(test)["grade_id"] == f"test-{k}"
+        assert f'grade.check("{path.stem}", "{k}", answer_{k}' in test.source
+        assert "### BEGIN HIDDEN TESTS\nassert feedback.ok" in test.source
+    for c in nb.cells:
+        if not _nbg(c)["solution"]:
+            assert _nbg(c)["locked"], f"{_nbg(c)['grade_id']}: every cell but the answers is locked"
+
+
+@pytest.mark.parametrize("path", EXERCISES, ids=[p.stem for p in EXERCISES])
+def test_the_notebooks_variant_is_the_graders_and_its_choices_are_listed(path):
+    nb, a = nbformat.read(path, as_version=4), grade.ASSIGNMENTS[path.stem]
+    setup = next(c.source for c in nb.cells if _nbg(c)["grade_id"] == "setup")
+    node = next(n for n in ast.parse(setup).body if isinstance(n, ast.Assign) and n.targets[0].id == "variant")
+    variant = eval(compile(ast.Expression(node.value), "setup", "eval"), {"grade": grade})
+    assert variant == a.variant
+    for k, part in a.parts.items():
+        if part.options:
+            task = next(c.source for c in nb.cells if _nbg(c)["grade_id"] == f"task-{k}")
+            assert all(f"`{o!r}`: {text}" in task for o, text in part.options.items()), f"{k}: options not listed"
 
 
 def test_student_versions_have_no_solutions(tmp_path):
@@ -28,11 +63,47 @@ def test_student_versions_have_no_solutions(tmp_path):
     assert len(written) == len(list((NOTEBOOK_DIR / "exercises").glob("*.ipynb")))
     for src, out in zip(sorted((NOTEBOOK_DIR / "exercises").glob("*.ipynb")), written):
         full, student = nbformat.read(src, as_version=4), nbformat.read(out, as_version=4)
-        solutions = [c.source for c in full.cells if "solution" in c.metadata.get("tags", [])]
-        assert not any("solution" in c.metadata.get("tags", []) for c in student.cells)
-        for sol in solutions:
-            assert all(sol not in c.source for c in student.cells), f"{out.name} still contains its solution"
+        assert len(full.cells) == len(student.cells)
+        for f, s in zip(full.cells, student.cells):
+            if _nbg(f).get("solution"):
+                solution = f.source.split("### BEGIN SOLUTION")[1].split("### END SOLUTION")[0].strip()
+                assert solution not in s.source and s.source.endswith(course.CODE_STUB["python"])
+                assert s.source.startswith(f.source.split("### BEGIN SOLUTION")[0])
+            assert "BEGIN SOLUTION" not in s.source and "HIDDEN TESTS" not in s.source and not s.get("outputs")
         assert any("grade." in c.source for c in student.cells) or "explorer" in out.name
+
+
+def test_the_parts_build_on_the_checks_not_on_printing():
+    assert "no answer yet" in str(grade.check("06b_closed_loop_poles", "a", None))
+    fb = grade.check("06b_closed_loop_poles", "c", 1.0)
+    assert not fb.ok and "answer part (b) first" in str(fb)
+    with pytest.raises(KeyError, match="no part 'z'"):
+        grade.check("06b_closed_loop_poles", "z", 1)
+    with pytest.raises(KeyError, match="no variant setting Kq"):
+        grade.check("04_drive_discretisation", "a", None, Kq=3)
+    with pytest.raises(grade.AnswerError, match="one of 'rises', 'falls', 'neither'"):
+        grade.check("06b_closed_loop_poles", "d", "up")
+
+
+def test_numeric_grader_says_where_and_which_way_without_the_value():
+    fb = grade.numeric([1.0, 2.5, 3.0], [1.0, 2.0, 3.0], name="(x)", what="the vector")
+    assert not fb.ok and "entry [1] is too large" in str(fb) and "2.0" not in str(fb)
+    assert grade.numeric([2, 1], [1, 2], name="(x)", unordered=True).ok
+    assert "2 number(s) given, 3 expected" in str(grade.numeric([1, 2], [1, 2, 3], name="(x)"))
+    with pytest.raises(grade.AnswerError, match="finite"):
+        grade.numeric([np.nan], [1.0], name="(x)")
+
+
+def test_the_thesis_answers_are_not_the_assignments():
+    """A variant's solution cannot be copied from the chapter notebook: the thesis's printed answer fails."""
+    assert not grade.check("06b_closed_loop_poles", "b", grade.THESIS_ROOTS).ok
+    assert not grade.check("05_arx_structure", "b", grade.data.orthosis_model(1)).ok
+    A1, B1 = grade.data.orthosis_model(1)
+    Ai = design.with_integrator(A1)
+    assert not grade.check("06a_sylvester_by_hand", "d",
+                           design.diophantine(Ai, B1, design.poly_from_roots(grade.THESIS_ROOTS))).ok
+    thesis = grade.robust.thesis_design()[3]
+    assert not grade.check("06c_youla_order", "b", [design.l2_norm(thesis[f"np{k}"][1]) for k in range(5)]).ok
 
 
 def test_unanswered_exercise_says_so():
@@ -51,6 +122,8 @@ def test_unanswered_exercise_says_so():
     (lambda a: grade.mismatch_verdicts(a), {2: (True, True), 3: (False, False), 4: (False, False), 5: (True, True)},
      "stability verdict is wrong"),
     (lambda a: grade.replay_effort(a), {"min": 1.0, "np6": 2.0, "smoother": "min"}, "total variation for min is wrong"),
+    (lambda a: grade.check("04_drive_discretisation", "c", a), [-1.0, -2.0, -3.0], "the poles"),
+    (lambda a: grade.check("07a_model_mismatch", "d", a), "D", "nothing changed"),
 ])
 def test_every_grader_rejects_a_typical_wrong_answer(grader, wrong, says):
     fb = grader(wrong)
@@ -65,6 +138,14 @@ def test_grader_refuses_an_ungradable_answer():
         grade.arx_structure("four, four, two")
     with pytest.raises(grade.AnswerError, match="dict"):
         grade.mismatch_verdicts([True, False])
+    with pytest.raises(grade.AnswerError, match="keys"):
+        grade.check("07a_model_mismatch", "a", {1: True})
+
+
+def test_the_guide_counts_every_part():
+    g = grade.guide()
+    assert len(g) == sum(len(a.parts) for a in grade.ASSIGNMENTS.values())
+    assert g.groupby("assignment").points.sum().to_dict() == {n: a.points for n, a in grade.ASSIGNMENTS.items()}
 
 
 def test_book_index_lists_everything_in_order():
@@ -72,8 +153,8 @@ def test_book_index_lists_everything_in_order():
     chs, kit = book.chapters(NOTEBOOK_DIR), book.chapters(NOTEBOOK_DIR / "exercises")
     index = book._index(chs, kit, [], 0)
     entries = [ln for ln in index.splitlines() if ln.startswith(("chapters/", "exercises/")) or ln in
-               ("reproducing", "ledger", "gallery", "api")]
-    assert entries == ([f"chapters/{c['stem']}" for c in chs]
+               ("teachers", "reproducing", "ledger", "gallery", "api")]
+    assert entries == ([f"chapters/{c['stem']}" for c in chs] + ["teachers"]
                        + [f"exercises/{c['stem']}" for c in kit if "explorer" not in c["stem"]]
                        + ["exercises/06d_explorer", "reproducing", "ledger", "gallery", "api"])
     assert "University of Salford" in index and "1997" in index
@@ -84,3 +165,14 @@ def test_book_api_page_documents_every_module():
     modules = {p.stem for p in (ROOT / "rgo").glob("*.py") if not p.stem.startswith("_")}
     assert modules == set(book.API_MODULES)
     assert "automodule:: rgo.design" in book._api_page()
+
+
+def test_the_readme_carries_the_guides_table_and_how_to():
+    from conftest import ROOT
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    for row in course.guide_rows():
+        assert row in readme, f"README.md's teacher's guide lacks the row {row!r} (rgo.course.guide_rows)"
+    guide = course.guide_markdown()
+    assert "nbgrader autograde" in guide and "make exercises" in guide
+    for a in grade.ASSIGNMENTS.values():
+        assert f"## {a.title}" in guide and all(g in guide for g in a.goals)

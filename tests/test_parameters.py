@@ -42,13 +42,16 @@ VARIANTS = {
     "07a_robustness": {"seed": 8, "monte_carlo_plants": 300, "covariance_scales": [1, 40], "quantisation_noise_V": 0.01},
     "07b_closed_loop_replay": {"seed": 4, "duration_s": 12.0, "sine_amplitude_V": 1.5, "square_amplitude_V": 3.0,
                                "coulomb_V": 0.1, "stiction_V": 0.3, "noise_V": 0.003, "frequencies_Hz": [0.13, 0.5]},
-    "exercises/05_arx_structure": {"strict": True},
-    "exercises/06a_sylvester_by_hand": {"strict": True},
-    "exercises/06b_closed_loop_poles": {"strict": True},
-    "exercises/06c_youla_order": {"strict": True},
+    # the assignments have no parameter but output_dir (their variant is in their locked setup cell); their
+    # hidden tests run in the source notebooks, so a solution its grader rejects fails the run
+    "exercises/04_drive_discretisation": {},
+    "exercises/05_arx_structure": {},
+    "exercises/06a_sylvester_by_hand": {},
+    "exercises/06b_closed_loop_poles": {},
+    "exercises/06c_youla_order": {},
     "exercises/06d_explorer": {"poles": [[0.8, 0], [0.7, 0], [0.5, 0.3], [0.5, -0.3]], "n_p": 2, "model": 3},
-    "exercises/07a_model_mismatch": {"strict": True},
-    "exercises/07b_realtime_replay": {"strict": True},
+    "exercises/07a_model_mismatch": {},
+    "exercises/07b_realtime_replay": {},
 }
 
 # one invalid value (at least) per parameter: (parameter, value, a phrase the error must contain)
@@ -80,7 +83,6 @@ INVALID = {
     "stiction_V": [("stiction_V", float("nan"), "finite")],
     "noise_V": [("noise_V", -0.001, "at least 0 V")],
     "frequencies_Hz": [("frequencies_Hz", [20.0], "between 0 and 12.5 Hz"), ("frequencies_Hz", [0.1] * 5, "1 to 4 items")],
-    "strict": [("strict", "yes", "True or False")],
     "poles": [("poles", [[1.0, 0]], "unit circle")],
     "n_p": [("n_p", -2, "from -1 to 10")],
     "model": [("model", 6, "from 1 to 5")],
@@ -284,7 +286,7 @@ def test_variant_runs_to_the_end_in_its_own_folder(key, tmp_path):
     else:
         assert not run_json.exists(), "a run with the thesis's values is a thesis run"
     if key.startswith("exercises/"):
-        return              # the course kit keeps no ledger and saves no figure (strict=True: the solutions pass)
+        return              # the course kit keeps no ledger and saves no figure (their hidden tests: the solutions pass)
     rows = ledger.read(folder / "ledger.d" / f"{stem}.csv")
     assert rows
     if changed:

@@ -20,7 +20,7 @@ run = rgo.notebook.start("exercises/05_arx_structure", globals())   # checks eve
 variant = {"exp": 2, "others": (1, 3)}   # the thesis designed on experiment 1
 u, y = grade.exercise_data(variant["exp"])   # SYNTHETIC PRBS recording, Ts = 0.04 s
 half = len(u) // 2
-print(len(u), "samples of experiment", variant["exp"])
+print(f"{len(u)} samples of experiment {variant['exp']}, u from {np.min(u):g} to {np.max(u):g} V")
 
 # %% [markdown] nbgrader={"grade": false, "grade_id": "task-a", "locked": true, "schema_version": 3, "solution": false, "task": false}
 # ## (a) choose the structure  
