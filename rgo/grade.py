@@ -382,7 +382,7 @@ def replay_run(order, replay=None):
     Parameters
     ----------
     order : str
-        ``"min"`` or ``"np0"``..``"np7"``.
+        ``"min"`` or one of ``"np0"`` to ``"np7"``.
     replay : dict, optional
         ``kind``, ``f_Hz``, ``amplitude`` (V) and ``seconds`` of the reference (default :data:`REPLAY`).
 
@@ -404,7 +404,7 @@ def replay_total_variation(order, replay=None):
     Parameters
     ----------
     order : str
-        ``"min"`` or ``"np0"``..``"np7"``.
+        ``"min"`` or one of ``"np0"`` to ``"np7"``.
     replay : dict, optional
         The reference, as :func:`replay_run` takes it.
 

@@ -70,7 +70,9 @@ def test_committed_stripped(path):
     nb = _read(path)
     assert "papermill" not in nb.metadata, "notebook metadata holds papermill data"
     for i, c in enumerate(nb.cells):
-        assert set(c.metadata) <= {"tags"}, f"cell {i} carries metadata {sorted(c.metadata)} (strip it)"
+        # tags (papermill's parameters cell) and, in the assignments only, nbgrader's cell metadata
+        allowed = {"tags", "nbgrader"} if path.parent.name == "exercises" else {"tags"}
+        assert set(c.metadata) <= allowed, f"cell {i} carries metadata {sorted(c.metadata)} (strip it)"
         assert "injected-parameters" not in c.metadata.get("tags", []), f"cell {i} is a papermill injected cell"
         if c.cell_type == "code":
             assert not c.outputs, f"cell {i} has outputs: commit notebooks stripped"
