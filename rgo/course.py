@@ -320,7 +320,7 @@ def guide_rows() -> list[str]:
     from . import grade
     rows = ["| assignment | follows | chapter notebook | time | parts | points |", "|---|---|---|---|---|---|"]
     for a in grade.ASSIGNMENTS.values():
-        rows.append(f"| `{a.name}` — {a.title} | {a.sections} | `{a.chapter}.ipynb` | {a.minutes} min | "
+        rows.append(f"| `{a.name}`: {a.title} | {a.sections} | `{a.chapter}` | {a.minutes} min | "
                     f"{len(a.parts)} | {a.points} |")
     return rows
 

@@ -95,3 +95,41 @@ def test_nbgrader_round_trip(path, tmp_path):
     maximum = {f"test-{k}": p.points for k, p in grade.ASSIGNMENTS[name].parts.items()}
     assert course.scores(root, name, "full") == pytest.approx(maximum), "the full solution must get full marks"
     assert course.scores(root, name, "wrong") == pytest.approx({f"test-{k}": v for k, v in expected.items()})
+
+
+# another variant per assignment, as a teacher would set it in the setup cell: the solutions must follow it
+OTHER = {
+    "04_drive_discretisation": {"Kp": 14.0, "Ki": 25000.0, "Ts": 0.002},
+    "05_arx_structure": {"exp": 1, "others": (2, 4)},
+    "06a_sylvester_by_hand": {"A": [1.0, -1.5, 0.56], "B": [0.0, 0.5, 0.3], "roots": [0.3, 0.6 + 0.2j, 0.6 - 0.2j],
+                              "model": 5},
+    "06b_closed_loop_poles": {"bandwidth_Hz": (0.6, 0.8), "settling_s": 1.2, "overshoot_pct": 1.0},
+    "06c_youla_order": {"small_roots": [0.6, 0.4 + 0.4j, 0.4 - 0.4j], "roots": [0.85, 0.8, -0.3, 0.5 + 0.5j,
+                                                                                 0.5 - 0.5j], "model": 2, "max_np": 3},
+    "07a_model_mismatch": {"design_model": 1, "order": "np6", "roots": [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j],
+                           "others": (2, 3, 4, 5)},
+    "07b_realtime_replay": {"replay": {"kind": "sine", "f_Hz": 0.1, "amplitude": 2.0, "seconds": 30.0},
+                            "orders": ("np1", "np6")},
+}
+
+
+def with_variant(nb, variant):
+    """The notebook with its setup cell's ``variant = {...}`` replaced (as a teacher edits the source)."""
+    import ast
+    out = nbformat.from_dict(nb)
+    cell = next(c for c in out.cells if c.metadata.get("nbgrader", {}).get("grade_id") == "setup")
+    node = next(n for n in ast.parse(cell.source).body if isinstance(n, ast.Assign) and n.targets[0].id == "variant")
+    lines = cell.source.splitlines()
+    lines[node.lineno - 1: node.end_lineno] = [f"variant = {variant!r}"]
+    cell.source = "\n".join(lines)
+    return out
+
+
+@pytest.mark.parametrize("path", ASSIGNMENTS, ids=[p.stem for p in ASSIGNMENTS])
+def test_the_solution_follows_another_variant(path, tmp_path):
+    from nbclient import NotebookClient
+    nb = with_variant(nbformat.read(path, as_version=4), OTHER[path.stem])
+    NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}).execute()
+    checks = [c for c in nb.cells if c.metadata.get("nbgrader", {}).get("grade")]
+    assert checks and all(": correct" in "".join(o.get("text", "") for o in c.outputs) for c in checks)
+    assert f"variant = {OTHER[path.stem]!r}" in nb.cells[2].source

@@ -32,7 +32,7 @@ print("A =", A, " B =", B, " T =", T.round(4))
 # (a) your answer
 answer_a = None   # [[...], [...], [...]]
 ### BEGIN SOLUTION
-answer_a = [[1.0, 1.0, 0.0],
+answer_a = [[1.0, B[1], 0.0],
             [A[1], B[2], B[1]],
             [A[2], 0.0, B[2]]]
 ### END SOLUTION
