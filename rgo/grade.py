@@ -10,6 +10,7 @@ wrong shape to be graded at all (and says what shape it wants).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -666,46 +667,18 @@ class Assignment:
         return sum(p.points for p in self.parts.values())
 
 
-# ---------------------------------------------------------------- 04: the drive model, discretised
-def _drive(Kp, Ki, Ts):
-    from . import driver
-    A, B = driver.closed_loop_matrices(Kp, Ki, driver.MotorParameters.thesis(gearbox=True), with_filter=False)
-    Ad, Bd = driver.discretise(A, B, Ts)
-    return A, B, Ad, Bd
+def _flat(answer, what):
+    """A tuple of arrays (A, B), (F, G), ... as one vector of their entries (None stays None)."""
+    if answer is None:
+        return None
+    try:
+        return np.concatenate([np.ravel(np.asarray(m, dtype=float)) for m in answer])
+    except (TypeError, ValueError):
+        raise AnswerError(f"{what} must be a pair of arrays of numbers") from None
 
 
-SERIES = {"A": "it agrees with the exact hold to within 1 %",
-          "B": "it is off by more than 1 % but by less than a factor of 10",
-          "C": "it is off by orders of magnitude: A Ts is far from small, so four terms are not enough",
-          "D": "it is the exact hold itself"}
-
-
-def _d04(Kp, Ki, Ts):
-    from . import driver
-    A, B, Ad, Bd = _drive(Kp, Ki, Ts)
-    As, _ = driver.series_discretise(A, B, Ts, terms=4)
-    err = np.max(np.abs(As - Ad)) / np.max(np.abs(Ad))
-    return "D" if err < 1e-12 else "A" if err <= 0.01 else "B" if err <= 10 else "C"
-
-
-# ---------------------------------------------------------------- 05: ARX identification and validation
-def _arx05(exp):
-    u, y = exercise_data(exp)
-    h = len(u) // 2
-    scan = ident.order_scan(u[:h], y[:h], u[h:], y[h:], range(1, 7), range(1, 7), range(1, 4))
-    return ident.arx(u[:h], y[:h], *ident.select_structure(scan, 0.02))
-
-
-def _fits05(exp, others):
-    m = _arx05(exp)
-    out = {}
-    for e in others:
-        u, y = exercise_data(e)
-        out[e] = ident.fit_percent(y, ident.simulate(m.A, m.B, u))
-    return out
-
-
-def _dict_answer(answer, keys, what):
+def _dict_answer(answer, keys, what="answer"):
+    """A dict answer's values in key order (None stays None); refuses other keys."""
     if answer is None:
         return None
     if not isinstance(answer, dict) or set(answer) != set(keys):
@@ -713,57 +686,157 @@ def _dict_answer(answer, keys, what):
     return [answer[k] for k in sorted(keys)]
 
 
+def _key(v):
+    """A variant value as something hashable (lists and dicts to tuples), for the caches."""
+    if isinstance(v, dict):
+        return tuple(sorted((k, _key(x)) for k, x in v.items()))
+    if isinstance(v, (list, tuple)):
+        return tuple(_key(x) for x in v)
+    return v
+
+
+# ---------------------------------------------------------------- 04: the drive model, discretised
+SERIES = {"A": "it agrees with the exact hold to within 1 %",
+          "B": "it is off by more than 1 % but by less than a factor of 10",
+          "C": "it is off by orders of magnitude: A Ts is far from small, so four terms are not enough",
+          "D": "it is the exact hold itself"}
+
+
+@lru_cache(maxsize=16)
+def _drive(Kp, Ki, Ts):
+    from . import driver
+    A, B = driver.closed_loop_matrices(Kp, Ki, driver.MotorParameters.thesis(gearbox=True), with_filter=False)
+    Ad, Bd = driver.discretise(A, B, Ts)
+    As, _ = driver.series_discretise(A, B, Ts, terms=4)
+    return A, B, Ad, Bd, As
+
+
+def _04a(ans, Kp, Ki, Ts):
+    A, B, *_ = _drive(Kp, Ki, Ts)
+    return numeric(_flat(ans, "answer"), np.r_[A.ravel(), B.ravel()], name="(a)", what="A and B",
+                   hint="states (I, W, Z); Vt = Kp (Vref - H3 W) + Ki Z; the gearbox's J_eq and B_eq")
+
+
+def _04b(ans, Kp, Ki, Ts):
+    _, _, Ad, Bd, _ = _drive(Kp, Ki, Ts)
+    return numeric(_flat(ans, "answer"), np.r_[Ad.ravel(), Bd.ravel()], name="(b)", what="A_d and B_d", rtol=1e-4,
+                   atol=1e-8, hint="expm of the block matrix [[A, B], [0, 0]] Ts gives A_d and B_d")
+
+
+def _04c(ans, Kp, Ki, Ts):
+    return numeric(ans, np.linalg.eigvals(_drive(Kp, Ki, Ts)[2]), name="(c)", what="the poles", rtol=1e-4,
+                   atol=1e-8, unordered=True, hint="the poles of A_d are exp(lambda Ts), lambda those of A")
+
+
+def _04d(ans, Kp, Ki, Ts):
+    _, _, Ad, _, As = _drive(Kp, Ki, Ts)
+    err = np.max(np.abs(As - Ad)) / np.max(np.abs(Ad))
+    right = "D" if err < 1e-12 else "A" if err <= 0.01 else "B" if err <= 10 else "C"
+    return choice(ans, SERIES, right, name="(d)", hint="compare rgo.driver.series_discretise(A, B, Ts) with A_d")
+
+
+# ---------------------------------------------------------------- 05: ARX identification and validation
+@lru_cache(maxsize=8)
+def _arx05(exp):
+    u, y = exercise_data(exp)
+    h = len(u) // 2
+    scan = ident.order_scan(u[:h], y[:h], u[h:], y[h:], range(1, 7), range(1, 7), range(1, 4))
+    return ident.arx(u[:h], y[:h], *ident.select_structure(scan, 0.02))
+
+
+@lru_cache(maxsize=8)
+def _fits05(exp, others):
+    m = _arx05(exp)
+    return {e: ident.fit_percent(exercise_data(e)[1], ident.simulate(m.A, m.B, exercise_data(e)[0]))
+            for e in others}
+
+
+def _05a(ans, exp, others):
+    return arx_structure(ans, exp=exp)
+
+
+def _05b(ans, exp, others):
+    m = _arx05(exp)
+    if ans is not None and len(ans) != 2:
+        raise AnswerError("answer must be a pair (A, B) of coefficient arrays")
+    coeffs = None if ans is None else np.r_[np.ravel(ans[0])[1:], np.trim_zeros(np.ravel(ans[1]), "f")]
+    return numeric(coeffs, np.r_[m.A[1:], np.trim_zeros(m.B, "f")], name="(b)", what="the coefficients",
+                   atol=1e-6, hint="rgo.ident.arx on the first half, with the structure of part (a)")
+
+
+def _05c(ans, exp, others):
+    fits = _fits05(exp, tuple(others))
+    return numeric(_dict_answer(ans, others), [fits[e] for e in sorted(others)], name="(c)", what="the fits",
+                   rtol=0, atol=0.5, hint="simulate the model (rgo.ident.simulate) on each recording's u and "
+                                          "compare with its y (rgo.ident.fit_percent)")
+
+
+def _05d(ans, exp, others):
+    fits = _fits05(exp, tuple(others))
+    return choice(ans, {e: f"experiment {e}" for e in others}, max(fits, key=fits.get), name="(d)")
+
+
 # ---------------------------------------------------------------- 06a: Sylvester and Diophantine
-def _sizes06a(model):
-    A, B = data.orthosis_model(model)
-    return design.sylvester(design.with_integrator(A), B).shape
+THESIS_ROOTS = [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]
 
 
-def _fg06a(model, roots):
-    A, B = data.orthosis_model(model)
-    return design.diophantine(design.with_integrator(A), B, design.poly_from_roots(roots))
+def _06a_a(ans, A, B, roots, model):
+    return sylvester_matrix(ans, np.array(A), np.array(B))
 
 
-def _pair(answer, what):
-    if answer is None:
-        return None
-    try:
-        F, G = answer
-    except (TypeError, ValueError):
-        raise AnswerError(f"{what} must be a pair (F, G) of coefficient arrays") from None
-    return np.concatenate([np.ravel(np.asarray(F, dtype=float)), np.ravel(np.asarray(G, dtype=float))]) \
-        if np.size(F) + np.size(G) else None
+def _06a_b(ans, A, B, roots, model):
+    F, G = design.diophantine(A, B, design.poly_from_roots(roots))
+    return numeric(ans, np.r_[F[1:], G], name="(b)", what="(f1, g0, g1)",
+                   hint="solve M x = t - a: t holds T's coefficients, a A's, past the leading 1")
+
+
+def _06a_c(ans, A, B, roots, model):
+    Am, Bm = data.orthosis_model(model)
+    return numeric(ans, design.sylvester(design.with_integrator(Am), Bm).shape, name="(c)",
+                   what="(equations, unknowns)", rtol=0, atol=0,
+                   hint="deg F = deg B - 1, deg G = deg(A (1 - z^-1)) - 1; count the powers of A F + B G")
+
+
+def _06a_d(ans, A, B, roots, model):
+    Am, Bm = data.orthosis_model(model)
+    F, G = design.diophantine(design.with_integrator(Am), Bm, design.poly_from_roots(THESIS_ROOTS))
+    return numeric(_flat(ans, "answer"), np.r_[F, G], name="(d)", what="F and G", rtol=1e-6,
+                   hint="the design plant has the integrator: rgo.design.with_integrator(A)")
 
 
 # ---------------------------------------------------------------- 06b: closed-loop roots for a specification
-THESIS_ROOTS = [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]
 DOMINANT = {"rises": "the bandwidth rises", "falls": "the bandwidth falls", "neither": "the bandwidth does not change"}
 
 
-def _d06b():
-    m0 = step_metrics(THESIS_ROOTS)["bandwidth_Hz"]
-    m1 = step_metrics([0.9 * r for r in THESIS_ROOTS[:2]] + THESIS_ROOTS[2:])["bandwidth_Hz"]
-    return trend([m0, m1], rtol=1e-3)
+def _06b_a(ans, bandwidth_Hz, settling_s, overshoot_pct):
+    m = step_metrics(THESIS_ROOTS)
+    return numeric(ans, [m["bandwidth_Hz"], m["settling_s"]], name="(a)", what="(bandwidth, settling time)",
+                   rtol=0.01, atol=0.01, hint="rgo.grade.step_metrics(roots)")
 
 
-def _g06b(answer, roots):
+def _06b_b(ans, bandwidth_Hz, settling_s, overshoot_pct):
+    return pole_choice(ans, bandwidth_Hz=bandwidth_Hz, settling_s=settling_s, overshoot_pct=overshoot_pct)
+
+
+def _06b_c(ans, bandwidth_Hz, settling_s, overshoot_pct, roots=None):
     if roots is None:
         return Feedback("(c)", wrong=["answer part (b) first: this part uses its roots"], hint="fill in answer_b")
-    T = design.poly_from_roots(roots)
     Ai, B = _design_plant()
-    return numeric(answer, design.l2_norm(design.diophantine(Ai, B, T)[1]), name="(c)", what="||G||_2",
-                   hint="solve the Diophantine equation for your T with rgo.design.diophantine")
+    return numeric(ans, design.l2_norm(design.diophantine(Ai, B, design.poly_from_roots(roots))[1]), name="(c)",
+                   what="||G||_2", hint="solve the Diophantine equation for your T with rgo.design.diophantine")
+
+
+def _06b_d(ans, bandwidth_Hz, settling_s, overshoot_pct):
+    slower = step_metrics(THESIS_ROOTS)["bandwidth_Hz"]
+    faster = step_metrics([0.9 * r for r in THESIS_ROOTS[:2]] + THESIS_ROOTS[2:])["bandwidth_Hz"]
+    return choice(ans, DOMINANT, trend([slower, faster], rtol=1e-3), name="(d)")
 
 
 # ---------------------------------------------------------------- 06c: Youla's parameterisation
-def _small_youla(roots):
-    A, B = np.array([1, -1.065, 0.0833]), np.array([0, 1, -0.1])
-    F0, G0 = design.diophantine(A, B, design.poly_from_roots(roots))
-    return design.youla(A, B, F0, G0, 1)[2]
-
-
+@lru_cache(maxsize=8)
 def _orders06c(roots, model, max_np):
-    Ai, B, T, C = _family(roots, model, max_np)
+    """||G||_2, the first gain margin (dB) and the peak |e -> u| over 2-12.5 Hz, one row per n_p = 0..max_np."""
+    Ai, B, T, C = _family(list(roots), model, max_np)
     f = np.linspace(2.0, 12.49, 400)
     rows = []
     for k in range(max_np + 1):
@@ -773,6 +846,24 @@ def _orders06c(roots, model, max_np):
     return np.array(rows)
 
 
+def _06c_a(ans, small_roots, roots, model, max_np):
+    A, B = np.array([1, -1.065, 0.0833]), np.array([0, 1, -0.1])
+    F0, G0 = design.diophantine(A, B, design.poly_from_roots(small_roots))
+    return numeric(ans, design.youla(A, B, F0, G0, 1)[2], name="(a)", what="(p0, p1)", rtol=1e-4,
+                   hint="G = G0 - A P: set the derivatives of the sum of G's squared coefficients to zero")
+
+
+def _06c_b(ans, small_roots, roots, model, max_np):
+    return youla_norms(ans, max_np, roots, model)
+
+
+def _06c_trend(column, label, hint=""):
+    def grader(ans, small_roots, roots, model, max_np):
+        values = _orders06c(_key(roots), model, max_np)[:, column]
+        return choice(ans, TRENDS, trend(values), name=f"({label})", hint=hint)
+    return grader
+
+
 # ---------------------------------------------------------------- 07a: a controller against other plants
 MISMATCH = {"A": "raising the order made eq 6.23 hold for every model, and every loop is stable",
             "B": "every loop is stable now, but eq 6.23 still fails for some model: it is only sufficient",
@@ -780,11 +871,12 @@ MISMATCH = {"A": "raising the order made eq 6.23 hold for every model, and every
             "D": "nothing changed: the same loops are stable as with the minimal order"}
 
 
+@lru_cache(maxsize=16)
 def _mismatch07a(design_model, order, roots, others):
+    """{model: (eq 6.23 holds, largest closed-loop root magnitude)} for one controller designed on design_model."""
     A, B = data.orthosis_model(design_model)
-    Ai, T = design.with_integrator(A), design.poly_from_roots(roots)
-    C = design.controller_family(Ai, B, T, max_np=max(int(order[2:]), 0) if order != "min" else 0)
-    F, G, _ = C[order]
+    Ai, T = design.with_integrator(A), design.poly_from_roots(list(roots))
+    F, G, _ = design.controller_family(Ai, B, T, max_np=int(order[2:]) if order != "min" else 0)[order]
     out = {}
     for e in others:
         A_t, B_t = data.orthosis_model(e)
@@ -793,14 +885,25 @@ def _mismatch07a(design_model, order, roots, others):
     return out
 
 
-def _d07a(design_model, order, roots, others):
-    lo = _mismatch07a(design_model, "min", roots, others)
-    hi = _mismatch07a(design_model, order, roots, others)
+def _07a(column, order_of, label, what, hint, rtol=0.0):
+    def grader(ans, design_model, order, roots, others):
+        res = _mismatch07a(design_model, order_of(order), _key(roots), tuple(others))
+        truth = [(res[e][0], res[e][1] < 1, res[e][1])[column] for e in sorted(others)]
+        return numeric(_dict_answer(ans, others), truth, name=f"({label})", what=what, rtol=rtol,
+                       atol=0 if column < 2 else 1e-9, hint=hint)
+    return grader
+
+
+def _07a_d(ans, design_model, order, roots, others):
+    lo = _mismatch07a(design_model, "min", _key(roots), tuple(others))
+    hi = _mismatch07a(design_model, order, _key(roots), tuple(others))
     if any(r >= 1 for _, r in hi.values()):
-        return "C"
-    if all((r < 1) == (r0 < 1) for (_, r), (_, r0) in zip(hi.values(), lo.values())):
-        return "D"
-    return "A" if all(c for c, _ in hi.values()) else "B"
+        right = "C"
+    elif all((hi[e][1] < 1) == (lo[e][1] < 1) for e in others):
+        right = "D"
+    else:
+        right = "A" if all(c for c, _ in hi.values()) else "B"
+    return choice(ans, MISMATCH, right, name="(d)")
 
 
 # ---------------------------------------------------------------- 07b: the real-time loop
@@ -809,20 +912,32 @@ FRICTION = {"worse": "the friction leg tracks worse than the linear loop (larger
             "same": "they track alike (within 1 %)"}
 
 
-def _d07b(order, replay):
-    r = {**REPLAY, **replay}
+@lru_cache(maxsize=16)
+def _run07b(order, replay):
+    return replay_run(order, dict(replay))
+
+
+def _07b_measure(attr, label, what, hint):
+    def grader(ans, replay, orders):
+        truth = [getattr(_run07b(k, _key(replay)), attr) for k in sorted(orders)]
+        return numeric(_dict_answer(ans, orders), truth, name=f"({label})", what=what, rtol=0.01, hint=hint)
+    return grader
+
+
+def _07b_b(ans, replay, orders):
+    tv = {k: _run07b(k, _key(replay)).effort_total_variation for k in orders}
+    return choice(ans, {k: f"the {k} controller" for k in orders}, min(tv, key=tv.get), name="(b)")
+
+
+def _07b_d(ans, replay, orders):
+    order = orders[-1]
+    run = _run07b(order, _key(replay))
     Ai, B, T, C = robust.thesis_design()
     A1, B1 = data.orthosis_model(1)
-    ref = sim.reference(int(r["seconds"] / sim.TS), r["kind"], r["f_Hz"], r["amplitude"])
-    lin = float(np.sqrt(np.mean((sim.linear_response(A1, B1, *C[order][:2], ref) - ref) ** 2)))
-    fric = replay_run(order, replay).tracking_rms
-    return "same" if abs(fric - lin) <= 0.01 * lin else "worse" if fric > lin else "better"
-
-
-def _replay_pair(answer, keys, replay, attr, what, hint):
-    vals = _dict_answer(answer, keys, what)
-    return numeric(vals, [getattr(replay_run(k, replay), attr) for k in sorted(keys)], name="", what=what,
-                   rtol=0.01, hint=hint)
+    linear = float(np.sqrt(np.mean((sim.linear_response(A1, B1, *C[order][:2], run.ref) - run.ref) ** 2)))
+    fric = run.tracking_rms
+    right = "same" if abs(fric - linear) <= 0.01 * linear else "worse" if fric > linear else "better"
+    return choice(ans, FRICTION, right, name="(d)", hint="rgo.sim.linear_response gives the linear loop's y")
 
 
 ASSIGNMENTS = {a.name: a for a in [
@@ -832,47 +947,21 @@ ASSIGNMENTS = {a.name: a for a in [
          "discretise it exactly (zero-order hold, matrix exponential) and relate discrete to continuous poles",
          "see why the truncated series of eq 4.36 fails for a stiff model"),
         {"Kp": 10.0, "Ki": 15000.0, "Ts": 0.005},
-        {"a": Part("A and B of eq 4.33 for the variant's gains", 2, "numeric",
-                   lambda ans, Kp, Ki, Ts: numeric(None if ans is None else np.concatenate(
-                       [np.ravel(np.asarray(m, dtype=float)) for m in ans]),
-                       np.concatenate([np.ravel(m) for m in _drive(Kp, Ki, Ts)[:2]]), name="(a)", what="A and B",
-                       hint="states (I, W, Z); Vt = Kp (Vref - H3 W) + Ki Z; the gearbox's J_eq and B_eq")),
-         "b": Part("A_d and B_d by the exact zero-order hold at Ts", 2, "numeric",
-                   lambda ans, Kp, Ki, Ts: numeric(None if ans is None else np.concatenate(
-                       [np.ravel(np.asarray(m, dtype=float)) for m in ans]),
-                       np.concatenate([np.ravel(m) for m in _drive(Kp, Ki, Ts)[2:]]), name="(b)", what="A_d and B_d",
-                       rtol=1e-4, atol=1e-8, hint="expm of the block matrix [[A, B], [0, 0]] Ts gives A_d and B_d")),
-         "c": Part("the poles of the discrete model", 2, "numeric",
-                   lambda ans, Kp, Ki, Ts: numeric(ans, np.linalg.eigvals(_drive(Kp, Ki, Ts)[2]), name="(c)",
-                                                   what="the poles", rtol=1e-4, atol=1e-8, unordered=True,
-                                                   hint="the poles of A_d are exp(lambda Ts), lambda those of A")),
-         "d": Part("what the four-term series of eq 4.36 gives at Ts (multiple choice)", 1, "choice",
-                   lambda ans, Kp, Ki, Ts: choice(ans, SERIES, _d04(Kp, Ki, Ts), name="(d)",
-                                                  hint="compare rgo.driver.series_discretise(A, B, Ts) with A_d"), options=SERIES)}),
+        {"a": Part("A and B of eq 4.33 for the variant's gains", 2, "numeric", _04a),
+         "b": Part("A_d and B_d by the exact zero-order hold at Ts", 2, "numeric", _04b),
+         "c": Part("the poles of the discrete model", 2, "numeric", _04c),
+         "d": Part("what the four-term series of eq 4.36 gives at Ts (multiple choice)", 1, "choice", _04d,
+                   SERIES)}),
     Assignment(
         "05_arx_structure", "ARX identification and validation", "§5.1.3, §5.5–5.8", "05b_orthosis_identification",
         45,
         ("choose an ARX structure by its loss on data not used for the estimate",
          "estimate the model by least squares", "validate it on another experiment's recording"),
         {"exp": 2, "others": (1, 3)},
-        {"a": Part("the structure (na, nb, nk) by split-half validation", 2, "numeric",
-                   lambda ans, exp, others: arx_structure(ans, exp=exp)),
-         "b": Part("the coefficients a1..a_na and the b's of that model", 2, "numeric",
-                   lambda ans, exp, others: numeric(
-                       None if ans is None else np.concatenate([np.ravel(ans[0])[1:], np.trim_zeros(np.ravel(ans[1]), "f")]),
-                       np.concatenate([_arx05(exp).A[1:], np.trim_zeros(_arx05(exp).B, "f")]), name="(b)",
-                       what="the coefficients", rtol=1e-3, atol=1e-6,
-                       hint="rgo.ident.arx on the first half, with the structure of part (a)")),
-         "c": Part("the fit (%) of its simulation on the other experiments", 2, "numeric",
-                   lambda ans, exp, others: numeric(_dict_answer(ans, others, "answer"),
-                                                    [_fits05(exp, others)[e] for e in sorted(others)], name="(c)",
-                                                    what="the fits", rtol=0, atol=0.5,
-                                                    hint="simulate the model (rgo.ident.simulate) on each recording's "
-                                                         "u and compare with its y (rgo.ident.fit_percent)")),
-         "d": Part("which other experiment the model explains best", 1, "choice",
-                   lambda ans, exp, others: choice(ans, {e: f"experiment {e}" for e in others},
-                                                   max(_fits05(exp, others), key=_fits05(exp, others).get),
-                                                   name="(d)"))}),
+        {"a": Part("the structure (na, nb, nk) by split-half validation", 2, "numeric", _05a),
+         "b": Part("the coefficients a1..a_na and the b's of that model", 2, "numeric", _05b),
+         "c": Part("the fit (%) of its simulation on the other experiments", 2, "numeric", _05c),
+         "d": Part("which other experiment the model explains best", 1, "choice", _05d)}),
     Assignment(
         "06a_sylvester_by_hand", "The Sylvester matrix and the Diophantine equation", "§6.1–6.2, §6.5, §6.8",
         "06_pole_placement", 45,
@@ -880,41 +969,21 @@ ASSIGNMENTS = {a.name: a for a in [
          "solve the Diophantine equation by hand and check it with rgo.design",
          "count unknowns and equations for the thesis's plant and design its controller"),
         {"A": [1.0, -1.3, 0.42], "B": [0.0, 1.0, 0.4], "roots": [0.5, 0.4 + 0.3j, 0.4 - 0.3j], "model": 2},
-        {"a": Part("the Sylvester matrix of the small plant", 2, "numeric",
-                   lambda ans, A, B, roots, model: sylvester_matrix(ans, np.array(A), np.array(B))),
-         "b": Part("f1, g0, g1 solved by hand", 2, "numeric",
-                   lambda ans, A, B, roots, model: numeric(ans, np.concatenate(
-                       [x[1:] if i == 0 else x for i, x in enumerate(
-                           design.diophantine(A, B, design.poly_from_roots(roots)))]), name="(b)",
-                       what="(f1, g0, g1)", hint="solve M x = t - a: t holds T's coefficients, a A's, past the 1")),
-         "c": Part("the Sylvester matrix's size for the Table 5.3 model with its integrator", 1, "numeric",
-                   lambda ans, A, B, roots, model: numeric(ans, _sizes06a(model), name="(c)",
-                                                           what="(equations, unknowns)", rtol=0, atol=0,
-                                                           hint="deg F = deg B - 1, deg G = deg(A (1 - z^-1)) - 1")),
-         "d": Part("F and G for that model and the §6.8 roots, with rgo.design", 2, "numeric",
-                   lambda ans, A, B, roots, model: numeric(_pair(ans, "answer"),
-                                                           np.concatenate(_fg06a(model, THESIS_ROOTS)), name="(d)",
-                                                           what="F and G", rtol=1e-6, atol=1e-9,
-                                                           hint="the design plant has the integrator: "
-                                                                "rgo.design.with_integrator(A)"))}),
+        {"a": Part("the Sylvester matrix of the small plant", 2, "numeric", _06a_a),
+         "b": Part("f1, g0, g1 solved by hand", 2, "numeric", _06a_b),
+         "c": Part("the Sylvester matrix's size for the Table 5.3 model with its integrator", 1, "numeric", _06a_c),
+         "d": Part("F and G for that model and the §6.8 roots, with rgo.design", 2, "numeric", _06a_d)}),
     Assignment(
         "06b_closed_loop_poles", "Closed-loop roots for a specification", "§6.6–6.8", "06_pole_placement", 45,
         ("relate closed-loop roots to bandwidth, settling and overshoot",
          "choose roots that meet a specification, and check it",
          "see what the roots cost in controller gain"),
         {"bandwidth_Hz": (0.8, 1.0), "settling_s": 1.0, "overshoot_pct": 2.0},
-        {"a": Part("the bandwidth (Hz) and 2 % settling time (s) of the thesis's roots", 1, "numeric",
-                   lambda ans, bandwidth_Hz, settling_s, overshoot_pct: numeric(
-                       ans, [step_metrics(THESIS_ROOTS)[k] for k in ("bandwidth_Hz", "settling_s")], name="(a)",
-                       what="(bandwidth, settling time)", rtol=0.01, atol=0.01,
-                       hint="rgo.grade.step_metrics(roots)")),
-         "b": Part("five roots that meet the specification", 3, "design",
-                   lambda ans, bandwidth_Hz, settling_s, overshoot_pct: pole_choice(
-                       ans, bandwidth_Hz=bandwidth_Hz, settling_s=settling_s, overshoot_pct=overshoot_pct)),
-         "c": Part("||G||_2 of the minimal-order controller for those roots", 2, "numeric",
-                   lambda ans, bandwidth_Hz, settling_s, overshoot_pct, roots=None: _g06b(ans, roots)),
+        {"a": Part("the bandwidth (Hz) and 2 % settling time (s) of the thesis's roots", 1, "numeric", _06b_a),
+         "b": Part("five roots that meet the specification", 3, "design", _06b_b),
+         "c": Part("||G||_2 of the minimal-order controller for those roots", 2, "numeric", _06b_c),
          "d": Part("what moving the real dominant roots towards the origin does (multiple choice)", 1, "choice",
-                   lambda ans, bandwidth_Hz, settling_s, overshoot_pct: choice(ans, DOMINANT, _d06b(), name="(d)"), options=DOMINANT)}),
+                   _06b_d, DOMINANT)}),
     Assignment(
         "06c_youla_order", "Raising the order with Youla's parameterisation", "§6.3–6.5, §7.1–7.2",
         "06_pole_placement", 60,
@@ -923,77 +992,44 @@ ASSIGNMENTS = {a.name: a for a in [
          "judge what the order does to ||G||_2, the gain margin and the noise gain"),
         {"small_roots": [0.7, 0.5 + 0.3j, 0.5 - 0.3j], "roots": [0.8, 0.75, -0.5, 0.6 + 0.4j, 0.6 - 0.4j],
          "model": 1, "max_np": 4},
-        {"a": Part("P = (p0, p1) for n_p = 1 on the §6.5 plant, by the normal equations", 2, "numeric",
-                   lambda ans, small_roots, roots, model, max_np: numeric(
-                       ans, _small_youla(small_roots), name="(a)", what="(p0, p1)", rtol=1e-4,
-                       hint="G = G0 - A P: set the derivatives of the sum of G's squared coefficients to zero")),
-         "b": Part("||G||_2 for n_p = 0..max_np on the orthosis design", 2, "numeric",
-                   lambda ans, small_roots, roots, model, max_np: youla_norms(ans, max_np, roots, model)),
-         "c": Part("the trend of ||G||_2 with n_p (multiple choice)", 1, "choice",
-                   lambda ans, small_roots, roots, model, max_np: choice(
-                       ans, TRENDS, trend(_orders06c(roots, model, max_np)[:, 0]), name="(c)"), options=TRENDS),
-         "d": Part("the trend of the (first) gain margin (multiple choice)", 1, "choice",
-                   lambda ans, small_roots, roots, model, max_np: choice(
-                       ans, TRENDS, trend(_orders06c(roots, model, max_np)[:, 1]), name="(d)",
-                       hint="robust.margins(robust.loop(Ai, B, F, G))['gm_dB'][0] for each order"), options=TRENDS),
+        {"a": Part("P = (p0, p1) for n_p = 1 on the §6.5 plant, by the normal equations", 2, "numeric", _06c_a),
+         "b": Part("||G||_2 for n_p = 0..max_np on the orthosis design", 2, "numeric", _06c_b),
+         "c": Part("the trend of ||G||_2 with n_p (multiple choice)", 1, "choice", _06c_trend(0, "c"), TRENDS),
+         "d": Part("the trend of the (first) gain margin (multiple choice)", 1, "choice", _06c_trend(
+             1, "d", "robust.margins(robust.loop(Ai, B, F, G))['gm_dB'][0] for each order"), TRENDS),
          "e": Part("the trend of the peak noise gain |e -> u| over 2–12.5 Hz (multiple choice)", 1, "choice",
-                   lambda ans, small_roots, roots, model, max_np: choice(
-                       ans, TRENDS, trend(_orders06c(roots, model, max_np)[:, 2]), name="(e)",
-                       hint="the largest of robust.noise_responses(...)['e->u'] on the band, order by order"),
-                   options=TRENDS)}),
+                   _06c_trend(2, "e", "the largest of robust.noise_responses(...)['e->u'] on the band, order by "
+                                      "order"), TRENDS)}),
     Assignment(
         "07a_model_mismatch", "A controller against other plants", "§6.4 (eq 6.23), §7.3", "07a_robustness", 40,
         ("apply the sufficient condition of eq 6.23 to a model mismatch",
          "decide stability exactly from the closed-loop roots",
          "see what raising the order does to robustness"),
         {"design_model": 4, "order": "np3", "roots": THESIS_ROOTS, "others": (1, 2, 3, 5)},
-        {"a": Part("eq 6.23's verdict for the minimal-order controller, model by model", 2, "numeric",
-                   lambda ans, design_model, order, roots, others: numeric(
-                       _dict_answer(ans, others, "answer"),
-                       [c for c, _ in _mismatch07a(design_model, "min", roots, others).values()], name="(a)",
-                       what="the verdicts", rtol=0, atol=0, hint="rgo.design.mismatch_condition; holds = lhs < rhs "
-                                                                  "at every frequency")),
-         "b": Part("whether each closed loop is in fact stable (minimal order)", 2, "numeric",
-                   lambda ans, design_model, order, roots, others: numeric(
-                       _dict_answer(ans, others, "answer"),
-                       [r < 1 for _, r in _mismatch07a(design_model, "min", roots, others).values()], name="(b)",
-                       what="the verdicts", rtol=0, atol=0,
-                       hint="eq 6.23 is only sufficient; the roots of A (1 - z^-1) F + B G decide")),
+        {"a": Part("eq 6.23's verdict for the minimal-order controller, model by model", 2, "numeric", _07a(
+             0, lambda order: "min", "a", "the verdicts",
+             "rgo.design.mismatch_condition; holds = lhs < rhs at every frequency")),
+         "b": Part("whether each closed loop is in fact stable (minimal order)", 2, "numeric", _07a(
+             1, lambda order: "min", "b", "the verdicts",
+             "eq 6.23 is only sufficient; the roots of A (1 - z^-1) F + B G with the true A and B decide")),
          "c": Part("the largest closed-loop root magnitude with the raised order, model by model", 2, "numeric",
-                   lambda ans, design_model, order, roots, others: numeric(
-                       _dict_answer(ans, others, "answer"),
-                       [r for _, r in _mismatch07a(design_model, order, roots, others).values()], name="(c)",
-                       what="the root magnitudes", rtol=1e-3, hint="rgo.robust.max_root_magnitude(A, B, F, G)")),
-         "d": Part("what raising the order did (multiple choice)", 1, "choice",
-                   lambda ans, design_model, order, roots, others: choice(
-                       ans, MISMATCH, _d07a(design_model, order, roots, others), name="(d)"), options=MISMATCH)}),
+                   _07a(2, lambda order: order, "c", "the root magnitudes",
+                        "rgo.robust.max_root_magnitude(A, B, F, G)", rtol=1e-3)),
+         "d": Part("what raising the order did (multiple choice)", 1, "choice", _07a_d, MISMATCH)}),
     Assignment(
         "07b_realtime_replay", "A tracking run through the real-time loop", "§7.4–7.6, Appendix A",
         "07b_closed_loop_replay", 40,
         ("run a controller in the sampled, quantised loop of Appendix A around a leg with friction",
          "measure tracking and control effort", "compare with the linear loop of Chapter 6"),
         {"replay": {"kind": "square", "f_Hz": 0.2, "amplitude": 3.0, "seconds": 40.0}, "orders": ("min", "np3")},
-        {"a": Part("the total variation of u for each controller", 2, "numeric",
-                   lambda ans, replay, orders: _named(_replay_pair(
-                       ans, orders, replay, "effort_total_variation", "the total variations",
-                       "sum |u(k) - u(k-1)| over the run (rgo.sim.Run.effort_total_variation)"), "(a)")),
-         "b": Part("which controller's effort is smoother", 1, "choice",
-                   lambda ans, replay, orders: choice(
-                       ans, {k: f"the {k} controller" for k in orders},
-                       min(orders, key=lambda k: replay_total_variation(k, replay)), name="(b)")),
-         "c": Part("the RMS tracking error for each controller", 2, "numeric",
-                   lambda ans, replay, orders: _named(_replay_pair(
-                       ans, orders, replay, "tracking_rms", "the RMS errors",
-                       "sqrt(mean((y - ref)^2)) over the run (rgo.sim.Run.tracking_rms)"), "(c)")),
-         "d": Part("friction leg against the linear loop (multiple choice)", 1, "choice",
-                   lambda ans, replay, orders: choice(ans, FRICTION, _d07b(orders[-1], replay), name="(d)",
-                                                      hint="rgo.sim.linear_response gives the linear loop's y"), options=FRICTION)}),
+        {"a": Part("the total variation of u for each controller", 2, "numeric", _07b_measure(
+             "effort_total_variation", "a", "the total variations",
+             "sum |u(k) - u(k-1)| over the run (rgo.sim.Run.effort_total_variation)")),
+         "b": Part("which controller's effort is smoother", 1, "choice", _07b_b),
+         "c": Part("the RMS tracking error for each controller", 2, "numeric", _07b_measure(
+             "tracking_rms", "c", "the RMS errors", "sqrt(mean((y - ref)^2)) over the run (rgo.sim.Run.tracking_rms)")),
+         "d": Part("friction leg against the linear loop (multiple choice)", 1, "choice", _07b_d, FRICTION)}),
 ]}
-
-
-def _named(fb, name):
-    fb.exercise = name
-    return fb
 
 
 def check(assignment, part, answer, **variant) -> Feedback:
