@@ -2,7 +2,9 @@
 
 The test starts JupyterLab exactly as ``make lab`` does (the same recipe, on a copy of ``notebooks/`` so that
 nothing is written into the repository), opens a chapter notebook, runs all its cells and checks that its figures
-appear; then it opens the explorer, moves a slider and checks that the plots and the margins line change.
+appear; then it opens the explorer, moves a slider and checks that the plots and the margins line change; then it
+opens the students' version of an assignment (``make exercises``), runs it unanswered, types an answer into one
+part and runs that part's check, as a student would.
 
 Playwright comes from PyPI (``environment.txt``) and is launched on the Chromium that ``apt-get install chromium``
 installs; it never downloads a browser.  Without Chromium the tests are skipped, and the skip says why.
@@ -17,8 +19,11 @@ import time
 import urllib.request
 from pathlib import Path
 
+import nbformat
 import pytest
 from conftest import NOTEBOOK_DIR, ROOT
+
+from rgo import kit
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 REQUIRED = os.environ.get("RGO_REQUIRE_BROWSER") == "1"    # set by .ci/run: in CI a missing browser is a failure
@@ -34,6 +39,7 @@ CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic"
                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 TOKEN = "rgo-browser-test"
 RUN_TIMEOUT_MS = 120_000
+STUDENT = "06b_closed_loop_poles"      # the assignment whose students' version the third test works through
 
 
 def _free_port():
@@ -47,6 +53,8 @@ def lab(tmp_path_factory):
     """`make lab` on a copy of the notebooks; yields the base URL."""
     work = tmp_path_factory.mktemp("lab")
     shutil.copytree(NOTEBOOK_DIR, work / "notebooks")
+    nb = nbformat.read(NOTEBOOK_DIR / "exercises" / f"{STUDENT}.ipynb", as_version=4)
+    nbformat.write(kit.student_version(nb), work / "notebooks" / "exercises" / f"student_{STUDENT}.ipynb")
     port = _free_port()
     args = f"--no-browser --port={port} --ServerApp.ip=127.0.0.1 --IdentityProvider.token={TOKEN}"
     log = (work / "lab.log").open("w")
@@ -213,4 +221,37 @@ def _explorer_check(browser, lab, workspace):
     assert after_text != before_text, "the margins line did not change"
     assert after_img != before_img, "the plots did not change when the slider moved"
     assert "gain margin" in after_text and "||G||_2" in after_text
+    page.close()
+
+
+def test_student_answers_an_assignment_part(browser, lab):
+    _twice(_student_check, browser, lab, "student")
+
+
+# the printed self-check of the check cell that follows the answer cell of part ``label``
+CHECK_TEXT = f"""label => {{
+    const p = {PANEL};
+    const out = p && [...p.querySelectorAll('.jp-CodeCell')].find(c => c.innerText.includes(`"${{label}}", answer_${{label}}`));
+    return out ? out.querySelector('.jp-OutputArea') ?.innerText || '' : '';
+}}"""
+
+
+def _student_check(browser, lab, workspace):
+    page, panel = _open_and_run_all(browser, lab, f"exercises/student_{STUDENT}.ipynb", workspace)
+    _poll(page, ALL_RUN, what="every cell of the students' version to run")
+    errors = panel.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']")
+    tracebacks = [t for t in errors.all_inner_texts() if "Traceback" in t or "Error" in t]
+    assert not tracebacks, f"the unanswered students' version failed in JupyterLab:\n{tracebacks[0][-2000:]}"
+    for label, says in (("a", "no answer yet"), ("b", "no answer yet"), ("c", "answer part (b) first"),
+                        ("d", "no answer yet")):
+        assert says in page.evaluate(CHECK_TEXT, label), f"part ({label}) of an unanswered run"
+    # the student answers part (b) with roots that meet the faster specification, then runs its check
+    editor = panel.locator(".jp-CodeCell", has_text="answer_b = None").locator(".cm-content")
+    editor.click()
+    page.keyboard.press("Control+a")
+    page.keyboard.type("answer_b = [0.7, 0.65, -0.5, 0.6 * np.exp(0.4j), 0.6 * np.exp(-0.4j)]")
+    page.keyboard.press("Shift+Enter")       # runs the answer cell and moves to the check cell
+    page.keyboard.press("Shift+Enter")       # runs the check
+    _poll(page, f"() => ({CHECK_TEXT})('b').includes(': correct')", what="part (b)'s check to say correct")
+    assert "bandwidth in the 0.8-1 Hz band" in page.evaluate(CHECK_TEXT, "b")
     page.close()
