@@ -957,7 +957,7 @@ ASSIGNMENTS = {a.name: a for a in [
         45,
         ("choose an ARX structure by its loss on data not used for the estimate",
          "estimate the model by least squares", "validate it on another experiment's recording"),
-        {"exp": 2, "others": (1, 3)},
+        {"exp": 2, "others": (1, 4)},
         {"a": Part("the structure (na, nb, nk) by split-half validation", 2, "numeric", _05a),
          "b": Part("the coefficients a1..a_na and the b's of that model", 2, "numeric", _05b),
          "c": Part("the fit (%) of its simulation on the other experiments", 2, "numeric", _05c),

@@ -22,7 +22,7 @@ WRONG = {
          "b": "model = ident.arx(u[:half], y[:half], *answer_a)\nanswer_b = (model.A, model.B)",
          "c": "answer_c = {e: float(np.mean((grade.exercise_data(e)[1] - ident.simulate(*answer_b, "
               "grade.exercise_data(e)[0])) ** 2)) for e in variant['others']}   # the loss, not the fit",
-         "d": "answer_d = 3"},
+         "d": "answer_d = 4"},
         {"a": 2, "b": 2, "c": 0, "d": 0}),
     "06a_sylvester_by_hand": (
         {"a": "answer_a = np.array([[1.0, A[1], A[2]], [1.0, B[2], 0.0], [0.0, B[1], B[2]]])   # transposed",

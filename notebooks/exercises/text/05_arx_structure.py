@@ -3,7 +3,7 @@
 #
 # *After §5.1.3 and §5.5–5.8 of the thesis; the chapter notebook is `05b_orthosis_identification.ipynb`. About 45 minutes, 7 points.*
 #
-# The thesis identified ARX models of the orthosis from PRBS experiments, chose their structure by the loss against the number of parameters, and compared the models of different experiments. Here you do it for another experiment than the one the thesis designed on, and validate the model on the other recordings. The recordings are SYNTHETIC: generated from the thesis's Table 5.3 models with documented noise (`make data`), since the thesis's own recordings are not available.
+# The thesis identified ARX models of the orthosis from PRBS experiments, chose their structure by the loss against the number of parameters, and compared the models of different experiments. Here you do it for another experiment than the one the thesis designed on, and validate the model on the other recordings. The thesis ran experiments 1–3 with the orthosis unloaded, at different PRBS amplitudes, and 4 and 5 with a person in it (§5.5). The recordings are SYNTHETIC: generated from the thesis's Table 5.3 models with documented noise (`make data`), since the thesis's own recordings are not available.
 #
 # Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell holds this assignment's variant: values other than the thesis's, so the chapter notebook does not print the answers.
 
@@ -17,7 +17,7 @@ import rgo
 from rgo import grade, ident
 
 run = rgo.notebook.start("exercises/05_arx_structure", globals())   # checks every parameter
-variant = {"exp": 2, "others": (1, 3)}   # the thesis designed on experiment 1
+variant = {"exp": 2, "others": (1, 4)}   # the thesis designed on experiment 1
 u, y = grade.exercise_data(variant["exp"])   # SYNTHETIC PRBS recording, Ts = 0.04 s
 half = len(u) // 2
 print(f"{len(u)} samples of experiment {variant['exp']}, u from {np.min(u):g} to {np.max(u):g} V")
@@ -74,7 +74,7 @@ assert feedback.ok, str(feedback)
 
 # %% nbgrader={"grade": false, "grade_id": "answer-c", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (c) your answer
-answer_c = None   # {1: fit %, 3: fit %}
+answer_c = None   # {1: fit %, 4: fit %}
 ### BEGIN SOLUTION
 answer_c = {}
 for e in variant["others"]:
@@ -94,7 +94,7 @@ assert feedback.ok, str(feedback)
 # ## (d) what the validation says  
 # *1 point*
 #
-# Which of the other experiments does the model explain best? Answer its number. (The experiments were run on the orthosis in different conditions, §5.5; what does a poor fit on one of them tell you about using one model for all?)
+# Which of the other experiments does the model explain best? Answer its number. What does the poorer fit tell you about designing one controller for the orthosis with and without a person in it?
 
 # %% nbgrader={"grade": false, "grade_id": "answer-d", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (d) your answer
