@@ -21,16 +21,17 @@ from pathlib import Path
 
 import nbformat
 
-#: nbgrader's configuration of the workbook's course (written to ``nbgrader_config.py`` of the course root).
-#: The stub keeps the answer cell's ``answer_x = None`` line, so a student's unanswered part reports "no answer
-#: yet" instead of raising; the autograder's timeout leaves room for the graders that replay the real-time loop.
-CONFIG = '''# nbgrader's configuration of the powered-RGO workbook's course (written by python -m rgo.course)
+#: What a solution is cut to: the answer cell keeps its ``answer_x = None`` line above it, so a student's
+#: unanswered part reports "no answer yet" instead of raising (nbgrader's default stub raises NotImplementedError).
+CODE_STUB = {"python": "# YOUR CODE HERE"}
+#: nbgrader's configuration of the workbook's course (written to ``nbgrader_config.py`` of the course root); the
+#: autograder's timeout leaves room for the graders that replay the real-time loop.
+CONFIG = f'''# nbgrader's configuration of the powered-RGO workbook's course (written by python -m rgo.course)
 c = get_config()
 c.CourseDirectory.course_id = "rgo-workbook"
-c.ClearSolutions.code_stub = {"python": "# YOUR CODE HERE"}
+c.ClearSolutions.code_stub = {CODE_STUB!r}
 c.Execute.timeout = 300
 '''
-CODE_STUB = {"python": "# YOUR CODE HERE"}
 
 
 def is_assignment(nb) -> bool:
