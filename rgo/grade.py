@@ -1,10 +1,13 @@
-"""Graders for the course exercises (``notebooks/exercises/``).
+"""The course kit's assignments (``notebooks/exercises/``) and their graders.
 
-Each grader takes a student's answer, recomputes what it should be with the
-workbook's own toolkit, and returns :class:`Feedback`: what is right, what is
-wrong, and a hint, without printing the expected answer.  A grader never raises
-on a wrong answer; it raises :class:`AnswerError` only when the answer has the
-wrong shape to be graded at all (and says what shape it wants).
+:data:`ASSIGNMENTS` lists every assignment with its thesis sections, goals, time, variant and graded parts;
+:func:`check` grades one part, and is what each part's check cell (and nbgrader's autograder, through the same
+cell) calls.  Each grader takes a student's answer, recomputes what it should be with the workbook's own toolkit
+for the assignment's variant, and returns :class:`Feedback`: what is right, what is wrong, and a hint, without
+printing the expected answer.  A grader never raises on a wrong answer; it raises :class:`AnswerError` only when
+the answer has the wrong shape to be graded at all (and says what shape it wants).  Besides the generic
+:func:`numeric` and :func:`choice`, the graders of parts that need more than a comparison (an ARX structure, a
+Sylvester matrix, a design against a specification, Youla norms) are public for teachers' own notebooks.
 """
 
 from __future__ import annotations
@@ -65,7 +68,7 @@ def _no_answer(name):
     return Feedback(name, wrong=["no answer yet: fill in the answer cell"], hint="replace the None in the answer cell")
 
 
-# ---------------------------------------------------------------- exercise 1: choose an ARX structure
+# ---------------------------------------------------------------- an ARX structure (05, part a)
 def exercise_data(exp=1):
     """The SYNTHETIC PRBS recording of orthosis experiment ``exp`` (Chapter 5): (u, y).
 
@@ -85,7 +88,7 @@ def exercise_data(exp=1):
 
 
 def arx_structure(answer, exp=1, tolerance=0.02) -> Feedback:
-    """Exercise 1: an ARX structure (na, nb, nk) for the recording, judged on its second half.
+    """An ARX structure (na, nb, nk) for a recording, judged on its second half.
 
     Right when its validation loss is within ``tolerance`` of the best structure
     of the scan (na, nb in 1..6, nk in 1..3) and it uses no more parameters than
@@ -105,7 +108,7 @@ def arx_structure(answer, exp=1, tolerance=0.02) -> Feedback:
     Feedback
         The verdict.
     """
-    name = "Exercise 1 (ARX structure)"
+    name = "ARX structure"
     if answer is None:
         return _no_answer(name)
     try:
@@ -140,9 +143,9 @@ def arx_structure(answer, exp=1, tolerance=0.02) -> Feedback:
     return fb
 
 
-# ---------------------------------------------------------------- exercise 2: the Sylvester matrix by hand
+# ---------------------------------------------------------------- the Sylvester matrix by hand (06a, part a)
 def sylvester_matrix(answer, A, B) -> Feedback:
-    """Exercise 2: the student's Sylvester matrix of A F + B G (unknowns f1..f_nf, g0..g_ng, rows z^-1..).
+    """A student's Sylvester matrix of A F + B G (unknowns f1..f_nf, g0..g_ng, rows z^-1..).
 
     Parameters
     ----------
@@ -158,7 +161,7 @@ def sylvester_matrix(answer, A, B) -> Feedback:
     Feedback
         The verdict.
     """
-    name = "Exercise 2 (Sylvester matrix)"
+    name = "Sylvester matrix"
     if answer is None:
         return _no_answer(name)
     M = np.asarray(answer, dtype=float)
@@ -180,7 +183,7 @@ def sylvester_matrix(answer, A, B) -> Feedback:
     return fb
 
 
-# ---------------------------------------------------------------- exercise 3: choose closed-loop poles
+# ---------------------------------------------------------------- closed-loop roots for a specification (06b, b)
 def _design_plant():
     A1, B1 = data.orthosis_model(1)
     return design.with_integrator(A1), B1
@@ -218,7 +221,9 @@ def step_metrics(roots, Ts=0.04):
 
 
 def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5.0) -> Feedback:
-    """Exercise 3: five closed-loop roots (complex in conjugate pairs) for a 0.5 Hz, smooth design on model 1.
+    """Five closed-loop roots (complex in conjugate pairs) for a specification, on model 1 with an integrator.
+
+    The defaults are the thesis's own design (about 0.5 Hz, smooth); the assignment asks for a faster one.
 
     Parameters
     ----------
@@ -236,7 +241,7 @@ def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5
     Feedback
         The verdict.
     """
-    name = "Exercise 3 (closed-loop poles)"
+    name = "closed-loop poles"
     if answer is None:
         return _no_answer(name)
     try:
@@ -269,7 +274,7 @@ def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5
     return fb
 
 
-# ---------------------------------------------------------------- exercise 4: Youla order and ||G||
+# ---------------------------------------------------------------- Youla order and ||G|| (06c, part b)
 def _family(roots=None, model=1, max_np=7):
     """(Â, B, T, controllers): the §6.8 design, or one for ``roots`` on model ``model`` of Table 5.3."""
     if roots is None:
@@ -280,7 +285,7 @@ def _family(roots=None, model=1, max_np=7):
 
 
 def youla_norms(answer, max_np=3, roots=None, model=1) -> Feedback:
-    """Exercise 4: ||G||_2 of the L2-optimal controllers n_p = 0..max_np for a design on a Table 5.3 model.
+    """||G||_2 of the L2-optimal controllers n_p = 0..max_np for a design on a Table 5.3 model.
 
     Parameters
     ----------
@@ -298,7 +303,7 @@ def youla_norms(answer, max_np=3, roots=None, model=1) -> Feedback:
     Feedback
         The verdict.
     """
-    name = "Exercise 4 (Youla's parameterisation)"
+    name = "Youla's parameterisation"
     if answer is None:
         return _no_answer(name)
     try:
@@ -326,54 +331,7 @@ def youla_norms(answer, max_np=3, roots=None, model=1) -> Feedback:
     return fb
 
 
-# ---------------------------------------------------------------- exercise 5: a controller against other plants
-def mismatch_verdicts(answer, controller="np6") -> Feedback:
-    """Exercise 5: for models 2-5 as the true plant, (does eq 6.23 hold everywhere?, is the closed loop stable?).
-
-    Parameters
-    ----------
-    answer : dict
-        ``{model: (holds, stable)}`` for models 2-5.
-    controller : str
-        The controller (``"min"``, ``"np0"``..).
-
-    Returns
-    -------
-    Feedback
-        The verdict.
-    """
-    name = "Exercise 5 (model mismatch)"
-    if answer is None:
-        return _no_answer(name)
-    if not isinstance(answer, dict) or set(answer) != {2, 3, 4, 5}:
-        raise AnswerError("answer must be a dict {2: (condition_holds, stable), 3: ..., 4: ..., 5: ...}")
-    Ai, B, T, C = robust.thesis_design()
-    F, G, _ = C[controller]
-    fb = Feedback(name)
-    for exp, given in sorted(answer.items()):
-        try:
-            cond, stable = (bool(v) for v in given)
-        except (TypeError, ValueError):
-            raise AnswerError("each value must be a pair of booleans (condition_holds, stable)") from None
-        A_t, B_t = data.orthosis_model(exp)
-        w, lhs, rhs = design.mismatch_condition(Ai, B, design.with_integrator(A_t), B_t, G, T)
-        true_cond = bool(np.all(lhs < rhs))
-        true_stable = robust.max_root_magnitude(A_t, B_t, F, G) < 1
-        if cond == true_cond:
-            fb.right.append(f"model {exp}: the sufficient condition verdict is right")
-        else:
-            fb.wrong.append(f"model {exp}: the sufficient condition verdict is wrong")
-        if stable == true_stable:
-            fb.right.append(f"model {exp}: the stability verdict is right")
-        else:
-            fb.wrong.append(f"model {exp}: the stability verdict is wrong"
-                            + (" (a failed sufficient condition proves nothing)" if not true_cond and not stable else ""))
-    if fb.wrong:
-        fb.hint = "eq 6.23 is only sufficient; to know, compute the roots of A (1 - z^-1) F + B G for the true A and B"
-    return fb
-
-
-# ---------------------------------------------------------------- exercise 6: replay and the control effort
+# ---------------------------------------------------------------- replays of the real-time loop (07b)
 REPLAY = {"kind": "square", "f_Hz": 0.13, "amplitude": 4.0, "seconds": 60.0}
 
 
@@ -416,38 +374,6 @@ def replay_total_variation(order, replay=None):
 
     """
     return replay_run(order, replay).effort_total_variation
-
-
-def replay_effort(answer) -> Feedback:
-    """Exercise 6: the total variation of u for the minimal-order and the n_p = 6 controller, and which is smoother.
-
-    Parameters
-    ----------
-    answer : dict
-        Total variations and the smoother controller.
-
-    Returns
-    -------
-    Feedback
-        The verdict.
-    """
-    name = "Exercise 6 (real-time loop replay)"
-    if answer is None:
-        return _no_answer(name)
-    if not isinstance(answer, dict) or not {"min", "np6", "smoother"} <= set(answer):
-        raise AnswerError("answer must be a dict with keys 'min', 'np6' (total variation of u, V) and 'smoother' ('min' or 'np6')")
-    fb = Feedback(name)
-    ref = {k: replay_total_variation(k) for k in ("min", "np6")}
-    for k in ("min", "np6"):
-        v = float(answer[k])
-        if abs(v - ref[k]) <= 0.01 * ref[k]:
-            fb.right.append(f"the total variation for {k} is right")
-        else:
-            fb.wrong.append(f"the total variation for {k} is wrong")
-            fb.hint = "total variation is sum |u(k) - u(k-1)| over the run, with rgo.sim.FrictionLeg(A1, B1) at its defaults"
-    smoother = min(ref, key=ref.get)
-    (fb.right if answer["smoother"] == smoother else fb.wrong).append("the verdict on which effort is smoother")
-    return fb
 
 
 # ================================================================ graded parts: generic graders

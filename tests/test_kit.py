@@ -119,9 +119,8 @@ def test_unanswered_exercise_says_so():
     (lambda a: grade.pole_choice(a), [0.98, 0.97, 0.5, 0.9 + 0.05j, 0.9 - 0.05j], "bandwidth outside"),
     (lambda a: grade.pole_choice(a), [1.1, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], "unit circle"),
     (lambda a: grade.youla_norms(a), [4.517] * 4, "P has not been optimised"),
-    (lambda a: grade.mismatch_verdicts(a), {2: (True, True), 3: (False, False), 4: (False, False), 5: (True, True)},
-     "stability verdict is wrong"),
-    (lambda a: grade.replay_effort(a), {"min": 1.0, "np6": 2.0, "smoother": "min"}, "total variation for min is wrong"),
+    (lambda a: grade.check("07a_model_mismatch", "b", a), {1: True, 2: True, 3: True, 5: True}, "entry [0]"),
+    (lambda a: grade.check("07b_realtime_replay", "a", a), {"min": 1.0, "np3": 2.0}, "the total variations"),
     (lambda a: grade.check("04_drive_discretisation", "c", a), [-1.0, -2.0, -3.0], "the poles"),
     (lambda a: grade.check("07a_model_mismatch", "d", a), "D", "nothing changed"),
 ])
@@ -137,7 +136,7 @@ def test_grader_refuses_an_ungradable_answer():
     with pytest.raises(grade.AnswerError, match="tuple"):
         grade.arx_structure("four, four, two")
     with pytest.raises(grade.AnswerError, match="dict"):
-        grade.mismatch_verdicts([True, False])
+        grade.check("07a_model_mismatch", "b", [True, False])
     with pytest.raises(grade.AnswerError, match="keys"):
         grade.check("07a_model_mismatch", "a", {1: True})
 
