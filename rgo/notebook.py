@@ -610,6 +610,8 @@ SPECS = {
                            _THESIS_ROOTS, "§6.8"),
         "n_p": Parameter(Integer(-1, _MAX_NP, "the Youla order, -1 for the minimal order"), 6, "§7.2 (the selected controller)"),
         "model": Parameter(Integer(1, 5, "a model of Table 5.3"), 1, "§6.8 (model 1)"),
+        "live": Parameter(Flag(), True, "the sliders (False in a batch run, which has no one to move them)",
+                          results=False),
     },
     "exercises/07a_model_mismatch": {"output_dir": _OUT_KIT},
     "exercises/07b_realtime_replay": {"output_dir": _OUT_KIT},

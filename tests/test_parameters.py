@@ -49,7 +49,10 @@ VARIANTS = {
     "exercises/06a_sylvester_by_hand": {},
     "exercises/06b_closed_loop_poles": {},
     "exercises/06c_youla_order": {},
-    "exercises/06d_explorer": {"poles": [[0.8, 0], [0.7, 0], [0.5, 0.3], [0.5, -0.3]], "n_p": 2, "model": 3},
+    # live=False: a batch run has no one to move the sliders, and nbclient can hang on a live interactive cell
+    # (jupyter/nbclient#312); the browser test drives the live controls
+    "exercises/06d_explorer": {"poles": [[0.8, 0], [0.7, 0], [0.5, 0.3], [0.5, -0.3]], "n_p": 2, "model": 3,
+                               "live": False},
     "exercises/07a_model_mismatch": {},
     "exercises/07b_realtime_replay": {},
 }
@@ -84,6 +87,7 @@ INVALID = {
     "noise_V": [("noise_V", -0.001, "at least 0 V")],
     "frequencies_Hz": [("frequencies_Hz", [20.0], "between 0 and 12.5 Hz"), ("frequencies_Hz", [0.1] * 5, "1 to 4 items")],
     "poles": [("poles", [[1.0, 0]], "unit circle")],
+    "live": [("live", "yes", "True or False")],
     "n_p": [("n_p", -2, "from -1 to 10")],
     "model": [("model", 6, "from 1 to 5")],
 }
