@@ -178,7 +178,7 @@ def nbgrader(root, *args) -> str:
     # nbgrader runs alembic (the gradebook's migrations) from PATH: the venv's own bin comes first
     env = {**os.environ, "PATH": f"{bindir}{os.pathsep}{os.environ.get('PATH', '')}"}
     r = subprocess.run(["nbgrader", *args], cwd=root, capture_output=True, text=True, env=env)
-    if r.returncode != 0 or "[ERROR]" in r.stderr:
+    if r.returncode != 0 or "| ERROR]" in r.stderr:
         raise RuntimeError(f"nbgrader {' '.join(args)} failed ({r.returncode}) in {root}:\n{r.stdout}\n{r.stderr}")
     return r.stdout + r.stderr
 
