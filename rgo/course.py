@@ -326,6 +326,23 @@ def guide_rows() -> list[str]:
     return rows
 
 
+def guide_goals() -> list[str]:
+    """The teacher's guide's learning goals (Markdown), one bullet per assignment; the README carries the same.
+
+    Returns
+    -------
+    list of str
+        One line per assignment of :data:`rgo.grade.ASSIGNMENTS`.
+
+    Examples
+    --------
+    >>> guide_goals()[0].startswith("- `04_drive_discretisation`: ")
+    True
+    """
+    from . import grade
+    return [f"- `{a.name}`: " + "; ".join(a.goals) + "." for a in grade.ASSIGNMENTS.values()]
+
+
 def how_to() -> str:
     """How to run the kit with nbgrader and without: the README's text between its ``guide:how`` markers.
 

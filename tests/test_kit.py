@@ -169,8 +169,8 @@ def test_book_api_page_documents_every_module():
 def test_the_readme_carries_the_guides_table_and_how_to():
     from conftest import ROOT
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    for row in course.guide_rows():
-        assert row in readme, f"README.md's teacher's guide lacks the row {row!r} (rgo.course.guide_rows)"
+    for row in course.guide_rows() + course.guide_goals():
+        assert row in readme, f"README.md's teacher's guide lacks the line {row!r} (rgo.course.guide_rows/_goals)"
     guide = course.guide_markdown()
     assert "nbgrader autograde" in guide and "make exercises" in guide
     for a in grade.ASSIGNMENTS.values():
