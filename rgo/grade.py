@@ -761,14 +761,16 @@ def _06b_d(ans, bandwidth_Hz, settling_s, overshoot_pct):
 # ---------------------------------------------------------------- 06c: Youla's parameterisation
 @lru_cache(maxsize=8)
 def _orders06c(roots, model, max_np):
-    """||G||_2, the first gain margin (dB) and the peak |e -> u| over 2-12.5 Hz, one row per n_p = 0..max_np."""
+    """One row per n_p = 0..max_np: ||G||_2, the peak |e -> u| over 2-12.5 Hz, and the first gain margin (dB),
+    the first phase margin (deg) and the modulus margin."""
     Ai, B, T, C = _family(list(roots), model, max_np)
     f = np.linspace(2.0, 12.49, 400)
     rows = []
     for k in range(max_np + 1):
         F, G, _ = C[f"np{k}"]
-        rows.append((design.l2_norm(G), robust.margins(robust.loop(Ai, B, F, G))["gm_dB"][0],
-                     float(np.max(robust.noise_responses(Ai, B, F, G, f)["e->u"]))))
+        m = robust.margins(robust.loop(Ai, B, F, G))
+        rows.append((design.l2_norm(G), float(np.max(robust.noise_responses(Ai, B, F, G, f)["e->u"])),
+                     m["gm_dB"][0], m["pm_deg"][0], m["modulus_margin"]))
     return np.array(rows)
 
 
@@ -781,6 +783,23 @@ def _06c_a(ans, small_roots, roots, model, max_np):
 
 def _06c_b(ans, small_roots, roots, model, max_np):
     return youla_norms(ans, max_np, roots, model)
+
+
+MARGINS = ("gain", "phase", "modulus")
+
+
+def _06c_d(ans, small_roots, roots, model, max_np):
+    if ans is None:
+        return _no_answer("(d)")
+    if not isinstance(ans, dict) or set(ans) != set(MARGINS):
+        raise AnswerError(f"answer must be a dict with keys {list(MARGINS)}, each one of {list(TRENDS)}")
+    rows = _orders06c(_key(roots), model, max_np)
+    fb = Feedback("(d)", hint="robust.margins(robust.loop(Ai, B, F, G)): 'gm_dB'[0], 'pm_deg'[0] and "
+                              "'modulus_margin', order by order")
+    for k, column in zip(MARGINS, (2, 3, 4)):
+        one = choice(ans[k], TRENDS, trend(rows[:, column]), name="(d)")
+        (fb.right if one.ok else fb.wrong).append(f"the {k} margin: " + (one.right or one.wrong)[0])
+    return fb
 
 
 def _06c_trend(column, label, hint=""):
@@ -915,16 +934,16 @@ ASSIGNMENTS = {a.name: a for a in [
         "06_pole_placement", 60,
         ("derive the L2-optimal P for n_p = 1 by the §6.5 algebra",
          "raise the order of a controller with rgo.design.youla",
-         "judge what the order does to ||G||_2, the gain margin and the noise gain"),
+         "judge what the order does to ||G||_2, the margins and the noise gain"),
         {"small_roots": [0.7, 0.5 + 0.3j, 0.5 - 0.3j], "roots": [0.8, 0.75, -0.5, 0.6 + 0.4j, 0.6 - 0.4j],
          "model": 1, "max_np": 4},
         {"a": Part("P = (p0, p1) for n_p = 1 on the §6.5 plant, by the normal equations", 2, "numeric", _06c_a),
          "b": Part("||G||_2 for n_p = 0..max_np on the orthosis design", 2, "numeric", _06c_b),
          "c": Part("the trend of ||G||_2 with n_p (multiple choice)", 1, "choice", _06c_trend(0, "c"), TRENDS),
-         "d": Part("the trend of the (first) gain margin (multiple choice)", 1, "choice", _06c_trend(
-             1, "d", "robust.margins(robust.loop(Ai, B, F, G))['gm_dB'][0] for each order"), TRENDS),
+         "d": Part("the trends of the gain, phase and modulus margins (multiple choice, one per margin)", 2,
+                   "choice", _06c_d, TRENDS),
          "e": Part("the trend of the peak noise gain |e -> u| over 2–12.5 Hz (multiple choice)", 1, "choice",
-                   _06c_trend(2, "e", "the largest of robust.noise_responses(...)['e->u'] on the band, order by "
+                   _06c_trend(1, "e", "the largest of robust.noise_responses(...)['e->u'] on the band, order by "
                                       "order"), TRENDS)}),
     Assignment(
         "07a_model_mismatch", "A controller against other plants", "§6.4 (eq 6.23), §7.3", "07a_robustness", 40,

@@ -43,7 +43,7 @@ WRONG = {
               "   # the thesis's T",
          "b": "answer_b = [design.l2_norm(G0)] * (variant['max_np'] + 1)   # P never optimised",
          "c": "answer_c = 'falls'",
-         "d": "answer_d = 'rises'",
+         "d": "answer_d = {'gain': 'rises', 'phase': 'falls', 'modulus': 'falls'}",
          "e": "answer_e = 'falls'"},
         {"a": 0, "b": 0, "c": 1, "d": 0, "e": 0}),
     "07a_model_mismatch": (

@@ -1,7 +1,7 @@
 # %% [markdown] nbgrader={"grade": false, "grade_id": "intro", "locked": true, "schema_version": 3, "solution": false, "task": false}
 # # Assignment — raising the order with Youla's parameterisation
 #
-# *After §6.3–6.5 and §7.1–7.2 of the thesis; the chapter notebook is `06_pole_placement.ipynb`. About 60 minutes, 7 points.*
+# *After §6.3–6.5 and §7.1–7.2 of the thesis; the chapter notebook is `06_pole_placement.ipynb`. About 60 minutes, 8 points.*
 #
 # Every controller that places the same closed-loop roots is F = F0 + B P, G = G0 − Â P for a polynomial P (Youla's parameterisation, §6.3). The thesis chose P of degree n_p to make ‖G‖₂ as small as possible, worked n_p = 1 by hand for a second-order example (§6.5), and then judged the orthosis controllers by their margins and noise gains (§7.1–7.2). Here you do it for other roots than the thesis's.
 #
@@ -98,10 +98,10 @@ assert feedback.ok, str(feedback)
 ### END HIDDEN TESTS
 
 # %% [markdown] nbgrader={"grade": false, "grade_id": "task-d", "locked": true, "schema_version": 3, "solution": false, "task": false}
-# ## (d) the trend of the gain margin  
-# *1 point*
+# ## (d) the trends of the margins  
+# *2 points*
 #
-# For each order take the first gain margin (`robust.margins(robust.loop(Ai, B_m, F, G))['gm_dB'][0]`). How does it move as n_p goes up?
+# For each order take the loop's margins (`robust.margins(robust.loop(Ai, B_m, F, G))`): the first gain margin `['gm_dB'][0]`, the first phase margin `['pm_deg'][0]` and the modulus margin `['modulus_margin']`. How does each move as n_p goes up? Answer a dict `{'gain': ..., 'phase': ..., 'modulus': ...}` with one of these for each:
 #
 # - `'falls'`: it falls at every step up in order
 # - `'rises'`: it rises at every step up in order
@@ -109,14 +109,16 @@ assert feedback.ok, str(feedback)
 
 # %% nbgrader={"grade": false, "grade_id": "answer-d", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (d) your answer
-answer_d = None   # one of 'falls', 'rises', 'neither'
+answer_d = None   # {'gain': ..., 'phase': ..., 'modulus': ...}
 ### BEGIN SOLUTION
-gm = [robust.margins(robust.loop(Ai, B_m, F, G))["gm_dB"][0] for F, G, P in orders]
-print("first gain margin (dB):", np.round(gm, 2))
-answer_d = grade.trend(gm)
+m = [robust.margins(robust.loop(Ai, B_m, F, G)) for F, G, P in orders]
+margins = {"gain": [x["gm_dB"][0] for x in m], "phase": [x["pm_deg"][0] for x in m],
+           "modulus": [x["modulus_margin"] for x in m]}
+print({k: np.round(v, 2) for k, v in margins.items()})
+answer_d = {k: grade.trend(v) for k, v in margins.items()}
 ### END SOLUTION
 
-# %% nbgrader={"grade": true, "grade_id": "test-d", "locked": true, "points": 1, "schema_version": 3, "solution": false, "task": false}
+# %% nbgrader={"grade": true, "grade_id": "test-d", "locked": true, "points": 2, "schema_version": 3, "solution": false, "task": false}
 feedback = grade.check("06c_youla_order", "d", answer_d, **variant)
 print(feedback)
 ### BEGIN HIDDEN TESTS
