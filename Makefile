@@ -80,9 +80,9 @@ exercises: $(STAMP)
 	$(KIT)
 
 # the assignments as an nbgrader course in $(BUILD)/course/: source/ (with solutions), release/ (for students),
-# by nbgrader generate_assignment (rgo.course); the venv's bin on PATH, since nbgrader runs alembic from it
+# by nbgrader generate_assignment (rgo.course, which runs nbgrader with the venv's bin on PATH)
 course: $(STAMP)
-	PATH=$(CURDIR)/$(VENV)/bin:$$PATH $(BATCH) $(PY) -m rgo.course $(BUILD)/course --src notebooks/exercises
+	$(BATCH) $(PY) -m rgo.course $(BUILD)/course --src notebooks/exercises
 
 # the thesis runs are those of `make figures` (brought up to date first, $(TEST_JOBS) notebooks at a time, and not
 # paid for twice): the tests check build/, then run every notebook off its defaults, the invalid values, the unit

@@ -28,8 +28,8 @@ REFERENCE = ("*Design and implementation of a control system for a powered recip
 
 #: The API reference's modules, in the order a reader meets them.
 API_MODULES = ("data", "ledger", "figures", "notebook", "mechanics", "motor", "driver", "pendulum", "ident",
-               "design", "robust", "sim", "sampling", "synthetic", "grade", "explore", "kit", "course", "report", "runner",
-               "bench", "book")
+               "design", "robust", "sim", "sampling", "synthetic", "grade", "explore", "kit", "course", "report",
+               "runner", "bench", "book")
 
 _CONF = '''# written by rgo.book: the workbook's HTML book (make html)
 project = "Powered RGO thesis workbook"

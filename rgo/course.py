@@ -294,9 +294,9 @@ def answered(release, source, answers=None):
                  if c.metadata.get("nbgrader", {}).get("solution")}
     out = nbformat.from_dict(release)
     for c in out.cells:
-        gid = c.metadata.get("nbgrader", {}).get("grade_id", "")
         if not c.metadata.get("nbgrader", {}).get("solution"):
             continue
+        gid = c.metadata.nbgrader.grade_id
         label = gid.removeprefix("answer-")
         if answers is None:
             c.source = "\n".join(ln for ln in solutions[gid].splitlines() if "### " not in ln)

@@ -58,7 +58,8 @@ class Feedback:
         return "\n\n".join(["**" + str(self).splitlines()[0] + "**"] + [f"`{ln.strip()}`" for ln in str(self).splitlines()[1:]])
 
     def require(self):
-        """Raise AssertionError unless the answer is right (the solution notebooks call this under test)."""
+        """Raise AssertionError unless the answer is right (for a teacher's own checks; the assignments' hidden
+        tests assert ``feedback.ok``)."""
         if not self.ok:
             raise AssertionError(str(self))
         return self
@@ -355,25 +356,6 @@ def replay_run(order, replay=None):
     A1, B1 = data.orthosis_model(1)
     ref = sim.reference(int(r["seconds"] / sim.TS), r["kind"], r["f_Hz"], r["amplitude"])
     return sim.realtime_loop(sim.FrictionLeg(A1, B1), *C[order][:2], ref)
-
-
-def replay_total_variation(order, replay=None):
-    """Total variation of u when model 1 is replayed under a Tables 6.1-6.3 controller.
-
-    Parameters
-    ----------
-    order : str
-        ``"min"`` or one of ``"np0"`` to ``"np7"``.
-    replay : dict, optional
-        The reference, as :func:`replay_run` takes it.
-
-    Returns
-    -------
-    float
-        The total variation of u over the replay (V).
-
-    """
-    return replay_run(order, replay).effort_total_variation
 
 
 # ================================================================ graded parts: generic graders
@@ -683,7 +665,7 @@ def _05a(ans, exp, others):
 
 def _05b(ans, exp, others):
     m = _arx05(exp)
-    if ans is not None and len(ans) != 2:
+    if ans is not None and (not isinstance(ans, (tuple, list)) or len(ans) != 2):
         raise AnswerError("answer must be a pair (A, B) of coefficient arrays")
     coeffs = None if ans is None else np.r_[np.ravel(ans[0])[1:], np.trim_zeros(np.ravel(ans[1]), "f")]
     return numeric(coeffs, np.r_[m.A[1:], np.trim_zeros(m.B, "f")], name="(b)", what="the coefficients",
@@ -819,9 +801,8 @@ MISMATCH = {"A": "raising the order made eq 6.23 hold for every model, and every
 @lru_cache(maxsize=16)
 def _mismatch07a(design_model, order, roots, others):
     """{model: (eq 6.23 holds, largest closed-loop root magnitude)} for one controller designed on design_model."""
-    A, B = data.orthosis_model(design_model)
-    Ai, T = design.with_integrator(A), design.poly_from_roots(list(roots))
-    F, G, _ = design.controller_family(Ai, B, T, max_np=int(order[2:]) if order != "min" else 0)[order]
+    Ai, B, T, C = _family(list(roots), design_model, int(order[2:]) if order != "min" else 0)
+    F, G, _ = C[order]
     out = {}
     for e in others:
         A_t, B_t = data.orthosis_model(e)
@@ -830,9 +811,10 @@ def _mismatch07a(design_model, order, roots, others):
     return out
 
 
-def _07a(column, order_of, label, what, hint, rtol=0.0):
+def _07a(column, raised, label, what, hint, rtol=0.0):
+    """A grader of one column (eq 6.23 holds, stable, root magnitude) for the minimal or the raised order."""
     def grader(ans, design_model, order, roots, others):
-        res = _mismatch07a(design_model, order_of(order), _key(roots), tuple(others))
+        res = _mismatch07a(design_model, order if raised else "min", _key(roots), tuple(others))
         truth = [(res[e][0], res[e][1] < 1, res[e][1])[column] for e in sorted(others)]
         return numeric(_dict_answer(ans, others), truth, name=f"({label})", what=what, rtol=rtol,
                        atol=0 if column < 2 else 1e-9, hint=hint)
@@ -952,13 +934,13 @@ ASSIGNMENTS = {a.name: a for a in [
          "see what raising the order does to robustness"),
         {"design_model": 4, "order": "np3", "roots": THESIS_ROOTS, "others": (1, 2, 3, 5)},
         {"a": Part("eq 6.23's verdict for the minimal-order controller, model by model", 2, "numeric", _07a(
-             0, lambda order: "min", "a", "the verdicts",
+             0, False, "a", "the verdicts",
              "rgo.design.mismatch_condition; holds = lhs < rhs at every frequency")),
          "b": Part("whether each closed loop is in fact stable (minimal order)", 2, "numeric", _07a(
-             1, lambda order: "min", "b", "the verdicts",
+             1, False, "b", "the verdicts",
              "eq 6.23 is only sufficient; the roots of A (1 - z^-1) F + B G with the true A and B decide")),
          "c": Part("the largest closed-loop root magnitude with the raised order, model by model", 2, "numeric",
-                   _07a(2, lambda order: order, "c", "the root magnitudes",
+                   _07a(2, True, "c", "the root magnitudes",
                         "rgo.robust.max_root_magnitude(A, B, F, G)", rtol=1e-3)),
          "d": Part("what raising the order did (multiple choice)", 1, "choice", _07a_d, MISMATCH)}),
     Assignment(

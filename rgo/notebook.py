@@ -684,7 +684,8 @@ class Run:
 
     def describe(self) -> str:
         """One paragraph saying what kind of run this is."""
-        if self.thesis and self.name.startswith("exercises/") and len(SPECS[self.name]) == 1:
+        # an assignment of the course kit: every parameter a setting (the explorer has parameters of its own)
+        if self.thesis and self.name.startswith("exercises/") and not any(p.results for p in SPECS[self.name].values()):
             return f"{self.name}: parameters checked (an assignment: it records no claim and writes no file)"
         if self.thesis:
             return (f"{self.name}: thesis run (every parameter at its default, the thesis's value); every claim "

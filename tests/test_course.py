@@ -2,7 +2,7 @@
 typical wrong submission, and the marks come out part by part as expected."""
 import nbformat
 import pytest
-from conftest import NOTEBOOK_DIR
+from conftest import NOTEBOOK_DIR, variant_line
 
 from rgo import course, grade, kit
 
@@ -115,10 +115,8 @@ OTHER = {
 
 def with_variant(nb, variant):
     """The notebook with its setup cell's ``variant = {...}`` replaced (as a teacher edits the source)."""
-    import ast
     out = nbformat.from_dict(nb)
-    cell = next(c for c in out.cells if c.metadata.get("nbgrader", {}).get("grade_id") == "setup")
-    node = next(n for n in ast.parse(cell.source).body if isinstance(n, ast.Assign) and n.targets[0].id == "variant")
+    cell, node = variant_line(out)
     lines = cell.source.splitlines()
     lines[node.lineno - 1: node.end_lineno] = [f"variant = {variant!r}"]
     cell.source = "\n".join(lines)

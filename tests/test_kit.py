@@ -5,7 +5,7 @@ import ast
 import nbformat
 import numpy as np
 import pytest
-from conftest import NOTEBOOK_DIR
+from conftest import NOTEBOOK_DIR, variant_line
 
 from rgo import book, course, design, grade, kit
 
@@ -48,8 +48,7 @@ def test_each_assignment_has_graded_parts_in_nbgraders_format(path):
 @pytest.mark.parametrize("path", EXERCISES, ids=[p.stem for p in EXERCISES])
 def test_the_notebooks_variant_is_the_graders_and_its_choices_are_listed(path):
     nb, a = nbformat.read(path, as_version=4), grade.ASSIGNMENTS[path.stem]
-    setup = next(c.source for c in nb.cells if _nbg(c)["grade_id"] == "setup")
-    node = next(n for n in ast.parse(setup).body if isinstance(n, ast.Assign) and n.targets[0].id == "variant")
+    _, node = variant_line(nb)
     variant = eval(compile(ast.Expression(node.value), "setup", "eval"), {"grade": grade})
     assert variant == a.variant
     for k, part in a.parts.items():
