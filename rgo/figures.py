@@ -158,14 +158,43 @@ def describe_figure(fig, number: str) -> dict:
             "in_thesis": "x" not in number.split(".")[1]}
 
 
-def _show(fig, png: bytes, info: dict) -> None:
-    """In a notebook, show the figure exactly as saved, under its number, and close it (no second rendering)."""
+def _in_kernel() -> bool:
+    """Whether this runs in a notebook kernel (where a figure can be displayed)."""
     try:
         from IPython import get_ipython
     except ImportError:   # pragma: no cover - IPython comes with the kernel
-        return
+        return False
     shell = get_ipython()
-    if shell is None or not hasattr(shell, "kernel"):
+    return shell is not None and hasattr(shell, "kernel")
+
+
+def show(fig) -> None:
+    """In a notebook kernel, display a figure as PNG and close it, whatever the backend (Agg in batch runs).
+
+    Under papermill (``MPLBACKEND=Agg``) a figure that is not saved would not appear in the executed notebook;
+    the explorer shows its plots through this. Outside a kernel it does nothing.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+
+    Returns
+    -------
+    None
+        The figure is displayed (in a kernel) and closed.
+    """
+    if not _in_kernel():
+        return
+    import matplotlib.pyplot as plt
+    from IPython.display import Image, display
+    display(Image(data=png_bytes(fig), format="png"))
+    plt.close(fig)
+
+
+def _show(fig, png: bytes, info: dict) -> None:
+    """In a notebook, show the figure exactly as saved, under its number, and close it (no second rendering)."""
+    if not _in_kernel():
         return
     import html
 

@@ -27,6 +27,7 @@ roots = run["poles"]   # checked, as complex numbers
 
 # %%
 fig, metrics = explore.draw(roots, n_p, model)
+rgo.figures.show(fig)
 metrics
 
 # %% [markdown]
