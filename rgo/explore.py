@@ -4,18 +4,30 @@
 order and plant model (Table 5.3, 1-5; model 5 with its corrected a2) and draws
 the step response, the control effort, the loop's Bode magnitude and Nyquist
 plot, with ||G||_2 and the margins.  :func:`widget` puts ipywidgets controls
-in front of it; under papermill only :func:`draw` needs to run.
+in front of it (an :class:`Explorer`); under papermill only :func:`draw` needs
+to run.
+
+The controls redraw one at a time and always end on the design the sliders
+show.  In JupyterLab 4.6 with ipykernel 7 a slider's messages can be handled
+in another kernel thread (a comm subshell) than the previous slider's, so two
+redraws can run at once; the explorer therefore draws on a figure of its own
+(never pyplot's shared registry, whose ``show()`` displays and closes every
+open figure, another thread's included), holds a lock while it draws, and puts
+the plot and the margins line into widgets' values instead of capturing
+outputs (an Output widget captures one message at a time).
 """
 
 from __future__ import annotations
 
+import threading
 import warnings
 
-import matplotlib.pyplot as plt
+import ipywidgets as W
 import numpy as np
+from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter, NullFormatter
 
-from . import data, design, robust
+from . import data, design, figures, robust
 
 
 def design_for(roots, n_p, model):
@@ -76,6 +88,30 @@ def margins_line(metrics, n_p, model) -> str:
     return f"model {model}, n_p = {'minimal' if n_p < 0 else n_p}: " + ", ".join(f"{k} {v:.3g}" for k, v in metrics.items())
 
 
+def roots_text(roots) -> str:
+    """Closed-loop roots as the explorer's line names them: real ones, then each complex pair once as re ± im j.
+
+    Parameters
+    ----------
+    roots : sequence of complex
+        The roots.
+
+    Returns
+    -------
+    str
+        The text.
+
+    Examples
+    --------
+    >>> roots_text([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j])
+    '0.86, 0.77, -0.5, 0.6 ± 0.5j'
+    """
+    roots = [complex(r) for r in roots]
+    real = [f"{r.real:.3g}" for r in roots if abs(r.imag) < 1e-12]
+    pairs = [f"{r.real:.3g} ± {r.imag:.3g}j" for r in roots if r.imag >= 1e-12]
+    return ", ".join(real + pairs)
+
+
 def draw(roots, n_p=6, model=1, seconds=4.0):
     """Draw the four plots for one design; returns (figure, metrics).
 
@@ -113,13 +149,14 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
                "gain margin [dB]": none if np.isnan(m["gain margin [dB]"]) else float(m["gain margin [dB]"]),
                "phase margin [deg]": none if np.isnan(m["phase margin [deg]"]) else float(m["phase margin [deg]"]),
                "modulus margin": float(m["modulus margin [-]"]), "delay margin [samples]": float(m["delay margin [samples]"])}
-    fig, ax = plt.subplots(2, 2, figsize=(9, 6))
+    fig = Figure(figsize=(9, 6))            # not pyplot's: see the module's docstring
+    ax = fig.subplots(2, 2)
     ax[0, 0].step(t, y, where="post"); ax[0, 0].set(title="step response r -> y", xlabel="t [s]")
     ax[0, 1].step(t, u, where="post"); ax[0, 1].set(title="control effort r -> u", xlabel="t [s]")
     ax[1, 0].semilogx(f, 20 * np.log10(np.abs(resp))); ax[1, 0].axhline(0, color="0.6", lw=0.8)
     ax[1, 0].set(title="loop gain B G / (Â F)", xlabel="frequency [Hz]", ylabel="[dB]")
-    # plain tick labels: the log axis's default ones are mathtext, whose parser (pyparsing 3.3) has been seen to
-    # fail with "exception raised in parse action" after a few redraws in a long-lived kernel
+    # plain tick labels: the log axis's default ones are mathtext, whose parser (pyparsing) is not thread-safe; it
+    # failed ("exception raised in parse action") when two redraws ran at once, before redraws were serialised
     ax[1, 0].xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
     ax[1, 0].xaxis.set_minor_formatter(NullFormatter())
     ax[1, 1].plot(resp.real, resp.imag); ax[1, 1].plot(resp.real, -resp.imag, ":", color="C0"); ax[1, 1].plot(-1, 0, "r+")
@@ -143,30 +180,104 @@ def widget(roots, n_p=6, model=1):
 
     Returns
     -------
-    ipywidgets.interactive
-        The controls with the plots they drive.
+    Explorer
+        The controls with the plot and the margins line they drive (an ``ipywidgets.VBox``).
     """
-    import ipywidgets as W
-    roots = [complex(r) for r in roots]
-    real = [r.real for r in roots if abs(r.imag) < 1e-12]
-    pairs = [r for r in roots if r.imag > 1e-12]
-    sliders = {f"r{i + 1}": W.FloatSlider(value=v, min=-0.95, max=0.95, step=0.01, description=f"real root {i + 1}")
-               for i, v in enumerate(real)}
-    for k, z in enumerate(pairs, start=1):
-        sliders[f"mag{k}"] = W.FloatSlider(value=abs(z), min=0.0, max=0.95, step=0.001, readout_format=".3f",
-                                           description=f"pair {k} |z|")
-        sliders[f"ang{k}"] = W.FloatSlider(value=float(np.degrees(np.angle(z))), min=0, max=180, step=0.1, readout_format=".1f",
-                                           description=f"pair {k} angle")
-    sliders["n_p"] = W.IntSlider(value=n_p, min=-1, max=max(7, n_p), description="n_p")
-    sliders["model"] = W.Dropdown(options=[1, 2, 3, 4, 5], value=model, description="model")
+    return Explorer(roots, n_p, model)
 
-    def update(**kw):
-        rr = [kw[k] for k in sliders if k.startswith("r")]
-        for k in range(1, len(pairs) + 1):
-            z = kw[f"mag{k}"] * np.exp(1j * np.radians(kw[f"ang{k}"]))
-            rr += [z, np.conj(z)]
-        fig, metrics = draw(rr, kw["n_p"], kw["model"])
-        plt.show()
-        print("margins:", margins_line(metrics, kw["n_p"], kw["model"]))
 
-    return W.interactive(update, **sliders)
+class Explorer(W.VBox):
+    """The explorer's controls, its plot (an ``ipywidgets.Image``) and its margins line (an ``ipywidgets.HTML``).
+
+    Every slider move calls :meth:`redraw`, which draws the design the sliders show when it runs: redraws are
+    serialised by a lock, and one that finds the sliders at the design already drawn does nothing, so however the
+    kernel schedules the moves the plot and the line end on the sliders' last values, together.
+
+    Parameters
+    ----------
+    roots : sequence of complex
+        The starting closed-loop roots (complex ones in conjugate pairs).
+    n_p : int
+        The starting Youla order (-1: minimal).
+    model : int
+        The starting model of Table 5.3 (1-5).
+
+    Attributes
+    ----------
+    sliders : dict
+        Name -> control (``r1``..., ``mag1``/``ang1``..., ``n_p``, ``model``).
+    plot : ipywidgets.Image
+        The four plots, as PNG.
+    line : ipywidgets.HTML
+        The margins line (``margins: ...``) or why the design failed.
+    drawn : tuple or None
+        The design (roots, n_p, model) the plot and the line show.
+    """
+
+    def __init__(self, roots, n_p=6, model=1):
+        roots = [complex(r) for r in roots]
+        real = [r.real for r in roots if abs(r.imag) < 1e-12]
+        pairs = [r for r in roots if r.imag > 1e-12]
+        sliders = {f"r{i + 1}": W.FloatSlider(value=v, min=-0.95, max=0.95, step=0.01, description=f"real root {i + 1}")
+                   for i, v in enumerate(real)}
+        for k, z in enumerate(pairs, start=1):
+            sliders[f"mag{k}"] = W.FloatSlider(value=abs(z), min=0.0, max=0.95, step=0.001, readout_format=".3f",
+                                               description=f"pair {k} |z|")
+            sliders[f"ang{k}"] = W.FloatSlider(value=float(np.degrees(np.angle(z))), min=0, max=180, step=0.1,
+                                               readout_format=".1f", description=f"pair {k} angle")
+        sliders["n_p"] = W.IntSlider(value=n_p, min=-1, max=max(7, n_p), description="n_p")
+        sliders["model"] = W.Dropdown(options=[1, 2, 3, 4, 5], value=model, description="model")
+        self.sliders, self._pairs = sliders, len(pairs)
+        self.plot = W.Image(format="png")
+        self.line = W.HTML()
+        self.drawn = None
+        self._lock = threading.Lock()
+        super().__init__([*sliders.values(), self.plot, self.line])
+        self.add_class("rgo-explorer")
+        for s in sliders.values():
+            s.observe(self.redraw, names="value")
+        self.redraw()
+
+    def design(self) -> tuple:
+        """The design the sliders show now.
+
+        Returns
+        -------
+        tuple
+            (roots as a tuple of complex, n_p, model).
+        """
+        v = {k: s.value for k, s in self.sliders.items()}
+        roots = [complex(v[k]) for k in v if k.startswith("r")]
+        for k in range(1, self._pairs + 1):
+            z = v[f"mag{k}"] * np.exp(1j * np.radians(v[f"ang{k}"]))
+            roots += [complex(z), complex(np.conj(z))]
+        return tuple(roots), int(v["n_p"]), int(v["model"])
+
+    def redraw(self, change=None) -> None:
+        """Draw the design the sliders show, unless it is already drawn (a slider's observer).
+
+        Parameters
+        ----------
+        change : dict, optional
+            The traitlets change that called it (unused: the sliders are read when the lock is held).
+
+        Returns
+        -------
+        None
+            ``plot`` and ``line`` hold the design's plots and margins line.
+        """
+        import html
+        with self._lock:
+            now = self.design()
+            if now == self.drawn:
+                return
+            roots, n_p, model = now
+            try:
+                fig, metrics = draw(roots, n_p, model)
+            except ValueError as exc:      # a design the toolkit refuses (a common root, say): said, not raised
+                self.line.value = f"<pre>no design for these roots: {html.escape(str(exc))}</pre>"
+            else:
+                self.plot.value = figures.png_bytes(fig)
+                self.line.value = (f"<pre>margins: {html.escape(margins_line(metrics, n_p, model))} "
+                                   f"(roots {roots_text(roots)})</pre>")
+            self.drawn = now

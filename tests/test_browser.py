@@ -56,7 +56,9 @@ def lab(tmp_path_factory):
     nb = nbformat.read(NOTEBOOK_DIR / "exercises" / f"{STUDENT}.ipynb", as_version=4)
     nbformat.write(kit.student_version(nb), work / "notebooks" / "exercises" / f"student_{STUDENT}.ipynb")
     port = _free_port()
-    args = f"--no-browser --port={port} --ServerApp.ip=127.0.0.1 --IdentityProvider.token={TOKEN}"
+    # expose_app_in_browser: window.jupyterapp, through which the test sees when the notebook's kernel is connected
+    args = (f"--no-browser --port={port} --ServerApp.ip=127.0.0.1 --IdentityProvider.token={TOKEN} "
+            "--LabApp.expose_app_in_browser=True")
     log = (work / "lab.log").open("w")
     # the environment of `make test` (MPLBACKEND=Agg among it): `make lab` must not pass the batch backend on
     proc = subprocess.Popen(["make", "-s", "--no-print-directory", "lab", f"LAB_DIR={work / 'notebooks'}",
@@ -122,18 +124,27 @@ def _poll(page, condition, arg=None, timeout_ms=RUN_TIMEOUT_MS, what="the condit
 
 
 PANEL = "document.querySelector('.jp-NotebookPanel:not(.lm-mod-hidden)')"
-IDLE = f"() => {{ const p = {PANEL}; return !!p && !!document.querySelector(\".jp-Notebook-ExecutionIndicator[data-status='idle']\"); }}"
+# the notebook's session has a kernel, connected and idle: before that, JupyterLab's Run All clears the prompts and
+# runs nothing, without a word (NotebookActions.runCell when sessionContext.hasNoKernel); seen under load, where
+# the execution indicator already said idle
+READY = """() => {
+    const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;
+    const ctx = w && w.sessionContext;
+    const k = ctx && !ctx.hasNoKernel && ctx.session && ctx.session.kernel;
+    return !!k && ctx.isReady && k.connectionStatus === 'connected' && k.status === 'idle' && w.context.isReady;
+}"""
+KERNEL_STATE = """() => {
+    const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;
+    const ctx = w && w.sessionContext;
+    const k = ctx && ctx.session && ctx.session.kernel;
+    return {widget: !!w, hasNoKernel: ctx ? ctx.hasNoKernel : null, isReady: ctx ? ctx.isReady : null,
+            connection: k ? k.connectionStatus : null, status: k ? k.status : null};
+}"""
 # every code cell has run when none shows the busy prompt [*] or the empty one [ ]
 # Run All has started once some code cell shows [*] or a number
 STARTED = f"""() => {{
     const p = {PANEL};
     return !!p && [...p.querySelectorAll('.jp-CodeCell .jp-InputPrompt')].some(e => /\\[(\\*|\\d+)\\]/.test(e.textContent));
-}}"""
-# the explorer's margins line, once it differs from ``before``
-MARGINS = f"""before => {{
-    const p = {PANEL};
-    const out = p && [...p.querySelectorAll('.widget-interact .jp-OutputArea-output')].find(e => e.innerText.includes('margins:'));
-    return !!out && out.innerText !== before;
 }}"""
 ALL_RUN = f"""() => {{
     const p = {PANEL};
@@ -151,44 +162,16 @@ def _open_and_run_all(browser, lab, notebook, workspace):
     page.add_locator_handler(page.locator(".jp-Dialog"), lambda dialog: _answer(page, dialog))
     # a fresh workspace, so that no tab of an earlier test is restored beside this one
     page.goto(f"{lab}/lab/workspaces/{workspace}/tree/{notebook}?reset&token={TOKEN}")
-    _poll(page, IDLE, timeout_ms=90_000, what=f"an idle kernel for {notebook}")
-    # on a busy machine the first Run All can reach a kernel that is not connected yet and be dropped: try again
-    for _attempt in range(3):
-        page.get_by_role("menuitem", name="Run", exact=True).click()
-        page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
-        if _poll(page, STARTED, timeout_ms=15_000, fail=False):
-            break
-    else:
-        _poll(page, STARTED, timeout_ms=1, what=f"Run All to start {notebook}")
+    _poll(page, READY, timeout_ms=90_000, what=f"a connected, idle kernel for {notebook}")
+    page.get_by_role("menuitem", name="Run", exact=True).click()
+    page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
+    if not _poll(page, STARTED, timeout_ms=30_000, fail=False):
+        _poll(page, STARTED, timeout_ms=1, what=f"Run All to start {notebook} (kernel: {page.evaluate(KERNEL_STATE)})")
     return page, page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)")
 
 
-def _twice(check, browser, lab, name):
-    """Run a browser check, and once more in a fresh workspace if the first attempt fails.
-
-    A loaded two-core machine (the other pytest worker runs notebooks meanwhile) can make JupyterLab drop a request
-    or a kernel; one retry keeps that from failing the suite, while a real fault (MPLBACKEND=Agg reaching the kernel,
-    a broken explorer) fails both attempts and is reported with both messages.
-    """
-    failures = []
-    for attempt in (1, 2):
-        try:
-            return check(browser, lab, f"{name}-{attempt}")
-        except (AssertionError, pytest.fail.Exception, Exception) as exc:   # playwright's TimeoutError included
-            failures.append(f"attempt {attempt}: {type(exc).__name__}: {str(exc)[:1500]}")
-    pytest.fail(f"{name} failed twice:\n" + "\n".join(failures), pytrace=False)
-
-
 def test_chapter_notebook_shows_its_figures(browser, lab):
-    _twice(_chapter_check, browser, lab, "chapter")
-
-
-def test_explorer_slider_redraws_plots_and_margins(browser, lab):
-    _twice(_explorer_check, browser, lab, "explorer")
-
-
-def _chapter_check(browser, lab, workspace):
-    page, panel = _open_and_run_all(browser, lab, "03_mechanics.ipynb", workspace)
+    page, panel = _open_and_run_all(browser, lab, "03_mechanics.ipynb", "chapter")
     _poll(page, ALL_RUN, what="every cell of 03_mechanics.ipynb to run")
     errors = panel.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']")
     tracebacks = [t for t in errors.all_inner_texts() if "Traceback" in t or "Error" in t]
@@ -201,31 +184,43 @@ def _chapter_check(browser, lab, workspace):
     page.close()
 
 
-def _explorer_check(browser, lab, workspace):
-    page, panel = _open_and_run_all(browser, lab, "exercises/06d_explorer.ipynb", workspace)
-    interact = panel.locator(".widget-interact")
-    margins = interact.locator(".jp-OutputArea-output", has_text="margins:")
-    _poll(page, MARGINS, "", what="the explorer's margins line")
-    assert interact.locator("img").count() >= 1, "the explorer shows no plot (is MPLBACKEND=Agg reaching the kernel?)"
-    before_text = margins.first.inner_text()
-    before_img = interact.locator("img").first.get_attribute("src")
-    handle = interact.locator(".noUi-handle").first          # the first real root's slider
+# the explorer's line (``margins: ... (roots ...)``), once it holds ``text``
+EXPLORER_LINE = f"""text => {{
+    const p = {PANEL};
+    const line = p && p.querySelector('.rgo-explorer .widget-html');
+    return !!line && line.innerText.includes(text);
+}}"""
+
+
+def test_explorer_slider_redraws_plots_and_margins(browser, lab):
+    """A slider move redraws the plot and the margins line, and both end on the design the sliders show.
+
+    Under load the kernel handled two slider moves at once (JupyterLab 4.6 sends widget messages to a comm
+    subshell, ipykernel 7 runs a subshell in a thread of its own): the explorer then showed the margins of one
+    design and no plot (rgo.explore's docstring). The test waits for the line to name the root the slider now
+    reads, then checks that the plot is there and changed.
+    """
+    page, panel = _open_and_run_all(browser, lab, "exercises/06d_explorer.ipynb", "explorer")
+    explorer = panel.locator(".rgo-explorer")
+    line = explorer.locator(".widget-html")
+    _poll(page, EXPLORER_LINE, "margins:", what="the explorer's margins line")
+    plot = explorer.locator("img")
+    assert plot.count() == 1, "the explorer shows no plot"
+    before_text, before_img = line.inner_text(), plot.get_attribute("src")
+    handle = explorer.locator(".noUi-handle").first          # the first real root's slider
     handle.scroll_into_view_if_needed()
     handle.focus()
     for _ in range(5):
         page.keyboard.press("ArrowLeft")
-    _poll(page, MARGINS, before_text, timeout_ms=60_000, what="the margins line to change after the slider moved")
-    after_text = margins.first.inner_text()
-    interact.locator("img").first.wait_for(state="attached", timeout=60_000)
-    after_img = interact.locator("img").first.get_attribute("src")
-    assert after_text != before_text, "the margins line did not change"
-    assert after_img != before_img, "the plots did not change when the slider moved"
-    assert "gain margin" in after_text and "||G||_2" in after_text
+    readout = explorer.locator(".widget-readout").first.inner_text().strip()
+    assert readout != "0.86", "the slider did not move"
+    _poll(page, EXPLORER_LINE, f"(roots {readout},", timeout_ms=60_000,
+          what=f"the margins line to name the root the slider reads ({readout})")
+    after_text = line.inner_text()
+    assert after_text != before_text and "gain margin" in after_text and "||G||_2" in after_text
+    assert plot.count() == 1, "the explorer lost its plot when the slider moved"
+    assert plot.get_attribute("src") != before_img, "the plot did not change when the slider moved"
     page.close()
-
-
-def test_student_answers_an_assignment_part(browser, lab):
-    _twice(_student_check, browser, lab, "student")
 
 
 # the printed self-check of the check cell that follows the answer cell of part ``label``
@@ -236,8 +231,8 @@ CHECK_TEXT = f"""label => {{
 }}"""
 
 
-def _student_check(browser, lab, workspace):
-    page, panel = _open_and_run_all(browser, lab, f"exercises/student_{STUDENT}.ipynb", workspace)
+def test_student_answers_an_assignment_part(browser, lab):
+    page, panel = _open_and_run_all(browser, lab, f"exercises/student_{STUDENT}.ipynb", "student")
     _poll(page, ALL_RUN, what="every cell of the students' version to run")
     errors = panel.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']")
     tracebacks = [t for t in errors.all_inner_texts() if "Traceback" in t or "Error" in t]

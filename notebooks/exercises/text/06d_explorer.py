@@ -6,7 +6,7 @@
 # control effort, the loop's Bode magnitude and Nyquist plot, ‖G‖₂ and the gain, phase and modulus margins move.
 # Run in JupyterLab (`make lab`) for the sliders; under papermill the same plots are drawn for the parameter values
 # given (poles as [re, im] pairs). A batch run passes `-p live False`: it has no one to move the sliders, and
-# executing a live `ipywidgets.interactive` cell can hang nbclient (papermill's executor) once in a while.
+# executing a cell that shows live widgets can hang nbclient (papermill's executor) once in a while.
 
 # %% tags=["parameters"]
 output_dir = "../../build"

@@ -1,0 +1,78 @@
+"""The explorer's controls: redraws serialised, always ending on the design the sliders show, without pyplot.
+
+In JupyterLab 4.6 with ipykernel 7 two slider moves can be handled in two kernel threads at once (a widget comm
+subshell beside the main shell). Before the fix the explorer drew through pyplot, whose ``show()`` displayed and
+closed every open figure (the other thread's too), and captured its output in an Output widget, which routes one
+message at a time: under load a student saw margins and no plot. Here two threads move sliders at once, with a
+drawing slowed down so that they overlap, and the explorer must end on the sliders' last values.
+"""
+import threading
+import time
+
+import matplotlib.pyplot as plt
+import pytest
+
+from rgo import explore, figures
+
+
+ROOTS = [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]      # §6.8's, as the explorer starts
+
+
+@pytest.fixture
+def explorer():
+    return explore.widget(ROOTS, n_p=1, model=1)
+
+
+def test_the_explorer_draws_at_once_and_names_what_it_drew(explorer):
+    assert explorer.plot.value[:8] == b"\x89PNG\r\n\x1a\n"
+    assert explorer.drawn == explorer.design()
+    assert explorer.line.value.startswith("<pre>margins: model 1, n_p = 1: ||G||_2 ")
+    assert "(roots 0.86, 0.77, -0.5, 0.6 ± 0.5j)" in explorer.line.value
+
+
+def test_drawing_leaves_pyplot_alone():
+    before = plt.get_fignums()
+    fig, metrics = explore.draw(ROOTS, 1, 1)
+    assert plt.get_fignums() == before, "the explorer's figure entered pyplot's registry (plt.show would take it)"
+    assert len(fig.axes) == 4 and metrics["||G||_2"] > 0
+
+
+def test_overlapping_slider_moves_end_on_the_last_design(explorer, monkeypatch):
+    """The first move's drawing is held until two more moves have arrived (as on a loaded machine): without the
+    lock the later moves draw meanwhile and the first, finishing last, leaves a stale plot and line."""
+    slow, calls, released = explore.draw, [], threading.Event()
+
+    def draw(roots, n_p, model):
+        calls.append((roots[0], n_p))
+        if len(calls) == 1:
+            assert released.wait(10), "the test's moves never arrived"
+        return slow(roots, n_p, model)
+
+    monkeypatch.setattr(explore, "draw", draw)
+    r1, n_p = explorer.sliders["r1"], explorer.sliders["n_p"]
+    moves = [threading.Thread(target=setattr, args=(r1, "value", 0.8)),
+             threading.Thread(target=setattr, args=(n_p, "value", 3)),
+             threading.Thread(target=setattr, args=(r1, "value", 0.7))]
+    moves[0].start()
+    while not calls:                    # the first move is drawing
+        time.sleep(0.01)
+    for t in moves[1:]:
+        t.start()
+    time.sleep(0.2)                     # the later moves are waiting (or, without the lock, drawing)
+    released.set()
+    for t in moves:
+        t.join()
+    assert explorer.drawn == explorer.design()
+    assert explorer.design()[1:] == (3, 1) and explorer.design()[0][0] == pytest.approx(0.7)
+    assert "n_p = 3:" in explorer.line.value and "(roots 0.7, " in explorer.line.value
+    fig, _ = slow(*explorer.design())
+    assert explorer.plot.value == figures.png_bytes(fig), "the plot is not the design the line names"
+    assert len(calls) == 2, f"{calls}: the moves that arrived during a drawing must give one drawing, of the last"
+
+
+def test_a_refused_design_is_said_in_the_line(explorer, monkeypatch):
+    def refuse(*args):
+        raise ValueError("A and B have a common root")
+    monkeypatch.setattr(explore, "draw", refuse)
+    explorer.sliders["model"].value = 2
+    assert explorer.line.value == "<pre>no design for these roots: A and B have a common root</pre>"
