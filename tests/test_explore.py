@@ -14,7 +14,6 @@ import pytest
 
 from rgo import explore, figures
 
-
 ROOTS = [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]      # §6.8's, as the explorer starts
 
 
