@@ -28,7 +28,7 @@ PARTS       := $(patsubst %,$(BUILD)/ledger.d/%.csv,$(NAMES))
 RGO_SRC     := $(wildcard rgo/*.py) pyproject.toml
 DATA_FILES  := $(shell find data -type f -not -name '*.md' 2>/dev/null)
 
-.PHONY: figures test html lab data bench clean distclean venv exercises course report sync FORCE
+.PHONY: figures test check html lab data bench clean distclean venv exercises course report sync FORCE
 
 venv: $(STAMP)
 
@@ -84,9 +84,16 @@ exercises: $(STAMP)
 course: $(STAMP)
 	$(BATCH) $(PY) -m rgo.course $(BUILD)/course --src notebooks/exercises
 
+# the fast layer, after every edit: the unit tests, doctests and property tests of rgo, the notebook conventions,
+# ruff and the docstring validation; no notebook is executed and nothing needs build/ (pytest markers in
+# pyproject.toml: what none of notebook, course, book and browser marks)
+FAST        := not notebook and not course and not book and not browser
+check: $(STAMP)
+	@$(BATCH) $(PY) -m pytest -n $(TEST_JOBS) -q -m "$(FAST)"
+
 # the thesis runs are those of `make figures` (brought up to date first, $(TEST_JOBS) notebooks at a time, and not
-# paid for twice): the tests check build/, then run every notebook off its defaults, the invalid values, the unit
-# tests and the browser test, on $(TEST_JOBS) workers
+# paid for twice): the tests check build/, then run every notebook off its defaults, the invalid values, the course
+# kit, the unit tests and the browser tests, on $(TEST_JOBS) workers (everything: every layer of `make check` too)
 test: $(STAMP)
 	@$(MAKE) --no-print-directory -j$(TEST_JOBS) figures BUILD=$(BUILD)
 	@$(MAKE) --no-print-directory html BUILD=$(BUILD) > /dev/null

@@ -183,23 +183,27 @@ def nbgrader(root, *args) -> str:
     return r.stdout + r.stderr
 
 
-def generate(root, name) -> Path:
-    """``nbgrader generate_assignment``: the release version of one assignment of the course.
+def generate(root, name="*"):
+    """``nbgrader generate_assignment``: the release version of one assignment of the course, or of all of them.
 
     Parameters
     ----------
     root : path-like
         The course directory (see :func:`setup`).
     name : str
-        The assignment.
+        The assignment, or ``"*"`` (the default) for every assignment under ``source/`` in one nbgrader run
+        (nbgrader globs the assignment id; one run costs about what one assignment does).
 
     Returns
     -------
-    pathlib.Path
-        The released notebook (``release/<name>/<name>.ipynb``).
+    pathlib.Path or dict
+        The released notebook (``release/<name>/<name>.ipynb``); for ``"*"``, name -> released notebook.
     """
     nbgrader(root, "generate_assignment", name, "--force")
-    return Path(root) / "release" / name / f"{name}.ipynb"
+    release = Path(root) / "release"
+    if name == "*":
+        return {d.name: d / f"{d.name}.ipynb" for d in sorted(release.iterdir()) if (d / f"{d.name}.ipynb").is_file()}
+    return release / name / f"{name}.ipynb"
 
 
 def submit(root, student, name, nb) -> Path:
@@ -270,6 +274,81 @@ def scores(root, name, student) -> dict:
     with Gradebook(f"sqlite:///{Path(root).resolve() / 'gradebook.db'}") as gb:
         sub = gb.find_submission_notebook(name, name, student)
         return {g.name: float(g.score) for g in sub.grades if g.cell.max_score}
+
+
+def autograded(submission, source):
+    """The notebook ``nbgrader autograde`` executes for a submission: every cell but the answers from the source.
+
+    nbgrader puts the locked and graded cells back from the source (its ``OverwriteCells``), hidden tests
+    included; every cell of the workbook's assignments but the answer cells is locked, so only the answers stay
+    the student's.
+
+    Parameters
+    ----------
+    submission : nbformat.NotebookNode
+        The student's notebook (a release version with answers filled in).
+    source : nbformat.NotebookNode
+        The assignment with its solutions and hidden tests.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        The notebook to execute.
+    """
+    originals = {c.metadata.nbgrader.grade_id: c for c in source.cells if c.metadata.get("nbgrader", {}).get("grade_id")}
+    out = nbformat.from_dict(submission)
+    for c in out.cells:
+        meta = c.metadata.get("nbgrader", {})
+        if meta.get("grade_id") in originals and not meta.get("solution"):
+            c.source = originals[meta["grade_id"]].source
+    return out
+
+
+def score(submission, source, cwd) -> dict:
+    """Score a submission part by part as ``nbgrader autograde`` does, without a course directory or a gradebook.
+
+    The cells of :func:`autograded` run in order in one fresh namespace of this process, with ``cwd`` as the
+    working folder; a cell that raises is reported and the run goes on (nbgrader's ``allow_errors``). A test cell
+    scores its points when it raised nothing, and nothing otherwise. This is nbgrader's rule for autograded
+    test cells; ``tests/test_course.py`` checks that the two agree on a full nbgrader round trip.
+
+    Parameters
+    ----------
+    submission : nbformat.NotebookNode
+        The student's notebook.
+    source : nbformat.NotebookNode
+        The assignment with its solutions and hidden tests.
+    cwd : path-like
+        The folder the notebook runs in (``notebooks/exercises``).
+
+    Returns
+    -------
+    dict
+        Grade id -> points scored (``{"test-a": 2.0, "test-b": 0.0, ...}``), like :func:`scores`.
+    """
+    import contextlib
+    import io
+
+    nb = autograded(submission, source)
+    namespace = {"__name__": "__main__"}
+    result, here = {}, os.getcwd()
+    try:
+        os.chdir(cwd)
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            for i, c in enumerate(nb.cells):
+                if c.cell_type != "code":
+                    continue
+                meta = c.metadata.get("nbgrader", {})
+                try:
+                    exec(compile(c.source, f"<cell {i}>", "exec"), namespace)
+                    ok = True
+                except Exception:      # noqa: BLE001 -- an answer may raise anything; the cell scores nothing
+                    ok = False
+                if meta.get("grade") and meta.get("points"):
+                    result[meta["grade_id"]] = float(meta["points"]) if ok else 0.0
+    finally:
+        os.chdir(here)
+    return result
 
 
 def answered(release, source, answers=None):
@@ -402,8 +481,7 @@ def main(argv=None) -> int:
     p.add_argument("--src", default="notebooks/exercises", help="where the assignments are")
     a = p.parse_args(argv)
     names = setup(a.root, a.src)
-    for name in names:
-        generate(a.root, name)
+    generate(a.root)
     print(f"{len(names)} assignments -> {a.root}/source (with solutions) and {a.root}/release (for students)")
     return 0
 

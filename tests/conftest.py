@@ -1,4 +1,5 @@
 import os
+import shutil
 import sys
 from pathlib import Path
 
@@ -27,3 +28,25 @@ def chapter_notebooks():
 @pytest.fixture(scope="session")
 def root():
     return ROOT
+
+
+# Debian's Chromium (apt-get install chromium), which every browser test drives through Playwright
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+REQUIRED = os.environ.get("RGO_REQUIRE_BROWSER") == "1"    # set by .ci/run: in CI a missing browser is a failure
+if CHROMIUM is None and REQUIRED:
+    raise RuntimeError("RGO_REQUIRE_BROWSER=1 but Chromium is not installed (apt-get install chromium)")
+# how the machine's notes say Chromium runs here: headless, as root, with no background traffic
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+
+@pytest.fixture(scope="session")
+def chromium():
+    """One Chromium for every browser test of a worker (JupyterLab's and the book's: one xdist group)."""
+    if CHROMIUM is None:
+        pytest.skip("Chromium is not installed (apt-get install chromium)")
+    from playwright.sync_api import sync_playwright
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        yield browser
+        browser.close()

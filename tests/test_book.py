@@ -13,13 +13,12 @@ import html.parser
 import http.server
 import json
 import os
-import shutil
 import threading
 from pathlib import Path
 from urllib.parse import unquote, urlparse
 
 import pytest
-from test_browser import CHROMIUM, CHROMIUM_ARGS, REQUIRED
+from conftest import CHROMIUM, REQUIRED
 
 BUILD = Path(os.environ["RGO_BUILD"]) if os.environ.get("RGO_BUILD") else None
 BOOK = BUILD / "html" if BUILD else None
@@ -27,9 +26,14 @@ if REQUIRED and not (BOOK and (BOOK / "index.html").is_file()):
     raise RuntimeError("RGO_REQUIRE_BROWSER=1 but there is no built book: run make test (it runs make html)")
 pytestmark = [pytest.mark.skipif(not (BOOK and (BOOK / "index.html").is_file()),
                                  reason="book tests skipped: no $RGO_BUILD/html (make test builds it with make html)"),
-              pytest.mark.xdist_group("book")]
-needs_browser = pytest.mark.skipif(CHROMIUM is None, reason="browser test skipped: Chromium is not installed "
-                                   "(apt-get install chromium); .ci/run installs it in CI")
+              pytest.mark.book, pytest.mark.xdist_group("browser")]
+_no_browser = pytest.mark.skipif(CHROMIUM is None, reason="browser test skipped: Chromium is not installed "
+                                 "(apt-get install chromium); .ci/run installs it in CI")
+
+
+def needs_browser(test):
+    """A test of the book in Chromium: marked ``browser``, skipped (saying why) where Chromium is missing."""
+    return pytest.mark.browser(_no_browser(test))
 
 
 class _Links(html.parser.HTMLParser):
@@ -113,20 +117,9 @@ def site():
     server.shutdown()
 
 
-@pytest.fixture(scope="module")
-def browser():
-    if CHROMIUM is None:
-        pytest.skip("Chromium is not installed")
-    from playwright.sync_api import sync_playwright
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=shutil.which("chromium") or CHROMIUM, args=CHROMIUM_ARGS)
-        yield b
-        b.close()
-
-
 @pytest.fixture
-def page(browser):
-    pg = browser.new_page(viewport={"width": 1280, "height": 900})
+def page(chromium):
+    pg = chromium.new_page(viewport={"width": 1280, "height": 900})
     pg.errors = []
     pg.on("console", lambda m: pg.errors.append(m.text) if m.type == "error" else None)
     pg.on("pageerror", lambda e: pg.errors.append(str(e)))

@@ -21,22 +21,15 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from conftest import NOTEBOOK_DIR, ROOT
+from conftest import CHROMIUM, NOTEBOOK_DIR, ROOT
 
 from rgo import kit
 
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-REQUIRED = os.environ.get("RGO_REQUIRE_BROWSER") == "1"    # set by .ci/run: in CI a missing browser is a failure
-if CHROMIUM is None and REQUIRED:
-    raise RuntimeError("RGO_REQUIRE_BROWSER=1 but Chromium is not installed (apt-get install chromium)")
 pytestmark = [pytest.mark.skipif(
     CHROMIUM is None,
     reason="browser test skipped: Chromium is not installed (apt-get install chromium); .ci/run installs it in CI"),
-    pytest.mark.xdist_group("browser")]     # one JupyterLab and one browser for both tests (make test: --dist loadgroup)
+    pytest.mark.browser, pytest.mark.xdist_group("browser")]     # one JupyterLab and one browser for both tests (make test: --dist loadgroup)
 
-# how the machine's notes say Chromium runs here: headless, as root, with no background traffic
-CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                 "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 TOKEN = "rgo-browser-test"
 RUN_TIMEOUT_MS = 120_000
 STUDENT = "06b_closed_loop_poles"      # the assignment whose students' version the third test works through
@@ -85,12 +78,19 @@ def lab(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def browser():
-    from playwright.sync_api import sync_playwright
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        yield b
-        b.close()
+def lab_page(chromium, lab):
+    """One JupyterLab page for every check (each opens its notebook in it, and closes it and its kernel after)."""
+    page = chromium.new_page(viewport={"width": 1400, "height": 1000})
+    # JupyterLab may put up a dialog at any moment while it loads, most often to ask which kernel to start: note
+    # what it said (failures report it) and take its default answer (for the kernel: the one proposed, python3)
+    page.dialogs_seen = []
+    page.add_locator_handler(page.locator(".jp-Dialog"), lambda dialog: _answer(page, dialog))
+    # a fresh workspace, so that no tab of an earlier run is restored
+    page.goto(f"{lab}/lab/workspaces/rgo-test?reset&token={TOKEN}")
+    _poll(page, "() => !!window.jupyterapp && window.jupyterapp.started !== undefined", timeout_ms=90_000,
+          what="JupyterLab to start")
+    yield page
+    page.evaluate(CLOSE)
 
 
 def _answer(page, dialog):
@@ -154,14 +154,22 @@ ALL_RUN = f"""() => {{
 }}"""
 
 
-def _open_and_run_all(browser, lab, notebook, workspace):
-    page = browser.new_page(viewport={"width": 1400, "height": 1000})
-    # JupyterLab may put up a dialog at any moment while it loads, most often to ask which kernel to start: note
-    # what it said (failures report it) and take its default answer (for the kernel: the one proposed, python3)
-    page.dialogs_seen = []
-    page.add_locator_handler(page.locator(".jp-Dialog"), lambda dialog: _answer(page, dialog))
-    # a fresh workspace, so that no tab of an earlier test is restored beside this one
-    page.goto(f"{lab}/lab/workspaces/{workspace}/tree/{notebook}?reset&token={TOKEN}")
+OPEN = """async path => {
+    await window.jupyterapp.started;
+    await window.jupyterapp.commands.execute('docmanager:open', {path, factory: 'Notebook'});
+}"""
+# the notebook in front is ``path``
+SHOWN = """path => { const w = window.jupyterapp.shell.currentWidget; return !!w && !!w.context && w.context.path === path; }"""
+# close the notebook in front and shut its kernel down, so that the next check starts alone
+CLOSE = """async () => {
+    const w = window.jupyterapp.shell.currentWidget;
+    if (w && w.sessionContext) { await w.sessionContext.shutdown(); w.dispose(); }
+}"""
+
+
+def _open_and_run_all(page, notebook):
+    page.evaluate(OPEN, notebook)
+    _poll(page, SHOWN, notebook, timeout_ms=60_000, what=f"{notebook} to open")
     _poll(page, READY, timeout_ms=90_000, what=f"a connected, idle kernel for {notebook}")
     page.get_by_role("menuitem", name="Run", exact=True).click()
     page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
@@ -170,8 +178,8 @@ def _open_and_run_all(browser, lab, notebook, workspace):
     return page, page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)")
 
 
-def test_chapter_notebook_shows_its_figures(browser, lab):
-    page, panel = _open_and_run_all(browser, lab, "03_mechanics.ipynb", "chapter")
+def test_chapter_notebook_shows_its_figures(lab_page):
+    page, panel = _open_and_run_all(lab_page, "03_mechanics.ipynb")
     _poll(page, ALL_RUN, what="every cell of 03_mechanics.ipynb to run")
     errors = panel.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']")
     tracebacks = [t for t in errors.all_inner_texts() if "Traceback" in t or "Error" in t]
@@ -181,7 +189,7 @@ def test_chapter_notebook_shows_its_figures(browser, lab):
     assert images.count() >= 2, f"{images.count()} figures shown in 03_mechanics.ipynb, expected Figs 3.7 and 3.x1"
     for i in range(images.count()):
         assert images.nth(i).get_attribute("src").startswith("data:image/png;base64,")
-    page.close()
+    page.evaluate(CLOSE)
 
 
 # the explorer's line (``margins: ... (roots ...)``), once it holds ``text``
@@ -192,7 +200,7 @@ EXPLORER_LINE = f"""text => {{
 }}"""
 
 
-def test_explorer_slider_redraws_plots_and_margins(browser, lab):
+def test_explorer_slider_redraws_plots_and_margins(lab_page):
     """A slider move redraws the plot and the margins line, and both end on the design the sliders show.
 
     Under load the kernel handled two slider moves at once (JupyterLab 4.6 sends widget messages to a comm
@@ -200,7 +208,7 @@ def test_explorer_slider_redraws_plots_and_margins(browser, lab):
     design and no plot (rgo.explore's docstring). The test waits for the line to name the root the slider now
     reads, then checks that the plot is there and changed.
     """
-    page, panel = _open_and_run_all(browser, lab, "exercises/06d_explorer.ipynb", "explorer")
+    page, panel = _open_and_run_all(lab_page, "exercises/06d_explorer.ipynb")
     explorer = panel.locator(".rgo-explorer")
     line = explorer.locator(".widget-html")
     _poll(page, EXPLORER_LINE, "margins:", what="the explorer's margins line")
@@ -220,7 +228,7 @@ def test_explorer_slider_redraws_plots_and_margins(browser, lab):
     assert after_text != before_text and "gain margin" in after_text and "||G||_2" in after_text
     assert plot.count() == 1, "the explorer lost its plot when the slider moved"
     assert plot.get_attribute("src") != before_img, "the plot did not change when the slider moved"
-    page.close()
+    page.evaluate(CLOSE)
 
 
 # the printed self-check of the check cell that follows the answer cell of part ``label``
@@ -231,8 +239,8 @@ CHECK_TEXT = f"""label => {{
 }}"""
 
 
-def test_student_answers_an_assignment_part(browser, lab):
-    page, panel = _open_and_run_all(browser, lab, f"exercises/student_{STUDENT}.ipynb", "student")
+def test_student_answers_an_assignment_part(lab_page):
+    page, panel = _open_and_run_all(lab_page, f"exercises/student_{STUDENT}.ipynb")
     _poll(page, ALL_RUN, what="every cell of the students' version to run")
     errors = panel.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']")
     tracebacks = [t for t in errors.all_inner_texts() if "Traceback" in t or "Error" in t]
@@ -249,4 +257,4 @@ def test_student_answers_an_assignment_part(browser, lab):
     page.keyboard.press("Shift+Enter")       # runs the check
     _poll(page, f"() => ({CHECK_TEXT})('b').includes(': correct')", what="part (b)'s check to say correct")
     assert "bandwidth in the 0.8-1 Hz band" in page.evaluate(CHECK_TEXT, "b")
-    page.close()
+    page.evaluate(CLOSE)

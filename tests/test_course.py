@@ -1,13 +1,26 @@
-"""The course kit as a teacher runs it: nbgrader generates each assignment, autogrades a full solution and a
-typical wrong submission, and the marks come out part by part as expected."""
+"""The course kit as a teacher runs it: nbgrader releases every assignment, one assignment goes through nbgrader's
+whole round trip (generate, autograde a full and a typical wrong submission, marks from the gradebook), and every
+assignment's full and wrong submissions are scored part by part through the same graders without nbgrader's
+gradebook (:func:`rgo.course.score`, checked against nbgrader on the round trip). Each assignment also runs under
+with another variant in its setup cell and its own output folder, in one kernel that serves every assignment: its
+solutions must follow."""
+import hashlib
+
 import nbformat
 import pytest
 from conftest import NOTEBOOK_DIR, variant_line
+from nbclient import NotebookClient
+from nbclient.exceptions import CellExecutionError
+from papermill.translators import PythonTranslator
 
-from rgo import course, grade, kit
+from rgo import course, data, grade, kit
+
+pytestmark = pytest.mark.course
 
 ASSIGNMENTS = course.assignments(NOTEBOOK_DIR / "exercises")
-
+IDS = [p.stem for p in ASSIGNMENTS]
+#: the assignment that goes through nbgrader's whole round trip: five parts, numeric and multiple-choice
+ROUND_TRIP = "06c_youla_order"
 # a typical wrong submission of each assignment: part -> what the student wrote in its answer cell (a part left
 # out stays unanswered), and the marks it must get, part by part
 WRONG = {
@@ -74,27 +87,61 @@ def test_every_assignment_has_a_typical_wrong_submission():
                                                                           "some points and keep some"
 
 
-@pytest.mark.parametrize("path", ASSIGNMENTS, ids=[p.stem for p in ASSIGNMENTS])
-def test_nbgrader_round_trip(path, tmp_path):
-    name = path.stem
-    root = tmp_path / "course"
-    course.setup(root, NOTEBOOK_DIR / "exercises")
-    release = nbformat.read(course.generate(root, name), as_version=4)
+@pytest.fixture(scope="module")
+def released(tmp_path_factory):
+    """A course with every assignment, released by one ``nbgrader generate_assignment "*"``."""
+    root = tmp_path_factory.mktemp("nbgrader") / "course"
+    names = course.setup(root, NOTEBOOK_DIR / "exercises")
+    release = course.generate(root)
+    assert sorted(release) == sorted(names) == IDS
+    return root, {name: nbformat.read(path, as_version=4) for name, path in release.items()}
+
+
+@pytest.mark.xdist_group("nbgrader")      # one course directory, on one worker
+def test_nbgrader_releases_every_assignment_as_make_exercises_does(released):
+    _, release = released
+    for path in ASSIGNMENTS:
+        ours = kit.student_version(nbformat.read(path, as_version=4))
+        assert [c.source for c in release[path.stem].cells] == [c.source for c in ours.cells], path.stem
+        assert not any("BEGIN SOLUTION" in c.source or "HIDDEN TESTS" in c.source for c in release[path.stem].cells)
+
+
+def _expected(name):
+    return ({f"test-{k}": p.points for k, p in grade.ASSIGNMENTS[name].parts.items()},
+            {f"test-{k}": v for k, v in WRONG[name][1].items()})
+
+
+@pytest.mark.xdist_group("nbgrader")
+def test_nbgrader_round_trip(released):
+    """Generate, submit a full and a typical wrong submission, autograde, read the gradebook: the marks part by
+    part, and the same marks from :func:`rgo.course.score` (the scorer the other assignments are graded with)."""
+    root, release = released
+    path = NOTEBOOK_DIR / "exercises" / f"{ROUND_TRIP}.ipynb"
     source = nbformat.read(path, as_version=4)
+    submissions = {"full": course.answered(release[ROUND_TRIP], source),
+                   "wrong": course.answered(release[ROUND_TRIP], source, WRONG[ROUND_TRIP][0])}
+    for student, nb in submissions.items():
+        course.submit(root, student, ROUND_TRIP, nb)
+    course.autograde(root, ROUND_TRIP)
+    full, wrong = _expected(ROUND_TRIP)
+    assert course.scores(root, ROUND_TRIP, "full") == pytest.approx(full), "the full solution must get full marks"
+    assert course.scores(root, ROUND_TRIP, "wrong") == pytest.approx(wrong)
+    for student, nb in submissions.items():
+        assert course.score(nb, source, path.parent) == course.scores(root, ROUND_TRIP, student), \
+            f"rgo.course.score and nbgrader disagree on the {student} submission"
 
-    # nbgrader's release is what make exercises hands out
-    ours = kit.student_version(source)
-    assert [c.source for c in release.cells] == [c.source for c in ours.cells]
-    assert not any("BEGIN SOLUTION" in c.source or "HIDDEN TESTS" in c.source for c in release.cells)
 
-    answers, expected = WRONG[name]
-    course.submit(root, "full", name, course.answered(release, source))
-    course.submit(root, "wrong", name, course.answered(release, source, answers))
-    course.autograde(root, name)
-
-    maximum = {f"test-{k}": p.points for k, p in grade.ASSIGNMENTS[name].parts.items()}
-    assert course.scores(root, name, "full") == pytest.approx(maximum), "the full solution must get full marks"
-    assert course.scores(root, name, "wrong") == pytest.approx({f"test-{k}": v for k, v in expected.items()})
+@pytest.mark.parametrize("path", ASSIGNMENTS, ids=IDS)
+def test_full_and_wrong_submissions_score_part_by_part(path):
+    """Every assignment's full solution gets every point and its typical wrong submission exactly the listed marks,
+    through the graders and the hidden tests, scored as nbgrader scores (:func:`rgo.course.score`)."""
+    source = nbformat.read(path, as_version=4)
+    release = kit.student_version(source)      # nbgrader's release of it (test above)
+    full, wrong = _expected(path.stem)
+    assert course.score(course.answered(release, source), source, path.parent) == pytest.approx(full), \
+        "the full solution must get full marks"
+    assert course.score(course.answered(release, source, WRONG[path.stem][0]), source, path.parent) == \
+        pytest.approx(wrong)
 
 
 # another variant per assignment, as a teacher would set it in the setup cell: the solutions must follow it
@@ -123,11 +170,54 @@ def with_variant(nb, variant):
     return out
 
 
-@pytest.mark.parametrize("path", ASSIGNMENTS, ids=[p.stem for p in ASSIGNMENTS])
-def test_the_solution_follows_another_variant(path, tmp_path):
-    from nbclient import NotebookClient
+def _data_digest():
+    h = hashlib.sha256()
+    for p in sorted(data.root().rglob("*")):
+        if p.is_file():
+            h.update(str(p.relative_to(data.root())).encode() + p.read_bytes())
+    return h.hexdigest()
+
+
+@pytest.fixture(scope="module")
+def kernel():
+    """One kernel for the assignments' runs (as for the invalid values in test_parameters): each run starts from an
+    empty namespace (``%reset -f``) in the assignment's folder; only imported modules carry over."""
+    client = NotebookClient(nbformat.v4.new_notebook(), kernel_name="python3", timeout=300,
+                            resources={"metadata": {"path": str(NOTEBOOK_DIR / "exercises")}})
+    with client.setup_kernel():
+        yield client
+
+
+def _run(client, nb, parameters, cwd):
+    """Execute ``nb`` in the shared kernel as papermill would: its cells in order, the parameters injected after the
+    parameters cell, from a clean namespace in ``cwd``; returns the executed notebook."""
+    reset = nbformat.v4.new_code_cell(f"%reset -f\nimport os\nos.chdir({str(cwd)!r})")
+    injected = nbformat.v4.new_code_cell(PythonTranslator.codify(parameters))
+    cells = [reset]
+    for c in nb.cells:
+        cells.append(c)
+        if "parameters" in c.metadata.get("tags", []):
+            cells.append(injected)
+    client.nb.cells = cells
+    for i, c in enumerate(cells):
+        if c.cell_type == "code":
+            client.execute_cell(c, i)
+    return client.nb
+
+
+@pytest.mark.parametrize("path", ASSIGNMENTS, ids=IDS)
+def test_the_solution_follows_another_variant(path, kernel, tmp_path):
+    """Run as a teacher's copy would be: another variant in the setup cell, its own output folder (the assignments'
+    only parameter, injected as papermill does). Every check must say correct and every hidden test pass (a failing
+    cell raises), and data/ is left alone."""
     nb = with_variant(nbformat.read(path, as_version=4), OTHER[path.stem])
-    NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}).execute()
-    checks = [c for c in nb.cells if c.metadata.get("nbgrader", {}).get("grade")]
+    before = _data_digest()
+    try:
+        out = _run(kernel, nb, {"output_dir": str(tmp_path)}, path.parent)
+    except CellExecutionError as exc:
+        pytest.fail(f"{path.stem} under {OTHER[path.stem]}: {exc.ename}: {exc.evalue}", pytrace=False)
+    assert _data_digest() == before, f"running {path.stem} changed data/"
+    checks = [c for c in out.cells if c.metadata.get("nbgrader", {}).get("grade")]
     assert checks and all(": correct" in "".join(o.get("text", "") for o in c.outputs) for c in checks)
-    assert f"variant = {OTHER[path.stem]!r}" in nb.cells[2].source
+    assert any(f"variant = {OTHER[path.stem]!r}" in c.source for c in out.cells)
+    assert not (tmp_path / "ledger.d").exists(), "an assignment keeps no ledger"

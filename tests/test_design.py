@@ -1,13 +1,16 @@
 """The design toolkit: the Diophantine solver, Youla's parameterisation, and their refusals (with hypothesis)."""
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from rgo import design
 
-# derandomized: the same examples on every run, so CI cannot turn red by chance
+# derandomized: the same examples on every run, so CI cannot turn red by chance. max_examples counts passing
+# examples only: a draw filtered by assume() is discarded and another drawn, so each test runs this many real cases
 SETTINGS = settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+SOLVER = settings(SETTINGS, max_examples=300)
+YOULA = settings(SETTINGS, max_examples=150)
 ROOT = st.floats(-1.5, 1.5).filter(lambda r: abs(r) > 0.05)   # a root near 0 only lowers the degree in z^-1
 
 
@@ -31,12 +34,11 @@ def plants(draw):
     return A, B, T, gap
 
 
-@SETTINGS
+@SOLVER
 @given(plants())
 def test_diophantine_solves_the_equation(p):
     A, B, T, gap = p
-    if gap < 0.05:
-        return
+    assume(gap >= 0.05)
     F, G = design.diophantine(A, B, T)
     lhs = design.characteristic(A, B, F, G)
     T_pad = np.pad(T, (0, lhs.size - T.size))
@@ -44,12 +46,11 @@ def test_diophantine_solves_the_equation(p):
     assert np.allclose(lhs, T_pad, rtol=1e-9, atol=1e-9 * np.abs(T).max())
 
 
-@SETTINGS
+@YOULA
 @given(plants(), st.integers(0, 6))
 def test_every_youla_controller_gives_the_same_closed_loop_and_the_norm_never_grows(p, max_np):
     A, B, T, gap = p
-    if gap < 0.05:
-        return
+    assume(gap >= 0.05)
     F0, G0 = design.diophantine(A, B, T)
     norms = [design.l2_norm(G0)]
     for n_p in range(max_np + 1):
@@ -63,8 +64,8 @@ def test_every_youla_controller_gives_the_same_closed_loop_and_the_norm_never_gr
 @SETTINGS
 @given(st.lists(st.floats(-0.95, 0.95), min_size=1, max_size=3), st.floats(-0.95, 0.95), st.lists(st.floats(-0.9, 0.9), min_size=0, max_size=2))
 def test_a_planted_common_root_is_refused_and_named(ra, shared, rb):
-    if min((abs(shared - r) for r in ra), default=1) < 1e-3 or abs(shared) < 0.05 or min(abs(r) for r in ra) < 0.05:
-        return   # a "root" at z = 0 only lowers a polynomial's degree in z^-1
+    # a "root" at z = 0 only lowers a polynomial's degree in z^-1
+    assume(min((abs(shared - r) for r in ra), default=1) >= 1e-3 and abs(shared) >= 0.05 and min(abs(r) for r in ra) >= 0.05)
     A = design.poly_from_roots(ra + [shared])
     B = np.r_[0, design.poly_from_roots(rb + [shared])]
     T = np.r_[1.0, -0.5]

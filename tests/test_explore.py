@@ -11,41 +11,47 @@ import time
 
 import matplotlib.pyplot as plt
 import pytest
+from matplotlib.figure import Figure
 
 from rgo import explore, figures
 
 ROOTS = [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]      # §6.8's, as the explorer starts
 
 
-@pytest.fixture
-def explorer():
-    return explore.widget(ROOTS, n_p=1, model=1)
-
-
-def test_the_explorer_draws_at_once_and_names_what_it_drew(explorer):
+def test_the_explorer_draws_at_once_names_what_it_drew_and_leaves_pyplot_alone():
+    before = plt.get_fignums()
+    explorer = explore.widget(ROOTS, n_p=1, model=1)
+    assert plt.get_fignums() == before, "the explorer's figure entered pyplot's registry (plt.show would take it)"
     assert explorer.plot.value[:8] == b"\x89PNG\r\n\x1a\n"
     assert explorer.drawn == explorer.design()
     assert explorer.line.value.startswith("<pre>margins: model 1, n_p = 1: ||G||_2 ")
     assert "(roots 0.86, 0.77, -0.5, 0.6 ± 0.5j)" in explorer.line.value
 
 
-def test_drawing_leaves_pyplot_alone():
-    before = plt.get_fignums()
-    fig, metrics = explore.draw(ROOTS, 1, 1)
-    assert plt.get_fignums() == before, "the explorer's figure entered pyplot's registry (plt.show would take it)"
-    assert len(fig.axes) == 4 and metrics["||G||_2"] > 0
+def _label(roots, n_p, model):
+    """A small figure that says which design it is, and the metrics the line prints: a stand-in for draw."""
+    fig = Figure(figsize=(1, 1))
+    fig.text(0, 0.5, f"{roots[0].real:.2f} {n_p} {model}")
+    return fig, {"||G||_2": 1.0 + n_p}
+
+
+@pytest.fixture
+def explorer(monkeypatch):
+    """An explorer whose drawing is the stand-in :func:`_label` (the scheduling is under test, not the plots)."""
+    monkeypatch.setattr(explore, "draw", _label)
+    return explore.widget(ROOTS, n_p=1, model=1)
 
 
 def test_overlapping_slider_moves_end_on_the_last_design(explorer, monkeypatch):
     """The first move's drawing is held until two more moves have arrived (as on a loaded machine): without the
     lock the later moves draw meanwhile and the first, finishing last, leaves a stale plot and line."""
-    slow, calls, released = explore.draw, [], threading.Event()
+    calls, released = [], threading.Event()
 
     def draw(roots, n_p, model):
         calls.append((roots[0], n_p))
         if len(calls) == 1:
             assert released.wait(10), "the test's moves never arrived"
-        return slow(roots, n_p, model)
+        return _label(roots, n_p, model)
 
     monkeypatch.setattr(explore, "draw", draw)
     r1, n_p = explorer.sliders["r1"], explorer.sliders["n_p"]
@@ -64,8 +70,8 @@ def test_overlapping_slider_moves_end_on_the_last_design(explorer, monkeypatch):
     assert explorer.drawn == explorer.design()
     assert explorer.design()[1:] == (3, 1) and explorer.design()[0][0] == pytest.approx(0.7)
     assert "n_p = 3:" in explorer.line.value and "(roots 0.7, " in explorer.line.value
-    fig, _ = slow(*explorer.design())
-    assert explorer.plot.value == figures.png_bytes(fig), "the plot is not the design the line names"
+    assert explorer.plot.value == figures.png_bytes(_label(*explorer.design())[0]), \
+        "the plot is not the design the line names"
     assert len(calls) == 2, f"{calls}: the moves that arrived during a drawing must give one drawing, of the last"
 
 

@@ -1,8 +1,10 @@
 """ARX identification: exact on noise-free data, honest standard errors on noisy data, clear refusals."""
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
-from rgo import ident
+from rgo import design, ident
 
 A1 = np.array([1, -1.7167, 0.7520, 0.3061, -0.3341])      # Table 5.3, model 1
 B1 = np.array([0, 0, 0.0743, 0.0285, 0.0291, 0.0432])
@@ -23,6 +25,35 @@ def test_noise_free_arx_gives_coefficients_back():
     assert np.allclose(m.A, A1, atol=1e-9) and np.allclose(m.B, B1, atol=1e-9)
     assert len(m.B) == m.nk + m.nb and m.B[:2].tolist() == [0, 0] and m.A[0] == 1
     assert m.loss < 1e-20
+
+
+STABLE_ROOT = st.floats(-0.9, 0.9).filter(lambda r: abs(r) > 0.05)
+
+
+@st.composite
+def stable_systems(draw):
+    """A random stable A (na 1-4 real roots, |z| < 0.9), a B of nb 1-4 coefficients behind a delay of 1-3 samples,
+    and the seed of a white input of 300 samples (persistently exciting of every order here)."""
+    ra = draw(st.lists(STABLE_ROOT, min_size=1, max_size=4))
+    rb = draw(st.lists(st.floats(-1.5, 1.5).filter(lambda r: abs(r) > 0.05), min_size=0, max_size=3))
+    nk = draw(st.integers(1, 3))
+    gain = draw(st.floats(0.2, 3.0)) * draw(st.sampled_from([-1, 1]))
+    A = design.poly_from_roots(ra)
+    B = np.r_[np.zeros(nk), gain * design.poly_from_roots(rb)]
+    gap = min((abs(a - b) for a in ra for b in rb), default=1.0)
+    return A, B, nk, gap, draw(st.integers(0, 2**31 - 1))
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(stable_systems())
+def test_arx_recovers_random_stable_systems_exactly_from_noise_free_data(system):
+    A, B, nk, gap, seed = system
+    assume(gap >= 0.1)              # a near-common root of A and B makes the structure all but unidentifiable
+    u = np.random.default_rng(seed).normal(size=300)
+    na, nb = A.size - 1, B.size - nk
+    m = ident.arx(u, ident.simulate(A, B, u), na, nb, nk)
+    assert np.allclose(m.A, A, atol=1e-7) and np.allclose(m.B, B, atol=1e-7 * max(1.0, np.abs(B).max()))
+    assert m.B[:nk].tolist() == [0.0] * nk and m.loss < 1e-12
 
 
 def test_noisy_arx_coefficients_within_their_standard_errors():

@@ -126,6 +126,7 @@ def executed(tmp_path_factory):
     return out, results
 
 
+@pytest.mark.notebook
 @pytest.mark.parametrize("path", [p for p in NOTEBOOKS if p.parent == NOTEBOOK_DIR],
                          ids=[p.name for p in NOTEBOOKS if p.parent == NOTEBOOK_DIR])
 def test_notebook_executes_and_writes_its_ledger(executed, path):
@@ -144,6 +145,7 @@ def test_notebook_executes_and_writes_its_ledger(executed, path):
         assert not r["note"].startswith("VARIANT"), f"{r['id']}: a variant claim in the thesis build"
 
 
+@pytest.mark.notebook
 def test_runs_write_nothing_into_data(executed, root):
     out, results = executed
     for p in sorted((out / "deps").glob("*.json")):
@@ -153,6 +155,7 @@ def test_runs_write_nothing_into_data(executed, root):
         assert rec["outputs"], f"{p.stem} recorded no outputs"
 
 
+@pytest.mark.notebook
 def test_every_printed_value_is_claimed(executed):
     out, results = executed
     failed = [n for n, r in results.items() if r is not None]
@@ -163,6 +166,7 @@ def test_every_printed_value_is_claimed(executed):
     assert not missing, f"printed values in data/thesis/printed_values.csv never claimed: {sorted(missing)}"
 
 
+@pytest.mark.notebook
 def test_chapter_3_ledger_covers_the_printed_values(executed):
     out, results = executed
     if results.get("03_mechanics.ipynb") is not None:
@@ -175,6 +179,7 @@ def test_chapter_3_ledger_covers_the_printed_values(executed):
     assert (out / "figures" / "fig_3_7.png").is_file()
 
 
+@pytest.mark.notebook
 def test_report_lists_every_discrepancy(executed, tmp_path):
     from rgo import report
     out, results = executed
@@ -199,6 +204,7 @@ def test_ci_runs_what_the_readme_says():
     assert "make test" in (ROOT / ".ci" / "run").read_text()
 
 
+@pytest.mark.notebook
 def test_every_figure_is_shown_in_its_notebook_exactly_as_saved(executed):
     """Each figure appears in the executed notebook at the cell that draws it, under its number, as the PNG file."""
     import base64
@@ -221,6 +227,7 @@ def test_every_figure_is_shown_in_its_notebook_exactly_as_saved(executed):
         assert where == meta["notebook"] and data == png.read_bytes(), f"{png.name} differs from what {where} shows"
 
 
+@pytest.mark.notebook
 def test_executed_notebooks_carry_no_timestamps(executed):
     out, results = executed
     for p in sorted((out / "notebooks").glob("*.ipynb")):

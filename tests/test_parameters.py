@@ -23,27 +23,28 @@ from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 from papermill.translators import PythonTranslator
 
-from rgo import data, ledger, notebook
+from rgo import course, data, ledger, notebook
 from rgo.notebook import ParameterError
 
 NOTEBOOKS = chapter_notebooks()
 KEYS = {str(p.relative_to(NOTEBOOK_DIR).with_suffix("")): p for p in NOTEBOOKS}
 TIMEOUT_S = 600
 
-# one run per notebook with every parameter changed (output_dir always is: each run writes to its own folder)
+# one run per notebook with every parameter changed (output_dir always is: each run writes to its own folder), to the
+# smallest values the rules allow where a value sets an amount of work (draws, points, lags, seconds, figures)
 VARIANTS = {
     "03_mechanics": {},
     "04a_motor_calibration": {},
-    "04b_pi_gains": {"trials": [[11, 19000], [13, 21000]], "contour_points": 5},
-    "04c_leg_pendulum": {"fit_window_s": 4.0, "release_angles_deg": [10, 30, 45]},
-    "05a_bench_identification": {"confidence_level": 0.99, "max_lag": 15},
-    "05b_orthosis_identification": {"seed": 11, "rounding_draws": 300, "confidence_level": 0.9, "sampling_repeats": 1},
+    "04b_pi_gains": {"trials": [[11, 19000]], "contour_points": 3},
+    "04c_leg_pendulum": {"fit_window_s": 4.0, "release_angles_deg": [10, 45]},
+    "05a_bench_identification": {"confidence_level": 0.99, "max_lag": 5},
+    "05b_orthosis_identification": {"seed": 11, "rounding_draws": 10, "confidence_level": 0.9, "sampling_repeats": 1},
     "06_pole_placement": {"closed_loop_roots": [[0.9, 0], [0.8, 0], [-0.5, 0], [0.6, 0.5], [0.6, -0.5]], "max_np": 3},
-    "07a_robustness": {"seed": 8, "monte_carlo_plants": 300, "covariance_scales": [1, 40], "quantisation_noise_V": 0.01},
-    "07b_closed_loop_replay": {"seed": 4, "duration_s": 12.0, "sine_amplitude_V": 1.5, "square_amplitude_V": 3.0,
-                               "coulomb_V": 0.1, "stiction_V": 0.3, "noise_V": 0.003, "frequencies_Hz": [0.13, 0.5]},
-    # the assignments have no parameter but output_dir (their variant is in their locked setup cell); their
-    # hidden tests run in the source notebooks, so a solution its grader rejects fails the run
+    "07a_robustness": {"seed": 8, "monte_carlo_plants": 20, "covariance_scales": [1, 40], "quantisation_noise_V": 0.01},
+    "07b_closed_loop_replay": {"seed": 4, "duration_s": 5.0, "sine_amplitude_V": 1.5, "square_amplitude_V": 3.0,
+                               "coulomb_V": 0.1, "stiction_V": 0.3, "noise_V": 0.003, "frequencies_Hz": [0.5]},
+    # the assignments have no parameter but output_dir (their variant is in their locked setup cell); they run in
+    # tests/test_course.py, with another variant (and every hidden test)
     "exercises/04_drive_discretisation": {},
     "exercises/05_arx_structure": {},
     "exercises/06a_sylvester_by_hand": {},
@@ -218,6 +219,7 @@ def _invalid_cases():
     yield "03_mechanics", KEYS["03_mechanics"], "ouput_dir", "x", "unknown notebook parameter 'ouput_dir' (did you mean"
 
 
+@pytest.mark.notebook
 def test_every_invalid_value_is_refused_clearly():
     """Each invalid value runs its notebook's parameters cell, papermill's injected cell and the setup cell.
 
@@ -228,6 +230,10 @@ def test_every_invalid_value_is_refused_clearly():
     client = NotebookClient(shell, kernel_name="python3", timeout=120, resources={"metadata": {"path": str(NOTEBOOK_DIR)}})
     problems, n = [], 0
     with client.setup_kernel():
+        # the error's name and message are what is checked; IPython's verbose traceback of each refusal (source
+        # lines highlighted, five frames through rgo) cost more than the case itself
+        shell.cells = [nbformat.v4.new_code_cell("%xmode Minimal")]
+        client.execute_cell(shell.cells[0], 0)
         for key, path, name, value, phrase in _invalid_cases():
             n += 1
             nb = nbformat.read(path, as_version=4)
@@ -263,7 +269,13 @@ def _data_digest():
     return h.hexdigest()
 
 
-@pytest.mark.parametrize("key", list(KEYS))
+# the assignments, whose only parameter is output_dir, run under papermill with another variant and their own
+# folder in tests/test_course.py (test_the_solution_follows_another_variant): not twice
+ASSIGNMENTS = {f"exercises/{p.stem}" for p in course.assignments(NOTEBOOK_DIR / "exercises")}
+
+
+@pytest.mark.notebook
+@pytest.mark.parametrize("key", [k for k in KEYS if k not in ASSIGNMENTS])
 def test_variant_runs_to_the_end_in_its_own_folder(key, tmp_path):
     path = KEYS[key]
     folder = tmp_path / "out"
@@ -290,7 +302,7 @@ def test_variant_runs_to_the_end_in_its_own_folder(key, tmp_path):
     else:
         assert not run_json.exists(), "a run with the thesis's values is a thesis run"
     if key.startswith("exercises/"):
-        return              # the course kit keeps no ledger and saves no figure (their hidden tests: the solutions pass)
+        return              # the explorer keeps no ledger and saves no figure
     rows = ledger.read(folder / "ledger.d" / f"{stem}.csv")
     assert rows
     if changed:
@@ -300,6 +312,7 @@ def test_variant_runs_to_the_end_in_its_own_folder(key, tmp_path):
     assert list((folder / "figures").glob("fig_*.png")), "no figure written to the run's own folder"
 
 
+@pytest.mark.notebook
 def test_variants_leave_the_thesis_build_alone(root):
     build = Path(os.environ.get("RGO_BUILD", root / "build")) / "ledger.d"
     for key in KEYS:

@@ -2,6 +2,8 @@
 import control
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from rgo import design, robust
 
@@ -32,6 +34,30 @@ def test_stacked_roots_match_numpy_roots():
     got = robust.stacked_max_roots(A, B, F, G)
     want = [robust.max_root_magnitude(a, b, F, G) for a, b in zip(A, B)]
     assert np.allclose(got, want)
+
+
+@st.composite
+def polynomials(draw):
+    """c_0 + c_1 z^-1 + ... + c_k z^-k, k 1-8: from random roots (inside and outside the unit circle, complex ones
+    with their conjugates) scaled by a random c_0, or from random coefficients."""
+    if draw(st.booleans()):
+        k = draw(st.integers(1, 8))
+        return np.r_[draw(st.floats(0.1, 10.0)) * draw(st.sampled_from([-1, 1])),
+                     draw(st.lists(st.floats(-2.0, 2.0), min_size=k, max_size=k))]
+    roots = []
+    for _ in range(draw(st.integers(1, 4))):
+        r, angle = draw(st.floats(0.0, 1.4)), draw(st.floats(0.0, np.pi))
+        roots += [r * np.exp(1j * angle), r * np.exp(-1j * angle)] if draw(st.booleans()) else [r * np.cos(angle)]
+    return draw(st.floats(0.1, 10.0)) * design.poly_from_roots(roots)
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(polynomials())
+def test_schur_cohn_agrees_with_numpy_roots(c):
+    c = c[: np.flatnonzero(c)[-1] + 1]          # a zero last coefficient is a root at z = 0: drop it
+    largest = np.abs(np.roots(c)).max() if c.size > 1 else 0.0
+    assume(abs(largest - 1) > 1e-6)             # on the circle either answer is within rounding
+    assert robust.schur_cohn_stable(c)[0] == (largest < 1), f"{c}: largest |root| {largest}"
 
 
 def test_monte_carlo_fraction_is_one_without_uncertainty():

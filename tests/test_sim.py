@@ -1,6 +1,8 @@
 """The Appendix A loop port: it is the linear closed loop of Chapter 6 when nothing saturates."""
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rgo import robust, sim, synthetic
 
@@ -30,6 +32,21 @@ def test_quantisation_and_clamp_are_what_the_c_program_does(setup):
     assert np.allclose(np.round(run.y / lsb) * lsb, run.y)
     big = sim.realtime_loop(sim.ARXPlant(A1, B1), F, G, 50 * np.ones(200))
     assert big.saturated > 0 and np.abs(big.u).max() <= 10
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(st.floats(-30.0, 30.0), st.integers(2, 16))
+def test_the_loops_scalar_converter_is_the_array_one_and_rounds_to_its_grid(v, bits):
+    lsb = 2 * sim.FULL_SCALE_V / 2 ** bits
+    q = sim._quantise_scalar(v, bits)
+    assert q == float(sim.quantise(v, bits))                                # the loop's fast path, same number
+    assert -sim.FULL_SCALE_V <= q <= sim.FULL_SCALE_V - lsb                 # C's codes 0 .. 2^bits - 1
+    assert (q / lsb) == round(q / lsb)                                      # on the converter's grid
+    if -sim.FULL_SCALE_V <= v <= sim.FULL_SCALE_V - lsb:
+        assert abs(q - v) <= lsb / 2 + 1e-12                                # in range: the nearest level
+    else:
+        assert q == (-sim.FULL_SCALE_V if v < 0 else sim.FULL_SCALE_V - lsb)   # out of range: clipped
+    assert sim._quantise_scalar(v + lsb, bits) >= q                         # monotone
 
 
 def test_reference_generator():
