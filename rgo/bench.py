@@ -182,8 +182,9 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
 
     T0 is the trivial notebook (:func:`trivial_notebook`) under papermill, timed first in the same run, so that
     numbers from different machines can be compared. Then each notebook under papermill beside the same code as
-    a plain script; with ``make_targets``, ``make -j2 figures`` from an empty build folder and ``make html`` and ``make test`` after
-    it (the reviewer's two commands, the venv present); and the timings registered in :data:`TIMINGS`.
+    a plain script; with ``make_targets``, ``make -j2 figures`` from an empty build folder, ``make html`` and
+    ``make test`` after it (the reviewer's two commands, the venv present) and ``make check`` (the fast layer);
+    and the timings registered in :data:`TIMINGS`.
 
     Parameters
     ----------
@@ -192,7 +193,7 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
     out_csv : path-like
         The CSV to write.
     make_targets : bool
-        Also time ``make -j2 figures`` and ``make test`` (a few minutes).
+        Also time ``make -j2 figures``, ``make html``, ``make test`` and ``make check`` (a few minutes).
 
     Returns
     -------
@@ -243,10 +244,15 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
             print(f"make html: {t_html:.1f} s = {t_html / t0:.2f} T0")
             t_test = _timed(["make", "-s", "test", f"BUILD={build}"], repo, env)
             rows.append(_row("make test, after make figures and make html, venv present", t_test, t0,
-                             target=f"{20 * t0:.3f}",
-                             note="target 20 T0; every test it runs, the off-default runs, the JupyterLab and the book "
-                                  "browser tests included"))
+                             target=f"{30 * t0:.3f}",
+                             note="target 30 T0; every layer: the fast one, the off-default and invalid-value runs, "
+                                  "the course kit, the JupyterLab and the book browser tests"))
             print(f"make test: {t_test:.1f} s = {t_test / t0:.2f} T0")
+            t_check = _timed(["make", "-s", "check"], repo, env)
+            rows.append(_row("make check, the fast layer (no notebook runs, no build)", t_check, t0,
+                             target=f"{6 * t0:.3f}",
+                             note="target 6 T0; unit tests, doctests, property tests, ruff, docstring validation"))
+            print(f"make check: {t_check:.1f} s = {t_check / t0:.2f} T0")
     for name, (fn, target, note) in TIMINGS.items():
         t = best_of(fn)
         rows.append(_row(name, t, t0, target=f"{target:g}", note=note))
@@ -279,7 +285,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m rgo.bench", description=__doc__.splitlines()[0])
     p.add_argument("notebooks", nargs="*")
     p.add_argument("--out", default="build/bench.csv")
-    p.add_argument("--no-make", action="store_true", help="skip timing make -j2 figures and make test")
+    p.add_argument("--no-make", action="store_true", help="skip timing make -j2 figures, html, test and check")
     a = p.parse_args(argv)
     run(a.notebooks, a.out, make_targets=not a.no_make)
     return 0
