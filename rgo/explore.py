@@ -3,9 +3,9 @@
 :func:`draw` designs a controller for one choice of closed-loop roots, Youla
 order and plant model (Table 5.3, 1-5; model 5 with its corrected a2) and draws
 the step response, the control effort, the loop's Bode magnitude and Nyquist
-plot, with ||G||_2 and the margins.  :func:`widget` puts ipywidgets controls
-in front of it (an :class:`Explorer`); under papermill only :func:`draw` needs
-to run.
+plot, with ||G||_2 and the margins.  :class:`Explorer` (also called
+``widget``) puts ipywidgets controls in front of it; under papermill only
+:func:`draw` needs to run.
 
 The controls redraw one at a time and always end on the design the sliders
 show.  In JupyterLab 4.6 with ipykernel 7 a slider's messages can be handled
@@ -166,28 +166,9 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
     return fig, metrics
 
 
-def widget(roots, n_p=6, model=1):
-    """ipywidgets controls in front of :func:`draw`: a slider per real root, magnitude and angle per complex pair, n_p, model.
-
-    Parameters
-    ----------
-    roots : sequence of complex
-        The starting closed-loop roots (complex ones in conjugate pairs).
-    n_p : int
-        The starting Youla order (-1: minimal).
-    model : int
-        The starting model of Table 5.3 (1-5).
-
-    Returns
-    -------
-    Explorer
-        The controls with the plot and the margins line they drive (an ``ipywidgets.VBox``).
-    """
-    return Explorer(roots, n_p, model)
-
-
 class Explorer(W.VBox):
-    """The explorer's controls, its plot (an ``ipywidgets.Image``) and its margins line (an ``ipywidgets.HTML``).
+    """The explorer's controls in front of :func:`draw`: a slider per real root, magnitude and angle per complex
+    pair, n_p and the model; its plot (an ``ipywidgets.Image``) and its margins line (an ``ipywidgets.HTML``).
 
     Every slider move calls :meth:`redraw`, which draws the design the sliders show when it runs: redraws are
     serialised by a lock, and one that finds the sliders at the design already drawn does nothing, so however the
@@ -281,3 +262,7 @@ class Explorer(W.VBox):
                 self.line.value = (f"<pre>margins: {html.escape(margins_line(metrics, n_p, model))} "
                                    f"(roots {roots_text(roots)})</pre>")
             self.drawn = now
+
+
+#: The explorer's controls, by the name the notebook calls (``explore.widget(roots, n_p, model)``).
+widget = Explorer
