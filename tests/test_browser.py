@@ -4,7 +4,10 @@ The test starts JupyterLab exactly as ``make lab`` does (the same recipe, on a c
 nothing is written into the repository), opens a chapter notebook, runs all its cells and checks that its figures
 appear; then it opens the explorer, moves a slider and checks that the plots and the margins line change; then it
 opens the students' version of an assignment (``make exercises``), runs it unanswered, types an answer into one
-part and runs that part's check, as a student would.
+part and runs that part's check, as a student would. All three work in one JupyterLab page of one Chromium (shared
+with the book's tests), each closing its notebook and kernel after it. Nothing is retried and nothing waits for a
+fixed time: each step waits for the condition it needs (a connected, idle kernel before Run All, the explorer's line
+naming the root its slider reads), so that a loaded machine makes the checks slower, not red.
 
 Playwright comes from PyPI (``environment.txt``) and is launched on the Chromium that ``apt-get install chromium``
 installs; it never downloads a browser.  Without Chromium the tests are skipped, and the skip says why.
@@ -78,7 +81,7 @@ def lab(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def lab_page(chromium, lab):
+def lab_session(chromium, lab):
     """One JupyterLab page for every check (each opens its notebook in it, and closes it and its kernel after)."""
     page = chromium.new_page(viewport={"width": 1400, "height": 1000})
     # JupyterLab may put up a dialog at any moment while it loads, most often to ask which kernel to start: note
@@ -90,7 +93,14 @@ def lab_page(chromium, lab):
     _poll(page, "() => !!window.jupyterapp && window.jupyterapp.started !== undefined", timeout_ms=90_000,
           what="JupyterLab to start")
     yield page
-    page.evaluate(CLOSE)
+    page.close()
+
+
+@pytest.fixture
+def lab_page(lab_session):
+    """The JupyterLab page; the notebook a check opened is closed and its kernel shut down after it, pass or fail."""
+    yield lab_session
+    lab_session.evaluate(CLOSE)
 
 
 def _answer(page, dialog):
@@ -189,7 +199,6 @@ def test_chapter_notebook_shows_its_figures(lab_page):
     assert images.count() >= 2, f"{images.count()} figures shown in 03_mechanics.ipynb, expected Figs 3.7 and 3.x1"
     for i in range(images.count()):
         assert images.nth(i).get_attribute("src").startswith("data:image/png;base64,")
-    page.evaluate(CLOSE)
 
 
 # the explorer's line (``margins: ... (roots ...)``), once it holds ``text``
@@ -200,13 +209,23 @@ EXPLORER_LINE = f"""text => {{
 }}"""
 
 
+# the first slider has moved and the line names the root it reads now (read afresh at every poll: a line that
+# passed through an earlier value of the slider does not count)
+SETTLED = f"""() => {{
+    const e = {PANEL}.querySelector('.rgo-explorer');
+    const readout = parseFloat(e.querySelector('.widget-readout').innerText);
+    const m = e.querySelector('.widget-html').innerText.match(/\\(roots ([-0-9.e]+),/);
+    return readout < 0.86 && !!m && Math.abs(parseFloat(m[1]) - readout) < 1e-9;
+}}"""
+
+
 def test_explorer_slider_redraws_plots_and_margins(lab_page):
     """A slider move redraws the plot and the margins line, and both end on the design the sliders show.
 
     Under load the kernel handled two slider moves at once (JupyterLab 4.6 sends widget messages to a comm
     subshell, ipykernel 7 runs a subshell in a thread of its own): the explorer then showed the margins of one
-    design and no plot (rgo.explore's docstring). The test waits for the line to name the root the slider now
-    reads, then checks that the plot is there and changed.
+    design and no plot (rgo.explore's docstring). The test waits for the line to name the root the slider reads,
+    then checks that the plot is there and changed.
     """
     page, panel = _open_and_run_all(lab_page, "exercises/06d_explorer.ipynb")
     explorer = panel.locator(".rgo-explorer")
@@ -220,15 +239,13 @@ def test_explorer_slider_redraws_plots_and_margins(lab_page):
     handle.focus()
     for _ in range(5):
         page.keyboard.press("ArrowLeft")
-    readout = explorer.locator(".widget-readout").first.inner_text().strip()
-    assert readout != "0.86", "the slider did not move"
-    _poll(page, EXPLORER_LINE, f"(roots {readout},", timeout_ms=60_000,
-          what=f"the margins line to name the root the slider reads ({readout})")
+    _poll(page, SETTLED, timeout_ms=60_000, what="the margins line to name the root the slider reads "
+          f"(readout {explorer.locator('.widget-readout').first.inner_text()!r}, line {line.inner_text()!r})")
+    assert float(explorer.locator(".widget-readout").first.inner_text()) < 0.86, "the slider did not move"
     after_text = line.inner_text()
     assert after_text != before_text and "gain margin" in after_text and "||G||_2" in after_text
     assert plot.count() == 1, "the explorer lost its plot when the slider moved"
     assert plot.get_attribute("src") != before_img, "the plot did not change when the slider moved"
-    page.evaluate(CLOSE)
 
 
 # the printed self-check of the check cell that follows the answer cell of part ``label``
@@ -257,4 +274,3 @@ def test_student_answers_an_assignment_part(lab_page):
     page.keyboard.press("Shift+Enter")       # runs the check
     _poll(page, f"() => ({CHECK_TEXT})('b').includes(': correct')", what="part (b)'s check to say correct")
     assert "bandwidth in the 0.8-1 Hz band" in page.evaluate(CHECK_TEXT, "b")
-    page.evaluate(CLOSE)
