@@ -183,27 +183,43 @@ def nbgrader(root, *args) -> str:
     return r.stdout + r.stderr
 
 
-def generate(root, name="*"):
-    """``nbgrader generate_assignment``: the release version of one assignment of the course, or of all of them.
+def generate(root, name) -> Path:
+    """``nbgrader generate_assignment``: the release version of one assignment of the course.
 
     Parameters
     ----------
     root : path-like
         The course directory (see :func:`setup`).
     name : str
-        The assignment, or ``"*"`` (the default) for every assignment under ``source/`` in one nbgrader run
-        (nbgrader globs the assignment id; one run costs about what one assignment does).
+        The assignment.
 
     Returns
     -------
-    pathlib.Path or dict
-        The released notebook (``release/<name>/<name>.ipynb``); for ``"*"``, name -> released notebook.
+    pathlib.Path
+        The released notebook (``release/<name>/<name>.ipynb``).
     """
     nbgrader(root, "generate_assignment", name, "--force")
+    return Path(root) / "release" / name / f"{name}.ipynb"
+
+
+def generate_all(root) -> dict:
+    """``nbgrader generate_assignment "*"``: the release version of every assignment under ``source/``, in one run.
+
+    nbgrader globs the assignment id, and one run costs about what one assignment does.
+
+    Parameters
+    ----------
+    root : path-like
+        The course directory (see :func:`setup`).
+
+    Returns
+    -------
+    dict
+        Assignment name -> its released notebook (``release/<name>/<name>.ipynb``).
+    """
+    nbgrader(root, "generate_assignment", "*", "--force")
     release = Path(root) / "release"
-    if name == "*":
-        return {d.name: d / f"{d.name}.ipynb" for d in sorted(release.iterdir()) if (d / f"{d.name}.ipynb").is_file()}
-    return release / name / f"{name}.ipynb"
+    return {d.name: d / f"{d.name}.ipynb" for d in sorted(release.iterdir()) if (d / f"{d.name}.ipynb").is_file()}
 
 
 def submit(root, student, name, nb) -> Path:
@@ -308,8 +324,8 @@ def score(submission, source, cwd) -> dict:
     """Score a submission part by part as ``nbgrader autograde`` does, without a course directory or a gradebook.
 
     The cells of :func:`autograded` run in order in one fresh namespace of this process, with ``cwd`` as the
-    working folder; a cell that raises is reported and the run goes on (nbgrader's ``allow_errors``). A test cell
-    scores its points when it raised nothing, and nothing otherwise. This is nbgrader's rule for autograded
+    working folder and their printing discarded; the run goes on past a cell that raises (nbgrader's
+    ``allow_errors``). A test cell scores its points when it raised nothing, and nothing otherwise. This is nbgrader's rule for autograded
     test cells; ``tests/test_course.py`` checks that the two agree on a full nbgrader round trip.
 
     Parameters
@@ -481,7 +497,7 @@ def main(argv=None) -> int:
     p.add_argument("--src", default="notebooks/exercises", help="where the assignments are")
     a = p.parse_args(argv)
     names = setup(a.root, a.src)
-    generate(a.root)
+    generate_all(a.root)
     print(f"{len(names)} assignments -> {a.root}/source (with solutions) and {a.root}/release (for students)")
     return 0
 

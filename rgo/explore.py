@@ -19,6 +19,7 @@ outputs (an Output widget captures one message at a time).
 
 from __future__ import annotations
 
+import html
 import threading
 import warnings
 
@@ -108,7 +109,7 @@ def roots_text(roots) -> str:
     """
     roots = [complex(r) for r in roots]
     real = [f"{r.real:.3g}" for r in roots if abs(r.imag) < 1e-12]
-    pairs = [f"{r.real:.3g} ± {r.imag:.3g}j" for r in roots if r.imag >= 1e-12]
+    pairs = [f"{r.real:.3g} ± {r.imag:.3g}j" for r in roots if r.imag > 1e-12]
     return ", ".join(real + pairs)
 
 
@@ -155,8 +156,8 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
     ax[0, 1].step(t, u, where="post"); ax[0, 1].set(title="control effort r -> u", xlabel="t [s]")
     ax[1, 0].semilogx(f, 20 * np.log10(np.abs(resp))); ax[1, 0].axhline(0, color="0.6", lw=0.8)
     ax[1, 0].set(title="loop gain B G / (Â F)", xlabel="frequency [Hz]", ylabel="[dB]")
-    # plain tick labels: the log axis's default ones are mathtext, whose parser (pyparsing) is not thread-safe; it
-    # failed ("exception raised in parse action") when two redraws ran at once, before redraws were serialised
+    # plain tick labels: the log axis's default ones are mathtext, whose parser (pyparsing) once failed with
+    # "exception raised in parse action" in a long-lived kernel; it is not thread-safe, and redraws then could overlap
     ax[1, 0].xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
     ax[1, 0].xaxis.set_minor_formatter(NullFormatter())
     ax[1, 1].plot(resp.real, resp.imag); ax[1, 1].plot(resp.real, -resp.imag, ":", color="C0"); ax[1, 1].plot(-1, 0, "r+")
@@ -247,7 +248,6 @@ class Explorer(W.VBox):
         None
             ``plot`` and ``line`` hold the design's plots and margins line.
         """
-        import html
         with self._lock:
             now = self.design()
             if now == self.drawn:

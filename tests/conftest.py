@@ -30,6 +30,19 @@ def root():
     return ROOT
 
 
+def data_digest():
+    """One hash of every file under data/ (a run must leave it as it found it)."""
+    import hashlib
+
+    from rgo import data
+    h = hashlib.sha256()
+    for p in sorted(data.root().rglob("*")):
+        if p.is_file():
+            h.update(str(p.relative_to(data.root())).encode())
+            h.update(p.read_bytes())
+    return h.hexdigest()
+
+
 # Debian's Chromium (apt-get install chromium), which every browser test drives through Playwright
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 REQUIRED = os.environ.get("RGO_REQUIRE_BROWSER") == "1"    # set by .ci/run: in CI a missing browser is a failure
@@ -42,9 +55,11 @@ CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic"
 
 @pytest.fixture(scope="session")
 def chromium():
-    """One Chromium for every browser test of a worker (JupyterLab's and the book's: one xdist group)."""
+    """One Chromium for every browser test of a worker (JupyterLab's and the book's: one xdist group); without
+    Chromium every test that asks for it is skipped, and the skip says why."""
     if CHROMIUM is None:
-        pytest.skip("Chromium is not installed (apt-get install chromium)")
+        pytest.skip("browser test skipped: Chromium is not installed (apt-get install chromium); .ci/run installs it "
+                    "in CI")
     from playwright.sync_api import sync_playwright
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)

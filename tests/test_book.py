@@ -18,7 +18,7 @@ from pathlib import Path
 from urllib.parse import unquote, urlparse
 
 import pytest
-from conftest import CHROMIUM, REQUIRED
+from conftest import REQUIRED
 
 BUILD = Path(os.environ["RGO_BUILD"]) if os.environ.get("RGO_BUILD") else None
 BOOK = BUILD / "html" if BUILD else None
@@ -27,13 +27,8 @@ if REQUIRED and not (BOOK and (BOOK / "index.html").is_file()):
 pytestmark = [pytest.mark.skipif(not (BOOK and (BOOK / "index.html").is_file()),
                                  reason="book tests skipped: no $RGO_BUILD/html (make test builds it with make html)"),
               pytest.mark.book, pytest.mark.xdist_group("browser")]
-_no_browser = pytest.mark.skipif(CHROMIUM is None, reason="browser test skipped: Chromium is not installed "
-                                 "(apt-get install chromium); .ci/run installs it in CI")
-
-
-def needs_browser(test):
-    """A test of the book in Chromium: marked ``browser``, skipped (saying why) where Chromium is missing."""
-    return pytest.mark.browser(_no_browser(test))
+# a test of the book in Chromium (conftest's ``chromium`` skips it, saying why, where Chromium is missing)
+needs_browser = pytest.mark.browser
 
 
 class _Links(html.parser.HTMLParser):

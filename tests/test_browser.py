@@ -24,14 +24,13 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from conftest import CHROMIUM, NOTEBOOK_DIR, ROOT
+from conftest import NOTEBOOK_DIR, ROOT
 
 from rgo import kit
 
-pytestmark = [pytest.mark.skipif(
-    CHROMIUM is None,
-    reason="browser test skipped: Chromium is not installed (apt-get install chromium); .ci/run installs it in CI"),
-    pytest.mark.browser, pytest.mark.xdist_group("browser")]     # one JupyterLab and one browser for both tests (make test: --dist loadgroup)
+# one worker for every browser test (make test: --dist loadgroup), so that they share one Chromium (conftest's
+# ``chromium``, which skips them, saying why, where Chromium is missing) and this module one JupyterLab
+pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("browser")]
 
 TOKEN = "rgo-browser-test"
 RUN_TIMEOUT_MS = 120_000

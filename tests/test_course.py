@@ -1,19 +1,17 @@
 """The course kit as a teacher runs it: nbgrader releases every assignment, one assignment goes through nbgrader's
 whole round trip (generate, autograde a full and a typical wrong submission, marks from the gradebook), and every
 assignment's full and wrong submissions are scored part by part through the same graders without nbgrader's
-gradebook (:func:`rgo.course.score`, checked against nbgrader on the round trip). Each assignment also runs under
-with another variant in its setup cell and its own output folder, in one kernel that serves every assignment: its
+gradebook (:func:`rgo.course.score`, checked against nbgrader on the round trip). Each assignment also runs with
+another variant in its setup cell and its own output folder, in one kernel that serves every assignment: its
 solutions must follow."""
-import hashlib
-
 import nbformat
 import pytest
-from conftest import NOTEBOOK_DIR, variant_line
+from conftest import NOTEBOOK_DIR, data_digest, variant_line
 from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 from papermill.translators import PythonTranslator
 
-from rgo import course, data, grade, kit
+from rgo import course, grade, kit
 
 pytestmark = pytest.mark.course
 
@@ -92,7 +90,7 @@ def released(tmp_path_factory):
     """A course with every assignment, released by one ``nbgrader generate_assignment "*"``."""
     root = tmp_path_factory.mktemp("nbgrader") / "course"
     names = course.setup(root, NOTEBOOK_DIR / "exercises")
-    release = course.generate(root)
+    release = course.generate_all(root)
     assert sorted(release) == sorted(names) == IDS
     return root, {name: nbformat.read(path, as_version=4) for name, path in release.items()}
 
@@ -170,14 +168,6 @@ def with_variant(nb, variant):
     return out
 
 
-def _data_digest():
-    h = hashlib.sha256()
-    for p in sorted(data.root().rglob("*")):
-        if p.is_file():
-            h.update(str(p.relative_to(data.root())).encode() + p.read_bytes())
-    return h.hexdigest()
-
-
 @pytest.fixture(scope="module")
 def kernel():
     """One kernel for the assignments' runs (as for the invalid values in test_parameters): each run starts from an
@@ -211,12 +201,12 @@ def test_the_solution_follows_another_variant(path, kernel, tmp_path):
     only parameter, injected as papermill does). Every check must say correct and every hidden test pass (a failing
     cell raises), and data/ is left alone."""
     nb = with_variant(nbformat.read(path, as_version=4), OTHER[path.stem])
-    before = _data_digest()
+    before = data_digest()
     try:
         out = _run(kernel, nb, {"output_dir": str(tmp_path)}, path.parent)
     except CellExecutionError as exc:
         pytest.fail(f"{path.stem} under {OTHER[path.stem]}: {exc.ename}: {exc.evalue}", pytrace=False)
-    assert _data_digest() == before, f"running {path.stem} changed data/"
+    assert data_digest() == before, f"running {path.stem} changed data/"
     checks = [c for c in out.cells if c.metadata.get("nbgrader", {}).get("grade")]
     assert checks and all(": correct" in "".join(o.get("text", "") for o in c.outputs) for c in checks)
     assert any(f"variant = {OTHER[path.stem]!r}" in c.source for c in out.cells)

@@ -10,7 +10,6 @@ Three layers:
   must complete, write its figures and ledger part to its own folder, record which parameters differed, and
   leave the thesis build alone.
 """
-import hashlib
 import json
 import os
 from pathlib import Path
@@ -18,12 +17,12 @@ from pathlib import Path
 import nbformat
 import papermill as pm
 import pytest
-from conftest import NOTEBOOK_DIR, chapter_notebooks
+from conftest import NOTEBOOK_DIR, chapter_notebooks, data_digest
 from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 from papermill.translators import PythonTranslator
 
-from rgo import course, data, ledger, notebook
+from rgo import course, ledger, notebook
 from rgo.notebook import ParameterError
 
 NOTEBOOKS = chapter_notebooks()
@@ -260,17 +259,8 @@ def test_every_invalid_value_is_refused_clearly():
 
 
 # ------------------------------------------------------------------------------------------ variants, run to the end
-def _data_digest():
-    h = hashlib.sha256()
-    for p in sorted(data.root().rglob("*")):
-        if p.is_file():
-            h.update(str(p.relative_to(data.root())).encode())
-            h.update(p.read_bytes())
-    return h.hexdigest()
-
-
-# the assignments, whose only parameter is output_dir, run under papermill with another variant and their own
-# folder in tests/test_course.py (test_the_solution_follows_another_variant): not twice
+# the assignments, whose only parameter is output_dir, run with another variant and their own folder in
+# tests/test_course.py (test_the_solution_follows_another_variant): not twice
 ASSIGNMENTS = {f"exercises/{p.stem}" for p in course.assignments(NOTEBOOK_DIR / "exercises")}
 
 
@@ -280,7 +270,7 @@ def test_variant_runs_to_the_end_in_its_own_folder(key, tmp_path):
     path = KEYS[key]
     folder = tmp_path / "out"
     folder.mkdir()
-    before = _data_digest()
+    before = data_digest()
     params = {"output_dir": str(folder), **VARIANTS[key]}
     try:
         pm.execute_notebook(str(path), str(folder / "run.ipynb"), parameters=params, kernel_name="python3",
@@ -288,7 +278,7 @@ def test_variant_runs_to_the_end_in_its_own_folder(key, tmp_path):
     except pm.PapermillExecutionError as exc:
         pytest.fail(f"{key} with {VARIANTS[key]}: cell {exc.cell_index} failed:\n{exc.source}\n\n{exc.ename}: "
                     f"{exc.evalue}\n" + "".join(exc.traceback), pytrace=False)
-    assert _data_digest() == before, f"running {key} changed data/"
+    assert data_digest() == before, f"running {key} changed data/"
     assert not (folder / "variants").exists(), "a run given its own output_dir must write there, not to variants/"
     stem = key.split("/")[-1]
     run_json = folder / "ledger.d" / f"{stem}.run.json"
