@@ -141,7 +141,7 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
     u = np.asarray(control.step_response(cl["r->u"], T=t).outputs).ravel()
     L = robust.loop(Ai, B, F, G)
     f = np.logspace(-2, np.log10(12.49), 800)
-    resp = robust._freq(L, f)
+    resp = robust.frequency_response(L, f)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         m = robust.margin_summary(Ai, B, {"design": (F, G)}).iloc[0]

@@ -12,6 +12,7 @@ from functools import lru_cache
 import control
 import numpy as np
 import pandas as pd
+from scipy.optimize import brentq, minimize_scalar
 
 from . import design
 
@@ -98,102 +99,408 @@ def loop(Ai, B, F, G, Ts=TS) -> control.TransferFunction:
     return design._tf(num, den, Ts)
 
 
-def _freq(L, f_Hz):
-    z = np.exp(1j * 2 * np.pi * np.asarray(f_Hz) * L.dt)
-    return np.asarray(L(z)).ravel()
-
-
-def margins(L, f_Hz=None) -> dict:
-    """Every gain- and phase-margin crossing of a discrete loop, plus modulus and delay margins.
-
-    Uses python-control's ``stability_margins(L, returnall=True)`` for the
-    crossings (dropping the phase crossing at w = 0 that an integrator produces); the modulus margin 1/||S||_inf is computed on a dense grid up to
-    the Nyquist frequency, and the delay margin is min(pm / wc) over the
-    gain crossings (in seconds and samples).
+def frequency_response(L, f_Hz) -> np.ndarray:
+    """L(e^(j 2 pi f Ts)) at the frequencies ``f_Hz`` (Hz): the complex frequency response of a discrete loop.
 
     Parameters
     ----------
     L : control.TransferFunction
-        A discrete loop gain.
-    f_Hz : array_like, optional
-        The frequency grid (Hz) for the modulus margin.
+        A discrete loop gain with a numeric sampling time.
+    f_Hz : array_like
+        Frequencies (Hz).
+
+    Returns
+    -------
+    numpy.ndarray of complex
+        The response, one value per frequency.
+
+    Examples
+    --------
+    >>> frequency_response(control.tf([0, 1], [1, 0], 1.0), [0.25]).round(6).tolist()    # 1 / z at a quarter turn
+    [-1j]
+    """
+    z = np.exp(1j * 2 * np.pi * np.asarray(f_Hz, dtype=float) * _sampling_time(L))
+    return np.asarray(L(z)).ravel()
+
+
+
+# ---------------------------------------------------------------------------------------------- margins
+# The crossings are computed here, not taken from python-control: for discrete loops python-control 0.10.2's
+# ``stability_margins(L, returnall=True)`` also returns roots of its crossing polynomials that lie off the unit
+# circle (often twice), and its ``nyquist_response(L).count`` gives -1 for some stable loops with an integrator
+# (n_p = 3, 4 and 6 of Tables 6.1-6.3), which no stable loop can give.  On the unit circle z = e^(j theta) each
+# condition is a trigonometric polynomial, sum_m c_m z^m: every root of z^M sum_m c_m z^m near the unit circle is a
+# candidate, and only a sign change that L itself confirms is a crossing.
+_CANDIDATE = 0.05     # ||z| - 1| of a root still taken as a candidate (each is then bracketed on L and refined)
+_ON_CIRCLE = 1e-7     # ||p| - 1| of an open-loop pole treated as on the unit circle (an integrator)
+
+
+def _coefficients(L):
+    """(n, d): L's numerator and denominator in descending powers of z, padded to one length, d[0] != 0."""
+    n = np.trim_zeros(np.atleast_1d(np.asarray(L.num[0][0], dtype=float)), "f")
+    d = np.trim_zeros(np.atleast_1d(np.asarray(L.den[0][0], dtype=float)), "f")
+    if n.size > d.size:
+        raise ValueError("L is not proper (more zeros than poles in z): it has no frequency response to take margins of")
+    if n.size == d.size and abs(n[0] + d[0]) <= 1e-12 * abs(d[0]):
+        raise ValueError("the loop is ill-posed: L -> -1 as z -> infinity, so the closed loop 1 / (1 + L) is not proper")
+    return np.pad(n, (d.size - n.size, 0)) if n.size else np.zeros(d.size), d
+
+
+def _laurent(a, b):
+    """c with N_a(z) N_b(1/z) = sum_m c[m + M - 1] z^m for N_a(z) = sum_i a_i z^(M-1-i): on the unit circle
+    N_a conj(N_b)."""
+    return np.convolve(b, a[::-1])
+
+
+def _circle_angles(c):
+    """Candidate angles theta in [0, pi]: those of the roots of sum_j c[j] z^j near the unit circle."""
+    c = np.asarray(c, dtype=float)
+    big = np.abs(c).max(initial=0.0)
+    keep = np.flatnonzero(np.abs(c) > 1e-14 * big)
+    if keep.size < 2:
+        return np.array([])
+    z = np.roots(c[keep[0]: keep[-1] + 1][::-1])            # negligible end terms are rounding: dropped
+    return np.unique(np.abs(np.angle(z[np.abs(np.abs(z) - 1) < _CANDIDATE])))
+
+
+#: a coarse grid of angles added to every candidate list (it only splits brackets further), dense near theta = 0
+_GRID = np.r_[np.geomspace(1e-6, 1e-2, 48), np.linspace(1e-2, np.pi, 512, endpoint=False)[1:]]
+
+
+def _bracketed(candidates, direct, ends):
+    """Every sign change of ``direct`` (vectorised) over (0, pi): (theta, sign after it), refined by ``brentq``.
+
+    The brackets' ends lie halfway between neighbouring candidates (with the coarse grid :data:`_GRID` among them),
+    away from the roots. ``ends`` gives the sign just inside theta = 0 and pi, where ``direct`` can vanish by
+    symmetry; an interior end where ``direct`` is exactly 0 is itself a root.
+    """
+    c = np.unique(np.r_[candidates, _GRID])
+    edges = np.r_[0.0, (c[1:] + c[:-1]) / 2, np.pi]
+    v = direct(edges)
+    v[0], v[-1] = (v[0] or ends[0]), (v[-1] or ends[1])
+    out = []
+    f = lambda t: float(direct(np.array([t]))[0])
+    nz = np.flatnonzero(v != 0)
+    for i in np.flatnonzero(v == 0):
+        nxt = nz[nz > i]
+        out.append((float(edges[i]), int(np.sign(v[nxt[0]])) if nxt.size else 0))
+    for i, j in zip(nz[:-1], nz[1:]):
+        if v[i] * v[j] < 0 and j == i + 1:
+            lo, hi = edges[i], edges[j]
+            g = lambda t, lo=lo, a=v[i], b=v[j]: f(t) or (a if t == lo else b)     # the ends' signs as found
+            out.append((brentq(g, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps), int(np.sign(v[j]))))
+    return sorted(out)
+
+
+def _merge(points, tol=1e-7):
+    """Merge crossings closer than ``tol`` rad (one crossing found twice, or a touch that rounding splits in two):
+    their directions add up, so a touch counts for nothing in the Nyquist count."""
+    out = []
+    for th, v, s in sorted(points, key=lambda p: p[0]):
+        if out and th - out[-1][0] < tol:
+            out[-1] = (out[-1][0], out[-1][1], out[-1][2] + s)
+        else:
+            out.append((th, v, s))
+    return out
+
+
+def crossings(L) -> dict:
+    """Every phase crossing (L real and negative) and gain crossing (|L| = 1) of a discrete loop, in frequency order.
+
+    Both conditions are trigonometric polynomials on the unit circle; the roots of each near the circle (all of
+    them: none is missed), with a coarse grid, split [0, pi] into brackets; each sign change of the condition
+    evaluated on L itself (Im L at a phase crossing, log |L| at a gain crossing) is refined (``brentq``), and a phase
+    crossing also needs Re L < 0.  Points where L is infinite (open-loop poles on the unit circle, such as the
+    integrator) or ~0 are not crossings.  theta = 0 and the Nyquist frequency are phase crossings when L is real and
+    negative there.  Crossings closer than 1e-7 rad are merged.
+
+    Parameters
+    ----------
+    L : control.TransferFunction
+        A discrete, proper SISO loop gain with a numeric sampling time.
 
     Returns
     -------
     dict
-        ``gm_dB``, ``gm_f_Hz`` (lists), ``pm_deg``, ``pm_f_Hz`` (lists),
-        ``modulus_margin``, ``delay_margin_s``, ``delay_margin_samples``.
+        ``phase``: list of (f_Hz, L) at each phase crossing; ``gain``: list of (f_Hz, L) at each gain crossing;
+        ``phase_direction``: at each phase crossing +1 where Im L goes from negative to positive as the frequency
+        rises through it (at theta = 0 and pi: as the unit circle is travelled counter-clockwise), -1 the other way,
+        0 where the curve only touches the axis.
+
+    Raises
+    ------
+    ValueError
+        L not discrete, not SISO, not proper, ill-posed (L -> -1 as z -> infinity), real at every frequency or
+        all-pass.
+
+    Examples
+    --------
+    >>> L = control.tf([0, 0, 0.3], [1, -1, 0], 1.0)       # 0.3 / (z (z - 1))
+    >>> c = crossings(L)
+    >>> [(round(f, 4), round(v.real, 4)) for f, v in c["phase"]], [round(f, 4) for f, v in c["gain"]]
+    ([(0.1667, -0.3)], [0.0479])
     """
+    Ts = _sampling_time(L)
+    n, d = _coefficients(L)
+    if not np.any(n):                                              # L = 0: no crossing at all
+        return {"phase": [], "phase_direction": [], "gain": []}
+    scale = np.abs(d).sum()
+    ev = lambda th: (np.polyval(n, np.exp(1j * np.asarray(th))), np.polyval(d, np.exp(1j * np.asarray(th))))
+
+    def sin_angle(th):                       # sin(arg L): the sign of Im L, scaled; 0 where L is 0 or infinite
+        N, D = ev(th)
+        p = N * np.conj(D)
+        with np.errstate(all="ignore"):
+            return np.where(np.abs(p) > 0, p.imag / np.abs(p), 0.0)
+
+    def log_gain(th):
+        N, D = ev(th)
+        with np.errstate(all="ignore"):
+            return np.where((np.abs(N) > 0) & (np.abs(D) > 0), np.log(np.abs(N)) - np.log(np.abs(D)), 0.0)
+
+    c = _laurent(n, d)
+    h = c - c[::-1]                                                # 2j Im(N conj D) on the circle
+    if not np.any(np.abs(h) > 1e-14 * np.abs(c).sum()):
+        raise ValueError("L is real at every frequency (a constant gain?): its Nyquist curve lies on the real axis, "
+                         "so it has no phase crossings to take margins at")
+    m = np.arange(h.size) - (h.size - 1) // 2
+    slope = (np.sign(np.sum(m * h)), np.sign(np.sum(m * h * (-1.0) ** np.abs(m))))   # of Im L at theta = 0 and pi
+    phase = []
+    for th, sign in _bracketed(_circle_angles(h), sin_angle, (slope[0], -slope[1])):
+        N, D = ev(th)
+        if abs(D) > 1e-9 * scale and abs(N) > 1e-9 * abs(D) and (N / D).real < 0 and 0 < th < np.pi:
+            phase.append((th, complex((N / D).real, 0.0), sign))
+    for th, rising in ((0.0, slope[0]), (np.pi, slope[1])):       # L is real there by symmetry
+        N, D = ev(th)
+        if abs(D) > 1e-9 * scale and abs(N) > 1e-9 * abs(D) and (N / D).real < 0:
+            phase.append((th, complex((N / D).real, 0.0), int(rising)))
+    g = _laurent(n, n) - _laurent(d, d)                            # |N|^2 - |D|^2 on the circle
+    if not np.any(np.abs(g) > 1e-14 * (np.abs(_laurent(n, n)).sum() + np.abs(_laurent(d, d)).sum())):
+        raise ValueError("|L| = 1 at every frequency (an all-pass loop): every frequency is a gain crossing")
+    ends = (float(np.sign(np.sum(g))), float(np.sign(np.sum(g * (-1.0) ** np.abs(m)))))   # |N|^2 - |D|^2 at 0, pi
+    gain = [(th, complex(np.divide(*ev(th))), s) for th, s in _bracketed(_circle_angles(g), log_gain, ends)
+            if abs(ev(th)[1]) > 1e-9 * scale]
+    to_f = lambda th: float(th / (2 * np.pi * Ts))
+    phase, gain = _merge(phase), _merge(gain)
+    return {"phase": [(to_f(th), v) for th, v, _ in phase], "phase_direction": [int(np.sign(s)) for _, _, s in phase],
+            "gain": [(to_f(th), v) for th, v, _ in gain]}
+
+
+def _sampling_time(L):
     if not isinstance(L, control.TransferFunction) or not L.isdtime(strict=True):
         raise ValueError("L must be a discrete-time python-control TransferFunction")
-    poles = L.poles()
-    if np.any(np.abs(poles) > 1 + 1e-9):
-        raise ValueError("the loop has open-loop poles outside the unit circle: margins are not meaningful here")
-    import warnings
-    with warnings.catch_warnings():   # python-control falls back to its 'frd' method near integrators; that is fine here
-        warnings.simplefilter("ignore", UserWarning)
-        gm, pm, sm, wpc, wgc, wms = control.stability_margins(L, returnall=True)
-    Ts = L.dt
-    gm, pm, wpc, wgc = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (gm, pm, wpc, wgc))
-    keep_g = np.isfinite(gm) & (gm > 0) & (wpc > 1e-6)     # a phase crossing at w = 0 is an integrator's artefact
-    keep_p = np.isfinite(pm)
-    f = np.linspace(1e-4, 0.5 / Ts, 20000) if f_Hz is None else np.asarray(f_Hz)
-    S = 1 / (1 + _freq(L, f))
-    pm_rad = np.radians(pm[keep_p])
-    wc = wgc[keep_p]
-    dm = pm_rad / wc
-    dm = dm[dm > 0]
-    dms = float(dm.min()) if dm.size else float("inf")
-    return {"gm_dB": (20 * np.log10(gm[keep_g])).tolist(), "gm_f_Hz": (wpc[keep_g] / (2 * np.pi)).tolist(),
-            "pm_deg": pm[keep_p].tolist(), "pm_f_Hz": (wgc[keep_p] / (2 * np.pi)).tolist(),
-            "modulus_margin": float(1 / np.abs(S).max()), "delay_margin_s": dms, "delay_margin_samples": dms / Ts}
+    if L.ninputs != 1 or L.noutputs != 1:
+        raise ValueError(f"L must be SISO, got {L.noutputs} outputs x {L.ninputs} inputs")
+    if L.dt is True or not L.dt > 0:
+        raise ValueError("L must have a numeric sampling time (L.dt > 0, in s), not an unspecified one")
+    return float(L.dt)
 
 
-def margin_summary(Ai, B, controllers) -> pd.DataFrame:
-    """The first gain and phase crossings, modulus and delay margins of each controller's loop, one row each.
+def _open_loop_poles(d):
+    """(on the unit circle as [(theta, multiplicity, the other roots of d)] for 0 <= theta <= pi, the number outside).
 
-    For a reader's own design: a controller whose F has a root outside the unit circle makes the loop open-loop
-    unstable, and the classical margins are then not meaningful (python-control's crossings say nothing about the
-    encirclements the Nyquist criterion needs); such a row keeps its modulus margin and says why the rest is empty.
+    A multiple root on the circle (two integrators, say) comes back from ``numpy.roots`` split by up to about
+    eps^(1/m): roots within 1e-3 of each other whose mean lies on the circle are taken as one pole of multiplicity m.
+    """
+    r = np.roots(d)
+    cluster = [np.flatnonzero(np.abs(r - x) < 1e-3) for x in r]
+    on = np.array([abs(abs(r[c].mean()) - 1) < _ON_CIRCLE for c in cluster], dtype=bool)
+    poles, seen = [], set()
+    for i in np.flatnonzero(on):
+        c = tuple(cluster[i])
+        centre = r[list(c)].mean()
+        if c in seen or centre.imag < -_ON_CIRCLE:
+            continue
+        seen.add(c)
+        th = float(abs(np.angle(centre))) if abs(centre.imag) > _ON_CIRCLE else (0.0 if centre.real > 0 else np.pi)
+        poles.append((th, len(c), np.delete(r, list(c))))
+    return poles, int(np.sum(~on & (np.abs(r) > 1)))
+
+
+def nyquist_count(L, phase=None) -> dict:
+    """The Nyquist criterion for a discrete loop: unstable open-loop poles, encirclements of -1, closed-loop verdict.
+
+    The encirclements are counted where the Nyquist curve crosses the real axis left of -1, each crossing in the
+    direction it is crossed: the crossings of :func:`crossings` with |L| > 1 (those above theta = 0 and below pi
+    twice, for the curve's mirror image), and those of the small arc by which the contour passes outside an
+    open-loop pole on the unit circle (the integrator; the pole is counted as stable), evaluated on a dense grid of
+    the arc.  With P open-loop poles outside the unit circle and W counter-clockwise encirclements, the closed loop
+    has Z = P - W roots outside: stable iff Z = 0.
+
+    Parameters
+    ----------
+    L : control.TransferFunction
+        A discrete, proper SISO loop gain.
+    phase : list, optional
+        ``crossings(L)["phase"]`` and its directions, if already computed: ``(phase, phase_direction)``.
+
+    Returns
+    -------
+    dict
+        ``open_loop_unstable_poles`` (P), ``encirclements`` (W, counter-clockwise), ``closed_loop_unstable_poles``
+        (Z) and ``closed_loop_stable``.
+
+    Examples
+    --------
+    >>> nyquist_count(control.tf([0, 1], [1, -1.5], 1.0))     # 1 / (z - 1.5): P = 1, encircled once
+    {'open_loop_unstable_poles': 1, 'encirclements': 1, 'closed_loop_unstable_poles': 0, 'closed_loop_stable': True}
+    """
+    Ts = _sampling_time(L)
+    n, d = _coefficients(L)
+    if phase is None:
+        c = crossings(L)
+        phase = (c["phase"], c["phase_direction"])
+    on_circle, P = _open_loop_poles(d)
+    W, skip = 0, []
+    for th, _, others in on_circle:
+        p = np.exp(1j * th)
+        near = np.r_[others, np.roots(n + d)] if np.any(n + d) else others
+        gap = np.abs(near - p)
+        eps = 1e-3 * min(1.0, gap[gap > 1e-9].min(initial=1.0))     # the arc holds no other pole or closed-loop root
+        delta = 2 * np.arcsin(eps / 2)                               # the arc meets the unit circle at th +- delta
+        skip.append((th, delta))
+        psi = np.linspace(-(np.pi + delta) / 2, (np.pi + delta) / 2, 4000)    # even: psi = 0, where L is real, is not on it
+        z = p + eps * np.exp(1j * (th + psi))
+        with np.errstate(all="ignore"):
+            v = np.polyval(n, z) / np.polyval(d, z)
+        k = np.flatnonzero((np.sign(v.imag[:-1]) * np.sign(v.imag[1:]) < 0) & (np.minimum(v.real[:-1], v.real[1:]) < -1))
+        W += (2 if 1e-12 < th < np.pi - 1e-12 else 1) * int(np.sum(np.where(v.imag[k] > 0, 1, -1)))
+    for (f, v), rising in zip(*phase):
+        th = 2 * np.pi * f * Ts
+        if abs(v) > 1 and not any(abs(th - t) < dl for t, dl in skip):
+            interior = 1e-12 < th < np.pi - 1e-12
+            W += (2 if interior else 1) * (-rising)        # falling through the ray left of -1: counter-clockwise
+    return {"open_loop_unstable_poles": P, "encirclements": int(W), "closed_loop_unstable_poles": int(P - W),
+            "closed_loop_stable": bool(P - W == 0)}
+
+
+def _modulus(n, d):
+    """(min |1 + L|, theta there): |1 + L| (evaluated on L) at the stationary points of |N + D|^2 / |D|^2 (the roots
+    near the unit circle of its derivative's numerator), on the coarse grid and at theta = 0, pi; the best few
+    refined by a bounded search between their neighbours (the roots crowd, and lose accuracy, near an integrator)."""
+    A, B = _laurent(n + d, n + d), _laurent(d, d)
+    m = np.arange(A.size) - (A.size - 1) // 2
+    th = np.unique(np.r_[0.0, np.pi, _GRID, _circle_angles(np.convolve(m * A, B) - np.convolve(A, m * B))])
+    with np.errstate(all="ignore"):          # |1 + L| is infinite at a pole on the circle (the integrator)
+        dist = lambda t: np.abs(1 + np.polyval(n, np.exp(1j * t)) / np.polyval(d, np.exp(1j * t)))
+        values = np.where(np.isfinite(dist(th)), dist(th), np.inf)
+        best = [(float(values[k]), float(th[k])) for k in range(th.size)]
+        for k in np.argsort(values)[:2]:
+            lo, hi = th[max(k - 1, 0)], th[min(k + 1, th.size - 1)]
+            res = minimize_scalar(lambda t: float(dist(t)), bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
+            if np.isfinite(res.fun):
+                best.append((float(res.fun), float(res.x)))
+    return min(best)
+
+
+def margins(L) -> dict:
+    """Every gain- and phase-margin crossing of a discrete loop, the smallest margins, the modulus and delay margins
+    and the Nyquist verdict.
+
+    The crossings are :func:`crossings`'s (all of them, each checked on L).  As MATLAB's and Octave's ``margin``
+    do, the summary margins are the smallest over the crossings: the gain margin nearest 0 dB (a negative one is a
+    gain *reduction* that destabilises) and the phase margin nearest 0 deg.  The delay margin is the smallest delay
+    that rotates a gain crossing onto -1, (pm mod 360 deg) / w_c over the gain crossings.  The modulus margin
+    min |1 + L| = 1 / ||S||_inf is taken over every stationary point of |1 + L|, not a grid.  An open-loop unstable
+    loop is judged by :func:`nyquist_count`: its margins are kept when the closed loop is stable (they are then the
+    changes that destabilise it) and marked in ``note``; for an unstable closed loop the classical margins are NaN.
+
+    Parameters
+    ----------
+    L : control.TransferFunction
+        A discrete, proper SISO loop gain with a numeric sampling time.
+
+    Returns
+    -------
+    dict
+        ``gm_dB``, ``gm_f_Hz`` (every phase crossing, in frequency order) and ``pm_deg``, ``pm_f_Hz`` (every gain
+        crossing); ``gain_margin_dB``, ``gain_margin_f_Hz``, ``phase_margin_deg``, ``phase_margin_f_Hz`` (the
+        smallest; inf and NaN where there is no crossing); ``modulus_margin``, ``modulus_margin_f_Hz``;
+        ``delay_margin_s``, ``delay_margin_samples``; the keys of :func:`nyquist_count`; ``note`` (plain words, empty
+        for an open-loop stable loop with a stable closed loop).
+
+    Examples
+    --------
+    >>> m = margins(control.tf([0, 0, 0.3], [1, -1, 0], 1.0))     # 0.3 / (z (z - 1))
+    >>> round(m["gain_margin_dB"], 2), round(m["phase_margin_deg"], 1), round(m["delay_margin_samples"], 2)
+    (10.46, 64.1, 3.72)
+    >>> m["closed_loop_stable"], m["note"]
+    (True, '')
+    """
+    Ts = _sampling_time(L)
+    n, d = _coefficients(L)
+    c = crossings(L)
+    ny = nyquist_count(L, (c["phase"], c["phase_direction"]))
+    gm = [(float(-20 * np.log10(abs(v))), f) for f, v in c["phase"]]
+    pm = [(float(np.degrees(np.angle(v))) + 180.0, f) for f, v in c["gain"]]
+    pm = [(p - 360.0 if p > 180 else p, f) for p, f in pm]
+    mm, th_mm = _modulus(n, d)
+    delays = [np.radians(p % 360.0) / (2 * np.pi * f) for p, f in pm if f > 0]
+    out = {"gm_dB": [g for g, _ in gm], "gm_f_Hz": [f for _, f in gm],
+           "pm_deg": [p for p, _ in pm], "pm_f_Hz": [f for _, f in pm],
+           "gain_margin_dB": float("inf"), "gain_margin_f_Hz": float("nan"),
+           "phase_margin_deg": float("inf"), "phase_margin_f_Hz": float("nan"),
+           "modulus_margin": mm, "modulus_margin_f_Hz": th_mm / (2 * np.pi * Ts),
+           "delay_margin_s": float(min(delays)) if delays else float("inf"), **ny, "note": ""}
+    out["delay_margin_samples"] = out["delay_margin_s"] / Ts
+    if gm:
+        out["gain_margin_dB"], out["gain_margin_f_Hz"] = min(gm, key=lambda g: abs(g[0]))
+    if pm:
+        out["phase_margin_deg"], out["phase_margin_f_Hz"] = min(pm, key=lambda p: abs(p[0]))
+    P, Z = ny["open_loop_unstable_poles"], ny["closed_loop_unstable_poles"]
+    if Z:
+        for k in ("gain_margin_dB", "gain_margin_f_Hz", "phase_margin_deg", "phase_margin_f_Hz", "delay_margin_s",
+                  "delay_margin_samples"):
+            out[k] = float("nan")
+        out["note"] = (f"the closed loop is unstable ({Z} root{'s' * (Z != 1)} outside the unit circle, by the Nyquist "
+                       f"count): gain, phase and delay margins mean nothing here")
+    elif P:
+        out["note"] = (f"open-loop unstable ({P} pole{'s' * (P != 1)} outside the unit circle), closed loop stable: the "
+                       f"Nyquist curve encircles -1 {P} time{'s' * (P != 1)} counter-clockwise; each margin is the "
+                       f"change that destabilises it (a negative gain margin: a gain reduction)")
+    return out
+
+
+def margin_summary(Ai, B, controllers, Ts=TS) -> pd.DataFrame:
+    """The smallest gain and phase margins, the modulus and delay margins and the Nyquist verdict of each
+    controller's loop B G / (Â F), one row each (:func:`margins`).
+
+    The smallest margins are taken over every crossing, as MATLAB's and Octave's ``margin`` do; Table 7.1 prints
+    the first (lowest-frequency) crossings, which the 07a notebook takes from ``margins(L)["gm_dB"][0]`` and names
+    so.  A controller whose F has a root outside the unit circle makes the loop open-loop unstable: its row keeps
+    its margins when the Nyquist count finds the closed loop stable, and says so in ``note [-]``.
 
     Parameters
     ----------
     Ai, B : array_like
         The design plant with its integrator, Â = A (1 - z^-1), and B̂.
     controllers : dict
-        name -> (F, G, P), as :func:`rgo.design.controller_family` returns.
+        name -> (F, G, P), as :func:`rgo.design.controller_family` returns ((F, G) is enough).
+    Ts : float
+        The sampling time (s).
 
     Returns
     -------
     pandas.DataFrame
         Columns ``controller [-]``, ``gain margin [dB]``, ``gm at [Hz]``, ``phase margin [deg]``, ``pm at [Hz]``,
-        ``modulus margin [-]``, ``delay margin [samples]``, ``note [-]``.
+        ``modulus margin [-]``, ``delay margin [samples]``, ``unstable open-loop poles [-]``, ``closed loop [-]``
+        (``stable`` or ``unstable``, by the Nyquist count), ``note [-]``.
 
     Examples
     --------
     >>> Ai, B, T, C = thesis_design()
     >>> row = margin_summary(Ai, B, {"min": C["min"]}).iloc[0]
-    >>> round(float(row["gain margin [dB]"]), 1), round(float(row["phase margin [deg]"]), 1)
-    (11.7, 47.7)
+    >>> round(float(row["gain margin [dB]"]), 1), round(float(row["phase margin [deg]"]), 1), row["closed loop [-]"]
+    (11.7, 47.7, 'stable')
     """
     rows = []
     for name, (F, G, *_) in controllers.items():
-        L = loop(Ai, B, F, G)
-        row = {"controller [-]": name, "gain margin [dB]": np.nan, "gm at [Hz]": np.nan, "phase margin [deg]": np.nan,
-               "pm at [Hz]": np.nan, "modulus margin [-]": np.nan, "delay margin [samples]": np.nan, "note [-]": ""}
-        unstable = np.abs(design.roots_z(F)).max(initial=0.0) >= 1
-        if unstable:
-            f = np.linspace(1e-4, 0.5 / TS, 20000)
-            row["modulus margin [-]"] = float(1 / np.abs(1 / (1 + _freq(L, f))).max())
-            row["note [-]"] = "F has a root outside the unit circle: open-loop unstable, classical margins not meaningful"
-        else:
-            m = margins(L)
-            if m["gm_dB"]:
-                row["gain margin [dB]"], row["gm at [Hz]"] = m["gm_dB"][0], m["gm_f_Hz"][0]
-            if m["pm_deg"]:
-                row["phase margin [deg]"], row["pm at [Hz]"] = m["pm_deg"][0], m["pm_f_Hz"][0]
-            row["modulus margin [-]"], row["delay margin [samples]"] = m["modulus_margin"], m["delay_margin_samples"]
-        rows.append(row)
+        m = margins(loop(Ai, B, F, G, Ts))
+        rows.append({"controller [-]": name, "gain margin [dB]": m["gain_margin_dB"], "gm at [Hz]": m["gain_margin_f_Hz"],
+                     "phase margin [deg]": m["phase_margin_deg"], "pm at [Hz]": m["phase_margin_f_Hz"],
+                     "modulus margin [-]": m["modulus_margin"], "delay margin [samples]": m["delay_margin_samples"],
+                     "unstable open-loop poles [-]": m["open_loop_unstable_poles"],
+                     "closed loop [-]": "stable" if m["closed_loop_stable"] else "unstable", "note [-]": m["note"]})
     return pd.DataFrame(rows)
 
 

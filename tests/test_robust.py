@@ -1,29 +1,10 @@
-"""Robustness helpers: margins against a hand-checked loop, stacked roots against numpy.roots, refusals."""
-import control
+"""Robustness helpers: stacked roots against numpy.roots, Schur-Cohn, Monte Carlo, refusals (margins: test_margins)."""
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from rgo import design, robust
-
-
-def test_margins_of_a_simple_discrete_loop():
-    L = control.tf([0, 0, 0.3], [1, -1, 0], 1.0)     # 0.3 / (z (z - 1)): an integrator with one sample of delay
-    m = robust.margins(L)
-    w = np.linspace(1e-4, np.pi, 200001)
-    resp = L(np.exp(1j * w))
-    k = np.argmin(np.abs(np.angle(resp) + np.pi))      # phase crossover on a dense grid
-    assert m["gm_dB"][0] == pytest.approx(-20 * np.log10(np.abs(resp[k])), abs=1e-2)
-    assert m["gm_f_Hz"][0] == pytest.approx(w[k] / (2 * np.pi), abs=1e-4)
-    assert m["modulus_margin"] == pytest.approx(1 / np.abs(1 / (1 + L(np.exp(1j * np.linspace(1e-4, np.pi, 20000))))).max(), rel=1e-3)
-    assert m["delay_margin_samples"] > 1
-
-
-def test_thesis_design_reproduces_table_7_1_first_crossings():
-    Ai, B, T, C = robust.thesis_design()
-    m = robust.margins(robust.loop(Ai, B, *C["np6"][:2]))
-    assert m["gm_dB"][0] == pytest.approx(6.59, abs=0.05) and m["pm_deg"][0] == pytest.approx(39.73, abs=0.05)
 
 
 def test_stacked_roots_match_numpy_roots():
@@ -67,8 +48,6 @@ def test_monte_carlo_fraction_is_one_without_uncertainty():
 
 
 @pytest.mark.parametrize("call, message", [
-    (lambda: robust.margins(control.tf([1], [1, 1])), "discrete-time"),
-    (lambda: robust.margins(control.tf([0, 1], [1, -2], 1.0)), "outside the unit circle"),
     (lambda: robust.monte_carlo([1, 2], np.eye(3), {}, n=10), "cov must be 2 x 2"),
     (lambda: robust.stacked_max_roots(np.ones((2, 2)), np.ones((3, 2)), [1], [1]), "same number of rows"),
     (lambda: robust.loop([2, 1], [0, 1], [1], [1]), "Ai must be monic"),

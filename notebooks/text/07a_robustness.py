@@ -43,7 +43,7 @@ f_Hz = np.logspace(-2, np.log10(12.49), 1500)
 fig1, ax1 = plt.subplots(); fig2, ax2 = plt.subplots(); fig3, ax3 = plt.subplots()
 z1 = np.exp(-1j * 2 * np.pi * f_Hz * robust.TS)
 for name, Lg in loops.items():
-    resp = robust._freq(Lg, f_Hz)
+    resp = robust.frequency_response(Lg, f_Hz)
     lab = "minimal" if name == "min" else f"{above[name]}+min (n_p={name[2:]})"
     ax1.semilogx(f_Hz, 20 * np.log10(np.abs(resp)), lw=0.9, label=lab)
     ax2.semilogx(f_Hz, np.degrees(np.unwrap(np.angle(resp))), lw=0.9, label=lab)
@@ -60,7 +60,7 @@ for fig, n in ((fig1, "7.1"), (fig2, "7.2"), (fig3, "7.3")):
 # §7.1 reads the loop's attenuation at high frequency off Fig 7.1 (about −20 dB at the Nyquist frequency):
 
 # %%
-hf = {name: float(20 * np.log10(np.abs(robust._freq(Lg, [12.49]))[0])) for name, Lg in loops.items()}
+hf = {name: float(20 * np.log10(np.abs(robust.frequency_response(Lg, [12.49]))[0])) for name, Lg in loops.items()}
 L.claim("7.1-hf-attenuation-min", reproduced=hf["min"], abs_tol=10,
         note=f"|L| at the Nyquist frequency: {hf['min']:.1f} dB ('approximately -20 dB')")
 L.claim("7.1-hf-attenuation-selected", reproduced=hf["np6"], abs_tol=10,
@@ -119,7 +119,7 @@ margin_table[["controller [-]", "above minimum [-]", "gain margin [dB]", "at [Hz
 # %%
 def nyq(ax, names):
     for name in names:
-        resp = robust._freq(loops[name], f_Hz[f_Hz > 0.05])
+        resp = robust.frequency_response(loops[name], f_Hz[f_Hz > 0.05])
         ax.plot(resp.real, resp.imag, lw=0.9, label=name)
         ax.plot(resp.real, -resp.imag, lw=0.5, ls=":", color=ax.lines[-1].get_color())
     ax.plot(-1, 0, "r+", ms=12)

@@ -1,0 +1,280 @@
+"""Margins of discrete loops against an independent computation, crossing by crossing, on random loops.
+
+rgo.robust finds the crossings as the real roots of Chebyshev series (algebra on the coefficients). The reference
+here shares none of that: it evaluates L(e^(j theta)) directly (numpy.polyval of the transfer function's own
+numerator and denominator) on a dense grid, finds every sign change of Im L / |L| and of log |L| and every dip of
+either that touches zero between grid points, and refines each with scipy's brentq; the modulus margin is the grid's
+minimum of |1 + L| refined by a bounded search around every local minimum; the Nyquist verdict is checked against
+the closed-loop roots (numpy.roots of the numerator plus the denominator).
+
+The loops: the explorer's whole space (Table 5.3 models 1-5, three real roots and a pair, n_p -1 ... 7), designs
+for random plants (stable and unstable, with and without the integrator) and raw random loops whose closed loop may
+be unstable. 1,020 passing examples in all, derandomized (the same loops on every run).
+"""
+import warnings
+
+import control
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+from scipy.optimize import brentq, minimize_scalar
+
+from rgo import design, explore, robust
+
+SETTINGS = settings(deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+GRID = 6000
+
+
+# ------------------------------------------------------------------------------------------------ the reference
+def _evaluator(L):
+    num = np.atleast_1d(np.asarray(L.num[0][0], dtype=float))
+    den = np.atleast_1d(np.asarray(L.den[0][0], dtype=float))
+    return lambda th: np.polyval(num, np.exp(1j * np.asarray(th))) / np.polyval(den, np.exp(1j * np.asarray(th)))
+
+
+def _zeros(f, th):
+    """Every zero of f on the grid th: sign changes, and pairs hidden between grid points (a dip that crosses)."""
+    v = f(th)
+    out = [brentq(f, th[k], th[k + 1], xtol=1e-15) for k in np.flatnonzero(v[:-1] * v[1:] < 0)]
+    a = np.abs(v)
+    for k in np.flatnonzero((a[1:-1] < a[:-2]) & (a[1:-1] < a[2:]) & (v[:-2] * v[2:] > 0) & (v[:-2] * v[1:-1] > 0)):
+        s = np.sign(v[k + 1])
+        r = minimize_scalar(lambda t, s=s: s * f(t), bounds=(th[k], th[k + 2]), method="bounded", options={"xatol": 1e-14})
+        if s * f(r.x) < 0:                               # the dip crosses zero: two zeros either side of it
+            out += [brentq(f, th[k], r.x, xtol=1e-15), brentq(f, r.x, th[k + 2], xtol=1e-15)]
+    return np.sort(np.asarray(out))
+
+
+def reference(L):
+    """Phase crossings (f, L), gain crossings (f, L) and the modulus margin of L, from L evaluated directly."""
+    Ts, ev = L.dt, _evaluator(L)
+    th = np.unique(np.r_[np.geomspace(1e-7, 1e-2, 400), np.linspace(1e-2, np.pi - 1e-9, GRID)])
+    with np.errstate(all="ignore"):
+        phase = [t for t in _zeros(lambda t: np.imag(ev(t)) / np.abs(ev(t)), th)
+                 if 1e-9 < abs(ev(t)) < 1e9 and ev(t).real < 0]
+        for t in (0.0, np.pi):                           # L is real at theta = 0 and pi
+            v = ev(t)
+            if np.isfinite(v) and v.real < 0 and 1e-9 < abs(v) < 1e9:      # not at a pole (the integrator)
+                phase.append(t)
+        gain = [t for t in _zeros(lambda t: np.log(np.abs(ev(t))), th) if abs(abs(ev(t)) - 1) < 1e-9]
+        dist = np.abs(1 + ev(th))
+        lows = np.flatnonzero(np.r_[True, dist[1:-1] <= np.minimum(dist[:-2], dist[2:]), True])
+        mm = min(minimize_scalar(lambda t: abs(1 + ev(t)), bounds=(th[max(k - 1, 0)], th[min(k + 1, th.size - 1)]),
+                                 method="bounded", options={"xatol": 1e-13}).fun for k in lows)
+        mm = min(mm, float(dist.min()), float(abs(1 + ev(np.pi))))
+    f = lambda t: t / (2 * np.pi * Ts)
+    return ([(f(t), ev(t)) for t in sorted(phase)], [(f(t), ev(t)) for t in sorted(gain)], mm)
+
+
+def _merged(points, tol=1e-9):
+    """Drop a crossing found twice (two sign changes closer than tol apart are one crossing of the reference)."""
+    out = []
+    for f, v in points:
+        if not out or abs(f - out[-1][0]) > tol:
+            out.append((f, v))
+    return out
+
+
+def check_against_reference(L, skip_marginal=assume):
+    m = robust.margins(L)
+    c = robust.crossings(L)
+    phase, gain, mm = reference(L)
+    phase, gain = _merged(phase), _merged(gain)
+    nyq = 1 / (2 * L.dt)
+    ev = _evaluator(L)
+    touches = [f for (f, v), s in zip(c["phase"], c["phase_direction"]) if s == 0]
+    for f in touches:                    # the curve only touches the axis there: real, but no sign change to find
+        w = ev(2 * np.pi * f * L.dt)
+        assert abs(w.imag) <= 1e-9 * abs(w) and w.real < 0, f"a touch of the negative real axis at {f} Hz: L = {w}"
+    ours_phase = [(f, v) for (f, v), s in zip(c["phase"], c["phase_direction"]) if s != 0]
+    phase = [(f, v) for f, v in phase if not any(abs(f - t) < 1e-6 * nyq for t in touches)]
+    for what, ours, ref in (("phase", ours_phase, phase), ("gain", c["gain"], gain)):
+        got, want = [f for f, _ in ours], [f for f, _ in ref]
+        assert len(got) == len(want), f"{what} crossings: rgo {np.round(got, 6)} Hz, reference {np.round(want, 6)} Hz"
+        assert np.allclose(got, want, rtol=0, atol=1e-7 * nyq), f"{what} crossings: {got} against {want}"
+        for (f, v), (_, w) in zip(ours, ref):
+            assert abs(v - w) <= 1e-6 * max(1, abs(w)), f"{what} crossing at {f} Hz: L = {v} against {w}"
+            if what == "phase":
+                assert v.real < 0 and abs(w.imag) <= 1e-6 * abs(w)
+            else:
+                assert abs(abs(w) - 1) < 1e-8
+    # every listed margin is the crossing's own; the smallest is the one nearest instability
+    assert np.allclose([g for g, (f, _) in zip(m["gm_dB"], c["phase"]) if f not in touches],
+                       [-20 * np.log10(abs(w)) for _, w in phase], rtol=0, atol=1e-6)
+    pm = [(np.degrees(np.angle(w)) + 180 + 180) % 360 - 180 for _, w in gain]
+    assert np.allclose(m["pm_deg"], pm, rtol=0, atol=1e-6) or np.allclose(np.abs(m["pm_deg"]), 180, atol=1e-6)
+    assert m["modulus_margin"] == pytest.approx(mm, rel=1e-7, abs=1e-9), "modulus margin"
+    # the Nyquist verdict against the closed-loop roots
+    n = np.atleast_1d(np.asarray(L.num[0][0], dtype=float))
+    d = np.atleast_1d(np.asarray(L.den[0][0], dtype=float))
+    closed = np.abs(np.roots(np.pad(n, (d.size - n.size, 0)) + d))
+    skip_marginal(np.all(np.abs(closed - 1) > 1e-6))     # a closed-loop root on the circle: either verdict is rounding
+    assert m["open_loop_unstable_poles"] == int(np.sum(np.abs(np.roots(d)) > 1 + 1e-7))
+    assert m["closed_loop_unstable_poles"] == int(np.sum(closed > 1)), (
+        f"Nyquist count {m['encirclements']} with P = {m['open_loop_unstable_poles']}; closed-loop |roots| {np.sort(closed)}")
+    if m["closed_loop_stable"] and gm_finite(m):
+        assert abs(m["gain_margin_dB"]) == pytest.approx(min(abs(g) for g in m["gm_dB"]))
+        delays = [np.radians(p % 360) / (2 * np.pi * f) for p, (f, _) in zip(m["pm_deg"], gain) if f > 0]
+        assert m["delay_margin_s"] == pytest.approx(min(delays) if delays else np.inf, rel=1e-6)
+    return m
+
+
+def gm_finite(m):
+    return bool(m["gm_dB"])
+
+
+# ------------------------------------------------------------------------------------------------ the loops
+unit = st.floats(-0.95, 0.95)
+
+
+@st.composite
+def explorer_loops(draw):
+    """A loop of the explorer's space: model 1-5, three real roots and a pair, n_p -1 ... 7."""
+    pair = draw(st.floats(0.0, 0.95)) * np.exp(1j * np.radians(draw(st.floats(0.0, 180.0))))
+    roots = [draw(unit), draw(unit), draw(unit), pair, np.conj(pair)]
+    try:
+        Ai, B, T, F, G = explore.design_for(roots, draw(st.integers(-1, 7)), draw(st.integers(1, 5)))
+    except ValueError:
+        assume(False)
+    return robust.loop(Ai, B, F, G)
+
+
+@st.composite
+def plant_loops(draw):
+    """A design for a random plant: A with roots anywhere in |z| < 1.6 (unstable ones included), B with a delay,
+    random stable closed-loop roots, with or without the integrator, minimal order or raised by Youla."""
+    def roots(k, r_max):
+        out = []
+        while len(out) < k:
+            r, a = draw(st.floats(0.0, r_max)), draw(st.floats(0.0, np.pi))
+            out += [r * np.exp(1j * a), r * np.exp(-1j * a)] if draw(st.booleans()) and len(out) + 2 <= k else [r * np.cos(a)]
+        return out
+    A = design.poly_from_roots(roots(draw(st.integers(1, 3)), 1.6))
+    zeros = roots(draw(st.integers(0, 2)), 1.2)
+    B = np.r_[0.0, draw(st.floats(0.2, 2.0)) * (design.poly_from_roots(zeros) if zeros else np.ones(1))]
+    Ai = design.with_integrator(A) if draw(st.booleans()) else A
+    nt = design.degree(Ai) + design.degree(B) - 1
+    T = design.poly_from_roots(roots(nt, 0.9))
+    Ts = draw(st.sampled_from([0.01, 0.04, 0.1, 1.0]))
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            F, G = design.diophantine(Ai, B, T)
+            n_p = draw(st.integers(-1, 4))
+            if n_p >= 0:
+                F, G, _ = design.youla(Ai, B, F, G, n_p)
+    except ValueError:
+        assume(False)
+    assume(np.all(np.isfinite(G)) and 1e-6 < np.abs(G).max() < 1e6)       # G ~ 0: T ~ A F, no loop to speak of
+    return robust.loop(Ai, B, F, G, Ts)
+
+
+@st.composite
+def raw_loops(draw):
+    """A random proper loop K z^-k B(z^-1) / A(z^-1), its closed loop stable or not."""
+    k = draw(st.integers(1, 6))
+    den = np.r_[1.0, draw(st.lists(st.floats(-1.5, 1.5), min_size=k, max_size=k))]
+    if draw(st.booleans()):
+        den = np.convolve(den, [1.0, -1.0])                       # an integrator
+    num = np.r_[np.zeros(draw(st.integers(0, 2))), draw(st.lists(st.floats(-2, 2), min_size=1, max_size=k))]
+    num = num * draw(st.floats(0.01, 5.0))
+    assume(np.abs(num).max() > 1e-3)
+    n = max(num.size, den.size)
+    padded = np.pad(num, (0, n - num.size)), np.pad(den, (0, n - den.size))
+    assume(not np.allclose(np.outer(*padded), np.outer(*padded[::-1])))      # not a constant gain
+    L = control.tf(*padded, draw(st.sampled_from([0.04, 1.0])))
+    try:
+        robust.crossings(L)
+    except ValueError as exc:                # refused by name (tests below): an all-pass or ill-posed loop
+        assume(not any(s in str(exc) for s in ("real at every frequency", "all-pass", "ill-posed")))
+        raise
+    return L
+
+
+@settings(SETTINGS, max_examples=420)
+@given(explorer_loops())
+def test_margins_of_the_explorers_loops_match_the_reference(L):
+    check_against_reference(L)
+
+
+@settings(SETTINGS, max_examples=300)
+@given(plant_loops())
+def test_margins_of_designs_for_random_plants_match_the_reference(L):
+    check_against_reference(L)
+
+
+@settings(SETTINGS, max_examples=300)
+@given(raw_loops())
+def test_margins_of_random_loops_match_the_reference(L):
+    check_against_reference(L)
+
+
+# ------------------------------------------------------------------------------------------------ named loops
+def check(L):
+    """check_against_reference for a loop chosen by hand (its closed loop has no root on the circle)."""
+    def marginal(ok):
+        assert ok, "a named loop with a closed-loop root on the unit circle"
+    return check_against_reference(L, marginal)
+
+
+def _integral_design(A, B, roots, n_p, Ts):
+    Ai = design.with_integrator(A)
+    F, G = design.diophantine(Ai, B, design.poly_from_roots(roots))
+    if n_p >= 0:
+        F, G, _ = design.youla(Ai, B, F, G, n_p)
+    return robust.loop(Ai, B, F, G, Ts)
+
+
+def test_the_smallest_gain_margin_is_taken_over_every_real_crossing():
+    """The loop of issue 20: python-control lists 13.41 dB at 0.6014 Hz twice, where L = -0.0207 - 0.1505j; the
+    gain margin is 12.58 dB at 1.443 Hz (Octave's margin gives 12.583 dB at 1.4429 Hz)."""
+    L = _integral_design([1, -1.5, 0.7], [0, 1, 0.5], [0.7, 0.6, 0.4 + 0.3j, 0.4 - 0.3j], 3, 0.1)
+    m = check(L)
+    assert m["gain_margin_dB"] == pytest.approx(12.583, abs=5e-4) and m["gain_margin_f_Hz"] == pytest.approx(1.4429, abs=1e-4)
+    assert not any(abs(f - 0.6014) < 1e-3 for f in m["gm_f_Hz"]), "0.6014 Hz is no phase crossing"
+
+
+def test_thesis_loops_have_one_gain_crossing_each_and_table_7_1s_first_crossings():
+    Ai, B, T, C = robust.thesis_design()
+    for name, (F, G, _) in C.items():
+        m = check(robust.loop(Ai, B, F, G))
+        assert len(m["pm_f_Hz"]) == 1, f"{name}: gain crossings at {m['pm_f_Hz']} Hz"
+        assert m["gain_margin_dB"] == m["gm_dB"][0] and m["phase_margin_deg"] == m["pm_deg"][0], name
+        assert m["closed_loop_stable"] and m["encirclements"] == 0 and m["note"] == "", name
+    m = robust.margins(robust.loop(Ai, B, *C["np6"][:2]))
+    assert m["gm_dB"][0] == pytest.approx(6.59, abs=0.05) and m["pm_deg"][0] == pytest.approx(39.73, abs=0.05)
+
+
+def test_an_open_loop_unstable_plant_is_judged_by_the_nyquist_count():
+    L = _integral_design([1, -2.5, 1.2], [0, 1, 0.5], [0.7, 0.6, 0.4 + 0.3j, 0.4 - 0.3j], -1, 0.1)
+    m = check(L)
+    assert (m["open_loop_unstable_poles"], m["encirclements"], m["closed_loop_stable"]) == (1, 1, True)
+    assert 0 < m["modulus_margin"] < 1 and "open-loop unstable" in m["note"]
+    assert m["gain_margin_dB"] < 0, "a gain reduction destabilises it first"
+
+
+def test_an_unstable_closed_loop_has_no_classical_margins():
+    L = control.tf([0, 0, 3.0], [1, -1, 0], 1.0)       # 3 / (z (z - 1)): the gain margin of 0.3 / (z (z - 1)) exceeded
+    m = check(L)
+    assert not m["closed_loop_stable"] and np.isnan(m["gain_margin_dB"]) and "unstable" in m["note"]
+
+
+def test_a_simple_loop_by_hand():
+    """0.3 / (z (z - 1)): on the unit circle e^(j theta) - 1 has modulus 1 and angle 120 deg at theta = 60 deg, so
+    L = 0.3 / e^(j 180 deg) = -0.3 there: a phase crossing at f = 1/6 Hz (Ts = 1 s) with a gain margin of 1/0.3."""
+    m = robust.margins(control.tf([0, 0, 0.3], [1, -1, 0], 1.0))
+    assert m["gm_f_Hz"] == pytest.approx([1 / 6]) and m["gain_margin_dB"] == pytest.approx(20 * np.log10(1 / 0.3))
+
+
+@pytest.mark.parametrize("L, message", [
+    (control.tf([1], [1, 1]), "discrete-time"),
+    (control.tf([1, 0, 0], [1, -0.5], 1.0), "not proper"),
+    (control.tf([1], [1, -0.5], True), "numeric sampling time"),
+    (control.tf([-2, 0], [1, 0], 1.0), "real at every frequency"),
+    (control.tf([0, -1], [1, 0], 1.0), "all-pass"),
+    (control.tf([-1, 0], [1, 1.5], 1.0), "ill-posed"),
+])
+def test_bad_loops_are_refused_by_name(L, message):
+    with pytest.raises(ValueError, match=message):
+        robust.margins(L)
