@@ -165,20 +165,33 @@ def common_roots(A, B, tol=_TOL) -> list:
     return out
 
 
+def _degree_of(name, poly_name, v):
+    """A degree given as a non-negative integer, or read off a polynomial (a list or array of coefficients)."""
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return degree(check_poly(poly_name, v))
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
+        raise ValueError(f"{name} must be a non-negative integer or the polynomial {poly_name} itself "
+                         f"(coefficients in ascending powers of z^-1), got {v!r}")
+    return int(v)
+
+
 def solution_case(na, nb, nt, nf=None, ng=None) -> dict:
     """The thesis's three cases for A F + B G = T (§6.1), by counting unknowns and equations.
 
+    Each argument is a degree or the polynomial itself (``solution_case(A, B, T)``), whose degree is then read off
+    (trailing zeros ignored; B's delay counts).
+
     Parameters
     ----------
-    na, nb, nt : int
-        Degrees of A, B (delay included) and T.
-    nf, ng : int, optional
-        Degrees of F and G (default: the minimal order nb - 1, na - 1).
+    na, nb, nt : int or array_like
+        Degrees of A, B (delay included) and T, or A, B and T themselves.
+    nf, ng : int or array_like, optional
+        Degrees of F and G, or F and G themselves (default: the minimal order nb - 1, na - 1).
 
     Returns
     -------
     dict
-        ``unknowns`` (nf + ng + 1), ``equations`` (max(na + nf, nb + ng)) and
+        ``unknowns`` (nf + ng + 1), ``equations`` (max(na + nf, nb + ng)), ``nf``, ``ng`` and
         ``case``: "approximate", "unique" or "infinitely many".
 
     Examples
@@ -189,12 +202,18 @@ def solution_case(na, nb, nt, nf=None, ng=None) -> dict:
     'infinitely many'
     >>> solution_case(4, 5, 10)["case"]
     'approximate'
+    >>> solution_case([1, -1.065, 0.0833], [0, 1, -0.1], [1, -2, 1.48, -0.416])["case"]   # the worked example of §6.5
+    'unique'
+    >>> solution_case(2.5, 2, 3)
+    Traceback (most recent call last):
+    ...
+    ValueError: na must be a non-negative integer or the polynomial A itself (coefficients in ascending powers of z^-1), got 2.5
     """
-    nf = nb - 1 if nf is None else nf
-    ng = max(na - 1, 0) if ng is None else ng
-    for name, v in (("na", na), ("nb", nb), ("nt", nt), ("nf", nf), ("ng", ng)):
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
-            raise ValueError(f"{name} must be a non-negative integer, got {v!r}")
+    na, nb, nt = (_degree_of(*x) for x in (("na", "A", na), ("nb", "B", nb), ("nt", "T", nt)))
+    nf = nb - 1 if nf is None else _degree_of("nf", "F", nf)
+    ng = max(na - 1, 0) if ng is None else _degree_of("ng", "G", ng)
+    if nf < 0:
+        raise ValueError("nb must be at least 1 (B needs at least one sample of delay) for the minimal order nf = nb - 1")
     unknowns = nf + ng + 1
     equations = max(na + nf, nb + ng)
     if unknowns < equations or nt > equations:
@@ -245,7 +264,43 @@ def sylvester(A, B, nf=None, ng=None) -> np.ndarray:
     return M
 
 
-def diophantine(A, B, T, tol=_TOL):
+def check_stable_roots(T, allow_unstable=False):
+    """Refuse (or, with ``allow_unstable``, warn about) a closed-loop polynomial T with a root on or outside the
+    unit circle: the loop designed from it would be unstable (or marginally stable).
+
+    Parameters
+    ----------
+    T : array_like
+        The closed-loop polynomial, ascending powers of z^-1.
+    allow_unstable : bool
+        Design it anyway, with a ``UserWarning`` instead of the error.
+
+    Returns
+    -------
+    numpy.ndarray
+        T's roots in z.
+
+    Examples
+    --------
+    >>> check_stable_roots(poly_from_roots([0.5, 1.2]))
+    Traceback (most recent call last):
+    ...
+    ValueError: T has a root at z = 1.2 (|z| = 1.2), on or outside the unit circle: the closed loop would be unstable; pass allow_unstable=True to design it anyway
+    """
+    r = roots_z(T)
+    bad = r[np.abs(r) >= 1 - 1e-12]
+    if bad.size:
+        z = ", ".join((f"{x.real:.4g}" if abs(x.imag) < 1e-12 else f"{x.real:.4g} ± {abs(x.imag):.4g}j")
+                      + f" (|z| = {abs(x):.4g})" for x in bad if x.imag >= 0)
+        msg = f"T has a root at z = {z}, on or outside the unit circle: the closed loop would be unstable"
+        if not allow_unstable:
+            raise ValueError(msg + "; pass allow_unstable=True to design it anyway")
+        import warnings
+        warnings.warn(msg, UserWarning, stacklevel=3)
+    return r
+
+
+def diophantine(A, B, T, tol=_TOL, allow_unstable=False):
     """Minimal-order solution (F monic, deg F = nb - 1, deg G = na - 1) of A F + B G = T (eq 6.9, 6.13).
 
     Parameters
@@ -258,6 +313,8 @@ def diophantine(A, B, T, tol=_TOL):
         Desired closed-loop polynomial, monic, deg T <= na + nb - 1.
     tol : float
         Relative tolerance for the common-root test.
+    allow_unstable : bool
+        Design from a T with roots on or outside the unit circle (with a warning) instead of refusing it.
 
     Returns
     -------
@@ -268,7 +325,8 @@ def diophantine(A, B, T, tol=_TOL):
     ------
     ValueError
         Non-monic A or T, B not strictly proper, empty or non-finite input, T of
-        too high a degree, or A and B with a common root (named).
+        too high a degree, A and B with a common root (named), or a T with a root on
+        or outside the unit circle (unless ``allow_unstable``).
 
     Examples
     --------
@@ -283,6 +341,7 @@ def diophantine(A, B, T, tol=_TOL):
     A = _poly("A", A, monic=True)
     B = _poly("B", B, strictly_proper=True)
     T = _poly("T", T, monic=True)
+    check_stable_roots(T, allow_unstable)
     na, nb, nt = degree(A), degree(B), degree(T)
     if nb < 1 or not np.any(B):
         raise ValueError("B must have a non-zero coefficient")
@@ -384,7 +443,7 @@ def padd(p, q) -> np.ndarray:
     return np.pad(p, (0, n - p.size)) + np.pad(q, (0, n - q.size))
 
 
-def controller_family(A, B, T, max_np=7) -> dict:
+def controller_family(A, B, T, max_np=7, allow_unstable=False) -> dict:
     """The minimal-order controller and the L2-optimal ones of n_p = 0..max_np: {"min", "np0", ...} -> (F, G, P).
 
     Parameters
@@ -397,6 +456,8 @@ def controller_family(A, B, T, max_np=7) -> dict:
         The desired closed-loop polynomial T(z^-1), monic.
     max_np : int
         Highest Youla order designed.
+    allow_unstable : bool
+        As :func:`diophantine`'s: design from a T with roots on or outside the unit circle.
 
     Returns
     -------
@@ -409,7 +470,7 @@ def controller_family(A, B, T, max_np=7) -> dict:
     >>> sorted(C), C["np1"][2].round(3).tolist()
     (['min', 'np0', 'np1'], [-22.542, -1.783])
     """
-    F0, G0 = diophantine(A, B, T)
+    F0, G0 = diophantine(A, B, T, allow_unstable=allow_unstable)
     out = {"min": (F0, G0, np.array([]))}
     for n_p in range(max_np + 1):
         out[f"np{n_p}"] = youla(A, B, F0, G0, n_p)

@@ -743,8 +743,8 @@ def _06b_d(ans, bandwidth_Hz, settling_s, overshoot_pct):
 # ---------------------------------------------------------------- 06c: Youla's parameterisation
 @lru_cache(maxsize=8)
 def _orders06c(roots, model, max_np):
-    """One row per n_p = 0..max_np: ||G||_2, the peak |e -> u| over 2-12.5 Hz, and the first gain margin (dB),
-    the first phase margin (deg) and the modulus margin."""
+    """One row per n_p = 0..max_np: ||G||_2, the peak |e -> u| over 2-12.5 Hz, and the (smallest) gain margin (dB),
+    phase margin (deg) and modulus margin."""
     Ai, B, T, C = _family(list(roots), model, max_np)
     f = np.linspace(2.0, 12.49, 400)
     rows = []
@@ -752,7 +752,7 @@ def _orders06c(roots, model, max_np):
         F, G, _ = C[f"np{k}"]
         m = robust.margins(robust.loop(Ai, B, F, G))
         rows.append((design.l2_norm(G), float(np.max(robust.noise_responses(Ai, B, F, G, f)["e->u"])),
-                     m["gm_dB"][0], m["pm_deg"][0], m["modulus_margin"]))
+                     m["gain_margin_dB"], m["phase_margin_deg"], m["modulus_margin"]))
     return np.array(rows)
 
 
@@ -776,7 +776,7 @@ def _06c_d(ans, small_roots, roots, model, max_np):
     if not isinstance(ans, dict) or set(ans) != set(MARGINS):
         raise AnswerError(f"answer must be a dict with keys {list(MARGINS)}, each one of {list(TRENDS)}")
     rows = _orders06c(_key(roots), model, max_np)
-    fb = Feedback("(d)", hint="robust.margins(robust.loop(Ai, B, F, G)): 'gm_dB'[0], 'pm_deg'[0] and "
+    fb = Feedback("(d)", hint="robust.margins(robust.loop(Ai, B, F, G)): 'gain_margin_dB', 'phase_margin_deg' and "
                               "'modulus_margin', order by order")
     for k, column in zip(MARGINS, (2, 3, 4)):
         one = choice(ans[k], TRENDS, trend(rows[:, column]), name="(d)")

@@ -85,6 +85,9 @@ def test_worked_example_of_section_6_5():
 
 def test_solution_cases_and_sylvester_shape():
     assert design.solution_case(2, 2, 3)["case"] == "unique"
+    A, B, T = [1, -1.065, 0.0833], np.array([0, 1, -0.1]), design.poly_from_roots([0.8, 0.6 + 0.4j, 0.6 - 0.4j])
+    assert design.solution_case(A, B, T) == design.solution_case(2, 2, 3)         # polynomials or their degrees
+    assert design.solution_case(A, B, T, nf=[1, 0.5, 0.2], ng=3)["case"] == "infinitely many"
     assert design.sylvester([1, -2.5757, 2.5753, -1.2444, 0.2446], [0, 0, 0, 0, 1.177e-3, 1.5332e-3]).shape == (8, 8)
 
 
@@ -109,6 +112,29 @@ def test_integrator_precompensator_and_export(tmp_path):
 def test_diophantine_refuses_bad_input(args, message):
     with pytest.raises(ValueError, match=message):
         design.diophantine(*args)
+
+
+def test_a_closed_loop_root_outside_the_unit_circle_is_refused_unless_asked():
+    A, B = [1, -1.065, 0.0833], [0, 1, -0.1]
+    T = design.poly_from_roots([1.2, 0.6 + 0.4j, 0.6 - 0.4j])
+    with pytest.raises(ValueError, match=r"T has a root at z = 1.2 .*allow_unstable=True"):
+        design.diophantine(A, B, T)
+    with pytest.raises(ValueError, match="on or outside the unit circle"):
+        design.controller_family(A, B, design.poly_from_roots([1.0, 0.5, 0.2]), max_np=1)
+    with pytest.warns(UserWarning, match="would be unstable"):
+        F, G = design.diophantine(A, B, T, allow_unstable=True)
+    assert np.allclose(design.characteristic(A, B, F, G)[: T.size], T)
+
+
+@pytest.mark.parametrize("args, message", [
+    ((2.5, 2, 3), "na must be a non-negative integer or the polynomial A"),
+    ((2, "B", 3), "nb must be a non-negative integer or the polynomial B"),
+    (([1, -0.5], [[0, 1]], 3), "B must be a non-empty 1-D array"),
+    ((2, 0, 1), "nb must be at least 1"),
+])
+def test_solution_case_refuses_by_name(args, message):
+    with pytest.raises(ValueError, match=message):
+        design.solution_case(*args)
 
 
 def test_youla_refuses_bad_order():

@@ -290,9 +290,10 @@ table[["controller [-]", "||G||_2 [-]", "H = G(1) [-]", "max |A F + B G - T| [-]
 # %% [markdown]
 # The margins of these controllers follow at once. Chapter 7 reads the thesis's off its Bode plots (Table 7.1,
 # reproduced in the 07a notebook); here they are computed for whatever T the parameters cell holds, so a changed design
-# shows its robustness beside its ‖G‖₂: the first gain and phase crossings, the modulus margin 1/‖S‖∞ and the delay
-# margin (`rgo.robust.margin_summary`; a controller with an unstable F has no meaningful classical margins, and its row
-# says so).
+# shows its robustness beside its ‖G‖₂ (`rgo.robust.margin_summary`): the smallest gain and phase margins over every
+# crossing, the modulus margin 1/‖S‖∞, the delay margin and the Nyquist verdict. A controller whose F has a root
+# outside the unit circle makes the loop open-loop unstable; its row counts the unstable poles and says what its
+# margins mean.
 
 # %%
 margin_table = robust.margin_summary(Ai, B_r, controllers)

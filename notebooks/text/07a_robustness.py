@@ -3,8 +3,8 @@
 #
 # Reproduces **§7.1–7.3**: the loop gain B̂G/(ÂF) of each controller of Chapter 6 (integrator included), its Bode plots
 # (Figs 7.1–7.2), |G| per order (Fig 7.3), Nyquist plots (Figs 7.4–7.6); **Table 7.1** (gain and phase margins with
-# their frequencies) with *every* crossing reported by python-control's `stability_margins(..., returnall=True)`; beyond
-# the thesis, the modulus margin 1/‖S‖∞ and the delay margin; noise transmission e → u and e → y (Figs 7.7–7.9, with
+# their frequencies) beside *every* crossing of each loop (`rgo.robust.margins`, each crossing checked on the loop
+# itself); beyond the thesis, the modulus margin 1/‖S‖∞, the delay margin and the Nyquist count; noise transmission e → u and e → y (Figs 7.7–7.9, with
 # the 5 mV quantisation case); the sufficient condition of eq 6.23 with the other models of Table 5.3 as the true
 # plant (Fig 7.10) and the exact answer, the largest closed-loop root of every model under every controller; and a Monte
 # Carlo study of plants drawn from the identification's parameter covariance.
@@ -21,8 +21,6 @@ covariance_scales = [1, 10, 30, 60]
 quantisation_noise_V = 0.005
 
 # %%
-import warnings
-
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
@@ -32,7 +30,6 @@ from rgo import design, ident, robust
 
 run = rgo.notebook.start("07a_robustness", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
-warnings.filterwarnings("ignore", message="stability_margins")
 L = run.ledger(chapter=7)
 Ai, B, T, C = robust.thesis_design()
 above = {"min": 0, **{f"np{k}": k + 1 for k in range(8)}}          # orders above the minimum
@@ -69,21 +66,28 @@ L.claim("7.1-hf-attenuation-selected", reproduced=hf["np6"], abs_tol=10,
 # %% [markdown]
 # ## Table 7.1 — every crossing
 #
-# Some loops cross unity gain, or −180°, more than once. The thesis's numbers are the **first** (lowest-frequency)
-# gain and phase crossings; the higher-order loops cross unity gain again near 2.8 Hz, where the phase is beyond −180°,
-# and a single "minimum margin" would report a negative phase margin for a closed loop that is stable by design.
+# The thesis read one gain margin and one phase margin per loop off Figs 7.1–7.2: those of the **first**
+# (lowest-frequency) crossings of −180° and of 0 dB. The table below lists every crossing of each loop, found as the
+# roots of the loop's crossing conditions on the unit circle and checked on the loop itself (python-control 0.10.2's
+# `stability_margins` also lists, for discrete loops, points that are not crossings; `rgo.robust` says which). The
+# claims below compare Table 7.1 with the first crossings, the thesis's reading. The smallest margins over all
+# crossings, which MATLAB's and Octave's `margin` report, are the columns beside them, with the Nyquist count's verdict;
+# the line under the table says whether the two readings differ for any of these loops.
 
 # %%
-rows, all_cross = [], []
+rows = []
 for name, Lg in loops.items():
     m = robust.margins(Lg)
-    gm = list(zip(m["gm_dB"], m["gm_f_Hz"]))
-    pm = list(zip(m["pm_deg"], m["pm_f_Hz"]))
-    rows.append({"controller [-]": name, "above minimum [-]": above[name], "gain margin [dB]": gm[0][0], "at [Hz]": gm[0][1],
-                 "phase margin [deg]": pm[0][0], "at  [Hz]": pm[0][1], "modulus margin [-]": m["modulus_margin"],
-                 "delay margin [s]": m["delay_margin_s"], "delay margin [samples]": m["delay_margin_samples"],
-                 "all gain crossings [Hz]": " ".join(f"{f:.2f}" for g, f in gm), "all phase crossings [Hz]": " ".join(f"{f:.2f}" for p, f in pm),
-                 "all phase margins [deg]": " ".join(f"{p:.1f}" for p, f in pm)})
+    rows.append({"controller [-]": name, "above minimum [-]": above[name],
+                 "gain margin, first crossing [dB]": m["gm_dB"][0], "at [Hz]": m["gm_f_Hz"][0],
+                 "phase margin, first crossing [deg]": m["pm_deg"][0], "at  [Hz]": m["pm_f_Hz"][0],
+                 "smallest gain margin [dB]": m["gain_margin_dB"], "smallest phase margin [deg]": m["phase_margin_deg"],
+                 "modulus margin [-]": m["modulus_margin"], "delay margin [s]": m["delay_margin_s"],
+                 "delay margin [samples]": m["delay_margin_samples"],
+                 "phase crossings (gain margins) [Hz]": " ".join(f"{f:.2f}" for f in m["gm_f_Hz"]),
+                 "all gain margins [dB]": " ".join(f"{g:.1f}" for g in m["gm_dB"]),
+                 "gain crossings (phase margins) [Hz]": " ".join(f"{f:.2f}" for f in m["pm_f_Hz"]),
+                 "closed loop (Nyquist) [-]": "stable" if m["closed_loop_stable"] else "unstable"})
 
 # %% [markdown]
 # Table 7.1's margins against the first crossings, order by order:
@@ -93,8 +97,8 @@ margin_table = pd.DataFrame(rows)
 by_above = margin_table.set_index("above minimum [-]")
 for k in (0, 2, 4, 6, 7):
     r = by_above.loc[k]
-    for col, tcol, what in (("gain margin [dB]", "gain_margin_dB", "gm"), ("at [Hz]", "gm_frequency_Hz", "gm-f"),
-                            ("phase margin [deg]", "phase_margin_deg", "pm"), ("at  [Hz]", "pm_frequency_Hz", "pm-f")):
+    for col, tcol, what in (("gain margin, first crossing [dB]", "gain_margin_dB", "gm"), ("at [Hz]", "gm_frequency_Hz", "gm-f"),
+                            ("phase margin, first crossing [deg]", "phase_margin_deg", "pm"), ("at  [Hz]", "pm_frequency_Hz", "pm-f")):
         th = rgo.data.cell("table_7_1", tcol, extra_order=k)
         read_off = what.endswith("f")
         L.claim(f"table-7.1-{k}above-{what}", thesis=th, reproduced=r[col], abs_tol=0.05 if read_off else None,
@@ -102,8 +106,16 @@ for k in (0, 2, 4, 6, 7):
                 note="the thesis read its margins off the Bode plots of Figs 7.1-7.2 ('working out the margins from these two "
                      "figures'): frequencies to 0.05 Hz on a log axis, margins to 0.5 %; the first crossing")
 rgo.figures.save_table(margin_table, "7.1", output_dir)
-margin_table[["controller [-]", "above minimum [-]", "gain margin [dB]", "at [Hz]", "phase margin [deg]", "at  [Hz]",
-              "modulus margin [-]", "delay margin [samples]", "all phase margins [deg]"]]
+margin_table[["controller [-]", "above minimum [-]", "gain margin, first crossing [dB]", "at [Hz]",
+              "phase margin, first crossing [deg]", "at  [Hz]", "smallest gain margin [dB]", "modulus margin [-]",
+              "delay margin [samples]", "phase crossings (gain margins) [Hz]", "all gain margins [dB]",
+              "closed loop (Nyquist) [-]"]]
+
+# %%
+differ = margin_table[(margin_table["smallest gain margin [dB]"] != margin_table["gain margin, first crossing [dB]"])
+                      | (margin_table["smallest phase margin [deg]"] != margin_table["phase margin, first crossing [deg]"])]
+print("first crossing = smallest margin for every loop" if differ.empty else
+      f"the smallest margin is not the first crossing's for: {', '.join(differ['controller [-]'])}")
 
 
 # %% [markdown]

@@ -101,7 +101,7 @@ assert feedback.ok, str(feedback)
 # ## (d) the trends of the margins  
 # *2 points*
 #
-# For each order take the loop's margins (`robust.margins(robust.loop(Ai, B_m, F, G))`): the first gain margin `['gm_dB'][0]`, the first phase margin `['pm_deg'][0]` and the modulus margin `['modulus_margin']`. How does each move as n_p goes up? Answer a dict `{'gain': ..., 'phase': ..., 'modulus': ...}` with one of these for each:
+# For each order take the loop's margins (`robust.margins(robust.loop(Ai, B_m, F, G))`): the gain margin `['gain_margin_dB']` and the phase margin `['phase_margin_deg']` (each the smallest over the loop's crossings) and the modulus margin `['modulus_margin']`. How does each move as n_p goes up? Answer a dict `{'gain': ..., 'phase': ..., 'modulus': ...}` with one of these for each:
 #
 # - `'falls'`: it falls at every step up in order
 # - `'rises'`: it rises at every step up in order
@@ -112,7 +112,7 @@ assert feedback.ok, str(feedback)
 answer_d = None   # {'gain': ..., 'phase': ..., 'modulus': ...}
 ### BEGIN SOLUTION
 m = [robust.margins(robust.loop(Ai, B_m, F, G)) for F, G, P in orders]
-margins = {"gain": [x["gm_dB"][0] for x in m], "phase": [x["pm_deg"][0] for x in m],
+margins = {"gain": [x["gain_margin_dB"] for x in m], "phase": [x["phase_margin_deg"] for x in m],
            "modulus": [x["modulus_margin"] for x in m]}
 print({k: np.round(v, 2) for k, v in margins.items()})
 answer_d = {k: grade.trend(v) for k, v in margins.items()}
