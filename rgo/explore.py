@@ -1,11 +1,14 @@
 """The interactive pole-placement explorer of the course kit.
 
 :func:`draw` designs a controller for one choice of closed-loop roots, Youla
-order and plant model (Table 5.3, 1-5; model 5 with its corrected a2) and draws
-the step response, the control effort, the loop's Bode magnitude and Nyquist
-plot, with ||G||_2 and the margins.  :class:`Explorer` (also called
-``widget``) puts ipywidgets controls in front of it; under papermill only
-:func:`draw` needs to run.
+order and plant (a model of Table 5.3, 1-5, model 5 with its corrected a2, or a
+:class:`Plant` of one's own) and draws six plots: the step response, the
+control effort, the pole-zero map with the unit circle, the loop's Bode
+magnitude and phase with its crossings marked, and its Nyquist plot, fitted to
+the curve around -1, with the modulus-margin circle.  :func:`margins_line` says
+the margins in plain words and :func:`coefficients_text` gives the controller.
+:class:`Explorer` (also called ``widget``) puts ipywidgets controls in front
+of it; under papermill only :func:`draw` needs to run.
 
 The controls redraw one at a time and always end on the design the sliders
 show.  In JupyterLab 4.6 with ipykernel 7 a slider's messages can be handled
@@ -20,19 +23,94 @@ outputs (an Output widget captures one message at a time).
 from __future__ import annotations
 
 import html
+import math
 import threading
-import warnings
+from dataclasses import dataclass
 
+import control
 import ipywidgets as W
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.patches import Circle
 from matplotlib.ticker import FuncFormatter, NullFormatter
 
 from . import data, design, figures, robust
 
 
+@dataclass(frozen=True)
+class Plant:
+    """A plant of one's own for the explorer: B(z^-1) / A(z^-1) sampled at Ts (the explorer adds the integrator).
+
+    Parameters
+    ----------
+    A : sequence of float
+        A(z^-1), monic, ascending powers of z^-1.
+    B : sequence of float
+        B(z^-1), its delay as leading zeros (B[0] == 0).
+    Ts : float
+        The sampling time (s).
+    name : str
+        How the explorer names it.
+
+    Examples
+    --------
+    >>> Plant([1, -1.5, 0.7], [0, 1, 0.5], Ts=0.1).Ts
+    0.1
+    >>> Plant([1, -1.5, 0.7], [1, 0.5])
+    Traceback (most recent call last):
+    ...
+    ValueError: B must be strictly proper (B[0] == 0: at least one sample of delay)
+    """
+
+    A: tuple
+    B: tuple
+    Ts: float = robust.TS
+    name: str = "your plant"
+
+    def __post_init__(self):
+        A = design.check_poly("A", self.A, monic=True)
+        B = design.check_poly("B", self.B, strictly_proper=True)
+        if not np.any(B):
+            raise ValueError("B must have a non-zero coefficient")
+        if isinstance(self.Ts, bool) or not isinstance(self.Ts, (int, float)) or not math.isfinite(self.Ts) or self.Ts <= 0:
+            raise ValueError(f"Ts must be a positive number of seconds, got {self.Ts!r}")
+        object.__setattr__(self, "A", tuple(float(a) for a in A))
+        object.__setattr__(self, "B", tuple(float(b) for b in B))
+        object.__setattr__(self, "Ts", float(self.Ts))
+
+    def __str__(self):
+        return self.name
+
+
+def plant_of(model):
+    """(A, B, Ts, name) of a Table 5.3 model (1-5) or of a :class:`Plant`.
+
+    Parameters
+    ----------
+    model : int or Plant
+        The model of Table 5.3 (1-5), or a plant of one's own.
+
+    Returns
+    -------
+    tuple
+        (A, B, Ts, name).
+
+    Examples
+    --------
+    >>> A, B, Ts, name = plant_of(1)
+    >>> len(A), len(B), Ts, name
+    (5, 7, 0.04, 'model 1')
+    """
+    if isinstance(model, Plant):
+        return np.array(model.A), np.array(model.B), model.Ts, model.name
+    if isinstance(model, bool) or model not in (1, 2, 3, 4, 5):
+        raise ValueError(f"model must be one of 1-5 (Table 5.3) or an explore.Plant of your own, got {model!r}")
+    A, B = data.orthosis_model(model)
+    return A, B, robust.TS, f"model {model}"
+
+
 def design_for(roots, n_p, model):
-    """(Ai, B, T, F, G) for closed-loop ``roots``, Youla order ``n_p`` (-1: minimal) and Table 5.3 ``model``.
+    """(Ai, B, T, F, G) for closed-loop ``roots``, Youla order ``n_p`` (-1: minimal) and plant ``model``.
 
     Parameters
     ----------
@@ -40,22 +118,20 @@ def design_for(roots, n_p, model):
         Closed-loop roots in z.
     n_p : int
         Youla order (-1: minimal).
-    model : int
-        Table 5.3 model (1-5).
+    model : int or Plant
+        Table 5.3 model (1-5), or a plant of one's own.
 
     Returns
     -------
     tuple of numpy.ndarray
-        (Ai, B, T, F, G).
+        (Ai, B, T, F, G), Ai = A (1 - z^-1): the controller has an integrator.
     """
-    if model not in (1, 2, 3, 4, 5):
-        raise ValueError(f"model must be one of 1-5 (Table 5.3), got {model!r}")
+    A, B, _, _ = plant_of(model)
     if not isinstance(n_p, (int, np.integer)) or n_p < -1:
         raise ValueError(f"n_p must be -1 (minimal order) or a non-negative integer, got {n_p!r}")
     roots = np.asarray([complex(r) for r in roots])
     if np.any(np.abs(roots) >= 1):
         raise ValueError("every closed-loop root must lie inside the unit circle")
-    A, B = data.orthosis_model(model)
     Ai = design.with_integrator(A)
     T = design.poly_from_roots(roots)
     F, G = design.diophantine(Ai, B, T)
@@ -64,17 +140,22 @@ def design_for(roots, n_p, model):
     return Ai, B, T, F, G
 
 
+def _order(n_p):
+    return "minimal order" if n_p < 0 else f"n_p = {n_p}"
+
+
 def margins_line(metrics, n_p, model) -> str:
-    """The one line the explorer prints under its plots: the design, ||G||_2 and the margins.
+    """The one line the explorer prints under its plots: the design and its margins, in plain words.
 
     Parameters
     ----------
     metrics : dict
-        As returned by :func:`draw`.
+        As returned by :func:`draw` (a ``margins`` dict of :func:`rgo.robust.margins` and ``||G||_2``); any other
+        mapping of names to numbers is listed as it is.
     n_p : int
         The Youla order (-1: minimal).
-    model : int
-        The model of Table 5.3.
+    model : int or Plant
+        The plant.
 
     Returns
     -------
@@ -83,10 +164,53 @@ def margins_line(metrics, n_p, model) -> str:
 
     Examples
     --------
-    >>> margins_line({"||G||_2": 4.5171, "gain margin [dB]": 11.7}, -1, 1)
-    'model 1, n_p = minimal: ||G||_2 4.52, gain margin [dB] 11.7'
+    >>> margins_line({"||G||_2": 4.5171}, -1, 1)
+    'model 1, minimal order: ||G||_2 4.52'
     """
-    return f"model {model}, n_p = {'minimal' if n_p < 0 else n_p}: " + ", ".join(f"{k} {v:.3g}" for k, v in metrics.items())
+    where = f"{plant_of(model)[3]}, {_order(n_p)}: "
+    m = metrics.get("margins")
+    if m is None:
+        return where + ", ".join(f"{k} {v:.3g}" for k, v in metrics.items())
+    at = lambda f: f" at {f:.3g} Hz" if np.isfinite(f) else ""
+    if not m["closed_loop_stable"]:
+        return where + f"||G||_2 {metrics['||G||_2']:.3g}; {m['note']}"
+    gm = ("no phase crossing: the gain margin is infinite" if not np.isfinite(m["gain_margin_dB"]) else
+          f"gain margin {m['gain_margin_dB']:.3g} dB{at(m['gain_margin_f_Hz'])}")
+    pm = ("no gain crossing: the phase margin is infinite" if not np.isfinite(m["phase_margin_deg"]) else
+          f"phase margin {m['phase_margin_deg']:.3g} deg{at(m['phase_margin_f_Hz'])}")
+    text = (f"{gm}, {pm}, modulus margin {m['modulus_margin']:.3g}, delay margin {m['delay_margin_samples']:.3g} "
+            f"samples; ||G||_2 {metrics['||G||_2']:.3g}; closed loop stable")
+    P = m["open_loop_unstable_poles"]
+    if P:
+        text += (f" although the loop is open-loop unstable ({P} pole{'s' * (P != 1)} outside the unit circle, "
+                 f"encircled {m['encirclements']} time{'s' * (m['encirclements'] != 1)} counter-clockwise)")
+    return where + text
+
+
+def coefficients_text(F, G, H) -> str:
+    """The controller F (1 - z^-1) u = H r - G y as the explorer shows it, coefficients in ascending powers of z^-1.
+
+    Parameters
+    ----------
+    F, G : array_like
+        The controller's polynomials (F monic; the integrator is separate).
+    H : float
+        The precompensator, G(1).
+
+    Returns
+    -------
+    str
+        Three lines.
+
+    Examples
+    --------
+    >>> print(coefficients_text([1, 0.5], [2, -1], 1.0))
+    F = [1, 0.5]
+    G = [2, -1]
+    H = 1   (controller: F (1 - z^-1) u = H r - G y)
+    """
+    fmt = lambda p: "[" + ", ".join(f"{c:.4g}" for c in np.asarray(p, dtype=float)) + "]"
+    return f"F = {fmt(F)}\nG = {fmt(G)}\nH = {H:.4g}   (controller: F (1 - z^-1) u = H r - G y)"
 
 
 def roots_text(roots) -> str:
@@ -113,8 +237,28 @@ def roots_text(roots) -> str:
     return ", ".join(real + pairs)
 
 
+def _plain_log_ticks(ax):
+    # plain tick labels: the log axis's default ones are mathtext, whose parser (pyparsing) once failed with
+    # "exception raised in parse action" in a long-lived kernel; it is not thread-safe, and redraws then could overlap
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    ax.xaxis.set_minor_formatter(NullFormatter())
+
+
+def _nyquist_limits(f, resp, m):
+    """Axes that fit the part of the Nyquist curve that matters: above a quarter of the first gain crossing's
+    frequency (below it an integrator's curve runs off to infinity), with -1, the origin and the modulus circle."""
+    low = min(m["pm_f_Hz"]) / 4 if m["pm_f_Hz"] else f[0]
+    keep = (f >= low) & (np.abs(resp) <= 100)
+    r = m["modulus_margin"]
+    pts = np.r_[resp[keep], -1 - r, -1 + r, 0j, -1 + 1j * r, -1 - 1j * r]
+    pts = np.r_[pts, np.conj(pts)]
+    x0, x1, y0, y1 = pts.real.min(), pts.real.max(), pts.imag.min(), pts.imag.max()
+    pad = 0.08 * max(x1 - x0, y1 - y0, 1.0)
+    return (x0 - pad, x1 + pad), (y0 - pad, y1 + pad)
+
+
 def draw(roots, n_p=6, model=1, seconds=4.0):
-    """Draw the four plots for one design; returns (figure, metrics).
+    """Draw the six plots for one design; returns (figure, metrics).
 
     Parameters
     ----------
@@ -122,54 +266,82 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
         Closed-loop roots in z.
     n_p : int
         Youla order (-1: minimal).
-    model : int
-        Table 5.3 model (1-5).
+    model : int or Plant
+        Table 5.3 model (1-5), or a plant of one's own.
     seconds : float
         Length of the step response (s).
 
     Returns
     -------
     tuple
-        (matplotlib.figure.Figure, dict of metrics).
+        (matplotlib.figure.Figure, metrics): ``||G||_2``, ``margins`` (:func:`rgo.robust.margins`), ``F``, ``G``,
+        ``H``.
     """
     Ai, B, T, F, G = design_for(roots, n_p, model)
+    Ts = plant_of(model)[2]
     H = design.integrator_precompensator(G)
-    cl = design.closed_loop(Ai, B, F, G, H, robust.TS)
-    import control
-    t = np.arange(0, seconds, robust.TS)
+    cl = design.closed_loop(Ai, B, F, G, H, Ts)
+    t = np.arange(0, seconds, Ts)
     y = np.asarray(control.step_response(cl["r->y"], T=t).outputs).ravel()
     u = np.asarray(control.step_response(cl["r->u"], T=t).outputs).ravel()
-    L = robust.loop(Ai, B, F, G)
-    f = np.logspace(-2, np.log10(12.49), 800)
+    L = robust.loop(Ai, B, F, G, Ts)
+    m = robust.margins(L)
+    nyq = 0.5 / Ts
+    f = np.logspace(np.log10(nyq) - 3.5, np.log10(nyq * 0.999), 800)
     resp = robust.frequency_response(L, f)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        m = robust.margin_summary(Ai, B, {"design": (F, G)}).iloc[0]
-    none = float("nan") if m["note [-]"] else float("inf")     # nan: not meaningful (unstable F); inf: no crossing
-    metrics = {"||G||_2": design.l2_norm(G),
-               "gain margin [dB]": none if np.isnan(m["gain margin [dB]"]) else float(m["gain margin [dB]"]),
-               "phase margin [deg]": none if np.isnan(m["phase margin [deg]"]) else float(m["phase margin [deg]"]),
-               "modulus margin": float(m["modulus margin [-]"]), "delay margin [samples]": float(m["delay margin [samples]"])}
-    fig = Figure(figsize=(9, 6))            # not pyplot's: see the module's docstring
-    ax = fig.subplots(2, 2)
-    ax[0, 0].step(t, y, where="post"); ax[0, 0].set(title="step response r -> y", xlabel="t [s]")
-    ax[0, 1].step(t, u, where="post"); ax[0, 1].set(title="control effort r -> u", xlabel="t [s]")
-    ax[1, 0].semilogx(f, 20 * np.log10(np.abs(resp))); ax[1, 0].axhline(0, color="0.6", lw=0.8)
-    ax[1, 0].set(title="loop gain B G / (Â F)", xlabel="frequency [Hz]", ylabel="[dB]")
-    # plain tick labels: the log axis's default ones are mathtext, whose parser (pyparsing) once failed with
-    # "exception raised in parse action" in a long-lived kernel; it is not thread-safe, and redraws then could overlap
-    ax[1, 0].xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
-    ax[1, 0].xaxis.set_minor_formatter(NullFormatter())
-    ax[1, 1].plot(resp.real, resp.imag); ax[1, 1].plot(resp.real, -resp.imag, ":", color="C0"); ax[1, 1].plot(-1, 0, "r+")
-    ax[1, 1].set(xlim=(-3, 1.5), ylim=(-2.5, 2.5), aspect="equal", title="Nyquist")
-    fig.suptitle(margins_line(metrics, n_p, model), fontsize=9)
+    metrics = {"||G||_2": design.l2_norm(G), "margins": m, "F": F, "G": G, "H": H}
+    fig = Figure(figsize=(11, 6.2))            # not pyplot's: see the module's docstring
+    ax = fig.subplots(2, 3)
+    ax[0, 0].step(t, y, where="post")
+    ax[0, 0].set(title="step response r -> y", xlabel="t [s]")
+    ax[0, 1].step(t, u, where="post")
+    ax[0, 1].set(title="control effort r -> u", xlabel="t [s]")
+    pz = ax[0, 2]
+    pz.add_patch(Circle((0, 0), 1, fill=False, color="0.5", lw=0.8))
+    A = plant_of(model)[0]
+    for r, style, label in ((design.roots_z(A), dict(marker="x", color="C0"), "plant poles"),
+                            (design.roots_z(B), dict(marker="o", mfc="none", color="C0"), "plant zeros"),
+                            (design.roots_z(np.convolve(F, [1, -1])), dict(marker="x", color="C1"), "controller poles"),
+                            (design.roots_z(T), dict(marker="*", color="C3", ms=9), "closed-loop roots")):
+        pz.plot(np.real(r), np.imag(r), ls="none", label=label, **style)
+    pz.set(title="pole-zero map (unit circle)", aspect="equal", xlabel="Re z", ylabel="Im z")
+    pz.legend(fontsize=6, loc="lower left")
+    mag, ph = ax[1, 0], ax[1, 1]
+    mag.semilogx(f, 20 * np.log10(np.abs(resp)))
+    mag.axhline(0, color="0.6", lw=0.8)
+    phase = np.degrees(np.unwrap(np.angle(resp)))
+    ph.semilogx(f, phase)
+    for k in range(int(np.ceil((phase.min() - 180) / 360)), int(np.floor((phase.max() - 180) / 360)) + 1):
+        ph.axhline(180 + 360 * k, color="0.6", lw=0.8)           # -180 deg (and its other turns) where the phase goes
+    for fc in m["pm_f_Hz"]:                                       # gain crossings: |L| = 1
+        mag.plot(fc, 0, "o", color="C2", ms=5)
+        ph.plot(fc, np.interp(fc, f, phase), "o", color="C2", ms=5)
+        ph.axvline(fc, color="C2", lw=0.6, ls=":")
+    for fp, g in zip(m["gm_f_Hz"], m["gm_dB"]):                  # phase crossings: L real and negative
+        if fp > f[0]:
+            mag.plot(fp, -g, "s", color="C3", ms=4)
+            ph.plot(fp, np.interp(fp, f, phase), "s", color="C3", ms=4)
+            mag.axvline(fp, color="C3", lw=0.6, ls=":")
+    mag.set(title="loop gain |B G / (Â F)|", xlabel="frequency [Hz]", ylabel="[dB]")
+    ph.set(title="phase of the loop gain (o: |L| = 1, s: -180°)", xlabel="frequency [Hz]", ylabel="[deg]")
+    for a in (mag, ph):
+        _plain_log_ticks(a)
+    ny = ax[1, 2]
+    ny.plot(resp.real, resp.imag, color="C0")
+    ny.plot(resp.real, -resp.imag, ":", color="C0")
+    ny.plot(-1, 0, "r+", ms=10)
+    ny.add_patch(Circle((-1, 0), m["modulus_margin"], fill=False, ls="--", color="C3", lw=0.8))
+    xlim, ylim = _nyquist_limits(f, resp, m)
+    ny.set(xlim=xlim, ylim=ylim, aspect="equal", title=f"Nyquist (circle: modulus margin {m['modulus_margin']:.2f})",
+           xlabel="Re L", ylabel="Im L")
     fig.tight_layout()
     return fig, metrics
 
 
 class Explorer(W.VBox):
     """The explorer's controls in front of :func:`draw`: a slider per real root, magnitude and angle per complex
-    pair, n_p and the model; its plot (an ``ipywidgets.Image``) and its margins line (an ``ipywidgets.HTML``).
+    pair, n_p and the plant; its plots (an ``ipywidgets.Image``), its margins line and the controller's
+    coefficients (``ipywidgets.HTML``).
 
     Every slider move calls :meth:`redraw`, which draws the design the sliders show when it runs: redraws are
     serialised by a lock, and one that finds the sliders at the design already drawn does nothing, so however the
@@ -181,22 +353,30 @@ class Explorer(W.VBox):
         The starting closed-loop roots (complex ones in conjugate pairs).
     n_p : int
         The starting Youla order (-1: minimal).
-    model : int
-        The starting model of Table 5.3 (1-5).
+    model : int or Plant
+        The starting plant: a model of Table 5.3 (1-5) or a plant of one's own.
+    plant : Plant, optional
+        A plant of one's own offered beside the five models (``model`` may then stay a model number).
 
     Attributes
     ----------
     sliders : dict
         Name -> control (``r1``..., ``mag1``/``ang1``..., ``n_p``, ``model``).
     plot : ipywidgets.Image
-        The four plots, as PNG.
+        The six plots, as PNG.
     line : ipywidgets.HTML
         The margins line (``margins: ...``) or why the design failed.
+    coefficients : ipywidgets.HTML
+        The controller's F, G and H.
     drawn : tuple or None
         The design (roots, n_p, model) the plot and the line show.
     """
 
-    def __init__(self, roots, n_p=6, model=1):
+    def __init__(self, roots, n_p=6, model=1, plant=None):
+        plant = model if isinstance(model, Plant) else plant
+        if plant is not None and not isinstance(plant, Plant):
+            raise ValueError(f"plant must be an explore.Plant (A, B, Ts), got {type(plant).__name__}")
+        plant_of(model)                                   # refuses a bad model by name
         roots = [complex(r) for r in roots]
         real = [r.real for r in roots if abs(r.imag) < 1e-12]
         pairs = [r for r in roots if r.imag > 1e-12]
@@ -208,13 +388,15 @@ class Explorer(W.VBox):
             sliders[f"ang{k}"] = W.FloatSlider(value=float(np.degrees(np.angle(z))), min=0, max=180, step=0.1,
                                                readout_format=".1f", description=f"pair {k} angle")
         sliders["n_p"] = W.IntSlider(value=n_p, min=-1, max=max(7, n_p), description="n_p")
-        sliders["model"] = W.Dropdown(options=[1, 2, 3, 4, 5], value=model, description="model")
+        options = ([(plant.name, plant)] if plant is not None else []) + [(f"model {k}", k) for k in range(1, 6)]
+        sliders["model"] = W.Dropdown(options=options, value=model, description="plant")
         self.sliders, self._pairs = sliders, len(pairs)
         self.plot = W.Image(format="png")
         self.line = W.HTML()
+        self.coefficients = W.HTML()
         self.drawn = None
         self._lock = threading.Lock()
-        super().__init__([*sliders.values(), self.plot, self.line])
+        super().__init__([*sliders.values(), self.plot, self.line, self.coefficients])
         self.add_class("rgo-explorer")
         for s in sliders.values():
             s.observe(self.redraw, names="value")
@@ -233,7 +415,7 @@ class Explorer(W.VBox):
         for k in range(1, self._pairs + 1):
             z = v[f"mag{k}"] * np.exp(1j * np.radians(v[f"ang{k}"]))
             roots += [complex(z), complex(np.conj(z))]
-        return tuple(roots), int(v["n_p"]), int(v["model"])
+        return tuple(roots), int(v["n_p"]), v["model"]
 
     def redraw(self, change=None) -> None:
         """Draw the design the sliders show, unless it is already drawn (a slider's observer).
@@ -246,7 +428,7 @@ class Explorer(W.VBox):
         Returns
         -------
         None
-            ``plot`` and ``line`` hold the design's plots and margins line.
+            ``plot``, ``line`` and ``coefficients`` hold the design's plots, margins line and controller.
         """
         with self._lock:
             now = self.design()
@@ -257,10 +439,14 @@ class Explorer(W.VBox):
                 fig, metrics = draw(roots, n_p, model)
             except ValueError as exc:      # a design the toolkit refuses (a common root, say): said, not raised
                 self.line.value = f"<pre>no design for these roots: {html.escape(str(exc))}</pre>"
+                self.coefficients.value = ""
             else:
                 self.plot.value = figures.png_bytes(fig)
                 self.line.value = (f"<pre>margins: {html.escape(margins_line(metrics, n_p, model))} "
                                    f"(roots {roots_text(roots)})</pre>")
+                if "F" in metrics:
+                    text = coefficients_text(metrics["F"], metrics["G"], metrics["H"])
+                    self.coefficients.value = f"<pre class='rgo-coefficients'>{html.escape(text)}</pre>"
             self.drawn = now
 
 

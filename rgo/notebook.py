@@ -501,6 +501,94 @@ class Roots(Check):
         return roots
 
 
+@dataclass(frozen=True)
+class OneOf(Check):
+    """One of a few allowed values (integers or words), compared exactly.
+
+    Parameters
+    ----------
+    options : tuple
+        The allowed values.
+    what : str
+        What the value chooses, for messages.
+
+    Examples
+    --------
+    >>> OneOf((1, 2, 3, 4, 5, "own"), "a model of Table 5.3 or 'own'").check("model", "own")
+    'own'
+    >>> OneOf((1, 2, 3, 4, 5, "own"), "a model of Table 5.3 or 'own'").check("model", 6)
+    Traceback (most recent call last):
+    ...
+    rgo.notebook.ParameterError: parameter 'model' = 6: must be one of 1, 2, 3, 4, 5, 'own' (a model of Table 5.3 or 'own')
+    """
+
+    options: tuple = ()
+    what: str = ""
+
+    def describe(self):
+        """What the check allows."""
+        return f"one of {', '.join(map(repr, self.options))}" + (f" ({self.what})" if self.what else "")
+
+    def check(self, name, value):
+        """Return the value, or raise :class:`ParameterError`."""
+        for o in self.options:
+            if type(o) is type(value) or (isinstance(o, int) and isinstance(value, numbers.Integral)
+                                          and not isinstance(value, bool)):
+                if value == o:
+                    return o
+        _fail(name, value, f"must be {self.describe()}")
+
+
+@dataclass(frozen=True)
+class Coefficients(Check):
+    """Polynomial coefficients in ascending powers of z^-1: a list of 2 to ``max_len`` finite numbers, optionally
+    monic (first coefficient 1) or strictly proper (first coefficient 0, and not all zero).
+
+    Parameters
+    ----------
+    what : str
+        What the polynomial is, for messages.
+    monic, strictly_proper : bool
+        The rule on the first coefficient.
+    max_len : int
+        The longest list allowed.
+
+    Examples
+    --------
+    >>> Coefficients("the plant's B", strictly_proper=True).check("plant_B", [0, 1, 0.5])
+    [0.0, 1.0, 0.5]
+    >>> Coefficients("the plant's B", strictly_proper=True).check("plant_B", [1, 0.5])
+    Traceback (most recent call last):
+    ...
+    rgo.notebook.ParameterError: parameter 'plant_B' = [1, 0.5]: must start with 0 (the plant's B, strictly proper: at least one sample of delay)
+    """
+
+    what: str = ""
+    monic: bool = False
+    strictly_proper: bool = False
+    max_len: int = 9
+
+    def describe(self):
+        """What the check allows."""
+        rule = ", monic (first coefficient 1)" if self.monic else \
+            ", strictly proper (first coefficient 0)" if self.strictly_proper else ""
+        return f"a list of 2 to {self.max_len} coefficients in ascending powers of z^-1 ({self.what}{rule})"
+
+    def check(self, name, value):
+        """Return the coefficients as floats, or raise :class:`ParameterError`."""
+        value = _as_list(name, value, f"coefficients of {self.what}")
+        if not 2 <= len(value) <= self.max_len:
+            _fail(name, value, f"must be {self.describe()}; got {len(value)} coefficients")
+        out = [_real(f"{name}[{i}]", v) for i, v in enumerate(value)]
+        if self.monic and out[0] != 1:
+            _fail(name, value, f"must start with 1 ({self.what}, monic)")
+        if self.strictly_proper and out[0] != 0:
+            _fail(name, value, f"must start with 0 ({self.what}, strictly proper: at least one sample of delay)")
+        if not any(out[1:]):
+            _fail(name, value, f"must have a non-zero coefficient after the first ({self.what})")
+        return out
+
+
 def _show(z: complex) -> str:
     return f"{z.real:g}" if z.imag == 0 else f"{z.real:g}{z.imag:+g}j"
 
@@ -609,7 +697,14 @@ SPECS = {
         "poles": Parameter(Roots(1, _MAX_ROOTS, f"deg T <= {_MAX_ROOTS} for the Table 5.3 models with an integrator"),
                            _THESIS_ROOTS, "§6.8"),
         "n_p": Parameter(Integer(-1, _MAX_NP, "the Youla order, -1 for the minimal order"), 6, "§7.2 (the selected controller)"),
-        "model": Parameter(Integer(1, 5, "a model of Table 5.3"), 1, "§6.8 (model 1)"),
+        "model": Parameter(OneOf((1, 2, 3, 4, 5, "own"), "a model of Table 5.3, or 'own' for plant_A, plant_B, "
+                                                         "plant_Ts"), 1, "§6.8 (model 1)"),
+        "plant_A": Parameter(Coefficients("your plant's A", monic=True), [1, -1.5, 0.7],
+                             "the workbook's example of a plant of one's own"),
+        "plant_B": Parameter(Coefficients("your plant's B", strictly_proper=True), [0, 1, 0.5],
+                             "the workbook's example of a plant of one's own"),
+        "plant_Ts": Parameter(Real(0, 10, "your plant's sampling time", open_low=True, unit="s"), 0.1,
+                              "the workbook's example of a plant of one's own"),
         "live": Parameter(Flag(), True, "the sliders (False in a batch run, which has no one to move them)",
                           results=False),
     },
@@ -687,6 +782,12 @@ class Run:
         # an assignment of the course kit: every parameter a setting (the explorer has parameters of its own)
         if self.thesis and self.name.startswith("exercises/") and not any(p.results for p in SPECS[self.name].values()):
             return f"{self.name}: parameters checked (an assignment: it records no claim and writes no file)"
+        if self.name.startswith("exercises/"):      # a lecture's view: what the values are, not how a run is checked
+            if self.thesis:
+                return f"{self.name}: parameters checked; these are the thesis's values"
+            diffs = "; ".join(f"{k} = {_fmt(g)} (default {_fmt(d)}: {SPECS[self.name][k].source})"
+                              for k, (d, g) in self.changed.items())
+            return f"{self.name}: parameters checked; your values: {diffs}"
         if self.thesis:
             return (f"{self.name}: thesis run (every parameter at its default, the thesis's value); every claim "
                     f"and check is enforced; outputs to {self.output_dir}")

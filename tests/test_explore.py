@@ -24,8 +24,10 @@ def test_the_explorer_draws_at_once_names_what_it_drew_and_leaves_pyplot_alone()
     assert plt.get_fignums() == before, "the explorer's figure entered pyplot's registry (plt.show would take it)"
     assert explorer.plot.value[:8] == b"\x89PNG\r\n\x1a\n"
     assert explorer.drawn == explorer.design()
-    assert explorer.line.value.startswith("<pre>margins: model 1, n_p = 1: ||G||_2 ")
+    assert explorer.line.value.startswith("<pre>margins: model 1, n_p = 1: gain margin ")
+    assert explorer.line.value.count("gain margin") == 1 and "closed loop stable" in explorer.line.value
     assert "(roots 0.86, 0.77, -0.5, 0.6 ± 0.5j)" in explorer.line.value
+    assert explorer.coefficients.value.startswith("<pre class='rgo-coefficients'>F = [1, ")
 
 
 def _label(roots, n_p, model):
@@ -81,3 +83,56 @@ def test_a_refused_design_is_said_in_the_line(explorer, monkeypatch):
     monkeypatch.setattr(explore, "draw", refuse)
     explorer.sliders["model"].value = 2
     assert explorer.line.value == "<pre>no design for these roots: A and B have a common root</pre>"
+
+
+PLANT = explore.Plant([1, -2.5, 1.2], [0, 1, 0.5], Ts=0.1)     # open-loop unstable: a pole at z = 1.85
+PLANT_ROOTS = [0.7, 0.6, 0.4 + 0.3j, 0.4 - 0.3j]
+
+
+def test_a_plant_of_ones_own_is_offered_beside_the_models_and_judged_by_the_nyquist_count():
+    explorer = explore.widget(PLANT_ROOTS, n_p=-1, model=PLANT)
+    assert [label for label, _ in explorer.sliders["model"].options] == ["your plant"] + [f"model {k}" for k in range(1, 6)]
+    line = explorer.line.value
+    assert line.startswith("<pre>margins: your plant, minimal order: gain margin -3.8 dB")
+    assert "open-loop unstable (1 pole outside the unit circle, encircled 1 time counter-clockwise)" in line
+    explorer.sliders["model"].value = 1          # a Table 5.3 model, the same four roots
+    assert explorer.line.value.startswith("<pre>margins: model 1, minimal order:")
+
+
+def test_the_own_plants_sampling_time_sets_the_frequencies():
+    fig, metrics = explore.draw(PLANT_ROOTS, -1, PLANT)
+    mag = fig.axes[3]
+    assert mag.lines[0].get_xdata().max() == pytest.approx(0.5 / 0.1 * 0.999)        # up to its Nyquist frequency
+    m = metrics["margins"]
+    assert m["closed_loop_stable"] and m["open_loop_unstable_poles"] == 1
+
+
+def test_the_nyquist_axes_fit_the_curve_and_show_the_modulus_circle():
+    """Model 3 with n_p = 2 peaks far from -1 (the issue's 33 dB): the axes hold -1, the circle and the curve above a
+    quarter of the gain crossing frequency."""
+    fig, metrics = explore.draw([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], 2, 3)
+    ny = fig.axes[5]
+    (x0, x1), (y0, y1) = ny.get_xlim(), ny.get_ylim()
+    m = metrics["margins"]
+    assert x0 < -1 - m["modulus_margin"] and x1 > 0 and y0 < -m["modulus_margin"] and y1 > m["modulus_margin"]
+    f = fig.axes[3].lines[0].get_xdata()                     # the Bode plot's frequencies, the Nyquist plot's too
+    resp = ny.lines[0].get_xdata() + 1j * ny.lines[0].get_ydata()
+    keep = f >= min(m["pm_f_Hz"]) / 4
+    assert resp[keep].real.min() >= x0 and resp[keep].real.max() <= x1
+    assert any(abs(p.get_radius() - m["modulus_margin"]) < 1e-12 for p in ny.patches)
+
+
+@pytest.mark.parametrize("args, message", [
+    (([1, -1.5], [1, 0.5]), "B must be strictly proper"),
+    (([2, -1.5], [0, 1]), "A must be monic"),
+    (([1, -1.5], [0, 0]), "B must have a non-zero coefficient"),
+    (([1, -1.5], [0, 1], -0.1), "Ts must be a positive number"),
+])
+def test_a_bad_plant_is_refused_by_name(args, message):
+    with pytest.raises(ValueError, match=message):
+        explore.Plant(*args)
+
+
+def test_a_bad_model_is_refused_by_name():
+    with pytest.raises(ValueError, match="model must be one of 1-5 .* or an explore.Plant"):
+        explore.widget(ROOTS, n_p=1, model=7)

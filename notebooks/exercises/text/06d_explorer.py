@@ -2,8 +2,16 @@
 # # The pole-placement explorer
 #
 # For §6.3–6.8 and §7.1: choose the closed-loop roots (three real ones, and a complex pair as magnitude and angle), the
-# Youla order n_p (−1 for the minimal order) and the plant (Table 5.3, models 1–5), and watch the step response, the
-# control effort, the loop's Bode magnitude and Nyquist plot, ‖G‖₂ and the gain, phase and modulus margins move.
+# Youla order n_p (−1 for the minimal order) and the plant, and watch the design respond: the step response and the
+# control effort, the pole-zero map (plant, controller and closed-loop roots against the unit circle), the loop's Bode
+# magnitude and phase with its crossings marked, and its Nyquist plot with the modulus-margin circle around −1. Under
+# the plots: the margins in words and the controller's coefficients.
+#
+# The plant is one of the orthosis models of Table 5.3 (1–5), or a plant of your own: set `model = "own"` and give
+# `plant_A`, `plant_B` (coefficients in ascending powers of z⁻¹, B with its delay as a leading 0) and `plant_Ts` (s).
+# The explorer adds the integrator, so T may have up to deg A + deg B roots. An open-loop unstable plant is fine: the
+# margins line then says how many poles lie outside the unit circle and how often the Nyquist curve encircles −1.
+#
 # Run in JupyterLab (`make lab`) for the sliders; under papermill the same plots are drawn for the parameter values
 # given (poles as [re, im] pairs). A batch run passes `-p live False`: it has no one to move the sliders, and
 # executing a cell that shows live widgets can hang nbclient (papermill's executor) once in a while.
@@ -13,6 +21,9 @@ output_dir = "../../build"
 poles = [[0.86, 0], [0.77, 0], [-0.5, 0], [0.6, 0.5], [0.6, -0.5]]
 n_p = 6
 model = 1
+plant_A = [1, -1.5, 0.7]
+plant_B = [0, 1, 0.5]
+plant_Ts = 0.1
 live = True
 
 # %%
@@ -21,17 +32,22 @@ from rgo import explore
 
 run = rgo.notebook.start("exercises/06d_explorer", globals())   # checks every parameter
 roots = run["poles"]   # checked, as complex numbers
+own = explore.Plant(plant_A, plant_B, plant_Ts)
+plant = own if model == "own" else model
 
 # %% [markdown]
 # ## The design for the given parameters
 
 # %%
-fig, metrics = explore.draw(roots, n_p, model)
+fig, metrics = explore.draw(roots, n_p, plant)
 rgo.figures.show(fig)
-metrics
+print(explore.margins_line(metrics, n_p, plant))
+print(explore.coefficients_text(metrics["F"], metrics["G"], metrics["H"]))
 
 # %% [markdown]
 # ## The controls (live in JupyterLab)
+#
+# The plant menu offers your plant beside the five models of Table 5.3.
 
 # %%
-explore.widget(roots, n_p, model) if live else "live = False: no controls in a batch run"
+explore.widget(roots, n_p, plant, plant=own) if live else "live = False: no controls in a batch run"
