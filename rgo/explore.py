@@ -99,7 +99,7 @@ def plant_of(model):
     --------
     >>> A, B, Ts, name = plant_of(1)
     >>> len(A), len(B), Ts, name
-    (5, 7, 0.04, 'model 1')
+    (5, 6, 0.04, 'model 1')
     """
     if isinstance(model, Plant):
         return np.array(model.A), np.array(model.B), model.Ts, model.name
