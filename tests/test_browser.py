@@ -35,6 +35,8 @@ pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("browser")]
 TOKEN = "rgo-browser-test"
 RUN_TIMEOUT_MS = 120_000
 STUDENT = "06b_closed_loop_poles"      # the assignment whose students' version the third test works through
+# an open-loop unstable plant of the teacher's own (a pole at z = 1.85), minimal order, four closed-loop roots
+OWN_PARAMETERS = 'model = "own"\nplant_A = [1, -2.5, 1.2]\nn_p = -1\npoles = [[0.7, 0], [0.6, 0], [0.4, 0.3], [0.4, -0.3]]'
 
 
 def _free_port():
@@ -50,6 +52,12 @@ def lab(tmp_path_factory):
     shutil.copytree(NOTEBOOK_DIR, work / "notebooks")
     nb = nbformat.read(NOTEBOOK_DIR / "exercises" / f"{STUDENT}.ipynb", as_version=4)
     nbformat.write(kit.student_version(nb), work / "notebooks" / "exercises" / f"student_{STUDENT}.ipynb")
+    # the explorer with a teacher's own plant, its parameters cell edited and saved as a teacher would
+    nb = nbformat.read(NOTEBOOK_DIR / "exercises" / "06d_explorer.ipynb", as_version=4)
+    cell = next(c for c in nb.cells if "parameters" in c.metadata.get("tags", []))
+    cell.source = "\n".join(line for line in cell.source.splitlines()
+                             if not line.startswith(("poles", "model", "plant_A", "n_p"))) + "\n" + OWN_PARAMETERS
+    nbformat.write(nb, work / "notebooks" / "exercises" / "06d_explorer_own.ipynb")
     port = _free_port()
     # expose_app_in_browser: window.jupyterapp, through which the test sees when the notebook's kernel is connected
     args = (f"--no-browser --port={port} --ServerApp.ip=127.0.0.1 --IdentityProvider.token={TOKEN} "
@@ -208,14 +216,47 @@ EXPLORER_LINE = f"""text => {{
 }}"""
 
 
-# the first slider has moved and the line names the root it reads now (read afresh at every poll: a line that
-# passed through an earlier value of the slider does not count)
-SETTLED = f"""() => {{
+# the first slider has moved below its start and the line names the root it reads now (read afresh at every poll:
+# a line that passed through an earlier value of the slider does not count)
+SETTLED = f"""start => {{
     const e = {PANEL}.querySelector('.rgo-explorer');
     const readout = parseFloat(e.querySelector('.widget-readout').innerText);
     const m = e.querySelector('.widget-html').innerText.match(/\\(roots ([-0-9.e]+),/);
-    return readout < 0.86 && !!m && Math.abs(parseFloat(m[1]) - readout) < 1e-9;
+    return readout < start && !!m && Math.abs(parseFloat(m[1]) - readout) < 1e-9;
 }}"""
+
+
+# the explorer's image holds a picture (an ipywidgets Image: a blob URL, loaded, of non-zero size)
+PLOT_SHOWN = f"""() => {{
+    const img = {PANEL}.querySelector('.rgo-explorer img');
+    return !!img && !!img.getAttribute('src') && img.complete && img.naturalWidth > 0;
+}}"""
+
+
+def _explorer_redraws(page, panel, start, says):
+    """The explorer shows its plots and its line (naming ``says``) right after Run All, and a slider move redraws
+    both, ending on the design the sliders show."""
+    explorer = panel.locator(".rgo-explorer")
+    line = explorer.locator(".widget-html").first
+    _poll(page, EXPLORER_LINE, "margins:", what="the explorer's margins line")
+    assert says in line.inner_text(), f"the explorer's line {line.inner_text()!r} does not name {says!r}"
+    plot = explorer.locator("img")
+    assert plot.count() == 1, "the explorer shows no plot right after Run All"
+    _poll(page, PLOT_SHOWN, timeout_ms=30_000, what="the explorer's plot to load (right after Run All, no slider moved)")
+    assert "F = [1, " in explorer.locator(".rgo-coefficients").inner_text(), "no controller coefficients shown"
+    before_text, before_img = line.inner_text(), plot.get_attribute("src")
+    handle = explorer.locator(".noUi-handle").first          # the first real root's slider
+    handle.scroll_into_view_if_needed()
+    handle.focus()
+    for _ in range(5):
+        page.keyboard.press("ArrowLeft")
+    _poll(page, SETTLED, start, timeout_ms=60_000, what="the margins line to name the root the slider reads "
+          f"(readout {explorer.locator('.widget-readout').first.inner_text()!r}, line {line.inner_text()!r})")
+    after_text = line.inner_text()
+    assert after_text != before_text and "gain margin" in after_text and "||G||_2" in after_text and says in after_text
+    assert after_text.count("gain margin") == 1, "the margins are said more than once"
+    assert plot.count() == 1, "the explorer lost its plot when the slider moved"
+    assert plot.get_attribute("src") != before_img, "the plot did not change when the slider moved"
 
 
 def test_explorer_slider_redraws_plots_and_margins(lab_page):
@@ -227,24 +268,15 @@ def test_explorer_slider_redraws_plots_and_margins(lab_page):
     then checks that the plot is there and changed.
     """
     page, panel = _open_and_run_all(lab_page, "exercises/06d_explorer.ipynb")
-    explorer = panel.locator(".rgo-explorer")
-    line = explorer.locator(".widget-html")
-    _poll(page, EXPLORER_LINE, "margins:", what="the explorer's margins line")
-    plot = explorer.locator("img")
-    assert plot.count() == 1, "the explorer shows no plot"
-    before_text, before_img = line.inner_text(), plot.get_attribute("src")
-    handle = explorer.locator(".noUi-handle").first          # the first real root's slider
-    handle.scroll_into_view_if_needed()
-    handle.focus()
-    for _ in range(5):
-        page.keyboard.press("ArrowLeft")
-    _poll(page, SETTLED, timeout_ms=60_000, what="the margins line to name the root the slider reads "
-          f"(readout {explorer.locator('.widget-readout').first.inner_text()!r}, line {line.inner_text()!r})")
-    assert float(explorer.locator(".widget-readout").first.inner_text()) < 0.86, "the slider did not move"
-    after_text = line.inner_text()
-    assert after_text != before_text and "gain margin" in after_text and "||G||_2" in after_text
-    assert plot.count() == 1, "the explorer lost its plot when the slider moved"
-    assert plot.get_attribute("src") != before_img, "the plot did not change when the slider moved"
+    _explorer_redraws(page, panel, 0.86, "model 1, n_p = 6")
+
+
+def test_explorer_with_a_plant_of_ones_own(lab_page):
+    """A teacher's own, open-loop unstable plant: plots at once after Run All, the Nyquist verdict in the line, and
+    a redraw on a slider move."""
+    page, panel = _open_and_run_all(lab_page, "exercises/06d_explorer_own.ipynb")
+    _explorer_redraws(page, panel, 0.7, "your plant, minimal order")
+    assert "open-loop unstable (1 pole outside the unit circle" in panel.locator(".rgo-explorer .widget-html").first.inner_text()
 
 
 # the printed self-check of the check cell that follows the answer cell of part ``label``
