@@ -13,6 +13,22 @@ ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOK_DIR = ROOT / "notebooks"
 
 
+def _import_every_rgo_module():
+    """Hypothesis (6.13x) draws some examples from the literal constants of the local modules loaded when a test
+    runs, and rgo, installed editable, is local: without this, which rgo modules earlier tests on the same worker had
+    imported (xdist hands tests out as workers come free) changed the examples of a derandomized test from run to
+    run. With every rgo module loaded first, each test draws the same examples in every run and every selection."""
+    import importlib
+    import pkgutil
+
+    import rgo
+    for m in pkgutil.walk_packages(rgo.__path__, "rgo."):
+        importlib.import_module(m.name)
+
+
+_import_every_rgo_module()
+
+
 def variant_line(nb):
     """An assignment's setup cell and the ``variant = {...}`` statement in it (an ast.Assign node)."""
     import ast

@@ -22,7 +22,8 @@ from scipy.optimize import brentq, minimize_scalar
 
 from rgo import design, explore, robust
 
-SETTINGS = settings(deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+SETTINGS = settings(deadline=None, derandomize=True, database=None,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 GRID = 6000
 
 
@@ -95,13 +96,14 @@ def check_against_reference(L, skip_marginal=assume):
         assert np.allclose(got, want, rtol=0, atol=1e-7 * nyq), f"{what} crossings: {got} against {want}"
         for (f, v), (_, w) in zip(ours, ref):
             assert abs(v - w) <= 1e-6 * max(1, abs(w)), f"{what} crossing at {f} Hz: L = {v} against {w}"
-            if what == "phase":
-                assert v.real < 0 and abs(w.imag) <= 1e-6 * abs(w)
+            if what == "phase":              # (+ 1e-14: rounding, where |L| is tiny beside its coefficients)
+                assert v.real < 0 and abs(w.imag) <= 1e-6 * abs(w) + 1e-14
             else:
                 assert abs(abs(w) - 1) < 1e-8
     # every listed margin is the crossing's own; the smallest is the one nearest instability
-    assert np.allclose([g for g, (f, _) in zip(m["gm_dB"], c["phase"]) if f not in touches],
-                       [-20 * np.log10(abs(w)) for _, w in phase], rtol=0, atol=1e-6)
+    for g, (_, w) in zip([g for g, (f, _) in zip(m["gm_dB"], c["phase"]) if f not in touches], phase):
+        # |L|'s rounding (about 1e-15 beside coefficients of order 1) is 1e-6 dB where |L| ~ 1e-8
+        assert abs(g + 20 * np.log10(abs(w))) <= 1e-6 + 1e-14 / abs(w), f"gain margin {g} dB against |L| = {abs(w)}"
     pm = [(np.degrees(np.angle(w)) + 180 + 180) % 360 - 180 for _, w in gain]
     assert np.allclose(m["pm_deg"], pm, rtol=0, atol=1e-6) or np.allclose(np.abs(m["pm_deg"]), 180, atol=1e-6)
     assert m["modulus_margin"] == pytest.approx(mm, rel=1e-7, abs=1e-9), "modulus margin"
@@ -110,7 +112,9 @@ def check_against_reference(L, skip_marginal=assume):
     d = np.atleast_1d(np.asarray(L.den[0][0], dtype=float))
     closed = np.abs(np.roots(np.pad(n, (d.size - n.size, 0)) + d))
     skip_marginal(np.all(np.abs(closed - 1) > 1e-6))     # a closed-loop root on the circle: either verdict is rounding
-    assert m["open_loop_unstable_poles"] == int(np.sum(np.abs(np.roots(d)) > 1 + 1e-7))
+    poles = np.abs(np.roots(d))
+    if not np.any((poles > 1 + 1e-7) & (poles < 1 + 1e-4)):    # a multiple pole on the circle splits by eps^(1/m)
+        assert m["open_loop_unstable_poles"] == int(np.sum(poles > 1 + 1e-7))
     assert m["closed_loop_unstable_poles"] == int(np.sum(closed > 1)), (
         f"Nyquist count {m['encirclements']} with P = {m['open_loop_unstable_poles']}; closed-loop |roots| {np.sort(closed)}")
     if m["closed_loop_stable"] and gm_finite(m):
@@ -252,6 +256,14 @@ def test_an_open_loop_unstable_plant_is_judged_by_the_nyquist_count():
     assert (m["open_loop_unstable_poles"], m["encirclements"], m["closed_loop_stable"]) == (1, 1, True)
     assert 0 < m["modulus_margin"] < 1 and "open-loop unstable" in m["note"]
     assert m["gain_margin_dB"] < 0, "a gain reduction destabilises it first"
+
+
+def test_a_triple_pole_at_one_is_on_the_circle_not_outside_it():
+    """Two plant integrators and the controller's, deadbeat: numpy.roots splits the triple pole at z = 1 into
+    1.0000027 +- 4.7e-6j and 0.9999945 (eps^(1/3)); they are one pole on the circle, passed by the contour's arc."""
+    L = control.tf([2.25, -0.75, -1.25, 0.75], [1, -2.25, 0.75, 1.25, -0.75], 0.01)
+    m = check(L)
+    assert m["open_loop_unstable_poles"] == 0 and m["closed_loop_stable"]
 
 
 def test_an_unstable_closed_loop_has_no_classical_margins():

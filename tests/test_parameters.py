@@ -51,8 +51,9 @@ VARIANTS = {
     "exercises/06c_youla_order": {},
     # live=False: a batch run has no one to move the sliders, and nbclient can hang on a live interactive cell
     # (jupyter/nbclient#312); the browser test drives the live controls
-    "exercises/06d_explorer": {"poles": [[0.8, 0], [0.7, 0], [0.5, 0.3], [0.5, -0.3]], "n_p": 2, "model": 3,
-                               "live": False},
+    # a plant of one's own (open-loop unstable); the Table 5.3 models other than 1 are drawn in tests/test_explore.py
+    "exercises/06d_explorer": {"poles": [[0.8, 0], [0.7, 0], [0.5, 0.3], [0.5, -0.3]], "n_p": 2, "model": "own",
+                               "plant_A": [1, -2.5, 1.2], "plant_B": [0, 1, 0.5, 0.2], "plant_Ts": 0.05, "live": False},
     "exercises/07a_model_mismatch": {},
     "exercises/07b_realtime_replay": {},
 }
@@ -89,7 +90,10 @@ INVALID = {
     "poles": [("poles", [[1.0, 0]], "unit circle")],
     "live": [("live", "yes", "True or False")],
     "n_p": [("n_p", -2, "from -1 to 10")],
-    "model": [("model", 6, "from 1 to 5")],
+    "model": [("model", 6, "one of 1, 2, 3, 4, 5, 'own'"), ("model", "mine", "one of 1, 2, 3, 4, 5, 'own'")],
+    "plant_A": [("plant_A", [2, -1], "must start with 1"), ("plant_A", "[1, -1]", "pass lists with -y")],
+    "plant_B": [("plant_B", [1, 0.5], "must start with 0"), ("plant_B", [0, 0], "non-zero coefficient")],
+    "plant_Ts": [("plant_Ts", 0, "above 0 s")],
 }
 
 
