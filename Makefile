@@ -86,8 +86,8 @@ course: $(STAMP)
 
 # the fast layer, after every edit: the unit tests, doctests and property tests of rgo, the notebook conventions,
 # ruff and the docstring validation; no notebook is executed and nothing needs build/ (pytest markers in
-# pyproject.toml: what none of notebook, course, book and browser marks)
-FAST        := not notebook and not course and not book and not browser
+# pyproject.toml: what none of notebook, course, book, browser and property marks)
+FAST        := not notebook and not course and not book and not browser and not property
 check: $(STAMP)
 	@$(BATCH) $(PY) -m pytest -n $(TEST_JOBS) -q -m "$(FAST)"
 

@@ -7,6 +7,7 @@ Hz unless a name says otherwise.
 
 from __future__ import annotations
 
+import cmath
 from functools import lru_cache
 
 import control
@@ -146,6 +147,22 @@ def _coefficients(L):
     return np.pad(n, (d.size - n.size, 0)) if n.size else np.zeros(d.size), d
 
 
+def _on_circle(p):
+    """theta -> p(e^(j theta)) for coefficients p in descending powers of z: numpy.polyval for arrays, Horner's rule
+    in plain complex arithmetic for one theta (the root finders call it one point at a time; polyval's overhead
+    there is ten times the arithmetic)."""
+    coeffs = [float(c) for c in p]
+
+    def value(th):
+        if np.ndim(th):
+            return np.polyval(p, np.exp(1j * np.asarray(th)))
+        z, acc = cmath.exp(1j * float(th)), 0j
+        for c in coeffs:
+            acc = acc * z + c
+        return np.complex128(acc)            # numpy's: dividing by a zero gives inf, not ZeroDivisionError
+    return value
+
+
 def _laurent(a, b):
     """c with N_a(z) N_b(1/z) = sum_m c[m + M - 1] z^m for N_a(z) = sum_i a_i z^(M-1-i): on the unit circle
     N_a conj(N_b)."""
@@ -179,7 +196,7 @@ def _bracketed(candidates, direct, ends):
     v = direct(edges)
     v[0], v[-1] = (v[0] or ends[0]), (v[-1] or ends[1])
     out = []
-    f = lambda t: float(direct(np.array([t]))[0])
+    f = lambda t: float(direct(t))
     nz = np.flatnonzero(v != 0)
     for i in np.flatnonzero(v == 0):
         nxt = nz[nz > i]
@@ -245,7 +262,8 @@ def crossings(L) -> dict:
     if not np.any(n):                                              # L = 0: no crossing at all
         return {"phase": [], "phase_direction": [], "gain": []}
     scale = np.abs(d).sum()
-    ev = lambda th: (np.polyval(n, np.exp(1j * np.asarray(th))), np.polyval(d, np.exp(1j * np.asarray(th))))
+    N_at, D_at = _on_circle(n), _on_circle(d)
+    ev = lambda th: (N_at(th), D_at(th))
 
     def sin_angle(th):                       # sin(arg L): the sign of Im L, scaled; 0 where L is 0 or infinite
         N, D = ev(th)
@@ -382,7 +400,8 @@ def _modulus(n, d):
     m = np.arange(A.size) - (A.size - 1) // 2
     th = np.unique(np.r_[0.0, np.pi, _GRID, _circle_angles(np.convolve(m * A, B) - np.convolve(A, m * B))])
     with np.errstate(all="ignore"):          # |1 + L| is infinite at a pole on the circle (the integrator)
-        dist = lambda t: np.abs(1 + np.polyval(n, np.exp(1j * t)) / np.polyval(d, np.exp(1j * t)))
+        N_at, D_at = _on_circle(n), _on_circle(d)
+        dist = lambda t: np.abs(1 + N_at(t) / D_at(t))
         values = np.where(np.isfinite(dist(th)), dist(th), np.inf)
         best = [(float(values[k]), float(th[k])) for k in range(th.size)]
         for k in np.argsort(values)[:2]:

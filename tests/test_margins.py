@@ -11,6 +11,7 @@ The loops: the explorer's whole space (Table 5.3 models 1-5, three real roots an
 for random plants (stable and unstable, with and without the integrator) and raw random loops whose closed loop may
 be unstable. 1,020 passing examples in all, derandomized (the same loops on every run).
 """
+import cmath
 import warnings
 
 import control
@@ -29,9 +30,25 @@ GRID = 6000
 
 # ------------------------------------------------------------------------------------------------ the reference
 def _evaluator(L):
+    """theta -> L(e^(j theta)), from the transfer function's own numerator and denominator (numpy.polyval on arrays;
+    for one theta, as brentq asks, the same sums in plain complex arithmetic, which is ten times faster there)."""
     num = np.atleast_1d(np.asarray(L.num[0][0], dtype=float))
     den = np.atleast_1d(np.asarray(L.den[0][0], dtype=float))
-    return lambda th: np.polyval(num, np.exp(1j * np.asarray(th))) / np.polyval(den, np.exp(1j * np.asarray(th)))
+    cn, cd = num.tolist(), den.tolist()
+
+    def horner(coeffs, z):
+        acc = 0j
+        for c in coeffs:
+            acc = acc * z + c
+        return np.complex128(acc)
+
+    def ev(th):
+        if np.ndim(th):
+            z = np.exp(1j * np.asarray(th))
+            return np.polyval(num, z) / np.polyval(den, z)
+        z = cmath.exp(1j * th)
+        return horner(cn, z) / horner(cd, z)
+    return ev
 
 
 def _zeros(f, th):
@@ -187,31 +204,32 @@ def raw_loops(draw):
     n = max(num.size, den.size)
     padded = np.pad(num, (0, n - num.size)), np.pad(den, (0, n - den.size))
     assume(not np.allclose(np.outer(*padded), np.outer(*padded[::-1])))      # not a constant gain
-    L = control.tf(*padded, draw(st.sampled_from([0.04, 1.0])))
-    try:
-        robust.crossings(L)
-    except ValueError as exc:                # refused by name (tests below): an all-pass or ill-posed loop
-        assume(not any(s in str(exc) for s in ("real at every frequency", "all-pass", "ill-posed")))
-        raise
-    return L
+    return control.tf(*padded, draw(st.sampled_from([0.04, 1.0])))
 
 
+@pytest.mark.property
 @settings(SETTINGS, max_examples=420)
 @given(explorer_loops())
 def test_margins_of_the_explorers_loops_match_the_reference(L):
     check_against_reference(L)
 
 
+@pytest.mark.property
 @settings(SETTINGS, max_examples=300)
 @given(plant_loops())
 def test_margins_of_designs_for_random_plants_match_the_reference(L):
     check_against_reference(L)
 
 
+@pytest.mark.property
 @settings(SETTINGS, max_examples=300)
 @given(raw_loops())
 def test_margins_of_random_loops_match_the_reference(L):
-    check_against_reference(L)
+    try:
+        check_against_reference(L)
+    except ValueError as exc:                # refused by name (tests below): an all-pass or ill-posed loop
+        assume(not any(s in str(exc) for s in ("real at every frequency", "all-pass", "ill-posed")))
+        raise
 
 
 # ------------------------------------------------------------------------------------------------ named loops
