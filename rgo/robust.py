@@ -222,11 +222,11 @@ def _merge(points, tol=1e-7):
 
 
 def crossings(L) -> dict:
-    """Every phase crossing (L real and negative) and gain crossing (|L| = 1) of a discrete loop, in frequency order.
+    """Every phase crossing (L real and negative) and gain crossing (``|L| = 1``) of a discrete loop, in frequency order.
 
     Both conditions are trigonometric polynomials on the unit circle; the roots of each near the circle (all of
     them: none is missed), with a coarse grid, split [0, pi] into brackets; each sign change of the condition
-    evaluated on L itself (Im L at a phase crossing, log |L| at a gain crossing) is refined (``brentq``), and a phase
+    evaluated on L itself (Im L at a phase crossing, ``log |L|`` at a gain crossing) is refined (``brentq``), and a phase
     crossing also needs Re L < 0.  Points where L is infinite (open-loop poles on the unit circle, such as the
     integrator) or ~0 are not crossings.  theta = 0 and the Nyquist frequency are phase crossings when L is real and
     negative there.  Crossings closer than 1e-7 rad are merged.
@@ -339,7 +339,7 @@ def nyquist_count(L, phase=None) -> dict:
     """The Nyquist criterion for a discrete loop: unstable open-loop poles, encirclements of -1, closed-loop verdict.
 
     The encirclements are counted where the Nyquist curve crosses the real axis left of -1, each crossing in the
-    direction it is crossed: the crossings of :func:`crossings` with |L| > 1 (those above theta = 0 and below pi
+    direction it is crossed: the crossings of :func:`crossings` with ``|L| > 1`` (those above theta = 0 and below pi
     twice, for the curve's mirror image), and those of the small arc by which the contour passes outside an
     open-loop pole on the unit circle (the integrator; the pole is counted as stable), evaluated on a dense grid of
     the arc.  With P open-loop poles outside the unit circle and W counter-clockwise encirclements, the closed loop
@@ -420,7 +420,7 @@ def margins(L) -> dict:
     do, the summary margins are the smallest over the crossings: the gain margin nearest 0 dB (a negative one is a
     gain *reduction* that destabilises) and the phase margin nearest 0 deg.  The delay margin is the smallest delay
     that rotates a gain crossing onto -1, (pm mod 360 deg) / w_c over the gain crossings.  The modulus margin
-    min |1 + L| = 1 / ||S||_inf is taken over every stationary point of |1 + L|, not a grid.  An open-loop unstable
+    ``min |1 + L| = 1 / ||S||_inf`` is taken over every stationary point of ``|1 + L|``, not a grid.  An open-loop unstable
     loop is judged by :func:`nyquist_count`: its margins are kept when the closed loop is stable (they are then the
     changes that destabilise it) and marked in ``note``; for an unstable closed loop the classical margins are NaN.
 
