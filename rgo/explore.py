@@ -334,8 +334,18 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
     xlim, ylim = _nyquist_limits(f, resp, m)
     ny.set(xlim=xlim, ylim=ylim, aspect="equal", title=f"Nyquist (circle: modulus margin {m['modulus_margin']:.2f})",
            xlabel="Re L", ylabel="Im L")
-    fig.tight_layout()
+    # a fixed layout: tight_layout's measuring of every label took longer than designing and drawing together
+    fig.subplots_adjust(left=0.06, right=0.985, bottom=0.08, top=0.95, wspace=0.32, hspace=0.42)
     return fig, metrics
+
+
+def _png(fig) -> bytes:
+    """The explorer's picture: PNG at 80 dpi of the whole figure (no tight crop, whose extra layout pass would add a
+    third to every redraw)."""
+    import io
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=80, metadata={"Software": None})
+    return buf.getvalue()
 
 
 class Explorer(W.VBox):
@@ -441,7 +451,7 @@ class Explorer(W.VBox):
                 self.line.value = f"<pre>no design for these roots: {html.escape(str(exc))}</pre>"
                 self.coefficients.value = ""
             else:
-                self.plot.value = figures.png_bytes(fig)
+                self.plot.value = _png(fig)
                 self.line.value = (f"<pre>margins: {html.escape(margins_line(metrics, n_p, model))} "
                                    f"(roots {roots_text(roots)})</pre>")
                 if "F" in metrics:
