@@ -34,7 +34,12 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from matplotlib.ticker import FuncFormatter, NullFormatter
 
-from . import data, design, figures, robust
+from . import (
+    data,
+    design,
+    figures,  # noqa: F401  (the workbook's figure style, set on import)
+    robust,
+)
 
 
 @dataclass(frozen=True)
@@ -339,9 +344,20 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
     return fig, metrics
 
 
-def _png(fig) -> bytes:
-    """The explorer's picture: PNG at 80 dpi of the whole figure (no tight crop, whose extra layout pass would add a
-    third to every redraw)."""
+def png(fig) -> bytes:
+    """The explorer's picture of a figure: PNG at 80 dpi, uncropped (a tight crop's extra layout pass would add a
+    third to every redraw), byte-identical from run to run.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+
+    Returns
+    -------
+    bytes
+        The PNG.
+    """
     import io
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=80, metadata={"Software": None})
@@ -451,7 +467,7 @@ class Explorer(W.VBox):
                 self.line.value = f"<pre>no design for these roots: {html.escape(str(exc))}</pre>"
                 self.coefficients.value = ""
             else:
-                self.plot.value = _png(fig)
+                self.plot.value = png(fig)
                 self.line.value = (f"<pre>margins: {html.escape(margins_line(metrics, n_p, model))} "
                                    f"(roots {roots_text(roots)})</pre>")
                 if "F" in metrics:
