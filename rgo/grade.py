@@ -165,7 +165,12 @@ def sylvester_matrix(answer, A, B) -> Feedback:
     name = "Sylvester matrix"
     if answer is None:
         return _no_answer(name)
-    M = np.asarray(answer, dtype=float)
+    try:
+        M = np.asarray(answer, dtype=float)
+    except (TypeError, ValueError):
+        raise AnswerError("answer must be a matrix: a list of rows of numbers (or a 2-D numpy array)") from None
+    if M.ndim != 2 or not np.all(np.isfinite(M)):
+        raise AnswerError(f"answer must be a matrix of finite numbers (a list of rows), got {M.ndim} dimension(s)")
     ref = design.sylvester(A, B)
     fb = Feedback(name)
     if M.shape != ref.shape:
@@ -245,10 +250,7 @@ def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5
     name = "closed-loop poles"
     if answer is None:
         return _no_answer(name)
-    try:
-        roots = np.asarray([complex(r) for r in answer])
-    except (TypeError, ValueError):
-        raise AnswerError("answer must be a list of 5 closed-loop roots (numbers or complex numbers)") from None
+    roots = as_roots(answer)
     fb = Feedback(name)
     if roots.size != 5:
         fb.wrong.append(f"{roots.size} roots given; deg T must be 5 here (na + nb - 1 allows up to 9, the thesis used 5)")
@@ -359,6 +361,61 @@ def replay_run(order, replay=None):
 
 
 # ================================================================ graded parts: generic graders
+ROOT_FORMATS = ("numbers (0.72), complex numbers (0.5+0.3j, or 0.6 * np.exp(0.4j)) or [re, im] pairs as the "
+                "chapters' parameters cells write them ([[0.72, 0], [0.5, 0.3], [0.5, -0.3]])")
+
+
+def as_roots(answer, what="answer") -> np.ndarray:
+    """Closed-loop roots in any format the chapters use, as complex numbers: numbers, complex numbers, ``[re, im]``
+    pairs (Chapter 6's parameters cells) or an n x 2 array of them, mixed as one likes.
+
+    Parameters
+    ----------
+    answer : sequence
+        The roots.
+    what : str
+        What the answer is, for the message.
+
+    Returns
+    -------
+    numpy.ndarray of complex
+        The roots.
+
+    Raises
+    ------
+    AnswerError
+        Anything else, with what is expected.
+
+    Examples
+    --------
+    >>> as_roots([[0.72, 0], 0.5 + 0.3j, [0.5, -0.3]]).tolist()
+    [(0.72+0j), (0.5+0.3j), (0.5-0.3j)]
+    >>> as_roots("0.7, 0.6")
+    Traceback (most recent call last):
+    ...
+    rgo.grade.AnswerError: answer must be a list of closed-loop roots: numbers (0.72), complex numbers (0.5+0.3j, or 0.6 * np.exp(0.4j)) or [re, im] pairs as the chapters' parameters cells write them ([[0.72, 0], [0.5, 0.3], [0.5, -0.3]]); got a str
+    """
+    import numbers
+    wrong = AnswerError(f"{what} must be a list of closed-loop roots: {ROOT_FORMATS}; got a {type(answer).__name__}")
+    if isinstance(answer, np.ndarray) and answer.ndim == 2 and answer.shape[1] == 2 and not np.iscomplexobj(answer):
+        answer = answer.tolist()
+    if not isinstance(answer, (list, tuple, np.ndarray)) or (isinstance(answer, np.ndarray) and answer.ndim == 0):
+        raise wrong
+    out = []
+    for r in answer:
+        if isinstance(r, (list, tuple, np.ndarray)) and len(r) == 2 and all(
+                isinstance(x, numbers.Real) and not isinstance(x, bool) for x in r):
+            out.append(complex(float(r[0]), float(r[1])))
+        elif isinstance(r, numbers.Number) and not isinstance(r, bool):
+            out.append(complex(r))
+        else:
+            raise AnswerError(f"{what} must be a list of closed-loop roots: {ROOT_FORMATS}; item {len(out)} is {r!r}")
+    roots = np.asarray(out, dtype=complex)
+    if not np.all(np.isfinite(roots)):
+        raise AnswerError(f"{what} must hold finite roots (no NaN or inf)")
+    return roots
+
+
 def _as_array(answer, what):
     try:
         a = np.asarray(answer, dtype=complex)
@@ -982,9 +1039,8 @@ def check(assignment, part, answer, **variant) -> Feedback:
     Raises
     ------
     KeyError
-        No such assignment or part (the message lists the known ones).
-    AnswerError
-        The answer has a shape that cannot be graded.
+        No such assignment or part (the message lists the known ones): the notebook's mistake, not the student's.
+        An answer of a shape that cannot be graded is never raised: the feedback says what the part expects.
 
     Examples
     --------
@@ -993,6 +1049,10 @@ def check(assignment, part, answer, **variant) -> Feedback:
       + (equations, unknowns): all 2 entries are right
     >>> check("06a_sylvester_by_hand", "c", None).ok
     False
+    >>> print(check("06b_closed_loop_poles", "b", "rise"))     # doctest: +ELLIPSIS
+    06b_closed_loop_poles (b): not yet
+      - this answer cannot be graded: answer must be a list of closed-loop roots: ...
+      hint: the part asks for ...
     """
     if assignment not in ASSIGNMENTS:
         raise KeyError(f"no assignment {assignment!r}; known: {', '.join(ASSIGNMENTS)}")
@@ -1003,7 +1063,19 @@ def check(assignment, part, answer, **variant) -> Feedback:
     if unknown:
         raise KeyError(f"assignment {assignment!r} has no variant setting {', '.join(sorted(unknown))}; "
                        f"its settings: {', '.join(a.variant)}")
-    fb = a.parts[part].grader(answer, **{**a.variant, **variant})
+    task = a.parts[part].task
+    try:
+        if variant.get("roots") is not None:      # an earlier part's answer, carried forward: any root format
+            try:
+                variant = {**variant, "roots": as_roots(variant["roots"], "the earlier part's answer").tolist()}
+            except AnswerError as exc:
+                fb = Feedback(f"({part})", wrong=[f"this part uses an earlier part's roots, which cannot be read: {exc}"],
+                              hint="answer the earlier part with a list of roots first")
+                fb.exercise = f"{assignment} ({part})"
+                return fb
+        fb = a.parts[part].grader(answer, **{**a.variant, **variant})
+    except AnswerError as exc:                     # an answer of the wrong shape: said, never raised (Run All goes on)
+        fb = Feedback(f"({part})", wrong=[f"this answer cannot be graded: {exc}"], hint=f"the part asks for {task}")
     fb.exercise = f"{assignment} ({part})"
     return fb
 

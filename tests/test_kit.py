@@ -80,8 +80,8 @@ def test_the_parts_build_on_the_checks_not_on_printing():
         grade.check("06b_closed_loop_poles", "z", 1)
     with pytest.raises(KeyError, match="no variant setting Kq"):
         grade.check("04_drive_discretisation", "a", None, Kq=3)
-    with pytest.raises(grade.AnswerError, match="one of 'rises', 'falls', 'neither'"):
-        grade.check("06b_closed_loop_poles", "d", "up")
+    fb = grade.check("06b_closed_loop_poles", "d", "up")          # said, not raised: Run All goes on
+    assert not fb.ok and "one of 'rises', 'falls', 'neither'" in str(fb)
 
 
 def test_numeric_grader_says_where_and_which_way_without_the_value():
@@ -131,13 +131,43 @@ def test_every_grader_rejects_a_typical_wrong_answer(grader, wrong, says):
     assert "hint" in str(fb) or fb.hint == ""
 
 
-def test_grader_refuses_an_ungradable_answer():
+def test_a_grader_function_refuses_an_ungradable_answer_by_raising_but_check_says_it():
+    """The public graders (for teachers' own notebooks) raise AnswerError; the check cells' grade.check turns it
+    into feedback that names what the part expects, so Run All goes on."""
     with pytest.raises(grade.AnswerError, match="tuple"):
         grade.arx_structure("four, four, two")
-    with pytest.raises(grade.AnswerError, match="dict"):
-        grade.check("07a_model_mismatch", "b", [True, False])
-    with pytest.raises(grade.AnswerError, match="keys"):
-        grade.check("07a_model_mismatch", "a", {1: True})
+    fb = grade.check("07a_model_mismatch", "b", [True, False])
+    assert not fb.ok and "cannot be graded" in str(fb) and "dict" in str(fb) and "the part asks for" in str(fb)
+    assert "keys" in str(grade.check("07a_model_mismatch", "a", {1: True}))
+
+
+ROOTS_CHAPTER_6 = [[0.72, 0], [0.7, 0], [-0.5, 0], [0.5, 0.3], [0.5, -0.3]]     # the parameters cells' format
+ODD_ANSWERS = [None, "rise", "falls ", 3, 2.5, -1, True, float("nan"), [], [None], (1, 2, 3), [1, 2], [[1, 2, 3]],
+               [[0.5, "a"]], {"gain": "falls"}, {"x": 1}, "[0.7, 0.6]", object(), np.array(0.5),
+               ROOTS_CHAPTER_6, np.array(ROOTS_CHAPTER_6), [0.72, 0.7, -0.5, 0.5 + 0.3j, 0.5 - 0.3j],
+               [[0.72, 0], 0.7, -0.5, [0.5, 0.3], 0.5 - 0.3j]]
+
+
+@pytest.mark.parametrize("assignment, part", [(a, p) for a, spec in grade.ASSIGNMENTS.items() for p in spec.parts])
+def test_no_answer_crashes_a_check(assignment, part):
+    """Every part, typed every root format the chapters use and a wrong type of every kind, answers with feedback;
+    nothing raises (a check cell that raised would stop a student's Run All)."""
+    for answer in ODD_ANSWERS:
+        fb = grade.check(assignment, part, answer)
+        assert isinstance(fb, grade.Feedback) and str(fb).startswith(f"{assignment} ({part}): "), (answer, str(fb))
+        if not fb.ok:
+            assert fb.wrong, f"{assignment} ({part}) with {answer!r}: not yet, and no reason given"
+
+
+def test_every_root_format_reads_the_same_roots():
+    want = np.array([0.72, 0.7, -0.5, 0.5 + 0.3j, 0.5 - 0.3j])
+    for answer in ODD_ANSWERS[-4:]:
+        assert np.allclose(grade.as_roots(answer), want)
+    fb = [str(grade.check("06b_closed_loop_poles", "b", a)) for a in ODD_ANSWERS[-4:]]
+    assert len(set(fb)) == 1, "the four formats of the same roots are graded differently"
+    carried = [str(grade.check("06b_closed_loop_poles", "c", 1.0, roots=a)) for a in ODD_ANSWERS[-4:]]
+    assert len(set(carried)) == 1 and "cannot be read" not in carried[0]
+    assert "cannot be read" in str(grade.check("06b_closed_loop_poles", "c", 1.0, roots="0.7, 0.6"))
 
 
 def test_the_guide_counts_every_part():
