@@ -34,12 +34,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from matplotlib.ticker import FuncFormatter, NullFormatter
 
-from . import (
-    data,
-    design,
-    figures,  # noqa: F401  (the workbook's figure style, set on import)
-    robust,
-)
+from . import data, design, figures, robust
 
 
 @dataclass(frozen=True)
@@ -344,26 +339,6 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
     return fig, metrics
 
 
-def png(fig) -> bytes:
-    """The explorer's picture of a figure: PNG at 80 dpi, uncropped (a tight crop's extra layout pass would add a
-    third to every redraw), byte-identical from run to run.
-
-    Parameters
-    ----------
-    fig : matplotlib.figure.Figure
-        The figure.
-
-    Returns
-    -------
-    bytes
-        The PNG.
-    """
-    import io
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=80, metadata={"Software": None})
-    return buf.getvalue()
-
-
 class Explorer(W.VBox):
     """The explorer's controls in front of :func:`draw`: a slider per real root, magnitude and angle per complex
     pair, n_p and the plant; its plots (an ``ipywidgets.Image``), its margins line and the controller's
@@ -467,7 +442,7 @@ class Explorer(W.VBox):
                 self.line.value = f"<pre>no design for these roots: {html.escape(str(exc))}</pre>"
                 self.coefficients.value = ""
             else:
-                self.plot.value = png(fig)
+                self.plot.value = figures.png_bytes(fig, dpi=80, crop=False)     # uncropped: a third faster
                 self.line.value = (f"<pre>margins: {html.escape(margins_line(metrics, n_p, model))} "
                                    f"(roots {roots_text(roots)})</pre>")
                 if "F" in metrics:

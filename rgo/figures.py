@@ -208,13 +208,17 @@ def _show(fig, png: bytes, info: dict) -> None:
     plt.close(fig)
 
 
-def png_bytes(fig) -> bytes:
+def png_bytes(fig, *, dpi=None, crop=True) -> bytes:
     """The figure as PNG, cropped to its tight bounding box: the bytes :func:`save_figure` writes.
 
     Parameters
     ----------
     fig : matplotlib.figure.Figure
         The figure.
+    dpi : float, optional
+        The resolution (default: matplotlib's ``savefig.dpi``, which the workbook sets to 100).
+    crop : bool
+        Crop to the tight bounding box. The explorer does not: the crop's extra layout pass adds a third to a redraw.
 
     Returns
     -------
@@ -232,7 +236,8 @@ def png_bytes(fig) -> bytes:
     """
     import io
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", metadata=_METADATA["png"], bbox_inches="tight")
+    extra = {"dpi": dpi} if dpi else {}
+    fig.savefig(buf, format="png", metadata=_METADATA["png"], bbox_inches="tight" if crop else None, **extra)
     return buf.getvalue()
 
 

@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt
 import pytest
 from matplotlib.figure import Figure
 
-from rgo import explore
+from rgo import explore, figures
 
 ROOTS = [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]      # §6.8's, as the explorer starts
 
@@ -72,7 +72,7 @@ def test_overlapping_slider_moves_end_on_the_last_design(explorer, monkeypatch):
     assert explorer.drawn == explorer.design()
     assert explorer.design()[1:] == (3, 1) and explorer.design()[0][0] == pytest.approx(0.7)
     assert "n_p = 3:" in explorer.line.value and "(roots 0.7, " in explorer.line.value
-    assert explorer.plot.value == explore.png(_label(*explorer.design())[0]), \
+    assert explorer.plot.value == figures.png_bytes(_label(*explorer.design())[0], dpi=80, crop=False), \
         "the plot is not the design the line names"
     assert len(calls) == 2, f"{calls}: the moves that arrived during a drawing must give one drawing, of the last"
 
