@@ -339,6 +339,10 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
     return fig, metrics
 
 
+#: the line's box: wrapped at spaces, not inside a number (a <pre> in JupyterLab breaks anywhere)
+_PRE = "<pre style='white-space: pre-wrap; word-break: normal; overflow-wrap: break-word'>"
+
+
 class Explorer(W.VBox):
     """The explorer's controls in front of :func:`draw`: a slider per real root, magnitude and angle per complex
     pair, n_p and the plant; its plots (an ``ipywidgets.Image``), its margins line and the controller's
@@ -439,11 +443,11 @@ class Explorer(W.VBox):
             try:
                 fig, metrics = draw(roots, n_p, model)
             except ValueError as exc:      # a design the toolkit refuses (a common root, say): said, not raised
-                self.line.value = f"<pre>no design for these roots: {html.escape(str(exc))}</pre>"
+                self.line.value = f"{_PRE}no design for these roots: {html.escape(str(exc))}</pre>"
                 self.coefficients.value = ""
             else:
                 self.plot.value = figures.png_bytes(fig, dpi=80, crop=False)     # uncropped: a third faster
-                self.line.value = (f"<pre>margins: {html.escape(margins_line(metrics, n_p, model))} "
+                self.line.value = (f"{_PRE}margins: {html.escape(margins_line(metrics, n_p, model))} "
                                    f"(roots {roots_text(roots)})</pre>")
                 if "F" in metrics:
                     text = coefficients_text(metrics["F"], metrics["G"], metrics["H"])

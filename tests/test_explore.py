@@ -24,7 +24,7 @@ def test_the_explorer_draws_at_once_names_what_it_drew_and_leaves_pyplot_alone()
     assert plt.get_fignums() == before, "the explorer's figure entered pyplot's registry (plt.show would take it)"
     assert explorer.plot.value[:8] == b"\x89PNG\r\n\x1a\n"
     assert explorer.drawn == explorer.design()
-    assert explorer.line.value.startswith("<pre>margins: model 1, n_p = 1: gain margin ")
+    assert explorer.line.value.startswith(explore._PRE + "margins: model 1, n_p = 1: gain margin ")
     assert explorer.line.value.count("gain margin") == 1 and "closed loop stable" in explorer.line.value
     assert "(roots 0.86, 0.77, -0.5, 0.6 ± 0.5j)" in explorer.line.value
     assert explorer.coefficients.value.startswith("<pre class='rgo-coefficients'>F = [1, ")
@@ -82,7 +82,7 @@ def test_a_refused_design_is_said_in_the_line(explorer, monkeypatch):
         raise ValueError("A and B have a common root")
     monkeypatch.setattr(explore, "draw", refuse)
     explorer.sliders["model"].value = 2
-    assert explorer.line.value == "<pre>no design for these roots: A and B have a common root</pre>"
+    assert explorer.line.value == explore._PRE + "no design for these roots: A and B have a common root</pre>"
 
 
 PLANT = explore.Plant([1, -2.5, 1.2], [0, 1, 0.5], Ts=0.1)     # open-loop unstable: a pole at z = 1.85
@@ -93,10 +93,10 @@ def test_a_plant_of_ones_own_is_offered_beside_the_models_and_judged_by_the_nyqu
     explorer = explore.widget(PLANT_ROOTS, n_p=-1, model=PLANT)
     assert [label for label, _ in explorer.sliders["model"].options] == ["your plant"] + [f"model {k}" for k in range(1, 6)]
     line = explorer.line.value
-    assert line.startswith("<pre>margins: your plant, minimal order: gain margin -3.8 dB")
+    assert line.startswith(explore._PRE + "margins: your plant, minimal order: gain margin -3.8 dB")
     assert "open-loop unstable (1 pole outside the unit circle, encircled 1 time counter-clockwise)" in line
     explorer.sliders["model"].value = 1          # a Table 5.3 model, the same four roots
-    assert explorer.line.value.startswith("<pre>margins: model 1, minimal order:")
+    assert explorer.line.value.startswith(explore._PRE + "margins: model 1, minimal order:")
 
 
 def test_the_own_plants_sampling_time_sets_the_frequencies():
