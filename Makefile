@@ -28,7 +28,7 @@ PARTS       := $(patsubst %,$(BUILD)/ledger.d/%.csv,$(NAMES))
 RGO_SRC     := $(wildcard rgo/*.py) pyproject.toml
 DATA_FILES  := $(shell find data -type f -not -name '*.md' 2>/dev/null)
 
-.PHONY: figures test check html lab data bench clean distclean venv exercises course report sync FORCE
+.PHONY: figures test check html lab lab-student data bench clean distclean venv exercises course report sync FORCE
 
 venv: $(STAMP)
 
@@ -114,6 +114,20 @@ $(BUILD)/html/index.html: $(BOOK_INPUTS) $(STAMP)
 # the kernels get the inline backend (MPLBACKEND removed from their environment); root may run it (containers)
 lab: $(STAMP)
 	env -u MPLBACKEND $(PY) -m jupyter lab $(ALLOW_ROOT) $(LAB_ARGS) $(LAB_DIR)
+
+# the students' view: the students' versions of the assignments and the explorer (no solutions, no hidden tests) in
+# $(BUILD)/student/exercises, in a JupyterLab without nbgrader's menus: its lab extension and its server extensions
+# are switched off in a Jupyter config folder of this command's own ($(BUILD)/student/.jupyter, hidden in the file
+# browser), which takes precedence over the venv's. From $(BUILD)/student/exercises the notebooks' "../../build" is
+# $(BUILD), as it is from notebooks/exercises.
+STUDENT_DIR := $(BUILD)/student
+STUDENT_CONFIG := $(STUDENT_DIR)/.jupyter
+lab-student: $(STAMP)
+	@$(BATCH) $(PY) -m rgo.kit notebooks/exercises --out $(STUDENT_DIR)/exercises
+	@mkdir -p $(STUDENT_CONFIG)/labconfig
+	@echo '{"disabledExtensions": {"@jupyter/nbgrader": true}}' > $(STUDENT_CONFIG)/labconfig/page_config.json
+	@echo '{"ServerApp": {"jpserver_extensions": {$(foreach e,formgrader validate_assignment assignment_list course_list,"nbgrader.server_extensions.$(e)": false,) "jupyterlab": true}}}' > $(STUDENT_CONFIG)/jupyter_server_config.json
+	env -u MPLBACKEND JUPYTER_CONFIG_DIR=$(abspath $(STUDENT_CONFIG)) $(PY) -m jupyter lab $(ALLOW_ROOT) $(LAB_ARGS) $(STUDENT_DIR)
 
 # each notebook and its text twin (notebooks/text/<name>.py): whichever was edited last updates the other
 sync: $(STAMP)

@@ -305,3 +305,57 @@ def test_student_answers_an_assignment_part(lab_page):
     page.keyboard.press("Shift+Enter")       # runs the check
     _poll(page, f"() => ({CHECK_TEXT})('b').includes(': correct')", what="part (b)'s check to say correct")
     assert "bandwidth in the 0.8-1 Hz band" in page.evaluate(CHECK_TEXT, "b")
+
+
+@pytest.fixture(scope="module")
+def student_lab(tmp_path_factory):
+    """`make lab-student`, its build folder a temporary one; yields (base URL, the folder it serves)."""
+    build = tmp_path_factory.mktemp("student-build")
+    port = _free_port()
+    args = f"--no-browser --port={port} --ServerApp.ip=127.0.0.1 --IdentityProvider.token={TOKEN}"
+    log = (build / "lab.log").open("w")
+    proc = subprocess.Popen(["make", "-s", "--no-print-directory", "lab-student", f"BUILD={build}", f"LAB_ARGS={args}"],
+                            cwd=ROOT, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+                            env={**os.environ, "MAKEFLAGS": ""})
+    base = f"http://127.0.0.1:{port}"
+    deadline = time.monotonic() + 90
+    while True:
+        try:
+            urllib.request.urlopen(f"{base}/api/status?token={TOKEN}", timeout=2)
+            break
+        except OSError:
+            if proc.poll() is not None or time.monotonic() > deadline:
+                log.flush()
+                pytest.fail(f"`make lab-student` did not start:\n{(build / 'lab.log').read_text()[-3000:]}", pytrace=False)
+            time.sleep(0.5)
+    yield base, build / "student"
+    os.killpg(proc.pid, signal.SIGTERM)
+    try:
+        proc.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+    log.close()
+
+
+def test_the_students_lab_has_no_solutions_and_no_teacher_menus(chromium, student_lab):
+    """`make lab-student` serves the students' versions only (no source with solutions in reach) in a JupyterLab
+    without nbgrader's menus or its formgrader."""
+    base, served = student_lab
+    top = sorted(p.name for p in served.iterdir() if not p.name.startswith("."))
+    assert top == ["exercises"], f"the students' JupyterLab serves {top}"
+    for nb in (served / "exercises").glob("*.ipynb"):
+        text = nb.read_text()
+        assert "BEGIN SOLUTION" not in text and "BEGIN HIDDEN TESTS" not in text, f"{nb.name} holds solutions"
+    with pytest.raises(urllib.error.HTTPError):
+        urllib.request.urlopen(f"{base}/formgrader?token={TOKEN}", timeout=10)
+    page = chromium.new_page(viewport={"width": 1400, "height": 1000})
+    try:
+        page.goto(f"{base}/lab/tree/exercises/06b_closed_loop_poles.ipynb?reset&token={TOKEN}")
+        _poll(page, "() => !!document.querySelector('.jp-NotebookPanel') && "
+                    "[...document.querySelectorAll('.lm-MenuBar-itemLabel')].some(e => e.textContent === 'Kernel')",
+              timeout_ms=90_000, what="the students' JupyterLab to open an assignment")
+        menus = page.evaluate("() => [...document.querySelectorAll('.lm-MenuBar-itemLabel')].map(e => e.textContent)")
+        assert "Nbgrader" not in menus, f"nbgrader's teacher menu in the students' JupyterLab: {menus}"
+        assert page.locator(".nbgrader-CreateAssignmentWidget, [data-command='nbgrader:open-formgrader']").count() == 0
+    finally:
+        page.close()
