@@ -252,6 +252,13 @@ def _index(chs, kit, figs, n_claims) -> str:
         + toc("Reference", ["api"]))
 
 
+def _download_note(name) -> str:
+    """The line an assignment's page starts with: the students' notebook to download, and where to work on it."""
+    return (f"**The students' version** (no solutions): {{download}}`{name} <../_extra/students/{name}>`. Open it in "
+            "JupyterLab beside the workbook (`make lab-student` opens every assignment so, without nbgrader's "
+            "menus), fill in the answer cells and run each check under them.")
+
+
 def source_tree(build) -> Path:
     """Write the book's Sphinx source into ``<build>/book/`` from the build folder; returns that folder.
 
@@ -281,11 +288,16 @@ def source_tree(build) -> Path:
         if not nb.is_file():
             raise FileNotFoundError(f"{nb} is missing: run make figures first")
         shutil.copy2(nb, src / "chapters" / nb.name)
+    (src / "_extra" / "students").mkdir()
     for c in kit:
         nb = build / "exercises" / f"{c['stem']}.ipynb"
         if not nb.is_file():
             raise FileNotFoundError(f"{nb} is missing: run make exercises first")
-        shutil.copy2(nb, src / "exercises" / nb.name)
+        shutil.copy2(nb, src / "_extra" / "students" / nb.name)          # the download, as make exercises wrote it
+        import nbformat
+        page = nbformat.read(nb, as_version=4)
+        page.cells.insert(1, nbformat.v4.new_markdown_cell(_download_note(nb.name)))
+        nbformat.write(page, src / "exercises" / nb.name)
     figs = figures(build)
     for f in figs:
         shutil.copy2(f["png"], src / "figures" / f["png"].name)

@@ -470,7 +470,8 @@ def guide_markdown() -> str:
            "experiments, plants, roots or references than the thesis printed, so the chapter notebooks do not "
            "print its answers.", ""] + guide_rows() + [""]
     for a in grade.ASSIGNMENTS.values():
-        out += [f"## {a.title}", "", f"`notebooks/exercises/{a.name}.ipynb`, after {a.sections} of the thesis "
+        out += [f"## {a.title}", "", f"`{a.name}.ipynb` (the students' version: its page in this book, or "
+                f"`make lab-student`), after {a.sections} of the thesis "
                 f"(chapter notebook `{a.chapter}.ipynb`); about {a.minutes} minutes, {a.points} points.", "",
                 "Learning goals: " + "; ".join(a.goals) + ".", "",
                 "Variant: " + ", ".join(f"`{k}` = {v!r}" for k, v in a.variant.items()) + ".", "",

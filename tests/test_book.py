@@ -83,6 +83,21 @@ def test_no_page_points_outside_the_book():
     assert not outside, "links leaving the book folder:\n" + "\n".join(outside[:20])
 
 
+def test_every_assignment_page_offers_the_students_notebook_and_no_solutions():
+    """Each assignment's page (and the explorer's) links its students' version for download; the download holds
+    no solution and no hidden test, and neither does the page (the API page quotes "### BEGIN SOLUTION" in a
+    docstring's example: not a solution)."""
+    pages = sorted((BOOK / "exercises").glob("*.html"))
+    assert len(pages) >= 8, f"{len(pages)} assignment pages"
+    for page in pages:
+        links = [ref for tag, ref in _parse(page).refs if tag == "a" and ref.endswith(f"/{page.stem}.ipynb")]
+        assert links, f"{page.name}: no download of its students' notebook"
+        text = (page.parent / unquote(links[0])).resolve().read_text(encoding="utf-8")
+        assert json.loads(text)["cells"] and "BEGIN SOLUTION" not in text and "BEGIN HIDDEN TESTS" not in text
+    solutions = [p.name for p in pages if "BEGIN SOLUTION" in p.read_text(encoding="utf-8")]
+    assert not solutions, f"pages holding a solution block: {solutions}"
+
+
 def test_every_figure_is_drawn_in_its_chapter_page_under_its_number():
     figs = sorted((BUILD / "figures").glob("fig_*.json"))
     assert len(figs) >= 90
