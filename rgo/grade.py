@@ -449,8 +449,9 @@ def numeric(answer, expected, *, name, what="the value", rtol=1e-3, atol=1e-9, u
     Returns
     -------
     Feedback
-        Right when every entry is within ``atol + rtol |expected|``; otherwise which entries are off, and in which
-        direction, but never the expected value.
+        Right when every entry is within ``atol + rtol |expected|``; otherwise which entries are off, in which
+        direction and whether they are close (within ten times the tolerance: a rounding, not a method, to fix),
+        and the tolerance, but never the expected value.
 
     Examples
     --------
@@ -459,8 +460,11 @@ def numeric(answer, expected, *, name, what="the value", rtol=1e-3, atol=1e-9, u
       + the gain is right
     >>> print(numeric([1.0, 3.0], [1.0, 2.0], name="(b)", what="the coefficients", hint="recompute b1"))
     (b): not yet
-      - the coefficients: entry [1] is too large
+      - the coefficients: entry [1] is too large (each number is checked to 0.1 % of its value)
       hint: recompute b1
+    >>> print(numeric(2.005, 2.0, name="(c)", what="the gain"))
+    (c): not yet
+      - the gain: it is close, but too large (each number is checked to 0.1 % of its value): keep more digits
     """
     if answer is None:
         return _no_answer(name)
@@ -478,13 +482,17 @@ def numeric(answer, expected, *, name, what="the value", rtol=1e-3, atol=1e-9, u
         fb.right.append(f"{what} is right" if e.size == 1 else f"{what}: all {e.size} entries are right")
         return fb
     bad = [tuple(int(i) for i in ix) for ix in np.argwhere(np.atleast_1d(off))]
+    near = np.abs(a - e) <= 10 * (atol + rtol * np.abs(e))
     words = []
     for ix in bad[:6]:
         d = (a - e)[ix] if e.ndim else a - e
         side = ("too large" if d.real > 0 else "too small") if abs(d.imag) <= abs(d.real) else "off in its imaginary part"
-        words.append(f"entry {list(ix)} is {side}" if e.ndim else f"it is {side}")
+        close = "close, but " if (near[ix] if e.ndim else near) else ""
+        words.append(f"entry {list(ix)} is {close}{side}" if e.ndim else f"it is {close}{side}")
     more = f" (and {len(bad) - 6} more)" if len(bad) > 6 else ""
-    fb.wrong.append(f"{what}: " + ", ".join(words) + more)
+    tolerance = f"each number is checked to {100 * rtol:g} % of its value" + (f" or {atol:g}" if atol > 1e-9 else "")
+    all_near = all((near[ix] if e.ndim else near) for ix in bad)
+    fb.wrong.append(f"{what}: " + ", ".join(words) + more + f" ({tolerance})" + (": keep more digits" if all_near else ""))
     if not np.all(np.abs(e.imag) <= 1e-12) and unordered:
         fb.hint = fb.hint or "complex values come in conjugate pairs"
     return fb

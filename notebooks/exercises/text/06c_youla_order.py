@@ -29,7 +29,7 @@ F0, G0 = design.diophantine(Ai, B_m, T)
 # ## (a) n_p = 1 by the §6.5 algebra  
 # *2 points*
 #
-# For the §6.5 plant and the variant's `small_roots`, F0 and G0 are above. With P = p0 + p1 z⁻¹, write the coefficients of G = G0 − A P as a linear function of (p0, p1), set the derivatives of their sum of squares to zero, and solve the two normal equations. Answer `[p0, p1]`; check it against `rgo.design.youla(A_s, B_s, F0_s, G0_s, 1)`.
+# For the §6.5 plant and the variant's `small_roots`, F0 and G0 are above. With P = p0 + p1 z⁻¹, write the coefficients of G = G0 − Â P as a linear function of (p0, p1) (the §6.5 plant is designed without an integrator, so Â is its `A_s` here), set the derivatives of their sum of squares to zero, and solve the two normal equations. Answer `[p0, p1]`, worked by hand or with numpy's linear algebra: the check says whether it is right.
 
 # %% nbgrader={"grade": false, "grade_id": "answer-a", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (a) your answer
