@@ -81,8 +81,12 @@ exercises: $(STAMP)
 
 # the assignments as an nbgrader course in $(BUILD)/course/: source/ (with solutions), release/ (for students),
 # by nbgrader generate_assignment (rgo.course, which runs nbgrader with the venv's bin on PATH)
+# a course directory of the teacher's own (COURSE=dir, anywhere): its source/ copies are never overwritten
+# (COURSE_ARGS="--replace NAME" brings the workbook's version of NAME back)
+COURSE      ?= $(BUILD)/course
+COURSE_ARGS ?=
 course: $(STAMP)
-	$(BATCH) $(PY) -m rgo.course $(BUILD)/course --src notebooks/exercises
+	$(BATCH) $(PY) -m rgo.course $(COURSE) --src notebooks/exercises $(COURSE_ARGS)
 
 # the fast layer, after every edit: the unit tests, doctests and property tests of rgo, the notebook conventions,
 # ruff and the docstring validation; no notebook is executed and nothing needs build/ (pytest markers in

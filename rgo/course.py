@@ -126,20 +126,38 @@ def student_version(nb):
     return out
 
 
-def setup(root, src_dir) -> list[str]:
+def setup(root, src_dir, *, replace=False) -> list[str]:
     """Lay out an nbgrader course directory: its configuration and every assignment under ``source/``.
+
+    A course is the teacher's own: an assignment already under ``source/`` (edited or not) is kept, never
+    overwritten, unless ``replace`` names it (or is True for all); only the missing ones are copied from the workbook.
 
     Parameters
     ----------
     root : path-like
-        The course directory (created; an existing ``source/`` copy of an assignment is replaced).
+        The course directory (created if missing; it may live anywhere, ``make course COURSE=dir``).
     src_dir : path-like
-        Where the assignments are (``notebooks/exercises``).
+        Where the workbook's assignments are (``notebooks/exercises``).
+    replace : bool or iterable of str
+        Copy the workbook's version over these assignments (True: over every one).
 
     Returns
     -------
     list of str
         The assignments' names.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from rgo import data
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     names = setup(d, data.root().parent / "notebooks" / "exercises")
+    ...     mine = Path(d) / "source" / names[0] / f"{names[0]}.ipynb"
+    ...     _ = mine.write_text(mine.read_text() + " ")          # a teacher's edit
+    ...     _ = setup(d, data.root().parent / "notebooks" / "exercises")
+    ...     mine.read_text().endswith(" ")
+    kept your source/04_drive_discretisation (pass --replace 04_drive_discretisation for the workbook's version)
+    True
     """
     root = Path(root)
     root.mkdir(parents=True, exist_ok=True)
@@ -147,9 +165,14 @@ def setup(root, src_dir) -> list[str]:
     names = []
     for p in assignments(src_dir):
         d = root / "source" / p.stem
-        shutil.rmtree(d, ignore_errors=True)
-        d.mkdir(parents=True)
-        shutil.copy2(p, d / p.name)
+        fresh = replace is True or (not isinstance(replace, bool) and p.stem in set(replace))
+        if (d / p.name).is_file() and not fresh:
+            if (d / p.name).read_bytes() != p.read_bytes():
+                print(f"kept your source/{p.stem} (pass --replace {p.stem} for the workbook's version)")
+        else:
+            shutil.rmtree(d, ignore_errors=True)
+            d.mkdir(parents=True)
+            shutil.copy2(p, d / p.name)
         names.append(p.stem)
     return names
 
@@ -496,8 +519,11 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m rgo.course", description=__doc__.splitlines()[0])
     p.add_argument("root", nargs="?", default="build/course", help="the course directory to write")
     p.add_argument("--src", default="notebooks/exercises", help="where the assignments are")
+    p.add_argument("--replace", nargs="*", metavar="NAME",
+                   help="copy the workbook's version over these assignments' sources (none named: over every one)")
     a = p.parse_args(argv)
-    names = setup(a.root, a.src)
+    replace = False if a.replace is None else (a.replace or True)
+    names = setup(a.root, a.src, replace=replace)
     generate_all(a.root)
     print(f"{len(names)} assignments -> {a.root}/source (with solutions) and {a.root}/release (for students)")
     return 0

@@ -204,3 +204,18 @@ def test_the_readme_carries_the_guides_table_and_how_to():
     assert "nbgrader autograde" in guide and "make exercises" in guide
     for a in grade.ASSIGNMENTS.values():
         assert f"## {a.title}" in guide and all(g in guide for g in a.goals)
+
+
+def test_a_teachers_course_keeps_its_edited_sources(tmp_path, capsys):
+    """`make course COURSE=dir` twice: a variant the teacher edited in source/ survives; --replace brings the
+    workbook's version back."""
+    src = NOTEBOOK_DIR / "exercises"
+    names = course.setup(tmp_path, src)
+    mine = tmp_path / "source" / "06b_closed_loop_poles" / "06b_closed_loop_poles.ipynb"
+    edited = mine.read_text().replace('\\"settling_s\\": 1.0', '\\"settling_s\\": 1.5', 1)     # in the JSON
+    assert edited != mine.read_text()
+    mine.write_text(edited)
+    assert course.setup(tmp_path, src) == names and mine.read_text() == edited
+    assert "kept your source/06b_closed_loop_poles" in capsys.readouterr().out
+    course.setup(tmp_path, src, replace=["06b_closed_loop_poles"])
+    assert mine.read_text() == (src / mine.name).read_text()
