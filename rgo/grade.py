@@ -592,6 +592,8 @@ class Part:
         ``grader(answer, **variant) -> Feedback``.
     options : dict, optional
         A multiple-choice part's options (key -> text), as its task cell lists them.
+    carries : str
+        The earlier part whose answer this one is graded on (its check cell passes it as ``roots=``), or "".
     """
 
     task: str
@@ -599,6 +601,7 @@ class Part:
     kind: str
     grader: object
     options: dict = None
+    carries: str = ""
 
 
 @dataclass(frozen=True)
@@ -973,7 +976,7 @@ ASSIGNMENTS = {a.name: a for a in [
         {"bandwidth_Hz": (0.8, 1.0), "settling_s": 1.0, "overshoot_pct": 2.0},
         {"a": Part("the bandwidth (Hz) and 2 % settling time (s) of the thesis's roots", 1, "numeric", _06b_a),
          "b": Part("five roots that meet the specification", 3, "design", _06b_b),
-         "c": Part("||G||_2 of the minimal-order controller for those roots", 2, "numeric", _06b_c),
+         "c": Part("||G||_2 of the minimal-order controller for those roots", 2, "numeric", _06b_c, carries="b"),
          "d": Part("what moving the real dominant roots towards the origin does (multiple choice)", 1, "choice",
                    _06b_d, DOMINANT)}),
     Assignment(
@@ -1086,6 +1089,42 @@ def check(assignment, part, answer, **variant) -> Feedback:
         fb = Feedback(f"({part})", wrong=[f"this answer cannot be graded: {exc}"], hint=f"the part asks for {task}")
     fb.exercise = f"{assignment} ({part})"
     return fb
+
+
+def total(assignment, namespace) -> str:
+    """The line an assignment ends with: the points its self-checks give, part by part (nbgrader's hidden tests
+    assert the same checks, so its grade is this total).
+
+    Parameters
+    ----------
+    assignment : str
+        A key of :data:`ASSIGNMENTS`.
+    namespace : dict
+        The notebook's ``globals()``: its ``variant`` and the ``answer_<part>`` values.
+
+    Returns
+    -------
+    str
+        ``"<assignment>: <n> of <N> points from the self-checks (a 1/1, b 0/3, ...)"``.
+
+    Examples
+    --------
+    >>> total("06b_closed_loop_poles", {"variant": ASSIGNMENTS["06b_closed_loop_poles"].variant})
+    '06b_closed_loop_poles: 0 of 7 points from the self-checks (a 0/1, b 0/3, c 0/2, d 0/1); unanswered: a, b, c, d'
+    """
+    a = ASSIGNMENTS[assignment]
+    variant = namespace.get("variant", a.variant)
+    got, parts, empty = 0, [], []
+    for k, p in a.parts.items():
+        answer = namespace.get(f"answer_{k}")
+        extra = {"roots": namespace.get(f"answer_{p.carries}")} if p.carries else {}
+        ok = answer is not None and check(assignment, k, answer, **extra, **variant).ok
+        got += p.points if ok else 0
+        parts.append(f"{k} {p.points if ok else 0}/{p.points}")
+        if answer is None:
+            empty.append(k)
+    line = f"{assignment}: {got} of {a.points} points from the self-checks ({', '.join(parts)})"
+    return line + (f"; unanswered: {', '.join(empty)}" if empty else "")
 
 
 def guide():

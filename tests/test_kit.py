@@ -219,3 +219,15 @@ def test_a_teachers_course_keeps_its_edited_sources(tmp_path, capsys):
     assert "kept your source/06b_closed_loop_poles" in capsys.readouterr().out
     course.setup(tmp_path, src, replace=["06b_closed_loop_poles"])
     assert mine.read_text() == (src / mine.name).read_text()
+
+
+@pytest.mark.parametrize("path", EXERCISES, ids=[p.stem for p in EXERCISES])
+def test_each_assignment_ends_with_the_students_total(path):
+    nb, a = nbformat.read(path, as_version=4), grade.ASSIGNMENTS[path.stem]
+    assert nb.cells[-1].source == f'print(grade.total("{path.stem}", globals()))' and _nbg(nb.cells[-1])["locked"]
+    ns = {"variant": a.variant}
+    assert grade.total(path.stem, ns).startswith(f"{path.stem}: 0 of {a.points} points")
+    for k, part in a.parts.items():           # a right choice counts its points, and only those
+        right = [o for o in (part.options or {}) if grade.check(path.stem, k, o, **a.variant).ok]
+        if right:                             # (a part answered by one option; 06c (d) takes a dict of them)
+            assert f"{part.points} of {a.points} points" in grade.total(path.stem, {**ns, f"answer_{k}": right[0]})

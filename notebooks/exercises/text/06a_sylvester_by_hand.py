@@ -107,3 +107,11 @@ print(feedback)
 ### BEGIN HIDDEN TESTS
 assert feedback.ok, str(feedback)
 ### END HIDDEN TESTS
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "total-task", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## Your total
+#
+# The self-checks above, added up (nbgrader's grade counts the same checks).
+
+# %% nbgrader={"grade": false, "grade_id": "total", "locked": true, "schema_version": 3, "solution": false, "task": false}
+print(grade.total("06a_sylvester_by_hand", globals()))
