@@ -45,6 +45,39 @@ def _free_port():
         return s.getsockname()[1]
 
 
+def _make_lab(target, make_args, work, extra_args=""):
+    """Start ``make <target>`` (lab or lab-student) on a free port, wait until its server answers; yields its URL.
+
+    The environment is `make test`'s (MPLBACKEND=Agg among it): the lab targets must not pass the batch backend on.
+    """
+    port = _free_port()
+    args = f"--no-browser --port={port} --ServerApp.ip=127.0.0.1 --IdentityProvider.token={TOKEN} {extra_args}".strip()
+    log_path = work / f"{target}.log"
+    log = log_path.open("w")
+    proc = subprocess.Popen(["make", "-s", "--no-print-directory", target, *make_args, f"LAB_ARGS={args}"], cwd=ROOT,
+                            stdout=log, stderr=subprocess.STDOUT, start_new_session=True, env={**os.environ, "MAKEFLAGS": ""})
+    base = f"http://127.0.0.1:{port}"
+    deadline = time.monotonic() + 90
+    while True:
+        try:
+            urllib.request.urlopen(f"{base}/api/status?token={TOKEN}", timeout=2)
+            break
+        except OSError:
+            if proc.poll() is not None or time.monotonic() > deadline:
+                log.flush()
+                pytest.fail(f"`make {target}` did not start:\n{log_path.read_text()[-3000:]}", pytrace=False)
+            time.sleep(0.5)
+    try:
+        yield base
+    finally:
+        os.killpg(proc.pid, signal.SIGTERM)
+        try:
+            proc.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+        log.close()
+
+
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
     """`make lab` on a copy of the notebooks; yields the base URL."""
@@ -58,33 +91,8 @@ def lab(tmp_path_factory):
     cell.source = "\n".join(line for line in cell.source.splitlines()
                              if not line.startswith(("poles", "model", "plant_A", "n_p"))) + "\n" + OWN_PARAMETERS
     nbformat.write(nb, work / "notebooks" / "exercises" / "06d_explorer_own.ipynb")
-    port = _free_port()
     # expose_app_in_browser: window.jupyterapp, through which the test sees when the notebook's kernel is connected
-    args = (f"--no-browser --port={port} --ServerApp.ip=127.0.0.1 --IdentityProvider.token={TOKEN} "
-            "--LabApp.expose_app_in_browser=True")
-    log = (work / "lab.log").open("w")
-    # the environment of `make test` (MPLBACKEND=Agg among it): `make lab` must not pass the batch backend on
-    proc = subprocess.Popen(["make", "-s", "--no-print-directory", "lab", f"LAB_DIR={work / 'notebooks'}",
-                             f"LAB_ARGS={args}"], cwd=ROOT, stdout=log, stderr=subprocess.STDOUT,
-                            start_new_session=True, env={**os.environ, "MAKEFLAGS": ""})
-    base = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 90
-    while True:
-        try:
-            urllib.request.urlopen(f"{base}/api/status?token={TOKEN}", timeout=2)
-            break
-        except OSError:
-            if proc.poll() is not None or time.monotonic() > deadline:
-                log.flush()
-                pytest.fail(f"`make lab` did not start:\n{(work / 'lab.log').read_text()[-3000:]}", pytrace=False)
-            time.sleep(0.5)
-    yield base
-    os.killpg(proc.pid, signal.SIGTERM)
-    try:
-        proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-    log.close()
+    yield from _make_lab("lab", [f"LAB_DIR={work / 'notebooks'}"], work, "--LabApp.expose_app_in_browser=True")
 
 
 @pytest.fixture(scope="module")
@@ -311,30 +319,8 @@ def test_student_answers_an_assignment_part(lab_page):
 def student_lab(tmp_path_factory):
     """`make lab-student`, its build folder a temporary one; yields (base URL, the folder it serves)."""
     build = tmp_path_factory.mktemp("student-build")
-    port = _free_port()
-    args = f"--no-browser --port={port} --ServerApp.ip=127.0.0.1 --IdentityProvider.token={TOKEN}"
-    log = (build / "lab.log").open("w")
-    proc = subprocess.Popen(["make", "-s", "--no-print-directory", "lab-student", f"BUILD={build}", f"LAB_ARGS={args}"],
-                            cwd=ROOT, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
-                            env={**os.environ, "MAKEFLAGS": ""})
-    base = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 90
-    while True:
-        try:
-            urllib.request.urlopen(f"{base}/api/status?token={TOKEN}", timeout=2)
-            break
-        except OSError:
-            if proc.poll() is not None or time.monotonic() > deadline:
-                log.flush()
-                pytest.fail(f"`make lab-student` did not start:\n{(build / 'lab.log').read_text()[-3000:]}", pytrace=False)
-            time.sleep(0.5)
-    yield base, build / "student"
-    os.killpg(proc.pid, signal.SIGTERM)
-    try:
-        proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-    log.close()
+    for base in _make_lab("lab-student", [f"BUILD={build}"], build):
+        yield base, build / "student"
 
 
 def test_the_students_lab_has_no_solutions_and_no_teacher_menus(chromium, student_lab):
