@@ -277,8 +277,8 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
         (matplotlib.figure.Figure, metrics): ``||G||_2``, ``margins`` (:func:`rgo.robust.margins`), ``F``, ``G``,
         ``H``.
     """
+    A, _, Ts, _ = plant_of(model)
     Ai, B, T, F, G = design_for(roots, n_p, model)
-    Ts = plant_of(model)[2]
     H = design.integrator_precompensator(G)
     cl = design.closed_loop(Ai, B, F, G, H, Ts)
     t = np.arange(0, seconds, Ts)
@@ -298,7 +298,6 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
     ax[0, 1].set(title="control effort r -> u", xlabel="t [s]")
     pz = ax[0, 2]
     pz.add_patch(Circle((0, 0), 1, fill=False, color="0.5", lw=0.8))
-    A = plant_of(model)[0]
     for r, style, label in ((design.roots_z(A), dict(marker="x", color="C0"), "plant poles"),
                             (design.roots_z(B), dict(marker="o", mfc="none", color="C0"), "plant zeros"),
                             (design.roots_z(np.convolve(F, [1, -1])), dict(marker="x", color="C1"), "controller poles"),
