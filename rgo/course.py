@@ -343,7 +343,7 @@ def autograded(submission, source):
     return out
 
 
-def score(submission, source, cwd) -> dict:
+def score(submission, source, cwd, student=None) -> dict:
     """Score a submission part by part as ``nbgrader autograde`` does, without a course directory or a gradebook.
 
     The cells of :func:`autograded` run in order in one fresh namespace of this process, with ``cwd`` as the
@@ -359,20 +359,27 @@ def score(submission, source, cwd) -> dict:
         The assignment with its solutions and hidden tests.
     cwd : path-like
         The folder the notebook runs in (``notebooks/exercises``).
+    student : str, optional
+        Grade it as this student's submission, against this student's variant (as nbgrader grades
+        ``submitted/<student>/``; through :data:`rgo.grade.STUDENT_ENV`). Default: the id the submission typed,
+        or the standard variant.
 
     Returns
     -------
     dict
         Grade id -> points scored (``{"test-a": 2.0, "test-b": 0.0, ...}``), like :func:`scores`.
     """
+    from . import grade
     import contextlib
     import io
 
     nb = autograded(submission, source)
     namespace = {"__name__": "__main__"}
-    result, here = {}, os.getcwd()
+    result, here, before = {}, os.getcwd(), os.environ.get(grade.STUDENT_ENV)
     try:
         os.chdir(cwd)
+        if student is not None:
+            os.environ[grade.STUDENT_ENV] = student
         with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
             for i, c in enumerate(nb.cells):
                 if c.cell_type != "code":
@@ -387,6 +394,10 @@ def score(submission, source, cwd) -> dict:
                     result[meta["grade_id"]] = float(meta["points"]) if ok else 0.0
     finally:
         os.chdir(here)
+        if before is None:
+            os.environ.pop(grade.STUDENT_ENV, None)
+        else:
+            os.environ[grade.STUDENT_ENV] = before
     return result
 
 

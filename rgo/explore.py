@@ -87,8 +87,9 @@ def plant_of(model):
 
     Parameters
     ----------
-    model : int or Plant
-        The model of Table 5.3 (1-5), or a plant of one's own.
+    model : int or Plant or dict
+        The model of Table 5.3 (1-5), or a plant of one's own: a :class:`Plant` or the dict of its fields
+        (``{"A": [...], "B": [...], "Ts": 0.1}``, as an assignment's variant names one).
 
     Returns
     -------
@@ -100,7 +101,15 @@ def plant_of(model):
     >>> A, B, Ts, name = plant_of(1)
     >>> len(A), len(B), Ts, name
     (5, 6, 0.04, 'model 1')
+    >>> plant_of({"A": [1, -1.5, 0.7], "B": [0, 1, 0.5], "Ts": 0.1})[2:]
+    (0.1, 'your plant')
     """
+    if isinstance(model, dict):
+        fields = {"A", "B", "Ts", "name"}
+        if not {"A", "B"} <= set(model) or set(model) - fields:
+            raise ValueError(f"model: a plant of your own is a dict with keys 'A', 'B' and 'Ts' (and 'name'), "
+                             f"got keys {sorted(model)}")
+        model = Plant(**model)
     if isinstance(model, Plant):
         return np.array(model.A), np.array(model.B), model.Ts, model.name
     if isinstance(model, bool) or model not in (1, 2, 3, 4, 5):

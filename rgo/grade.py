@@ -12,6 +12,7 @@ Sylvester matrix, a design against a specification, Youla norms) are public for 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -63,6 +64,126 @@ class Feedback:
         if not self.ok:
             raise AssertionError(str(self))
         return self
+
+
+# ---------------------------------------------------------------- whose variant: one per student
+#: The environment variable a grader of one's own sets to grade a submission as a given student's
+#: (:func:`rgo.course.score` does); nbgrader's autograder needs none (see :func:`student_id`).
+STUDENT_ENV = "RGO_STUDENT"
+
+
+def student_id(given=None):
+    """The student whose variant a notebook asks about, or None for the assignment's standard variant.
+
+    In the order tried: the student nbgrader's autograder is grading (it runs each submission in
+    ``autograded/<student>/<assignment>/``, so a submission is always graded against its own student's
+    variant, whatever id was typed into it); the id in the environment variable :data:`STUDENT_ENV`; the id the
+    student typed in the notebook (``given``); JupyterHub's user name (``JUPYTERHUB_USER``, the id nbgrader's
+    exchange submits under). Without any of them: None.
+
+    Parameters
+    ----------
+    given : str, optional
+        The id typed in the notebook's student cell (``student_id = "s1234"``).
+
+    Returns
+    -------
+    str or None
+        The id.
+
+    Raises
+    ------
+    ValueError
+        ``given`` is not a string of letters, digits, ``.``, ``_``, ``-`` or ``@``.
+
+    Examples
+    --------
+    >>> student_id("s1234")
+    's1234'
+    >>> student_id(1234)
+    Traceback (most recent call last):
+    ...
+    ValueError: student_id must be your id as a string ("s1234") or None, got 1234
+    """
+    import os
+    import re
+    from pathlib import Path
+    if os.environ.get("NBGRADER_EXECUTION") == "autograde":
+        here = Path.cwd()
+        if here.parent.parent.name == "autograded":
+            return here.parent.name
+    for sid in (os.environ.get(STUDENT_ENV), given, os.environ.get("JUPYTERHUB_USER")):
+        if sid is None or sid == "":
+            continue
+        if not isinstance(sid, str) or not re.fullmatch(r"[A-Za-z0-9._@-]+", sid.strip()):
+            raise ValueError(f'student_id must be your id as a string ("s1234") or None, got {sid!r}')
+        return sid.strip()
+    return None
+
+
+class Variant(dict):
+    """An assignment's variant (a dict of its settings) that knows whose it is: ``print(variant)`` says so.
+
+    Parameters
+    ----------
+    values : dict
+        The settings.
+    student : str or None
+        The student it was drawn for (None: the standard variant).
+    """
+
+    def __init__(self, values, student=None):
+        super().__init__(values)
+        self.student = student
+
+    def __str__(self):
+        settings = "; ".join(f"{k} = {v!r}" for k, v in self.items())
+        if self.student is None:
+            return (f"the standard variant (no student id: type yours into student_id above, or your course's "
+                    f"grader will grade you on your own variant, not this one): {settings}")
+        return f"the variant of student {self.student!r}: {settings}"
+
+
+def _seed(assignment, student):
+    import hashlib
+    return int.from_bytes(hashlib.sha256(f"{assignment}/{student}".encode()).digest()[:8], "little")
+
+
+def variant(assignment, student=None) -> Variant:
+    """The variant an assignment asks a student about: drawn from the student's id, so that each student of a
+    class gets one of their own and nbgrader grades each submission against its student's.
+
+    A notebook's setup cell calls ``variant = grade.variant(NAME, student_id)``. A teacher who wants one variant
+    for the whole class writes it there instead (``variant = {...}``; the standard one is
+    :attr:`Assignment.variant`).
+
+    Parameters
+    ----------
+    assignment : str
+        A key of :data:`ASSIGNMENTS`.
+    student : str, optional
+        The id typed in the notebook (see :func:`student_id` for the ids that take precedence).
+
+    Returns
+    -------
+    Variant
+        The settings; the standard variant when no id is known.
+
+    Examples
+    --------
+    >>> v = variant("06b_closed_loop_poles", "s1234")
+    >>> v == variant("06b_closed_loop_poles", "s1234") != variant("06b_closed_loop_poles", "s1235")
+    True
+    >>> v.student, sorted(v) == sorted(ASSIGNMENTS["06b_closed_loop_poles"].variant)
+    ('s1234', True)
+    """
+    if assignment not in ASSIGNMENTS:
+        raise KeyError(f"assignment: no assignment {assignment!r}; known: {', '.join(ASSIGNMENTS)}")
+    a = ASSIGNMENTS[assignment]
+    sid = student_id(student)
+    if sid is None:
+        return Variant(a.variant)
+    return Variant(a.draw(np.random.default_rng(_seed(assignment, sid))), sid)
 
 
 def _no_answer(name):
@@ -190,44 +311,46 @@ def sylvester_matrix(answer, A, B) -> Feedback:
 
 
 # ---------------------------------------------------------------- closed-loop roots for a specification (06b, b)
-def _design_plant():
-    A1, B1 = data.orthosis_model(1)
-    return design.with_integrator(A1), B1
+def _plant(model, what="model"):
+    """(A, B, Ts) of a Table 5.3 model (1-5) or of a plant of one's own, ``{"A": [...], "B": [...], "Ts": 0.04}``
+    (:func:`rgo.explore.plant_of`)."""
+    from .explore import plant_of
+    if isinstance(model, tuple) and model and all(isinstance(kv, tuple) and len(kv) == 2 for kv in model):
+        model = dict(model)                       # a variant value made hashable by _key
+    try:
+        A, B, Ts, _ = plant_of(model)
+    except ValueError as exc:
+        raise ValueError(f"{what}: {exc}") from None
+    return A, B, Ts
 
 
-def step_metrics(roots, Ts=0.04):
-    """Bandwidth (-3 dB, Hz), 2 % settling time (s) and overshoot (%) of B H / T for model 1 with an integrator.
-
-    Parameters
-    ----------
-    roots : array_like
-        Closed-loop roots in z.
-    Ts : float
-        Sampling time (s).
-
-    Returns
-    -------
-    dict
-        ``bandwidth_Hz``, ``settling_s`` and ``overshoot_pct``.
-    """
-    Ai, B = _design_plant()
-    T = design.poly_from_roots(roots)
-    H = design.precompensator(B, T)
-    num, den = H * B, T
-    n = 400
-    y = ident.simulate(np.asarray(den) / den[0], num, np.ones(n))
-    outside = np.flatnonzero(np.abs(y - 1) > 0.02)
-    settle = (outside[-1] + 1) * Ts if outside.size else 0.0
-    f = np.logspace(-3, np.log10(0.5 / Ts * 0.999), 3000)
-    z1 = np.exp(-1j * 2 * np.pi * f * Ts)
-    mag = np.abs(np.polyval(num[::-1], z1) / np.polyval(den[::-1], z1))
-    below = np.flatnonzero(mag < 1 / np.sqrt(2))
-    bw = float(f[below[0]]) if below.size else float("inf")
-    return {"bandwidth_Hz": bw, "settling_s": float(settle), "overshoot_pct": float(max(0.0, 100 * (y.max() - 1)))}
+def _design_plant(model=1):
+    A, B, Ts = _plant(model)
+    return design.with_integrator(A), B, Ts
 
 
-def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5.0) -> Feedback:
-    """Five closed-loop roots (complex in conjugate pairs) for a specification, on model 1 with an integrator.
+@lru_cache(maxsize=256)
+def _metrics(roots, model=1):
+    """Bandwidth (-3 dB, Hz), 2 % settling time (s) and overshoot (%) of r -> y for closed-loop ``roots`` on
+    ``model`` with an integrator, computed with the chapter's own tools (:func:`rgo.design.closed_loop`,
+    :func:`rgo.design.settling_time`, :func:`rgo.design.bandwidth_Hz`) over 400 samples."""
+    import control
+    Ai, B, Ts = _design_plant(model)
+    T = design.poly_from_roots(list(roots))
+    F, G = design.diophantine(Ai, B, T)
+    r_y = design.closed_loop(Ai, B, F, G, design.precompensator(B, T), Ts)["r->y"]
+    t, y = control.step_response(r_y, T=np.arange(400) * Ts)
+    y = np.ravel(y)
+    return {"bandwidth_Hz": design.bandwidth_Hz(r_y, Ts), "settling_s": design.settling_time(t, y),
+            "overshoot_pct": float(max(0.0, 100 * (y.max() - 1)))}
+
+
+def _step_metrics(roots, model=1):
+    return _metrics(tuple(complex(r) for r in roots), _key(model))
+
+
+def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5.0, model=1) -> Feedback:
+    """Five closed-loop roots (complex in conjugate pairs) for a specification, on a model with an integrator.
 
     The defaults are the thesis's own design (about 0.5 Hz, smooth); the assignment asks for a faster one.
 
@@ -241,6 +364,8 @@ def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5
         Longest 2 % settling time (s).
     overshoot_pct : float
         Largest overshoot (%).
+    model : int or dict
+        The plant: a Table 5.3 model (1-5) or ``{"A": [...], "B": [...], "Ts": ...}`` of one's own.
 
     Returns
     -------
@@ -259,8 +384,11 @@ def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5
         fb.wrong.append("a root lies on or outside the unit circle: the closed loop would be unstable")
         fb.hint = "all roots of T must satisfy |z| < 1"
         return fb
+    if np.any(np.abs(np.sort_complex(roots) - np.sort_complex(roots.conj())) > 1e-9):
+        fb.wrong.append("complex roots must come in conjugate pairs (a +- bj): T must have real coefficients")
+        return fb
     try:
-        m = step_metrics(roots)
+        m = _step_metrics(roots, model)
     except ValueError as exc:
         fb.wrong.append(str(exc))
         return fb
@@ -282,7 +410,7 @@ def _family(roots=None, model=1, max_np=7):
     """(Â, B, T, controllers): the §6.8 design, or one for ``roots`` on model ``model`` of Table 5.3."""
     if roots is None:
         return robust.thesis_design()
-    A, B = data.orthosis_model(model)
+    A, B, _ = _plant(model)
     Ai, T = design.with_integrator(A), design.poly_from_roots(roots)
     return Ai, B, T, design.controller_family(Ai, B, T, max_np=max_np)
 
@@ -298,8 +426,9 @@ def youla_norms(answer, max_np=3, roots=None, model=1) -> Feedback:
         The highest order asked for.
     roots : list of complex, optional
         The closed-loop roots (default: the §6.8 design, on the model Chapter 6 reconstructs).
-    model : int
-        The design model of Table 5.3 (with ``roots`` only).
+    model : int or dict
+        The design model of Table 5.3, or a plant of one's own ``{"A": [...], "B": [...], "Ts": ...}`` (with
+        ``roots`` only).
 
     Returns
     -------
@@ -335,25 +464,13 @@ def youla_norms(answer, max_np=3, roots=None, model=1) -> Feedback:
 
 
 # ---------------------------------------------------------------- replays of the real-time loop (07b)
-REPLAY = {"kind": "square", "f_Hz": 0.13, "amplitude": 4.0, "seconds": 60.0}
+_REPLAY = {"kind": "square", "f_Hz": 0.13, "amplitude": 4.0, "seconds": 60.0}
 
 
-def replay_run(order, replay=None):
-    """Model 1 with friction (``sim.FrictionLeg`` at its defaults) replayed under a Tables 6.1-6.3 controller.
-
-    Parameters
-    ----------
-    order : str
-        ``"min"`` or one of ``"np0"`` to ``"np7"``.
-    replay : dict, optional
-        ``kind``, ``f_Hz``, ``amplitude`` (V) and ``seconds`` of the reference (default :data:`REPLAY`).
-
-    Returns
-    -------
-    rgo.sim.Run
-        The replay.
-    """
-    r = {**REPLAY, **(replay or {})}
+def _replay_run(order, replay=None):
+    """Model 1 with friction (``sim.FrictionLeg`` at its defaults) replayed under a Tables 6.1-6.3 controller
+    ``order`` (``"min"``, ``"np0"``..``"np7"``) for ``replay`` (``kind``, ``f_Hz``, ``amplitude`` (V), ``seconds``)."""
+    r = {**_REPLAY, **(replay or {})}
     Ai, B, T, C = robust.thesis_design()
     A1, B1 = data.orthosis_model(1)
     ref = sim.reference(int(r["seconds"] / sim.TS), r["kind"], r["f_Hz"], r["amplitude"])
@@ -498,8 +615,8 @@ def numeric(answer, expected, *, name, what="the value", rtol=1e-3, atol=1e-9, u
     return fb
 
 
-def choice(answer, options, expected, *, name, hint="") -> Feedback:
-    """Grade a multiple-choice answer.
+def choice(answer, options, expected, *, name, hint="", hints=None) -> Feedback:
+    """Grade a multiple-choice answer; a wrong choice gets a hint (its own, if ``hints`` has one).
 
     Parameters
     ----------
@@ -512,7 +629,9 @@ def choice(answer, options, expected, *, name, hint="") -> Feedback:
     name : str
         The part, as the feedback names it.
     hint : str
-        A hint given when the choice is wrong.
+        The hint given when the choice is wrong (what to compute to decide).
+    hints : dict, optional
+        Key -> a hint of its own for that wrong choice (why it is tempting, what it misses), given before ``hint``.
 
     Returns
     -------
@@ -529,50 +648,84 @@ def choice(answer, options, expected, *, name, hint="") -> Feedback:
     >>> print(choice("b", {"A": "it falls", "B": "it rises"}, "B", name="(c)"))
     (c): correct
       + B: it rises
+    >>> print(choice("A", {"A": "it falls", "B": "it rises"}, "B", name="(c)", hint="compute it",
+    ...              hints={"A": "look at the last step"}))
+    (c): not yet
+      - A: it falls
+      hint: look at the last step; compute it
     """
     if answer is None:
         return _no_answer(name)
     keys = {str(k).upper(): k for k in options}
-    if str(answer).strip().upper() not in keys:
+    if not isinstance(answer, (str, int)) or isinstance(answer, bool) or str(answer).strip().upper() not in keys:
         raise AnswerError(f"answer must be one of {', '.join(repr(k) for k in options)}, got {answer!r}")
     k = keys[str(answer).strip().upper()]
-    fb = Feedback(name, hint=hint)
+    own = (hints or {}).get(k, "") if k != expected else ""
+    fb = Feedback(name, hint="; ".join(h for h in (own, hint) if h))
     (fb.right if k == expected else fb.wrong).append(f"{k}: {options[k]}")
     return fb
 
 
-TRENDS = {"falls": "it falls at every step up in order", "rises": "it rises at every step up in order",
-          "neither": "it does not move one way only"}
+#: How a sequence moves with the order (the options of every "trend" part).
+TRENDS = {"falls": "it falls at every step up in order",
+          "rises": "it rises at every step up in order",
+          "falls-then-rises": "it falls at first, then rises (one turn)",
+          "rises-then-falls": "it rises at first, then falls (one turn)",
+          "flat": "it does not change (every step smaller than a millionth of the values)",
+          "other": "none of these: it stalls at some step, or turns more than once"}
+_TREND_HINTS = {"falls": "a step goes up somewhere: compare each value with the one before it",
+                "rises": "a step goes down somewhere: compare each value with the one before it",
+                "falls-then-rises": "count the turns: where do the steps change sign?",
+                "rises-then-falls": "count the turns: where do the steps change sign?",
+                "flat": "the values do change: look at more digits",
+                "other": "the steps change sign at most once and none is zero"}
 
 
-def trend(values, rtol=1e-9) -> str:
-    """The key of :data:`TRENDS` that describes a sequence.
+def _trend(values, rtol=1e-6) -> str:
+    """The key of :data:`TRENDS` that describes a sequence (steps smaller than ``rtol`` of its largest value: no
+    move)."""
+    v = np.asarray(values, dtype=float)
+    d = np.diff(v)
+    s = np.where(np.abs(d) <= rtol * np.max(np.abs(v)), 0, np.sign(d)).astype(int)
+    if np.all(s == 0):
+        return "flat"
+    if np.any(s == 0):
+        return "other"
+    turns = np.flatnonzero(np.diff(s))
+    if turns.size == 0:
+        return "falls" if s[0] < 0 else "rises"
+    if turns.size == 1:
+        return "falls-then-rises" if s[0] < 0 else "rises-then-falls"
+    return "other"
+
+
+def trend_choice(answer, values, *, name, hint="") -> Feedback:
+    """Grade a "trend" part: which of :data:`TRENDS` describes ``values``.
 
     Parameters
     ----------
+    answer : str or None
+        A key of :data:`TRENDS`.
     values : array_like
-        The values, in order.
-    rtol : float
-        Steps smaller than this, relative to the values, count as no move.
+        The sequence, in order.
+    name : str
+        The part.
+    hint : str
+        What to compute to decide.
 
     Returns
     -------
-    str
-        ``"falls"``, ``"rises"`` or ``"neither"``.
+    Feedback
+        The verdict, with a hint for the wrong choice.
 
     Examples
     --------
-    >>> trend([3, 2, 1]), trend([1, 2, 3]), trend([1, 3, 2])
-    ('falls', 'rises', 'neither')
+    >>> trend_choice("falls", [3, 2, 2.5], name="(c)").ok
+    False
+    >>> trend_choice("falls-then-rises", [3, 2, 2.5], name="(c)").ok
+    True
     """
-    v = np.asarray(values, dtype=float)
-    d = np.diff(v)
-    scale = rtol * np.max(np.abs(v))
-    if np.all(d < -scale):
-        return "falls"
-    if np.all(d > scale):
-        return "rises"
-    return "neither"
+    return choice(answer, TRENDS, _trend(values), name=name, hint=hint, hints=_TREND_HINTS)
 
 
 # ================================================================ the assignments
@@ -587,7 +740,8 @@ class Part:
     points : int
         Its points (the nbgrader test cell of the part carries the same).
     kind : str
-        How it is graded: ``"numeric"``, ``"choice"`` or ``"design"`` (a design checked against a specification).
+        How it is graded: ``"numeric"``, ``"choice"``, ``"ranking"`` or ``"design"`` (a design checked against a
+        specification).
     grader : callable
         ``grader(answer, **variant) -> Feedback``.
     options : dict, optional
@@ -627,6 +781,9 @@ class Assignment:
         the chapter notebook); the notebook's locked setup cell holds the same.
     parts : dict
         Label -> :class:`Part`.
+    draw : callable
+        ``draw(rng) -> dict``: a student's variant, drawn by a numpy Generator seeded from the student's id
+        (:func:`variant`); every variant it draws is one the solutions solve.
     """
 
     name: str
@@ -637,6 +794,7 @@ class Assignment:
     goals: tuple
     variant: dict
     parts: dict
+    draw: object
 
     @property
     def points(self) -> int:
@@ -671,11 +829,30 @@ def _key(v):
     return v
 
 
+# ---------------------------------------------------------------- drawing a student's variant
+def _pick(rng, values):
+    """One of ``values``, drawn by ``rng``, as a plain Python value."""
+    v = values[int(rng.integers(len(values)))]
+    return v.item() if isinstance(v, np.generic) else v
+
+
+def _stable_roots(rng):
+    """Five closed-loop roots of the thesis's kind: two real dominant ones, one negative real one and a pair."""
+    r1 = _pick(rng, [0.75, 0.8, 0.85, 0.9])
+    re, im = _pick(rng, [0.5, 0.6, 0.7]), _pick(rng, [0.2, 0.3, 0.4, 0.5])
+    return [r1, round(r1 - _pick(rng, [0.05, 0.1]), 2), _pick(rng, [-0.6, -0.5, -0.4, -0.3]),
+            complex(re, im), complex(re, -im)]
+
+
 # ---------------------------------------------------------------- 04: the drive model, discretised
 SERIES = {"A": "it agrees with the exact hold to within 1 %",
           "B": "it is off by more than 1 % but by less than a factor of 10",
           "C": "it is off by orders of magnitude: A Ts is far from small, so four terms are not enough",
           "D": "it is the exact hold itself"}
+_SERIES_HINTS = {"D": "four terms of a series are not the matrix exponential unless A Ts is tiny",
+                 "A": "look at the largest entry of the difference, not at a typical one",
+                 "B": "look at the size of the error: a factor of 10 is the boundary",
+                 "C": "the error is smaller than that: compute it"}
 
 
 @lru_cache(maxsize=16)
@@ -708,7 +885,14 @@ def _04d(ans, Kp, Ki, Ts):
     _, _, Ad, _, As = _drive(Kp, Ki, Ts)
     err = np.max(np.abs(As - Ad)) / np.max(np.abs(Ad))
     right = "D" if err < 1e-12 else "A" if err <= 0.01 else "B" if err <= 10 else "C"
-    return choice(ans, SERIES, right, name="(d)", hint="compare rgo.driver.series_discretise(A, B, Ts) with A_d")
+    return choice(ans, SERIES, right, name="(d)", hints=_SERIES_HINTS,
+                  hint="compare rgo.driver.series_discretise(A, B, Ts) with A_d: max |difference| / max |A_d|")
+
+
+def _draw04(rng):
+    return {"Kp": _pick(rng, [6.0, 8.0, 10.0, 14.0, 16.0, 20.0]),
+            "Ki": _pick(rng, [10000.0, 15000.0, 25000.0, 30000.0]),
+            "Ts": _pick(rng, [0.002, 0.005, 0.01, 0.02])}
 
 
 # ---------------------------------------------------------------- 05: ARX identification and validation
@@ -749,7 +933,13 @@ def _05c(ans, exp, others):
 
 def _05d(ans, exp, others):
     fits = _fits05(exp, tuple(others))
-    return choice(ans, {e: f"experiment {e}" for e in others}, max(fits, key=fits.get), name="(d)")
+    return choice(ans, {e: f"experiment {e}" for e in others}, max(fits, key=fits.get), name="(d)",
+                  hint="the experiment whose fit of part (c) is the largest")
+
+
+def _draw05(rng):
+    exp = _pick(rng, [2, 3, 4, 5])                # not the thesis's own experiment 1
+    return {"exp": exp, "others": tuple(e for e in range(1, 6) if e != exp)}
 
 
 # ---------------------------------------------------------------- 06a: Sylvester and Diophantine
@@ -767,45 +957,91 @@ def _06a_b(ans, A, B, roots, model):
 
 
 def _06a_c(ans, A, B, roots, model):
-    Am, Bm = data.orthosis_model(model)
+    Am, Bm, _ = _plant(model)
     return numeric(ans, design.sylvester(design.with_integrator(Am), Bm).shape, name="(c)",
                    what="(equations, unknowns)", rtol=0, atol=0,
                    hint="deg F = deg B - 1, deg G = deg(A (1 - z^-1)) - 1; count the powers of A F + B G")
 
 
 def _06a_d(ans, A, B, roots, model):
-    Am, Bm = data.orthosis_model(model)
+    Am, Bm, _ = _plant(model)
     F, G = design.diophantine(design.with_integrator(Am), Bm, design.poly_from_roots(THESIS_ROOTS))
     return numeric(_flat(ans, "answer"), np.r_[F, G], name="(d)", what="F and G", rtol=1e-6,
                    hint="the design plant has the integrator: rgo.design.with_integrator(A)")
 
 
+def _draw06a(rng):
+    p1 = _pick(rng, [0.3, 0.4, 0.5, 0.6])
+    p2 = _pick(rng, [0.7, 0.8, 0.9])
+    re, im = _pick(rng, [0.3, 0.4, 0.5, 0.6]), _pick(rng, [0.2, 0.3, 0.4])
+    return {"A": [1.0, round(-(p1 + p2), 4), round(p1 * p2, 4)], "B": [0.0, 1.0, _pick(rng, [0.2, 0.3, 0.4, 0.5])],
+            "roots": [_pick(rng, [0.2, 0.3, 0.5, 0.6]), complex(re, im), complex(re, -im)],
+            "model": _pick(rng, [1, 2, 3, 4, 5])}
+
+
 # ---------------------------------------------------------------- 06b: closed-loop roots for a specification
-DOMINANT = {"rises": "the bandwidth rises", "falls": "the bandwidth falls", "neither": "the bandwidth does not change"}
+BANDWIDTH = {"falls": "the bandwidth falls",
+             "same": "it changes by less than 1 %",
+             "up-10": "it rises by 1 % to 10 %",
+             "up-30": "it rises by 10 % to 30 %",
+             "up-more": "it rises by more than 30 %"}
 
 
-def _06b_a(ans, bandwidth_Hz, settling_s, overshoot_pct):
-    m = step_metrics(THESIS_ROOTS)
-    return numeric(ans, [m["bandwidth_Hz"], m["settling_s"]], name="(a)", what="(bandwidth, settling time)",
-                   rtol=0.01, atol=0.01, hint="rgo.grade.step_metrics(roots)")
+def _06b_a(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
+    pair = (isinstance(ans, (tuple, list)) and len(ans) == 2) or (isinstance(ans, np.ndarray) and ans.shape == (2,))
+    if ans is not None and not pair:
+        raise AnswerError("answer must be a pair (bandwidth_Hz, settling_s) of numbers")
+    m = _step_metrics(THESIS_ROOTS, model)
+    Ts = _plant(model)[2]
+    how = "the closed loop r -> y of the minimal-order design (rgo.design.closed_loop) over 400 samples"
+    if ans is None:
+        return _no_answer("(a)")
+    bw = numeric(ans[0], m["bandwidth_Hz"], name="(a)", what="the bandwidth", rtol=0.01,
+                 hint=f"rgo.design.bandwidth_Hz of {how}")
+    st = numeric(ans[1], m["settling_s"], name="(a)", what="the settling time", rtol=0, atol=Ts * 1.01,
+                 hint=f"rgo.design.settling_time of the step response of {how}: a time, in seconds")
+    return Feedback("(a)", right=bw.right + st.right, wrong=bw.wrong + st.wrong,
+                    hint="; ".join(h for h, f in ((bw.hint, bw), (st.hint, st)) if not f.ok))
 
 
-def _06b_b(ans, bandwidth_Hz, settling_s, overshoot_pct):
-    return pole_choice(ans, bandwidth_Hz=bandwidth_Hz, settling_s=settling_s, overshoot_pct=overshoot_pct)
+def _06b_b(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
+    return pole_choice(ans, bandwidth_Hz=bandwidth_Hz, settling_s=settling_s, overshoot_pct=overshoot_pct,
+                       model=model)
 
 
-def _06b_c(ans, bandwidth_Hz, settling_s, overshoot_pct, roots=None):
+def _06b_c(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor, roots=None):
     if roots is None:
-        return Feedback("(c)", wrong=["answer part (b) first: this part uses its roots"], hint="fill in answer_b")
-    Ai, B = _design_plant()
+        return Feedback("(c)", wrong=["answer part (b) first: this part is graded on its roots"],
+                        hint="fill in answer_b")
+    Ai, B, _ = _design_plant(model)
     return numeric(ans, design.l2_norm(design.diophantine(Ai, B, design.poly_from_roots(roots))[1]), name="(c)",
-                   what="||G||_2", hint="solve the Diophantine equation for your T with rgo.design.diophantine")
+                   what="||G||_2 for your roots of part (b)",
+                   hint="solve the Diophantine equation for your T with rgo.design.diophantine")
 
 
-def _06b_d(ans, bandwidth_Hz, settling_s, overshoot_pct):
-    slower = step_metrics(THESIS_ROOTS)["bandwidth_Hz"]
-    faster = step_metrics([0.9 * r for r in THESIS_ROOTS[:2]] + THESIS_ROOTS[2:])["bandwidth_Hz"]
-    return choice(ans, DOMINANT, trend([slower, faster], rtol=1e-3), name="(d)")
+def _06b_d(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
+    before = _step_metrics(THESIS_ROOTS, model)["bandwidth_Hz"]
+    after = _step_metrics([factor * r for r in THESIS_ROOTS[:2]] + THESIS_ROOTS[2:], model)["bandwidth_Hz"]
+    ratio = after / before - 1
+    right = ("falls" if ratio < -0.01 else "same" if ratio <= 0.01 else "up-10" if ratio <= 0.1
+             else "up-30" if ratio <= 0.3 else "up-more")
+    return choice(ans, BANDWIDTH, right, name="(d)",
+                  hint="compute both bandwidths as in part (a) and their ratio; do not guess from the roots alone")
+
+
+def _draw06b(rng):
+    """A specification that some roots of the thesis's kind meet and the thesis's roots miss, on a drawn model."""
+    model = _pick(rng, [1, 2, 3, 4, 5])
+    thesis = _step_metrics(THESIS_ROOTS, model)
+    for _ in range(50):
+        r, th = _pick(rng, [round(0.55 + 0.01 * i, 2) for i in range(21)]), _pick(rng, [0.3, 0.4, 0.5])
+        m = _step_metrics([r, r - 0.05, -0.5, 0.6 * np.exp(1j * th), 0.6 * np.exp(-1j * th)], model)
+        band = (math.floor(m["bandwidth_Hz"] / 1.1 * 20) / 20, math.ceil(m["bandwidth_Hz"] * 1.1 * 20) / 20)
+        spec = {"bandwidth_Hz": band, "settling_s": math.ceil(m["settling_s"] * 1.2 * 10) / 10,
+                "overshoot_pct": float(max(1, math.ceil(m["overshoot_pct"] + 1)))}
+        if not band[0] <= thesis["bandwidth_Hz"] <= band[1] or thesis["settling_s"] > spec["settling_s"]:
+            return {**spec, "model": model, "factor": _pick(rng, [0.8, 0.85, 0.9, 0.95])}
+    raise RuntimeError(f"no specification found for model {model}")   # pragma: no cover -- every model has one
 
 
 # ---------------------------------------------------------------- 06c: Youla's parameterisation
@@ -814,12 +1050,13 @@ def _orders06c(roots, model, max_np):
     """One row per n_p = 0..max_np: ||G||_2, the peak |e -> u| over 2-12.5 Hz, and the (smallest) gain margin (dB),
     phase margin (deg) and modulus margin."""
     Ai, B, T, C = _family(list(roots), model, max_np)
-    f = np.linspace(2.0, 12.49, 400)
+    Ts = _plant(model)[2]
+    f = np.linspace(2.0, 12.49, 400) * 0.04 / Ts
     rows = []
     for k in range(max_np + 1):
         F, G, _ = C[f"np{k}"]
-        m = robust.margins(robust.loop(Ai, B, F, G))
-        rows.append((design.l2_norm(G), float(np.max(robust.noise_responses(Ai, B, F, G, f)["e->u"])),
+        m = robust.margins(robust.loop(Ai, B, F, G, Ts))
+        rows.append((design.l2_norm(G), float(np.max(robust.noise_responses(Ai, B, F, G, f, Ts)["e->u"])),
                      m["gain_margin_dB"], m["phase_margin_deg"], m["modulus_margin"]))
     return np.array(rows)
 
@@ -828,7 +1065,7 @@ def _06c_a(ans, small_roots, roots, model, max_np):
     A, B = np.array([1, -1.065, 0.0833]), np.array([0, 1, -0.1])
     F0, G0 = design.diophantine(A, B, design.poly_from_roots(small_roots))
     return numeric(ans, design.youla(A, B, F0, G0, 1)[2], name="(a)", what="(p0, p1)", rtol=1e-4,
-                   hint="G = G0 - A P: set the derivatives of the sum of G's squared coefficients to zero")
+                   hint="G = G0 - Â P: set the derivatives of the sum of G's squared coefficients to zero")
 
 
 def _06c_b(ans, small_roots, roots, model, max_np):
@@ -843,20 +1080,27 @@ def _06c_d(ans, small_roots, roots, model, max_np):
         return _no_answer("(d)")
     if not isinstance(ans, dict) or set(ans) != set(MARGINS):
         raise AnswerError(f"answer must be a dict with keys {list(MARGINS)}, each one of {list(TRENDS)}")
-    rows = _orders06c(_key(roots), model, max_np)
+    rows = _orders06c(_key(roots), _key(model), max_np)
     fb = Feedback("(d)", hint="robust.margins(robust.loop(Ai, B, F, G)): 'gain_margin_dB', 'phase_margin_deg' and "
                               "'modulus_margin', order by order")
     for k, column in zip(MARGINS, (2, 3, 4)):
-        one = choice(ans[k], TRENDS, trend(rows[:, column]), name="(d)")
+        one = trend_choice(ans[k], rows[:, column], name="(d)")
         (fb.right if one.ok else fb.wrong).append(f"the {k} margin: " + (one.right or one.wrong)[0])
     return fb
 
 
 def _06c_trend(column, label, hint=""):
     def grader(ans, small_roots, roots, model, max_np):
-        values = _orders06c(_key(roots), model, max_np)[:, column]
-        return choice(ans, TRENDS, trend(values), name=f"({label})", hint=hint)
+        return trend_choice(ans, _orders06c(_key(roots), _key(model), max_np)[:, column], name=f"({label})",
+                            hint=hint)
     return grader
+
+
+def _draw06c(rng):
+    r, mod, ang = _pick(rng, [0.5, 0.6, 0.7, 0.8]), _pick(rng, [0.4, 0.5, 0.6]), _pick(rng, [0.4, 0.5, 0.6, 0.7])
+    pair = complex(round(mod * math.cos(ang), 3), round(mod * math.sin(ang), 3))
+    return {"small_roots": [r, pair, pair.conjugate()], "roots": _stable_roots(rng),
+            "model": _pick(rng, [1, 2, 3, 4, 5]), "max_np": _pick(rng, [3, 4, 5])}
 
 
 # ---------------------------------------------------------------- 07a: a controller against other plants
@@ -864,6 +1108,10 @@ MISMATCH = {"A": "raising the order made eq 6.23 hold for every model, and every
             "B": "every loop is stable now, but eq 6.23 still fails for some model: it is only sufficient",
             "C": "some loop is still unstable",
             "D": "nothing changed: the same loops are stable as with the minimal order"}
+_MISMATCH_HINTS = {"A": "check eq 6.23 again for the raised order, model by model",
+                   "B": "eq 6.23 may hold everywhere now: check it for the raised order",
+                   "C": "check the largest root magnitudes of part (c) against 1",
+                   "D": "compare the stable loops of part (b) with those of part (c)"}
 
 
 @lru_cache(maxsize=16)
@@ -882,7 +1130,7 @@ def _mismatch07a(design_model, order, roots, others):
 def _07a(column, raised, label, what, hint, rtol=0.0):
     """A grader of one column (eq 6.23 holds, stable, root magnitude) for the minimal or the raised order."""
     def grader(ans, design_model, order, roots, others):
-        res = _mismatch07a(design_model, order if raised else "min", _key(roots), tuple(others))
+        res = _mismatch07a(_key(design_model), order if raised else "min", _key(roots), tuple(others))
         truth = [(res[e][0], res[e][1] < 1, res[e][1])[column] for e in sorted(others)]
         return numeric(_dict_answer(ans, others), truth, name=f"({label})", what=what, rtol=rtol,
                        atol=0 if column < 2 else 1e-9, hint=hint)
@@ -890,26 +1138,35 @@ def _07a(column, raised, label, what, hint, rtol=0.0):
 
 
 def _07a_d(ans, design_model, order, roots, others):
-    lo = _mismatch07a(design_model, "min", _key(roots), tuple(others))
-    hi = _mismatch07a(design_model, order, _key(roots), tuple(others))
+    lo = _mismatch07a(_key(design_model), "min", _key(roots), tuple(others))
+    hi = _mismatch07a(_key(design_model), order, _key(roots), tuple(others))
     if any(r >= 1 for _, r in hi.values()):
         right = "C"
     elif all((hi[e][1] < 1) == (lo[e][1] < 1) for e in others):
         right = "D"
     else:
         right = "A" if all(c for c, _ in hi.values()) else "B"
-    return choice(ans, MISMATCH, right, name="(d)")
+    return choice(ans, MISMATCH, right, name="(d)", hints=_MISMATCH_HINTS,
+                  hint="decide from your answers to (a)-(c) and eq 6.23 for the raised order")
+
+
+def _draw07a(rng):
+    model = _pick(rng, [1, 2, 3, 4, 5])
+    return {"design_model": model, "order": _pick(rng, ["np2", "np3", "np4", "np5"]), "roots": _stable_roots(rng),
+            "others": tuple(e for e in range(1, 6) if e != model)}
 
 
 # ---------------------------------------------------------------- 07b: the real-time loop
-FRICTION = {"worse": "the friction leg tracks worse than the linear loop (larger RMS error)",
-            "better": "the friction leg tracks better than the linear loop",
-            "same": "they track alike (within 1 %)"}
+FRICTION = {"worse-more": "the friction leg tracks worse than the linear loop, by more than 10 % (RMS error)",
+            "worse": "the friction leg tracks worse, by 1 % to 10 %",
+            "same": "they track alike (within 1 %)",
+            "better": "the friction leg tracks better, by 1 % to 10 %",
+            "better-more": "the friction leg tracks better, by more than 10 %"}
 
 
 @lru_cache(maxsize=16)
 def _run07b(order, replay):
-    return replay_run(order, dict(replay))
+    return _replay_run(order, dict(replay))
 
 
 def _07b_measure(attr, label, what, hint):
@@ -920,8 +1177,17 @@ def _07b_measure(attr, label, what, hint):
 
 
 def _07b_b(ans, replay, orders):
+    if ans is None:
+        return _no_answer("(b)")
+    if (not isinstance(ans, (list, tuple)) or not all(isinstance(k, str) for k in ans)
+            or sorted(k.strip() for k in ans) != sorted(orders)):
+        raise AnswerError(f"answer must be a list of the controllers {list(orders)}, each once, smoothest first")
     tv = {k: _run07b(k, _key(replay)).effort_total_variation for k in orders}
-    return choice(ans, {k: f"the {k} controller" for k in orders}, min(tv, key=tv.get), name="(b)")
+    right = sorted(orders, key=tv.get)
+    fb = Feedback("(b)", hint="the total variations of part (a): the smallest is the smoothest")
+    for i, (k, r) in enumerate(zip((k.strip() for k in ans), right)):
+        (fb.right if k == r else fb.wrong).append(f"place {i + 1} ({k}) is {'right' if k == r else 'wrong'}")
+    return fb
 
 
 def _07b_d(ans, replay, orders):
@@ -930,9 +1196,17 @@ def _07b_d(ans, replay, orders):
     Ai, B, T, C = robust.thesis_design()
     A1, B1 = data.orthosis_model(1)
     linear = float(np.sqrt(np.mean((sim.linear_response(A1, B1, *C[order][:2], run.ref) - run.ref) ** 2)))
-    fric = run.tracking_rms
-    right = "same" if abs(fric - linear) <= 0.01 * linear else "worse" if fric > linear else "better"
-    return choice(ans, FRICTION, right, name="(d)", hint="rgo.sim.linear_response gives the linear loop's y")
+    change = run.tracking_rms / linear - 1
+    right = ("worse-more" if change > 0.1 else "worse" if change > 0.01 else "same" if change >= -0.01
+             else "better" if change >= -0.1 else "better-more")
+    return choice(ans, FRICTION, right, name="(d)",
+                  hint="rgo.sim.linear_response gives the linear loop's y: compare the two RMS errors' ratio")
+
+
+def _draw07b(rng):
+    return {"replay": {"kind": _pick(rng, ["square", "sine"]), "f_Hz": _pick(rng, [0.1, 0.15, 0.2, 0.25]),
+                       "amplitude": _pick(rng, [2.0, 3.0, 4.0]), "seconds": 40.0},
+            "orders": ("min", f"np{_pick(rng, [1, 2, 3])}", f"np{_pick(rng, [4, 5, 6, 7])}")}
 
 
 ASSIGNMENTS = {a.name: a for a in [
@@ -946,17 +1220,18 @@ ASSIGNMENTS = {a.name: a for a in [
          "b": Part("A_d and B_d by the exact zero-order hold at Ts", 2, "numeric", _04b),
          "c": Part("the poles of the discrete model", 2, "numeric", _04c),
          "d": Part("what the four-term series of eq 4.36 gives at Ts (multiple choice)", 1, "choice", _04d,
-                   SERIES)}),
+                   SERIES)}, _draw04),
     Assignment(
         "05_arx_structure", "ARX identification and validation", "§5.1.3, §5.5–5.8", "05b_orthosis_identification",
         45,
         ("choose an ARX structure by its loss on data not used for the estimate",
          "estimate the model by least squares", "validate it on another experiment's recording"),
-        {"exp": 2, "others": (1, 4)},
+        {"exp": 2, "others": (1, 3, 4, 5)},
         {"a": Part("the structure (na, nb, nk) by split-half validation", 2, "numeric", _05a),
          "b": Part("the coefficients a1..a_na and the b's of that model", 2, "numeric", _05b),
          "c": Part("the fit (%) of its simulation on the other experiments", 2, "numeric", _05c),
-         "d": Part("which other experiment the model explains best", 1, "choice", _05d)}),
+         "d": Part("which other experiment the model explains best (multiple choice)", 1, "choice", _05d)},
+        _draw05),
     Assignment(
         "06a_sylvester_by_hand", "The Sylvester matrix and the Diophantine equation", "§6.1–6.2, §6.5, §6.8",
         "06_pole_placement", 45,
@@ -966,19 +1241,22 @@ ASSIGNMENTS = {a.name: a for a in [
         {"A": [1.0, -1.3, 0.42], "B": [0.0, 1.0, 0.4], "roots": [0.5, 0.4 + 0.3j, 0.4 - 0.3j], "model": 2},
         {"a": Part("the Sylvester matrix of the small plant", 2, "numeric", _06a_a),
          "b": Part("f1, g0, g1 solved by hand", 2, "numeric", _06a_b),
-         "c": Part("the Sylvester matrix's size for the Table 5.3 model with its integrator", 1, "numeric", _06a_c),
-         "d": Part("F and G for that model and the §6.8 roots, with rgo.design", 2, "numeric", _06a_d)}),
+         "c": Part("the Sylvester matrix's size for the variant's model with its integrator", 1, "numeric", _06a_c),
+         "d": Part("F and G for that model and the §6.8 roots, with rgo.design", 2, "numeric", _06a_d)},
+        _draw06a),
     Assignment(
         "06b_closed_loop_poles", "Closed-loop roots for a specification", "§6.6–6.8", "06_pole_placement", 45,
         ("relate closed-loop roots to bandwidth, settling and overshoot",
          "choose roots that meet a specification, and check it",
          "see what the roots cost in controller gain"),
-        {"bandwidth_Hz": (0.8, 1.0), "settling_s": 1.0, "overshoot_pct": 2.0},
+        {"bandwidth_Hz": (0.8, 1.0), "settling_s": 1.0, "overshoot_pct": 2.0, "model": 1, "factor": 0.9},
         {"a": Part("the bandwidth (Hz) and 2 % settling time (s) of the thesis's roots", 1, "numeric", _06b_a),
          "b": Part("five roots that meet the specification", 3, "design", _06b_b),
-         "c": Part("||G||_2 of the minimal-order controller for those roots", 2, "numeric", _06b_c, carries="b"),
-         "d": Part("what moving the real dominant roots towards the origin does (multiple choice)", 1, "choice",
-                   _06b_d, DOMINANT)}),
+         "c": Part("||G||_2 of the minimal-order controller for those roots (graded on your roots of (b))", 2,
+                   "numeric", _06b_c, carries="b"),
+         "d": Part("what moving the real dominant roots towards the origin does to the bandwidth (multiple choice)",
+                   1, "choice", _06b_d, BANDWIDTH)},
+        _draw06b),
     Assignment(
         "06c_youla_order", "Raising the order with Youla's parameterisation", "§6.3–6.5, §7.1–7.2",
         "06_pole_placement", 60,
@@ -994,7 +1272,8 @@ ASSIGNMENTS = {a.name: a for a in [
                    "choice", _06c_d, TRENDS),
          "e": Part("the trend of the peak noise gain |e -> u| over 2–12.5 Hz (multiple choice)", 1, "choice",
                    _06c_trend(1, "e", "the largest of robust.noise_responses(...)['e->u'] on the band, order by "
-                                      "order"), TRENDS)}),
+                                      "order"), TRENDS)},
+        _draw06c),
     Assignment(
         "07a_model_mismatch", "A controller against other plants", "§6.4 (eq 6.23), §7.3", "07a_robustness", 40,
         ("apply the sufficient condition of eq 6.23 to a model mismatch",
@@ -1010,20 +1289,23 @@ ASSIGNMENTS = {a.name: a for a in [
          "c": Part("the largest closed-loop root magnitude with the raised order, model by model", 2, "numeric",
                    _07a(2, True, "c", "the root magnitudes",
                         "rgo.robust.max_root_magnitude(A, B, F, G)", rtol=1e-3)),
-         "d": Part("what raising the order did (multiple choice)", 1, "choice", _07a_d, MISMATCH)}),
+         "d": Part("what raising the order did (multiple choice)", 1, "choice", _07a_d, MISMATCH)},
+        _draw07a),
     Assignment(
         "07b_realtime_replay", "A tracking run through the real-time loop", "§7.4–7.6, Appendix A",
         "07b_closed_loop_replay", 40,
         ("run a controller in the sampled, quantised loop of Appendix A around a leg with friction",
          "measure tracking and control effort", "compare with the linear loop of Chapter 6"),
-        {"replay": {"kind": "square", "f_Hz": 0.2, "amplitude": 3.0, "seconds": 40.0}, "orders": ("min", "np3")},
+        {"replay": {"kind": "square", "f_Hz": 0.2, "amplitude": 3.0, "seconds": 40.0},
+         "orders": ("min", "np3", "np6")},
         {"a": Part("the total variation of u for each controller", 2, "numeric", _07b_measure(
              "effort_total_variation", "a", "the total variations",
              "sum |u(k) - u(k-1)| over the run (rgo.sim.Run.effort_total_variation)")),
-         "b": Part("which controller's effort is smoother", 1, "choice", _07b_b),
+         "b": Part("the controllers ranked by the smoothness of their effort", 1, "ranking", _07b_b),
          "c": Part("the RMS tracking error for each controller", 2, "numeric", _07b_measure(
              "tracking_rms", "c", "the RMS errors", "sqrt(mean((y - ref)^2)) over the run (rgo.sim.Run.tracking_rms)")),
-         "d": Part("friction leg against the linear loop (multiple choice)", 1, "choice", _07b_d, FRICTION)}),
+         "d": Part("friction leg against the linear loop (multiple choice)", 1, "choice", _07b_d, FRICTION)},
+        _draw07b),
 ]}
 
 

@@ -44,7 +44,10 @@ WRONG = {
               "design.poly_from_roots(grade.THESIS_ROOTS))"},
         {"a": 0, "b": 0, "c": 0, "d": 2}),
     "06b_closed_loop_poles": (
-        {"a": "m = grade.step_metrics(grade.THESIS_ROOTS)\nanswer_a = (m['bandwidth_Hz'], m['settling_s'])",
+        {"a": "T = design.poly_from_roots(grade.THESIS_ROOTS)\nF, G = design.diophantine(Ai, B, T)\n"
+              "r_y = design.closed_loop(Ai, B, F, G, design.precompensator(B, T), Ts)['r->y']\n"
+              "t, y = control.step_response(r_y, T=np.arange(400) * Ts)\n"
+              "answer_a = (design.bandwidth_Hz(r_y, Ts), design.settling_time(t, np.ravel(y)))",
          "b": "answer_b = grade.THESIS_ROOTS                      # copied from the chapter",
          "c": "answer_c = design.l2_norm(design.diophantine(Ai, B, design.poly_from_roots(answer_b))[1])",
          "d": "answer_d = 'falls'"},
@@ -70,7 +73,7 @@ WRONG = {
     "07b_realtime_replay": (
         {"a": "runs = {k: sim.realtime_loop(sim.FrictionLeg(A1, B1), *C[k][:2], ref) for k in variant['orders']}\n"
               "answer_a = {k: float(np.std(run.u)) for k, run in runs.items()}   # the RMS, not the total variation",
-         "b": "answer_b = 'min'",
+         "b": "answer_b = ['min', 'np3', 'np6']                # the order of the list, not of smoothness",
          "c": "answer_c = {k: run.tracking_rms for k, run in runs.items()}",
          },                                                 # (d) left unanswered
         {"a": 0, "b": 0, "c": 2, "d": 0}),
@@ -145,16 +148,17 @@ def test_full_and_wrong_submissions_score_part_by_part(path):
 # another variant per assignment, as a teacher would set it in the setup cell: the solutions must follow it
 OTHER = {
     "04_drive_discretisation": {"Kp": 14.0, "Ki": 25000.0, "Ts": 0.002},
-    "05_arx_structure": {"exp": 1, "others": (2, 4)},
+    "05_arx_structure": {"exp": 1, "others": (2, 4)},    # the thesis's own experiment, as a teacher may fix it
     "06a_sylvester_by_hand": {"A": [1.0, -1.5, 0.56], "B": [0.0, 0.5, 0.3], "roots": [0.3, 0.6 + 0.2j, 0.6 - 0.2j],
                               "model": 5},
-    "06b_closed_loop_poles": {"bandwidth_Hz": (0.6, 0.8), "settling_s": 1.2, "overshoot_pct": 1.0},
+    "06b_closed_loop_poles": {"bandwidth_Hz": (0.6, 0.8), "settling_s": 1.2, "overshoot_pct": 1.0,
+                              "model": {"A": [1.0, -1.5, 0.7], "B": [0.0, 1.0, 0.5], "Ts": 0.1}, "factor": 0.8},
     "06c_youla_order": {"small_roots": [0.6, 0.4 + 0.4j, 0.4 - 0.4j], "roots": [0.85, 0.8, -0.3, 0.5 + 0.5j,
                                                                                  0.5 - 0.5j], "model": 2, "max_np": 3},
     "07a_model_mismatch": {"design_model": 1, "order": "np6", "roots": [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j],
                            "others": (2, 3, 4, 5)},
     "07b_realtime_replay": {"replay": {"kind": "sine", "f_Hz": 0.1, "amplitude": 2.0, "seconds": 30.0},
-                            "orders": ("np1", "np6")},
+                            "orders": ("np1", "np6")},   # two controllers, as a teacher may fix it
 }
 
 

@@ -46,11 +46,18 @@ def test_each_assignment_has_graded_parts_in_nbgraders_format(path):
 
 
 @pytest.mark.parametrize("path", EXERCISES, ids=[p.stem for p in EXERCISES])
-def test_the_notebooks_variant_is_the_graders_and_its_choices_are_listed(path):
+def test_the_notebooks_variant_is_the_graders_and_its_choices_are_listed(path, monkeypatch):
+    """The setup cell draws the variant of the id in the student cell (the standard one without an id)."""
+    monkeypatch.delenv("JUPYTERHUB_USER", raising=False)
+    monkeypatch.delenv(grade.STUDENT_ENV, raising=False)
     nb, a = nbformat.read(path, as_version=4), grade.ASSIGNMENTS[path.stem]
     _, node = variant_line(nb)
-    variant = eval(compile(ast.Expression(node.value), "setup", "eval"), {"grade": grade})
-    assert variant == a.variant
+    assert ast.unparse(node) == f"variant = grade.variant('{path.stem}', student_id)"
+    student = next(c for c in nb.cells if _nbg(c)["grade_id"] == "student")
+    assert _nbg(student)["solution"] and "student_id = None" in student.source
+    value = compile(ast.Expression(node.value), "setup", "eval")
+    assert eval(value, {"grade": grade, "student_id": None}) == a.variant
+    assert eval(value, {"grade": grade, "student_id": "s1"}) == a.draw(np.random.default_rng(grade._seed(path.stem, "s1")))
     for k, part in a.parts.items():
         if part.options:
             task = next(c.source for c in nb.cells if _nbg(c)["grade_id"] == f"task-{k}")
@@ -66,7 +73,7 @@ def test_student_versions_have_no_solutions(tmp_path):
         for f, s in zip(full.cells, student.cells):
             if _nbg(f).get("solution"):
                 solution = f.source.split("### BEGIN SOLUTION")[1].split("### END SOLUTION")[0].strip()
-                assert solution not in s.source and s.source.endswith(course.CODE_STUB["python"])
+                assert (not solution or solution not in s.source) and s.source.endswith(course.CODE_STUB["python"])
                 assert s.source.startswith(f.source.split("### BEGIN SOLUTION")[0])
             assert "BEGIN SOLUTION" not in s.source and "HIDDEN TESTS" not in s.source and not s.get("outputs")
         assert any("grade." in c.source for c in student.cells) or "explorer" in out.name
@@ -81,7 +88,7 @@ def test_the_parts_build_on_the_checks_not_on_printing():
     with pytest.raises(KeyError, match="no variant setting Kq"):
         grade.check("04_drive_discretisation", "a", None, Kq=3)
     fb = grade.check("06b_closed_loop_poles", "d", "up")          # said, not raised: Run All goes on
-    assert not fb.ok and "one of 'rises', 'falls', 'neither'" in str(fb)
+    assert not fb.ok and "one of 'falls', 'same', 'up-10', 'up-30', 'up-more'" in str(fb)
 
 
 def test_numeric_grader_says_where_and_which_way_without_the_value():
@@ -119,7 +126,7 @@ def test_unanswered_exercise_says_so():
     (lambda a: grade.pole_choice(a), [1.1, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], "unit circle"),
     (lambda a: grade.youla_norms(a), [4.517] * 4, "P has not been optimised"),
     (lambda a: grade.check("07a_model_mismatch", "b", a), {1: True, 2: True, 3: True, 5: True}, "entry [0]"),
-    (lambda a: grade.check("07b_realtime_replay", "a", a), {"min": 1.0, "np3": 2.0}, "the total variations"),
+    (lambda a: grade.check("07b_realtime_replay", "a", a), {"min": 1.0, "np3": 2.0, "np6": 3.0}, "the total variations"),
     (lambda a: grade.check("04_drive_discretisation", "c", a), [-1.0, -2.0, -3.0], "the poles"),
     (lambda a: grade.check("07a_model_mismatch", "d", a), "D", "nothing changed"),
 ])
@@ -212,7 +219,8 @@ def test_a_teachers_course_keeps_its_edited_sources(tmp_path, capsys):
     src = NOTEBOOK_DIR / "exercises"
     names = course.setup(tmp_path, src)
     mine = tmp_path / "source" / "06b_closed_loop_poles" / "06b_closed_loop_poles.ipynb"
-    edited = mine.read_text().replace('\\"settling_s\\": 1.0', '\\"settling_s\\": 1.5', 1)     # in the JSON
+    edited = mine.read_text().replace('grade.variant(\\"06b_closed_loop_poles\\", student_id)',    # in the JSON
+                                      '{\\"bandwidth_Hz\\": [0.6, 0.8], \\"settling_s\\": 1.5}', 1)
     assert edited != mine.read_text()
     mine.write_text(edited)
     assert course.setup(tmp_path, src) == names and mine.read_text() == edited

@@ -5,10 +5,20 @@
 #
 # The thesis models the motor behind its PI speed driver as a third-order state-space model (states: current I, speed W and the driver's integral state Z; input the set point V_ref), with the gearbox's inertia and friction (eq 4.33), and discretises it (eq 4.34–4.36). Here you do the same for other gains and another sampling time.
 #
-# Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell holds this assignment's variant: values other than the thesis's, so the chapter notebook does not print the answers.
+# Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell draws your **variant** from your student id: values other than the thesis's (so the chapter notebook does not print the answers) and other than your classmates'.
 
 # %% nbgrader={"grade": false, "grade_id": "parameters", "locked": true, "schema_version": 3, "solution": false, "task": false} tags=["parameters"]
 output_dir = "../../build"
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "student-task", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## Your variant
+#
+# Type your student id into the cell below as your course knows you (a string, for example `"s1234"`), then run the setup cell after it: it draws your variant from the id. On the course's JupyterHub, `None` takes your user name. When nbgrader grades your notebook it uses the variant of the id you submitted under, whatever this cell says, so answer the variant the setup cell prints for your own id.
+
+# %% nbgrader={"grade": false, "grade_id": "student", "locked": false, "schema_version": 3, "solution": true, "task": false}
+student_id = None   # your student id, as a string: "s1234"
+### BEGIN SOLUTION
+### END SOLUTION
 
 # %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
 import numpy as np
@@ -18,7 +28,8 @@ import rgo
 from rgo import driver, grade
 
 run = rgo.notebook.start("exercises/04_drive_discretisation", globals())   # checks every parameter
-variant = {"Kp": 10.0, "Ki": 15000.0, "Ts": 0.005}   # the thesis: Kp = 12, Ki = 20000 (§4.9), Ts = 0.04 s
+variant = grade.variant("04_drive_discretisation", student_id)
+print(variant)   # the thesis: Kp = 12, Ki = 20000 (§4.9), Ts = 0.04 s
 Kp, Ki, Ts = variant["Kp"], variant["Ki"], variant["Ts"]
 motor = driver.MotorParameters.thesis(gearbox=True)   # R, L (with the choke), Ea, K, J_eq, B_eq, H3, ...
 motor
@@ -27,7 +38,7 @@ motor
 # ## (a) the continuous model  
 # *2 points*
 #
-# Write A and B of x' = A x + B V_ref for x = (I, W, Z), with V_t = K_P (V_ref − H3 W) + K_I Z driving the armature (L I' = V_t − R I − E_a W), the torque K I accelerating J_eq against B_eq W, and Z' = V_ref − H3 W. Use `motor`'s constants and the variant's gains. Answer `(A, B)`. `rgo.driver.closed_loop_matrices` is there to check yourself afterwards.
+# Write A and B of x' = A x + B V_ref for x = (I, W, Z), with V_t = K_P (V_ref − H3 W) + K_I Z driving the armature (L I' = V_t − R I − E_a W), the torque K I accelerating J_eq against B_eq W, and Z' = V_ref − H3 W. Use `motor`'s constants and the variant's gains. Answer `(A, B)`; each entry is checked to 0.1 % of its value.
 
 # %% nbgrader={"grade": false, "grade_id": "answer-a", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (a) your answer
@@ -52,7 +63,7 @@ assert feedback.ok, str(feedback)
 # ## (b) the exact zero-order hold  
 # *2 points*
 #
-# Discretise the model exactly at the variant's T_s, as if V_ref is held between samples: A_d = e^{A T_s}, B_d = ∫₀^{T_s} e^{A s} ds B. One matrix exponential of a block matrix gives both (`scipy.linalg.expm`). Answer `(A_d, B_d)`.
+# Discretise the model exactly at the variant's T_s, as if V_ref is held between samples: A_d = e^{A T_s}, B_d = ∫₀^{T_s} e^{A s} ds B. One matrix exponential of a block matrix gives both (`scipy.linalg.expm`). Answer `(A_d, B_d)`; each entry is checked to 0.01 % of its value (or 1e-8).
 
 # %% nbgrader={"grade": false, "grade_id": "answer-b", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (b) your answer
@@ -74,7 +85,9 @@ assert feedback.ok, str(feedback)
 # ## (c) the discrete poles  
 # *2 points*
 #
-# Give the three poles of the discrete model (any order). Check that they are e^{λ T_s} for the eigenvalues λ of A, and say to yourself why that must be so.
+# Give the three poles of the discrete model (any order), each to 0.01 % of its value.
+#
+# *For discussion (not graded):* check that they are e^{λ T_s} for the eigenvalues λ of A. Why must that be so?
 
 # %% nbgrader={"grade": false, "grade_id": "answer-c", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (c) your answer
@@ -96,7 +109,7 @@ assert feedback.ok, str(feedback)
 # ## (d) the truncated series of eq 4.36  
 # *1 point*
 #
-# The thesis writes the discretisation as the power series A_d = I + A T + A²T²/2 + … (eq 4.36). Keep four terms (`rgo.driver.series_discretise(A, B, Ts, terms=4)`) at the variant's T_s. Which is true?
+# The thesis writes the discretisation as the power series A_d = I + A T + A²T²/2 + … (eq 4.36). Keep four terms (`rgo.driver.series_discretise(A, B, Ts, terms=4)`) at the variant's T_s and measure how far it is from the exact A_d: the largest entry of |A_series − A_d| over the largest entry of |A_d|. Which is true?
 #
 # - `'A'`: it agrees with the exact hold to within 1 %
 # - `'B'`: it is off by more than 1 % but by less than a factor of 10

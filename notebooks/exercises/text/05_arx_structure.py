@@ -5,10 +5,20 @@
 #
 # The thesis identified ARX models of the orthosis from PRBS experiments, chose their structure by the loss against the number of parameters, and compared the models of different experiments. Here you do it for another experiment than the one the thesis designed on, and validate the model on the other recordings. The thesis ran experiments 1–3 with the orthosis unloaded, at different PRBS amplitudes, and 4 and 5 with a person in it (§5.5). The recordings are SYNTHETIC: generated from the thesis's Table 5.3 models with documented noise (`make data`), since the thesis's own recordings are not available.
 #
-# Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell holds this assignment's variant: values other than the thesis's, so the chapter notebook does not print the answers.
+# Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell draws your **variant** from your student id: values other than the thesis's (so the chapter notebook does not print the answers) and other than your classmates'.
 
 # %% nbgrader={"grade": false, "grade_id": "parameters", "locked": true, "schema_version": 3, "solution": false, "task": false} tags=["parameters"]
 output_dir = "../../build"
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "student-task", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## Your variant
+#
+# Type your student id into the cell below as your course knows you (a string, for example `"s1234"`), then run the setup cell after it: it draws your variant from the id. On the course's JupyterHub, `None` takes your user name. When nbgrader grades your notebook it uses the variant of the id you submitted under, whatever this cell says, so answer the variant the setup cell prints for your own id.
+
+# %% nbgrader={"grade": false, "grade_id": "student", "locked": false, "schema_version": 3, "solution": true, "task": false}
+student_id = None   # your student id, as a string: "s1234"
+### BEGIN SOLUTION
+### END SOLUTION
 
 # %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
 import numpy as np
@@ -17,7 +27,8 @@ import rgo
 from rgo import grade, ident
 
 run = rgo.notebook.start("exercises/05_arx_structure", globals())   # checks every parameter
-variant = {"exp": 2, "others": (1, 4)}   # the thesis designed on experiment 1
+variant = grade.variant("05_arx_structure", student_id)
+print(variant)   # the thesis designed on experiment 1
 u, y = grade.exercise_data(variant["exp"])   # SYNTHETIC PRBS recording, Ts = 0.04 s
 half = len(u) // 2
 print(f"{len(u)} samples of experiment {variant['exp']}, u from {np.min(u):g} to {np.max(u):g} V")
@@ -48,7 +59,7 @@ assert feedback.ok, str(feedback)
 # ## (b) estimate the model  
 # *2 points*
 #
-# Estimate that structure by least squares on the first half (`rgo.ident.arx`, or the normal equations of §5.1.3 yourself). Answer `(A, B)`: A with its leading 1, B with its delay as leading zeros.
+# Estimate that structure by least squares on the first half (`rgo.ident.arx`, or the normal equations of §5.1.3 yourself). Answer `(A, B)`: A with its leading 1, B with its delay as leading zeros. Each coefficient is checked to 0.1 % of its value (or 1e-6).
 
 # %% nbgrader={"grade": false, "grade_id": "answer-b", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (b) your answer
@@ -70,11 +81,11 @@ assert feedback.ok, str(feedback)
 # ## (c) validate on the other experiments  
 # *2 points*
 #
-# Simulate the model (from rest, `rgo.ident.simulate`) on the input of each other experiment of the variant and give its fit to that experiment's output, 100 (1 − ‖y − ŷ‖ / ‖y − ȳ‖) (`rgo.ident.fit_percent`), as a dict `{experiment: fit}`.
+# Simulate the model (from rest, `rgo.ident.simulate`) on the input of each other experiment of the variant and give its fit to that experiment's output, 100 (1 − ‖y − ŷ‖ / ‖y − ȳ‖) (`rgo.ident.fit_percent`), as a dict `{experiment: fit}`; each fit is checked to 0.5 percentage points.
 
 # %% nbgrader={"grade": false, "grade_id": "answer-c", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (c) your answer
-answer_c = None   # {1: fit %, 4: fit %}
+answer_c = None   # {experiment: fit %, ...} for every experiment of variant['others']
 ### BEGIN SOLUTION
 answer_c = {}
 for e in variant["others"]:
@@ -94,7 +105,9 @@ assert feedback.ok, str(feedback)
 # ## (d) what the validation says  
 # *1 point*
 #
-# Which of the other experiments does the model explain best? Answer its number. What does the poorer fit tell you about designing one controller for the orthosis with and without a person in it?
+# Which of the other experiments does the model explain best? Answer its number (one of `variant['others']`).
+#
+# *For discussion (not graded):* what do the poorer fits tell you about designing one controller for the orthosis with and without a person in it?
 
 # %% nbgrader={"grade": false, "grade_id": "answer-d", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (d) your answer

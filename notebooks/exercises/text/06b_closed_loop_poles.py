@@ -3,37 +3,62 @@
 #
 # *After §6.6–6.8 of the thesis; the chapter notebook is `06_pole_placement.ipynb`. About 45 minutes, 7 points.*
 #
-# The thesis chose five closed-loop roots for the orthosis (model 1 of Table 5.3 with an integrator) by the bandwidth and smoothness it wanted (§6.8). Here the specification is faster than the thesis's: its roots do not meet it, and you choose your own. `grade.step_metrics(roots)` gives the bandwidth (Hz), the 2 % settling time (s) and the overshoot (%) of the closed loop r → y for any five roots.
+# The thesis chose five closed-loop roots for the orthosis (model 1 of Table 5.3 with an integrator; your variant may name another plant) by the bandwidth and smoothness it wanted (§6.8). Here the specification is faster than the thesis's: its roots do not meet it, and you choose your own. You compute the bandwidth, the 2 % settling time and the overshoot of the closed loop r → y with the chapter's tools in part (a), and use them to choose.
 #
-# Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell holds this assignment's variant: values other than the thesis's, so the chapter notebook does not print the answers.
+# Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell draws your **variant** from your student id: values other than the thesis's (so the chapter notebook does not print the answers) and other than your classmates'.
 
 # %% nbgrader={"grade": false, "grade_id": "parameters", "locked": true, "schema_version": 3, "solution": false, "task": false} tags=["parameters"]
 output_dir = "../../build"
 
+# %% [markdown] nbgrader={"grade": false, "grade_id": "student-task", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## Your variant
+#
+# Type your student id into the cell below as your course knows you (a string, for example `"s1234"`), then run the setup cell after it: it draws your variant from the id. On the course's JupyterHub, `None` takes your user name. When nbgrader grades your notebook it uses the variant of the id you submitted under, whatever this cell says, so answer the variant the setup cell prints for your own id.
+
+# %% nbgrader={"grade": false, "grade_id": "student", "locked": false, "schema_version": 3, "solution": true, "task": false}
+student_id = None   # your student id, as a string: "s1234"
+### BEGIN SOLUTION
+### END SOLUTION
+
+
 # %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
+import control
 import numpy as np
 
 import rgo
-from rgo import design, grade
+from rgo import design, explore, grade
 
 run = rgo.notebook.start("exercises/06b_closed_loop_poles", globals())   # checks every parameter
-variant = {"bandwidth_Hz": (0.8, 1.0), "settling_s": 1.0, "overshoot_pct": 2.0}   # the thesis: about 0.5 Hz
-Ai, B = design.with_integrator(rgo.data.orthosis_model(1)[0]), rgo.data.orthosis_model(1)[1]
-print("the specification:", variant)
+variant = grade.variant("06b_closed_loop_poles", student_id)
+print(variant)   # the thesis: about 0.5 Hz, smooth, on model 1
+A_m, B, Ts, name = explore.plant_of(variant["model"])   # a Table 5.3 model, or a plant of your teacher's
+Ai = design.with_integrator(A_m)
+print(f"the design plant: {name} with an integrator, Ts = {Ts} s")
 
 # %% [markdown] nbgrader={"grade": false, "grade_id": "task-a", "locked": true, "schema_version": 3, "solution": false, "task": false}
 # ## (a) the thesis's roots against the specification  
 # *1 point*
 #
-# Give the bandwidth (Hz) and the 2 % settling time (s) of the thesis's roots 0.86, 0.77, −0.5, 0.6 ± 0.5j (`grade.THESIS_ROOTS`) as a pair. Which requirement of the specification do they miss?
+# Take the thesis's roots 0.86, 0.77, −0.5, 0.6 ± 0.5j (`grade.THESIS_ROOTS`) on the variant's plant. Design the minimal-order controller (`design.diophantine(Ai, B, T)` with T from `design.poly_from_roots`) and the precompensator H (`design.precompensator(B, T)`), and take the closed loop r → y from `design.closed_loop(Ai, B, F, G, H, Ts)["r->y"]`. Its step response over 400 samples (`control.step_response(r_y, T=np.arange(400) * Ts)`) gives the 2 % settling time (`design.settling_time(t, y)`), and its frequency response the bandwidth (`design.bandwidth_Hz(r_y, Ts)`). Answer `(bandwidth_Hz, settling_s)`: the bandwidth is checked to 1 % of its value, the settling time to one sample. Write it as a function of the roots: parts (b) and (d) need it again.
+#
+# *For discussion (not graded):* which requirement of the specification do the thesis's roots miss, and why did the thesis accept them?
 
 # %% nbgrader={"grade": false, "grade_id": "answer-a", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (a) your answer
 answer_a = None   # (bandwidth_Hz, settling_s)
 ### BEGIN SOLUTION
-m = grade.step_metrics(grade.THESIS_ROOTS)
-answer_a = (m["bandwidth_Hz"], m["settling_s"])
-m
+def metrics(roots):
+    """Bandwidth (Hz), 2 % settling time (s) and overshoot (%) of r -> y for closed-loop roots on the plant."""
+    T = design.poly_from_roots(roots)
+    F, G = design.diophantine(Ai, B, T)
+    r_y = design.closed_loop(Ai, B, F, G, design.precompensator(B, T), Ts)["r->y"]
+    t, y = control.step_response(r_y, T=np.arange(400) * Ts)
+    y = np.ravel(y)
+    return design.bandwidth_Hz(r_y, Ts), design.settling_time(t, y), max(0.0, 100 * (y.max() - 1))
+
+
+answer_a = metrics(grade.THESIS_ROOTS)[:2]
+answer_a
 ### END SOLUTION
 
 # %% nbgrader={"grade": true, "grade_id": "test-a", "locked": true, "points": 1, "schema_version": 3, "solution": false, "task": false}
@@ -47,7 +72,7 @@ assert feedback.ok, str(feedback)
 # ## (b) roots that meet the specification  
 # *3 points*
 #
-# Choose five roots (complex ones in conjugate pairs, all inside the unit circle) so that the bandwidth is in the variant's band, the closed loop settles within 2 % in the variant's time and overshoots by less than its overshoot. Answer them as a list.
+# Choose five roots (complex ones in conjugate pairs, all inside the unit circle) so that the bandwidth is in the variant's band, the closed loop settles within 2 % in the variant's time and overshoots by less than its overshoot. Answer them as a list: numbers, complex numbers or `[re, im]` pairs as the chapters write them.
 
 # %% nbgrader={"grade": false, "grade_id": "answer-b", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (b) your answer
@@ -57,11 +82,11 @@ candidates = ([r, r - 0.05, -0.5, 0.6 * np.exp(1j * th), 0.6 * np.exp(-1j * th)]
               for r in np.arange(0.85, 0.4, -0.01) for th in (0.3, 0.4, 0.5))
 lo, hi = variant["bandwidth_Hz"]
 for roots in candidates:
-    m = grade.step_metrics(roots)
-    if lo <= m["bandwidth_Hz"] <= hi and m["settling_s"] <= variant["settling_s"] and m["overshoot_pct"] <= variant["overshoot_pct"]:
+    bw, settle, over = metrics(roots)
+    if lo <= bw <= hi and settle <= variant["settling_s"] and over <= variant["overshoot_pct"]:
         break
 answer_b = roots
-m
+bw, settle, over
 ### END SOLUTION
 
 # %% nbgrader={"grade": true, "grade_id": "test-b", "locked": true, "points": 3, "schema_version": 3, "solution": false, "task": false}
@@ -73,9 +98,11 @@ assert feedback.ok, str(feedback)
 
 # %% [markdown] nbgrader={"grade": false, "grade_id": "task-c", "locked": true, "schema_version": 3, "solution": false, "task": false}
 # ## (c) what your roots cost  
-# *2 points*
+# *2 points, graded on your roots of part (b)*
 #
-# Design the minimal-order controller for your roots (`rgo.design.diophantine` on Â and B above) and give ‖G‖₂, the Euclidean norm of G's coefficients (`rgo.design.l2_norm`): the gain from measurement noise to the control signal grows with it. Compare with the thesis's roots.
+# Design the minimal-order controller for your roots of part (b) (`design.diophantine` on Â and B above) and give ‖G‖₂, the Euclidean norm of G's coefficients (`design.l2_norm`): the gain from measurement noise to the control signal grows with it. It is checked to 0.1 % of its value, against your own roots of (b), right or not: marks carried forward.
+#
+# *For discussion (not graded):* compare it with the thesis's roots'.
 
 # %% nbgrader={"grade": false, "grade_id": "answer-c", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (c) your answer
@@ -97,19 +124,23 @@ assert feedback.ok, str(feedback)
 # ## (d) the dominant roots  
 # *1 point*
 #
-# Take the thesis's roots and move the two real dominant roots 10 % closer to the origin (0.86 → 0.774, 0.77 → 0.693). What happens to the bandwidth?
+# Take the thesis's roots and move the two real dominant roots towards the origin by the variant's `factor` (0.86 → 0.86 × factor, 0.77 → 0.77 × factor). Compute the bandwidth before and after, as in part (a). What happens to it?
 #
-# - `'rises'`: the bandwidth rises
 # - `'falls'`: the bandwidth falls
-# - `'neither'`: the bandwidth does not change
+# - `'same'`: it changes by less than 1 %
+# - `'up-10'`: it rises by 1 % to 10 %
+# - `'up-30'`: it rises by 10 % to 30 %
+# - `'up-more'`: it rises by more than 30 %
 
 # %% nbgrader={"grade": false, "grade_id": "answer-d", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (d) your answer
-answer_d = None   # one of 'rises', 'falls', 'neither'
+answer_d = None   # one of the keys above, as a string
 ### BEGIN SOLUTION
-slower = grade.step_metrics(grade.THESIS_ROOTS)["bandwidth_Hz"]
-faster = grade.step_metrics([0.9 * r for r in grade.THESIS_ROOTS[:2]] + grade.THESIS_ROOTS[2:])["bandwidth_Hz"]
-answer_d = "rises" if faster > slower else 'falls'
+before = metrics(grade.THESIS_ROOTS)[0]
+after = metrics([variant["factor"] * r for r in grade.THESIS_ROOTS[:2]] + grade.THESIS_ROOTS[2:])[0]
+change = after / before - 1
+answer_d = ("falls" if change < -0.01 else "same" if change <= 0.01 else "up-10" if change <= 0.1
+            else "up-30" if change <= 0.3 else 'up-more')
 ### END SOLUTION
 
 # %% nbgrader={"grade": true, "grade_id": "test-d", "locked": true, "points": 1, "schema_version": 3, "solution": false, "task": false}

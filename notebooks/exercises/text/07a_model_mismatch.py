@@ -5,23 +5,34 @@
 #
 # A controller is designed on one model but runs on the real leg. Eq 6.23 gives a sufficient condition for the closed loop with another plant B/A to stay stable: |G| below |T/Â| / |B/A − B̂/Â| at every frequency. The thesis designed on model 1 of Table 5.3 and tested the other models (§7.3). Here the design model is another one, and you compare the minimal-order controller with a raised-order one.
 #
-# Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell holds this assignment's variant: values other than the thesis's, so the chapter notebook does not print the answers.
+# Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell draws your **variant** from your student id: values other than the thesis's (so the chapter notebook does not print the answers) and other than your classmates'.
 
 # %% nbgrader={"grade": false, "grade_id": "parameters", "locked": true, "schema_version": 3, "solution": false, "task": false} tags=["parameters"]
 output_dir = "../../build"
+
+# %% [markdown] nbgrader={"grade": false, "grade_id": "student-task", "locked": true, "schema_version": 3, "solution": false, "task": false}
+# ## Your variant
+#
+# Type your student id into the cell below as your course knows you (a string, for example `"s1234"`), then run the setup cell after it: it draws your variant from the id. On the course's JupyterHub, `None` takes your user name. When nbgrader grades your notebook it uses the variant of the id you submitted under, whatever this cell says, so answer the variant the setup cell prints for your own id.
+
+# %% nbgrader={"grade": false, "grade_id": "student", "locked": false, "schema_version": 3, "solution": true, "task": false}
+student_id = None   # your student id, as a string: "s1234"
+### BEGIN SOLUTION
+### END SOLUTION
 
 # %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
 import numpy as np
 
 import rgo
-from rgo import design, grade, robust
+from rgo import design, explore, grade, robust
 
 run = rgo.notebook.start("exercises/07a_model_mismatch", globals())   # checks every parameter
-variant = {"design_model": 4, "order": "np3", "roots": grade.THESIS_ROOTS, "others": (1, 2, 3, 5)}   # the thesis: model 1
-A_h, B_h = rgo.data.orthosis_model(variant["design_model"])
+variant = grade.variant("07a_model_mismatch", student_id)
+print(variant)   # the thesis designed on model 1 with the roots 0.86, 0.77, -0.5, 0.6 +- 0.5j
+A_h, B_h, Ts, name = explore.plant_of(variant["design_model"])   # a Table 5.3 model, or a plant of your teacher's
 Ai, T = design.with_integrator(A_h), design.poly_from_roots(variant["roots"])
 C = design.controller_family(Ai, B_h, T, max_np=int(variant["order"][2:]))
-print("controllers:", list(C), "designed on model", variant["design_model"])
+print("controllers:", list(C), "designed on", name)
 
 # %% [markdown] nbgrader={"grade": false, "grade_id": "task-a", "locked": true, "schema_version": 3, "solution": false, "task": false}
 # ## (a) eq 6.23 for the minimal-order controller  
@@ -31,7 +42,7 @@ print("controllers:", list(C), "designed on model", variant["design_model"])
 
 # %% nbgrader={"grade": false, "grade_id": "answer-a", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (a) your answer
-answer_a = None   # {1: True/False, 2: ..., 3: ..., 5: ...}
+answer_a = None   # {model: True or False} for every model of variant['others']
 ### BEGIN SOLUTION
 def holds(G, e):
     A_t, B_t = rgo.data.orthosis_model(e)
@@ -57,7 +68,7 @@ assert feedback.ok, str(feedback)
 
 # %% nbgrader={"grade": false, "grade_id": "answer-b", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (b) your answer
-answer_b = None   # {1: True/False, ...}
+answer_b = None   # {model: True or False}
 ### BEGIN SOLUTION
 def root(order, e):
     A_t, B_t = rgo.data.orthosis_model(e)
@@ -78,11 +89,11 @@ assert feedback.ok, str(feedback)
 # ## (c) the raised order  
 # *2 points*
 #
-# Now take the variant's raised-order controller (`C[variant['order']]`, the L2-optimal one of that n_p) and give, for each model, the largest magnitude of the closed-loop roots as a dict.
+# Now take the variant's raised-order controller (`C[variant['order']]`, the L2-optimal one of that n_p) and give, for each model, the largest magnitude of the closed-loop roots as a dict (each checked to 0.1 % of its value).
 
 # %% nbgrader={"grade": false, "grade_id": "answer-c", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (c) your answer
-answer_c = None   # {1: |z|max, ...}
+answer_c = None   # {model: largest |z|}
 ### BEGIN SOLUTION
 answer_c = {e: root(variant["order"], e) for e in variant["others"]}
 answer_c
