@@ -369,9 +369,10 @@ def score(submission, source, cwd, student=None) -> dict:
     dict
         Grade id -> points scored (``{"test-a": 2.0, "test-b": 0.0, ...}``), like :func:`scores`.
     """
-    from . import grade
     import contextlib
     import io
+
+    from . import grade
 
     nb = autograded(submission, source)
     namespace = {"__name__": "__main__"}

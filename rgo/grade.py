@@ -209,8 +209,8 @@ def exercise_data(exp=1):
     return d.u_V.to_numpy(), d.y_V.to_numpy()
 
 
-def arx_structure(answer, exp=1, tolerance=0.02) -> Feedback:
-    """An ARX structure (na, nb, nk) for a recording, judged on its second half.
+def arx_structure(answer, exp=1, tolerance=0.02, split=0.5) -> Feedback:
+    """An ARX structure (na, nb, nk) for a recording, estimated on its first ``split`` and judged on the rest.
 
     Right when its validation loss is within ``tolerance`` of the best structure
     of the scan (na, nb in 1..6, nk in 1..3) and it uses no more parameters than
@@ -224,6 +224,8 @@ def arx_structure(answer, exp=1, tolerance=0.02) -> Feedback:
         The experiment (1-5).
     tolerance : float
         Allowed relative excess of validation loss.
+    split : float
+        The share of the recording the models are estimated on (0 < split < 1).
 
     Returns
     -------
@@ -234,12 +236,12 @@ def arx_structure(answer, exp=1, tolerance=0.02) -> Feedback:
     if answer is None:
         return _no_answer(name)
     try:
+        if any(isinstance(v, (complex, np.complexfloating)) for v in answer):
+            raise TypeError("complex")
         na, nb, nk = (int(v) for v in answer)
     except (TypeError, ValueError):
         raise AnswerError("answer must be a tuple (na, nb, nk) of integers") from None
-    u, y = exercise_data(exp)
-    h = len(u) // 2
-    scan = ident.order_scan(u[:h], y[:h], u[h:], y[h:], range(1, 7), range(1, 7), range(1, 4))
+    scan = _scan05(exp, split)
     best = scan.loss_val.min()
     smallest = ident.select_structure(scan, tolerance)
     fb = Feedback(name)
@@ -320,7 +322,7 @@ def _plant(model, what="model"):
     try:
         A, B, Ts, _ = plant_of(model)
     except ValueError as exc:
-        raise ValueError(f"{what}: {exc}") from None
+        raise ValueError(f"{what}: {str(exc).removeprefix('model: ')}") from None
     return A, B, Ts
 
 
@@ -439,9 +441,12 @@ def youla_norms(answer, max_np=3, roots=None, model=1) -> Feedback:
     if answer is None:
         return _no_answer(name)
     try:
-        vals = np.asarray(answer, dtype=float).ravel()
+        vals = np.asarray(answer).ravel()
+        if np.iscomplexobj(vals):
+            raise TypeError("complex")
+        vals = vals.astype(float)
     except (TypeError, ValueError):
-        raise AnswerError(f"answer must be a list of {max_np + 1} numbers, ||G||_2 for n_p = 0..{max_np}") from None
+        raise AnswerError(f"answer must be a list of {max_np + 1} real numbers, ||G||_2 for n_p = 0..{max_np}") from None
     fb = Feedback(name)
     if vals.size != max_np + 1:
         fb.wrong.append(f"{vals.size} values given, {max_np + 1} expected (n_p = 0..{max_np})")
@@ -896,50 +901,56 @@ def _draw04(rng):
 
 
 # ---------------------------------------------------------------- 05: ARX identification and validation
-@lru_cache(maxsize=8)
-def _arx05(exp):
+@lru_cache(maxsize=16)
+def _scan05(exp, split):
     u, y = exercise_data(exp)
-    h = len(u) // 2
-    scan = ident.order_scan(u[:h], y[:h], u[h:], y[h:], range(1, 7), range(1, 7), range(1, 4))
-    return ident.arx(u[:h], y[:h], *ident.select_structure(scan, 0.02))
+    h = int(split * len(u))
+    return ident.order_scan(u[:h], y[:h], u[h:], y[h:], range(1, 7), range(1, 7), range(1, 4))
 
 
-@lru_cache(maxsize=8)
-def _fits05(exp, others):
-    m = _arx05(exp)
+@lru_cache(maxsize=16)
+def _arx05(exp, split):
+    u, y = exercise_data(exp)
+    h = int(split * len(u))
+    return ident.arx(u[:h], y[:h], *ident.select_structure(_scan05(exp, split), 0.02))
+
+
+@lru_cache(maxsize=16)
+def _fits05(exp, others, split):
+    m = _arx05(exp, split)
     return {e: ident.fit_percent(exercise_data(e)[1], ident.simulate(m.A, m.B, exercise_data(e)[0]))
             for e in others}
 
 
-def _05a(ans, exp, others):
-    return arx_structure(ans, exp=exp)
+def _05a(ans, exp, others, split):
+    return arx_structure(ans, exp=exp, split=split)
 
 
-def _05b(ans, exp, others):
-    m = _arx05(exp)
+def _05b(ans, exp, others, split):
+    m = _arx05(exp, split)
     if ans is not None and (not isinstance(ans, (tuple, list)) or len(ans) != 2):
         raise AnswerError("answer must be a pair (A, B) of coefficient arrays")
     coeffs = None if ans is None else np.r_[np.ravel(ans[0])[1:], np.trim_zeros(np.ravel(ans[1]), "f")]
     return numeric(coeffs, np.r_[m.A[1:], np.trim_zeros(m.B, "f")], name="(b)", what="the coefficients",
-                   atol=1e-6, hint="rgo.ident.arx on the first half, with the structure of part (a)")
+                   atol=1e-6, hint="rgo.ident.arx on the estimation part, with the structure of part (a)")
 
 
-def _05c(ans, exp, others):
-    fits = _fits05(exp, tuple(others))
+def _05c(ans, exp, others, split):
+    fits = _fits05(exp, tuple(others), split)
     return numeric(_dict_answer(ans, others), [fits[e] for e in sorted(others)], name="(c)", what="the fits",
                    rtol=0, atol=0.5, hint="simulate the model (rgo.ident.simulate) on each recording's u and "
                                           "compare with its y (rgo.ident.fit_percent)")
 
 
-def _05d(ans, exp, others):
-    fits = _fits05(exp, tuple(others))
+def _05d(ans, exp, others, split):
+    fits = _fits05(exp, tuple(others), split)
     return choice(ans, {e: f"experiment {e}" for e in others}, max(fits, key=fits.get), name="(d)",
                   hint="the experiment whose fit of part (c) is the largest")
 
 
 def _draw05(rng):
     exp = _pick(rng, [2, 3, 4, 5])                # not the thesis's own experiment 1
-    return {"exp": exp, "others": tuple(e for e in range(1, 6) if e != exp)}
+    return {"exp": exp, "others": tuple(e for e in range(1, 6) if e != exp), "split": _pick(rng, [0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7])}
 
 
 # ---------------------------------------------------------------- 06a: Sylvester and Diophantine
@@ -1226,8 +1237,8 @@ ASSIGNMENTS = {a.name: a for a in [
         45,
         ("choose an ARX structure by its loss on data not used for the estimate",
          "estimate the model by least squares", "validate it on another experiment's recording"),
-        {"exp": 2, "others": (1, 3, 4, 5)},
-        {"a": Part("the structure (na, nb, nk) by split-half validation", 2, "numeric", _05a),
+        {"exp": 2, "others": (1, 3, 4, 5), "split": 0.5},
+        {"a": Part("the structure (na, nb, nk) by validation on the part not used for the estimate", 2, "numeric", _05a),
          "b": Part("the coefficients a1..a_na and the b's of that model", 2, "numeric", _05b),
          "c": Part("the fit (%) of its simulation on the other experiments", 2, "numeric", _05c),
          "d": Part("which other experiment the model explains best (multiple choice)", 1, "choice", _05d)},
@@ -1309,6 +1320,18 @@ ASSIGNMENTS = {a.name: a for a in [
 ]}
 
 
+def _check_plants(variant):
+    """A plant of the teacher's own in a variant must be a plant, and take the five closed-loop roots of §6.8."""
+    for key in ("model", "design_model"):
+        if key in variant and not isinstance(variant[key], int):
+            A, B, _ = _plant(variant[key], f"variant setting {key}")
+            room = design.degree(A) + 1 + design.degree(B) - 1
+            if room < 5:
+                raise ValueError(f"variant setting {key}: the assignment places five closed-loop roots, so the plant "
+                                 f"with its integrator needs deg A + 1 + deg B - 1 >= 5; this one allows {room} "
+                                 f"(deg A = {design.degree(A)}, deg B = {design.degree(B)})")
+
+
 def check(assignment, part, answer, **variant) -> Feedback:
     """Grade one part of an assignment: what the notebooks' test cells (and nbgrader's autograder) call.
 
@@ -1333,6 +1356,9 @@ def check(assignment, part, answer, **variant) -> Feedback:
     ------
     KeyError
         No such assignment or part (the message lists the known ones): the notebook's mistake, not the student's.
+    ValueError
+        A variant's plant of the teacher's own is not a plant, or too small for the assignment (the message names
+        the setting).
         An answer of a shape that cannot be graded is never raised: the feedback says what the part expects.
 
     Examples
@@ -1356,6 +1382,7 @@ def check(assignment, part, answer, **variant) -> Feedback:
     if unknown:
         raise KeyError(f"assignment {assignment!r} has no variant setting {', '.join(sorted(unknown))}; "
                        f"its settings: {', '.join(a.variant)}")
+    _check_plants({**a.variant, **variant})
     task = a.parts[part].task
     try:
         if variant.get("roots") is not None:      # an earlier part's answer, carried forward: any root format

@@ -5,8 +5,9 @@ gradebook (:func:`rgo.course.score`, checked against nbgrader on the round trip)
 another variant in its setup cell and its own output folder, in one kernel that serves every assignment: its
 solutions must follow."""
 import nbformat
+import numpy as np
 import pytest
-from conftest import NOTEBOOK_DIR, data_digest, variant_line
+from conftest import NOTEBOOK_DIR, data_digest, solution_answers, variant_line
 from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 from papermill.translators import PythonTranslator
@@ -30,7 +31,7 @@ WRONG = {
         {"a": 2, "b": 0, "c": 0, "d": 0}),
     "05_arx_structure": (
         {"a": "answer_a = (4, 4, 2)",
-         "b": "model = ident.arx(u[:half], y[:half], *answer_a)\nanswer_b = (model.A, model.B)",
+         "b": "model = ident.arx(u[:n], y[:n], *answer_a)\nanswer_b = (model.A, model.B)",
          "c": "answer_c = {e: float(np.mean((grade.exercise_data(e)[1] - ident.simulate(*answer_b, "
               "grade.exercise_data(e)[0])) ** 2)) for e in variant['others']}   # the loss, not the fit",
          "d": "answer_d = 4"},
@@ -112,24 +113,72 @@ def _expected(name):
             {f"test-{k}": v for k, v in WRONG[name][1].items()})
 
 
+def _literal(v):
+    """Python source for a value as a student would type it in (arrays as lists, numpy numbers as floats)."""
+    if isinstance(v, np.ndarray):
+        return repr(v.tolist())
+    if isinstance(v, np.generic):
+        return repr(v.item())
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k!r}: {_literal(x)}" for k, x in v.items()) + "}"
+    if isinstance(v, (list, tuple)):
+        inner = ", ".join(_literal(x) for x in v)
+        return f"({inner},)" if isinstance(v, tuple) else f"[{inner}]"
+    return repr(v)
+
+
 @pytest.mark.xdist_group("nbgrader")
 def test_nbgrader_round_trip(released):
-    """Generate, submit a full and a typical wrong submission, autograde, read the gradebook: the marks part by
-    part, and the same marks from :func:`rgo.course.score` (the scorer the other assignments are graded with)."""
+    """Generate, submit, autograde, read the gradebook, with three students of the class: alice and bob hand in
+    the full solution, each of it run for their own variant; carol hands in alice's numbers, copied. nbgrader grades
+    each submission against its own student's variant (it runs them in ``autograded/<student>/``, and the
+    released notebooks take the student from there): alice and bob get full marks, carol loses every numeric
+    part. A fourth, dave, hands in a typical wrong submission and gets its marks. :func:`rgo.course.score` agrees
+    with nbgrader on all four."""
     root, release = released
     path = NOTEBOOK_DIR / "exercises" / f"{ROUND_TRIP}.ipynb"
     source = nbformat.read(path, as_version=4)
-    submissions = {"full": course.answered(release[ROUND_TRIP], source),
-                   "wrong": course.answered(release[ROUND_TRIP], source, WRONG[ROUND_TRIP][0])}
+    variants = {s: grade.variant(ROUND_TRIP, s) for s in ("alice", "bob", "carol", "dave")}
+    assert len({repr(v) for v in variants.values()}) == 4, "each student must get a variant of their own"
+    copied = {k: f"answer_{k} = {_literal(v)}" for k, v in solution_answers(path, "alice").items()}
+    submissions = {"alice": course.answered(release[ROUND_TRIP], source),
+                   "bob": course.answered(release[ROUND_TRIP], source),
+                   "carol": course.answered(release[ROUND_TRIP], source, copied),
+                   "dave": course.answered(release[ROUND_TRIP], source, WRONG[ROUND_TRIP][0])}
     for student, nb in submissions.items():
         course.submit(root, student, ROUND_TRIP, nb)
     course.autograde(root, ROUND_TRIP)
-    full, wrong = _expected(ROUND_TRIP)
-    assert course.scores(root, ROUND_TRIP, "full") == pytest.approx(full), "the full solution must get full marks"
-    assert course.scores(root, ROUND_TRIP, "wrong") == pytest.approx(wrong)
+    full, _ = _expected(ROUND_TRIP)
+    numeric = [f"test-{k}" for k, p in grade.ASSIGNMENTS[ROUND_TRIP].parts.items() if p.kind == "numeric"]
+    assert course.scores(root, ROUND_TRIP, "alice") == pytest.approx(full), "a full solution gets full marks"
+    assert course.scores(root, ROUND_TRIP, "bob") == pytest.approx(full), "in any student's variant"
+    carol = course.scores(root, ROUND_TRIP, "carol")
+    assert all(carol[t] == 0 for t in numeric), f"alice's numbers, copied, must not pass carol's variant: {carol}"
+    assert course.score(submissions["carol"], source, path.parent, student="alice") == pytest.approx(full), \
+        "carol's copy is alice's right answers"
+    dave = course.scores(root, ROUND_TRIP, "dave")
+    assert 0 < sum(dave.values()) < sum(full.values())
     for student, nb in submissions.items():
-        assert course.score(nb, source, path.parent) == course.scores(root, ROUND_TRIP, student), \
-            f"rgo.course.score and nbgrader disagree on the {student} submission"
+        assert course.score(nb, source, path.parent, student=student) == course.scores(root, ROUND_TRIP, student), \
+            f"rgo.course.score and nbgrader disagree on {student}'s submission"
+
+
+#: the class whose variants the solutions must solve, assignment by assignment
+CLASS = [f"s{i:04d}" for i in range(24)]
+
+
+@pytest.mark.parametrize("path", ASSIGNMENTS, ids=IDS)
+def test_each_student_gets_a_variant_of_their_own_that_the_solution_solves(path):
+    """A class of 24: their variants differ (a few may coincide by chance, never most), and the solution, run for
+    each student's variant as the autograder runs it, gets full marks in every one."""
+    source = nbformat.read(path, as_version=4)
+    submission = course.answered(kit.student_version(source), source)
+    full, _ = _expected(path.stem)
+    variants = {s: repr(grade.variant(path.stem, s)) for s in CLASS}
+    assert len(set(variants.values())) >= len(CLASS) // 2, f"{path.stem}: too few distinct variants"
+    for s in CLASS:
+        assert course.score(submission, source, path.parent, student=s) == pytest.approx(full), \
+            f"{path.stem}: the solution fails {s}'s variant {variants[s]}"
 
 
 @pytest.mark.parametrize("path", ASSIGNMENTS, ids=IDS)
@@ -148,11 +197,12 @@ def test_full_and_wrong_submissions_score_part_by_part(path):
 # another variant per assignment, as a teacher would set it in the setup cell: the solutions must follow it
 OTHER = {
     "04_drive_discretisation": {"Kp": 14.0, "Ki": 25000.0, "Ts": 0.002},
-    "05_arx_structure": {"exp": 1, "others": (2, 4)},    # the thesis's own experiment, as a teacher may fix it
+    "05_arx_structure": {"exp": 1, "others": (2, 4), "split": 0.6},    # the thesis's own experiment, as a teacher may fix it
     "06a_sylvester_by_hand": {"A": [1.0, -1.5, 0.56], "B": [0.0, 0.5, 0.3], "roots": [0.3, 0.6 + 0.2j, 0.6 - 0.2j],
                               "model": 5},
     "06b_closed_loop_poles": {"bandwidth_Hz": (0.6, 0.8), "settling_s": 1.2, "overshoot_pct": 1.0,
-                              "model": {"A": [1.0, -1.5, 0.7], "B": [0.0, 1.0, 0.5], "Ts": 0.1}, "factor": 0.8},
+                              "model": {"A": [1.0, -1.9, 1.18, -0.24], "B": [0.0, 0.0, 0.1, 0.05], "Ts": 0.05},
+                              "factor": 0.8},                      # a plant of the teacher's own
     "06c_youla_order": {"small_roots": [0.6, 0.4 + 0.4j, 0.4 - 0.4j], "roots": [0.85, 0.8, -0.3, 0.5 + 0.5j,
                                                                                  0.5 - 0.5j], "model": 2, "max_np": 3},
     "07a_model_mismatch": {"design_model": 1, "order": "np6", "roots": [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j],

@@ -5,7 +5,7 @@ import ast
 import nbformat
 import numpy as np
 import pytest
-from conftest import NOTEBOOK_DIR, variant_line
+from conftest import NOTEBOOK_DIR, solution_answers, variant_line
 
 from rgo import book, course, design, grade, kit
 
@@ -239,3 +239,147 @@ def test_each_assignment_ends_with_the_students_total(path):
         right = [o for o in (part.options or {}) if grade.check(path.stem, k, o, **a.variant).ok]
         if right:                             # (a part answered by one option; 06c (d) takes a dict of them)
             assert f"{part.points} of {a.points} points" in grade.total(path.stem, {**ns, f"answer_{k}": right[0]})
+
+
+# ---------------------------------------------------------------- checks that teach and cannot be gamed
+#: the ids whose variants the tests below look at, besides the standard variant
+SOME_STUDENTS = ("s0001", "s0002", "alice")
+
+
+def _variants(name):
+    return [grade.ASSIGNMENTS[name].variant] + [grade.variant(name, s) for s in SOME_STUDENTS]
+
+
+def _plain(v):
+    """A value as a student would type it: arrays as lists, numpy scalars as Python numbers."""
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, dict):
+        return {k: _plain(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return type(v)(_plain(x) for x in v)
+    return v
+
+
+def _candidates(value):
+    """A helper's output and the pieces of it a student could hand in: itself, its items, its dict's values, and
+    every pair of them."""
+    import itertools
+    out = [value]
+    items = list(value.values()) if isinstance(value, dict) else list(value) if isinstance(value, (list, tuple)) else []
+    out += items + ([items] if isinstance(value, dict) else [])
+    if len(items) <= 8:
+        out += [pair for pair in itertools.permutations(items, 2)]
+    return [_plain(v) for v in out]
+
+
+def _harvest(name, variant, given):
+    """What every public function of rgo.grade returns when a student calls it with nothing, with a setting of the
+    variant, one of rgo.grade's own values (the §6.8 roots, ...) or an answer they already have (``given``), alone,
+    after the assignment's name, or with the whole variant as keywords."""
+    import inspect
+    values = [v for k, v in vars(grade).items() if not k.startswith("_") and isinstance(v, (list, tuple))]
+    pool = [*variant.values(), *values, *given]
+    found = []
+    for attr in dir(grade):
+        f = getattr(grade, attr)
+        if attr.startswith("_") or not callable(f) or inspect.isclass(f) or attr in ("check", "total"):
+            continue
+        calls = [(), *[(v,) for v in pool], *[(name, v) for v in pool]]
+        for args in calls:
+            for kwargs in ({}, variant):
+                try:
+                    value = f(*args, **kwargs)
+                except Exception:           # noqa: BLE001 -- a call that makes no sense gives nothing
+                    continue
+                if not isinstance(value, (grade.Feedback, type(None))):
+                    found += [c for c in _candidates(value) if not any(_same(c, g) for g in args)]
+    return found
+
+
+def _same(a, b):
+    """Whether a helper merely handed back what it was given (as_roots of an answer is that answer)."""
+    if isinstance(a, str) or isinstance(b, str):
+        return isinstance(a, str) and isinstance(b, str) and a == b
+    try:
+        x, y = np.asarray(a, dtype=complex), np.asarray(b, dtype=complex)
+        return x.shape == y.shape and bool(np.allclose(x, y))
+    except (TypeError, ValueError):
+        return False
+
+
+@pytest.mark.parametrize("name", list(grade.ASSIGNMENTS))
+def test_no_part_is_answered_by_a_graders_helper(name):
+    """Call every public function of rgo.grade every way a student might and hand in what it returns, and its
+    pieces, to every part: none is right. The parts' answers come from the chapters' tools, not the grader's."""
+    a = grade.ASSIGNMENTS[name]
+    given = list(solution_answers(NOTEBOOK_DIR / "exercises" / f"{name}.ipynb").values())
+    for variant in _variants(name)[:1]:
+        found = _harvest(name, variant, given) + _candidates(dict(variant))
+        assert found, "the harvest must find something to hand in"
+        for k, part in a.parts.items():
+            extra = {"roots": THESIS} if part.carries else {}
+            for answer in found:
+                fb = grade.check(name, k, answer, **extra, **variant)
+                assert not fb.ok, f"{name} ({k}) is answered by a helper's output {answer!r}"
+
+
+@pytest.mark.parametrize("path", EXERCISES, ids=[p.stem for p in EXERCISES])
+def test_solutions_and_tasks_use_no_grader_helper(path):
+    """The solutions and the task texts use the chapters' tools; of rgo.grade only the check, the total, the
+    variant and the data (the recordings and the §6.8 roots) appear, so that nothing a student imports from the
+    grader answers a part. No hint points at a grader's helper either."""
+    import re
+    allowed = {"check", "total", "variant", "exercise_data", "THESIS_ROOTS", "TRENDS"}
+    nb = nbformat.read(path, as_version=4)
+    for c in nb.cells:
+        used = set(re.findall(r"\bgrade\.(\w+)", c.source))
+        assert used <= allowed, f"{_nbg(c)['grade_id']} uses rgo.grade's {sorted(used - allowed)}"
+    for k in grade.ASSIGNMENTS[path.stem].parts:
+        for answer in ODD_ANSWERS:
+            fb = grade.check(path.stem, k, answer)
+            assert "grade." not in fb.hint and "step_metrics" not in fb.hint, (k, fb.hint)
+
+
+THESIS = [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]
+
+
+@pytest.mark.parametrize("name", list(grade.ASSIGNMENTS))
+def test_every_wrong_choice_gets_a_hint_and_guessing_does_not_pay(name):
+    """A multiple-choice part has at least four options (or asks for a ranking of three or more); each wrong one
+    gets a hint; exactly one is right, in every variant looked at."""
+    a = grade.ASSIGNMENTS[name]
+    for variant in _variants(name):
+        for k, part in a.parts.items():
+            if part.kind == "ranking":
+                assert len(variant["orders"]) >= 3, (name, k, variant)
+                continue
+            if part.kind != "choice":
+                continue
+            options = part.options or {e: None for e in variant["others"]}
+            assert len(options) >= 4, f"{name} ({k}): {len(options)} options: guessing pays"
+            if k == "d" and name == "06c_youla_order":        # three trends at once, one dict
+                continue
+            verdicts = {o: grade.check(name, k, o, **variant) for o in options}
+            assert sum(fb.ok for fb in verdicts.values()) == 1, (name, k, variant)
+            assert all(fb.hint for fb in verdicts.values() if not fb.ok), (name, k)
+
+
+def _paragraphs(md):
+    return [p.strip() for p in md.split("\n\n") if p.strip()]
+
+
+@pytest.mark.parametrize("path", EXERCISES, ids=[p.stem for p in EXERCISES])
+def test_every_question_is_graded_or_marked_for_discussion(path):
+    """In each part's task, the questions stand in one paragraph, the one the answer cell answers; any other
+    question is in a paragraph marked *For discussion (not graded)*. Each numeric part states how it is checked."""
+    nb = nbformat.read(path, as_version=4)
+    a = grade.ASSIGNMENTS[path.stem]
+    for k, part in a.parts.items():
+        task = next(c.source for c in nb.cells if _nbg(c)["grade_id"] == f"task-{k}")
+        asked = [p for p in _paragraphs(task) if "?" in p and not p.startswith("*For discussion (not graded):*")]
+        assert len(asked) <= 1, f"({k}): questions in {len(asked)} paragraphs, only one is graded: {asked}"
+        if part.kind == "numeric":
+            assert "checked" in task, f"({k}): the task does not say how the answer is checked"

@@ -7,18 +7,18 @@
 #
 # Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell draws your **variant** from your student id: values other than the thesis's (so the chapter notebook does not print the answers) and other than your classmates'.
 
-# %% nbgrader={"grade": false, "grade_id": "parameters", "locked": true, "schema_version": 3, "solution": false, "task": false} tags=["parameters"]
-output_dir = "../../build"
-
 # %% [markdown] nbgrader={"grade": false, "grade_id": "student-task", "locked": true, "schema_version": 3, "solution": false, "task": false}
 # ## Your variant
 #
-# Type your student id into the cell below as your course knows you (a string, for example `"s1234"`), then run the setup cell after it: it draws your variant from the id. On the course's JupyterHub, `None` takes your user name. When nbgrader grades your notebook it uses the variant of the id you submitted under, whatever this cell says, so answer the variant the setup cell prints for your own id.
+# Type your student id into the cell below as your course knows you (a string, for example `"s1234"`), then run the setup cell below: it draws your variant from the id. On the course's JupyterHub, `None` takes your user name. When nbgrader grades your notebook it uses the variant of the id you submitted under, whatever this cell says, so answer the variant the setup cell prints for your own id.
 
 # %% nbgrader={"grade": false, "grade_id": "student", "locked": false, "schema_version": 3, "solution": true, "task": false}
 student_id = None   # your student id, as a string: "s1234"
 ### BEGIN SOLUTION
 ### END SOLUTION
+
+# %% nbgrader={"grade": false, "grade_id": "parameters", "locked": true, "schema_version": 3, "solution": false, "task": false} tags=["parameters"]
+output_dir = "../../build"
 
 # %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
 import numpy as np
@@ -30,20 +30,20 @@ run = rgo.notebook.start("exercises/05_arx_structure", globals())   # checks eve
 variant = grade.variant("05_arx_structure", student_id)
 print(variant)   # the thesis designed on experiment 1
 u, y = grade.exercise_data(variant["exp"])   # SYNTHETIC PRBS recording, Ts = 0.04 s
-half = len(u) // 2
-print(f"{len(u)} samples of experiment {variant['exp']}, u from {np.min(u):g} to {np.max(u):g} V")
+n = int(variant["split"] * len(u))   # the models are estimated on u[:n], y[:n] and judged on the rest
+print(f"{len(u)} samples of experiment {variant['exp']}, u from {np.min(u):g} to {np.max(u):g} V; the first {n} to estimate")
 
 # %% [markdown] nbgrader={"grade": false, "grade_id": "task-a", "locked": true, "schema_version": 3, "solution": false, "task": false}
 # ## (a) choose the structure  
 # *2 points*
 #
-# Estimate ARX models on the first half of the recording and judge them by their loss on the second half, over na, nb in 1…6 and nk in 1…3 (`rgo.ident.order_scan`). Give the smallest structure whose validation loss is within 2 % of the best as a tuple `(na, nb, nk)`.
+# Estimate ARX models on the first `n` samples of the recording (the variant's `split` of it) and judge them by their loss on the rest, over na, nb in 1…6 and nk in 1…3 (`rgo.ident.order_scan`). Give the smallest structure whose validation loss is within 2 % of the best as a tuple `(na, nb, nk)`. It is checked against the scan: its loss within 2 % of the best, at most one parameter more than the smallest such structure, and the delay the data show.
 
 # %% nbgrader={"grade": false, "grade_id": "answer-a", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (a) your answer
 answer_a = None   # (na, nb, nk)
 ### BEGIN SOLUTION
-scan = ident.order_scan(u[:half], y[:half], u[half:], y[half:])
+scan = ident.order_scan(u[:n], y[:n], u[n:], y[n:])
 answer_a = ident.select_structure(scan, tolerance=0.02)
 scan.sort_values("loss_val").head()
 ### END SOLUTION
@@ -59,13 +59,13 @@ assert feedback.ok, str(feedback)
 # ## (b) estimate the model  
 # *2 points*
 #
-# Estimate that structure by least squares on the first half (`rgo.ident.arx`, or the normal equations of §5.1.3 yourself). Answer `(A, B)`: A with its leading 1, B with its delay as leading zeros. Each coefficient is checked to 0.1 % of its value (or 1e-6).
+# Estimate that structure by least squares on the first `n` samples (`rgo.ident.arx`, or the normal equations of §5.1.3 yourself). Answer `(A, B)`: A with its leading 1, B with its delay as leading zeros. Each coefficient is checked to 0.1 % of its value (or 1e-6).
 
 # %% nbgrader={"grade": false, "grade_id": "answer-b", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (b) your answer
 answer_b = None   # (A, B) as arrays in powers of z^-1
 ### BEGIN SOLUTION
-model = ident.arx(u[:half], y[:half], *answer_a)
+model = ident.arx(u[:n], y[:n], *answer_a)
 answer_b = (model.A, model.B)
 model.A.round(4), model.B.round(5)
 ### END SOLUTION

@@ -7,18 +7,18 @@
 #
 # Each part has an **answer** cell (replace the `None`) and a **check** cell after it: run the check and it says what is right, what is wrong and gives a hint, never the answer. In an nbgrader course the same check cells are the autograder's tests, worth the points shown. The setup cell draws your **variant** from your student id: values other than the thesis's (so the chapter notebook does not print the answers) and other than your classmates'.
 
-# %% nbgrader={"grade": false, "grade_id": "parameters", "locked": true, "schema_version": 3, "solution": false, "task": false} tags=["parameters"]
-output_dir = "../../build"
-
 # %% [markdown] nbgrader={"grade": false, "grade_id": "student-task", "locked": true, "schema_version": 3, "solution": false, "task": false}
 # ## Your variant
 #
-# Type your student id into the cell below as your course knows you (a string, for example `"s1234"`), then run the setup cell after it: it draws your variant from the id. On the course's JupyterHub, `None` takes your user name. When nbgrader grades your notebook it uses the variant of the id you submitted under, whatever this cell says, so answer the variant the setup cell prints for your own id.
+# Type your student id into the cell below as your course knows you (a string, for example `"s1234"`), then run the setup cell below: it draws your variant from the id. On the course's JupyterHub, `None` takes your user name. When nbgrader grades your notebook it uses the variant of the id you submitted under, whatever this cell says, so answer the variant the setup cell prints for your own id.
 
 # %% nbgrader={"grade": false, "grade_id": "student", "locked": false, "schema_version": 3, "solution": true, "task": false}
 student_id = None   # your student id, as a string: "s1234"
 ### BEGIN SOLUTION
 ### END SOLUTION
+
+# %% nbgrader={"grade": false, "grade_id": "parameters", "locked": true, "schema_version": 3, "solution": false, "task": false} tags=["parameters"]
+output_dir = "../../build"
 
 # %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
 import numpy as np
@@ -38,7 +38,7 @@ print("controllers:", list(C), "designed on", name)
 # ## (a) eq 6.23 for the minimal-order controller  
 # *2 points*
 #
-# For each of the other models as the true plant, does eq 6.23 hold at every frequency for the minimal-order controller `C['min']`? (`rgo.design.mismatch_condition` gives both sides.) Answer a dict `{model: True or False}`.
+# For each of the other models as the true plant, does eq 6.23 hold at every frequency for the minimal-order controller `C['min']`? (`rgo.design.mismatch_condition` gives both sides.) Answer a dict `{model: True or False}`; each verdict is checked exactly.
 
 # %% nbgrader={"grade": false, "grade_id": "answer-a", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (a) your answer
@@ -64,7 +64,7 @@ assert feedback.ok, str(feedback)
 # ## (b) stable or not, exactly  
 # *2 points*
 #
-# Eq 6.23 is only sufficient. Decide exactly: is each closed loop with the minimal-order controller stable? The roots of A (1 − z⁻¹) F + B G with the true A and B decide (`rgo.robust.max_root_magnitude(A, B, F, G)`). Answer a dict `{model: True or False}`.
+# Eq 6.23 is only sufficient. Decide exactly: is each closed loop with the minimal-order controller stable? The roots of A (1 − z⁻¹) F + B G with the true A and B decide (`rgo.robust.max_root_magnitude(A, B, F, G)`). Answer a dict `{model: True or False}`; each verdict is checked exactly.
 
 # %% nbgrader={"grade": false, "grade_id": "answer-b", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (b) your answer
