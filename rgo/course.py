@@ -503,13 +503,15 @@ def guide_markdown() -> str:
            f"The course kit is {len(grade.ASSIGNMENTS)} graded assignments that follow the thesis's method from the "
            "drive model to the real-time loop, plus the explorer. Each asks about a *variant*: other gains, "
            "experiments, plants, roots or references than the thesis printed, so the chapter notebooks do not "
-           "print its answers.", ""] + guide_rows() + [""]
+           "print its answers, and each student gets a variant of their own, drawn from their student id, against "
+           "which nbgrader grades their submission.", ""] + guide_rows() + [""]
     for a in grade.ASSIGNMENTS.values():
         out += [f"## {a.title}", "", f"`{a.name}.ipynb` (the students' version: its page in this book, or "
                 f"`make lab-student`), after {a.sections} of the thesis "
                 f"(chapter notebook `{a.chapter}.ipynb`); about {a.minutes} minutes, {a.points} points.", "",
                 "Learning goals: " + "; ".join(a.goals) + ".", "",
-                "Variant: " + ", ".join(f"`{k}` = {v!r}" for k, v in a.variant.items()) + ".", "",
+                "Standard variant (each student gets one of their own, drawn from their id; this one when no id is "
+                "known): " + ", ".join(f"`{k}` = {v!r}" for k, v in a.variant.items()) + ".", "",
                 "| part | task | graded as | points |", "|---|---|---|---|"]
         out += [f"| ({k}) | {p.task} | {p.kind} | {p.points} |" for k, p in a.parts.items()] + [""]
     return "\n".join(out) + "\n## How to run it\n\n" + how_to()

@@ -23,10 +23,11 @@ import urllib.request
 from pathlib import Path
 
 import nbformat
+import numpy as np
 import pytest
 from conftest import NOTEBOOK_DIR, ROOT
 
-from rgo import kit
+from rgo import grade, kit
 
 # one worker for every browser test (make test: --dist loadgroup), so that they share one Chromium (conftest's
 # ``chromium``, which skips them, saying why, where Chromium is missing) and this module one JupyterLab
@@ -35,6 +36,7 @@ pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("browser")]
 TOKEN = "rgo-browser-test"
 RUN_TIMEOUT_MS = 120_000
 STUDENT = "06b_closed_loop_poles"      # the assignment whose students' version the third test works through
+STUDENT_ID = "s0001"                   # the student who works through it (their id typed in, their own variant)
 # an open-loop unstable plant of the teacher's own (a pole at z = 1.85), minimal order, four closed-loop roots
 OWN_PARAMETERS = 'model = "own"\nplant_A = [1, -2.5, 1.2]\nn_p = -1\npoles = [[0.7, 0], [0.6, 0], [0.4, 0.3], [0.4, -0.3]]'
 
@@ -83,8 +85,10 @@ def lab(tmp_path_factory):
     """`make lab` on a copy of the notebooks; yields the base URL."""
     work = tmp_path_factory.mktemp("lab")
     shutil.copytree(NOTEBOOK_DIR, work / "notebooks")
-    nb = nbformat.read(NOTEBOOK_DIR / "exercises" / f"{STUDENT}.ipynb", as_version=4)
-    nbformat.write(kit.student_version(nb), work / "notebooks" / "exercises" / f"student_{STUDENT}.ipynb")
+    nb = kit.student_version(nbformat.read(NOTEBOOK_DIR / "exercises" / f"{STUDENT}.ipynb", as_version=4))
+    cell = next(c for c in nb.cells if c.metadata.get("nbgrader", {}).get("grade_id") == "student")
+    cell.source = cell.source.replace("student_id = None", f"student_id = {STUDENT_ID!r}")   # as the student types it
+    nbformat.write(nb, work / "notebooks" / "exercises" / f"student_{STUDENT}.ipynb")
     # the explorer with a teacher's own plant, its parameters cell edited and saved as a teacher would
     nb = nbformat.read(NOTEBOOK_DIR / "exercises" / "06d_explorer.ipynb", as_version=4)
     cell = next(c for c in nb.cells if "parameters" in c.metadata.get("tags", []))
@@ -304,15 +308,23 @@ def test_student_answers_an_assignment_part(lab_page):
     for label, says in (("a", "no answer yet"), ("b", "no answer yet"), ("c", "answer part (b) first"),
                         ("d", "no answer yet")):
         assert says in page.evaluate(CHECK_TEXT, label), f"part ({label}) of an unanswered run"
-    # the student answers part (b) with roots that meet the faster specification, then runs its check
+    assert f"the variant of student {STUDENT_ID!r}" in panel.inner_text(), "the setup cell names whose variant"
+    # the student answers part (b) with roots that meet their own specification, then runs its check
+    variant = grade.variant(STUDENT, STUDENT_ID)
+    typed = [f"[{r}, {r - 0.05:.2f}, -0.5, 0.6 * np.exp({th}j), 0.6 * np.exp(-{th}j)]"
+             for r in (0.85, 0.8, 0.75, 0.7, 0.65, 0.6, 0.55) for th in (0.3, 0.4, 0.5)]
+    # roots right for this student's specification and wrong for the standard one: the check reads their variant
+    mine = next(t for t in typed if grade.check(STUDENT, "b", eval(t, {"np": np}), **variant).ok
+                and not grade.check(STUDENT, "b", eval(t, {"np": np})).ok)
     editor = panel.locator(".jp-CodeCell", has_text="answer_b = None").locator(".cm-content")
     editor.click()
     page.keyboard.press("Control+a")
-    page.keyboard.type("answer_b = [0.7, 0.65, -0.5, 0.6 * np.exp(0.4j), 0.6 * np.exp(-0.4j)]")
+    page.keyboard.type(f"answer_b = {mine}")
     page.keyboard.press("Shift+Enter")       # runs the answer cell and moves to the check cell
     page.keyboard.press("Shift+Enter")       # runs the check
     _poll(page, f"() => ({CHECK_TEXT})('b').includes(': correct')", what="part (b)'s check to say correct")
-    assert "bandwidth in the 0.8-1 Hz band" in page.evaluate(CHECK_TEXT, "b")
+    lo, hi = variant["bandwidth_Hz"]
+    assert f"bandwidth in the {lo:g}-{hi:g} Hz band" in page.evaluate(CHECK_TEXT, "b")
 
 
 @pytest.fixture(scope="module")

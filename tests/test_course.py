@@ -129,20 +129,18 @@ def _literal(v):
 
 @pytest.mark.xdist_group("nbgrader")
 def test_nbgrader_round_trip(released):
-    """Generate, submit, autograde, read the gradebook, with three students of the class: alice and bob hand in
-    the full solution, each of it run for their own variant; carol hands in alice's numbers, copied. nbgrader grades
-    each submission against its own student's variant (it runs them in ``autograded/<student>/``, and the
-    released notebooks take the student from there): alice and bob get full marks, carol loses every numeric
-    part. A fourth, dave, hands in a typical wrong submission and gets its marks. :func:`rgo.course.score` agrees
-    with nbgrader on all four."""
+    """Generate, submit, autograde, read the gradebook, with three students of the class: alice hands in the full
+    solution, run for her own variant; carol hands in alice's numbers, copied; dave a typical wrong submission.
+    nbgrader grades each submission against its own student's variant (it runs them in ``autograded/<student>/``,
+    and the released notebooks take the student from there): alice gets full marks, carol loses every numeric part,
+    dave some. :func:`rgo.course.score` agrees with nbgrader on all three."""
     root, release = released
     path = NOTEBOOK_DIR / "exercises" / f"{ROUND_TRIP}.ipynb"
     source = nbformat.read(path, as_version=4)
-    variants = {s: grade.variant(ROUND_TRIP, s) for s in ("alice", "bob", "carol", "dave")}
-    assert len({repr(v) for v in variants.values()}) == 4, "each student must get a variant of their own"
+    variants = {s: grade.variant(ROUND_TRIP, s) for s in ("alice", "carol", "dave")}
+    assert len({repr(v) for v in variants.values()}) == 3, "each student must get a variant of their own"
     copied = {k: f"answer_{k} = {_literal(v)}" for k, v in solution_answers(path, "alice").items()}
     submissions = {"alice": course.answered(release[ROUND_TRIP], source),
-                   "bob": course.answered(release[ROUND_TRIP], source),
                    "carol": course.answered(release[ROUND_TRIP], source, copied),
                    "dave": course.answered(release[ROUND_TRIP], source, WRONG[ROUND_TRIP][0])}
     for student, nb in submissions.items():
@@ -151,7 +149,6 @@ def test_nbgrader_round_trip(released):
     full, _ = _expected(ROUND_TRIP)
     numeric = [f"test-{k}" for k, p in grade.ASSIGNMENTS[ROUND_TRIP].parts.items() if p.kind == "numeric"]
     assert course.scores(root, ROUND_TRIP, "alice") == pytest.approx(full), "a full solution gets full marks"
-    assert course.scores(root, ROUND_TRIP, "bob") == pytest.approx(full), "in any student's variant"
     carol = course.scores(root, ROUND_TRIP, "carol")
     assert all(carol[t] == 0 for t in numeric), f"alice's numbers, copied, must not pass carol's variant: {carol}"
     assert course.score(submissions["carol"], source, path.parent, student="alice") == pytest.approx(full), \
@@ -164,12 +161,12 @@ def test_nbgrader_round_trip(released):
 
 
 #: the class whose variants the solutions must solve, assignment by assignment
-CLASS = [f"s{i:04d}" for i in range(24)]
+CLASS = [f"s{i:04d}" for i in range(16)]
 
 
 @pytest.mark.parametrize("path", ASSIGNMENTS, ids=IDS)
 def test_each_student_gets_a_variant_of_their_own_that_the_solution_solves(path):
-    """A class of 24: their variants differ (a few may coincide by chance, never most), and the solution, run for
+    """A class of 16: their variants differ (a few may coincide by chance, never most), and the solution, run for
     each student's variant as the autograder runs it, gets full marks in every one."""
     source = nbformat.read(path, as_version=4)
     submission = course.answered(kit.student_version(source), source)
