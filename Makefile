@@ -35,6 +35,17 @@ venv: $(STAMP)
 # (re)built when missing or when environment.txt or pyproject.toml changes. rfc3987-syntax (an optional format
 # checker of jsonschema, pulled in by jupyter-events' extras, which nothing here validates with) compiles a grammar
 # for 2.3 s at every import of nbformat, i.e. in every papermill, nbconvert and JupyterLab start: it is removed.
+# The kernel logs errors only: its one warning here is ipykernel's notice that a local kernel talks TCP without
+# encryption (jupyter_client's default on one machine), which every papermill run would print to the terminal.
+define KERNEL_QUIET
+import json, pathlib, sys
+p = pathlib.Path(sys.prefix, "share", "jupyter", "kernels", "python3", "kernel.json")
+k = json.loads(p.read_text())
+k["argv"].append("--IPKernelApp.log_level=ERROR")
+p.write_text(json.dumps(k, indent=1))
+endef
+export KERNEL_QUIET
+
 $(STAMP): environment.txt pyproject.toml
 	rm -rf $(VENV)
 	$(PYTHON_BASE) -m venv $(VENV)
@@ -42,6 +53,7 @@ $(STAMP): environment.txt pyproject.toml
 	$(PY) -m pip install --quiet --no-deps -e .
 	$(PY) -m pip uninstall --quiet --yes rfc3987-syntax lark
 	$(PY) -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (rgo workbook)" > /dev/null
+	$(PY) -c "$$KERNEL_QUIET"
 	touch $@
 
 figures: $(EXECUTED) $(BUILD)/ledger.csv $(BUILD)/REPRODUCING.md

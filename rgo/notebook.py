@@ -40,7 +40,14 @@ from . import data as _data
 
 
 class ParameterError(ValueError):
-    """A notebook parameter is unknown or has a value the notebook cannot run with."""
+    """A notebook parameter is unknown or has a value the notebook cannot run with.
+
+    In a Jupyter kernel it shows as its one-line message, not as a traceback through ``rgo``: the message says
+    everything (IPython's ``_render_traceback_`` hook).
+    """
+
+    def _render_traceback_(self):
+        return [f"\x1b[0;31mParameterError\x1b[0m: {self}"]
 
 
 # ---------------------------------------------------------------------------------------------- reading the cells
@@ -104,38 +111,92 @@ def check_names(declared, given) -> None:
                                  f"this notebook's parameters are: {', '.join(declared)}")
 
 
-def check_parameters(shell=None) -> list[str]:
-    """Refuse papermill parameters that the notebook's ``parameters`` cell does not declare.
+def _parameters_cell(history):
+    """The source of the parameters cell among the cells run before the current one (the last of ``history``):
+    the latest that assigns ``output_dir``, the first parameter of every notebook; None if none has run."""
+    for src in reversed(history[:-1]):
+        if "output_dir" in assigned_names(src):
+            return src
+    return None
 
-    :func:`start` calls it; outside papermill (no injected cell) it does nothing.
+
+def _literal_values(source):
+    """The parameters cell's values, read from its source (every value there is a literal)."""
+    values = {}
+    for node in ast.parse(source).body:
+        if isinstance(node, ast.Assign) and len(node.targets) == 1 and isinstance(node.targets[0], ast.Name):
+            try:
+                values[node.targets[0].id] = ast.literal_eval(node.value)
+            except ValueError:
+                raise ParameterError(f"parameter {node.targets[0].id!r}: the parameters cell holds values only "
+                                     f"(numbers, strings, lists), got {ast.unparse(node.value)!r}") from None
+    return values
+
+
+def check_parameters(shell=None, name=None) -> dict:
+    """Refuse parameters that the notebook's ``parameters`` cell, or the notebook, does not declare.
+
+    :func:`start` calls it. Under papermill, a parameter papermill injected that the parameters cell does not
+    assign is refused. In JupyterLab (no injected cell), when ``name`` is given, the parameters cell last run
+    must assign exactly the notebook's parameters (a misspelt name is refused with a "did you mean" hint, a
+    missing one by name), and its values are read from that cell, so a value an earlier run left in the kernel is
+    never used in place of the cell's.
 
     Parameters
     ----------
     shell : IPython.core.interactiveshell.InteractiveShell, optional
         The kernel's shell (default: the running one).
+    name : str, optional
+        The notebook (a key of :data:`SPECS`), for the check in JupyterLab.
 
     Returns
     -------
-    list of str
-        The names papermill injected (empty when run interactively).
+    dict
+        Under papermill, the names it injected -> None; in JupyterLab, the parameters cell's values; outside a
+        kernel, empty.
+
+    Examples
+    --------
+    >>> class Shell:                         # a kernel whose parameters cell was run, then this one
+    ...     user_ns = {"In": ["", "output_dir = '../build'\\nclosed_loop_roots = [[0.5, 0]]\\nmax_n_p = 3",
+    ...                       "run = rgo.notebook.start(...)"]}
+    >>> check_parameters(Shell(), "06_pole_placement")
+    Traceback (most recent call last):
+    ...
+    rgo.notebook.ParameterError: unknown notebook parameter 'max_n_p' (did you mean 'max_np'?); this notebook's parameters are: output_dir, closed_loop_roots, max_np
     """
     if shell is None:
         try:
             from IPython import get_ipython
         except ImportError:  # a plain script: nothing was injected
-            return []
+            return {}
         shell = get_ipython()
     if shell is None:
-        return []
+        return {}
     history = list(shell.user_ns.get("In", []))
     injected = [i for i, src in enumerate(history) if src.lstrip().startswith("# Parameters")]
-    if not injected:
-        return []
-    i = injected[-1]
-    given = assigned_names(history[i])
-    declared = assigned_names(history[i - 1]) if i > 0 else []
-    check_names(declared, given)
-    return given
+    if injected:
+        i = injected[-1]
+        given = assigned_names(history[i])
+        declared = assigned_names(history[i - 1]) if i > 0 else []
+        check_names(declared, given)
+        return dict.fromkeys(given)
+    if name is None or name not in SPECS:
+        return {}
+    cell = _parameters_cell(history)
+    if cell is None:
+        raise ParameterError("no parameters cell has run in this kernel: run the notebook from its first cell "
+                             "(Run All), or run its parameters cell before this one")
+    declared = list(SPECS[name])
+    assigned = assigned_names(cell)
+    check_names(declared, assigned)
+    missing = [k for k in declared if k not in assigned]
+    if missing:
+        raise ParameterError(f"parameter(s) {', '.join(repr(k) for k in missing)} missing from the parameters cell: "
+                             f"put them back (their defaults: "
+                             + ", ".join(f"{k} = {SPECS[name][k].default!r}" for k in missing)
+                             + "); a value left in the kernel from an earlier run is not used")
+    return _literal_values(cell)
 
 
 # ---------------------------------------------------------------------------------------------- the checks
@@ -893,8 +954,11 @@ def start(name: str, namespace: dict, *, shell=None) -> Run:
     # the workbook's figure style (rgo.figures sets it on import), before the notebook draws its first figure
     from . import figures  # noqa: F401
 
-    check_parameters(shell)
-    values = check_values(name, {k: namespace[k] for k in SPECS.get(name, {}) if k in namespace})
+    from_cell = check_parameters(shell, name)
+    given = {k: namespace[k] for k in SPECS.get(name, {}) if k in namespace}
+    if from_cell and not all(v is None for v in from_cell.values()):     # JupyterLab: the cell's own values
+        given = {k: from_cell[k] for k in SPECS[name]}
+    values = check_values(name, given)
     spec = SPECS[name]
     changed = {k: (_default(name, k), values[k]) for k, p in spec.items()
                if p.results and not _same(_default(name, k), values[k])}

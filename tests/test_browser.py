@@ -327,6 +327,34 @@ def test_student_answers_an_assignment_part(lab_page):
     assert f"bandwidth in the {lo:g}-{hi:g} Hz band" in page.evaluate(CHECK_TEXT, "b")
 
 
+def test_a_misspelt_parameter_is_refused_in_jupyterlab_as_under_papermill(lab_page):
+    """A student types ``max_n_p = 3`` for ``max_np`` into Chapter 6's parameters cell, after a run that left
+    ``max_np`` in the kernel, and runs it and the cell after it: the run stops with papermill's own message, "did
+    you mean 'max_np'", in one line, not a traceback through rgo, and the kernel's old max_np is not used."""
+    page = lab_page
+    page.evaluate(OPEN, "06_pole_placement.ipynb")
+    _poll(page, SHOWN, "06_pole_placement.ipynb", timeout_ms=60_000, what="06_pole_placement.ipynb to open")
+    _poll(page, READY, timeout_ms=90_000, what="a connected, idle kernel for 06_pole_placement.ipynb")
+    panel = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)")
+    cell = panel.locator(".jp-CodeCell", has_text="max_np = 7").first
+    source = cell.locator(".cm-content").inner_text()
+    cell.locator(".cm-content").click()
+    page.keyboard.press("Shift+Enter")       # the parameters cell as it is: max_np = 7 is now in the kernel
+    page.keyboard.press("Shift+Enter")       # and the start cell: a thesis run
+    _poll(page, "() => document.body.innerText.includes('thesis run')", what="the thesis run to start")
+    cell.locator(".cm-content").click()
+    page.keyboard.press("Control+a")
+    page.keyboard.type(source.replace("max_np = 7", "max_n_p = 3"))
+    page.keyboard.press("Shift+Enter")
+    page.keyboard.press("Shift+Enter")
+    said = "() => document.body.innerText.includes(\"unknown notebook parameter 'max_n_p' (did you mean 'max_np'?)\")"
+    _poll(page, said, what="the misspelt parameter to be refused")
+    error = panel.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']").last
+    text = error.inner_text()
+    assert "ParameterError: unknown notebook parameter 'max_n_p'" in text
+    assert "Traceback" not in text and "rgo/" not in text and len(text.strip().splitlines()) == 1, text
+
+
 @pytest.fixture(scope="module")
 def student_lab(tmp_path_factory):
     """`make lab-student`, its build folder a temporary one; yields (base URL, the folder it serves)."""

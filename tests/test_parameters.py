@@ -312,3 +312,41 @@ def test_variants_leave_the_thesis_build_alone(root):
     for key in KEYS:
         stem = key.split("/")[-1]
         assert not (build / f"{stem}.run.json").exists(), f"a variant run of {key} wrote into the thesis build"
+
+
+class _Shell:
+    """A kernel's shell as rgo.notebook sees it: the sources of the cells run so far, the current one last."""
+
+    def __init__(self, *cells):
+        self.user_ns = {"In": ["", *cells]}
+
+
+START = "run = rgo.notebook.start('06_pole_placement', globals())"
+ROOTS = "[[0.86, 0], [0.77, 0], [-0.5, 0], [0.6, 0.5], [0.6, -0.5]]"
+
+
+def test_jupyterlab_refuses_a_misspelt_parameter_as_papermill_does(tmp_path):
+    cell = f"output_dir = {str(tmp_path)!r}\nclosed_loop_roots = {ROOTS}\nmax_n_p = 3"
+    namespace = {"output_dir": str(tmp_path), "closed_loop_roots": eval(ROOTS), "max_np": 7, "max_n_p": 3}
+    with pytest.raises(notebook.ParameterError, match=r"unknown notebook parameter 'max_n_p' \(did you mean 'max_np'\?\)"):
+        notebook.start("06_pole_placement", namespace, shell=_Shell(cell, START))
+
+
+def test_jupyterlab_never_uses_a_value_left_in_the_kernel(tmp_path, capsys):
+    """max_np deleted from the parameters cell: refused by name, though an earlier run left max_np = 7 in the
+    kernel; and a value the kernel holds other than the cell's (a later cell set it) gives way to the cell's."""
+    gone = f"output_dir = {str(tmp_path)!r}\nclosed_loop_roots = {ROOTS}"
+    stale = {"output_dir": str(tmp_path), "closed_loop_roots": eval(ROOTS), "max_np": 7}
+    with pytest.raises(notebook.ParameterError, match="'max_np' missing from the parameters cell.*not used"):
+        notebook.start("06_pole_placement", stale, shell=_Shell(gone, START))
+    cell = gone + "\nmax_np = 3"
+    run = notebook.start("06_pole_placement", {**stale, "max_np": 7}, shell=_Shell(cell, "max_np = 7", START))
+    assert run.values["max_np"] == 3 and not run.thesis
+    with pytest.raises(notebook.ParameterError, match="no parameters cell has run"):
+        notebook.start("06_pole_placement", stale, shell=_Shell(START))
+
+
+def test_a_refused_parameter_shows_as_one_line_in_a_kernel():
+    err = notebook.ParameterError("parameter 'max_np' = 11: must be an integer from 0 to 10")
+    lines = err._render_traceback_()
+    assert len(lines) == 1 and "ParameterError" in lines[0] and "max_np" in lines[0]
