@@ -29,8 +29,10 @@ The rule for which claims are enforced lives here and nowhere else.  A
 notebook run with the thesis's parameter values (a *thesis run*,
 :func:`rgo.notebook.start`) enforces every expectation: a claim that misses it
 raises.  A run with the reader's own values (a *variant run*, ``variant``
-given) enforces none: each comparison is still made and recorded with the
-status it comes out with, its note opens with ``VARIANT`` and the parameters
+given) enforces none: each comparison is still made and recorded, its
+status worded as the run's number against the printed one (``agrees``,
+``differs``, ``unverifiable``: :data:`VARIANT_STATUSES`, never ``reproduced``
+or ``discrepancy``, which judge the thesis), its note opens with ``VARIANT`` and the parameters
 that differ, and the part is written beside a ``<name>.run.json`` that
 :func:`gather` refuses, so a variant can never enter the thesis's ledger.
 :meth:`Ledger.require` applies the same rule to a notebook's own checks.
@@ -54,6 +56,12 @@ from pathlib import Path
 from . import data as _data
 
 STATUSES = ("reproduced", "discrepancy", "unverifiable")
+#: A variant run's statuses: the run's own number against the printed one, in words that judge the run, not the
+#: thesis (the thesis's own numbers are reproduced or not only in a thesis run).
+VARIANT_STATUSES = ("agrees", "differs", "unverifiable")
+_IN_A_VARIANT = {"reproduced": "agrees", "discrepancy": "differs", "unverifiable": "unverifiable"}
+#: How a claim line says each status.
+STATUS_WORDS = {"agrees": "agrees with the printed value", "differs": "differs from the printed value"}
 COLUMNS = ["id", "chapter", "source", "quantity", "unit", "thesis_value", "reproduced_value",
            "rel_error", "tolerance", "status", "note"]
 _ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9.\-_]*$")
@@ -104,7 +112,8 @@ class Claim:
     tolerance : str
         The tolerance applied, in words.
     status : str
-        ``reproduced``, ``discrepancy`` or ``unverifiable``.
+        ``reproduced``, ``discrepancy`` or ``unverifiable`` (a variant run: ``agrees``, ``differs`` or
+        ``unverifiable``).
     note : str
         The likely cause and the evidence.
     """
@@ -163,7 +172,7 @@ class Ledger:
     >>> V = Ledger("demo", chapter=3, output_dir="unused", variant={"x": {"thesis": 1, "given": 2}})
     >>> c = V.claim("3.13-screw-speed-limit", reproduced=5000.0)
     >>> c.status, c.note
-    ('discrepancy', 'VARIANT run, not enforced (x = 2 instead of 1)')
+    ('differs', 'VARIANT run, not enforced (x = 2 instead of 1)')
     """
 
     name: str
@@ -283,7 +292,7 @@ class Ledger:
             if not self.enforcing:
                 note = self._variant_note() + f": {note}"
             c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, None, None, "",
-                      "unverifiable", note)
+                      "unverifiable", note)   # the same word in both kinds of run
             self.claims.append(c)
             self._recorded()
             return c
@@ -313,6 +322,7 @@ class Ledger:
         status = "unverifiable" if expect == "unverifiable" else ("reproduced" if within else "discrepancy")
         if not self.enforcing:
             note = self._variant_note() + (f": {note}" if note else "")
+            status = _IN_A_VARIANT[status]
         c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, value, rel, tol_text,
                   status, note)
         self.claims.append(c)
@@ -471,8 +481,9 @@ def claim_anchor(claim_id: str) -> str:
 def claims_html(claims) -> str:
     """The claims a cell recorded, as the line under it: counts by status, then each claim (id, status, values).
 
-    Every claim gets its anchor (:func:`claim_anchor`) on the summary line, which stays visible with the list
-    folded, so the ledger's links land on the cell that recorded the claim.
+    Every claim's row carries its anchor (:func:`claim_anchor`), so that the ledger's links land on the claim
+    itself: the book's script (``_static/ledger.js``) opens the fold around the row a link names and highlights it
+    (and a browser that opens folds for a fragment does so without it).
 
     Parameters
     ----------
@@ -488,22 +499,23 @@ def claims_html(claims) -> str:
     --------
     >>> L = Ledger("demo", chapter=3, output_dir="unused")
     >>> html = claims_html([L.claim("3.13-mechanical-ratio", reproduced=4450 / 16)])
-    >>> 'id="claim-3.13-mechanical-ratio"' in html, "1 claim recorded: 1 reproduced" in html
+    >>> '<tr id="claim-3.13-mechanical-ratio"' in html, "1 claim recorded: 1 reproduced" in html
     (True, True)
     """
     import html as _html
     e = _html.escape
     counts = Counter(c.status for c in claims)
-    what = ", ".join(f"{counts[s]} {s}" for s in STATUSES if counts[s])
-    spans = "".join(f'<span id="{e(claim_anchor(c.id))}"></span>' for c in claims)
+    what = ", ".join(f"{counts[s]} {STATUS_WORDS.get(s, s)}" for s in (*STATUSES, *VARIANT_STATUSES[:2])
+                     if counts[s])
     rows = []
     for c in claims:
         rep = "" if c.reproduced_value is None else f"{c.reproduced_value:.6g}"
         err = "" if c.rel_error is None else f"{100 * c.rel_error:.3g} %"
-        rows.append(f'<tr class="rgo-{e(c.status)}"><td><code>{e(c.id)}</code></td><td>{e(c.status)}</td>'
+        rows.append(f'<tr id="{e(claim_anchor(c.id))}" class="rgo-{e(c.status)}"><td><code>{e(c.id)}</code></td>'
+                    f"<td>{e(STATUS_WORDS.get(c.status, c.status))}</td>"
                     f"<td>{c.thesis_value:.10g}</td><td>{rep}</td><td>{err}</td><td>{e(c.source)}</td></tr>")
     n = len(claims)
-    return (f'<details class="rgo-claims"><summary>{spans}{n} claim{"s" if n != 1 else ""} recorded: {what}'
+    return (f'<details class="rgo-claims"><summary>{n} claim{"s" if n != 1 else ""} recorded: {what}'
             "</summary><table><tr><th>claim</th><th>status</th><th>thesis</th><th>reproduced</th><th>error</th>"
             f"<th>source</th></tr>{''.join(rows)}</table></details>")
 
@@ -536,7 +548,7 @@ def read(file) -> list[dict]:
     if header != COLUMNS:
         raise _data.DataFileError(f"{p} line 1: not a ledger header: {header}")
     for i, r in enumerate(rows, start=2):
-        if r["status"] not in STATUSES:
+        if r["status"] not in STATUSES + VARIANT_STATUSES:
             raise _data.DataFileError(f"{p} line {i}: unknown status {r['status']!r}")
     return rows
 
@@ -567,6 +579,9 @@ def gather(parts, csv_out, md_out) -> list[dict]:
             raise ClaimError(f"{part} comes from a variant run (see {part.stem}.run.json): its claims were not "
                              "enforced, so it cannot enter the thesis's ledger; re-run the notebook with the defaults")
         for r in read(part):
+            if r["status"] not in STATUSES:
+                raise ClaimError(f"{part}: claim {r['id']!r} has the variant status {r['status']!r}: it comes from a "
+                                 "variant run and cannot enter the thesis's ledger")
             if r["id"] in seen:
                 raise ClaimError(f"claim id {r['id']!r} appears in both {seen[r['id']]} and {part.name}")
             seen[r["id"]] = part.name

@@ -76,6 +76,20 @@ def test_every_link_and_image_of_the_book_resolves():
     assert not broken, f"{len(broken)} broken links, e.g.\n" + "\n".join(broken[:20])
 
 
+def test_every_anchor_the_readme_names_exists():
+    """The README names pages of the book and anchors in them (``chapters/06_pole_placement.html#claim-...``): each
+    resolves in the built book."""
+    import re
+    from conftest import ROOT
+    named = re.findall(r"`([\w./-]+\.html)(#[^`\s]+)?`", (ROOT / "README.md").read_text(encoding="utf-8"))
+    assert len(named) >= 2, "the README names no page of the book"
+    for page, anchor in named:
+        target = BOOK / page
+        assert target.is_file(), f"README names {page}, which the book does not have"
+        if anchor:
+            assert anchor[1:] in _parse(target).ids, f"README names {page}{anchor}: no such anchor"
+
+
 def test_no_page_points_outside_the_book():
     outside = [f"{p.relative_to(BOOK)}: {ref}" for p in _pages() for _, ref in _parse(p).refs
                if not urlparse(ref).scheme and (p.parent / unquote(urlparse(ref).path)).resolve() != BOOK
@@ -159,6 +173,11 @@ def test_search_for_youla_finds_chapter_6(site, page):
     results.first.wait_for(timeout=20_000)
     hrefs = [results.nth(i).get_attribute("href") for i in range(results.count())]
     assert any("06_pole_placement" in h for h in hrefs), hrefs
+    page.locator("#search-results p.context").first.wait_for(timeout=20_000)
+    snippets = page.locator("#search-results p.context").all_inner_texts()
+    assert snippets and any("Youla" in t for t in snippets), snippets
+    controls = [t for t in snippets if any(w in t.split() for w in ("Settings", "Light", "Dark"))]
+    assert not controls, f"search snippets hold the theme's controls: {controls[0][:200]}"
     assert not page.errors, page.errors
 
 
@@ -202,6 +221,9 @@ def test_a_claim_link_lands_on_the_cell_that_records_it(site, page):
     code = page.evaluate("""id => { const cell = document.getElementById(id).closest('.cell');
         return cell ? cell.querySelector('.cell_input').innerText : null; }""", anchor)
     assert code and "claim" in code, "the anchor is not under a code cell that records claims"
+    row = page.locator(f"[id='{anchor}']")
+    assert row.evaluate("e => e.tagName") == "TR" and row.is_visible(), "the claim's row must show, its fold open"
+    assert claim["id"] in row.inner_text() and "rgo-target" in row.get_attribute("class"), "and be highlighted"
     assert not page.errors, page.errors
 
 

@@ -151,7 +151,7 @@ def test_defaults_make_a_thesis_run_and_any_change_a_variant(tmp_path, monkeypat
     L = run.ledger(6)
     assert not L.enforcing
     c = L.claim("6.8-bandwidth", reproduced=0.9)        # would raise in a thesis run
-    assert c.status == "discrepancy" and c.note.startswith("VARIANT run, not enforced (max_np = 3 instead of 7)")
+    assert c.status == "differs" and c.note.startswith("VARIANT run, not enforced (max_np = 3 instead of 7)")
     assert L.require(False, "a check of the notebook's own") is False
     part = L.save()
     with pytest.raises(ledger.ClaimError, match="comes from a variant run"):

@@ -263,7 +263,7 @@ L.require(found_slips == expected_slips, f"sign slips changed: found {sorted(fou
 n_last = sum(s["kind [-]"] == "last digit" for s in slips)
 L.require(n_last <= 12, f"{n_last} last-digit misses: the reconstruction no longer reproduces Tables 6.1-6.3")
 predicted = [c for c in L.claims if c.id.startswith("table-6-") and c.status != "unverifiable"]
-n_match = sum(c.status == "reproduced" for c in predicted)
+n_match = sum(c.status in ("reproduced", "agrees") for c in predicted)
 print(f"{len(predicted)} predicted numbers: {n_match} to the printed digit, {len(found_slips)} sign slips, {n_last} last-digit misses"
       + ("" if L.enforcing else f", {len(predicted) - n_match - len(slips)} other differences: your design is not the thesis's"))
 

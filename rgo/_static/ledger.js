@@ -125,9 +125,47 @@
     apply();
   }
 
-  function run() {
-    Array.prototype.forEach.call(document.querySelectorAll("article table, main table"), enhance);
+  // a link to a claim (#claim-<id>) names its row in the folded list under the cell that records it: open the
+  // fold, highlight the row and bring it into view
+  function showTarget() {
+    var id = decodeURIComponent(window.location.hash.slice(1));
+    var target = id && document.getElementById(id);
+    if (!target) return;
+    for (var d = target.closest("details"); d; d = d.parentElement && d.parentElement.closest("details")) d.open = true;
+    var old = document.querySelectorAll(".rgo-target");
+    Array.prototype.forEach.call(old, function (e) { e.classList.remove("rgo-target"); });
+    target.classList.add("rgo-target");
+    target.scrollIntoView({ block: "center" });
   }
+
+  // Sphinx's search shows a snippet of each page found, taken from the page's [role=main], which in the book
+  // theme also holds the theme's controls ("Settings", "Light", "Dark", the download and full-screen buttons):
+  // take it from the article alone
+  function searchArticlesOnly() {
+    // searchtools.js declares it with const: a global binding, not a property of window
+    var S = typeof Search !== "undefined" ? Search : null;   // eslint-disable-line no-undef
+    if (!S || !S.htmlToText || S.htmlToText.rgo) return;
+    var original = S.htmlToText;
+    S.htmlToText = function (htmlString, anchor) {
+      var doc = new DOMParser().parseFromString(htmlString, "text/html");
+      var article = doc.querySelector("article.bd-article");
+      if (!article) return original.call(S, htmlString, anchor);
+      [".headerlink", "script", "style"].forEach(function (q) {
+        Array.prototype.forEach.call(article.querySelectorAll(q), function (e) { e.remove(); });
+      });
+      var block = anchor ? article.querySelector(anchor) : null;
+      return (block || article).textContent;
+    };
+    S.htmlToText.rgo = true;
+  }
+  searchArticlesOnly();
+
+  function run() {
+    searchArticlesOnly();
+    Array.prototype.forEach.call(document.querySelectorAll("article table, main table"), enhance);
+    showTarget();
+  }
+  window.addEventListener("hashchange", showTarget);
   if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", run);
   else run();
 })();
