@@ -252,6 +252,19 @@ def _index(chs, kit, figs, n_claims) -> str:
         + toc("Reference", ["api"]))
 
 
+def _page_of(executed, target):
+    """A chapter's page: its executed notebook, less papermill's injected parameters cell (a second parameters cell
+    on the page; the run's values are in the parameters cell and the start cell's line), tagged for MyST-NB to
+    remove."""
+    import nbformat
+    nb = nbformat.read(executed, as_version=4)
+    for cell in nb.cells:
+        tags = cell.metadata.get("tags", [])
+        if "injected-parameters" in tags and "remove-cell" not in tags:
+            cell.metadata["tags"] = [*tags, "remove-cell"]
+    nbformat.write(nb, target)
+
+
 def _download_note(name) -> str:
     """The line an assignment's page starts with: the students' notebook to download, and where to work on it."""
     return (f"**The students' version** (no solutions): {{download}}`{name} <../_extra/students/{name}>`. Open it in "
@@ -287,7 +300,7 @@ def source_tree(build) -> Path:
         nb = build / "notebooks" / f"{c['stem']}.ipynb"
         if not nb.is_file():
             raise FileNotFoundError(f"{nb} is missing: run make figures first")
-        shutil.copy2(nb, src / "chapters" / nb.name)
+        _page_of(nb, src / "chapters" / nb.name)
     (src / "_extra" / "students").mkdir()
     for c in kit:
         nb = build / "exercises" / f"{c['stem']}.ipynb"

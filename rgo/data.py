@@ -87,8 +87,9 @@ def path(*parts: str) -> Path:
 USED: list = []
 #: Every file a notebook wrote (figures, tables, controllers, its ledger part), recorded by :func:`wrote`.
 WRITTEN: list = []
-#: The notebook running (set by :func:`rgo.notebook.start`), for outputs that say where they were drawn.
-RUN: dict = {"notebook": None}
+#: The notebook running and, in a variant run, what differs from the thesis (set by :func:`rgo.notebook.start`),
+#: for outputs that say where they were drawn and whose numbers they show.
+RUN: dict = {"notebook": None, "variant": None}
 
 
 def wrote(*paths) -> None:

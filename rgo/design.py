@@ -710,6 +710,44 @@ def bandwidth_Hz(G, Ts=0.04, f_Hz=None) -> float:
     return float(f_Hz[below[0]]) if below.size else float("inf")
 
 
+def around(roots, faster=0.87, slower=0.58):
+    """Two designs around closed-loop ``roots``: the two dominant roots (the largest in modulus) moved towards the
+    origin (faster) and towards the unit circle (slower), the other roots kept, as §6.8 varies T.
+
+    Parameters
+    ----------
+    roots : sequence of complex
+        The closed-loop roots (inside the unit circle).
+    faster : float
+        The dominant roots' moduli are multiplied by it (0 < faster < 1).
+    slower : float
+        Their distances from the unit circle are multiplied by it (0 < slower < 1); their angles are kept.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (faster roots, slower roots), complex, in the order given; a moved conjugate pair stays one.
+
+    Examples
+    --------
+    >>> fast, slow = around([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j])
+    >>> fast.real.round(3).tolist()[:2], slow.real.round(3).tolist()[:2]
+    ([0.748, 0.67], [0.919, 0.867])
+    """
+    r = np.asarray(roots, dtype=complex).ravel()
+    if r.size < 2 or not np.all(np.abs(r) < 1):
+        raise ValueError(f"roots must be two or more closed-loop roots inside the unit circle, got {roots!r}")
+    for name, k in (("faster", faster), ("slower", slower)):
+        if not 0 < k < 1:
+            raise ValueError(f"{name} must be between 0 and 1, got {k!r}")
+    top = np.argsort(-np.abs(r), kind="stable")[:2]
+    fast, slow = r.copy(), r.copy()
+    fast[top] = r[top] * faster
+    m = np.abs(r[top])
+    slow[top] = np.where(m > 0, r[top] / np.where(m > 0, m, 1), 1) * (1 - (1 - m) * slower)
+    return fast, slow
+
+
 def _tf(num, den, Ts):
     num, den = np.asarray(num, dtype=float), np.asarray(den, dtype=float)
     n = max(num.size, den.size)

@@ -86,6 +86,7 @@ def save_figure(fig, number: str, output_dir) -> list[Path]:
     ValueError: number must look like a thesis figure number, e.g. '4.27', '4.27b' or '3.x1', got 'Figure 3'
     """
     stem = _stem("fig", number)
+    _stamp_variant(fig)
     out = Path(output_dir) / "figures"
     out.mkdir(parents=True, exist_ok=True)
     paths = [out / f"{stem}.png"]
@@ -100,6 +101,18 @@ def save_figure(fig, number: str, output_dir) -> list[Path]:
     _data.wrote(*paths)
     _show(fig, png, info)
     return paths
+
+
+def _stamp_variant(fig):
+    """In a variant run (:func:`rgo.notebook.start` notes it in ``rgo.data.RUN``), write VARIANT and what differs
+    across the top of the figure, once: a figure of the reader's numbers never passes for the thesis's."""
+    note = _data.RUN.get("variant")
+    if not note or getattr(fig, "_rgo_variant", False):
+        return
+    text = f"VARIANT run: {note}"
+    fig.text(0.995, 0.998, text if len(text) <= 110 else text[:107] + "...", ha="right", va="top", fontsize=7,
+             color="#b22222", fontweight="bold")
+    fig._rgo_variant = True
 
 
 def anchor(number: str) -> str:
@@ -280,7 +293,25 @@ def save_table(df, number: str, output_dir) -> Path:
     p = out / f"{stem}.csv"
     df.to_csv(p, index=False, float_format="%.10g", lineterminator="\n")
     _data.wrote(p)
+    _show_table(df, number)
     return p
+
+
+def _show_table(df, number: str) -> None:
+    """In a notebook, show the table as saved, under its number, with its anchor (``table-6-1``)."""
+    if not _in_kernel():
+        return
+    import html
+
+    from IPython.display import HTML, display
+    extra = "x" in number.split(".", 1)[-1]
+    display(HTML(f'<p id="{anchor(number).replace("fig-", "table-", 1)}" class="rgo-figure"><b>Table '
+                 f'{html.escape(number)}</b>{" (not in the thesis)" if extra else ""} · saved as '
+                 f'{_stem("table", number)}.csv</p>'))
+    import pandas as pd
+    with pd.option_context("display.max_colwidth", None):      # polynomials in full, no index column
+        display({"text/html": df.to_html(index=False, classes="dataframe", border=0, na_rep=""),
+                 "text/plain": df.to_string(index=False, na_rep="")}, raw=True)
 
 
 def input_figure(t, u, title: str, xlim):
@@ -397,6 +428,50 @@ def trace_figure(t, series, label: str, ylabel: str, title: str, *, ref=None):
     ax.set(xlabel="t [s]", ylabel=ylabel, title=title)
     ax.legend(fontsize=7)
     return fig
+
+
+def experiment_figure(kind: str, number: str, exp: int, recording, models: dict, level: float):
+    """One of an identification experiment's figures (Figs 5.17-5.32), by kind, titled with its number.
+
+    Parameters
+    ----------
+    kind : {"input", "both", "alone", "own", "model 1"}
+        The PRBS input; the data against the experiment's own model and model 1 ("both"; the own model only for
+        experiment 1) or against its own model alone; the residual tests of its own model or of model 1.
+    number : str
+        The thesis's figure number (``"5.27"``).
+    exp : int
+        The experiment.
+    recording : pandas.DataFrame
+        Its SYNTHETIC recording (``t_s``, ``u_V``, ``y_V``).
+    models : dict
+        ``{"own": ..., "model 1": ...}``, each an :class:`rgo.ident.ARXModel`.
+    level : float
+        The residual tests' confidence level.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    from . import ident
+    t, u, y = recording.t_s, recording.u_V, recording.y_V
+    if kind == "input":
+        return input_figure(t, u, f"Fig {number}: PRBS input, experiment {exp} (SYNTHETIC)", (0, 10))
+    if kind in ("both", "alone"):
+        sims = {f"model {exp}": models["own"].simulate(u)}
+        if kind == "both" and exp > 1:
+            sims["model 1"] = models["model 1"].simulate(u)
+        labelled = {f"{k}, fit {ident.fit_percent(y, v):.1f} %": v for k, v in sims.items()}
+        loaded = " (loaded)" if kind == "alone" else ""
+        return compare_figure(t, y, labelled, f"Fig {number}: experiment {exp}{loaded}, data against "
+                              + ("models" if kind == "both" else f"model {exp}"), (0, 30), legend_fontsize=8)
+    if kind in ("own", "model 1"):
+        which = f"model {exp}" if kind == "own" else "model 1"
+        return residual_plot(ident.residual_test(models[kind], u, y, level=level),
+                             f"Fig {number}: residual tests of {which}, experiment {exp} ({level:.0%} band, "
+                             "SYNTHETIC recording)")
+    raise ValueError(f"kind must be one of 'input', 'both', 'alone', 'own', 'model 1', got {kind!r}")
 
 
 def residual_plot(test, title: str):

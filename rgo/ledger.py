@@ -138,6 +138,17 @@ class Claim:
                 "reproduced_value": fmt(self.reproduced_value), "rel_error": fmt(self.rel_error),
                 "tolerance": self.tolerance, "status": self.status, "note": self.note}
 
+    def __str__(self):
+        rep = "no value" if self.reproduced_value is None else f"reproduced {self.reproduced_value:.6g}"
+        return (f"claim {self.id!r} ({self.source}): {STATUS_WORDS.get(self.status, self.status)} "
+                f"(thesis {self.thesis_value:.6g}, {rep})")
+
+    def _ipython_display_(self):
+        # a claim left as a cell's value shows as its line, not as the dataclass's repr (the cell's claims line
+        # under it lists it too)
+        from IPython.display import display
+        display({"text/plain": str(self)}, raw=True)
+
 
 @dataclass
 class Ledger:

@@ -857,6 +857,16 @@ class Run:
         return (f"{self.name}: VARIANT run ({diffs}). Every comparison with the thesis is reported, none is "
                 f"enforced; outputs to {self.output_dir} (never the thesis build's ledger)")
 
+    def describe_changes(self) -> str:
+        """What differs from the thesis's values, in one line (``"max_np = 3 instead of 7"``); "" in a thesis run.
+
+        Examples
+        --------
+        >>> Run("06_pole_placement", {"max_np": 3}, {"max_np": (7, 3)}).describe_changes()
+        'max_np = 3 instead of 7'
+        """
+        return "; ".join(f"{k} = {_fmt(g)} instead of {_fmt(d)}" for k, (d, g) in self.changed.items())
+
     def _repr_markdown_(self):
         return self.describe()
 
@@ -967,6 +977,7 @@ def start(name: str, namespace: dict, *, shell=None) -> Run:
         out = str(Path(out) / "variants" / name.split("/")[-1])
     run = Run(name, values, changed, out)
     _data.RUN["notebook"] = name
+    _data.RUN["variant"] = run.describe_changes() if changed else None      # every figure of a variant says so
     if changed:
         Path(out).mkdir(parents=True, exist_ok=True)
         _write_run(run)

@@ -133,7 +133,8 @@ def repeat_study(A, B, sampling_times=(0.01, 0.04), repeats=5, seed=0, na_range=
     Returns
     -------
     pandas.DataFrame
-        One row per run.
+        One row per run: the structure chosen, the model's dominant time constant, DC gain, largest pole and fit, and
+        the validation loss of the thesis's structure (4, 4, 2) relative to the best of the scan.
     """
     rows = []
     for Ts in sampling_times:
@@ -142,6 +143,7 @@ def repeat_study(A, B, sampling_times=(0.01, 0.04), repeats=5, seed=0, na_range=
             h = len(u) // 2
             scan = ident.order_scan(u[:h], y[:h], u[h:], y[h:], na_range, nb_range, nk_range, Ts=Ts)
             na, nb, nk = ident.select_structure(scan, tolerance=0.02)
+            thesis = scan[(scan.na == 4) & (scan.nb == 4) & (scan.nk == 2)].loss_val
             m = ident.arx(u, y, na, nb, nk, Ts=Ts)
             p = np.abs(m.poles())
             p = p[(p > 1e-6) & (p < 1)]
@@ -149,5 +151,7 @@ def repeat_study(A, B, sampling_times=(0.01, 0.04), repeats=5, seed=0, na_range=
             rows.append({"Ts [s]": Ts, "repeat [-]": r, "na [-]": na, "nb [-]": nb, "nk [-]": nk,
                          "dominant time constant [s]": tau, "DC gain [-]": m.dcgain() if m.A.sum() != 0 else np.nan,
                          "max |pole| [-]": float(np.abs(m.poles()).max()),
-                         "fit on other half [%]": ident.fit_percent(y[h:], ident.simulate(m.A, m.B, u)[h:])})
+                         "fit on other half [%]": ident.fit_percent(y[h:], ident.simulate(m.A, m.B, u)[h:]),
+                         "(4, 4, 2) loss / best loss [-]": float(thesis.iloc[0] / scan.loss_val.min())
+                         if len(thesis) else np.nan})
     return pd.DataFrame(rows)

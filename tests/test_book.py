@@ -80,6 +80,7 @@ def test_every_anchor_the_readme_names_exists():
     """The README names pages of the book and anchors in them (``chapters/06_pole_placement.html#claim-...``): each
     resolves in the built book."""
     import re
+
     from conftest import ROOT
     named = re.findall(r"`([\w./-]+\.html)(#[^`\s]+)?`", (ROOT / "README.md").read_text(encoding="utf-8"))
     assert len(named) >= 2, "the README names no page of the book"
@@ -88,6 +89,27 @@ def test_every_anchor_the_readme_names_exists():
         assert target.is_file(), f"README names {page}, which the book does not have"
         if anchor:
             assert anchor[1:] in _parse(target).ids, f"README names {page}{anchor}: no such anchor"
+
+
+def test_every_saved_table_is_shown_on_its_page_and_no_injected_cell():
+    """Every table a chapter saves (Tables 6.1-6.3 with P, F and G, Table 7.1, ...) is shown on its chapter's page
+    under its number, with its anchor and the table itself; Chapter 5b shows the printed Table 5.3; papermill's
+    injected parameters cell is on no page."""
+    import re
+
+    from conftest import NOTEBOOK_DIR
+    pages = {p.stem: p.read_text(encoding="utf-8") for p in (BOOK / "chapters").glob("*.html")}
+    for stem, page in pages.items():
+        assert "tag_injected-parameters" not in page, f"{stem}: papermill's injected cell is shown"
+        source = (NOTEBOOK_DIR / f"{stem}.ipynb").read_text(encoding="utf-8")
+        for number in re.findall(r'save_table\([^"]*"(\d\.[\dx]+)"', source):
+            anchor = "table-" + number.replace(".", "-")
+            assert f'id="{anchor}"' in page, f"{stem}: Table {number} is not shown"
+            after = page.split(f'id="{anchor}"', 1)[1][:20000]
+            assert "<table" in after.split('class="rgo-figure"', 1)[0], f"{stem}: no table under Table {number}"
+    six = pages["06_pole_placement"]
+    assert all(f'id="table-6-{k}"' in six for k in (1, 2, 3)) and "F [-]" in six and "P [-]" in six
+    assert "a2" in pages["05b_orthosis_identification"].split("Table 5.3", 2)[-1][:20000]
 
 
 def test_no_page_points_outside_the_book():

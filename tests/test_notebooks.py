@@ -233,3 +233,18 @@ def test_executed_notebooks_carry_no_timestamps(executed):
     for p in sorted((out / "notebooks").glob("*.ipynb")):
         text = p.read_text(encoding="utf-8")
         assert '"start_time"' not in text and "iopub.status.busy" not in text, f"{p.name} holds run timestamps"
+
+
+@pytest.mark.notebook
+def test_no_output_shows_a_raw_object_representation(executed):
+    """No cell of an executed notebook prints the repr of one of rgo's objects (a Claim left as a cell's value, a
+    dataclass): outputs are tables, figures, text and the claims line."""
+    import re
+    out, results = executed
+    raw = re.compile(r"\b(Claim|Ledger|Run|Feedback|Plant)\(\w+=")
+    for p in sorted((out / "notebooks").glob("*.ipynb")):
+        nb = json.loads(p.read_text(encoding="utf-8"))
+        for c in nb["cells"]:
+            for o in c.get("outputs", []):
+                text = "".join(o.get("text", "")) + "".join(o.get("data", {}).get("text/plain", ""))
+                assert not raw.search(text), f"{p.name}: an output shows {raw.search(text).group(0)}...: {text[:200]}"

@@ -45,7 +45,7 @@ inverse = [float(v) * 60 / (2 * math.pi) for v in (p["hip_speed_low_rad_s"], p["
 why = (f"Table 3.1 gives the speed range twice, in rpm and rad/s, and they disagree: 11-16 rpm = {low:.2f}-{high:.2f} rad/s, "
        f"1.3-1.8 rad/s = {inverse[0]:.1f}-{inverse[1]:.1f} rpm; the two were rounded or taken from different sources")
 L.claim("3.11-hip-speed-low", reproduced=low, expect="discrepancy", note=why)
-L.claim("3.11-hip-speed-high", reproduced=high, expect="discrepancy", note=why)
+L.claim("3.11-hip-speed-high", reproduced=high, expect="discrepancy", note=why);
 
 # %% [markdown]
 # ## §3.13 — mechanical ratio and the ball screw's speed limit
@@ -129,8 +129,7 @@ for R, T in zip(t32.lever_radius_mm, m.hip_torque(F, t32.lever_radius_mm)):
     L.claim(f"table-3.2-R{R:g}", thesis=rgo.data.cell("table_3_2", "hip_torque_Nm", lever_radius_mm=R), reproduced=T,
             expect="discrepancy", note=why)
 L.claim("3.13-hip-torque-chosen", reproduced=m.hip_torque(F, p["lever_radius_mm"]), expect="discrepancy", note=why)
-rgo.figures.save_table(table, "3.2", output_dir)
-table
+rgo.figures.save_table(table, "3.2", output_dir);
 
 # %%
 all_round = np.allclose(np.round(m.hip_torque(F_E, t32.lever_radius_mm), 1), t32.hip_torque_Nm)

@@ -35,7 +35,7 @@ n18 = m["no_load_speed_rpm"]
 n30 = n18 * 30 / m["Vn"]
 L.claim("4.3-speed-18V", reproduced=n18 * 2 * np.pi / 60)
 L.claim("4.3-speed-30V-rpm", reproduced=n30)
-L.claim("4.3-speed-30V", reproduced=n30 * 2 * np.pi / 60)
+L.claim("4.3-speed-30V", reproduced=n30 * 2 * np.pi / 60);
 
 # %% [markdown]
 # ## Tables 4.1–4.2 and Fig 4.10 — set-point voltage against speed
@@ -101,8 +101,7 @@ L.claim("4.9-friction-ratio", reproduced=Beq.slope / Bf.slope, expect="discrepan
         note=f"{Beq.slope:.3g}/{Bf.slope:.4g} = {Beq.slope / Bf.slope:.2f}: 'approximately 3.5' overstates it")
 fits = pd.DataFrame({"parameter [-]": ["Bf unloaded", "Beq with gearbox"],
                      "value [N m s/rad]": [Bf.slope, Beq.slope], "standard error [N m s/rad]": [Bf.slope_se, Beq.slope_se]})
-rgo.figures.save_table(fits, "4.x1", output_dir)
-fits
+rgo.figures.save_table(fits, "4.x1", output_dir);
 
 # %% [markdown]
 # Table 4.6 is K·I and B·W for every row of Tables 4.4 and 4.5. All forty printed cells come back to their fourth

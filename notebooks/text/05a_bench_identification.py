@@ -55,8 +55,7 @@ for test in (1, 2, 3):
                  "zero [-]": zero, "DC gain B(1)/A(1) [-]": dc, "A(1)/B(1) [-]": 1 / dc})
 table = pd.DataFrame(rows)
 rgo.figures.save_table(table.drop(columns=["zero [-]"]), "5.1", output_dir)
-rgo.figures.save_table(table[["test [-]", "input [V]", "zero [-]"]], "5.2", output_dir)
-table
+rgo.figures.save_table(table[["test [-]", "input [V]", "zero [-]"]], "5.2", output_dir);
 
 # %% [markdown]
 # ## Synthetic bench experiments, identified back (Figs 5.1–5.9)

@@ -37,6 +37,15 @@ Ts = 0.04
 printed_model = rgo.data.table_5_3_model
 
 # %% [markdown]
+# ## Table 5.3 — the five models as the thesis prints them
+#
+# The coefficients of the five ARX(4,4,2) models, one per experiment, transcribed from Table 5.3 (with its source in
+# `data/thesis/table_5_3.csv`); everything below starts from these numbers.
+
+# %%
+t53
+
+# %% [markdown]
 # ## Tables 5.4–5.5 from Table 5.3, and what rounding can do
 #
 # For each printed model: the pole and zero magnitudes and the DC gain B(1)/A(1), against the printed ones, and a Monte
@@ -59,8 +68,7 @@ for exp in range(1, 6):
                      "DC gain [-]": ident.dc_gain(A, B), "DC gain, rounding 1-99 % [-]": f"{rs.dc_gain.quantile(0.01):.2f} to {rs.dc_gain.quantile(0.99):.2f}",
                      "printed DC gain [-]": t55[t55.exp == exp].dc_gain.iloc[0], "unstable under rounding [%]": 100 * (rs.max_pole >= 1).mean()})
 rounding = pd.DataFrame(rng_rows)
-rgo.figures.save_table(rounding, "5.x1", output_dir)
-rounding
+rgo.figures.save_table(rounding, "5.x1", output_dir);
 
 # %%
 typos = {}
@@ -130,8 +138,7 @@ L.claim("5.7-dc-gain-model1", reproduced=ident.dc_gain(*printed_model(1)), expec
         note="the same number as Table 5.5: B(1)/A(1) of the printed model 1 is 23.99")
 t_5_5 = pd.DataFrame(rows)
 rgo.figures.save_table(t_5_5, "5.5", output_dir)
-rgo.figures.save_table(t_5_5[["model [-]", "|zeros| [-]"]], "5.4", output_dir)
-t_5_5
+rgo.figures.save_table(t_5_5[["model [-]", "|zeros| [-]"]], "5.4", output_dir);
 
 # %% [markdown]
 # ## Frequency responses (Figs 5.12–5.16) and the crossover near 1.2 Hz
@@ -201,36 +208,27 @@ if worst > 4:
 rgo.figures.save_table(coefs, "5.x2", output_dir)
 coefs.pivot(index="coefficient [-]", columns="model [-]", values="(identified - generating)/se [-]").round(2)
 
+# %% [markdown]
+# Then each experiment's figures, in the thesis's order: its PRBS input, its data against its own model and model 1,
+# and the residual tests of its own model. Experiment 4, run with a volunteer in the orthosis (loaded), has two more:
+# its data against model 4 alone (Fig 5.27) with that model's residual tests (Fig 5.28), then against model 4 and
+# model 1 (Fig 5.29) with model 1's residual tests (Fig 5.30). Experiment 5's figures stop at the comparison (Fig 5.32).
+
 # %%
 m1 = exps[1][1]
-fig_no = {1: (17, 18, 19), 2: (20, 21, 22), 3: (23, 24, 25), 4: (26, 29, 30), 5: (31, 32, None)}
+plan = {1: (17, "input", 18, "both", 19, "own"), 2: (20, "input", 21, "both", 22, "own"),
+        3: (23, "input", 24, "both", 25, "own"),
+        4: (26, "input", 27, "alone", 28, "own", 29, "both", 30, "model 1"), 5: (31, "input", 32, "both")}
 cv = []
 for exp, (d, m) in exps.items():
-    own, by1, (fin, fcmp, fres) = m.simulate(d.u_V), m1.simulate(d.u_V), fig_no[exp]
-    cv.append({"experiment [-]": exp, "own model fit [%]": ident.fit_percent(d.y_V, own), "model 1 fit [%]": ident.fit_percent(d.y_V, by1)})
-    models = {f"model {exp}, fit {cv[-1]['own model fit [%]']:.1f} %": own}
-    if exp > 1:
-        models[f"model 1, fit {cv[-1]['model 1 fit [%]']:.1f} %"] = by1
-    figs = {f"5.{fin}": rgo.figures.input_figure(d.t_s, d.u_V, f"Fig 5.{fin}: PRBS input, experiment {exp} (SYNTHETIC)", (0, 10)),
-            f"5.{fcmp}": rgo.figures.compare_figure(d.t_s, d.y_V, models, f"Fig 5.{fcmp}: experiment {exp}, data against models",
-                                                   (0, 30), legend_fontsize=8)}
-    if fres:
-        figs[f"5.{fres}"] = rgo.figures.residual_plot(ident.residual_test(m, d.u_V, d.y_V, level=confidence_level),
-                                                      f"Fig 5.{fres}: residual tests, experiment {exp} ({confidence_level:.0%} band, SYNTHETIC recording)")
-    for number, fig in figs.items():
-        rgo.figures.save_figure(fig, number, output_dir); plt.close(fig)
+    own, by1 = m.simulate(d.u_V), m1.simulate(d.u_V)
+    cv.append({"experiment [-]": exp, "own model fit [%]": ident.fit_percent(d.y_V, own),
+               "model 1 fit [%]": ident.fit_percent(d.y_V, by1)})
+    for number, kind in zip(plan[exp][::2], plan[exp][1::2]):
+        fig = rgo.figures.experiment_figure(kind, f"5.{number}", exp, d, {"own": m, "model 1": m1}, confidence_level)
+        rgo.figures.save_figure(fig, f"5.{number}", output_dir)
+        plt.close(fig)
 pd.DataFrame(cv)
-
-# %% [markdown]
-# Experiment 4 was run with a volunteer in the orthosis (loaded): Fig 5.27 sets it against its own model, Fig 5.28 tests the residuals of model 1 on it:
-
-# %%
-d4 = exps[4][0]
-fig = rgo.figures.compare_figure(d4.t_s, d4.y_V, {"model 4": exps[4][1].simulate(d4.u_V)},
-                                 "Fig 5.27: experiment 4 (loaded), data against model 4", (0, 30))
-rgo.figures.save_figure(fig, "5.27", output_dir); plt.close(fig)
-fig = rgo.figures.residual_plot(ident.residual_test(m1, d4.u_V, d4.y_V, level=confidence_level), "Fig 5.28: residuals of model 1 on experiment 4 (SYNTHETIC recording)")
-rgo.figures.save_figure(fig, "5.28", output_dir); plt.close(fig)
 
 # %% [markdown]
 # With the printed models as the truth, model 1 predicts experiment 2 well but experiments 3–5 markedly worse than their
@@ -274,8 +272,11 @@ from rgo import sampling
 A1t, B1t = rgo.data.orthosis_model(1)
 study = sampling.repeat_study(A1t, B1t, repeats=sampling_repeats, seed=seed)
 rgo.figures.save_table(study, "5.x3", output_dir)
+at40 = study[study["Ts [s]"] == 0.04]
+print("at 40 ms the scan chose", sorted(set(zip(at40["na [-]"], at40["nb [-]"], at40["nk [-]"]))),
+      f"; the thesis's (4, 4, 2) has {at40['(4, 4, 2) loss / best loss [-]'].min():.1f}"
+      f"-{at40['(4, 4, 2) loss / best loss [-]'].max():.1f} times the best validation loss")
 L.save()
-study.round(3)
 
 # %% [markdown]
 # In this simulation the 10 ms models are not so much inconsistent from run to run as consistently wrong: the vibration
@@ -285,3 +286,10 @@ study.round(3)
 # motion against the same noise and vibration, which is the "improved signal-to-noise ratio" the thesis credits. The
 # run-to-run scatter the thesis describes needs more than this simulation has (a vibration that changes between runs,
 # the leg's nonlinearity); the direction of the effect is the same.
+#
+# **The structure is not the thesis's, and need not be.** At 40 ms the scan picks a larger structure than the thesis's
+# ARX(4,4,2) (the line under the table says which, and how much worse (4, 4, 2) does here). The simulated plant is
+# not an ARX(4,4,2) model: it is continuous, with model 1's poles, a 40 ms transport delay, the 28 Hz filter and the
+# leg's vibration, and its sampled form needs more terms, and one more sample of delay, to reach the floor of the
+# loss. What this section reproduces is the contrast between 10 ms and 40 ms, not the thesis's choice of structure,
+# which the section "Why na = 4, nb = 4, nk = 2" above checks on recordings generated by the thesis's own models.

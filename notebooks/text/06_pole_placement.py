@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 import rgo
-from rgo import design, ledger, robust
+from rgo import design, explore, ledger, robust
 
 run = rgo.notebook.start("06_pole_placement", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
@@ -84,7 +84,7 @@ L.claim("6.2-sylvester-a4", reproduced=A62[4], thesis=rgo.data.cell("sylvester_6
         note="0.2448 in the matrix and the expansion, 0.2446 in the model: one of the two is a misprint")
 L.claim("6.2-sylvester-a3", reproduced=A62[3], thesis=rgo.data.cell("sylvester_6_2", "c3", row=6), source=src, unit="-",
         quantity="a3 in the matrix (row 6, column f4)",
-        note="printed -1.244 where the model has -1.2444: one digit fewer, the same number")
+        note="printed -1.244 where the model has -1.2444: one digit fewer, the same number");
 
 # %% [markdown]
 # ## §6.4 — stability under model mismatch (eq 6.20–6.23)
@@ -117,7 +117,7 @@ L.claim("6.5-G0-g0", reproduced=G0[0], expect="discrepancy",
              f"{design.characteristic(Ah, Bh, F0, typo)[1]:.2f}, not -2: an extra 2")
 for cid, value in (("6.6-T-t1", T5[1]), ("6.6-T-t2", T5[2]), ("6.6-T-t3", T5[3])):
     L.claim(cid, reproduced=value)
-L.claim("6.6-T-t2-z", reproduced=T5[2], expect="discrepancy", note="0.8 x 1.2 + 0.52 = 1.48 exactly; 1.482 is a slip (eq 6.34 itself prints 1.48 a line above)")
+L.claim("6.6-T-t2-z", reproduced=T5[2], expect="discrepancy", note="0.8 x 1.2 + 0.52 = 1.48 exactly; 1.482 is a slip (eq 6.34 itself prints 1.48 a line above)");
 
 
 # %% [markdown]
@@ -297,8 +297,7 @@ table[["controller [-]", "||G||_2 [-]", "H = G(1) [-]", "max |A F + B G - T| [-]
 
 # %%
 margin_table = robust.margin_summary(Ai, B_r, controllers)
-rgo.figures.save_table(margin_table, "6.x1", output_dir)
-margin_table.round(3)
+rgo.figures.save_table(margin_table, "6.x1", output_dir);
 
 # %% [markdown]
 # Every controller gives the same closed-loop polynomial, T (the last two columns: Â F + B̂ G − T and its roots against
@@ -342,22 +341,33 @@ rgo.figures.save_figure(fig, "6.6", output_dir);
 # %% [markdown]
 # ## Figs 6.3–6.5 — |T/Â|, B̂H/T for several T, and |G| per order
 #
-# T is varied by moving its two real dominant roots (0.86, 0.77) towards and away from the origin, which changes the
-# bandwidth; Fig 6.5 draws |G(e^{jω})| for the minimal-order controller and n_p = 0…7.
+# The thesis varies T by moving its two real dominant roots (0.86 and 0.77 in its design) towards and away from the
+# origin, which changes the bandwidth, and Fig 6.5 draws |G(e^{jω})| for the minimal-order controller and each n_p
+# up to its seven. A run with other roots moves the dominant roots of *its* T the same way (`design.around`: the
+# two largest in modulus, by 0.87 towards the origin and to 0.58 of their distance from the unit circle), draws the
+# thesis's T beside them, and draws the orders up to its `max_np`; the line under the cell says what is drawn.
 
 # %%
 w = np.linspace(1e-3, np.pi, 800)
 z1 = np.exp(-1j * w)
 ev = lambda p: np.polyval(np.asarray(p, dtype=float)[::-1], z1)
-variants = {"T of §6.8": roots, "faster (0.75, 0.65)": [0.75, 0.65] + roots[2:], "slower (0.92, 0.86)": [0.92, 0.86] + roots[2:]}
+if "closed_loop_roots" not in run.changed:          # the thesis's T and the workbook's two around it
+    designs = {"T of §6.8": roots, "faster (0.75, 0.65)": [0.75, 0.65] + roots[2:],
+               "slower (0.92, 0.86)": [0.92, 0.86] + roots[2:]}
+else:                                               # the reader's T, two around it, and the thesis's for comparison
+    fast, slow = design.around(roots)
+    thesis_T = list(run.default("closed_loop_roots"))
+    designs = {f"your T ({explore.roots_text(roots)})": roots, f"faster ({explore.roots_text(fast)})": fast,
+               f"slower ({explore.roots_text(slow)})": slow, "the thesis's T (§6.8)": thesis_T}
 fig3, ax3 = plt.subplots(); fig4, ax4 = plt.subplots()
-for name, rr in variants.items():
-    Tv = design.poly_from_roots(rr)
-    ax3.semilogy(w / (2 * np.pi * Ts), np.abs(ev(Tv) / ev(Ai)), label=name)
-    ax4.semilogx(w / (2 * np.pi * Ts), 20 * np.log10(np.abs(ev(B_r) * Tv.sum() / B_r.sum() / ev(Tv))), label=name)
+for name, rr in designs.items():
+    Tv, style = design.poly_from_roots(rr), {"color": "0.4", "ls": "--"} if name.startswith("the thesis") else {}
+    ax3.semilogy(w / (2 * np.pi * Ts), np.abs(ev(Tv) / ev(Ai)), label=name, **style)
+    ax4.semilogx(w / (2 * np.pi * Ts), 20 * np.log10(np.abs(ev(B_r) * Tv.sum() / B_r.sum() / ev(Tv))), label=name, **style)
 ax3.set(xlabel="frequency [Hz]", ylabel="|T/Â| [-]", title="Fig 6.3: |T/Â| for several T"); ax3.legend()
 ax4.set(xlabel="frequency [Hz]", ylabel="|B̂H/T| [dB]", title="Fig 6.4: B̂H/T for several T", ylim=(-60, 5)); ax4.legend()
-rgo.figures.save_figure(fig3, "6.3", output_dir); rgo.figures.save_figure(fig4, "6.4", output_dir);
+rgo.figures.save_figure(fig3, "6.3", output_dir); rgo.figures.save_figure(fig4, "6.4", output_dir)
+print("Figs 6.3-6.4 draw:", "; ".join(designs), f"| Fig 6.5: the minimal-order controller and n_p = 0...{max_np}")
 
 # %% [markdown]
 # Fig 6.5 draws |G| on the unit circle for each controller order; ‖G‖₂ must not rise with the order:

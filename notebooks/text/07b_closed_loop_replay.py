@@ -71,8 +71,7 @@ for kind, amp in (("square", square_amplitude_V), ("sine", sine_amplitude_V)):
                          "max |u| [V]": np.abs(r.u).max(), "u peak to peak [V]": np.ptp(r.u)})
         fig_no += 1
 runs = pd.DataFrame(rows)
-rgo.figures.save_table(runs, "7.x3", output_dir)
-runs
+rgo.figures.save_table(runs, "7.x3", output_dir);
 
 # %% [markdown]
 # §7.4 reports the control effort it measured on the orthosis; the replay's, for comparison:
@@ -160,8 +159,7 @@ for kind, amp in (("square", square_amplitude_V), ("sine", sine_amplitude_V)):
                                            ref=behind)
             rgo.figures.save_figure(fig, f"7.{number}", output_dir); plt.close(fig)
 orders_table = pd.DataFrame(cmp_rows)
-rgo.figures.save_table(orders_table, "7.x5", output_dir)
-orders_table
+rgo.figures.save_table(orders_table, "7.x5", output_dir);
 
 # %% [markdown]
 # ## §7.7–7.8 — both legs in antiphase, and the loaded plants
