@@ -711,28 +711,31 @@ def bandwidth_Hz(G, Ts=0.04, f_Hz=None) -> float:
 
 
 def around(roots, faster=0.87, slower=0.58):
-    """Two designs around closed-loop ``roots``: the two dominant roots (the largest in modulus) moved towards the
-    origin (faster) and towards the unit circle (slower), the other roots kept, as §6.8 varies T.
+    """Two designs around closed-loop ``roots``, as §6.8 varies T: its two real dominant roots (the two largest real
+    roots; without two real ones, the complex pair of largest modulus) moved towards the origin (faster) and towards
+    the unit circle (slower), the other roots kept.
 
     Parameters
     ----------
     roots : sequence of complex
-        The closed-loop roots (inside the unit circle).
+        The closed-loop roots (inside the unit circle), complex ones in conjugate pairs.
     faster : float
-        The dominant roots' moduli are multiplied by it (0 < faster < 1).
+        The moved roots' moduli are multiplied by it (0 < faster < 1).
     slower : float
         Their distances from the unit circle are multiplied by it (0 < slower < 1); their angles are kept.
 
     Returns
     -------
     tuple of numpy.ndarray
-        (faster roots, slower roots), complex, in the order given; a moved conjugate pair stays one.
+        (faster roots, slower roots), complex, in the order given.
 
     Examples
     --------
     >>> fast, slow = around([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j])
     >>> fast.real.round(3).tolist()[:2], slow.real.round(3).tolist()[:2]
     ([0.748, 0.67], [0.919, 0.867])
+    >>> around([0.5, 0.7 + 0.2j, 0.7 - 0.2j])[0].round(3).tolist()
+    [(0.5+0j), (0.609+0.174j), (0.609-0.174j)]
     """
     r = np.asarray(roots, dtype=complex).ravel()
     if r.size < 2 or not np.all(np.abs(r) < 1):
@@ -740,12 +743,73 @@ def around(roots, faster=0.87, slower=0.58):
     for name, k in (("faster", faster), ("slower", slower)):
         if not 0 < k < 1:
             raise ValueError(f"{name} must be between 0 and 1, got {k!r}")
-    top = np.argsort(-np.abs(r), kind="stable")[:2]
+    real = np.flatnonzero(np.abs(r.imag) < 1e-12)
+    if real.size >= 2:
+        top = real[np.argsort(-r.real[real], kind="stable")[:2]]
+    else:
+        pairs = np.flatnonzero(np.abs(r.imag) >= 1e-12)
+        first = pairs[np.argmax(np.abs(r[pairs]))]
+        top = np.array([first, pairs[np.argmin(np.abs(r[pairs] - np.conj(r[first])))]])
     fast, slow = r.copy(), r.copy()
     fast[top] = r[top] * faster
     m = np.abs(r[top])
     slow[top] = np.where(m > 0, r[top] / np.where(m > 0, m, 1), 1) * (1 - (1 - m) * slower)
     return fast, slow
+
+
+def comparison(roots, thesis_roots=None) -> dict:
+    """The designs Figs 6.3-6.4 compare, by their labels: the thesis's T with the workbook's faster and slower
+    versions of its dominant pair (0.75, 0.65 and 0.92, 0.86); or, for another T (``thesis_roots`` given), that T,
+    the two :func:`around` it and the thesis's T.
+
+    Parameters
+    ----------
+    roots : sequence of complex
+        The run's closed-loop roots.
+    thesis_roots : sequence of complex, optional
+        The thesis's roots, when ``roots`` are another T (a variant run).
+
+    Returns
+    -------
+    dict
+        Label -> roots.
+
+    Examples
+    --------
+    >>> list(comparison([0.9, 0.8, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]))
+    ['your T (0.9, 0.8, -0.5, 0.6 ± 0.5j)', 'faster (0.783, 0.696, -0.5, 0.6 ± 0.5j)', 'slower (0.942, 0.884, -0.5, 0.6 ± 0.5j)', "the thesis's T (§6.8)"]
+    """
+    roots = list(roots)
+    if thesis_roots is None:
+        return {"T of §6.8": roots, "faster (0.75, 0.65)": [0.75, 0.65] + roots[2:],
+                "slower (0.92, 0.86)": [0.92, 0.86] + roots[2:]}
+    fast, slow = around(roots)
+    return {f"your T ({roots_text(roots)})": roots, f"faster ({roots_text(fast)})": list(fast),
+            f"slower ({roots_text(slow)})": list(slow), "the thesis's T (§6.8)": list(thesis_roots)}
+
+
+def roots_text(roots) -> str:
+    """Closed-loop roots as the workbook names them: real ones, then each complex pair once as re ± im j.
+
+    Parameters
+    ----------
+    roots : sequence of complex
+        The roots.
+
+    Returns
+    -------
+    str
+        The text.
+
+    Examples
+    --------
+    >>> roots_text([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j])
+    '0.86, 0.77, -0.5, 0.6 ± 0.5j'
+    """
+    roots = [complex(r) for r in roots]
+    real = [f"{r.real:.3g}" for r in roots if abs(r.imag) < 1e-12]
+    pairs = [f"{r.real:.3g} ± {r.imag:.3g}j" for r in roots if r.imag > 1e-12]
+    return ", ".join(real + pairs)
 
 
 def _tf(num, den, Ts):

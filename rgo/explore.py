@@ -222,30 +222,6 @@ def coefficients_text(F, G, H) -> str:
     return f"F = {fmt(F)}\nG = {fmt(G)}\nH = {H:.4g}   (controller: F (1 - z^-1) u = H r - G y)"
 
 
-def roots_text(roots) -> str:
-    """Closed-loop roots as the explorer's line names them: real ones, then each complex pair once as re ± im j.
-
-    Parameters
-    ----------
-    roots : sequence of complex
-        The roots.
-
-    Returns
-    -------
-    str
-        The text.
-
-    Examples
-    --------
-    >>> roots_text([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j])
-    '0.86, 0.77, -0.5, 0.6 ± 0.5j'
-    """
-    roots = [complex(r) for r in roots]
-    real = [f"{r.real:.3g}" for r in roots if abs(r.imag) < 1e-12]
-    pairs = [f"{r.real:.3g} ± {r.imag:.3g}j" for r in roots if r.imag > 1e-12]
-    return ", ".join(real + pairs)
-
-
 def _plain_log_ticks(ax):
     # plain tick labels: the log axis's default ones are mathtext, whose parser (pyparsing) once failed with
     # "exception raised in parse action" in a long-lived kernel; it is not thread-safe, and redraws then could overlap
@@ -456,7 +432,7 @@ class Explorer(W.VBox):
             else:
                 self.plot.value = figures.png_bytes(fig, dpi=80, crop=False)     # uncropped: a third faster
                 self.line.value = (f"{_PRE}margins: {html.escape(margins_line(metrics, n_p, model))} "
-                                   f"(roots {roots_text(roots)})</pre>")
+                                   f"(roots {design.roots_text(roots)})</pre>")
                 if "F" in metrics:
                     text = coefficients_text(metrics["F"], metrics["G"], metrics["H"])
                     self.coefficients.value = f"<pre class='rgo-coefficients'>{html.escape(text)}</pre>"

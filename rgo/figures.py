@@ -152,7 +152,8 @@ def describe_figure(fig, number: str) -> dict:
     Returns
     -------
     dict
-        ``number``, ``notebook``, ``title``, ``kind``, ``in_thesis``.
+        ``number``, ``notebook``, ``title``, ``kind``, ``in_thesis``, ``legend`` (its legends' labels) and, in a
+        variant run, ``variant`` (what differs from the thesis).
 
     Examples
     --------
@@ -167,8 +168,13 @@ def describe_figure(fig, number: str) -> dict:
     titles = [t for t in [fig.get_suptitle()] + [ax.get_title() for ax in fig.axes] if t]
     joined = " ".join(texts)
     kind = "SYNTHETIC" if "SYNTHETIC" in joined else ("SIMULATION" if "simulat" in joined.lower() else "")
-    return {"number": number, "notebook": _data.RUN["notebook"], "title": " · ".join(titles), "kind": kind,
-            "in_thesis": "x" not in number.split(".")[1]}
+    legends = [leg for leg in [fig.legends, *[[ax.get_legend()] for ax in fig.axes]] for leg in leg if leg]
+    info = {"number": number, "notebook": _data.RUN["notebook"], "title": " · ".join(titles), "kind": kind,
+            "in_thesis": "x" not in number.split(".")[1],
+            "legend": [t.get_text() for leg in legends for t in leg.get_texts()]}
+    if getattr(fig, "_rgo_variant", False):
+        info["variant"] = _data.RUN.get("variant")
+    return info
 
 
 def _in_kernel() -> bool:

@@ -299,11 +299,21 @@ def test_variant_runs_to_the_end_in_its_own_folder(key, tmp_path):
         return              # the explorer keeps no ledger and saves no figure
     rows = ledger.read(folder / "ledger.d" / f"{stem}.csv")
     assert rows
+    figures = sorted((folder / "figures").glob("fig_*.json"))
+    assert figures, "no figure written to the run's own folder"
     if changed:
         assert all(r["note"].startswith("VARIANT run, not enforced (") for r in rows)
+        assert {r["status"] for r in rows} <= set(ledger.VARIANT_STATUSES), "a variant's status judges the thesis"
         for name in changed:
             assert name in rows[0]["note"], f"the ledger part does not say that {name} differs"
-    assert list((folder / "figures").glob("fig_*.png")), "no figure written to the run's own folder"
+        unmarked = [f.stem for f in figures if not json.loads(f.read_text()).get("variant")]
+        assert not unmarked, f"figures of a variant run that do not say VARIANT: {unmarked}"
+    if key == "06_pole_placement":       # the reader's T is drawn as theirs, the thesis's beside it as the thesis's
+        labels = [label for f in figures for label in json.loads(f.read_text())["legend"]]
+        text = (folder / "run.ipynb").read_text(encoding="utf-8")
+        assert not [x for x in labels if "§6.8" in x and not x.startswith("the thesis's")], labels
+        assert "the thesis's T (§6.8)" in labels and any(x.startswith("your T (0.9, 0.8") for x in labels), labels
+        assert "T of §6.8" not in text and "(0.75, 0.65)" not in text and "n_p = 0...3" in text
 
 
 @pytest.mark.notebook

@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 import rgo
-from rgo import design, explore, ledger, robust
+from rgo import design, ledger, robust
 
 run = rgo.notebook.start("06_pole_placement", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
@@ -351,14 +351,8 @@ rgo.figures.save_figure(fig, "6.6", output_dir);
 w = np.linspace(1e-3, np.pi, 800)
 z1 = np.exp(-1j * w)
 ev = lambda p: np.polyval(np.asarray(p, dtype=float)[::-1], z1)
-if "closed_loop_roots" not in run.changed:          # the thesis's T and the workbook's two around it
-    designs = {"T of §6.8": roots, "faster (0.75, 0.65)": [0.75, 0.65] + roots[2:],
-               "slower (0.92, 0.86)": [0.92, 0.86] + roots[2:]}
-else:                                               # the reader's T, two around it, and the thesis's for comparison
-    fast, slow = design.around(roots)
-    thesis_T = list(run.default("closed_loop_roots"))
-    designs = {f"your T ({explore.roots_text(roots)})": roots, f"faster ({explore.roots_text(fast)})": fast,
-               f"slower ({explore.roots_text(slow)})": slow, "the thesis's T (§6.8)": thesis_T}
+# the thesis's T and two around it; a variant's T, two around it and the thesis's beside them
+designs = design.comparison(roots, run.default("closed_loop_roots") if "closed_loop_roots" in run.changed else None)
 fig3, ax3 = plt.subplots(); fig4, ax4 = plt.subplots()
 for name, rr in designs.items():
     Tv, style = design.poly_from_roots(rr), {"color": "0.4", "ls": "--"} if name.startswith("the thesis") else {}
