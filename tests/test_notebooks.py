@@ -248,3 +248,22 @@ def test_no_output_shows_a_raw_object_representation(executed):
             for o in c.get("outputs", []):
                 text = "".join(o.get("text", "")) + "".join(o.get("data", {}).get("text/plain", ""))
                 assert not raw.search(text), f"{p.name}: an output shows {raw.search(text).group(0)}...: {text[:200]}"
+
+
+@pytest.mark.notebook
+def test_figures_appear_in_the_thesiss_order(executed):
+    """In each executed notebook the thesis's figures appear in the order of their numbers (4.27 before 4.27b
+    before 4.29, the workbook's own 'x' figures anywhere)."""
+    import re
+    out, results = executed
+
+    def key(number):
+        chapter, rest = number.split(".")
+        n = re.match(r"(\d+)([a-z]?)", rest)
+        return int(chapter), int(n.group(1)), n.group(2)
+
+    for p in sorted((out / "notebooks").glob("*.ipynb")):
+        shown = [m for c in json.loads(p.read_text(encoding="utf-8"))["cells"] for o in c.get("outputs", [])
+                 for m in re.findall(r"<b>Figure ([\d.]+[a-z]?)</b>", "".join(o.get("data", {}).get("text/html", "")))]
+        late = [(a, b) for a, b in zip(shown, shown[1:]) if key(b) < key(a)]
+        assert not late, f"{p.name}: figures out of the thesis's order: {late}"

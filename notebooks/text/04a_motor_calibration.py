@@ -186,7 +186,8 @@ for name in ("table_4_7", "table_4_8", "table_4_9"):
     unloaded = float(t44.current_A[t44.input_V == V].iloc[0])
     print(f"{V:g} V: no-load current {t.current_A[0]:.2f} A with gearbox and dynamometer, {unloaded:.2f} A unloaded (Table 4.4); "
           f"current rises {motor.fit_line(t.torque_Nm, t.current_A).slope:.2f} A per N m of output torque")
-    for number, col, lab in ((fig_no[V][0], W, "speed [rad/s]"), (fig_no[V][1], t.current_A, "current [A]")):
+    for number, col, lab in sorted(((fig_no[V][0], W, "speed [rad/s]"), (fig_no[V][1], t.current_A, "current [A]")),
+                                   key=lambda f: float(f[0][2:])):      # in the thesis's order
         fig, ax = plt.subplots()
         ax.plot(t.torque_Nm, col, "o-")
         ax.set(xlabel="load torque at the gearbox output [N m]", ylabel=lab, title=f"Fig {number}: {V:g} V set point (Table {label})")

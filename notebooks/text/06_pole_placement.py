@@ -303,7 +303,7 @@ rgo.figures.save_table(margin_table, "6.x1", output_dir);
 # Every controller gives the same closed-loop polynomial, T (the last two columns: Â F + B̂ G − T and its roots against
 # T's, to rounding): the higher orders add nothing but zero coefficients, i.e. roots at the origin, as §6.6 says.
 #
-# ## Fig 6.6 — the step response, settling time, overshoot and bandwidth
+# ## The step response: settling time, overshoot and bandwidth (Fig 6.6, drawn after Figs 6.3–6.5 below)
 #
 # With the integrator in the loop H = G(1), and r → y is B̂H/T whatever the order. The thesis reads a steady state after
 # 1.7 s, no overshoot, and calls it the 0.5 Hz design. Settling is taken as entering and staying within 2 % of the final
@@ -322,21 +322,6 @@ L.claim("6.8-settling-time", reproduced=t_settle, rel_tol=0.1, expect="discrepan
         note="read off a figure with no criterion stated; settling into " + ", ".join(f"{100 * b:g} %: {v:.2f} s" for b, v in settle.items()))
 L.claim("6.8-overshoot", reproduced=overshoot, abs_tol=1.0, note=f"peak {y.max():.4f}: {overshoot:.2f} %")
 L.claim("6.8-bandwidth", reproduced=f_bw, note="the -3 dB frequency of B H / T");
-
-# %% [markdown]
-# Fig 6.6 draws the step response with its 2 % settling time:
-
-# %%
-fig, ax = plt.subplots()
-ax.step(t, y, where="post")
-ax.axhline(1, color="0.6", lw=0.8)
-if np.isfinite(t_settle):
-    ax.axvline(t_settle, color="C3", ls="--", label=f"2 % settling {t_settle:.2f} s")
-else:
-    ax.plot([], [], " ", label=f"not within 2 % by t = {t[-1]:.2f} s")
-ax.set(xlabel="t [s]", ylabel="y [-]", title="Fig 6.6: step response of B̂H/T (model 1 with integrator)")
-ax.legend()
-rgo.figures.save_figure(fig, "6.6", output_dir);
 
 # %% [markdown]
 # ## Figs 6.3–6.5 — |T/Â|, B̂H/T for several T, and |G| per order
@@ -375,5 +360,21 @@ ax5.legend(ncol=3, fontsize=7)
 rgo.figures.save_figure(fig5, "6.5", output_dir)
 norms = [design.l2_norm(c[1]) for c in controllers.values()]
 assert all(a >= b for a, b in zip(norms, norms[1:])), "||G||_2 must not increase with the order"
+
+# %% [markdown]
+# Last, Fig 6.6 draws the step response computed above, with its 2 % settling time (the thesis's figures run
+# 6.3–6.6):
+
+# %%
+fig, ax = plt.subplots()
+ax.step(t, y, where="post")
+ax.axhline(1, color="0.6", lw=0.8)
+if np.isfinite(t_settle):
+    ax.axvline(t_settle, color="C3", ls="--", label=f"2 % settling {t_settle:.2f} s")
+else:
+    ax.plot([], [], " ", label=f"not within 2 % by t = {t[-1]:.2f} s")
+ax.set(xlabel="t [s]", ylabel="y [-]", title="Fig 6.6: step response of B̂H/T (model 1 with integrator)")
+ax.legend()
+rgo.figures.save_figure(fig, "6.6", output_dir)
 L.save()
 L.table().status.value_counts()

@@ -147,7 +147,7 @@ sticking
 cmp_rows = []
 nums = {"square": (19, 23), "sine": (27, 31)}
 for kind, amp in (("square", square_amplitude_V), ("sine", sine_amplitude_V)):
-    ref = sim.reference(n, kind, 0.13, amp)
+    ref, figs = sim.reference(n, kind, 0.13, amp), {}
     for k, (label, name) in enumerate(orders.items()):
         r = sim.realtime_loop(leg(), *C[name][:2], ref)
         rl = sim.realtime_loop(sim.ARXPlant(A1, B1), *C[name][:2], ref)
@@ -155,9 +155,11 @@ for kind, amp in (("square", square_amplitude_V), ("sine", sine_amplitude_V)):
                          "effort rms [V]": r.effort_rms, "effort total variation [V]": r.effort_total_variation,
                          "effort total variation, model 1 [V]": rl.effort_total_variation})
         for number, series, lab, behind in ((nums[kind][0] + k, r.y, "pot [V]", ref), (nums[kind][1] + k, r.u, "control effort [V]", None)):
-            fig = rgo.figures.trace_figure(r.t, series, label, lab, f"Fig 7.{number}: {label} controller, {kind} (SIMULATION, friction leg)",
-                                           ref=behind)
-            rgo.figures.save_figure(fig, f"7.{number}", output_dir); plt.close(fig)
+            figs[number] = rgo.figures.trace_figure(r.t, series, label, lab, f"Fig 7.{number}: {label} controller, {kind} "
+                                                    "(SIMULATION, friction leg)", ref=behind)
+    for number in sorted(figs):            # the thesis's order: the four responses, then the four efforts
+        rgo.figures.save_figure(figs[number], f"7.{number}", output_dir)
+        plt.close(figs[number])
 orders_table = pd.DataFrame(cmp_rows)
 rgo.figures.save_table(orders_table, "7.x5", output_dir);
 
