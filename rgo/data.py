@@ -32,7 +32,8 @@ class DataFileError(ValueError):
 def root() -> Path:
     """Return the workbook's ``data/`` folder.
 
-    The folder beside the installed ``rgo`` package is used, unless the
+    The folder beside the installed ``rgo`` package is used (in this working tree: ``data/``; in the wheel
+    the live book installs in the browser, :mod:`rgo.lite`: ``rgo/_data/``, a copy of it), unless the
     environment variable ``RGO_DATA`` names another one.
 
     Returns
@@ -46,7 +47,8 @@ def root() -> Path:
     True
     """
     env = os.environ.get("RGO_DATA")
-    base = Path(env) if env else Path(__file__).resolve().parent.parent / "data"
+    packaged = Path(__file__).resolve().parent / "_data"
+    base = Path(env) if env else packaged if packaged.is_dir() else Path(__file__).resolve().parent.parent / "data"
     if not base.is_dir():
         raise DataFileError(f"data folder not found: {base} (set RGO_DATA to the workbook's data/ folder)")
     return base

@@ -33,10 +33,16 @@ import difflib
 import json
 import math
 import numbers
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import data as _data
+
+#: Where a notebook run in the reader's browser (the live book, Pyodide) writes when left on its default output
+#: folder: the page's in-memory file system, gone when the page closes (the drive JupyterLite keeps is slow to
+#: write to, and nothing there needs keeping).
+BROWSER_BUILD = "/tmp/rgo-build"
 
 
 class ParameterError(ValueError):
@@ -973,7 +979,10 @@ def start(name: str, namespace: dict, *, shell=None) -> Run:
     changed = {k: (_default(name, k), values[k]) for k, p in spec.items()
                if p.results and not _same(_default(name, k), values[k])}
     out = values["output_dir"]
-    if changed and Path(out).resolve() == Path(spec["output_dir"].default).resolve():
+    if sys.platform == "emscripten" and Path(out).resolve() == Path(spec["output_dir"].default).resolve():
+        out = BROWSER_BUILD        # the live book: outputs stay in the page's memory, not in the browser's drive
+    if changed and Path(out).resolve() == Path(spec["output_dir"].default).resolve() or \
+            changed and out == BROWSER_BUILD:
         out = str(Path(out) / "variants" / name.split("/")[-1])
     run = Run(name, values, changed, out)
     _data.RUN["notebook"] = name
