@@ -123,9 +123,12 @@ BOOK_INPUTS := $(EXECUTED) $(BUILD)/ledger.csv $(BUILD)/REPRODUCING.md $(RGO_SRC
 html: $(BUILD)/html/index.html
 	@echo "open $(BUILD)/html/index.html"
 
+# then the live book beside it, in $(BUILD)/html/lite (rgo.lite; its downloads cached in $(BUILD)/lite-cache): where
+# it cannot be built, one line says why and the static book stands (make test in CI fails on it)
 $(BUILD)/html/index.html: $(BOOK_INPUTS) $(STAMP)
 	@$(KIT) > /dev/null
 	@$(BATCH) $(PY) -m rgo.book $(BUILD) --jobs $(TEST_JOBS)
+	@$(PY) -m rgo.lite --build $(BUILD) --out $(BUILD)/html/lite --cache $(BUILD)/lite-cache || true
 
 # the kernels get the inline backend (MPLBACKEND removed from their environment); root may run it (containers)
 lab: $(STAMP)

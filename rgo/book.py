@@ -29,7 +29,7 @@ REFERENCE = ("*Design and implementation of a control system for a powered recip
 #: The API reference's modules, in the order a reader meets them.
 API_MODULES = ("data", "ledger", "figures", "notebook", "mechanics", "motor", "driver", "pendulum", "ident",
                "design", "robust", "sim", "sampling", "synthetic", "grade", "explore", "kit", "course", "report",
-               "runner", "bench", "book")
+               "runner", "bench", "book", "lite")
 
 _CONF = '''# written by rgo.book: the workbook's HTML book (make html)
 project = "Powered RGO thesis workbook"
@@ -262,14 +262,46 @@ def _page_of(executed, target):
         tags = cell.metadata.get("tags", [])
         if "injected-parameters" in tags and "remove-cell" not in tags:
             cell.metadata["tags"] = [*tags, "remove-cell"]
+    nb.cells.insert(1, nbformat.v4.new_markdown_cell(_live_note("chapters", Path(executed).name)))
     nbformat.write(nb, target)
+
+
+def live_link(folder, name) -> str:
+    """The link a page gives to its notebook in the live book (:mod:`rgo.lite`), relative to the page.
+
+    Parameters
+    ----------
+    folder : str
+        The live book's folder of the notebook (``"chapters"`` or ``"exercises"``).
+    name : str
+        The notebook's file name.
+
+    Returns
+    -------
+    str
+        The URL.
+
+    Examples
+    --------
+    >>> live_link("chapters", "06_pole_placement.ipynb")
+    '../lite/lab/index.html?path=chapters/06_pole_placement.ipynb'
+    """
+    return f"../lite/lab/index.html?path={folder}/{name}"
+
+
+def _live_note(folder, name) -> str:
+    what = "this chapter" if folder == "chapters" else "this notebook"
+    return (f'<a class="rgo-live" href="{live_link(folder, name)}"><b>▶ Run {what} in your browser</b></a>: the '
+            "live book opens it in JupyterLab running in this page (Pyodide), with no install and no server; choose "
+            "Run ▸ Run All Cells. Nothing leaves your browser, and what it writes stays in the page's memory.")
 
 
 def _download_note(name) -> str:
     """The line an assignment's page starts with: the students' notebook to download, and where to work on it."""
     return (f"**The students' version** (no solutions): {{download}}`{name} <../_extra/students/{name}>`. Open it in "
             "JupyterLab beside the workbook (`make lab-student` opens every assignment so, without nbgrader's "
-            "menus), fill in the answer cells and run each check under them.")
+            "menus), fill in the answer cells and run each check under them; or run it live: " + _live_note(
+                "exercises", name))
 
 
 def source_tree(build) -> Path:

@@ -287,6 +287,8 @@ def assemble(parts, repo, static) -> dict:
 #: The kernel's settings: Pyodide from the site, never from PyPI.
 SETTINGS = {"jupyter-lite-schema-version": 0, "jupyter-config-data": {
     "appName": "rgo workbook, live", "disabledExtensions": ["@jupyterlite/application-extension:logo"],
+    # every cell stays on the page (JupyterLab's windowing would drop those out of view): find-in-page works
+    "settingsOverrides": {"@jupyterlab/notebook-extension:tracker": {"windowingMode": "none"}},
     "litePluginSettings": {"@jupyterlite/pyodide-kernel-extension:kernel": {
         "pyodideUrl": "./static/pyodide/pyodide.js", "disablePyPIFallback": True}}}}
 
@@ -386,6 +388,31 @@ def build(repo, build_dir, out, cache) -> Path:
     return out
 
 
+def placeholder(out, why) -> Path:
+    """Where the live book could not be built, the page its links land on says why (the static book is whole).
+
+    Parameters
+    ----------
+    out : path-like
+        The live book's folder.
+    why : str
+        The reason, in one line.
+
+    Returns
+    -------
+    pathlib.Path
+        The page written (``lab/index.html``).
+    """
+    import html
+    page = Path(out) / "lab" / "index.html"
+    page.parent.mkdir(parents=True, exist_ok=True)
+    page.write_text("<!doctype html><meta charset='utf-8'><title>The live book is missing</title>"
+                    f"<h1>The live book was not built here</h1><p>{html.escape(why)}</p><p>The static book is "
+                    "complete; <code>make html</code> builds the live one where npm's and PyPI's registries are "
+                    "reachable.</p>", encoding="utf-8")
+    return page
+
+
 def main(argv=None) -> int:
     """Command line: ``python -m rgo.lite`` (``make html``).
 
@@ -411,6 +438,7 @@ def main(argv=None) -> int:
     except (LiteError, OSError) as exc:
         print(f"the live book is missing: {exc}")
         (Path(a.build) / "lite-missing.txt").write_text(f"{exc}\n", encoding="utf-8")
+        placeholder(a.out, str(exc))
         return 1
     (Path(a.build) / "lite-missing.txt").unlink(missing_ok=True)
     size = sum(f.stat().st_size for f in site.rglob("*") if f.is_file())

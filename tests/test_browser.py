@@ -245,9 +245,15 @@ PLOT_SHOWN = f"""() => {{
 }}"""
 
 
-def _explorer_redraws(page, panel, start, says):
+# the first slider's handle, brought to the middle of the screen: its centre on the page
+HANDLE = """() => { const h = document.querySelector('.rgo-explorer .noUi-handle'); h.scrollIntoView({block: 'center'});
+    const r = h.getBoundingClientRect(); return [r.x + r.width / 2, r.y + r.height / 2]; }"""
+
+
+def _explorer_redraws(page, panel, start, says, drag=False):
     """The explorer shows its plots and its line (naming ``says``) right after Run All, and a slider move redraws
-    both, ending on the design the sliders show."""
+    both, ending on the design the sliders show. The slider moves by its arrow keys, or with ``drag`` by the mouse
+    (the live book's JupyterLab takes the arrow keys for the notebook)."""
     explorer = panel.locator(".rgo-explorer")
     line = explorer.locator(".widget-html").first
     _poll(page, EXPLORER_LINE, "margins:", what="the explorer's margins line")
@@ -257,11 +263,18 @@ def _explorer_redraws(page, panel, start, says):
     _poll(page, PLOT_SHOWN, timeout_ms=30_000, what="the explorer's plot to load (right after Run All, no slider moved)")
     assert "F = [1, " in explorer.locator(".rgo-coefficients").inner_text(), "no controller coefficients shown"
     before_text, before_img = line.inner_text(), plot.get_attribute("src")
-    handle = explorer.locator(".noUi-handle").first          # the first real root's slider
-    handle.scroll_into_view_if_needed()
-    handle.focus()
-    for _ in range(5):
-        page.keyboard.press("ArrowLeft")
+    if drag:
+        x, y = page.evaluate(HANDLE)                          # the first real root's slider, dragged left
+        page.mouse.move(x, y)
+        page.mouse.down()
+        page.mouse.move(x - 30, y, steps=6)
+        page.mouse.up()
+    else:
+        handle = explorer.locator(".noUi-handle").first      # the first real root's slider
+        handle.scroll_into_view_if_needed()
+        handle.focus()
+        for _ in range(5):
+            page.keyboard.press("ArrowLeft")
     _poll(page, SETTLED, start, timeout_ms=60_000, what="the margins line to name the root the slider reads "
           f"(readout {explorer.locator('.widget-readout').first.inner_text()!r}, line {line.inner_text()!r})")
     after_text = line.inner_text()
