@@ -291,6 +291,15 @@ def main(argv=None) -> int:
     return 0
 
 
+@timing("explorer: one slider move redrawn natively (design, six plots, the picture)", 0.15,
+        "issue 23: a redraw in at most 150 ms natively (the live book's browser figure: tests/test_lite.py)")
+def _bench_explorer():
+    from . import explore, figures
+    _bench_explorer.k = (getattr(_bench_explorer, "k", 0) + 1) % 5        # another root at every move
+    fig, _ = explore.draw([0.86 - 0.01 * _bench_explorer.k, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], 6, 1)
+    figures.png_bytes(fig, dpi=80, crop=False)
+
+
 @timing("design the 8 controllers of Tables 6.1-6.3", 0.01, "issue: minimal order + n_p = 0..7 under 10 ms")
 def _bench_design():
     from . import data, design
