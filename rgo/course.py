@@ -343,13 +343,13 @@ def autograded(submission, source):
     return out
 
 
-def score(submission, source, cwd, student=None) -> dict:
-    """Score a submission part by part as ``nbgrader autograde`` does, without a course directory or a gradebook.
+def execute(submission, source, cwd, student=None) -> tuple[dict, dict]:
+    """Run a submission as ``nbgrader autograde`` does, in this process: the points of each test cell, and the
+    namespace the run leaves (the answers ``answer_a``, ... among it).
 
-    The cells of :func:`autograded` run in order in one fresh namespace of this process, with ``cwd`` as the
-    working folder and their printing discarded; the run goes on past a cell that raises (nbgrader's
-    ``allow_errors``). A test cell scores its points when it raised nothing, and nothing otherwise. This is nbgrader's rule for autograded
-    test cells; ``tests/test_course.py`` checks that the two agree on a full nbgrader round trip.
+    The cells of :func:`autograded` run in order in one fresh namespace, with ``cwd`` as the working folder and
+    their printing discarded; the run goes on past a cell that raises (nbgrader's ``allow_errors``). A test cell
+    scores its points when it raised nothing, and nothing otherwise: nbgrader's rule for autograded test cells.
 
     Parameters
     ----------
@@ -360,14 +360,14 @@ def score(submission, source, cwd, student=None) -> dict:
     cwd : path-like
         The folder the notebook runs in (``notebooks/exercises``).
     student : str, optional
-        Grade it as this student's submission, against this student's variant (as nbgrader grades
+        Run it as this student's submission, against this student's variant (as nbgrader grades
         ``submitted/<student>/``; through :data:`rgo.grade.STUDENT_ENV`). Default: the id the submission typed,
         or the standard variant.
 
     Returns
     -------
-    dict
-        Grade id -> points scored (``{"test-a": 2.0, "test-b": 0.0, ...}``), like :func:`scores`.
+    tuple of dict
+        (grade id -> points scored, the namespace).
     """
     import contextlib
     import io
@@ -399,7 +399,30 @@ def score(submission, source, cwd, student=None) -> dict:
             os.environ.pop(grade.STUDENT_ENV, None)
         else:
             os.environ[grade.STUDENT_ENV] = before
-    return result
+    return result, namespace
+
+
+def score(submission, source, cwd, student=None) -> dict:
+    """Score a submission part by part as ``nbgrader autograde`` does, without a course directory or a gradebook
+    (:func:`execute`); ``tests/test_course.py`` checks that the two agree on a full nbgrader round trip.
+
+    Parameters
+    ----------
+    submission : nbformat.NotebookNode
+        The student's notebook.
+    source : nbformat.NotebookNode
+        The assignment with its solutions and hidden tests.
+    cwd : path-like
+        The folder the notebook runs in (``notebooks/exercises``).
+    student : str, optional
+        Grade it as this student's submission, against this student's variant (see :func:`execute`).
+
+    Returns
+    -------
+    dict
+        Grade id -> points scored (``{"test-a": 2.0, "test-b": 0.0, ...}``), like :func:`scores`.
+    """
+    return execute(submission, source, cwd, student)[0]
 
 
 def answered(release, source, answers=None):

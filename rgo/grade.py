@@ -13,8 +13,11 @@ Sylvester matrix, a design against a specification, Youla norms) are public for 
 from __future__ import annotations
 
 import math
+import os
+import re
 from dataclasses import dataclass, field
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
@@ -105,9 +108,6 @@ def student_id(given=None):
     ...
     ValueError: student_id must be your id as a string ("s1234") or None, got 1234
     """
-    import os
-    import re
-    from pathlib import Path
     if os.environ.get("NBGRADER_EXECUTION") == "autograde":
         here = Path.cwd()
         if here.parent.parent.name == "autograded":
@@ -999,14 +999,14 @@ BANDWIDTH = {"falls": "the bandwidth falls",
 
 
 def _06b_a(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
+    if ans is None:
+        return _no_answer("(a)")
     pair = (isinstance(ans, (tuple, list)) and len(ans) == 2) or (isinstance(ans, np.ndarray) and ans.shape == (2,))
-    if ans is not None and not pair:
+    if not pair:
         raise AnswerError("answer must be a pair (bandwidth_Hz, settling_s) of numbers")
     m = _step_metrics(THESIS_ROOTS, model)
     Ts = _plant(model)[2]
     how = "the closed loop r -> y of the minimal-order design (rgo.design.closed_loop) over 400 samples"
-    if ans is None:
-        return _no_answer("(a)")
     bw = numeric(ans[0], m["bandwidth_Hz"], name="(a)", what="the bandwidth", rtol=0.01,
                  hint=f"rgo.design.bandwidth_Hz of {how}")
     st = numeric(ans[1], m["settling_s"], name="(a)", what="the settling time", rtol=0, atol=Ts * 1.01,

@@ -979,10 +979,10 @@ def start(name: str, namespace: dict, *, shell=None) -> Run:
     changed = {k: (_default(name, k), values[k]) for k, p in spec.items()
                if p.results and not _same(_default(name, k), values[k])}
     out = values["output_dir"]
-    if sys.platform == "emscripten" and Path(out).resolve() == Path(spec["output_dir"].default).resolve():
+    on_default = Path(out).resolve() == Path(spec["output_dir"].default).resolve()
+    if sys.platform == "emscripten" and on_default:
         out = BROWSER_BUILD        # the live book: outputs stay in the page's memory, not in the browser's drive
-    if changed and Path(out).resolve() == Path(spec["output_dir"].default).resolve() or \
-            changed and out == BROWSER_BUILD:
+    if changed and on_default:
         out = str(Path(out) / "variants" / name.split("/")[-1])
     run = Run(name, values, changed, out)
     _data.RUN["notebook"] = name

@@ -85,28 +85,12 @@ def chromium():
 
 def solution_answers(path, student=None):
     """The answers (``answer_a``, ...) of an assignment's own solution, run in this process as the autograder runs it
-    (for ``student``'s variant, or the standard one)."""
-    import contextlib
-    import io
-    import os
-
+    (for ``student``'s variant, or the standard one); every check of the run must pass."""
     import nbformat
 
     from rgo import course, grade, kit
     source = nbformat.read(path, as_version=4)
-    nb = course.autograded(course.answered(kit.student_version(source), source), source)
-    namespace, here, before = {"__name__": "__main__"}, os.getcwd(), os.environ.pop(grade.STUDENT_ENV, None)
-    try:
-        os.chdir(path.parent)
-        if student:
-            os.environ[grade.STUDENT_ENV] = student
-        with contextlib.redirect_stdout(io.StringIO()):
-            for c in nb.cells:
-                if c.cell_type == "code":
-                    exec(compile(c.source, str(path), "exec"), namespace)
-    finally:
-        os.chdir(here)
-        os.environ.pop(grade.STUDENT_ENV, None)
-        if before is not None:
-            os.environ[grade.STUDENT_ENV] = before
+    points, namespace = course.execute(course.answered(kit.student_version(source), source), source, path.parent,
+                                       student)
+    assert sum(points.values()) == grade.ASSIGNMENTS[path.stem].points, f"{path.stem}'s solution fails: {points}"
     return {k[len("answer_"):]: v for k, v in namespace.items() if k.startswith("answer_")}
