@@ -294,10 +294,13 @@ def main(argv=None) -> int:
 @timing("explorer: one slider move redrawn natively (design, six plots, the picture)", 0.15,
         "issue 23: a redraw in at most 150 ms natively (the live book's browser figure: tests/test_lite.py)")
 def _bench_explorer():
-    from . import explore, figures
-    _bench_explorer.k = (getattr(_bench_explorer, "k", 0) + 1) % 5        # another root at every move
-    fig, _ = explore.draw([0.86 - 0.01 * _bench_explorer.k, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], 6, 1)
-    figures.png_bytes(fig, dpi=80, crop=False)
+    # what Explorer.redraw does: the next design of a slider's small steps into the explorer's picture
+    from . import explore
+    if not hasattr(_bench_explorer, "picture"):
+        _bench_explorer.picture, _bench_explorer.k = explore.Picture(sticky=True), 0
+    _bench_explorer.k = (_bench_explorer.k + 1) % 5                      # another root at every move
+    _bench_explorer.picture.show([0.86 - 0.01 * _bench_explorer.k, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], 6, 1)
+    _bench_explorer.picture.png()
 
 
 @timing("design the 8 controllers of Tables 6.1-6.3", 0.01, "issue: minimal order + n_p = 0..7 under 10 ms")

@@ -289,6 +289,28 @@ def live_link(folder, name) -> str:
     return f"../lite/lab/index.html?path={folder}/{name}"
 
 
+#: what the explorer's page runs in the live book's console to open the explorer with one click
+EXPLORER_CODE = "from rgo import explore\nexplore.widget()   # the roots of §6.8, n_p = 6, model 1 of Table 5.3"
+
+
+def live_explorer_link() -> str:
+    """The link from the explorer's page to the live explorer: the live book's console (JupyterLite's REPL), which
+    runs :data:`EXPLORER_CODE` as it opens, so the sliders and plots come up with no further click.
+
+    Returns
+    -------
+    str
+        The URL, relative to the page.
+
+    Examples
+    --------
+    >>> live_explorer_link().startswith("../lite/repl/index.html?kernel=python&toolbar=1&code=from%20rgo")
+    True
+    """
+    from urllib.parse import quote
+    return f"../lite/repl/index.html?kernel=python&toolbar=1&code={quote(EXPLORER_CODE)}"
+
+
 def _live_note(folder, name) -> str:
     what = "this chapter" if folder == "chapters" else "this notebook"
     return (f'<a class="rgo-live" href="{live_link(folder, name)}"><b>▶ Run {what} in your browser</b></a>: the '
@@ -298,6 +320,11 @@ def _live_note(folder, name) -> str:
 
 def _download_note(name) -> str:
     """The line an assignment's page starts with: the students' notebook to download, and where to work on it."""
+    if "explorer" in name:
+        return (f'<a class="rgo-live" href="{live_explorer_link()}"><b>▶ Open the live explorer</b></a>: its sliders '
+                "and plots in this browser (Pyodide), ready when the page has loaded, with no install and no server. "
+                f"Or download {{download}}`the notebook <../_extra/students/{name}>` for JupyterLab, or "
+                + _live_note("exercises", name))
     return (f"**The students' version** (no solutions): {{download}}`{name} <../_extra/students/{name}>`. Open it in "
             "JupyterLab beside the workbook (`make lab-student` opens every assignment so, without nbgrader's "
             "menus), fill in the answer cells and run each check under them; or run it live: " + _live_note(

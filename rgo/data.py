@@ -443,6 +443,40 @@ def inputs(name: str) -> dict:
     return out
 
 
+def closed_loop_roots() -> list:
+    """The roots of the closed-loop polynomial T(z^-1) that §6.8 chose: the one home of the design's roots.
+
+    Returns
+    -------
+    list of complex
+        [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j] as transcribed in ``data/thesis/design_inputs.csv``.
+
+    Examples
+    --------
+    >>> closed_loop_roots()
+    [(0.86+0j), (0.77+0j), (-0.5+0j), (0.6+0.5j), (0.6-0.5j)]
+    """
+    p = {k: float(v) for k, v in inputs("design_inputs").items()}
+    pair = complex(p["T_pair_re"], p["T_pair_im"])
+    return [complex(p["T_root_1"]), complex(p["T_root_2"]), complex(p["T_root_3"]), pair, pair.conjugate()]
+
+
+def sampling_time() -> float:
+    """The sampling time of the orthosis models and their controllers, s (§5.1.2: 40 ms).
+
+    Returns
+    -------
+    float
+        0.04, as transcribed in ``data/thesis/design_inputs.csv``.
+
+    Examples
+    --------
+    >>> sampling_time()
+    0.04
+    """
+    return float(inputs("design_inputs")["sampling_time_s"])
+
+
 #: The workbook's corrections of Table 5.3's printed models, with the evidence for each (the ledger records the
 #: finding under the claim named): only model 5 needs one.
 TABLE_5_3_CORRECTIONS = {

@@ -242,6 +242,218 @@ def _nyquist_limits(f, resp, m):
     return (x0 - pad, x1 + pad), (y0 - pad, y1 + pad)
 
 
+def _span(*values, pad=0.05):
+    """(low, high) of the finite values, widened by ``pad`` of the range on each side (as matplotlib's margins)."""
+    v = np.concatenate([np.ravel(np.asarray(x, dtype=float)) for x in values])
+    v = v[np.isfinite(v)]
+    lo, hi = (v.min(), v.max()) if v.size else (-1.0, 1.0)
+    d = hi - lo if hi > lo else max(abs(hi), 1.0)
+    return lo - pad * d, hi + pad * d
+
+
+def _keeps(old, new):
+    """Whether axes limits ``old`` still serve data wanting ``new``: they hold it, and it fills over a third of
+    them (so a slider's small steps keep the axes, and the picture's frame, still)."""
+    return (old is not None and old[0] <= new[0] and new[1] <= old[1]
+            and (new[1] - new[0]) > (old[1] - old[0]) / 3)
+
+
+def _segments(values, other=(0.0, 1.0)):
+    """One line through ``values`` as separate segments (NaN between them): x or y of vertical or horizontal lines
+    drawn in axes coordinates across the plot (``other``)."""
+    a = np.repeat(np.asarray(values, dtype=float), 3)
+    b = np.tile([other[0], other[1], np.nan], len(values))
+    a[2::3] = np.nan
+    return a, b
+
+
+class Picture:
+    """The explorer's six plots as one figure whose lines are updated in place, design after design.
+
+    A design's plots: the step response and the control effort, the pole-zero map with the unit circle, the loop's
+    Bode magnitude and phase with its crossings marked, and its Nyquist plot, fitted to the curve around -1, with
+    the modulus-margin circle. The figure, its axes and their text are made once. With ``sticky`` (the explorer's
+    sliders) an axis keeps its limits while the new design fits them well enough; then only the curves are drawn
+    again over the frame already drawn (matplotlib's blitting), which is most of a slider's moves: drawing the
+    frame's text is what makes a picture slow.
+
+    Parameters
+    ----------
+    dpi : float
+        The picture's resolution (its size is 11 x 6.2 in).
+    sticky : bool
+        Keep axis limits that still fit, and redraw only the curves (the explorer); otherwise every design gets
+        the limits that fit it (:func:`draw`).
+
+    Examples
+    --------
+    >>> pic = Picture(sticky=True)
+    >>> metrics = pic.show([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], 6, 1)
+    >>> pic.png()[:4] == b"\\x89PNG", pic.redrawn
+    (True, True)
+    >>> metrics = pic.show([0.85, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], 6, 1)
+    >>> _ = pic.png(); pic.redrawn          # a small step: the frame stays, only the curves are drawn
+    False
+    """
+
+    def __init__(self, dpi=80, sticky=False):
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        self.sticky, self.redrawn, self._frame, self._stale = bool(sticky), True, None, True
+        self.fig = fig = Figure(figsize=(11, 6.2), dpi=dpi)       # not pyplot's: see the module's docstring
+        FigureCanvasAgg(fig)
+        ax = fig.subplots(2, 3)
+        self.axes = {"y": ax[0, 0], "u": ax[0, 1], "pz": ax[0, 2], "mag": ax[1, 0], "ph": ax[1, 1], "ny": ax[1, 2]}
+        a = self.axes
+        line = lambda key, *args, **kw: a[key].plot([], [], *args, **kw)[0]
+        self.lines = {"y": line("y", drawstyle="steps-post"), "u": line("u", drawstyle="steps-post")}
+        a["y"].set(title="step response r -> y", xlabel="t [s]")
+        a["u"].set(title="control effort r -> u", xlabel="t [s]")
+        a["pz"].add_patch(Circle((0, 0), 1, fill=False, color="0.5", lw=0.8))
+        for key, style, label in (("poles", dict(marker="x", color="C0"), "plant poles"),
+                                  ("zeros", dict(marker="o", mfc="none", color="C0"), "plant zeros"),
+                                  ("controller", dict(marker="x", color="C1"), "controller poles"),
+                                  ("roots", dict(marker="*", color="C3", ms=9), "closed-loop roots")):
+            self.lines[key] = line("pz", ls="none", label=label, **style)
+        a["pz"].set(title="pole-zero map (unit circle)", aspect="equal", xlabel="Re z", ylabel="Im z")
+        a["pz"].legend(fontsize=6, loc="lower left")
+        a["mag"].set_xscale("log")
+        a["ph"].set_xscale("log")
+        self.lines["mag"] = line("mag")
+        a["mag"].axhline(0, color="0.6", lw=0.8)
+        self.lines["ph"] = line("ph")
+        self.lines["turns"] = a["ph"].plot([], [], color="0.6", lw=0.8, transform=a["ph"].get_yaxis_transform())[0]
+        for key in ("mag", "ph"):                       # gain crossings (o, |L| = 1), phase crossings (s, -180 deg)
+            self.lines[key + "_gc"] = line(key, "o", color="C2", ms=5)
+            self.lines[key + "_pc"] = line(key, "s", color="C3", ms=4)
+        self.lines["ph_gc_at"] = a["ph"].plot([], [], color="C2", lw=0.6, ls=":",
+                                              transform=a["ph"].get_xaxis_transform())[0]
+        self.lines["mag_pc_at"] = a["mag"].plot([], [], color="C3", lw=0.6, ls=":",
+                                                transform=a["mag"].get_xaxis_transform())[0]
+        a["mag"].set(title="loop gain |B G / (Â F)|", xlabel="frequency [Hz]", ylabel="[dB]")
+        a["ph"].set(title="phase of the loop gain (o: |L| = 1, s: -180°)", xlabel="frequency [Hz]", ylabel="[deg]")
+        for key in ("mag", "ph"):
+            _plain_log_ticks(a[key])
+        self.lines["ny"] = line("ny", color="C0")
+        self.lines["ny_mirror"] = line("ny", ":", color="C0")
+        a["ny"].plot(-1, 0, "r+", ms=10)
+        self.circle = Circle((-1, 0), 0.5, fill=False, ls="--", color="C3", lw=0.8)
+        a["ny"].add_patch(self.circle)
+        a["ny"].set(aspect="equal", xlabel="Re L", ylabel="Im L")
+        # a fixed layout: tight_layout's measuring of every label took longer than designing and drawing together
+        fig.subplots_adjust(left=0.06, right=0.985, bottom=0.08, top=0.95, wspace=0.32, hspace=0.42)
+        self._moving = [*self.lines.values(), self.circle, a["ny"].title]
+        for artist in self._moving:
+            artist.set_animated(self.sticky)
+
+    def _limit(self, key, x, y):
+        """Set the limits of axes ``key`` to those that fit (x, y); with ``sticky``, keep the ones that still do, or
+        else give the data room to move in (15 % of its range each side; not the time and frequency axes, whose
+        range is fixed)."""
+        ax = self.axes[key]
+        for axis, lim in (("x", x), ("y", y)):
+            if self.sticky and self._frame is not None and _keeps(getattr(ax, f"get_{axis}lim")(), lim):
+                continue
+            if self.sticky and not (axis == "x" and key in ("y", "u", "mag", "ph")):
+                d = 0.15 * (lim[1] - lim[0])
+                lim = (lim[0] - d, lim[1] + d)
+            getattr(ax, f"set_{axis}lim")(*lim)
+            self._stale = True
+
+    def show(self, roots, n_p=6, model=1, seconds=4.0) -> dict:
+        """Put one design's plots in the picture.
+
+        Parameters
+        ----------
+        roots : array_like
+            Closed-loop roots in z.
+        n_p : int
+            Youla order (-1: minimal).
+        model : int or Plant
+            Table 5.3 model (1-5), or a plant of one's own.
+        seconds : float
+            Length of the step response (s).
+
+        Returns
+        -------
+        dict
+            The design's metrics: ``||G||_2``, ``margins`` (:func:`rgo.robust.margins`), ``F``, ``G``, ``H``.
+        """
+        A, _, Ts, _ = plant_of(model)
+        Ai, B, T, F, G = design_for(roots, n_p, model)
+        H = design.integrator_precompensator(G)
+        cl = design.closed_loop(Ai, B, F, G, H, Ts)
+        t = np.arange(0, seconds, Ts)
+        y = np.asarray(control.step_response(cl["r->y"], T=t).outputs).ravel()
+        u = np.asarray(control.step_response(cl["r->u"], T=t).outputs).ravel()
+        L = robust.loop(Ai, B, F, G, Ts)
+        m = robust.margins(L)
+        nyq = 0.5 / Ts
+        f = np.logspace(np.log10(nyq) - 3.5, np.log10(nyq * 0.999), 800)
+        resp = robust.frequency_response(L, f)
+        lines, set_ = self.lines, (lambda key, x, y: self.lines[key].set_data(x, y))
+        set_("y", t, y)
+        set_("u", t, u)
+        self._limit("y", (0, seconds), _span(y))
+        self._limit("u", (0, seconds), _span(u))
+        roots_of = {"poles": design.roots_z(A), "zeros": design.roots_z(B),
+                    "controller": design.roots_z(np.convolve(F, [1, -1])), "roots": design.roots_z(T)}
+        for key, r in roots_of.items():
+            set_(key, np.real(r), np.imag(r))
+        every = np.r_[[complex(v) for r in roots_of.values() for v in np.ravel(r)], 1, -1, 1j, -1j]
+        self._limit("pz", _span(every.real), _span(every.imag))
+        gain = 20 * np.log10(np.abs(resp))
+        phase = np.degrees(np.unwrap(np.angle(resp)))
+        set_("mag", f, gain)
+        set_("ph", f, phase)
+        turns = [180 + 360 * k for k in range(int(np.ceil((phase.min() - 180) / 360)),
+                                              int(np.floor((phase.max() - 180) / 360)) + 1)]
+        lines["turns"].set_data(*_segments(turns)[::-1])         # -180 deg (and its other turns) where the phase goes
+        gc = np.asarray(m["pm_f_Hz"], dtype=float)                # gain crossings: |L| = 1
+        pc = [(fp, g) for fp, g in zip(m["gm_f_Hz"], m["gm_dB"]) if fp > f[0]]   # phase crossings: L real < 0
+        fp = np.asarray([p[0] for p in pc], dtype=float)
+        set_("mag_gc", gc, np.zeros_like(gc))
+        set_("ph_gc", gc, np.interp(gc, f, phase))
+        set_("mag_pc", fp, -np.asarray([p[1] for p in pc], dtype=float))
+        set_("ph_pc", fp, np.interp(fp, f, phase))
+        lines["ph_gc_at"].set_data(*_segments(gc))
+        lines["mag_pc_at"].set_data(*_segments(fp))
+        self._limit("mag", (f[0], f[-1]), _span(gain, 0, lines["mag_pc"].get_ydata()))
+        self._limit("ph", (f[0], f[-1]), _span(phase, turns))
+        lines["ny"].set_data(resp.real, resp.imag)
+        lines["ny_mirror"].set_data(resp.real, -resp.imag)
+        self.circle.set_radius(m["modulus_margin"])
+        self.axes["ny"].set_title(f"Nyquist (circle: modulus margin {m['modulus_margin']:.2f})")
+        self._limit("ny", *_nyquist_limits(f, resp, m))
+        return {"||G||_2": design.l2_norm(G), "margins": m, "F": F, "G": G, "H": H}
+
+    def png(self) -> bytes:
+        """The picture as PNG: with ``sticky``, the frame drawn again only where an axis changed its limits.
+
+        Returns
+        -------
+        bytes
+            The PNG.
+        """
+        if not self.sticky:
+            return figures.png_bytes(self.fig, crop=False)
+        import io
+
+        from PIL import Image
+        canvas = self.fig.canvas
+        self.redrawn = self._stale or self._frame is None
+        if self.redrawn:
+            canvas.draw()                                      # the frame: axes, ticks, labels, static lines
+            self._frame, self._stale = canvas.copy_from_bbox(self.fig.bbox), False
+        else:
+            canvas.restore_region(self._frame)
+        for artist in self._moving:
+            self.fig.draw_artist(artist)
+        buf = io.BytesIO()
+        Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1) \
+            .convert("RGB").save(buf, format="png", compress_level=1)
+        return buf.getvalue()
+
+
 def draw(roots, n_p=6, model=1, seconds=4.0):
     """Draw the six plots for one design; returns (figure, metrics).
 
@@ -262,65 +474,9 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
         (matplotlib.figure.Figure, metrics): ``||G||_2``, ``margins`` (:func:`rgo.robust.margins`), ``F``, ``G``,
         ``H``.
     """
-    A, _, Ts, _ = plant_of(model)
-    Ai, B, T, F, G = design_for(roots, n_p, model)
-    H = design.integrator_precompensator(G)
-    cl = design.closed_loop(Ai, B, F, G, H, Ts)
-    t = np.arange(0, seconds, Ts)
-    y = np.asarray(control.step_response(cl["r->y"], T=t).outputs).ravel()
-    u = np.asarray(control.step_response(cl["r->u"], T=t).outputs).ravel()
-    L = robust.loop(Ai, B, F, G, Ts)
-    m = robust.margins(L)
-    nyq = 0.5 / Ts
-    f = np.logspace(np.log10(nyq) - 3.5, np.log10(nyq * 0.999), 800)
-    resp = robust.frequency_response(L, f)
-    metrics = {"||G||_2": design.l2_norm(G), "margins": m, "F": F, "G": G, "H": H}
-    fig = Figure(figsize=(11, 6.2))            # not pyplot's: see the module's docstring
-    ax = fig.subplots(2, 3)
-    ax[0, 0].step(t, y, where="post")
-    ax[0, 0].set(title="step response r -> y", xlabel="t [s]")
-    ax[0, 1].step(t, u, where="post")
-    ax[0, 1].set(title="control effort r -> u", xlabel="t [s]")
-    pz = ax[0, 2]
-    pz.add_patch(Circle((0, 0), 1, fill=False, color="0.5", lw=0.8))
-    for r, style, label in ((design.roots_z(A), dict(marker="x", color="C0"), "plant poles"),
-                            (design.roots_z(B), dict(marker="o", mfc="none", color="C0"), "plant zeros"),
-                            (design.roots_z(np.convolve(F, [1, -1])), dict(marker="x", color="C1"), "controller poles"),
-                            (design.roots_z(T), dict(marker="*", color="C3", ms=9), "closed-loop roots")):
-        pz.plot(np.real(r), np.imag(r), ls="none", label=label, **style)
-    pz.set(title="pole-zero map (unit circle)", aspect="equal", xlabel="Re z", ylabel="Im z")
-    pz.legend(fontsize=6, loc="lower left")
-    mag, ph = ax[1, 0], ax[1, 1]
-    mag.semilogx(f, 20 * np.log10(np.abs(resp)))
-    mag.axhline(0, color="0.6", lw=0.8)
-    phase = np.degrees(np.unwrap(np.angle(resp)))
-    ph.semilogx(f, phase)
-    for k in range(int(np.ceil((phase.min() - 180) / 360)), int(np.floor((phase.max() - 180) / 360)) + 1):
-        ph.axhline(180 + 360 * k, color="0.6", lw=0.8)           # -180 deg (and its other turns) where the phase goes
-    for fc in m["pm_f_Hz"]:                                       # gain crossings: |L| = 1
-        mag.plot(fc, 0, "o", color="C2", ms=5)
-        ph.plot(fc, np.interp(fc, f, phase), "o", color="C2", ms=5)
-        ph.axvline(fc, color="C2", lw=0.6, ls=":")
-    for fp, g in zip(m["gm_f_Hz"], m["gm_dB"]):                  # phase crossings: L real and negative
-        if fp > f[0]:
-            mag.plot(fp, -g, "s", color="C3", ms=4)
-            ph.plot(fp, np.interp(fp, f, phase), "s", color="C3", ms=4)
-            mag.axvline(fp, color="C3", lw=0.6, ls=":")
-    mag.set(title="loop gain |B G / (Â F)|", xlabel="frequency [Hz]", ylabel="[dB]")
-    ph.set(title="phase of the loop gain (o: |L| = 1, s: -180°)", xlabel="frequency [Hz]", ylabel="[deg]")
-    for a in (mag, ph):
-        _plain_log_ticks(a)
-    ny = ax[1, 2]
-    ny.plot(resp.real, resp.imag, color="C0")
-    ny.plot(resp.real, -resp.imag, ":", color="C0")
-    ny.plot(-1, 0, "r+", ms=10)
-    ny.add_patch(Circle((-1, 0), m["modulus_margin"], fill=False, ls="--", color="C3", lw=0.8))
-    xlim, ylim = _nyquist_limits(f, resp, m)
-    ny.set(xlim=xlim, ylim=ylim, aspect="equal", title=f"Nyquist (circle: modulus margin {m['modulus_margin']:.2f})",
-           xlabel="Re L", ylabel="Im L")
-    # a fixed layout: tight_layout's measuring of every label took longer than designing and drawing together
-    fig.subplots_adjust(left=0.06, right=0.985, bottom=0.08, top=0.95, wspace=0.32, hspace=0.42)
-    return fig, metrics
+    pic = Picture(dpi=100)
+    metrics = pic.show(roots, n_p, model, seconds)
+    return pic.fig, metrics
 
 
 #: the line's box: wrapped at spaces, not inside a number (a <pre> in JupyterLab breaks anywhere)
@@ -338,8 +494,8 @@ class Explorer(W.VBox):
 
     Parameters
     ----------
-    roots : sequence of complex
-        The starting closed-loop roots (complex ones in conjugate pairs).
+    roots : sequence of complex, optional
+        The starting closed-loop roots (complex ones in conjugate pairs); by default those of §6.8.
     n_p : int
         The starting Youla order (-1: minimal).
     model : int or Plant
@@ -353,6 +509,8 @@ class Explorer(W.VBox):
         Name -> control (``r1``..., ``mag1``/``ang1``..., ``n_p``, ``model``).
     plot : ipywidgets.Image
         The six plots, as PNG.
+    picture : Picture
+        The figure behind it, whose axes stay still while a slider's steps fit them.
     line : ipywidgets.HTML
         The margins line (``margins: ...``) or why the design failed.
     coefficients : ipywidgets.HTML
@@ -361,7 +519,8 @@ class Explorer(W.VBox):
         The design (roots, n_p, model) the plot and the line show.
     """
 
-    def __init__(self, roots, n_p=6, model=1, plant=None):
+    def __init__(self, roots=None, n_p=6, model=1, plant=None):
+        roots = data.closed_loop_roots() if roots is None else roots
         plant = model if isinstance(model, Plant) else plant
         if plant is not None and not isinstance(plant, Plant):
             raise ValueError(f"plant must be an explore.Plant (A, B, Ts), got {type(plant).__name__}")
@@ -381,6 +540,7 @@ class Explorer(W.VBox):
         sliders["model"] = W.Dropdown(options=options, value=model, description="plant")
         self.sliders, self._pairs = sliders, len(pairs)
         self.plot = W.Image(format="png")
+        self.picture = Picture(sticky=True)
         self.line = W.HTML()
         self.coefficients = W.HTML()
         self.drawn = None
@@ -425,12 +585,12 @@ class Explorer(W.VBox):
                 return
             roots, n_p, model = now
             try:
-                fig, metrics = draw(roots, n_p, model)
+                metrics = self.picture.show(roots, n_p, model)
             except ValueError as exc:      # a design the toolkit refuses (a common root, say): said, not raised
                 self.line.value = f"{_PRE}no design for these roots: {html.escape(str(exc))}</pre>"
                 self.coefficients.value = ""
             else:
-                self.plot.value = figures.png_bytes(fig, dpi=80, crop=False)     # uncropped: a third faster
+                self.plot.value = self.picture.png()
                 self.line.value = (f"{_PRE}margins: {html.escape(margins_line(metrics, n_p, model))} "
                                    f"(roots {design.roots_text(roots)})</pre>")
                 if "F" in metrics:

@@ -221,28 +221,28 @@ def test_chapter_notebook_shows_its_figures(lab_page):
 
 
 # the explorer's line (``margins: ... (roots ...)``), once it holds ``text``
-EXPLORER_LINE = f"""text => {{
-    const p = {PANEL};
+_EXPLORER_LINE = """text => {
+    const p = ROOT;
     const line = p && p.querySelector('.rgo-explorer .widget-html');
     return !!line && line.innerText.includes(text);
-}}"""
+}"""
 
 
 # the first slider has moved below its start and the line names the root it reads now (read afresh at every poll:
 # a line that passed through an earlier value of the slider does not count)
-SETTLED = f"""start => {{
-    const e = {PANEL}.querySelector('.rgo-explorer');
+_SETTLED = """start => {
+    const e = ROOT.querySelector('.rgo-explorer');
     const readout = parseFloat(e.querySelector('.widget-readout').innerText);
     const m = e.querySelector('.widget-html').innerText.match(/\\(roots ([-0-9.e]+),/);
     return readout < start && !!m && Math.abs(parseFloat(m[1]) - readout) < 1e-9;
-}}"""
+}"""
 
 
 # the explorer's image holds a picture (an ipywidgets Image: a blob URL, loaded, of non-zero size)
-PLOT_SHOWN = f"""() => {{
-    const img = {PANEL}.querySelector('.rgo-explorer img');
+_PLOT_SHOWN = """() => {
+    const img = ROOT.querySelector('.rgo-explorer img');
     return !!img && !!img.getAttribute('src') && img.complete && img.naturalWidth > 0;
-}}"""
+}"""
 
 
 # the first slider's handle, brought to the middle of the screen: its centre on the page
@@ -250,19 +250,29 @@ HANDLE = """() => { const h = document.querySelector('.rgo-explorer .noUi-handle
     const r = h.getBoundingClientRect(); return [r.x + r.width / 2, r.y + r.height / 2]; }"""
 
 
-def _explorer_redraws(page, panel, start, says, drag=False):
+def _explorer_js(root):
+    """The explorer's page-side checks, for the explorer inside ``root`` (a JavaScript expression: the notebook's
+    panel, or the live book's console)."""
+    return {k: v.replace("ROOT", root) for k, v in (("line", _EXPLORER_LINE), ("settled", _SETTLED),
+                                                    ("plot", _PLOT_SHOWN))}
+
+
+def _explorer_redraws(page, panel, start, says, drag=False, root=PANEL):
     """The explorer shows its plots and its line (naming ``says``) right after Run All, and a slider move redraws
     both, ending on the design the sliders show. The slider moves by its arrow keys, or with ``drag`` by the mouse
-    (the live book's JupyterLab takes the arrow keys for the notebook)."""
+    (the live book's JupyterLab takes the arrow keys for the notebook). Returns the seconds from the move to the
+    redrawn line and plot."""
+    js = _explorer_js(root)
     explorer = panel.locator(".rgo-explorer")
     line = explorer.locator(".widget-html").first
-    _poll(page, EXPLORER_LINE, "margins:", what="the explorer's margins line")
+    _poll(page, js["line"], "margins:", what="the explorer's margins line")
     assert says in line.inner_text(), f"the explorer's line {line.inner_text()!r} does not name {says!r}"
     plot = explorer.locator("img")
     assert plot.count() == 1, "the explorer shows no plot right after Run All"
-    _poll(page, PLOT_SHOWN, timeout_ms=30_000, what="the explorer's plot to load (right after Run All, no slider moved)")
+    _poll(page, js["plot"], timeout_ms=30_000, what="the explorer's plot to load (right after Run All, no slider moved)")
     assert "F = [1, " in explorer.locator(".rgo-coefficients").inner_text(), "no controller coefficients shown"
     before_text, before_img = line.inner_text(), plot.get_attribute("src")
+    t0 = time.monotonic()
     if drag:
         x, y = page.evaluate(HANDLE)                          # the first real root's slider, dragged left
         page.mouse.move(x, y)
@@ -275,13 +285,21 @@ def _explorer_redraws(page, panel, start, says, drag=False):
         handle.focus()
         for _ in range(5):
             page.keyboard.press("ArrowLeft")
-    _poll(page, SETTLED, start, timeout_ms=60_000, what="the margins line to name the root the slider reads "
-          f"(readout {explorer.locator('.widget-readout').first.inner_text()!r}, line {line.inner_text()!r})")
+    # polled every 50 ms in the page (not _poll's 300 ms): the time it returns is a measurement
+    settled = (f"([start, before]) => ({js['settled']})(start) && ({js['plot']})() && "
+               f"{root}.querySelector('.rgo-explorer img').src !== before")
+    try:
+        page.wait_for_function(settled, arg=[start, before_img], polling=50, timeout=60_000)
+    except Exception:
+        pytest.fail("timed out waiting for the margins line to name the root the slider reads, and the plot to change "
+                    f"(readout {explorer.locator('.widget-readout').first.inner_text()!r}, line "
+                    f"{line.inner_text()!r})", pytrace=False)
+    seconds = time.monotonic() - t0
     after_text = line.inner_text()
     assert after_text != before_text and "gain margin" in after_text and "||G||_2" in after_text and says in after_text
     assert after_text.count("gain margin") == 1, "the margins are said more than once"
     assert plot.count() == 1, "the explorer lost its plot when the slider moved"
-    assert plot.get_attribute("src") != before_img, "the plot did not change when the slider moved"
+    return seconds
 
 
 def test_explorer_slider_redraws_plots_and_margins(lab_page):

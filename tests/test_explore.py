@@ -10,6 +10,7 @@ import threading
 import time
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
@@ -37,10 +38,24 @@ def _label(roots, n_p, model):
     return fig, {"||G||_2": 1.0 + n_p}
 
 
+class _Labels:
+    """A stand-in for the explorer's :class:`rgo.explore.Picture`: the picture is :func:`_label`'s."""
+
+    def __init__(self, **kwargs):
+        self.fig = None
+
+    def show(self, roots, n_p, model):
+        self.fig, metrics = _label(roots, n_p, model)
+        return metrics
+
+    def png(self):
+        return figures.png_bytes(self.fig, dpi=80, crop=False)
+
+
 @pytest.fixture
 def explorer(monkeypatch):
-    """An explorer whose drawing is the stand-in :func:`_label` (the scheduling is under test, not the plots)."""
-    monkeypatch.setattr(explore, "draw", _label)
+    """An explorer whose picture is the stand-in :class:`_Labels` (the scheduling is under test, not the plots)."""
+    monkeypatch.setattr(explore, "Picture", _Labels)
     return explore.widget(ROOTS, n_p=1, model=1)
 
 
@@ -48,20 +63,23 @@ def test_overlapping_slider_moves_end_on_the_last_design(explorer, monkeypatch):
     """The first move's drawing is held until two more moves have arrived (as on a loaded machine): without the
     lock the later moves draw meanwhile and the first, finishing last, leaves a stale plot and line."""
     calls, released = [], threading.Event()
+    show = explorer.picture.show
 
-    def draw(roots, n_p, model):
+    def held(roots, n_p, model):
         calls.append((roots[0], n_p))
         if len(calls) == 1:
             assert released.wait(10), "the test's moves never arrived"
-        return _label(roots, n_p, model)
+        return show(roots, n_p, model)
 
-    monkeypatch.setattr(explore, "draw", draw)
+    monkeypatch.setattr(explorer.picture, "show", held)
     r1, n_p = explorer.sliders["r1"], explorer.sliders["n_p"]
     moves = [threading.Thread(target=setattr, args=(r1, "value", 0.8)),
              threading.Thread(target=setattr, args=(n_p, "value", 3)),
              threading.Thread(target=setattr, args=(r1, "value", 0.7))]
     moves[0].start()
+    deadline = time.monotonic() + 10
     while not calls:                    # the first move is drawing
+        assert time.monotonic() < deadline, "the first move never reached the explorer's picture"
         time.sleep(0.01)
     for t in moves[1:]:
         t.start()
@@ -80,7 +98,7 @@ def test_overlapping_slider_moves_end_on_the_last_design(explorer, monkeypatch):
 def test_a_refused_design_is_said_in_the_line(explorer, monkeypatch):
     def refuse(*args):
         raise ValueError("A and B have a common root")
-    monkeypatch.setattr(explore, "draw", refuse)
+    monkeypatch.setattr(explorer.picture, "show", refuse)
     explorer.sliders["model"].value = 2
     assert explorer.line.value == explore._PRE + "no design for these roots: A and B have a common root</pre>"
 
@@ -136,3 +154,48 @@ def test_a_bad_plant_is_refused_by_name(args, message):
 def test_a_bad_model_is_refused_by_name():
     with pytest.raises(ValueError, match="model must be one of 1-5 .* or an explore.Plant"):
         explore.widget(ROOTS, n_p=1, model=7)
+
+
+def _pixels(png):
+    import io
+
+    from PIL import Image
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=int)
+
+
+def test_a_small_step_redraws_only_the_curves_and_the_picture_is_the_full_drawing():
+    """The explorer's picture keeps its frame on a slider's small step and draws only the curves again; what it
+    shows is then the figure as a full drawing of it shows it (up to the few pixels where a curve crosses a spine or
+    the legend, which the curves now cover), and its metrics are :func:`draw`'s."""
+    pic = explore.Picture(sticky=True)
+    pic.show(ROOTS, 6, 1)
+    pic.png()
+    assert pic.redrawn
+    step = [0.85, *ROOTS[1:]]
+    metrics = pic.show(step, 6, 1)
+    fast = pic.png()
+    assert not pic.redrawn, "a small step drew the frame again"
+    for artist in pic._moving:
+        artist.set_animated(False)
+    full = figures.png_bytes(pic.fig, dpi=80, crop=False)
+    differ = np.any(_pixels(fast) != _pixels(full), axis=2)
+    assert differ.mean() < 0.002, f"{differ.mean():.1%} of the pixels differ from the full drawing"
+    ref = explore.draw(step, 6, 1)[1]
+    assert metrics["margins"] == ref["margins"] and np.allclose(metrics["G"], ref["G"])
+
+
+def test_a_change_the_axes_cannot_hold_draws_the_frame_again_with_limits_that_fit():
+    """Another plant (another sampling time, other magnitudes): the frame is drawn again and every curve lies
+    within its axes."""
+    pic = explore.Picture(sticky=True)
+    pic.show(ROOTS, 6, 1)
+    pic.png()
+    pic.show(PLANT_ROOTS, -1, PLANT)
+    pic.png()
+    assert pic.redrawn
+    for key in ("y", "u", "mag", "ph"):
+        line, ax = pic.lines[key], pic.axes[key]
+        (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+        x, y = line.get_xdata(), line.get_ydata()
+        assert x0 <= x.min() and x.max() <= x1 and y0 <= y.min() and y.max() <= y1, key
+    assert pic.axes["mag"].get_xlim()[1] == pytest.approx(0.5 / 0.1 * 0.999)

@@ -96,13 +96,22 @@ def test_the_book_links_each_page_to_its_live_notebook():
         assert (LITE / "files" / folder / f"{page.stem}.ipynb").is_file(), f"the live book lacks {folder}/{page.stem}"
 
 
-def test_the_live_explorer_redraws_on_a_slider_move(live):
+CONSOLE = "document.querySelector('.jp-CodeConsole')"
+
+
+def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live):
+    """One click on the explorer's page opens the live explorer (the live book's console runs it as it opens): its
+    plots, margins line and coefficients come up, and a slider dragged by the mouse redraws the plot and the line."""
     page, base = live
-    panel, ready = _open_live(page, base, "exercises/06d_explorer.ipynb")
-    _poll(page, ALL_RUN, timeout_ms=RUN_MS, what="the live explorer to run")
+    page.goto(base + "exercises/06d_explorer.html")
     t0 = time.monotonic()
-    _explorer_redraws(page, panel, 0.86, "model 1, n_p = 6", drag=True)
-    _record("explorer", kernel_ready_s=ready, slider_redraw_s=time.monotonic() - t0)
+    page.get_by_role("link", name="▶ Open the live explorer").click()
+    _poll(page, f"() => !!{CONSOLE} && !!{CONSOLE}.querySelector('.rgo-explorer img')", timeout_ms=RUN_MS,
+          what="the live explorer to open from its page")
+    ready = time.monotonic() - t0
+    redraw = _explorer_redraws(page, page.locator(".jp-CodeConsole"), 0.86, "model 1, n_p = 6", drag=True,
+                               root=CONSOLE)
+    _record("explorer", open_s=ready, slider_redraw_s=redraw)
 
 
 def test_a_live_assignment_grades_in_the_browser(live):
