@@ -72,12 +72,37 @@ def _make_lab(target, make_args, work, extra_args=""):
     try:
         yield base
     finally:
-        os.killpg(proc.pid, signal.SIGTERM)
-        try:
-            proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
+        _stop_lab(proc, base)
         log.close()
+
+
+def _stop_lab(proc, base):
+    """Stop the server as its own shutdown button does (``POST /api/shutdown``), then its process group.
+
+    A server stopped a few milliseconds after answering a request (the students' lab, right after the notebook
+    opened) closes its port and then never exits: its main thread waits at exit for an anyio worker thread that
+    ran the request's file reads and that nothing stops once the event loop has ended (a race in the server, not
+    in the workbook; a student who stops it meets it too, and a second Ctrl-C does not help). So once the port is
+    closed the server has shut down everything it owns, and what is left of the process is killed."""
+    try:
+        urllib.request.urlopen(urllib.request.Request(f"{base}/api/shutdown?token={TOKEN}", method="POST"), timeout=10)
+    except OSError:
+        os.killpg(proc.pid, signal.SIGTERM)           # not answering: the signal does what the request would
+    port = int(base.rsplit(":", 1)[1])
+    deadline = time.monotonic() + 30
+    while proc.poll() is None and time.monotonic() < deadline:
+        with socket.socket() as s:
+            closed = s.connect_ex(("127.0.0.1", port)) != 0
+        if closed:
+            try:
+                proc.wait(timeout=1)                      # a clean exit follows the closed port within a second
+            except subprocess.TimeoutExpired:
+                break                                     # the hang at exit
+        else:
+            time.sleep(0.1)
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=10)
 
 
 @pytest.fixture(scope="module")

@@ -29,7 +29,7 @@ if REQUIRED and BUILD and (BUILD / "html" / "index.html").is_file() and not BUIL
 pytestmark = [pytest.mark.skipif(not BUILT, reason="live book tests skipped: " + (
                   MISSING.read_text(encoding="utf-8").strip() if MISSING and MISSING.is_file()
                   else "no $RGO_BUILD/html/lite (make test builds it with make html)")),
-              pytest.mark.book, pytest.mark.browser, pytest.mark.xdist_group("browser")]
+              pytest.mark.book, pytest.mark.browser, pytest.mark.xdist_group("lite")]
 #: how long a live notebook may take to run to the end here (Pyodide on a 2-core machine; Chapter 6 takes about 40 s)
 RUN_MS = 300_000
 #: the kernel is idle (the notebook's status bar says so)
