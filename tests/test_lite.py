@@ -49,19 +49,24 @@ def served():
     server.shutdown()
 
 
+def _context(chromium, served):
+    """A fresh browser context (its own origin storage) on the served book, recording every request outside it."""
+    ctx = chromium.new_context(viewport={"width": 1300, "height": 950})
+    ctx.outside = []
+    ctx.on("request", lambda r: ctx.outside.append(r.url)
+           if not r.url.startswith((served, "data:", "blob:", "about:")) else None)
+    return ctx
+
+
 @pytest.fixture
 def live(chromium, served):
-    """A fresh browser context (its own origin storage) on the served book; every request outside it is recorded
-    and fails the test."""
-    ctx = chromium.new_context(viewport={"width": 1300, "height": 950})
-    outside = []
-    ctx.on("request", lambda r: outside.append(r.url)
-           if not r.url.startswith((served, "data:", "blob:", "about:")) else None)
+    """A page in a context of its own on the served book; a request outside it fails the test."""
+    ctx = _context(chromium, served)
     page = ctx.new_page()
     page.dialogs_seen = []
     yield page, served
     ctx.close()
-    assert not outside, f"the live book asked another host: {outside[:5]}"
+    assert not ctx.outside, f"the live book asked another host: {ctx.outside[:5]}"
 
 
 def _record(what, **seconds):
@@ -74,10 +79,9 @@ def _record(what, **seconds):
     f.write_text(json.dumps(times, indent=1, sort_keys=True) + "\n", encoding="utf-8")
 
 
-def _open_live(page, base, path):
-    """Open a notebook of the live book from its page's link, wait for its Pyodide kernel, Run All."""
-    t0 = time.monotonic()
-    page.goto(base + f"lite/lab/index.html?path={path}")
+def _run_live(page, path, t0):
+    """Wait for the Pyodide kernel of the live notebook ``path`` (opened at ``t0``), then Run All; returns its panel
+    and the seconds from opening to a ready kernel."""
     _poll(page, f"() => !!{PANEL}", timeout_ms=60_000, what=f"{path} to open in the live book")
     _poll(page, IDLE, timeout_ms=90_000, what=f"the Pyodide kernel of {path} to be ready")
     ready = time.monotonic() - t0
@@ -85,6 +89,37 @@ def _open_live(page, base, path):
     page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
     _poll(page, STARTED, timeout_ms=30_000, what=f"Run All to start {path}")
     return page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)"), ready
+
+
+#: the live notebooks the tests run to the end, each in a page of its own, all at once (every kernel is a worker
+#: thread of the browser's: they share the machine's cores as readers' tabs do)
+RUNS = ["chapters/06_pole_placement.ipynb", "chapters/04c_leg_pendulum.ipynb", "exercises/06a_sylvester_by_hand.ipynb"]
+
+
+@pytest.fixture(scope="module")
+def running(chromium, served):
+    """Open every notebook of :data:`RUNS` in the live book at once, and Run All in each as its kernel is ready;
+    yields {path: (page, panel, seconds to a ready kernel, time Run All began)}. A request outside the served book
+    fails the test that uses it."""
+    opened = {}
+    for path in RUNS:
+        ctx = _context(chromium, served)
+        page = ctx.new_page()
+        page.dialogs_seen = []
+        opened[path] = (ctx, page, time.monotonic())
+        page.goto(served + f"lite/lab/index.html?path={path}")
+    runs = {}
+    for path, (_, page, t0) in opened.items():
+        panel, ready = _run_live(page, path, t0)
+        runs[path] = (page, panel, ready, time.monotonic())
+    yield runs
+    for ctx, _, _ in opened.values():
+        ctx.close()
+
+
+def _no_outside_request(page):
+    outside = page.context.outside
+    assert not outside, f"the live book asked another host: {outside[:5]}"
 
 
 def test_the_book_links_each_page_to_its_live_notebook():
@@ -114,9 +149,8 @@ def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live
     _record("explorer", open_s=ready, slider_redraw_s=redraw)
 
 
-def test_a_live_assignment_grades_in_the_browser(live):
-    page, base = live
-    panel, _ = _open_live(page, base, "exercises/06a_sylvester_by_hand.ipynb")
+def test_a_live_assignment_grades_in_the_browser(running):
+    page, panel, _, _ = running["exercises/06a_sylvester_by_hand.ipynb"]
     _poll(page, ALL_RUN, timeout_ms=RUN_MS, what="the live assignment to run")
     assert "no answer yet" in page.evaluate(CHECK_TEXT, "c")
     editor = panel.locator(".jp-CodeCell", has_text="answer_c = None").locator(".cm-content")
@@ -126,20 +160,19 @@ def test_a_live_assignment_grades_in_the_browser(live):
     page.keyboard.press("Shift+Enter")
     page.keyboard.press("Shift+Enter")
     _poll(page, f"() => ({CHECK_TEXT})('c').includes(': correct')", timeout_ms=60_000, what="part (c)'s live check")
+    _no_outside_request(page)
 
 
 CLAIMS = """() => [...document.querySelectorAll('tr[id^="claim-"]')].map(r => [r.id.slice(6), r.cells[1].textContent.trim()])"""
 
 
 @pytest.mark.parametrize("stem", ["06_pole_placement", "04c_leg_pendulum"])
-def test_a_live_chapter_gives_every_claim_the_builds_status(live, stem):
+def test_a_live_chapter_gives_every_claim_the_builds_status(running, stem):
     """Run to the end on Pyodide with the thesis's values, a chapter is a thesis run there too: it enforces every
     claim, and each claim's status equals the desktop build's (``build/ledger.csv``)."""
-    page, base = live
-    panel, ready = _open_live(page, base, f"chapters/{stem}.ipynb")
-    t0 = time.monotonic()
+    page, panel, ready, t0 = running[f"chapters/{stem}.ipynb"]
     _poll(page, ALL_RUN, timeout_ms=RUN_MS, what=f"{stem} to run to the end live")
-    _record(stem, kernel_ready_s=ready, run_all_s=time.monotonic() - t0)
+    _record(stem + " (three notebooks at once)", kernel_ready_s=ready, run_all_s=time.monotonic() - t0)
     errors = panel.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']").all_inner_texts()
     failed = [e for e in errors if "Error" in e or "Traceback" in e]
     assert not failed, f"{stem} failed live:\n{failed[0][-1500:]}"
@@ -151,3 +184,4 @@ def test_a_live_chapter_gives_every_claim_the_builds_status(live, stem):
                                       f"in the build but not live: {sorted(set(want) - set(got))[:5]}"
     differ = {k: (got[k], want[k]) for k in want if got[k] != want[k]}
     assert not differ, f"{len(differ)} claims have another status live: {dict(list(differ.items())[:5])}"
+    _no_outside_request(page)
