@@ -11,7 +11,7 @@ BUILD       ?= build
 # the venv's own kernelspec comes first, whatever the user has installed elsewhere
 export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 # the Agg backend is for batch runs only (papermill, pytest); `make lab` must not hand it to its kernels.
-# SVG=1 also writes every figure as SVG (rgo.figures.formats); by default only the PNG is rendered.
+# SVG=1 also writes every figure as SVG (rgo.workbook.figures.formats); by default only the PNG is rendered.
 BATCH       := MPLBACKEND=Agg RGO_SVG=$(SVG)
 # JupyterLab: on notebooks/ by default; LAB_ARGS adds options (the browser test passes --no-browser, a port, a token)
 LAB_DIR     ?= notebooks
@@ -57,18 +57,18 @@ $(STAMP): environment.txt pyproject.toml
 	touch $@
 
 figures: $(EXECUTED) $(BUILD)/ledger.csv $(BUILD)/REPRODUCING.md
-	@$(PY) -m rgo.runner summary $(BUILD)
+	@$(PY) -m rgo runner summary $(BUILD)
 
 # executed notebooks are results, not intermediates to delete
 .SECONDARY: $(EXECUTED)
 
-# One executed notebook per chapter notebook, by rgo.runner: written under a temporary name and renamed on success,
+# One executed notebook per chapter notebook, by rgo.workbook.runner: written under a temporary name and renamed on success,
 # so a failed run leaves no output that looks up to date. Each run also writes $(BUILD)/deps/<name>.mk: the rgo
 # modules it imported (directly or through other rgo modules), the data it read and the files it wrote, so that
 # touching a module re-runs only the notebooks that use it and a deleted figure or table brings its notebook back.
 # A notebook that has not run yet depends on every rgo module and data file.
 $(BUILD)/notebooks/%.ipynb: notebooks/%.ipynb $(STAMP)
-	@$(BATCH) $(PY) -m rgo.runner run $< $@ --build $(BUILD)
+	@$(BATCH) $(PY) -m rgo runner run $< $@ --build $(BUILD)
 
 $(foreach n,$(NAMES),$(eval $(BUILD)/notebooks/$(n).ipynb: $(if $(wildcard $(BUILD)/deps/$(n).mk),,$(RGO_SRC) $(DATA_FILES))))
 -include $(wildcard $(BUILD)/deps/*.mk)
@@ -79,15 +79,15 @@ $(BUILD)/ledger.d/%.csv: $(BUILD)/notebooks/%.ipynb
 	@touch $@
 
 $(BUILD)/ledger.csv: $(PARTS)
-	@$(PY) -m rgo.ledger gather $(PARTS) --csv $@ --md $(BUILD)/ledger.md --quiet
+	@$(PY) -m rgo ledger gather $(PARTS) --csv $@ --md $(BUILD)/ledger.md --quiet
 
 $(BUILD)/REPRODUCING.md: $(BUILD)/ledger.csv
-	@$(PY) -m rgo.report --ledger $< --out $@ > /dev/null
+	@$(PY) -m rgo report --ledger $< --out $@ > /dev/null
 
 report: $(BUILD)/REPRODUCING.md
 
 # the students' versions of the exercises (also written by the book's rule)
-KIT         := $(BATCH) $(PY) -m rgo.kit notebooks/exercises --out $(BUILD)/exercises
+KIT         := $(BATCH) $(PY) -m rgo exercises notebooks/exercises --out $(BUILD)/exercises
 exercises: $(STAMP)
 	$(KIT)
 
@@ -98,7 +98,7 @@ exercises: $(STAMP)
 COURSE      ?= $(BUILD)/course
 COURSE_ARGS ?=
 course: $(STAMP)
-	$(BATCH) $(PY) -m rgo.course $(COURSE) --src notebooks/exercises $(COURSE_ARGS)
+	$(BATCH) $(PY) -m rgo course $(COURSE) --src notebooks/exercises $(COURSE_ARGS)
 
 # the fast layer, after every edit: the unit tests, doctests and property tests of rgo, the notebook conventions,
 # ruff and the docstring validation; no notebook is executed and nothing needs build/ (pytest markers in
@@ -116,19 +116,19 @@ test: $(STAMP)
 	@$(BATCH) RGO_BUILD=$(abspath $(BUILD)) $(PY) -m pytest -n $(TEST_JOBS) --dist loadgroup
 
 # the book: Sphinx with MyST-NB renders the notebooks make figures executed (without running them again), the
-# students' exercises, the report, the ledger, the figure gallery and the API reference (rgo.book); rebuilt when
+# students' exercises, the report, the ledger, the figure gallery and the API reference (rgo.workbook.book); rebuilt when
 # one of them, an rgo module (the API pages) or an exercise changes
-BOOK_INPUTS := $(EXECUTED) $(BUILD)/ledger.csv $(BUILD)/REPRODUCING.md $(RGO_SRC) $(wildcard rgo/_static/*) \
+BOOK_INPUTS := $(EXECUTED) $(BUILD)/ledger.csv $(BUILD)/REPRODUCING.md $(RGO_SRC) $(wildcard rgo/workbook/_static/*) \
                $(wildcard notebooks/exercises/*.ipynb) README.md
 html: $(BUILD)/html/index.html
 	@echo "open $(BUILD)/html/index.html"
 
-# then the live book beside it, in $(BUILD)/html/lite (rgo.lite; its downloads cached in $(BUILD)/lite-cache): where
+# then the live book beside it, in $(BUILD)/html/lite (rgo.workbook.lite; its downloads cached in $(BUILD)/lite-cache): where
 # it cannot be built, one line says why and the static book stands (make test in CI fails on it)
 $(BUILD)/html/index.html: $(BOOK_INPUTS) $(STAMP)
 	@$(KIT) > /dev/null
-	@$(BATCH) $(PY) -m rgo.book $(BUILD) --jobs $(TEST_JOBS)
-	@$(PY) -m rgo.lite --build $(BUILD) --out $(BUILD)/html/lite --cache $(BUILD)/lite-cache || true
+	@$(BATCH) $(PY) -m rgo book $(BUILD) --jobs $(TEST_JOBS)
+	@$(PY) -m rgo lite --build $(BUILD) --out $(BUILD)/html/lite --cache $(BUILD)/lite-cache || true
 
 # the kernels get the inline backend (MPLBACKEND removed from their environment); root may run it (containers)
 lab: $(STAMP)
@@ -142,7 +142,7 @@ lab: $(STAMP)
 STUDENT_DIR := $(BUILD)/student
 STUDENT_CONFIG := $(STUDENT_DIR)/.jupyter
 lab-student: $(STAMP)
-	@$(BATCH) $(PY) -m rgo.kit notebooks/exercises --out $(STUDENT_DIR)/exercises
+	@$(BATCH) $(PY) -m rgo exercises notebooks/exercises --out $(STUDENT_DIR)/exercises
 	@mkdir -p $(STUDENT_CONFIG)/labconfig
 	@echo '{"disabledExtensions": {"@jupyter/nbgrader": true}}' > $(STUDENT_CONFIG)/labconfig/page_config.json
 	@echo '{"ServerApp": {"jpserver_extensions": {$(foreach e,formgrader validate_assignment assignment_list course_list,"nbgrader.server_extensions.$(e)": false,) "jupyterlab": true}}}' > $(STUDENT_CONFIG)/jupyter_server_config.json
@@ -153,10 +153,10 @@ sync: $(STAMP)
 	$(PY) -m jupytext --sync $(NOTEBOOKS) $(wildcard notebooks/exercises/*.ipynb)
 
 data: $(STAMP)
-	$(BATCH) $(PY) -m rgo.synthetic
+	$(BATCH) $(PY) -m rgo data
 
 bench: $(STAMP)
-	$(BATCH) $(PY) -m rgo.bench --out $(BUILD)/bench.csv $(NOTEBOOKS)
+	$(BATCH) $(PY) -m rgo bench --out $(BUILD)/bench.csv $(NOTEBOOKS)
 
 clean:
 	rm -rf $(BUILD)

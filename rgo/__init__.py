@@ -1,25 +1,41 @@
 """rgo: the helper package of the powered-RGO thesis workbook.
 
-Modules, named by what they do:
+The thesis's methods, what a chapter, a teacher or a student calls:
 
-- :mod:`rgo.data`: finding and reading ``data/`` (transcribed thesis numbers, synthetic recordings)
-- :mod:`rgo.ledger`: the claims ledger
-- :mod:`rgo.figures`: figures and tables saved under their thesis numbers
-- :mod:`rgo.notebook`: checks a notebook runs (papermill parameters)
-- :mod:`rgo.mechanics`: Chapter 3 arithmetic (ball screw, lever, sizing rules)
-- :mod:`rgo.synthetic`: the generators behind ``make data``
+- :mod:`rgo.data`: the thesis's numbers (transcribed tables and values, with their sources) and the synthetic
+  recordings, found through one function
+- :mod:`rgo.mechanics`: Chapter 3's arithmetic (ball screw, lever, sizing rules)
+- :mod:`rgo.motor`, :mod:`rgo.driver`, :mod:`rgo.pendulum`: Chapter 4's motor, PI driver and leg pendulum
+- :mod:`rgo.ident`: Chapter 5's ARX identification
+- :mod:`rgo.design`: Chapter 6's pole placement (Diophantine equation, Youla parameterisation)
+- :mod:`rgo.robust`: Chapter 7's margins, Bode and Nyquist
+- :mod:`rgo.sim`: the closed loop in discrete time (Chapter 7's replays)
+- :mod:`rgo.sampling`: the sampling-time study of §5.1.2
+
+Two rooms of their own: :mod:`rgo.workbook`, the machinery that builds and checks the book (notebook runs, the
+ledger, figures, the book), and :mod:`rgo.course`, the course (grading, the explorer, the students' versions).
+``python -m rgo`` is the command line.
+
+Examples
+--------
+>>> import rgo
+>>> rgo.design.poly_from_roots([0.5]).tolist()
+[1.0, -0.5]
 """
 
 import importlib
 
-__all__ = ["bench", "book", "data", "figures", "ledger", "mechanics", "notebook", "synthetic", "Ledger"]
+__all__ = ["data", "mechanics", "motor", "driver", "pendulum", "ident", "design", "robust", "sim", "sampling"]
 __version__ = "0.1.0"
+_ROOMS = ("workbook", "course")
 
 
 def __getattr__(name):
-    # submodules load on first use, so `python -m rgo.ledger` and friends run without a double import
-    if name == "Ledger":
-        return importlib.import_module(".ledger", __name__).Ledger
-    if name in __all__:
+    # modules load on first use (``import rgo`` stays light), then stay as attributes of the package
+    if name in __all__ or name in _ROOMS:
         return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module 'rgo' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted([*globals(), *__all__, *_ROOMS])

@@ -33,7 +33,7 @@ def root() -> Path:
     """Return the workbook's ``data/`` folder.
 
     The folder beside the installed ``rgo`` package is used (in this working tree: ``data/``; in the wheel
-    the live book installs in the browser, :mod:`rgo.lite`: ``rgo/_data/``, a copy of it), unless the
+    the live book installs in the browser, :mod:`rgo.workbook.lite`: ``rgo/_data/``, a copy of it), unless the
     environment variable ``RGO_DATA`` names another one.
 
     Returns
@@ -85,11 +85,11 @@ def path(*parts: str) -> Path:
 
 
 #: Every file of ``data/`` this process found through :func:`path`, in order: a run's inputs (``make`` re-runs a
-#: notebook when one of them changes; :func:`rgo.notebook.write_deps`).
+#: notebook when one of them changes; :func:`rgo.workbook.notebook.write_deps`).
 USED: list = []
 #: Every file a notebook wrote (figures, tables, controllers, its ledger part), recorded by :func:`wrote`.
 WRITTEN: list = []
-#: The notebook running and, in a variant run, what differs from the thesis (set by :func:`rgo.notebook.start`),
+#: The notebook running and, in a variant run, what differs from the thesis (set by :func:`rgo.workbook.notebook.start`),
 #: for outputs that say where they were drawn and whose numbers they show.
 RUN: dict = {"notebook": None, "variant": None}
 
@@ -490,7 +490,7 @@ def orthosis_model(exp: int, *, corrected: bool = True):
     """Model ``exp`` (1-5) of Table 5.3 as (A, B): as printed, or with the workbook's correction where it has one.
 
     The one home of the thesis's orthosis models: the chapters, the explorer, the graders and the synthetic
-    recordings (:mod:`rgo.synthetic`) all take them from here.  The corrections and their reasons are
+    recordings (:mod:`rgo.workbook.synthetic`) all take them from here.  The corrections and their reasons are
     :data:`TABLE_5_3_CORRECTIONS`.
 
     Parameters

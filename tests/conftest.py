@@ -88,9 +88,9 @@ def solution_answers(path, student=None):
     (for ``student``'s variant, or the standard one); every check of the run must pass."""
     import nbformat
 
-    from rgo import course, grade, kit
+    from rgo.course import grade, release
     source = nbformat.read(path, as_version=4)
-    points, namespace = course.execute(course.answered(kit.student_version(source), source), source, path.parent,
+    points, namespace = release.execute(release.answered(release.student_version(source), source), source, path.parent,
                                        student)
     assert sum(points.values()) == grade.ASSIGNMENTS[path.stem].points, f"{path.stem}'s solution fails: {points}"
     return {k[len("answer_"):]: v for k, v in namespace.items() if k.startswith("answer_")}

@@ -204,7 +204,7 @@ def test_search_for_youla_finds_chapter_6(site, page):
 
 
 def _ledger_counts():
-    from rgo import ledger
+    from rgo.workbook import ledger
     return ledger.read(BUILD / "ledger.csv")
 
 

@@ -27,7 +27,7 @@ import numpy as np
 import pytest
 from conftest import NOTEBOOK_DIR, ROOT
 
-from rgo import grade, kit
+from rgo.course import grade, release
 
 # one worker for every browser test (make test: --dist loadgroup), so that they share one Chromium (conftest's
 # ``chromium``, which skips them, saying why, where Chromium is missing) and this module one JupyterLab
@@ -110,7 +110,7 @@ def lab(tmp_path_factory):
     """`make lab` on a copy of the notebooks; yields the base URL."""
     work = tmp_path_factory.mktemp("lab")
     shutil.copytree(NOTEBOOK_DIR, work / "notebooks")
-    nb = kit.student_version(nbformat.read(NOTEBOOK_DIR / "exercises" / f"{STUDENT}.ipynb", as_version=4))
+    nb = release.student_version(nbformat.read(NOTEBOOK_DIR / "exercises" / f"{STUDENT}.ipynb", as_version=4))
     cell = next(c for c in nb.cells if c.metadata.get("nbgrader", {}).get("grade_id") == "student")
     cell.source = cell.source.replace("student_id = None", f"student_id = {STUDENT_ID!r}")   # as the student types it
     nbformat.write(nb, work / "notebooks" / "exercises" / f"student_{STUDENT}.ipynb")
@@ -332,7 +332,7 @@ def test_explorer_slider_redraws_plots_and_margins(lab_page):
 
     Under load the kernel handled two slider moves at once (JupyterLab 4.6 sends widget messages to a comm
     subshell, ipykernel 7 runs a subshell in a thread of its own): the explorer then showed the margins of one
-    design and no plot (rgo.explore's docstring). The test waits for the line to name the root the slider reads,
+    design and no plot (rgo.course.explore's docstring). The test waits for the line to name the root the slider reads,
     then checks that the plot is there and changed.
     """
     page, panel = _open_and_run_all(lab_page, "exercises/06d_explorer.ipynb")

@@ -1,7 +1,7 @@
 """The course kit as a teacher runs it: nbgrader releases every assignment, one assignment goes through nbgrader's
 whole round trip (generate, autograde a full and a typical wrong submission, marks from the gradebook), and every
 assignment's full and wrong submissions are scored part by part through the same graders without nbgrader's
-gradebook (:func:`rgo.course.score`, checked against nbgrader on the round trip). Each assignment also runs with
+gradebook (:func:`rgo.course.release.score`, checked against nbgrader on the round trip). Each assignment also runs with
 another variant in its setup cell and its own output folder, in one kernel that serves every assignment: its
 solutions must follow."""
 import nbformat
@@ -12,11 +12,11 @@ from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 from papermill.translators import PythonTranslator
 
-from rgo import course, grade, kit
+from rgo.course import grade, release
 
 pytestmark = pytest.mark.course
 
-ASSIGNMENTS = course.assignments(NOTEBOOK_DIR / "exercises")
+ASSIGNMENTS = release.assignments(NOTEBOOK_DIR / "exercises")
 IDS = [p.stem for p in ASSIGNMENTS]
 #: the assignment that goes through nbgrader's whole round trip: five parts, numeric and multiple-choice
 ROUND_TRIP = "06c_youla_order"
@@ -93,19 +93,19 @@ def test_every_assignment_has_a_typical_wrong_submission():
 def released(tmp_path_factory):
     """A course with every assignment, released by one ``nbgrader generate_assignment "*"``."""
     root = tmp_path_factory.mktemp("nbgrader") / "course"
-    names = course.setup(root, NOTEBOOK_DIR / "exercises")
-    release = course.generate_all(root)
-    assert sorted(release) == sorted(names) == IDS
-    return root, {name: nbformat.read(path, as_version=4) for name, path in release.items()}
+    names = release.setup(root, NOTEBOOK_DIR / "exercises")
+    out = release.generate_all(root)
+    assert sorted(out) == sorted(names) == IDS
+    return root, {name: nbformat.read(path, as_version=4) for name, path in out.items()}
 
 
 @pytest.mark.xdist_group("nbgrader")      # one course directory, on one worker
 def test_nbgrader_releases_every_assignment_as_make_exercises_does(released):
-    _, release = released
+    _, out = released
     for path in ASSIGNMENTS:
-        ours = kit.student_version(nbformat.read(path, as_version=4))
-        assert [c.source for c in release[path.stem].cells] == [c.source for c in ours.cells], path.stem
-        assert not any("BEGIN SOLUTION" in c.source or "HIDDEN TESTS" in c.source for c in release[path.stem].cells)
+        ours = release.student_version(nbformat.read(path, as_version=4))
+        assert [c.source for c in out[path.stem].cells] == [c.source for c in ours.cells], path.stem
+        assert not any("BEGIN SOLUTION" in c.source or "HIDDEN TESTS" in c.source for c in out[path.stem].cells)
 
 
 def _expected(name):
@@ -133,31 +133,31 @@ def test_nbgrader_round_trip(released):
     solution, run for her own variant; carol hands in alice's numbers, copied; dave a typical wrong submission.
     nbgrader grades each submission against its own student's variant (it runs them in ``autograded/<student>/``,
     and the released notebooks take the student from there): alice gets full marks, carol loses every numeric part,
-    dave some. :func:`rgo.course.score` agrees with nbgrader on all three."""
-    root, release = released
+    dave some. :func:`rgo.course.release.score` agrees with nbgrader on all three."""
+    root, out = released
     path = NOTEBOOK_DIR / "exercises" / f"{ROUND_TRIP}.ipynb"
     source = nbformat.read(path, as_version=4)
     variants = {s: grade.variant(ROUND_TRIP, s) for s in ("alice", "carol", "dave")}
     assert len({repr(v) for v in variants.values()}) == 3, "each student must get a variant of their own"
     copied = {k: f"answer_{k} = {_literal(v)}" for k, v in solution_answers(path, "alice").items()}
-    submissions = {"alice": course.answered(release[ROUND_TRIP], source),
-                   "carol": course.answered(release[ROUND_TRIP], source, copied),
-                   "dave": course.answered(release[ROUND_TRIP], source, WRONG[ROUND_TRIP][0])}
+    submissions = {"alice": release.answered(out[ROUND_TRIP], source),
+                   "carol": release.answered(out[ROUND_TRIP], source, copied),
+                   "dave": release.answered(out[ROUND_TRIP], source, WRONG[ROUND_TRIP][0])}
     for student, nb in submissions.items():
-        course.submit(root, student, ROUND_TRIP, nb)
-    course.autograde(root, ROUND_TRIP)
+        release.submit(root, student, ROUND_TRIP, nb)
+    release.autograde(root, ROUND_TRIP)
     full, _ = _expected(ROUND_TRIP)
     numeric = [f"test-{k}" for k, p in grade.ASSIGNMENTS[ROUND_TRIP].parts.items() if p.kind == "numeric"]
-    assert course.scores(root, ROUND_TRIP, "alice") == pytest.approx(full), "a full solution gets full marks"
-    carol = course.scores(root, ROUND_TRIP, "carol")
+    assert release.scores(root, ROUND_TRIP, "alice") == pytest.approx(full), "a full solution gets full marks"
+    carol = release.scores(root, ROUND_TRIP, "carol")
     assert all(carol[t] == 0 for t in numeric), f"alice's numbers, copied, must not pass carol's variant: {carol}"
-    assert course.score(submissions["carol"], source, path.parent, student="alice") == pytest.approx(full), \
+    assert release.score(submissions["carol"], source, path.parent, student="alice") == pytest.approx(full), \
         "carol's copy is alice's right answers"
-    dave = course.scores(root, ROUND_TRIP, "dave")
+    dave = release.scores(root, ROUND_TRIP, "dave")
     assert 0 < sum(dave.values()) < sum(full.values())
     for student, nb in submissions.items():
-        assert course.score(nb, source, path.parent, student=student) == course.scores(root, ROUND_TRIP, student), \
-            f"rgo.course.score and nbgrader disagree on {student}'s submission"
+        assert release.score(nb, source, path.parent, student=student) == release.scores(root, ROUND_TRIP, student), \
+            f"rgo.course.release.score and nbgrader disagree on {student}'s submission"
 
 
 #: the class whose variants the solutions must solve, assignment by assignment
@@ -169,25 +169,25 @@ def test_each_student_gets_a_variant_of_their_own_that_the_solution_solves(path)
     """A class of 16: their variants differ (a few may coincide by chance, never most), and the solution, run for
     each student's variant as the autograder runs it, gets full marks in every one."""
     source = nbformat.read(path, as_version=4)
-    submission = course.answered(kit.student_version(source), source)
+    submission = release.answered(release.student_version(source), source)
     full, _ = _expected(path.stem)
     variants = {s: repr(grade.variant(path.stem, s)) for s in CLASS}
     assert len(set(variants.values())) >= len(CLASS) // 2, f"{path.stem}: too few distinct variants"
     for s in CLASS:
-        assert course.score(submission, source, path.parent, student=s) == pytest.approx(full), \
+        assert release.score(submission, source, path.parent, student=s) == pytest.approx(full), \
             f"{path.stem}: the solution fails {s}'s variant {variants[s]}"
 
 
 @pytest.mark.parametrize("path", ASSIGNMENTS, ids=IDS)
 def test_full_and_wrong_submissions_score_part_by_part(path):
     """Every assignment's full solution gets every point and its typical wrong submission exactly the listed marks,
-    through the graders and the hidden tests, scored as nbgrader scores (:func:`rgo.course.score`)."""
+    through the graders and the hidden tests, scored as nbgrader scores (:func:`rgo.course.release.score`)."""
     source = nbformat.read(path, as_version=4)
-    release = kit.student_version(source)      # nbgrader's release of it (test above)
+    students = release.student_version(source)      # nbgrader's release of it (test above)
     full, wrong = _expected(path.stem)
-    assert course.score(course.answered(release, source), source, path.parent) == pytest.approx(full), \
+    assert release.score(release.answered(students, source), source, path.parent) == pytest.approx(full), \
         "the full solution must get full marks"
-    assert course.score(course.answered(release, source, WRONG[path.stem][0]), source, path.parent) == \
+    assert release.score(release.answered(students, source, WRONG[path.stem][0]), source, path.parent) == \
         pytest.approx(wrong)
 
 

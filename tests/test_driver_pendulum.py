@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from rgo import driver, pendulum, synthetic
+from rgo import driver, pendulum
+from rgo.workbook import synthetic
 
 
 @pytest.fixture(scope="module")

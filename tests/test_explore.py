@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from rgo import explore, figures
+from rgo.course import explore
+from rgo.workbook import figures
 
 ROOTS = [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]      # §6.8's, as the explorer starts
 
@@ -39,7 +40,7 @@ def _label(roots, n_p, model):
 
 
 class _Labels:
-    """A stand-in for the explorer's :class:`rgo.explore.Picture`: the picture is :func:`_label`'s."""
+    """A stand-in for the explorer's :class:`rgo.course.explore.Picture`: the picture is :func:`_label`'s."""
 
     def __init__(self, **kwargs):
         self.fig = None

@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rgo import figures
+from rgo.workbook import figures
 
 
 def _figure():

@@ -7,9 +7,11 @@ import numpy as np
 import pytest
 from conftest import NOTEBOOK_DIR, solution_answers, variant_line
 
-from rgo import book, course, design, grade, kit
+from rgo import design
+from rgo.course import grade, release
+from rgo.workbook import book
 
-EXERCISES = course.assignments(NOTEBOOK_DIR / "exercises")
+EXERCISES = release.assignments(NOTEBOOK_DIR / "exercises")
 A_EX, B_EX = np.array([1, -1.065, 0.0833]), np.array([0, 1, -0.1])
 
 
@@ -29,8 +31,8 @@ def test_each_assignment_has_graded_parts_in_nbgraders_format(path):
     assert len(a.parts) >= 3
     ids = [_nbg(c).get("grade_id") for c in nb.cells]
     assert all(ids) and len(set(ids)) == len(ids), "every cell needs a unique nbgrader grade_id"
-    assert course.points(nb) == {f"test-{k}": p.points for k, p in a.parts.items()}, \
-        "the test cells' points must be rgo.grade.ASSIGNMENTS's"
+    assert release.points(nb) == {f"test-{k}": p.points for k, p in a.parts.items()}, \
+        "the test cells' points must be rgo.course.grade.ASSIGNMENTS's"
     for k, part in a.parts.items():
         i = ids.index(f"answer-{k}")
         task, answer, test = nb.cells[i - 1], nb.cells[i], nb.cells[i + 1]
@@ -65,7 +67,7 @@ def test_the_notebooks_variant_is_the_graders_and_its_choices_are_listed(path, m
 
 
 def test_student_versions_have_no_solutions(tmp_path):
-    written = kit.write_student_versions(NOTEBOOK_DIR / "exercises", tmp_path)
+    written = release.write_student_versions(NOTEBOOK_DIR / "exercises", tmp_path)
     assert len(written) == len(list((NOTEBOOK_DIR / "exercises").glob("*.ipynb")))
     for src, out in zip(sorted((NOTEBOOK_DIR / "exercises").glob("*.ipynb")), written):
         full, student = nbformat.read(src, as_version=4), nbformat.read(out, as_version=4)
@@ -73,7 +75,7 @@ def test_student_versions_have_no_solutions(tmp_path):
         for f, s in zip(full.cells, student.cells):
             if _nbg(f).get("solution"):
                 solution = f.source.split("### BEGIN SOLUTION")[1].split("### END SOLUTION")[0].strip()
-                assert (not solution or solution not in s.source) and s.source.endswith(course.CODE_STUB["python"])
+                assert (not solution or solution not in s.source) and s.source.endswith(release.CODE_STUB["python"])
                 assert s.source.startswith(f.source.split("### BEGIN SOLUTION")[0])
             assert "BEGIN SOLUTION" not in s.source and "HIDDEN TESTS" not in s.source and not s.get("outputs")
         assert any("grade." in c.source for c in student.cells) or "explorer" in out.name
@@ -195,19 +197,25 @@ def test_book_index_lists_everything_in_order():
     assert "University of Salford" in index and "1997" in index
 
 
-def test_book_api_page_documents_every_module():
+def test_book_api_page_documents_what_users_call_and_not_the_build_tools():
+    """Every method module and every course module is documented; of the machinery, only what a notebook calls."""
     from conftest import ROOT
-    modules = {p.stem for p in (ROOT / "rgo").glob("*.py") if not p.stem.startswith("_")}
-    assert modules == set(book.API_MODULES)
-    assert "automodule:: rgo.design" in book._api_page()
+    users = {f"rgo.{p.stem}" for p in (ROOT / "rgo").glob("*.py") if not p.stem.startswith("_")}
+    users |= {f"rgo.course.{p.stem}" for p in (ROOT / "rgo" / "course").glob("*.py") if not p.stem.startswith("_")}
+    users |= {"rgo.workbook.notebook", "rgo.workbook.figures", "rgo.workbook.ledger"}
+    assert users == set(book.API_MODULES)
+    page = book._api_page()
+    assert "automodule:: rgo.design" in page
+    for tool in ("runner", "report", "book", "lite", "bench", "synthetic"):
+        assert f"rgo.workbook.{tool}" not in page, f"the API reference documents the build tool {tool}"
 
 
 def test_the_readme_carries_the_guides_table_and_how_to():
     from conftest import ROOT
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    for row in course.guide_rows() + course.guide_goals():
-        assert row in readme, f"README.md's teacher's guide lacks the line {row!r} (rgo.course.guide_rows/_goals)"
-    guide = course.guide_markdown()
+    for row in release.guide_rows() + release.guide_goals():
+        assert row in readme, f"README.md's teacher's guide lacks the line {row!r} (rgo.course.release.guide_rows/_goals)"
+    guide = release.guide_markdown()
     assert "nbgrader autograde" in guide and "make exercises" in guide
     for a in grade.ASSIGNMENTS.values():
         assert f"## {a.title}" in guide and all(g in guide for g in a.goals)
@@ -217,15 +225,15 @@ def test_a_teachers_course_keeps_its_edited_sources(tmp_path, capsys):
     """`make course COURSE=dir` twice: a variant the teacher edited in source/ survives; --replace brings the
     workbook's version back."""
     src = NOTEBOOK_DIR / "exercises"
-    names = course.setup(tmp_path, src)
+    names = release.setup(tmp_path, src)
     mine = tmp_path / "source" / "06b_closed_loop_poles" / "06b_closed_loop_poles.ipynb"
     edited = mine.read_text().replace('grade.variant(\\"06b_closed_loop_poles\\", student_id)',    # in the JSON
                                       '{\\"bandwidth_Hz\\": [0.6, 0.8], \\"settling_s\\": 1.5}', 1)
     assert edited != mine.read_text()
     mine.write_text(edited)
-    assert course.setup(tmp_path, src) == names and mine.read_text() == edited
+    assert release.setup(tmp_path, src) == names and mine.read_text() == edited
     assert "kept your source/06b_closed_loop_poles" in capsys.readouterr().out
-    course.setup(tmp_path, src, replace=["06b_closed_loop_poles"])
+    release.setup(tmp_path, src, replace=["06b_closed_loop_poles"])
     assert mine.read_text() == (src / mine.name).read_text()
 
 
@@ -276,8 +284,8 @@ def _candidates(value):
 
 
 def _harvest(name, variant, given):
-    """What every public function of rgo.grade returns when a student calls it with nothing, with a setting of the
-    variant, one of rgo.grade's own values (the §6.8 roots, ...) or an answer they already have (``given``), alone,
+    """What every public function of rgo.course.grade returns when a student calls it with nothing, with a setting of the
+    variant, one of rgo.course.grade's own values (the §6.8 roots, ...) or an answer they already have (``given``), alone,
     after the assignment's name, or with the whole variant as keywords."""
     import inspect
     values = [v for k, v in vars(grade).items() if not k.startswith("_") and isinstance(v, (list, tuple))]
@@ -312,7 +320,7 @@ def _same(a, b):
 
 @pytest.mark.parametrize("name", list(grade.ASSIGNMENTS))
 def test_no_part_is_answered_by_a_graders_helper(name):
-    """Call every public function of rgo.grade every way a student might and hand in what it returns, and its
+    """Call every public function of rgo.course.grade every way a student might and hand in what it returns, and its
     pieces, to every part: none is right. The parts' answers come from the chapters' tools, not the grader's."""
     a = grade.ASSIGNMENTS[name]
     given = list(solution_answers(NOTEBOOK_DIR / "exercises" / f"{name}.ipynb").values())
@@ -328,7 +336,7 @@ def test_no_part_is_answered_by_a_graders_helper(name):
 
 @pytest.mark.parametrize("path", EXERCISES, ids=[p.stem for p in EXERCISES])
 def test_solutions_and_tasks_use_no_grader_helper(path):
-    """The solutions and the task texts use the chapters' tools; of rgo.grade only the check, the total, the
+    """The solutions and the task texts use the chapters' tools; of rgo.course.grade only the check, the total, the
     variant and the data (the recordings and the §6.8 roots) appear, so that nothing a student imports from the
     grader answers a part. No hint points at a grader's helper either."""
     import re
@@ -336,7 +344,7 @@ def test_solutions_and_tasks_use_no_grader_helper(path):
     nb = nbformat.read(path, as_version=4)
     for c in nb.cells:
         used = set(re.findall(r"\bgrade\.(\w+)", c.source))
-        assert used <= allowed, f"{_nbg(c)['grade_id']} uses rgo.grade's {sorted(used - allowed)}"
+        assert used <= allowed, f"{_nbg(c)['grade_id']} uses rgo.course.grade's {sorted(used - allowed)}"
     for k in grade.ASSIGNMENTS[path.stem].parts:
         for answer in ODD_ANSWERS:
             fb = grade.check(path.stem, k, answer)

@@ -4,8 +4,9 @@ import csv
 import numpy as np
 import pytest
 
-from rgo import data, ledger
-from rgo.ledger import ClaimError, Ledger
+from rgo import data
+from rgo.workbook import ledger
+from rgo.workbook.ledger import ClaimError, Ledger
 
 
 @pytest.fixture

@@ -39,13 +39,13 @@ def _public_objects():
     import importlib
     import inspect
 
-    from rgo.book import API_MODULES
+    from rgo.workbook.book import API_MODULES
     for m in API_MODULES:
-        mod = importlib.import_module(f"rgo.{m}")
+        mod = importlib.import_module(m)
         for name, obj in inspect.getmembers(mod):
             if not name.startswith("_") and getattr(obj, "__module__", None) == mod.__name__ and \
                     (inspect.isfunction(obj) or inspect.isclass(obj)):
-                yield f"rgo.{m}.{name}"
+                yield f"{m}.{name}"
 
 
 def test_every_public_function_documents_its_parameters_and_returns():

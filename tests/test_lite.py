@@ -1,4 +1,4 @@
-"""The live book (``rgo.lite``) as a reader uses it: ``build/html/`` served from 127.0.0.1, driven by Playwright in
+"""The live book (``rgo.workbook.lite``) as a reader uses it: ``build/html/`` served from 127.0.0.1, driven by Playwright in
 Debian's Chromium, every request the page makes recorded.
 
 From the built book: the explorer runs live and a slider move redraws its plot and its margins line; an assignment's
@@ -176,7 +176,7 @@ def test_a_live_chapter_gives_every_claim_the_builds_status(running, stem):
     errors = panel.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']").all_inner_texts()
     failed = [e for e in errors if "Error" in e or "Traceback" in e]
     assert not failed, f"{stem} failed live:\n{failed[0][-1500:]}"
-    assert "thesis run" in panel.locator(".jp-CodeCell", has_text="rgo.notebook.start").first.inner_text()
+    assert "thesis run" in panel.locator(".jp-CodeCell", has_text="notebook.start(").first.inner_text()
     with open(BUILD / "ledger.d" / f"{stem}.csv", newline="", encoding="utf-8") as fh:
         want = {r["id"]: r["status"] for r in csv.DictReader(fh)}
     got = dict(page.evaluate(CLAIMS))

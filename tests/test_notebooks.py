@@ -11,7 +11,8 @@ import nbformat
 import pytest
 from conftest import NOTEBOOK_DIR, ROOT, chapter_notebooks
 
-from rgo import data, ledger
+from rgo import data
+from rgo.workbook import ledger
 
 NOTEBOOKS = chapter_notebooks()
 IDS = [str(p.relative_to(NOTEBOOK_DIR)) for p in NOTEBOOKS]
@@ -61,8 +62,8 @@ def test_one_parameters_cell_of_literals(path):
     if re.search(r"random|default_rng|seed", code.replace(cell.source, "")):
         assert "seed" in names, "a notebook that uses randomness takes `seed` as a parameter"
     after = nb.cells[idx[0] + 1]
-    assert "rgo.notebook.start(" in after.source, \
-        "the cell after the parameters cell must call rgo.notebook.start(<notebook>, globals())"
+    assert "notebook.start(" in after.source, \
+        "the cell after the parameters cell must call notebook.start(<notebook>, globals()) (rgo.workbook.notebook)"
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=IDS)
@@ -107,7 +108,7 @@ def executed(tmp_path_factory):
     """The thesis runs of the chapter notebooks: those of `make figures` (RGO_BUILD), or run here if there are none.
 
     `make test` runs `make figures` first, so the tests check its build instead of paying for every notebook twice.
-    Run alone (`pytest` without make), the fixture executes the chapter notebooks itself with rgo.runner, as make
+    Run alone (`pytest` without make), the fixture executes the chapter notebooks itself with rgo.workbook.runner, as make
     does, into a temporary build folder. The course kit's notebooks are run by tests/test_parameters.py.
     """
     build = os.environ.get("RGO_BUILD")
@@ -120,7 +121,7 @@ def executed(tmp_path_factory):
         return out, results
     out = tmp_path_factory.mktemp("build")
     for p in chapters:
-        r = subprocess.run([sys.executable, "-m", "rgo.runner", "run", str(p), str(out / "notebooks" / p.name),
+        r = subprocess.run([sys.executable, "-m", "rgo.workbook.runner", "run", str(p), str(out / "notebooks" / p.name),
                             "--build", str(out)], capture_output=True, text=True)
         results[p.name] = None if r.returncode == 0 else r.stdout + r.stderr
     return out, results
@@ -181,7 +182,7 @@ def test_chapter_3_ledger_covers_the_printed_values(executed):
 
 @pytest.mark.notebook
 def test_report_lists_every_discrepancy(executed, tmp_path):
-    from rgo import report
+    from rgo.workbook import report
     out, results = executed
     parts = sorted((out / "ledger.d").glob("*.csv"))
     ledger.gather(parts, tmp_path / "ledger.csv", tmp_path / "ledger.md")

@@ -2,7 +2,7 @@
 
 Three layers:
 
-- the checks of :mod:`rgo.notebook` themselves, value by value (fast);
+- the checks of :mod:`rgo.workbook.notebook` themselves, value by value (fast);
 - every parameter of every notebook given one invalid value, executed in a real kernel (one kernel for all
   notebooks: each value runs the parameters cell, papermill's injected cell and the setup cell), and the error
   must be a ``ParameterError`` naming the parameter and saying what is allowed;
@@ -22,8 +22,9 @@ from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 from papermill.translators import PythonTranslator
 
-from rgo import course, ledger, notebook
-from rgo.notebook import ParameterError
+from rgo.course import release
+from rgo.workbook import ledger, notebook
+from rgo.workbook.notebook import ParameterError
 
 NOTEBOOKS = chapter_notebooks()
 KEYS = {str(p.relative_to(NOTEBOOK_DIR).with_suffix("")): p for p in NOTEBOOKS}
@@ -103,7 +104,7 @@ def _parameters_index(nb):
 
 # ------------------------------------------------------------------------------------------ the specification
 def test_every_notebook_has_a_specification_matching_its_parameters_cell():
-    assert set(KEYS) == set(notebook.SPECS), "rgo.notebook.SPECS and notebooks/ disagree"
+    assert set(KEYS) == set(notebook.SPECS), "rgo.workbook.notebook.SPECS and notebooks/ disagree"
     for key, path in KEYS.items():
         nb = nbformat.read(path, as_version=4)
         cell = nb.cells[_parameters_index(nb)]
@@ -111,12 +112,12 @@ def test_every_notebook_has_a_specification_matching_its_parameters_cell():
         exec(cell.source, ns)   # literals only (test_notebooks checks it)
         ns.pop("__builtins__")
         spec = notebook.SPECS[key]
-        assert list(ns) == list(spec), f"{key}: parameters cell {list(ns)} against rgo.notebook.SPECS {list(spec)}"
+        assert list(ns) == list(spec), f"{key}: parameters cell {list(ns)} against rgo.workbook.notebook.SPECS {list(spec)}"
         for name, p in spec.items():
             assert ns[name] == p.default, f"{key}: {name} = {ns[name]!r} in the cell, {p.default!r} in SPECS"
         setup = nb.cells[_parameters_index(nb) + 1].source
-        assert f'rgo.notebook.start("{key}", globals())' in setup, \
-            f"{key}: the cell after the parameters cell must call rgo.notebook.start({key!r}, globals())"
+        assert f'notebook.start("{key}", globals())' in setup, \
+            f"{key}: the cell after the parameters cell must call notebook.start({key!r}, globals())"
 
 
 def test_every_parameter_has_a_variant_and_an_invalid_value():
@@ -226,7 +227,7 @@ def _invalid_cases():
 def test_every_invalid_value_is_refused_clearly():
     """Each invalid value runs its notebook's parameters cell, papermill's injected cell and the setup cell.
 
-    One kernel serves every case (the setup cell stops at rgo.notebook.start, before any computation); the error
+    One kernel serves every case (the setup cell stops at rgo.workbook.notebook.start, before any computation); the error
     must be a ParameterError that names the parameter and says what is allowed.
     """
     shell = nbformat.v4.new_notebook()
@@ -265,7 +266,7 @@ def test_every_invalid_value_is_refused_clearly():
 # ------------------------------------------------------------------------------------------ variants, run to the end
 # the assignments, whose only parameter is output_dir, run with another variant and their own folder in
 # tests/test_course.py (test_the_solution_follows_another_variant): not twice
-ASSIGNMENTS = {f"exercises/{p.stem}" for p in course.assignments(NOTEBOOK_DIR / "exercises")}
+ASSIGNMENTS = {f"exercises/{p.stem}" for p in release.assignments(NOTEBOOK_DIR / "exercises")}
 
 
 @pytest.mark.notebook
@@ -325,13 +326,13 @@ def test_variants_leave_the_thesis_build_alone(root):
 
 
 class _Shell:
-    """A kernel's shell as rgo.notebook sees it: the sources of the cells run so far, the current one last."""
+    """A kernel's shell as rgo.workbook.notebook sees it: the sources of the cells run so far, the current one last."""
 
     def __init__(self, *cells):
         self.user_ns = {"In": ["", *cells]}
 
 
-START = "run = rgo.notebook.start('06_pole_placement', globals())"
+START = "run = rgo.workbook.notebook.start('06_pole_placement', globals())"
 ROOTS = "[[0.86, 0], [0.77, 0], [-0.5, 0], [0.6, 0.5], [0.6, -0.5]]"
 
 

@@ -4,7 +4,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rgo import robust, sim, synthetic
+from rgo import robust, sim
+from rgo.workbook import synthetic
 
 
 @pytest.fixture(scope="module")

@@ -23,8 +23,9 @@ import pandas as pd
 
 import rgo
 from rgo import mechanics as m
+from rgo.workbook import figures, notebook
 
-run = rgo.notebook.start("03_mechanics", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("03_mechanics", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=3)
 p = rgo.data.inputs("chapter3_inputs")   # the thesis's inputs, each with its source
@@ -129,7 +130,7 @@ for R, T in zip(t32.lever_radius_mm, m.hip_torque(F, t32.lever_radius_mm)):
     L.claim(f"table-3.2-R{R:g}", thesis=rgo.data.cell("table_3_2", "hip_torque_Nm", lever_radius_mm=R), reproduced=T,
             expect="discrepancy", note=why)
 L.claim("3.13-hip-torque-chosen", reproduced=m.hip_torque(F, p["lever_radius_mm"]), expect="discrepancy", note=why)
-rgo.figures.save_table(table, "3.2", output_dir);
+figures.save_table(table, "3.2", output_dir);
 
 # %%
 all_round = np.allclose(np.round(m.hip_torque(F_E, t32.lever_radius_mm), 1), t32.hip_torque_Nm)
@@ -142,7 +143,7 @@ ax.plot(R, m.hip_torque(F_E, R), "--", label=f"F = {F_E:.1f} N (E = {round(E_imp
 ax.axvline(p["lever_radius_mm"], color="0.6", lw=0.8)
 ax.set(xlabel="lever radius R [mm]", ylabel="hip torque $T_H$ [N m]", title="Table 3.2: hip torque against lever radius")
 ax.legend()
-rgo.figures.save_figure(fig, "3.x1", output_dir);
+figures.save_figure(fig, "3.x1", output_dir);
 
 # %% [markdown]
 # ## §3.13 e — nut stroke, stroke time and hip velocity
@@ -181,7 +182,7 @@ ax.plot(r * np.cos(arc), r * np.sin(arc), "k:", label=f"lever tip path, arc {str
 ax.plot(0, 0, "ko")
 ax.set(aspect="equal", xlabel="[mm]", ylabel="[mm]", title=f"Fig 3.7 (redrawn): {r:g} mm lever through {theta:g}°")
 ax.legend(loc="lower left", fontsize=8)
-rgo.figures.save_figure(fig, "3.7", output_dir);
+figures.save_figure(fig, "3.7", output_dir);
 
 # %% [markdown]
 # ## §4.2.6, §4.7 — supply voltage and filter cut-off

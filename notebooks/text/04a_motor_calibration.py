@@ -17,8 +17,9 @@ import pandas as pd
 
 import rgo
 from rgo import motor
+from rgo.workbook import figures, notebook
 
-run = rgo.notebook.start("04a_motor_calibration", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("04a_motor_calibration", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=4)
 m = motor.table_4_3_si()                   # Table 4.3 in SI units
@@ -80,7 +81,7 @@ ax.plot(v, line.slope * v + line.intercept, label=f"least squares: {line.slope:.
 ax.plot(v, 72.99 * v, "--", label="gradient printed in eq 4.18 (72.99)")
 ax.set(xlabel="set-point voltage [V]", ylabel="speed W [rad/s]", title="Fig 4.10: set-point voltage against speed")
 ax.legend()
-rgo.figures.save_figure(fig, "4.10", output_dir);
+figures.save_figure(fig, "4.10", output_dir);
 
 # %% [markdown]
 # ## §4.4, §4.9 — viscous friction (eq 4.5–4.6) and Table 4.6
@@ -101,7 +102,7 @@ L.claim("4.9-friction-ratio", reproduced=Beq.slope / Bf.slope, expect="discrepan
         note=f"{Beq.slope:.3g}/{Bf.slope:.4g} = {Beq.slope / Bf.slope:.2f}: 'approximately 3.5' overstates it")
 fits = pd.DataFrame({"parameter [-]": ["Bf unloaded", "Beq with gearbox"],
                      "value [N m s/rad]": [Bf.slope, Beq.slope], "standard error [N m s/rad]": [Bf.slope_se, Beq.slope_se]})
-rgo.figures.save_table(fits, "4.x1", output_dir);
+figures.save_table(fits, "4.x1", output_dir);
 
 # %% [markdown]
 # Table 4.6 is K·I and B·W for every row of Tables 4.4 and 4.5. All forty printed cells come back to their fourth
@@ -120,7 +121,7 @@ slip = {"table-4.6-loaded_viscous_torque-8V": f"the row gives {at_8V:.4f}; 0.380
 for col, src in columns.items():
     L.claim_table("table_4_6", src, [({"input_V": v}, x) for v, x in zip(volts, t46[col])],
                   f"table-4.6-{src[:-3]}-{{input_V:g}}V", discrepancies=slip if src == "loaded_viscous_torque_Nm" else None)
-rgo.figures.save_table(t46, "4.6", output_dir);
+figures.save_table(t46, "4.6", output_dir);
 
 # %% [markdown]
 # §4.12 says the motor torque is about three times the viscous torque at the lowest speed; at 1 V the table gives:
@@ -140,7 +141,7 @@ for number, t, B, what in (("4.27", t44, Bf, "unloaded motor"), ("4.27b", t45, B
     ax.plot(t.speed_rad_s, B.slope * t.speed_rad_s, "s--", label=f"viscous torque B·W, B = {B.slope:.3g} N m s/rad")
     ax.set(xlabel="speed [rad/s]", ylabel="torque [N m]", title=f"Fig {number}: torque against speed, {what}")
     ax.legend()
-    rgo.figures.save_figure(fig, number, output_dir)
+    figures.save_figure(fig, number, output_dir)
 
 # %% [markdown]
 # ## §4.4, §4.9 — the open-loop motor model (eq 4.4, 4.31–4.32)
@@ -191,7 +192,7 @@ for name in ("table_4_7", "table_4_8", "table_4_9"):
         fig, ax = plt.subplots()
         ax.plot(t.torque_Nm, col, "o-")
         ax.set(xlabel="load torque at the gearbox output [N m]", ylabel=lab, title=f"Fig {number}: {V:g} V set point (Table {label})")
-        rgo.figures.save_figure(fig, number, output_dir)
+        figures.save_figure(fig, number, output_dir)
         plt.close(fig)
 
 # %% [markdown]

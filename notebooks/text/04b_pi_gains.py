@@ -24,9 +24,10 @@ import pandas as pd
 from scipy import signal
 
 import rgo
-from rgo import driver, synthetic
+from rgo import driver
+from rgo.workbook import figures, notebook, synthetic
 
-run = rgo.notebook.start("04b_pi_gains", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("04b_pi_gains", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=4)
 p = driver.MotorParameters.thesis()                # unloaded motor, H3 = 0.0137, filter 1/(R1 C)
@@ -49,7 +50,7 @@ ax.semilogy(f, P, lw=0.8)
 ax.axvline(f_line, color="C3", ls="--", label=f"line at {f_line:.0f} Hz; the RC filter passes {att:.2f} of it")
 ax.set(xlim=(0, 200), xlabel="frequency [Hz]", ylabel="power [V²/Hz]", title="Fig 4.x1: spectrum of the raw tacho (SYNTHETIC)")
 ax.legend()
-rgo.figures.save_figure(fig, "4.x1", output_dir);
+figures.save_figure(fig, "4.x1", output_dir);
 
 # %% [markdown]
 # ## The thesis's trials (Figs 4.14–4.19)
@@ -70,7 +71,7 @@ for i, (kp, ki) in enumerate(trials):
         ax.plot(t, y[3], lw=1.0, label=f"model, Kp = {kp:g}, Ki = {ki:g}")
         ax.set(xlim=(0.2, 0.35), xlabel="t [s]", ylabel="filtered tacho [V]", title=f"Fig 4.{14 + i}: trial {i + 1}")
         ax.legend(loc="lower right")
-        rgo.figures.save_figure(fig, f"4.{14 + i}", output_dir)
+        figures.save_figure(fig, f"4.{14 + i}", output_dir)
         plt.close(fig)
 pd.DataFrame(score)
 
@@ -84,7 +85,7 @@ ax.plot(t, signal.filtfilt(b, a, tacho), lw=0.8, label="recording, 50 Hz notch (
 ax.plot(t, driver.simulate(12, 20000, p, t, vref)[3], label="model, Kp = 12, Ki = 20000")
 ax.set(xlim=(0.2, 0.35), xlabel="t [s]", ylabel="filtered tacho [V]", title="Fig 4.19: chosen gains, signals filtered")
 ax.legend(loc="lower right")
-rgo.figures.save_figure(fig, "4.19", output_dir);
+figures.save_figure(fig, "4.19", output_dir);
 
 # %% [markdown]
 # ## Beyond the thesis: the gains by nonlinear least squares
@@ -106,7 +107,7 @@ for name in ("Kp", "Ki"):
     lo, hi = fit.interval(name)
     if not lo <= truth[name] <= hi:
         raise AssertionError(f"the fit does not recover the generating {name}: {truth[name]} outside [{lo:.4g}, {hi:.4g}]")
-rgo.figures.save_table(fitted, "4.x3", output_dir)
+figures.save_table(fitted, "4.x3", output_dir)
 for name in ("Kp", "Ki"):
     L.claim(f"4.8-{name}", reproduced=getattr(fit, name), expect="unverifiable",
             note="chosen by eye against the lost recording; the SYNTHETIC recording was generated with these gains, so the fit "
@@ -124,7 +125,7 @@ ax.plot(*np.array(trials).T, "ks", label="thesis trials (Figs 4.14-4.18)")
 ax.errorbar(fit.Kp, fit.Ki, xerr=1.96 * fit.Kp_se, yerr=1.96 * fit.Ki_se, fmt="r*", ms=10, label="least squares, 95 %")
 ax.set(xlabel="Kp", ylabel="Ki [1/s]", title="Fig 4.x2: rms misfit over (Kp, Ki), SYNTHETIC recording")
 ax.legend(fontsize=8)
-rgo.figures.save_figure(fig, "4.x2", output_dir);
+figures.save_figure(fig, "4.x2", output_dir);
 
 # %% [markdown]
 # ## Control signal and current at the chosen gains (Figs 4.20–4.21)
@@ -149,7 +150,7 @@ for number, row, lab in (("4.20", 1, "control signal Vt [V]"), ("4.21", 0, "moto
     if row == 0:
         ax.axhline(10, color="C3", ls="--"); ax.axhline(-10, color="C3", ls="--")
     ax.set(xlim=(0.24, 0.30), xlabel="t [s]", ylabel=lab, title=f"Fig {number}: Kp = 12, Ki = 20000 (model, SYNTHETIC set point)")
-    rgo.figures.save_figure(fig, number, output_dir)
+    figures.save_figure(fig, number, output_dir)
     plt.close(fig)
 
 # %%
@@ -161,7 +162,7 @@ for number, name in (("4.22", "synthetic_tacho_square_20Hz.csv"), ("4.23", "synt
     ax.plot(r.t_s, ys, label=f"model, rms misfit {np.sqrt(np.mean((ys - r.tacho_filtered_V) ** 2)):.3f} V")
     ax.set(xlabel="t [s]", ylabel="filtered tacho [V]", title=f"Fig {number}: {name.split('_')[-1][:-4]} square wave, Kp = 12, Ki = 20000")
     ax.legend(loc="lower right")
-    rgo.figures.save_figure(fig, number, output_dir)
+    figures.save_figure(fig, number, output_dir)
     plt.close(fig)
 
 # %% [markdown]
@@ -238,6 +239,6 @@ ax.plot(r.t_s, r.tacho_filtered_V / pg.Kt, lw=0.8, label="recording (SYNTHETIC),
 ax.plot(r.t_s, ys[2], label="theoretical model (eq 4.33), W")
 ax.set(xlabel="t [s]", ylabel="speed [rad/s]", title="Fig 4.24: motor + gearbox, model against recording")
 ax.legend(loc="lower right")
-rgo.figures.save_figure(fig, "4.24", output_dir)
+figures.save_figure(fig, "4.24", output_dir)
 L.save()
 L.table().status.value_counts()

@@ -23,9 +23,10 @@ import numpy as np
 import pandas as pd
 
 import rgo
-from rgo import pendulum, synthetic
+from rgo import pendulum
+from rgo.workbook import figures, notebook, synthetic
 
-run = rgo.notebook.start("04c_leg_pendulum", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("04c_leg_pendulum", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=4)
 q = rgo.data.inputs("chapter4_leg_inputs")
@@ -96,7 +97,7 @@ for name in ("k", "c"):
     if not lo <= truth[name] <= hi:
         raise AssertionError(f"the full model does not recover {name}: {truth[name]} outside [{lo:.4g}, {hi:.4g}]")
 fits = pd.DataFrame(rows)
-rgo.figures.save_table(fits, "4.x2", output_dir);
+figures.save_table(fits, "4.x2", output_dir);
 
 # %% [markdown]
 # The linear fit's k and c are the entries of eq 4.47's a_m. Fitted to a recording that eq 4.47 itself generated, they cannot confirm the thesis's numbers, so the ledger records them as unverifiable:
@@ -117,7 +118,7 @@ ax.plot(tt, pendulum.swing(tt, lin["theta0"], lin["k"], lin["c"], linear=True) +
 ax.axvline(fit_window_s, color="0.6", lw=0.8)
 ax.set(xlabel="t [s]", ylabel="hip angle [rad]", title="Fig 4.26: leg released, model against recording")
 ax.legend()
-rgo.figures.save_figure(fig, "4.26", output_dir);
+figures.save_figure(fig, "4.26", output_dir);
 
 # %% [markdown]
 # ## The stiction tail
@@ -206,6 +207,6 @@ ax.plot(small["release angle [deg]"], small["period lengthening [%]"], "s--", la
 ax.axvline(30, color="0.6", lw=0.8)
 ax.set(xlabel="release angle [deg]", ylabel="[%]", title="Fig 4.x3: linear against nonlinear pendulum")
 ax.legend()
-rgo.figures.save_figure(fig, "4.x3", output_dir)
+figures.save_figure(fig, "4.x3", output_dir)
 L.save()
 small

@@ -22,8 +22,9 @@ import pandas as pd
 
 import rgo
 from rgo import driver, ident
+from rgo.workbook import figures, notebook
 
-run = rgo.notebook.start("05a_bench_identification", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("05a_bench_identification", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=5)
 t51 = rgo.data.thesis_table("table_5_1")
@@ -54,8 +55,8 @@ for test in (1, 2, 3):
     rows.append({"test [-]": test, "input [V]": m.input_V.iloc[0], "poles [-]": ", ".join(f"{p:.4f}" for p in poles),
                  "zero [-]": zero, "DC gain B(1)/A(1) [-]": dc, "A(1)/B(1) [-]": 1 / dc})
 table = pd.DataFrame(rows)
-rgo.figures.save_table(table.drop(columns=["zero [-]"]), "5.1", output_dir)
-rgo.figures.save_table(table[["test [-]", "input [V]", "zero [-]"]], "5.2", output_dir);
+figures.save_table(table.drop(columns=["zero [-]"]), "5.1", output_dir)
+figures.save_table(table[["test [-]", "input [V]", "zero [-]"]], "5.2", output_dir);
 
 # %% [markdown]
 # ## Synthetic bench experiments, identified back (Figs 5.1–5.9)
@@ -76,12 +77,12 @@ for k in (1, 2, 3):
     bench[k], fit = (d, m), ident.fit_percent(d.y_V, m.simulate(d.u_V))
     summary.append({"test [-]": k, "a1 [-]": m.A[1], "b1 [-]": m.B[1], "b2 [-]": m.B[2], "DC gain [-]": m.dcgain(),
                     "fit [%]": fit, "residuals white [-]": r.autocorr_ok, "independent of input [-]": r.crosscorr_ok})
-    figs = {f"5.{3 * k - 2}": rgo.figures.input_figure(d.t_s, d.u_V, f"Fig 5.{3 * k - 2}: PRBS input, test {k} (SYNTHETIC)", (0, 1)),
-            f"5.{3 * k - 1}": rgo.figures.compare_figure(d.t_s, d.y_V, {f"ARX(1,2,1), fit {fit:.1f} %": m.simulate(d.u_V)},
+    figs = {f"5.{3 * k - 2}": figures.input_figure(d.t_s, d.u_V, f"Fig 5.{3 * k - 2}: PRBS input, test {k} (SYNTHETIC)", (0, 1)),
+            f"5.{3 * k - 1}": figures.compare_figure(d.t_s, d.y_V, {f"ARX(1,2,1), fit {fit:.1f} %": m.simulate(d.u_V)},
                                                          f"Fig 5.{3 * k - 1}: data against simulated model, test {k}", (0, 1)),
-            f"5.{3 * k}": rgo.figures.residual_plot(r, f"Fig 5.{3 * k}: residual tests, test {k} (SYNTHETIC recording)")}
+            f"5.{3 * k}": figures.residual_plot(r, f"Fig 5.{3 * k}: residual tests, test {k} (SYNTHETIC recording)")}
     for number, fig in figs.items():
-        rgo.figures.save_figure(fig, number, output_dir); plt.close(fig)
+        figures.save_figure(fig, number, output_dir); plt.close(fig)
 pd.DataFrame(summary)
 
 # %% [markdown]
@@ -104,7 +105,7 @@ ax.plot(d.t_s, theory, lw=0.8, label=f"Chapter 4 model, fit {ident.fit_percent(d
 ax.plot(d.t_s, ident_y, lw=0.8, label=f"ARX(1,2,1), fit {ident.fit_percent(d.y_V, ident_y):.1f} %")
 ax.set(xlim=(0, 1.5), xlabel="t [s]", ylabel="y [V]", title="Fig 5.10: 7 V test, models against data")
 ax.legend()
-rgo.figures.save_figure(fig, "5.10", output_dir)
+figures.save_figure(fig, "5.10", output_dir)
 print(f"largest one-step change: data {dy(d.y_V):.2f} V, Chapter 4 model {dy(theory):.2f} V, ARX {dy(ident_y):.2f} V")
 L.save()
 L.table().status.value_counts()

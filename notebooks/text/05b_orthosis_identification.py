@@ -26,8 +26,9 @@ import pandas as pd
 
 import rgo
 from rgo import ident
+from rgo.workbook import figures, notebook
 
-run = rgo.notebook.start("05b_orthosis_identification", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("05b_orthosis_identification", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=5)
 t53, t54, t55 = (rgo.data.thesis_table(n) for n in ("table_5_3", "table_5_4", "table_5_5"))
@@ -68,7 +69,7 @@ for exp in range(1, 6):
                      "DC gain [-]": ident.dc_gain(A, B), "DC gain, rounding 1-99 % [-]": f"{rs.dc_gain.quantile(0.01):.2f} to {rs.dc_gain.quantile(0.99):.2f}",
                      "printed DC gain [-]": t55[t55.exp == exp].dc_gain.iloc[0], "unstable under rounding [%]": 100 * (rs.max_pole >= 1).mean()})
 rounding = pd.DataFrame(rng_rows)
-rgo.figures.save_table(rounding, "5.x1", output_dir);
+figures.save_table(rounding, "5.x1", output_dir);
 
 # %%
 typos = {}
@@ -137,8 +138,8 @@ for exp in range(1, 6):
 L.claim("5.7-dc-gain-model1", reproduced=ident.dc_gain(*printed_model(1)), expect="discrepancy",
         note="the same number as Table 5.5: B(1)/A(1) of the printed model 1 is 23.99")
 t_5_5 = pd.DataFrame(rows)
-rgo.figures.save_table(t_5_5, "5.5", output_dir)
-rgo.figures.save_table(t_5_5[["model [-]", "|zeros| [-]"]], "5.4", output_dir);
+figures.save_table(t_5_5, "5.5", output_dir)
+figures.save_table(t_5_5[["model [-]", "|zeros| [-]"]], "5.4", output_dir);
 
 # %% [markdown]
 # ## Frequency responses (Figs 5.12–5.16) and the crossover near 1.2 Hz
@@ -162,7 +163,7 @@ for exp in range(1, 6):
     ax.axvline(cross[exp], color="C3", ls="--", label=f"0 dB at {cross[exp]:.2f} Hz")
     ax.set(xlabel="frequency [Hz]", ylabel="|G| [dB]", title=f"Fig 5.{11 + exp}: frequency response of model {exp}" + (" (a2 corrected)" if exp == 5 else ""))
     ax.legend()
-    rgo.figures.save_figure(fig, f"5.{11 + exp}", output_dir); plt.close(fig)
+    figures.save_figure(fig, f"5.{11 + exp}", output_dir); plt.close(fig)
 
 # %% [markdown]
 # The crossover the thesis reads (about 1.2 Hz), and the Nyquist and sampling frequencies of §5.13 and §5.1.2:
@@ -205,7 +206,7 @@ coefs = pd.DataFrame(coef_rows)
 worst = coefs["(identified - generating)/se [-]"].abs().max()
 if worst > 4:
     raise AssertionError(f"an identified coefficient is {worst:.1f} standard errors from the generating value")
-rgo.figures.save_table(coefs, "5.x2", output_dir)
+figures.save_table(coefs, "5.x2", output_dir)
 coefs.pivot(index="coefficient [-]", columns="model [-]", values="(identified - generating)/se [-]").round(2)
 
 # %% [markdown]
@@ -225,8 +226,8 @@ for exp, (d, m) in exps.items():
     cv.append({"experiment [-]": exp, "own model fit [%]": ident.fit_percent(d.y_V, own),
                "model 1 fit [%]": ident.fit_percent(d.y_V, by1)})
     for number, kind in zip(plan[exp][::2], plan[exp][1::2]):
-        fig = rgo.figures.experiment_figure(kind, f"5.{number}", exp, d, {"own": m, "model 1": m1}, confidence_level)
-        rgo.figures.save_figure(fig, f"5.{number}", output_dir)
+        fig = figures.experiment_figure(kind, f"5.{number}", exp, d, {"own": m, "model 1": m1}, confidence_level)
+        figures.save_figure(fig, f"5.{number}", output_dir)
         plt.close(fig)
 pd.DataFrame(cv)
 
@@ -254,7 +255,7 @@ ax.semilogy(best_per_n.index, best_per_n.loss_est, "o-", label="estimation half"
 ax.semilogy(best_per_n.index, best_per_n.loss_val, "s--", label="validation half")
 ax.set(xlabel="number of parameters na + nb", ylabel="loss [V²]", title=f"Fig 5.x1: loss against order, experiment 1 (SYNTHETIC); chosen {chosen}")
 ax.legend()
-rgo.figures.save_figure(fig, "5.x1", output_dir)
+figures.save_figure(fig, "5.x1", output_dir)
 print("chosen (na, nb, nk):", chosen)
 scan.head(8)
 
@@ -271,7 +272,7 @@ from rgo import sampling
 
 A1t, B1t = rgo.data.orthosis_model(1)
 study = sampling.repeat_study(A1t, B1t, repeats=sampling_repeats, seed=seed)
-rgo.figures.save_table(study, "5.x3", output_dir)
+figures.save_table(study, "5.x3", output_dir)
 at40 = study[study["Ts [s]"] == 0.04]
 print("at 40 ms the scan chose", sorted(set(zip(at40["na [-]"], at40["nb [-]"], at40["nk [-]"]))),
       f"; the thesis's (4, 4, 2) has {at40['(4, 4, 2) loss / best loss [-]'].min():.1f}"

@@ -21,9 +21,10 @@ import numpy as np
 import pandas as pd
 
 import rgo
-from rgo import design, ledger, robust
+from rgo import design, robust
+from rgo.workbook import figures, ledger, notebook
 
-run = rgo.notebook.start("06_pole_placement", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("06_pole_placement", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=6)
 Ts = 0.04
@@ -199,7 +200,7 @@ for name, G in (("G0 (minimal order)", G0), ("G2 (n_p = 1, L2-optimal)", G2)):
 ax.semilogy(w / np.pi, rhs, "k--", label="|T/Â| / |B/A - B̂/Â| (eq 6.23)")
 ax.set(xlabel="frequency [x pi rad/sample]", ylabel="magnitude [-]", title="Eq 6.23 for the §6.5 example, plant gain +10 %")
 ax.legend(fontsize=8)
-rgo.figures.save_figure(fig, "6.x1", output_dir);
+figures.save_figure(fig, "6.x1", output_dir);
 
 # %% [markdown]
 # ## §6.8 — model 1 with an integrator: Tables 6.1–6.3
@@ -284,7 +285,7 @@ table = pd.DataFrame(out_rows)
 for number, lo, hi in (("6.1", -1, 2), ("6.2", 3, 5), ("6.3", 6, max_np)):   # the thesis's split of the orders
     part = table[(table["n_p [-]"] >= lo) & (table["n_p [-]"] <= hi)]
     if len(part):
-        rgo.figures.save_table(part, number, output_dir)
+        figures.save_table(part, number, output_dir)
 table[["controller [-]", "||G||_2 [-]", "H = G(1) [-]", "max |A F + B G - T| [-]", "max |closed-loop root - T root| [-]"]]
 
 # %% [markdown]
@@ -297,7 +298,7 @@ table[["controller [-]", "||G||_2 [-]", "H = G(1) [-]", "max |A F + B G - T| [-]
 
 # %%
 margin_table = robust.margin_summary(Ai, B_r, controllers)
-rgo.figures.save_table(margin_table, "6.x1", output_dir);
+figures.save_table(margin_table, "6.x1", output_dir);
 
 # %% [markdown]
 # Every controller gives the same closed-loop polynomial, T (the last two columns: Â F + B̂ G − T and its roots against
@@ -345,7 +346,7 @@ for name, rr in designs.items():
     ax4.semilogx(w / (2 * np.pi * Ts), 20 * np.log10(np.abs(ev(B_r) * Tv.sum() / B_r.sum() / ev(Tv))), label=name, **style)
 ax3.set(xlabel="frequency [Hz]", ylabel="|T/Â| [-]", title="Fig 6.3: |T/Â| for several T"); ax3.legend()
 ax4.set(xlabel="frequency [Hz]", ylabel="|B̂H/T| [dB]", title="Fig 6.4: B̂H/T for several T", ylim=(-60, 5)); ax4.legend()
-rgo.figures.save_figure(fig3, "6.3", output_dir); rgo.figures.save_figure(fig4, "6.4", output_dir)
+figures.save_figure(fig3, "6.3", output_dir); figures.save_figure(fig4, "6.4", output_dir)
 print("Figs 6.3-6.4 draw:", "; ".join(designs), f"| Fig 6.5: the minimal-order controller and n_p = 0...{max_np}")
 
 # %% [markdown]
@@ -357,7 +358,7 @@ for name, (_F, G, _P) in controllers.items():
     ax5.semilogy(w / (2 * np.pi * Ts), np.abs(ev(G)), lw=0.9, label=name)
 ax5.set(xlabel="frequency [Hz]", ylabel="|G| [-]", title="Fig 6.5: |G| per controller order")
 ax5.legend(ncol=3, fontsize=7)
-rgo.figures.save_figure(fig5, "6.5", output_dir)
+figures.save_figure(fig5, "6.5", output_dir)
 norms = [design.l2_norm(c[1]) for c in controllers.values()]
 assert all(a >= b for a, b in zip(norms, norms[1:])), "||G||_2 must not increase with the order"
 
@@ -375,6 +376,6 @@ else:
     ax.plot([], [], " ", label=f"not within 2 % by t = {t[-1]:.2f} s")
 ax.set(xlabel="t [s]", ylabel="y [-]", title="Fig 6.6: step response of B̂H/T (model 1 with integrator)")
 ax.legend()
-rgo.figures.save_figure(fig, "6.6", output_dir)
+figures.save_figure(fig, "6.6", output_dir)
 L.save()
 L.table().status.value_counts()

@@ -27,8 +27,9 @@ import pandas as pd
 
 import rgo
 from rgo import design, ident, robust
+from rgo.workbook import figures, notebook
 
-run = rgo.notebook.start("07a_robustness", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("07a_robustness", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=7)
 Ai, B, T, C = robust.thesis_design()
@@ -51,7 +52,7 @@ ax3.set(xlabel="frequency [Hz]", ylabel="|G| [-]", yscale="log", title="Fig 7.3:
 for ax in (ax1, ax2, ax3):
     ax.legend(fontsize=7, ncol=2)
 for fig, n in ((fig1, "7.1"), (fig2, "7.2"), (fig3, "7.3")):
-    rgo.figures.save_figure(fig, n, output_dir)
+    figures.save_figure(fig, n, output_dir)
 
 # %% [markdown]
 # §7.1 reads the loop's attenuation at high frequency off Fig 7.1 (about −20 dB at the Nyquist frequency):
@@ -105,7 +106,7 @@ for k in (0, 2, 4, 6, 7):
                 rel_tol=None if read_off else 0.005,
                 note="the thesis read its margins off the Bode plots of Figs 7.1-7.2 ('working out the margins from these two "
                      "figures'): frequencies to 0.05 Hz on a log axis, margins to 0.5 %; the first crossing")
-rgo.figures.save_table(margin_table, "7.1", output_dir)
+figures.save_table(margin_table, "7.1", output_dir)
 margin_table[["controller [-]", "above minimum [-]", "gain margin, first crossing [dB]", "at [Hz]",
               "phase margin, first crossing [deg]", "at  [Hz]", "smallest gain margin [dB]", "modulus margin [-]",
               "delay margin [samples]", "phase crossings (gain margins) [Hz]", "all gain margins [dB]",
@@ -145,7 +146,7 @@ for number, names, title in (("7.4", list(loops), "all orders"), ("7.5", ["np6"]
     fig, ax = plt.subplots(figsize=(6, 5))
     nyq(ax, names)
     ax.set_title(f"Fig {number}: Nyquist plot, {title} (circle: modulus margin 0.5)")
-    rgo.figures.save_figure(fig, number, output_dir)
+    figures.save_figure(fig, number, output_dir)
     plt.close(fig)
 
 # %% [markdown]
@@ -165,7 +166,7 @@ for name, (F, G, _P) in C.items():
 ax7.set(xlabel="frequency [Hz]", ylabel="|e -> u| [dB]", title="Fig 7.7: noise to the control signal")
 ax8.set(xlabel="frequency [Hz]", ylabel="|e -> y| [dB]", title="Fig 7.8: noise to the output, F(1-z^-1)/T")
 ax7.legend(fontsize=7, ncol=3); ax8.legend(fontsize=7, ncol=3)
-rgo.figures.save_figure(fig7, "7.7", output_dir); rgo.figures.save_figure(fig8, "7.8", output_dir);
+figures.save_figure(fig7, "7.7", output_dir); figures.save_figure(fig8, "7.8", output_dir);
 
 # %% [markdown]
 # Fig 7.9 scales the n_p = 6 response from noise to output by the converters' quantisation noise:
@@ -174,7 +175,7 @@ rgo.figures.save_figure(fig7, "7.7", output_dir); rgo.figures.save_figure(fig8, 
 fig9, ax9 = plt.subplots()
 ax9.semilogx(f_Hz, 1e3 * quantisation_noise_V * noise["np6"]["e->y"])
 ax9.set(xlabel="frequency [Hz]", ylabel="output amplitude [mV]", title=f"Fig 7.9: {1e3 * quantisation_noise_V:g} mV noise to the output, n_p = 6")
-rgo.figures.save_figure(fig9, "7.9", output_dir)
+figures.save_figure(fig9, "7.9", output_dir)
 pd.DataFrame({name: {"peak e->u [dB]": 20 * np.log10(v["e->u"].max()), "e->u at Nyquist [dB]": 20 * np.log10(v["e->u"][-1]),
                      "peak e->y [-]": v["e->y"].max()} for name, v in noise.items()}).T
 
@@ -201,7 +202,7 @@ ax10.semilogy(f, np.abs(np.polyval(C["min"][1][::-1], np.exp(-1j * w))), "g", la
 ax10.semilogy(f, lhs, "r", label="|G| n_p = 6")
 ax10.set(xlabel="frequency [Hz]", ylabel="[-]", title="Fig 7.10: eq 6.23 with models 2-5 as the true plant")
 ax10.legend(fontsize=7)
-rgo.figures.save_figure(fig10, "7.10", output_dir);
+figures.save_figure(fig10, "7.10", output_dir);
 
 # %% [markdown]
 # Where eq 6.23 fails for each model, against the band §7.3 gives for its own plant:
@@ -218,7 +219,7 @@ L.claim("7.3-band-high", expect="unverifiable", note=f"the thesis's plant is not
 roots_table = pd.DataFrame({name: {f"model {exp}": robust.max_root_magnitude(*rgo.data.orthosis_model(exp), F, G) for exp in range(1, 6)}
                             for name, (F, G, P) in C.items()})
 roots_table.index.name = "true plant"
-rgo.figures.save_table(roots_table.reset_index().rename(columns={"true plant": "true plant [-]", **{c: f"{c} max |root| [-]" for c in roots_table.columns}}),
+figures.save_table(roots_table.reset_index().rename(columns={"true plant": "true plant [-]", **{c: f"{c} max |root| [-]" for c in roots_table.columns}}),
                        "7.x1", output_dir)
 roots_table.round(4)
 
@@ -242,7 +243,7 @@ for scale in covariance_scales:
     studies.append(mc.assign(**{"standard errors x": scale}))
 mc = pd.concat(studies, ignore_index=True)
 stable = mc.pivot(index="controller", columns="standard errors x", values="stable_fraction").loc[list(C)]
-rgo.figures.save_table(stable.reset_index().rename(columns={"controller": "controller [-]",
+figures.save_table(stable.reset_index().rename(columns={"controller": "controller [-]",
                        **{s: f"stable fraction, se x {s:g} [-]" for s in covariance_scales}}), "7.x2", output_dir)
 L.save()
 stable

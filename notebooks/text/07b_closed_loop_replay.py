@@ -31,8 +31,9 @@ import pandas as pd
 
 import rgo
 from rgo import robust, sim
+from rgo.workbook import figures, notebook
 
-run = rgo.notebook.start("07b_closed_loop_replay", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("07b_closed_loop_replay", globals())   # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=7)
 
@@ -63,15 +64,15 @@ for kind, amp in (("square", square_amplitude_V), ("sine", sine_amplitude_V)):
         ref = sim.reference(n, kind, f, amp)
         lin = sim.realtime_loop(sim.ARXPlant(A1, B1), *C[selected][:2], ref)
         fr = sim.realtime_loop(leg(), *C[selected][:2], ref)
-        fig = rgo.figures.replay_figure(ref, {"model 1": lin, "friction leg": fr},
+        fig = figures.replay_figure(ref, {"model 1": lin, "friction leg": fr},
                                         f"Fig 7.{fig_no}: filtered {f:g} Hz {kind} wave (SIMULATION)")
-        rgo.figures.save_figure(fig, f"7.{fig_no}", output_dir); plt.close(fig)
+        figures.save_figure(fig, f"7.{fig_no}", output_dir); plt.close(fig)
         for plant, r in (("model 1", lin), ("friction leg", fr)):
             rows.append({"figure [-]": f"7.{fig_no}", "reference [-]": f"{kind} {f:g} Hz", "plant [-]": plant, "tracking rms [V]": r.tracking_rms,
                          "max |u| [V]": np.abs(r.u).max(), "u peak to peak [V]": np.ptp(r.u)})
         fig_no += 1
 runs = pd.DataFrame(rows)
-rgo.figures.save_table(runs, "7.x3", output_dir);
+figures.save_table(runs, "7.x3", output_dir);
 
 # %% [markdown]
 # §7.4 reports the control effort it measured on the orthosis; the replay's, for comparison:
@@ -112,7 +113,7 @@ for name, plant in variants.items():
                        "error near peaks rms [V]": float(np.sqrt(np.mean((r.y - ref)[near_peak] ** 2))),
                        "effort total variation [V]": r.effort_total_variation})
 sticking = pd.DataFrame(stick_rows)
-rgo.figures.save_table(sticking, "7.x4", output_dir);
+figures.save_table(sticking, "7.x4", output_dir);
 
 # %% [markdown]
 # Fig 7.x1 shows the leg's output for each kind of friction:
@@ -125,7 +126,7 @@ for name in ("linear model 1", "Coulomb only", "stiction only", "Coulomb + stict
     ax.plot(traces[name].t[win], traces[name].y[win], lw=0.9, label=name)
 ax.set(xlabel="t [s]", ylabel="pot [V]", title="Fig 7.x1: which friction makes the leg stick near the peaks (SIMULATION)")
 ax.legend(fontsize=7)
-rgo.figures.save_figure(fig, "7.x1", output_dir)
+figures.save_figure(fig, "7.x1", output_dir)
 sticking
 
 # %% [markdown]
@@ -155,13 +156,13 @@ for kind, amp in (("square", square_amplitude_V), ("sine", sine_amplitude_V)):
                          "effort rms [V]": r.effort_rms, "effort total variation [V]": r.effort_total_variation,
                          "effort total variation, model 1 [V]": rl.effort_total_variation})
         for number, series, lab, behind in ((nums[kind][0] + k, r.y, "pot [V]", ref), (nums[kind][1] + k, r.u, "control effort [V]", None)):
-            figs[number] = rgo.figures.trace_figure(r.t, series, label, lab, f"Fig 7.{number}: {label} controller, {kind} "
+            figs[number] = figures.trace_figure(r.t, series, label, lab, f"Fig 7.{number}: {label} controller, {kind} "
                                                     "(SIMULATION, friction leg)", ref=behind)
     for number in sorted(figs):            # the thesis's order: the four responses, then the four efforts
-        rgo.figures.save_figure(figs[number], f"7.{number}", output_dir)
+        figures.save_figure(figs[number], f"7.{number}", output_dir)
         plt.close(figs[number])
 orders_table = pd.DataFrame(cmp_rows)
-rgo.figures.save_table(orders_table, "7.x5", output_dir);
+figures.save_table(orders_table, "7.x5", output_dir);
 
 # %% [markdown]
 # ## §7.7–7.8 — both legs in antiphase, and the loaded plants
@@ -179,7 +180,7 @@ fig, ax = plt.subplots()
 ax.plot(left.t, left.y, label="left leg"); ax.plot(right.t, right.y, label="right leg"); ax.plot(left.t, ref, "k", lw=0.6, label="left reference")
 ax.set(xlabel="t [s]", ylabel="pot [V]", title="Fig 7.x2: both legs in antiphase (SIMULATION)")
 ax.legend(fontsize=7)
-rgo.figures.save_figure(fig, "7.x2", output_dir)
+figures.save_figure(fig, "7.x2", output_dir)
 print(f"antiphase: left + right outputs differ from a mirror image by {np.abs(left.y + right.y).max():.3f} V at most (noise, stiction)")
 
 # %% [markdown]

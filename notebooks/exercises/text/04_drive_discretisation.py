@@ -24,10 +24,11 @@ output_dir = "../../build"
 import numpy as np
 import scipy.linalg
 
-import rgo
-from rgo import driver, grade
+from rgo import driver
+from rgo.course import grade
+from rgo.workbook import notebook
 
-run = rgo.notebook.start("exercises/04_drive_discretisation", globals())   # checks every parameter
+run = notebook.start("exercises/04_drive_discretisation", globals())   # checks every parameter
 variant = grade.variant("04_drive_discretisation", student_id)
 print(variant)   # the thesis: Kp = 12, Ki = 20000 (§4.9), Ts = 0.04 s
 Kp, Ki, Ts = variant["Kp"], variant["Ki"], variant["Ts"]

@@ -23,10 +23,11 @@ output_dir = "../../build"
 # %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
 import numpy as np
 
-import rgo
-from rgo import grade, ident
+from rgo import ident
+from rgo.course import grade
+from rgo.workbook import notebook
 
-run = rgo.notebook.start("exercises/05_arx_structure", globals())   # checks every parameter
+run = notebook.start("exercises/05_arx_structure", globals())   # checks every parameter
 variant = grade.variant("05_arx_structure", student_id)
 print(variant)   # the thesis designed on experiment 1
 u, y = grade.exercise_data(variant["exp"])   # SYNTHETIC PRBS recording, Ts = 0.04 s

@@ -23,10 +23,11 @@ output_dir = "../../build"
 # %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
 import numpy as np
 
-import rgo
-from rgo import design, explore, grade
+from rgo import design
+from rgo.course import explore, grade
+from rgo.workbook import notebook
 
-run = rgo.notebook.start("exercises/06a_sylvester_by_hand", globals())   # checks every parameter
+run = notebook.start("exercises/06a_sylvester_by_hand", globals())   # checks every parameter
 variant = grade.variant("06a_sylvester_by_hand", student_id)
 print(variant)
 A, B = np.array(variant["A"]), np.array(variant["B"])       # the §6.5 example has other numbers

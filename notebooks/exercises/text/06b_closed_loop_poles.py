@@ -24,10 +24,11 @@ output_dir = "../../build"
 import control
 import numpy as np
 
-import rgo
-from rgo import design, explore, grade
+from rgo import design
+from rgo.course import explore, grade
+from rgo.workbook import notebook
 
-run = rgo.notebook.start("exercises/06b_closed_loop_poles", globals())   # checks every parameter
+run = notebook.start("exercises/06b_closed_loop_poles", globals())   # checks every parameter
 variant = grade.variant("06b_closed_loop_poles", student_id)
 print(variant)   # the thesis: about 0.5 Hz, smooth, on model 1
 A_m, B, Ts, name = explore.plant_of(variant["model"])   # a Table 5.3 model, or a plant of your teacher's

@@ -23,10 +23,11 @@ output_dir = "../../build"
 # %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
 import numpy as np
 
-import rgo
-from rgo import design, explore, grade, robust
+from rgo import design, robust
+from rgo.course import explore, grade
+from rgo.workbook import notebook
 
-run = rgo.notebook.start("exercises/06c_youla_order", globals())   # checks every parameter
+run = notebook.start("exercises/06c_youla_order", globals())   # checks every parameter
 variant = grade.variant("06c_youla_order", student_id)
 print(variant)   # the thesis: 0.86, 0.77, -0.5, 0.6 +- 0.5j on model 1, n_p up to 7
 A_s, B_s = np.array([1, -1.065, 0.0833]), np.array([0, 1, -0.1])   # the §6.5 example plant

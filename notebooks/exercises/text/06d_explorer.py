@@ -27,10 +27,10 @@ plant_Ts = 0.1
 live = True
 
 # %%
-import rgo
-from rgo import explore
+from rgo.course import explore
+from rgo.workbook import figures, notebook
 
-run = rgo.notebook.start("exercises/06d_explorer", globals())   # checks every parameter
+run = notebook.start("exercises/06d_explorer", globals())   # checks every parameter
 roots = run["poles"]   # checked, as complex numbers
 own = explore.Plant(plant_A, plant_B, plant_Ts)
 plant = own if model == "own" else model
@@ -40,7 +40,7 @@ plant = own if model == "own" else model
 
 # %%
 fig, metrics = explore.draw(roots, n_p, plant)
-rgo.figures.show(fig)
+figures.show(fig)
 print(explore.margins_line(metrics, n_p, plant))
 print(explore.coefficients_text(metrics["F"], metrics["G"], metrics["H"]))
 

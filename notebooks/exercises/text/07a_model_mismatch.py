@@ -24,9 +24,11 @@ output_dir = "../../build"
 import numpy as np
 
 import rgo
-from rgo import design, explore, grade, robust
+from rgo import design, robust
+from rgo.course import explore, grade
+from rgo.workbook import notebook
 
-run = rgo.notebook.start("exercises/07a_model_mismatch", globals())   # checks every parameter
+run = notebook.start("exercises/07a_model_mismatch", globals())   # checks every parameter
 variant = grade.variant("07a_model_mismatch", student_id)
 print(variant)   # the thesis designed on model 1 with the roots 0.86, 0.77, -0.5, 0.6 +- 0.5j
 A_h, B_h, Ts, name = explore.plant_of(variant["design_model"])   # a Table 5.3 model, or a plant of your teacher's

@@ -24,9 +24,11 @@ output_dir = "../../build"
 import numpy as np
 
 import rgo
-from rgo import grade, robust, sim
+from rgo import robust, sim
+from rgo.course import grade
+from rgo.workbook import notebook
 
-run = rgo.notebook.start("exercises/07b_realtime_replay", globals())   # checks every parameter
+run = notebook.start("exercises/07b_realtime_replay", globals())   # checks every parameter
 variant = grade.variant("07b_realtime_replay", student_id)
 print(variant)
 Ai, B, T, C = robust.thesis_design()          # the thesis's controllers (Tables 6.1-6.3)

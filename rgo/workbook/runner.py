@@ -1,14 +1,14 @@
 """``make figures``'s notebook runner: one notebook through papermill, quietly, with what it made and used.
 
-``python -m rgo.runner run NOTEBOOK TARGET --build BUILD`` executes ``NOTEBOOK`` with papermill (kernel
+``python -m rgo runner run NOTEBOOK TARGET --build BUILD`` executes ``NOTEBOOK`` with papermill (kernel
 ``python3``, working directory the notebook's folder, ``output_dir`` the build folder) into ``TARGET``, written
 under a temporary name and renamed only on success.  It adds one last cell to the run that writes
-``BUILD/deps/<name>.mk`` (:func:`rgo.notebook.write_deps`: the ``rgo`` modules the run imported, the data it read,
+``BUILD/deps/<name>.mk`` (:func:`rgo.workbook.notebook.write_deps`: the ``rgo`` modules the run imported, the data it read,
 the files it wrote) and removes that cell again from the executed notebook.  The kernel's own chatter on stderr
 (its TCP warning, the interrupt it logs while shutting down) is kept out of the terminal; on success the runner
 prints one line, on failure the failing cell's traceback and whatever the kernel printed.
 
-``python -m rgo.runner summary BUILD`` prints the totals over every notebook run recorded in ``BUILD/runs/``.
+``python -m rgo runner summary BUILD`` prints the totals over every notebook run recorded in ``BUILD/runs/``.
 """
 
 from __future__ import annotations
@@ -33,8 +33,8 @@ _NOISE = ("Kernel is running over TCP without encryption", "KeyboardInterrupt ca
 
 def _manifest_cell(name, target, build, repo):
     import nbformat
-    src = (f"# {MANIFEST_TAG}: added by rgo.runner and removed from the executed notebook\n"
-           "import rgo.notebook as _rgo_notebook\n"
+    src = (f"# {MANIFEST_TAG}: added by rgo.workbook.runner and removed from the executed notebook\n"
+           "import rgo.workbook.notebook as _rgo_notebook\n"
            f"_rgo_notebook.write_deps({name!r}, {str(target)!r}, {str(Path(build) / 'deps')!r}, {str(repo)!r})\n")
     cell = nbformat.v4.new_code_cell(src)
     cell.metadata["tags"] = [MANIFEST_TAG]
@@ -227,13 +227,15 @@ def summary(build) -> str:
     return line.replace(" s   ", " s of notebook time   ", 1)
 
 
-def main(argv=None) -> int:
-    """Command line: ``python -m rgo.runner run|summary`` (``make figures``).
+def main(argv=None, prog="python -m rgo runner") -> int:
+    """Command line: ``python -m rgo runner run|summary`` (``make figures``).
 
     Parameters
     ----------
     argv : list of str, optional
         The command line (default: ``sys.argv[1:]``).
+    prog : str
+        The command's name in its help (:mod:`rgo.__main__` runs it).
 
     Returns
     -------
@@ -241,7 +243,7 @@ def main(argv=None) -> int:
         The exit status (0 on success).
 
     """
-    p = argparse.ArgumentParser(prog="python -m rgo.runner", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="execute one notebook for make")
     r.add_argument("notebook")
@@ -256,6 +258,3 @@ def main(argv=None) -> int:
     print(summary(a.build))
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -3,7 +3,7 @@
 Every notebook calls :func:`start` in the cell right after its ``parameters``
 cell::
 
-    run = rgo.notebook.start("06_pole_placement", globals())
+    run = rgo.workbook.notebook.start("06_pole_placement", globals())
     output_dir = run.output_dir
     L = run.ledger(chapter=6)
 
@@ -21,7 +21,7 @@ cell::
    defaults the run is a **thesis run**: every claim is enforced.  With any
    other value it is a **variant run**: the notebook runs to the end with the
    reader's numbers, its ledger reports every comparison with the thesis but
-   enforces none (:class:`rgo.ledger.Ledger` with ``variant``), and its outputs
+   enforces none (:class:`rgo.workbook.ledger.Ledger` with ``variant``), and its outputs
    never go to the thesis build: a variant run left on the default
    ``output_dir`` writes to ``<output_dir>/variants/<notebook>/`` instead.
 """
@@ -37,7 +37,7 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import data as _data
+from .. import data as _data
 
 #: Where a notebook run in the reader's browser (the live book, Pyodide) writes when left on its default output
 #: folder: the page's in-memory file system, gone when the page closes (the drive JupyterLite keeps is slow to
@@ -106,7 +106,7 @@ def check_names(declared, given) -> None:
     >>> check_names(["output_dir", "seed"], ["sed"])
     Traceback (most recent call last):
     ...
-    rgo.notebook.ParameterError: unknown notebook parameter 'sed' (did you mean 'seed'?); this notebook's parameters are: output_dir, seed
+    rgo.workbook.notebook.ParameterError: unknown notebook parameter 'sed' (did you mean 'seed'?); this notebook's parameters are: output_dir, seed
     """
     declared = list(declared)
     for name in given:
@@ -165,11 +165,11 @@ def check_parameters(shell=None, name=None) -> dict:
     --------
     >>> class Shell:                         # a kernel whose parameters cell was run, then this one
     ...     user_ns = {"In": ["", "output_dir = '../build'\\nclosed_loop_roots = [[0.5, 0]]\\nmax_n_p = 3",
-    ...                       "run = rgo.notebook.start(...)"]}
+    ...                       "run = rgo.workbook.notebook.start(...)"]}
     >>> check_parameters(Shell(), "06_pole_placement")
     Traceback (most recent call last):
     ...
-    rgo.notebook.ParameterError: unknown notebook parameter 'max_n_p' (did you mean 'max_np'?); this notebook's parameters are: output_dir, closed_loop_roots, max_np
+    rgo.workbook.notebook.ParameterError: unknown notebook parameter 'max_n_p' (did you mean 'max_np'?); this notebook's parameters are: output_dir, closed_loop_roots, max_np
     """
     if shell is None:
         try:
@@ -265,7 +265,7 @@ class Text(Check):
     >>> Text().check("output_dir", "")
     Traceback (most recent call last):
     ...
-    rgo.notebook.ParameterError: parameter 'output_dir' = '': must be a non-empty string (a folder)
+    rgo.workbook.notebook.ParameterError: parameter 'output_dir' = '': must be a non-empty string (a folder)
     """
 
     what: str = "a folder"
@@ -292,7 +292,7 @@ class Flag(Check):
     >>> Flag().check("strict", "yes")
     Traceback (most recent call last):
     ...
-    rgo.notebook.ParameterError: parameter 'strict' = 'yes': must be True or False, got a string (pass -p strict True)
+    rgo.workbook.notebook.ParameterError: parameter 'strict' = 'yes': must be True or False, got a string (pass -p strict True)
     """
 
     def check(self, name, value):
@@ -326,11 +326,11 @@ class Integer(Check):
     >>> Integer(0, 7, "the Youla order").check("max_np", 9)
     Traceback (most recent call last):
     ...
-    rgo.notebook.ParameterError: parameter 'max_np' = 9: must be an integer from 0 to 7 (the Youla order)
+    rgo.workbook.notebook.ParameterError: parameter 'max_np' = 9: must be an integer from 0 to 7 (the Youla order)
     >>> Integer(0, None, "a seed").check("seed", 2.5)
     Traceback (most recent call last):
     ...
-    rgo.notebook.ParameterError: parameter 'seed' = 2.5: must be an integer of at least 0 (a seed), not a fraction
+    rgo.workbook.notebook.ParameterError: parameter 'seed' = 2.5: must be an integer of at least 0 (a seed), not a fraction
     """
 
     low: int | None = None
@@ -385,7 +385,7 @@ class Real(Check):
     >>> Real(0, None, "a duration", open_low=True, unit="s").check("duration_s", -1)
     Traceback (most recent call last):
     ...
-    rgo.notebook.ParameterError: parameter 'duration_s' = -1: must be a number above 0 s (a duration)
+    rgo.workbook.notebook.ParameterError: parameter 'duration_s' = -1: must be a number above 0 s (a duration)
     """
 
     low: float | None = None
@@ -438,7 +438,7 @@ class Sequence(Check):
     >>> Sequence(Real(0, None, open_low=True), 1, 4, "frequencies").check("frequencies_Hz", "[0.1, 0.2]")
     Traceback (most recent call last):
     ...
-    rgo.notebook.ParameterError: parameter 'frequencies_Hz' = '[0.1, 0.2]': must be a list (frequencies), but arrived as a string: pass lists with -y, e.g. -y "frequencies_Hz: [...]" (papermill's -p hands lists over as text)
+    rgo.workbook.notebook.ParameterError: parameter 'frequencies_Hz' = '[0.1, 0.2]': must be a list (frequencies), but arrived as a string: pass lists with -y, e.g. -y "frequencies_Hz: [...]" (papermill's -p hands lists over as text)
     """
 
     item: Check = None
@@ -518,11 +518,11 @@ class Roots(Check):
     >>> Roots(1, 9).check("closed_loop_roots", [[1.2, 0], [0.5, 0]])
     Traceback (most recent call last):
     ...
-    rgo.notebook.ParameterError: parameter 'closed_loop_roots' = [[1.2, 0], [0.5, 0]]: root 0 = 1.2 has |z| = 1.2, outside the open unit disc; every closed-loop root must satisfy |z| < 1 (inside the unit circle) for a stable loop
+    rgo.workbook.notebook.ParameterError: parameter 'closed_loop_roots' = [[1.2, 0], [0.5, 0]]: root 0 = 1.2 has |z| = 1.2, outside the open unit disc; every closed-loop root must satisfy |z| < 1 (inside the unit circle) for a stable loop
     >>> Roots(1, 9).check("closed_loop_roots", [[0.6, 0.5]])
     Traceback (most recent call last):
     ...
-    rgo.notebook.ParameterError: parameter 'closed_loop_roots' = [[0.6, 0.5]]: root 0 = 0.6+0.5j has no conjugate 0.6-0.5j in the list; complex roots must come in conjugate pairs (a real T)
+    rgo.workbook.notebook.ParameterError: parameter 'closed_loop_roots' = [[0.6, 0.5]]: root 0 = 0.6+0.5j has no conjugate 0.6-0.5j in the list; complex roots must come in conjugate pairs (a real T)
     """
 
     min_count: int = 1
@@ -586,7 +586,7 @@ class OneOf(Check):
     >>> OneOf((1, 2, 3, 4, 5, "own"), "a model of Table 5.3 or 'own'").check("model", 6)
     Traceback (most recent call last):
     ...
-    rgo.notebook.ParameterError: parameter 'model' = 6: must be one of 1, 2, 3, 4, 5, 'own' (a model of Table 5.3 or 'own')
+    rgo.workbook.notebook.ParameterError: parameter 'model' = 6: must be one of 1, 2, 3, 4, 5, 'own' (a model of Table 5.3 or 'own')
     """
 
     options: tuple = ()
@@ -627,7 +627,7 @@ class Coefficients(Check):
     >>> Coefficients("the plant's B", strictly_proper=True).check("plant_B", [1, 0.5])
     Traceback (most recent call last):
     ...
-    rgo.notebook.ParameterError: parameter 'plant_B' = [1, 0.5]: must start with 0 (the plant's B, strictly proper: at least one sample of delay)
+    rgo.workbook.notebook.ParameterError: parameter 'plant_B' = [1, 0.5]: must start with 0 (the plant's B, strictly proper: at least one sample of delay)
     """
 
     what: str = ""
@@ -877,7 +877,7 @@ class Run:
         return self.describe()
 
     def ledger(self, chapter):
-        """The notebook's :class:`rgo.ledger.Ledger`, enforcing its claims only in a thesis run."""
+        """The notebook's :class:`rgo.workbook.ledger.Ledger`, enforcing its claims only in a thesis run."""
         from .ledger import Ledger
         return Ledger(self.name.split("/")[-1], chapter=chapter, output_dir=self.output_dir, variant=self.variant())
 
@@ -918,7 +918,7 @@ def check_values(name: str, values: dict) -> dict:
     >>> check_values("06_pole_placement", {"output_dir": "x", "closed_loop_roots": [[0.5, 0]], "max_np": 11})
     Traceback (most recent call last):
     ...
-    rgo.notebook.ParameterError: parameter 'max_np' = 11: must be an integer from 0 to 10 (the largest Youla order n_p designed)
+    rgo.workbook.notebook.ParameterError: parameter 'max_np' = 11: must be an integer from 0 to 10 (the largest Youla order n_p designed)
     """
     if name not in SPECS:
         raise ParameterError(f"no parameter specification for notebook {name!r}; known: {', '.join(SPECS)}")
@@ -967,7 +967,7 @@ def start(name: str, namespace: dict, *, shell=None) -> Run:
     07a_robustness: VARIANT run (monte_carlo_plants = 200 instead of 10000 (the workbook's choice)). ...
     False {'monte_carlo_plants': (10000, 200)}
     """
-    # the workbook's figure style (rgo.figures sets it on import), before the notebook draws its first figure
+    # the workbook's figure style (rgo.workbook.figures sets it on import), before the notebook draws its first figure
     from . import figures  # noqa: F401
 
     from_cell = check_parameters(shell, name)
@@ -1032,12 +1032,12 @@ def run_record(target, repo=None) -> dict:
     Examples
     --------
     >>> rec = run_record("build/notebooks/x.ipynb")
-    >>> "rgo/notebook.py" in rec["modules"]
+    >>> "rgo/workbook/notebook.py" in rec["modules"]
     True
     """
     import sys
 
-    from . import data
+    from .. import data
     repo = Path(repo).resolve() if repo is not None else data.root().resolve().parent
     pkg = Path(__file__).resolve().parent
     modules = sorted({_repo_path(m.__file__, repo) for name, m in list(sys.modules.items())
@@ -1076,7 +1076,7 @@ def write_deps(name: str, target, deps_dir, repo=None) -> Path:
     rec = run_record(target, repo)
     var = "OUTPUTS_" + "".join(c if c.isalnum() else "_" for c in name)
     prereqs = rec["modules"] + rec["inputs"] + ["pyproject.toml"]
-    lines = [f"# {name}: what its last run imported, read and wrote (rgo.notebook.write_deps); included by the Makefile",
+    lines = [f"# {name}: what its last run imported, read and wrote (rgo.workbook.notebook.write_deps); included by the Makefile",
              f"{rec['target']}: " + " ".join(prereqs),
              f"{var} := " + " ".join(rec["outputs"]),
              f"{rec['target']}: $(if $(filter-out $(wildcard $({var})),$({var})),FORCE)",

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import matplotlib
 
-from . import data as _data
+from .. import data as _data
 
 matplotlib.rcParams["svg.hashsalt"] = "rgo-workbook"   # fixed ids in SVG output
 matplotlib.rcParams["figure.dpi"] = 100
@@ -104,7 +104,7 @@ def save_figure(fig, number: str, output_dir) -> list[Path]:
 
 
 def _stamp_variant(fig):
-    """In a variant run (:func:`rgo.notebook.start` notes it in ``rgo.data.RUN``), write VARIANT and what differs
+    """In a variant run (:func:`rgo.workbook.notebook.start` notes it in ``rgo.data.RUN``), write VARIANT and what differs
     across the top of the figure, once: a figure of the reader's numbers never passes for the thesis's."""
     note = _data.RUN.get("variant")
     if not note or getattr(fig, "_rgo_variant", False):
@@ -460,7 +460,7 @@ def experiment_figure(kind: str, number: str, exp: int, recording, models: dict,
     matplotlib.figure.Figure
         The figure.
     """
-    from . import ident
+    from .. import ident
     t, u, y = recording.t_s, recording.u_V, recording.y_V
     if kind == "input":
         return input_figure(t, u, f"Fig {number}: PRBS input, experiment {exp} (SYNTHETIC)", (0, 10))

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import data, design, ident, robust, sim
+from .. import data, design, ident, robust, sim
 
 
 class AnswerError(TypeError):
@@ -71,7 +71,7 @@ class Feedback:
 
 # ---------------------------------------------------------------- whose variant: one per student
 #: The environment variable a grader of one's own sets to grade a submission as a given student's
-#: (:func:`rgo.course.score` does); nbgrader's autograder needs none (see :func:`student_id`).
+#: (:func:`rgo.course.release.score` does); nbgrader's autograder needs none (see :func:`student_id`).
 STUDENT_ENV = "RGO_STUDENT"
 
 
@@ -204,7 +204,7 @@ def exercise_data(exp=1):
     tuple of numpy.ndarray
         (u, y).
     """
-    from . import data
+    from .. import data
     d = data.read_csv(data.path("synthetic", f"synthetic_orthosis_exp{exp}.csv"))
     return d.u_V.to_numpy(), d.y_V.to_numpy()
 
@@ -315,7 +315,7 @@ def sylvester_matrix(answer, A, B) -> Feedback:
 # ---------------------------------------------------------------- closed-loop roots for a specification (06b, b)
 def _plant(model, what="model"):
     """(A, B, Ts) of a Table 5.3 model (1-5) or of a plant of one's own, ``{"A": [...], "B": [...], "Ts": 0.04}``
-    (:func:`rgo.explore.plant_of`)."""
+    (:func:`rgo.course.explore.plant_of`)."""
     from .explore import plant_of
     if isinstance(model, tuple) and model and all(isinstance(kv, tuple) and len(kv) == 2 for kv in model):
         model = dict(model)                       # a variant value made hashable by _key
@@ -515,7 +515,7 @@ def as_roots(answer, what="answer") -> np.ndarray:
     >>> as_roots("0.7, 0.6")
     Traceback (most recent call last):
     ...
-    rgo.grade.AnswerError: answer must be a list of closed-loop roots: numbers (0.72), complex numbers (0.5+0.3j, or 0.6 * np.exp(0.4j)) or [re, im] pairs as the chapters' parameters cells write them ([[0.72, 0], [0.5, 0.3], [0.5, -0.3]]); got a str
+    rgo.course.grade.AnswerError: answer must be a list of closed-loop roots: numbers (0.72), complex numbers (0.5+0.3j, or 0.6 * np.exp(0.4j)) or [re, im] pairs as the chapters' parameters cells write them ([[0.72, 0], [0.5, 0.3], [0.5, -0.3]]); got a str
     """
     import numbers
     wrong = AnswerError(f"{what} must be a list of closed-loop roots: {ROOT_FORMATS}; got a {type(answer).__name__}")
@@ -862,7 +862,7 @@ _SERIES_HINTS = {"D": "four terms of a series are not the matrix exponential unl
 
 @lru_cache(maxsize=16)
 def _drive(Kp, Ki, Ts):
-    from . import driver
+    from .. import driver
     A, B = driver.closed_loop_matrices(Kp, Ki, driver.MotorParameters.thesis(gearbox=True), with_filter=False)
     Ad, Bd = driver.discretise(A, B, Ts)
     As, _ = driver.series_discretise(A, B, Ts, terms=4)

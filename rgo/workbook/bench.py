@@ -47,7 +47,7 @@ def timing(name, target_s, note):
 
 
 def _arx_data(n, seed=1):
-    from . import data, ident
+    from .. import data, ident
     A, B = data.table_5_3_model(1)
     u = ident.prbs(n, seed=seed)
     rng = __import__("numpy").random.default_rng(seed)
@@ -56,7 +56,7 @@ def _arx_data(n, seed=1):
 
 @timing("arx, 100000 samples, na = nb = 4, nk = 2", 0.05, "issue: rgo.ident.arx under 50 ms")
 def _bench_arx():
-    from . import ident
+    from .. import ident
     if not hasattr(_bench_arx, "data"):
         _bench_arx.data = _arx_data(100_000)
     ident.arx(*_bench_arx.data, 4, 4, 2)
@@ -64,7 +64,7 @@ def _bench_arx():
 
 @timing("order scan, 2000 samples, na, nb 1-6, nk 1-3", 2.0, "issue: rgo.ident.order_scan under 2 s")
 def _bench_scan():
-    from . import ident
+    from .. import ident
     if not hasattr(_bench_scan, "data"):
         _bench_scan.data = _arx_data(2000)
     u, y = _bench_scan.data
@@ -268,13 +268,15 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
     return rows
 
 
-def main(argv=None) -> int:
-    """Command line: ``python -m rgo.bench`` (``make bench``).
+def main(argv=None, prog="python -m rgo bench") -> int:
+    """Command line: ``python -m rgo bench`` (``make bench``).
 
     Parameters
     ----------
     argv : list of str, optional
         The command line (default: ``sys.argv[1:]``).
+    prog : str
+        The command's name in its help (:mod:`rgo.__main__` runs it).
 
     Returns
     -------
@@ -282,7 +284,7 @@ def main(argv=None) -> int:
         The exit status (0 on success).
 
     """
-    p = argparse.ArgumentParser(prog="python -m rgo.bench", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
     p.add_argument("notebooks", nargs="*")
     p.add_argument("--out", default="build/bench.csv")
     p.add_argument("--no-make", action="store_true", help="skip timing make -j2 figures, html, test and check")
@@ -295,7 +297,7 @@ def main(argv=None) -> int:
         "issue 23: a redraw in at most 150 ms natively (the live book's browser figure: tests/test_lite.py)")
 def _bench_explorer():
     # what Explorer.redraw does: the next design of a slider's small steps into the explorer's picture
-    from . import explore
+    from ..course import explore
     if not hasattr(_bench_explorer, "picture"):
         _bench_explorer.picture, _bench_explorer.k = explore.Picture(sticky=True), 0
     _bench_explorer.k = (_bench_explorer.k + 1) % 5                      # another root at every move
@@ -305,7 +307,7 @@ def _bench_explorer():
 
 @timing("design the 8 controllers of Tables 6.1-6.3", 0.01, "issue: minimal order + n_p = 0..7 under 10 ms")
 def _bench_design():
-    from . import data, design
+    from .. import data, design
     if not hasattr(_bench_design, "plant"):
         A1, B = data.table_5_3_model(1)
         _bench_design.plant = (design.with_integrator(A1), B, design.poly_from_roots([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]))
@@ -316,12 +318,9 @@ def _bench_design():
 def _bench_monte_carlo():
     import numpy as np
 
-    from . import data, robust
+    from .. import data, robust
     Ai, B, T, C = robust.thesis_design()
     A1, B1 = data.table_5_3_model(1)
     theta = np.r_[A1[1:], B1[2:]]
     robust.monte_carlo(theta, np.diag((theta * 0.01) ** 2), C, n=10000, seed=0)
 
-
-if __name__ == "__main__":
-    sys.exit(main())

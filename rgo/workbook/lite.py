@@ -202,7 +202,7 @@ def rgo_wheel(repo, into) -> Path:
               if p.is_file()]
     info = f"rgo-{version}.dist-info"
     meta = {f"{info}/METADATA": f"Metadata-Version: 2.1\nName: rgo\nVersion: {version}\n",
-            f"{info}/WHEEL": "Wheel-Version: 1.0\nGenerator: rgo.lite\nRoot-Is-Purelib: true\nTag: py3-none-any\n",
+            f"{info}/WHEEL": "Wheel-Version: 1.0\nGenerator: rgo.workbook.lite\nRoot-Is-Purelib: true\nTag: py3-none-any\n",
             f"{info}/top_level.txt": "rgo\n"}
     target = into / f"rgo-{version}-py3-none-any.whl"
     record = []
@@ -413,13 +413,15 @@ def placeholder(out, why) -> Path:
     return page
 
 
-def main(argv=None) -> int:
-    """Command line: ``python -m rgo.lite`` (``make html``).
+def main(argv=None, prog="python -m rgo lite") -> int:
+    """Command line: ``python -m rgo lite`` (``make html``).
 
     Parameters
     ----------
     argv : list of str, optional
         The command line (default: ``sys.argv[1:]``).
+    prog : str
+        The command's name in its help (:mod:`rgo.__main__` runs it).
 
     Returns
     -------
@@ -427,12 +429,12 @@ def main(argv=None) -> int:
         0 when the live book was built; 1, with the reason in one line, when it could not be (the static book is
         unaffected).
     """
-    p = argparse.ArgumentParser(prog="python -m rgo.lite", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
     p.add_argument("--build", default="build", help="the build folder")
     p.add_argument("--out", default="build/html/lite", help="the site to write")
     p.add_argument("--cache", default="build/lite-cache", help="the download cache")
     a = p.parse_args(argv)
-    from . import data
+    from .. import data
     try:
         site = build(data.root().parent, a.build, a.out, a.cache)
     except (LiteError, OSError) as exc:
@@ -445,6 +447,3 @@ def main(argv=None) -> int:
     print(f"live book -> {site} ({size / 1e6:.0f} MB, Pyodide {PYODIDE})")
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

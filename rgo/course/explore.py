@@ -34,7 +34,8 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from matplotlib.ticker import FuncFormatter, NullFormatter
 
-from . import data, design, figures, robust
+from .. import data, design, robust
+from ..workbook import figures
 
 
 @dataclass(frozen=True)

@@ -4,7 +4,7 @@ The assignments of ``notebooks/exercises/`` carry nbgrader's cell metadata: the 
 cell are locked, each part's answer cell is a solution cell (the solution between ``### BEGIN SOLUTION`` and
 ``### END SOLUTION``) and each part's check cell is an autograded test cell worth the part's points (its
 ``assert`` between ``### BEGIN HIDDEN TESTS`` and ``### END HIDDEN TESTS``, so the students' version only prints
-the self-check of :func:`rgo.grade.check`).  This module lays them out as an nbgrader course directory and runs
+the self-check of :func:`rgo.course.grade.check`).  This module lays them out as an nbgrader course directory and runs
 nbgrader's own command line on it: ``nbgrader generate_assignment`` for the release versions and
 ``nbgrader autograde`` for the submissions.  :func:`student_version` gives the same release version without a
 course directory or a gradebook (``make exercises``), through the same nbgrader preprocessors.
@@ -26,7 +26,7 @@ import nbformat
 CODE_STUB = {"python": "# YOUR CODE HERE"}
 #: nbgrader's configuration of the workbook's course (written to ``nbgrader_config.py`` of the course root); the
 #: autograder's timeout leaves room for the graders that replay the real-time loop.
-CONFIG = f'''# nbgrader's configuration of the powered-RGO workbook's course (written by python -m rgo.course)
+CONFIG = f'''# nbgrader's configuration of the powered-RGO workbook's course (written by python -m rgo course)
 c = get_config()
 c.CourseDirectory.course_id = "rgo-workbook"
 c.ClearSolutions.code_stub = {CODE_STUB!r}
@@ -124,6 +124,33 @@ def student_version(nb):
     for pp in (LockCells(), ClearSolutions(code_stub=CODE_STUB), ClearHiddenTests(), ClearOutput()):
         out, resources = pp.preprocess(out, resources)
     return out
+
+
+def write_student_versions(src_dir, out_dir) -> list[Path]:
+    """Write every notebook of ``src_dir`` to ``out_dir`` without its solutions; returns the files written.
+
+    Parameters
+    ----------
+    src_dir : path-like
+        The exercises.
+    out_dir : path-like
+        Where to write.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
+    src_dir, out_dir = Path(src_dir), Path(out_dir)
+    if not src_dir.is_dir():
+        raise FileNotFoundError(f"no exercise folder {src_dir}")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for p in sorted(src_dir.glob("*.ipynb")):
+        target = out_dir / p.name
+        nbformat.write(student_version(nbformat.read(p, as_version=4)), target)
+        written.append(target)
+    return written
 
 
 def setup(root, src_dir, *, replace=False) -> list[str]:
@@ -361,7 +388,7 @@ def execute(submission, source, cwd, student=None) -> tuple[dict, dict]:
         The folder the notebook runs in (``notebooks/exercises``).
     student : str, optional
         Run it as this student's submission, against this student's variant (as nbgrader grades
-        ``submitted/<student>/``; through :data:`rgo.grade.STUDENT_ENV`). Default: the id the submission typed,
+        ``submitted/<student>/``; through :data:`rgo.course.grade.STUDENT_ENV`). Default: the id the submission typed,
         or the standard variant.
 
     Returns
@@ -464,7 +491,7 @@ def guide_rows() -> list[str]:
     Returns
     -------
     list of str
-        The header, the rule and one row per assignment of :data:`rgo.grade.ASSIGNMENTS`.
+        The header, the rule and one row per assignment of :data:`rgo.course.grade.ASSIGNMENTS`.
 
     Examples
     --------
@@ -485,7 +512,7 @@ def guide_goals() -> list[str]:
     Returns
     -------
     list of str
-        One line per assignment of :data:`rgo.grade.ASSIGNMENTS`.
+        One line per assignment of :data:`rgo.course.grade.ASSIGNMENTS`.
 
     Examples
     --------
@@ -504,7 +531,7 @@ def how_to() -> str:
     str
         Markdown.
     """
-    from . import data
+    from .. import data
     text = (data.root().parent / "README.md").read_text(encoding="utf-8")
     start, end = "<!-- guide:how -->", "<!-- /guide:how -->"
     if start not in text or end not in text:
@@ -540,20 +567,22 @@ def guide_markdown() -> str:
     return "\n".join(out) + "\n## How to run it\n\n" + how_to()
 
 
-def main(argv=None) -> int:
-    """Command line: ``python -m rgo.course`` (``make course``).
+def main(argv=None, prog="python -m rgo course") -> int:
+    """Command line: ``python -m rgo course`` (``make course``).
 
     Parameters
     ----------
     argv : list of str, optional
         The command line (default: ``sys.argv[1:]``).
+    prog : str
+        The command's name in its help (:mod:`rgo.__main__` runs it).
 
     Returns
     -------
     int
         The exit status (0 on success).
     """
-    p = argparse.ArgumentParser(prog="python -m rgo.course", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
     p.add_argument("root", nargs="?", default="build/course", help="the course directory to write")
     p.add_argument("--src", default="notebooks/exercises", help="where the assignments are")
     p.add_argument("--replace", nargs="*", metavar="NAME",
@@ -566,5 +595,26 @@ def main(argv=None) -> int:
     return 0
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def exercises_main(argv=None, prog="python -m rgo exercises") -> int:
+    """Command line: ``python -m rgo exercises`` (``make exercises``): the students' versions of the exercises.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line (default: ``sys.argv[1:]``).
+    prog : str
+        The command's name in its help.
+
+    Returns
+    -------
+    int
+        The exit status (0 on success).
+    """
+    p = argparse.ArgumentParser(prog=prog, description="The students' versions of the exercise notebooks, without "
+                                "their solutions (as nbgrader releases them).")
+    p.add_argument("src", nargs="?", default="notebooks/exercises")
+    p.add_argument("--out", default="build/exercises")
+    a = p.parse_args(argv)
+    files = write_student_versions(a.src, a.out)
+    print(f"{len(files)} student notebooks -> {a.out}")
+    return 0

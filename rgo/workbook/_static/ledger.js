@@ -1,7 +1,7 @@
 // The workbook's tables of claims (the ledger page and the reviewer's report): each table whose header has an
 // "id" or "claim" column gets a search box, a chapter and a status filter (when it has those columns), sorting by
 // any column (click its header), statuses in colour, and claim ids linked to the cell that records them
-// (window.RGO_CLAIMS, written by rgo.book: claim id -> page#anchor, relative to the book's root).
+// (window.RGO_CLAIMS, written by rgo.workbook.book: claim id -> page#anchor, relative to the book's root).
 (function () {
   "use strict";
 

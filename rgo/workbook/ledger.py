@@ -3,7 +3,7 @@
 A notebook opens one :class:`Ledger`, records each number through
 :meth:`Ledger.claim` and writes its part with :meth:`Ledger.save`; ``make
 figures`` gathers the parts into ``build/ledger.csv`` and ``build/ledger.md``
-with ``python -m rgo.ledger gather``.
+with ``python -m rgo ledger gather``.
 
 The thesis value of a claim comes from ``data/thesis/``: by default the row of
 ``printed_values.csv`` with the claim's id, or a :class:`rgo.data.Printed`
@@ -27,7 +27,7 @@ Thesis runs and variant runs
 ----------------------------
 The rule for which claims are enforced lives here and nowhere else.  A
 notebook run with the thesis's parameter values (a *thesis run*,
-:func:`rgo.notebook.start`) enforces every expectation: a claim that misses it
+:func:`rgo.workbook.notebook.start`) enforces every expectation: a claim that misses it
 raises.  A run with the reader's own values (a *variant run*, ``variant``
 given) enforces none: each comparison is still made and recorded, its
 status worded as the run's number against the printed one (``agrees``,
@@ -53,7 +53,7 @@ from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import data as _data
+from .. import data as _data
 
 STATUSES = ("reproduced", "discrepancy", "unverifiable")
 #: A variant run's statuses: the run's own number against the printed one, in words that judge the run, not the
@@ -165,7 +165,7 @@ class Ledger:
     claims : list of Claim
         The claims recorded so far (normally left empty).
     variant : dict, optional
-        For a variant run, what differs from the thesis's defaults (:meth:`rgo.notebook.Run.variant`): claims are then reported, not enforced.
+        For a variant run, what differs from the thesis's defaults (:meth:`rgo.workbook.notebook.Run.variant`): claims are then reported, not enforced.
 
     Examples
     --------
@@ -176,7 +176,7 @@ class Ledger:
     >>> L.claim("3.13-screw-speed-limit", reproduced=5000.0)
     Traceback (most recent call last):
     ...
-    rgo.ledger.ClaimError: claim '3.13-screw-speed-limit' (maximum allowable screw speed N, §3.13 a (OCR line 466)): expected to reproduce, but thesis 6000 rpm, reproduced 5000 rpm, |error| 1000 > tolerance 0.5 (printed precision)
+    rgo.workbook.ledger.ClaimError: claim '3.13-screw-speed-limit' (maximum allowable screw speed N, §3.13 a (OCR line 466)): expected to reproduce, but thesis 6000 rpm, reproduced 5000 rpm, |error| 1000 > tolerance 0.5 (printed precision)
 
     A variant run reports the same comparison without enforcing it:
 
@@ -416,7 +416,7 @@ class Ledger:
         """Write ``<output_dir>/ledger.d/<name>.csv`` and return its path.
 
         A thesis run also removes a ``<name>.run.json`` left in the same folder by an earlier variant run
-        (:func:`rgo.notebook.start` writes it), so the part is again one that :func:`gather` accepts.
+        (:func:`rgo.workbook.notebook.start` writes it), so the part is again one that :func:`gather` accepts.
         """
         if not self.claims:
             raise ClaimError(f"ledger {self.name!r} has no claims to save")
@@ -659,13 +659,15 @@ def markdown(rows: list[dict]) -> str:
     return "\n".join(out) + "\n"
 
 
-def main(argv=None) -> int:
-    """Command line: ``python -m rgo.ledger gather ...``.
+def main(argv=None, prog="python -m rgo ledger") -> int:
+    """Command line: ``python -m rgo ledger gather ...``.
 
     Parameters
     ----------
     argv : list of str, optional
         The command line (default: ``sys.argv[1:]``).
+    prog : str
+        The command's name in its help (:mod:`rgo.__main__` runs it).
 
     Returns
     -------
@@ -673,7 +675,7 @@ def main(argv=None) -> int:
         The exit status (0 on success).
 
     """
-    p = argparse.ArgumentParser(prog="python -m rgo.ledger", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     g = sub.add_parser("gather", help="gather ledger parts into ledger.csv and ledger.md")
     g.add_argument("parts", nargs="+", help="ledger part CSV files (build/ledger.d/*.csv)")
@@ -684,7 +686,7 @@ def main(argv=None) -> int:
     try:
         rows = gather(a.parts, a.csv, a.md)
     except (ClaimError, _data.DataFileError) as exc:
-        print(f"rgo.ledger: {exc}", file=sys.stderr)
+        print(f"rgo.workbook.ledger: {exc}", file=sys.stderr)
         return 1
     c = Counter(r["status"] for r in rows)
     if a.quiet:
@@ -692,6 +694,3 @@ def main(argv=None) -> int:
     print(f"ledger: {len(rows)} claims (" + ", ".join(f"{c[s]} {s}" for s in STATUSES) + f") -> {a.csv}")
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -11,12 +11,12 @@ from __future__ import annotations
 import argparse
 import platform
 import re
-import sys
 from collections import Counter, defaultdict
 from importlib import metadata
 from pathlib import Path
 
-from . import data, ledger
+from .. import data
+from . import ledger
 
 PACKAGES = ["numpy", "scipy", "control", "matplotlib", "pandas", "papermill", "jupyterlab", "ipywidgets", "hypothesis"]
 _GROUP = re.compile(r"^(table-\d+(?:\.\d+)?|table-6)")
@@ -124,13 +124,15 @@ def write(ledger_csv, out_md) -> Path:
     return p
 
 
-def main(argv=None) -> int:
-    """Command line: ``python -m rgo.report`` (``make report``).
+def main(argv=None, prog="python -m rgo report") -> int:
+    """Command line: ``python -m rgo report`` (``make report``).
 
     Parameters
     ----------
     argv : list of str, optional
         The command line (default: ``sys.argv[1:]``).
+    prog : str
+        The command's name in its help (:mod:`rgo.__main__` runs it).
 
     Returns
     -------
@@ -138,13 +140,10 @@ def main(argv=None) -> int:
         The exit status (0 on success).
 
     """
-    a = argparse.ArgumentParser(prog="python -m rgo.report", description=__doc__.splitlines()[0])
+    a = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
     a.add_argument("--ledger", default="build/ledger.csv")
     a.add_argument("--out", default="build/REPRODUCING.md")
     args = a.parse_args(argv)
     print(f"-> {write(args.ledger, args.out)}")
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

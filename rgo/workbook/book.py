@@ -7,7 +7,7 @@ pages and a ``conf.py``, into ``<build>/book/``; Sphinx writes the HTML into ``<
 
 No list of chapters is kept by hand: the chapter-ordered notebook names (``03_mechanics.ipynb``, ``04a_...``) give
 the order, each notebook's first heading its title; the figures are found in the build folder with what
-:func:`rgo.figures.save_figure` recorded of them, the claims in the ledger parts.
+:func:`rgo.workbook.figures.save_figure` recorded of them, the claims in the ledger parts.
 """
 
 from __future__ import annotations
@@ -16,7 +16,6 @@ import argparse
 import json
 import re
 import shutil
-import sys
 from pathlib import Path
 
 _NB = re.compile(r"^(\d\d)([a-z]?)_(.+)\.ipynb$")
@@ -27,11 +26,14 @@ REFERENCE = ("*Design and implementation of a control system for a powered recip
              "surviving copy)")
 
 #: The API reference's modules, in the order a reader meets them.
-API_MODULES = ("data", "ledger", "figures", "notebook", "mechanics", "motor", "driver", "pendulum", "ident",
-               "design", "robust", "sim", "sampling", "synthetic", "grade", "explore", "kit", "course", "report",
-               "runner", "bench", "book", "lite")
+#: The API reference: what users call. The thesis's methods, the course (grading, the explorer, the students'
+#: versions), and of the machinery only what a notebook calls (its start, its figures and its claims); the build
+#: tools (runner, report, book, lite, bench, synthetic) are documented in their modules, not in the book.
+API_MODULES = ("rgo.data", "rgo.mechanics", "rgo.motor", "rgo.driver", "rgo.pendulum", "rgo.ident", "rgo.design",
+               "rgo.robust", "rgo.sim", "rgo.sampling", "rgo.course.grade", "rgo.course.explore",
+               "rgo.course.release", "rgo.workbook.notebook", "rgo.workbook.figures", "rgo.workbook.ledger")
 
-_CONF = '''# written by rgo.book: the workbook's HTML book (make html)
+_CONF = '''# written by rgo.workbook.book: the workbook's HTML book (make html)
 project = "Powered RGO thesis workbook"
 author = "the workbook's authors"
 copyright = "the workbook's authors; the numbers it checks are the thesis's"
@@ -96,7 +98,7 @@ def _key(name: str):
 
 
 def figures(build) -> list[dict]:
-    """The figures of a build, in thesis order, with what :func:`rgo.figures.save_figure` recorded of each.
+    """The figures of a build, in thesis order, with what :func:`rgo.workbook.figures.save_figure` recorded of each.
 
     Parameters
     ----------
@@ -113,7 +115,7 @@ def figures(build) -> list[dict]:
     for png in sorted((Path(build) / "figures").glob("fig_*.png"), key=lambda p: _key(p.stem)):
         meta = png.with_suffix(".json")
         if not meta.is_file():
-            raise FileNotFoundError(f"{png} has no {meta.name}: run make figures (rgo.figures.save_figure writes it)")
+            raise FileNotFoundError(f"{png} has no {meta.name}: run make figures (rgo.workbook.figures.save_figure writes it)")
         info = json.loads(meta.read_text(encoding="utf-8"))
         info.update(png=png, anchor=_fig.anchor(info["number"]))
         out.append(info)
@@ -225,7 +227,7 @@ def _api_page() -> str:
              "in `make test`).", ""]
     for m in API_MODULES:
         # autodoc writes reStructuredText, so its directive goes through eval-rst (MyST would read it as Markdown)
-        lines += [f"## `rgo.{m}`", "", "```{eval-rst}", f".. automodule:: rgo.{m}", "   :members:", "```", ""]
+        lines += [f"## `{m}`", "", "```{eval-rst}", f".. automodule:: {m}", "   :members:", "```", ""]
     return "\n".join(lines)
 
 
@@ -267,7 +269,7 @@ def _page_of(executed, target):
 
 
 def live_link(folder, name) -> str:
-    """The link a page gives to its notebook in the live book (:mod:`rgo.lite`), relative to the page.
+    """The link a page gives to its notebook in the live book (:mod:`rgo.workbook.lite`), relative to the page.
 
     Parameters
     ----------
@@ -345,7 +347,7 @@ def source_tree(build) -> Path:
     pathlib.Path
         ``<build>/book/``.
     """
-    from . import data
+    from .. import data
     build = Path(build)
     src = build / "book"
     if src.exists():
@@ -378,13 +380,13 @@ def source_tree(build) -> Path:
         shutil.copy2(static / f, src / "_static" / f)
     pages = claim_pages(build)
     (src / "_static" / "claims.js").write_text(
-        "// claim id -> the cell that records it (rgo.book)\nwindow.RGO_CLAIMS = "
+        "// claim id -> the cell that records it (rgo.workbook.book)\nwindow.RGO_CLAIMS = "
         + json.dumps(pages, indent=0, sort_keys=True) + ";\n", encoding="utf-8")
     for f in ("ledger.csv", "ledger.md"):
         shutil.copy2(build / f, src / "_extra" / f)
     report = (build / "REPRODUCING.md").read_text(encoding="utf-8")
     (src / "reproducing.md").write_text(report, encoding="utf-8")
-    from . import course
+    from ..course import release as course
     (src / "teachers.md").write_text(course.guide_markdown(), encoding="utf-8")
     (src / "ledger.md").write_text(_ledger_page(build, pages), encoding="utf-8")
     (src / "gallery.md").write_text(_gallery(build, figs), encoding="utf-8")
@@ -427,13 +429,15 @@ def write(build, *, jobs: int = 1) -> Path:
     return out / "index.html"
 
 
-def main(argv=None) -> int:
-    """Command line: ``python -m rgo.book`` (``make html``).
+def main(argv=None, prog="python -m rgo book") -> int:
+    """Command line: ``python -m rgo book`` (``make html``).
 
     Parameters
     ----------
     argv : list of str, optional
         The command line (default: ``sys.argv[1:]``).
+    prog : str
+        The command's name in its help (:mod:`rgo.__main__` runs it).
 
     Returns
     -------
@@ -441,13 +445,10 @@ def main(argv=None) -> int:
         The exit status (0 on success).
 
     """
-    p = argparse.ArgumentParser(prog="python -m rgo.book", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
     p.add_argument("build", nargs="?", default="build")
     p.add_argument("-j", "--jobs", type=int, default=1)
     a = p.parse_args(argv)
     print(f"-> {write(a.build, jobs=a.jobs)}")
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,0 +1,25 @@
+"""The workbook's machinery: what builds, checks and publishes the chapters, not what they compute.
+
+- :mod:`rgo.workbook.notebook`: a notebook's start (its parameters checked, a thesis run or a variant)
+- :mod:`rgo.workbook.ledger`: the claims ledger
+- :mod:`rgo.workbook.figures`: figures and tables saved under their thesis numbers
+- :mod:`rgo.workbook.runner`: ``make figures``'s runs of the notebooks (papermill)
+- :mod:`rgo.workbook.report`: ``REPRODUCING.md`` from the ledger
+- :mod:`rgo.workbook.synthetic`: the generators behind ``make data``
+- :mod:`rgo.workbook.book`, :mod:`rgo.workbook.lite`: the HTML book and its live part
+- :mod:`rgo.workbook.bench`: ``make bench``
+
+The thesis's methods (:mod:`rgo.design`, ...) never import from here.
+"""
+
+import importlib
+
+
+def __getattr__(name):
+    # the room's modules load on first use: ``rgo.workbook.ledger`` after ``import rgo`` works as ``rgo.design`` does
+    try:
+        return importlib.import_module(f".{name}", __name__)
+    except ModuleNotFoundError as exc:
+        if exc.name != f"{__name__}.{name}":
+            raise
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None

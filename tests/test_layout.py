@@ -1,0 +1,94 @@
+"""The package's rooms (README, "Layout"): the thesis's methods at the top of ``rgo``, the workbook's machinery in
+``rgo.workbook``, the course in ``rgo.course``. The methods import neither room; every import of an ``rgo`` module
+names one that exists; ``import rgo`` is a front door to the methods.
+"""
+import ast
+import subprocess
+import sys
+
+import pytest
+from conftest import ROOT
+
+RGO = ROOT / "rgo"
+ROOMS = ("rgo.workbook", "rgo.course")
+
+
+def _module_name(path):
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def imports(source, module, is_package=False):
+    """The absolute names of the ``rgo`` modules (or their members) that ``source`` (of ``module``) imports, every
+    import counted, those inside functions too."""
+    package = module if is_package else module.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.split(".")[0] == "rgo"}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[:len(base) - (node.level - 1)]
+                where = ".".join(base + ([node.module] if node.module else []))
+            else:
+                where = node.module or ""
+            if where.split(".")[0] == "rgo":
+                found |= {f"{where}.{a.name}" for a in node.names}
+    return found
+
+
+def _methods():
+    return sorted(p for p in RGO.glob("*.py") if p.name not in ("__init__.py", "__main__.py"))
+
+
+def test_the_methods_import_neither_the_machinery_nor_the_course():
+    assert len(_methods()) >= 10
+    wrong = {}
+    for path in _methods():
+        bad = sorted(n for n in imports(path.read_text(encoding="utf-8"), _module_name(path))
+                     if n.startswith(ROOMS) or n.split(".")[1] in ("workbook", "course"))
+        if bad:
+            wrong[path.name] = bad
+    assert not wrong, f"methods importing the machinery or the course: {wrong}"
+
+
+def test_the_direction_check_can_fail():
+    source = "from . import data\nfrom .workbook import ledger\n\ndef f():\n    from .course import grade\n"
+    assert imports(source, "rgo.design") == {"rgo.data", "rgo.workbook.ledger", "rgo.course.grade"}
+    assert imports("from .. import design\nfrom . import figures\n", "rgo.workbook.book") == \
+        {"rgo.design", "rgo.workbook.figures"}
+
+
+def test_every_import_of_an_rgo_module_names_one_that_exists():
+    """After a move, a stale ``from .x import y`` or ``rgo.x`` import fails here, not in a notebook a user runs."""
+    import importlib
+    modules = {_module_name(p) for p in RGO.rglob("*.py")}
+    missing = []
+    for path in sorted(RGO.rglob("*.py")):
+        for name in imports(path.read_text(encoding="utf-8"), _module_name(path), path.name == "__init__.py"):
+            if name in modules:
+                continue
+            owner, _, member = name.rpartition(".")
+            if owner in modules and hasattr(importlib.import_module(owner), member):
+                continue
+            missing.append(f"{path.relative_to(ROOT)}: {name}")
+    assert not missing, "imports of nothing: " + ", ".join(missing)
+
+
+def test_import_rgo_opens_onto_the_methods():
+    code = ("import rgo; print(sorted(rgo.__all__)); "
+            "print([round(g, 12) for g in rgo.design.diophantine([1, -0.5], [0, 1], [1, -0.2])[1]]); "
+            "print(rgo.workbook.ledger.__name__, rgo.course.grade.__name__)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.splitlines()
+    assert out[0] == str(sorted(["data", "mechanics", "motor", "driver", "pendulum", "ident", "design", "robust", "sim",
+                                 "sampling"]))
+    assert out[1] == "[0.3]"          # (1 - 0.5 z^-1) 1 + z^-1 0.3 = 1 - 0.2 z^-1
+    assert out[2] == "rgo.workbook.ledger rgo.course.grade"
+
+
+@pytest.mark.parametrize("command", ["runner", "ledger", "report", "exercises", "course", "book", "lite", "data",
+                                     "bench"])
+def test_one_command_line_runs_every_command(command):
+    r = subprocess.run([sys.executable, "-m", "rgo", command, "--help"], capture_output=True, text=True)
+    assert r.returncode == 0 and f"python -m rgo {command}" in r.stdout, r.stderr
