@@ -78,7 +78,7 @@ def test_every_import_of_an_rgo_module_names_one_that_exists():
 
 def test_import_rgo_opens_onto_the_methods():
     code = ("import rgo; print(sorted(rgo.__all__)); "
-            "print([round(g, 12) for g in rgo.design.diophantine([1, -0.5], [0, 1], [1, -0.2])[1]]); "
+            "print([round(float(g), 12) for g in rgo.design.diophantine([1, -0.5], [0, 1], [1, -0.2])[1]]); "
             "print(rgo.workbook.ledger.__name__, rgo.course.grade.__name__)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.splitlines()
     assert out[0] == str(sorted(["data", "mechanics", "motor", "driver", "pendulum", "ident", "design", "robust", "sim",
