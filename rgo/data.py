@@ -448,17 +448,18 @@ def closed_loop_roots() -> list:
 
     Returns
     -------
-    list of complex
-        [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j] as transcribed in ``data/thesis/design_inputs.csv``.
+    list
+        [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j] as transcribed in ``data/thesis/design_inputs.csv``: the real
+        roots as floats, the pair as complex numbers.
 
     Examples
     --------
     >>> closed_loop_roots()
-    [(0.86+0j), (0.77+0j), (-0.5+0j), (0.6+0.5j), (0.6-0.5j)]
+    [0.86, 0.77, -0.5, (0.6+0.5j), (0.6-0.5j)]
     """
     p = {k: float(v) for k, v in inputs("design_inputs").items()}
     pair = complex(p["T_pair_re"], p["T_pair_im"])
-    return [complex(p["T_root_1"]), complex(p["T_root_2"]), complex(p["T_root_3"]), pair, pair.conjugate()]
+    return [p["T_root_1"], p["T_root_2"], p["T_root_3"], pair, pair.conjugate()]
 
 
 def sampling_time() -> float:
@@ -578,3 +579,8 @@ def printed_controller(name: str):
         arr[s["index"].astype(int).to_numpy()] = s.value.to_numpy()
         out.append(arr)
     return tuple(out)
+
+
+#: The sampling time of the orthosis models and their controllers, s (§5.1.2; :func:`sampling_time`): the default
+#: ``Ts`` of the methods.
+TS = sampling_time()

@@ -13,54 +13,13 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import control
 import numpy as np
+
+from . import data, poly
 
 _TOL = 1e-4   # relative: a root of multiplicity 3 is only found to about 1e-5 by numpy.roots
 
 
-def check_poly(name, p, *, monic=False, strictly_proper=False):
-    """Validate a polynomial in z^-1 (1-D, non-empty, finite; optionally monic or strictly proper), naming it in errors.
-
-    Parameters
-    ----------
-    name : str
-        The polynomial's name, for messages.
-    p : array_like
-        Its coefficients.
-    monic : bool
-        Require p[0] == 1.
-    strictly_proper : bool
-        Require p[0] == 0.
-
-    Returns
-    -------
-    numpy.ndarray
-        p as a float array.
-
-    Examples
-    --------
-    >>> check_poly("A", [2, 1], monic=True)
-    Traceback (most recent call last):
-    ...
-    ValueError: A must be monic (A[0] == 1), got A[0] = 2
-    """
-    try:
-        p = np.asarray(p, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be an array of numbers") from None
-    if p.ndim != 1 or p.size == 0:
-        raise ValueError(f"{name} must be a non-empty 1-D array of coefficients (ascending powers of z^-1)")
-    if not np.all(np.isfinite(p)):
-        raise ValueError(f"{name} holds NaN or inf")
-    if monic and p[0] != 1:
-        raise ValueError(f"{name} must be monic ({name}[0] == 1), got {name}[0] = {p[0]:g}")
-    if strictly_proper and p[0] != 0:
-        raise ValueError(f"{name} must be strictly proper ({name}[0] == 0: at least one sample of delay)")
-    return p
-
-
-_poly = check_poly
 
 
 def degree(p) -> int:
@@ -168,7 +127,7 @@ def common_roots(A, B, tol=_TOL) -> list:
 def _degree_of(name, poly_name, v):
     """A degree given as a non-negative integer, or read off a polynomial (a list or array of coefficients)."""
     if isinstance(v, (list, tuple, np.ndarray)):
-        return degree(check_poly(poly_name, v))
+        return degree(poly.check(poly_name, v))
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
         raise ValueError(f"{name} must be a non-negative integer or the polynomial {poly_name} itself "
                          f"(coefficients in ascending powers of z^-1), got {v!r}")
@@ -247,7 +206,7 @@ def sylvester(A, B, nf=None, ng=None) -> np.ndarray:
     >>> sylvester([1, -1.065, 0.0833], [0, 1, -0.1]).round(4).tolist()
     [[1.0, 1.0, 0.0], [-1.065, -0.1, 1.0], [0.0833, 0.0, -0.1]]
     """
-    A, B = _poly("A", A, monic=True), _poly("B", B)
+    A, B = poly.check("A", A, monic=True), poly.check("B", B)
     na, nb = degree(A), degree(B)
     nf = nb - 1 if nf is None else nf
     ng = max(na - 1, 0) if ng is None else ng
@@ -338,9 +297,9 @@ def diophantine(A, B, T, tol=_TOL, allow_unstable=False):
     ...
     ValueError: A and B have a common root at z = 0.5: A F + B G = T has no solution for a general T (cancel it first)
     """
-    A = _poly("A", A, monic=True)
-    B = _poly("B", B, strictly_proper=True)
-    T = _poly("T", T, monic=True)
+    A = poly.check("A", A, monic=True)
+    B = poly.check("B", B, strictly_proper=True)
+    T = poly.check("T", T, monic=True)
     check_stable_roots(T, allow_unstable)
     na, nb, nt = degree(A), degree(B), degree(T)
     if nb < 1 or not np.any(B):
@@ -403,9 +362,9 @@ def youla(A, B, F0, G0, n_p):
     >>> P.round(3).tolist(), F.round(3).tolist()
     ([-22.542, -1.783], [1.0, -0.899, 0.471, 0.178])
     """
-    A = _poly("A", A, monic=True)
-    B = _poly("B", B, strictly_proper=True)
-    F0, G0 = _poly("F0", F0, monic=True), _poly("G0", G0)
+    A = poly.check("A", A, monic=True)
+    B = poly.check("B", B, strictly_proper=True)
+    F0, G0 = poly.check("F0", F0, monic=True), poly.check("G0", G0)
     if isinstance(n_p, bool) or not isinstance(n_p, (int, np.integer)) or n_p < 0:
         raise ValueError(f"n_p must be a non-negative integer, got {n_p!r}")
     na = degree(A)
@@ -495,7 +454,7 @@ def with_integrator(A) -> np.ndarray:
     >>> with_integrator([1, -0.5]).tolist()
     [1.0, -1.5, 0.5]
     """
-    return np.convolve(_poly("A", A, monic=True), [1.0, -1.0])
+    return np.convolve(poly.check("A", A, monic=True), [1.0, -1.0])
 
 
 def characteristic(A, B, F, G) -> np.ndarray:
@@ -517,7 +476,7 @@ def characteristic(A, B, F, G) -> np.ndarray:
     numpy.ndarray
         A F + B G.
     """
-    return padd(np.convolve(_poly("A", A), _poly("F", F)), np.convolve(_poly("B", B), _poly("G", G)))
+    return padd(np.convolve(poly.check("A", A), poly.check("F", F)), np.convolve(poly.check("B", B), poly.check("G", G)))
 
 
 def closed_loop_roots(A, B, F, G, tol=1e-10) -> np.ndarray:
@@ -573,7 +532,7 @@ def precompensator(B, T) -> float:
     >>> round(precompensator([0, 1, -0.1], [1, -2, 1.48, -0.416]), 4)
     0.0711
     """
-    B, T = _poly("B", B), _poly("T", T)
+    B, T = poly.check("B", B), poly.check("T", T)
     if B.sum() == 0:
         raise ValueError("B(1) = 0: the plant has a zero at z = 1, no precompensator gives unit DC gain")
     return float(T.sum() / B.sum())
@@ -592,7 +551,7 @@ def integrator_precompensator(G) -> float:
     float
         H = G(1).
     """
-    return float(_poly("G", G).sum())
+    return float(poly.check("G", G).sum())
 
 
 def l2_norm(p) -> float:
@@ -608,10 +567,10 @@ def l2_norm(p) -> float:
     float
         The norm.
     """
-    return float(np.linalg.norm(_poly("p", p)))
+    return float(np.linalg.norm(poly.check("p", p)))
 
 
-def closed_loop(A, B, F, G, H, Ts=0.04) -> dict:
+def closed_loop(A, B, F, G, H, Ts=data.TS) -> dict:
     """The four closed-loop transfer functions of eq 6.10-6.11 (python-control, in z).
 
     Parameters
@@ -638,7 +597,7 @@ def closed_loop(A, B, F, G, H, Ts=0.04) -> dict:
     Tc = Tc / Tc[0]
 
     def mk(num):
-        return _tf(num, Tc, Ts)
+        return poly.to_tf(num, Tc, Ts)
     return {"r->y": mk(H * np.asarray(B, dtype=float)), "e->y": mk(np.asarray(F, dtype=float)),
             "r->u": mk(H * np.asarray(A, dtype=float)), "e->u": mk(-np.asarray(G, dtype=float))}
 
@@ -681,7 +640,7 @@ def settling_time(t, y, band=0.02, final=1.0) -> float:
     return float(t[outside[-1] + 1])
 
 
-def bandwidth_Hz(G, Ts=0.04, f_Hz=None) -> float:
+def bandwidth_Hz(G, Ts=data.TS, f_Hz=None) -> float:
     """The -3 dB frequency of a discrete transfer function: the first frequency where ``|G| < 1/sqrt(2)``.
 
     Parameters
@@ -788,6 +747,43 @@ def comparison(roots, thesis_roots=None) -> dict:
             f"slower ({roots_text(slow)})": list(slow), "the thesis's T (§6.8)": list(thesis_roots)}
 
 
+def comparison_responses(designs, A, B, Ts, n=800) -> tuple:
+    """What Figs 6.3-6.4 draw for each design: |T/Â| and the reference-to-output gain |B̂ H / T| in dB, H = T(1) / B(1).
+
+    Parameters
+    ----------
+    designs : dict
+        Label -> closed-loop roots (as :func:`comparison` gives them).
+    A : array_like
+        Â(z^-1) of the design, with the integrator.
+    B : array_like
+        B̂(z^-1).
+    Ts : float
+        Sampling time (s).
+    n : int
+        Frequencies, from 1e-3 rad/sample to the Nyquist frequency.
+
+    Returns
+    -------
+    tuple
+        (f_Hz, {label: (|T/Â|, |B̂H/T| [dB])}).
+
+    Examples
+    --------
+    >>> f, curves = comparison_responses({"one root": [0.5]}, [1, -1], [0, 1], 0.04, n=3)
+    >>> round(float(curves["one root"][1][0]), 6)     # unit gain at low frequency: 0 dB
+    0.0
+    """
+    w = np.linspace(1e-3, np.pi, n)
+    ev = lambda p: poly.on_unit_circle(p, w)
+    B = np.asarray(B, dtype=float)
+    curves = {}
+    for name, roots in designs.items():
+        T = poly_from_roots(roots)
+        curves[name] = (np.abs(ev(T) / ev(A)), 20 * np.log10(np.abs(ev(B) * T.sum() / B.sum() / ev(T))))
+    return w / (2 * np.pi * Ts), curves
+
+
 def roots_text(roots) -> str:
     """Closed-loop roots as the workbook names them: real ones, then each complex pair once as re ± im j.
 
@@ -810,36 +806,6 @@ def roots_text(roots) -> str:
     real = [f"{r.real:.3g}" for r in roots if abs(r.imag) < 1e-12]
     pairs = [f"{r.real:.3g} ± {r.imag:.3g}j" for r in roots if r.imag > 1e-12]
     return ", ".join(real + pairs)
-
-
-def _tf(num, den, Ts):
-    num, den = np.asarray(num, dtype=float), np.asarray(den, dtype=float)
-    n = max(num.size, den.size)
-    return control.tf(np.pad(num, (0, n - num.size)), np.pad(den, (0, n - den.size)), Ts)
-
-
-def loop_gain(A, B, F, G, Ts=0.04) -> control.TransferFunction:
-    """B G / (A F), the open loop broken at the plant input (A includes the integrator if the design did).
-
-    Parameters
-    ----------
-    A : array_like
-        A(z^-1), monic, coefficients in ascending powers of z^-1.
-    B : array_like
-        B(z^-1), its delay as leading zeros.
-    F : array_like
-        The controller's F(z^-1), monic.
-    G : array_like
-        The controller's G(z^-1).
-    Ts : float
-        Sampling time (s).
-
-    Returns
-    -------
-    control.TransferFunction
-        B G / (A F).
-    """
-    return _tf(np.convolve(B, G), np.convolve(A, F), Ts)
 
 
 def mismatch_condition(A_hat, B_hat, A, B, G, T, n=2048):
@@ -868,8 +834,7 @@ def mismatch_condition(A_hat, B_hat, A, B, G, T, n=2048):
         (w, lhs, rhs): frequencies in rad/sample on (0, pi] and the two sides of eq 6.23.
     """
     w = np.linspace(np.pi / n, np.pi, n)           # from just above 0: an integrator makes both sides infinite at z = 1
-    z1 = np.exp(-1j * w)                          # z^-1 on the unit circle
-    ev = lambda p: np.polyval(np.asarray(p, dtype=float)[::-1], z1)
+    ev = lambda p: poly.on_unit_circle(p, w)
     lhs = np.abs(ev(G))
     err = np.abs(ev(B) / ev(A) - ev(B_hat) / ev(A_hat))
     with np.errstate(divide="ignore"):
@@ -900,7 +865,7 @@ def export_controller(F, G, path, *, name="controller") -> dict:
     dict
         What was written.
     """
-    F, G = _poly("F", F, monic=True), _poly("G", G)
+    F, G = poly.check("F", F, monic=True), poly.check("G", G)
     rec = {"name": name, "F": [float(v) for v in F], "G": [float(v) for v in G], "h": float(G.sum()),
            "note": "Appendix A: e = h*ref - sum G[i] y[i]; w = e - sum_{i>=1} F[i] w[i]; u = u + w, clamped to +-10 V"}
     p = Path(path)
@@ -947,10 +912,10 @@ def reconstruct_plant(A, B, T, F_printed, G_printed, *, half_ulp=5e-5, integrato
         bound (``at_bound``).
     """
     from scipy.optimize import least_squares
-    A = _poly("A", A, monic=True)
-    B = _poly("B", B, strictly_proper=True)
-    T = _poly("T", T, monic=True)
-    Fp, Gp = _poly("F_printed", F_printed, monic=True), _poly("G_printed", G_printed)
+    A = poly.check("A", A, monic=True)
+    B = poly.check("B", B, strictly_proper=True)
+    T = poly.check("T", T, monic=True)
+    Fp, Gp = poly.check("F_printed", F_printed, monic=True), poly.check("G_printed", G_printed)
     ia = np.arange(1, A.size)
     ib = np.flatnonzero(B)
     lim = half_ulp * (1 - 1e-6)

@@ -17,6 +17,8 @@ import numpy as np
 import pandas as pd
 from scipy import signal, stats
 
+from . import data, poly
+
 #: feedback taps of maximum-length linear feedback shift registers, by register length
 _LFSR_TAPS = {2: (2, 1), 3: (3, 2), 4: (4, 3), 5: (5, 3), 6: (6, 5), 7: (7, 6), 8: (8, 6, 5, 4), 9: (9, 5),
               10: (10, 7), 11: (11, 9), 12: (12, 11, 10, 4), 13: (13, 12, 11, 8), 14: (14, 13, 12, 2),
@@ -216,7 +218,7 @@ class ARXModel:
         return simulate(self.A, self.B, u)
 
 
-def arx(u, y, na, nb, nk, Ts=0.04) -> ARXModel:
+def arx(u, y, na, nb, nk, Ts=data.TS) -> ARXModel:
     """Least-squares ARX fit of A(q^-1) y = B(q^-1) u + e.
 
     Parameters
@@ -284,8 +286,7 @@ def arx(u, y, na, nb, nk, Ts=0.04) -> ARXModel:
 
 
 def _poly(name, p, lead_one=False):
-    from .design import check_poly  # one validator for every polynomial of the workbook
-    return check_poly(name, p, monic=lead_one)
+    return poly.check(name, p, monic=lead_one)     # one validator for every polynomial of the workbook
 
 
 def simulate(A, B, u):
@@ -397,7 +398,38 @@ def fit_percent(y, yhat) -> float:
     return float(100 * (1 - np.linalg.norm(y - yhat) / np.linalg.norm(y - y.mean())))
 
 
-def order_scan(u_est, y_est, u_val, y_val, na_range=range(1, 7), nb_range=range(1, 7), nk_range=range(1, 4), Ts=0.04):
+def gain_crossing(A, B, Ts, f_Hz):
+    """The model's gain |B/A| on the frequencies ``f_Hz`` and where it first falls through 1 (0 dB): the crossover
+    frequency §5.2 reads off Figs 5.12-5.16, as the last frequency of ``f_Hz`` before the fall.
+
+    Parameters
+    ----------
+    A, B : array_like
+        The model, in ascending powers of z^-1 (B with its delay as leading zeros).
+    Ts : float
+        Sampling time (s).
+    f_Hz : array_like
+        Increasing frequencies (Hz), up to the Nyquist frequency.
+
+    Returns
+    -------
+    tuple
+        (gain on ``f_Hz`` as a numpy array, the frequency of ``f_Hz`` just before the gain first falls below 1, or
+        NaN).
+
+    Examples
+    --------
+    >>> gain, f_c = gain_crossing([1, -0.5], [0, 1], 0.04, np.array([0.1, 1.0, 5.0, 12.0]))
+    >>> f_c
+    5.0
+    """
+    f_Hz = np.asarray(f_Hz, dtype=float)
+    mag = np.abs(to_tf(A, B, Ts)(np.exp(1j * 2 * np.pi * f_Hz * Ts)))
+    below = np.flatnonzero((mag[:-1] >= 1) & (mag[1:] < 1))
+    return mag, float(f_Hz[below[0]]) if below.size else float("nan")
+
+
+def order_scan(u_est, y_est, u_val, y_val, na_range=range(1, 7), nb_range=range(1, 7), nk_range=range(1, 4), Ts=data.TS):
     """Loss on estimation and validation data over a grid of (na, nb, nk), like ``arxstruc``.
 
     The validation loss is the mean squared one-step prediction error of the

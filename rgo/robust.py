@@ -15,9 +15,9 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq, minimize_scalar
 
-from . import design
+from . import data, design, poly
 
-TS = 0.04
+TS = data.TS   # the one home of the thesis's Ts is rgo.data
 
 
 @lru_cache(maxsize=1)
@@ -29,7 +29,7 @@ def thesis_design():
     """
     from . import data
     A1, B1 = data.table_5_3_model(1)
-    T = design.poly_from_roots([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j])
+    T = design.poly_from_roots(data.closed_loop_roots())
     pF, pG, _ = data.printed_controller("min")
     A_r, B_r, _ = design.reconstruct_plant(A1, B1, T, pF, pG)
     Ai = design.with_integrator(A_r)
@@ -93,11 +93,11 @@ def loop(Ai, B, F, G, Ts=TS) -> control.TransferFunction:
     ValueError
         A non-proper loop (more zeros than poles in z).
     """
-    num = np.convolve(design._poly("B", B), design._poly("G", G))
-    den = np.convolve(design._poly("Ai", Ai, monic=True), design._poly("F", F, monic=True))
+    num = np.convolve(poly.check("B", B), poly.check("G", G))
+    den = np.convolve(poly.check("Ai", Ai, monic=True), poly.check("F", F, monic=True))
     if num[0] != 0 and den[0] == 0:
         raise ValueError("the loop B G / (A F) is not proper")
-    return design._tf(num, den, Ts)
+    return poly.to_tf(num, den, Ts)
 
 
 def frequency_response(L, f_Hz) -> np.ndarray:
@@ -549,8 +549,8 @@ def noise_responses(Ai, B, F, G, f_Hz, Ts=TS) -> dict:
     dict
         ``{"e->u": magnitudes, "e->y": magnitudes}``.
     """
-    z1 = np.exp(-1j * 2 * np.pi * np.asarray(f_Hz) * Ts)
-    ev = lambda p: np.polyval(np.asarray(p, dtype=float)[::-1], z1)
+    w = 2 * np.pi * np.asarray(f_Hz, dtype=float) * Ts
+    ev = lambda p: poly.on_unit_circle(p, w)
     Tc = ev(design.characteristic(Ai, B, F, G))
     Fint = np.convolve(F, [1.0, -1.0])
     return {"e->u": np.abs(ev(G) / Tc), "e->y": np.abs(ev(Fint) / Tc)}

@@ -15,7 +15,10 @@ import numpy as np
 import pandas as pd
 from scipy import signal
 
-from . import ident
+from . import data, ident
+
+#: §5.1.2's two sampling times: 10 ms, tried first, and the 40 ms the thesis kept
+SAMPLING_TIMES = (float(data.inputs("design_inputs")["first_sampling_time_s"]), data.TS)
 
 FINE_S = 0.002      # integration step of the "continuous" experiment
 
@@ -37,7 +40,7 @@ def _filter(sysd, u):
     return signal.lfilter(num, den, np.asarray(u, dtype=float))
 
 
-def continuous_plant(A, B, Ts=0.04, delay_s=0.04):
+def continuous_plant(A, B, Ts=data.TS, delay_s=data.TS):
     """A continuous transfer function with the poles of the discrete model B/A and its DC gain (delay separate).
 
     Parameters
@@ -110,7 +113,7 @@ def experiment(Ts, seed, *, A, B, duration_s=120.0, amplitude=4.0, clock_s=0.12,
     return u[::step], meas[::step] + rng.normal(0, noise_V, meas[::step].size)
 
 
-def repeat_study(A, B, sampling_times=(0.01, 0.04), repeats=5, seed=0, na_range=range(1, 7), nb_range=range(1, 7),
+def repeat_study(A, B, sampling_times=SAMPLING_TIMES, repeats=5, seed=0, na_range=range(1, 7), nb_range=range(1, 7),
                  nk_range=range(1, 6)):
     """Identify repeated runs at each sampling time; report the chosen structure and the model's time constants.
 

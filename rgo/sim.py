@@ -22,9 +22,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import signal
 
-from . import design
+from . import data, design, poly
 
-TS = 0.04
+TS = data.TS   # the one home of the thesis's Ts is rgo.data
 FULL_SCALE_V = 10.0
 
 
@@ -130,8 +130,8 @@ class ARXPlant:
     """
 
     def __init__(self, A, B, y0=0.0):
-        self.A = design._poly("A", A, monic=True)
-        self.B = design._poly("B", B, strictly_proper=True)
+        self.A = poly.check("A", A, monic=True)
+        self.B = poly.check("B", B, strictly_proper=True)
         self.y = np.full(self.A.size, float(y0))
         self.u = np.zeros(self.B.size)
 
@@ -272,7 +272,7 @@ def realtime_loop(plant, F, G, ref, *, u_limit=10.0, adc_bits=12, dac_bits=12):
     Run
         The replay: times, reference, output, control signal and saturated samples.
     """
-    F, G = design._poly("F", F, monic=True), design._poly("G", G)
+    F, G = poly.check("F", F, monic=True), poly.check("G", G)
     ref = np.asarray(ref, dtype=float)
     if ref.ndim != 1 or ref.size < 2 or not np.all(np.isfinite(ref)):
         raise ValueError("ref must be a finite 1-D reference of at least 2 samples")

@@ -90,7 +90,98 @@ def solution_answers(path, student=None):
 
     from rgo.course import grade, release
     source = nbformat.read(path, as_version=4)
-    points, namespace = release.execute(release.answered(release.student_version(source), source), source, path.parent,
+    points, namespace = release.execute(answered(release.student_version(source), source), source, path.parent,
                                        student)
     assert sum(points.values()) == grade.ASSIGNMENTS[path.stem].points, f"{path.stem}'s solution fails: {points}"
     return {k[len("answer_"):]: v for k, v in namespace.items() if k.startswith("answer_")}
+
+
+# the nbgrader round trip's harness: what a student hands in, and what the gradebook then holds
+
+def submit(root, student, name, nb) -> Path:
+    """Put a student's notebook where ``nbgrader autograde`` looks for it (as ``nbgrader collect`` would).
+
+    Parameters
+    ----------
+    root : path-like
+        The course directory.
+    student : str
+        The student's id.
+    name : str
+        The assignment.
+    nb : nbformat.NotebookNode
+        The student's notebook.
+
+    Returns
+    -------
+    pathlib.Path
+        The submitted file.
+    """
+    import nbformat
+
+    d = Path(root) / "submitted" / student / name
+    d.mkdir(parents=True, exist_ok=True)
+    nbformat.write(nb, d / f"{name}.ipynb")
+    return d / f"{name}.ipynb"
+
+
+
+def scores(root, name, student) -> dict:
+    """A student's autograded score for each test cell of an assignment, from the course's gradebook.
+
+    Parameters
+    ----------
+    root : path-like
+        The course directory.
+    name : str
+        The assignment.
+    student : str
+        The student.
+
+    Returns
+    -------
+    dict
+        Grade id -> points scored (``{"test-a": 2.0, "test-b": 0.0, ...}``).
+    """
+    from nbgrader.api import Gradebook
+
+    with Gradebook(f"sqlite:///{Path(root).resolve() / 'gradebook.db'}") as gb:
+        sub = gb.find_submission_notebook(name, name, student)
+        return {g.name: float(g.score) for g in sub.grades if g.cell.max_score}
+
+
+
+def answered(students, source, answers=None):
+    """A submission: the release version with its answer cells filled in.
+
+    Parameters
+    ----------
+    students : nbformat.NotebookNode
+        The students' version.
+    source : nbformat.NotebookNode
+        The assignment with its solutions.
+    answers : dict, optional
+        Part label -> the code a student wrote in that part's answer cell. Without it, every answer cell gets the
+        solution's code (a full-marks submission); a part left out stays unanswered.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        The submission.
+    """
+    import nbformat
+
+    from rgo.course import release
+    solutions = {c.metadata.nbgrader.grade_id: c.source for c in source.cells
+                 if c.metadata.get("nbgrader", {}).get("solution")}
+    out = nbformat.from_dict(students)
+    for c in out.cells:
+        if not c.metadata.get("nbgrader", {}).get("solution"):
+            continue
+        gid = c.metadata.nbgrader.grade_id
+        label = gid.removeprefix("answer-")
+        if answers is None:
+            c.source = "\n".join(ln for ln in solutions[gid].splitlines() if "### " not in ln)
+        elif label in answers:
+            c.source = c.source.replace(release.CODE_STUB["python"], answers[label].strip())
+    return out

@@ -7,7 +7,7 @@ solutions must follow."""
 import nbformat
 import numpy as np
 import pytest
-from conftest import NOTEBOOK_DIR, data_digest, solution_answers, variant_line
+from conftest import NOTEBOOK_DIR, answered, data_digest, scores, solution_answers, submit, variant_line
 from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 from papermill.translators import PythonTranslator
@@ -140,23 +140,23 @@ def test_nbgrader_round_trip(released):
     variants = {s: grade.variant(ROUND_TRIP, s) for s in ("alice", "carol", "dave")}
     assert len({repr(v) for v in variants.values()}) == 3, "each student must get a variant of their own"
     copied = {k: f"answer_{k} = {_literal(v)}" for k, v in solution_answers(path, "alice").items()}
-    submissions = {"alice": release.answered(out[ROUND_TRIP], source),
-                   "carol": release.answered(out[ROUND_TRIP], source, copied),
-                   "dave": release.answered(out[ROUND_TRIP], source, WRONG[ROUND_TRIP][0])}
+    submissions = {"alice": answered(out[ROUND_TRIP], source),
+                   "carol": answered(out[ROUND_TRIP], source, copied),
+                   "dave": answered(out[ROUND_TRIP], source, WRONG[ROUND_TRIP][0])}
     for student, nb in submissions.items():
-        release.submit(root, student, ROUND_TRIP, nb)
+        submit(root, student, ROUND_TRIP, nb)
     release.autograde(root, ROUND_TRIP)
     full, _ = _expected(ROUND_TRIP)
     numeric = [f"test-{k}" for k, p in grade.ASSIGNMENTS[ROUND_TRIP].parts.items() if p.kind == "numeric"]
-    assert release.scores(root, ROUND_TRIP, "alice") == pytest.approx(full), "a full solution gets full marks"
-    carol = release.scores(root, ROUND_TRIP, "carol")
+    assert scores(root, ROUND_TRIP, "alice") == pytest.approx(full), "a full solution gets full marks"
+    carol = scores(root, ROUND_TRIP, "carol")
     assert all(carol[t] == 0 for t in numeric), f"alice's numbers, copied, must not pass carol's variant: {carol}"
     assert release.score(submissions["carol"], source, path.parent, student="alice") == pytest.approx(full), \
         "carol's copy is alice's right answers"
-    dave = release.scores(root, ROUND_TRIP, "dave")
+    dave = scores(root, ROUND_TRIP, "dave")
     assert 0 < sum(dave.values()) < sum(full.values())
     for student, nb in submissions.items():
-        assert release.score(nb, source, path.parent, student=student) == release.scores(root, ROUND_TRIP, student), \
+        assert release.score(nb, source, path.parent, student=student) == scores(root, ROUND_TRIP, student), \
             f"rgo.course.release.score and nbgrader disagree on {student}'s submission"
 
 
@@ -169,7 +169,7 @@ def test_each_student_gets_a_variant_of_their_own_that_the_solution_solves(path)
     """A class of 16: their variants differ (a few may coincide by chance, never most), and the solution, run for
     each student's variant as the autograder runs it, gets full marks in every one."""
     source = nbformat.read(path, as_version=4)
-    submission = release.answered(release.student_version(source), source)
+    submission = answered(release.student_version(source), source)
     full, _ = _expected(path.stem)
     variants = {s: repr(grade.variant(path.stem, s)) for s in CLASS}
     assert len(set(variants.values())) >= len(CLASS) // 2, f"{path.stem}: too few distinct variants"
@@ -185,9 +185,9 @@ def test_full_and_wrong_submissions_score_part_by_part(path):
     source = nbformat.read(path, as_version=4)
     students = release.student_version(source)      # nbgrader's release of it (test above)
     full, wrong = _expected(path.stem)
-    assert release.score(release.answered(students, source), source, path.parent) == pytest.approx(full), \
+    assert release.score(answered(students, source), source, path.parent) == pytest.approx(full), \
         "the full solution must get full marks"
-    assert release.score(release.answered(students, source, WRONG[path.stem][0]), source, path.parent) == \
+    assert release.score(answered(students, source, WRONG[path.stem][0]), source, path.parent) == \
         pytest.approx(wrong)
 
 

@@ -132,9 +132,8 @@ def test_bad_input_is_refused_clearly(call, message):
 
 
 def test_sampling_study_separates_10ms_from_40ms():
-    from rgo import sampling
-    from rgo.workbook import synthetic
-    A, B = synthetic.orthosis_truth(1)
+    from rgo import data, sampling
+    A, B = data.orthosis_model(1)
     df = sampling.repeat_study(A, B, repeats=1, na_range=range(3, 6), nb_range=range(3, 6), nk_range=range(1, 6))
     fit = df.set_index("Ts [s]")["fit on other half [%]"]
     assert fit[0.04] > 90 and fit[0.01] < fit[0.04] - 20

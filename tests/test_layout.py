@@ -92,3 +92,38 @@ def test_import_rgo_opens_onto_the_methods():
 def test_one_command_line_runs_every_command(command):
     r = subprocess.run([sys.executable, "-m", "rgo", command, "--help"], capture_output=True, text=True)
     assert r.returncode == 0 and f"python -m rgo {command}" in r.stdout, r.stderr
+
+
+#: the thesis's numbers the issue named, each with its one home in rgo.data (data/thesis/design_inputs.csv): Ts and
+#: the §6.8 roots of T
+ONE_HOME = {0.04: "the sampling time (rgo.data.TS)", 0.86: "a §6.8 root (rgo.data.closed_loop_roots)",
+            0.77: "a §6.8 root (rgo.data.closed_loop_roots)"}
+#: literals equal to one of them that are another fact: 07b's reference frequencies of Figs 7.11-7.18 (0.04 Hz), and
+#: the slower dominant pair (0.92, 0.86) the workbook sets beside §6.8's T for Figs 6.3-6.4
+OTHER_FACTS = {("rgo/workbook/notebook.py", 0.04), ("rgo/design.py", 0.86)}
+
+
+def typed_numbers(source):
+    """The float literals of ``source``'s code, with their lines: docstrings and comments are not code (their
+    examples are checked as doctests), so a number written there is not a second home."""
+    found = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Constant) and isinstance(node.value, float):
+            found.append((node.value, node.lineno))
+    return found
+
+
+def test_the_thesis_numbers_named_have_one_home_in_rgo_data():
+    typed = []
+    for path in sorted(RGO.rglob("*.py")):
+        rel = path.relative_to(ROOT).as_posix()
+        if rel == "rgo/data.py":
+            continue
+        for value, line in typed_numbers(path.read_text(encoding="utf-8")):
+            if value in ONE_HOME and (rel, value) not in OTHER_FACTS:
+                typed.append(f"{rel}:{line} types {value} ({ONE_HOME[value]})")
+    assert not typed, "thesis numbers typed outside rgo.data:\n" + "\n".join(typed)
+
+
+def test_the_one_home_check_can_fail():
+    assert typed_numbers('"""0.86 in a docstring"""\nTS = 0.04  # 0.77\n') == [(0.04, 2)]

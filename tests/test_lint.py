@@ -75,19 +75,21 @@ def test_the_docstring_check_can_fail():
     assert {"PR01", "RT01"} <= codes
 
 
-def _logical_lines(source: str) -> int:
-    """Statements in a cell's code, as Python counts logical lines (a call spread over lines is one)."""
-    import io
-    import tokenize
-    return sum(tok.type == tokenize.NEWLINE for tok in tokenize.generate_tokens(io.StringIO(source).readline))
+def _statements(source: str) -> int:
+    """The statements of a cell's code, as its syntax tree has them: every statement counts, those inside a loop, a
+    condition or a ``with`` too, however they are laid out (semicolons, long lines, a call over several lines)."""
+    import ast
+    return sum(isinstance(node, ast.stmt) for node in ast.walk(ast.parse(source)))
 
 
 @pytest.mark.parametrize("path", chapter_notebooks(), ids=lambda p: str(p.relative_to(NOTEBOOK_DIR)))
-def test_no_code_cell_has_more_than_15_lines_of_logic(path):
+def test_no_code_cell_has_more_than_15_statements(path):
     nb = jupytext.read(path)
-    long = [(i, n) for i, c in enumerate(nb.cells) if c.cell_type == "code" and (n := _logical_lines(c.source)) > 15]
-    assert not long, f"{path.name}: cells {long} (index, logical lines) hold more than 15 lines of logic: move the plumbing into rgo"
+    long = [(i, n) for i, c in enumerate(nb.cells) if c.cell_type == "code" and (n := _statements(c.source)) > 15]
+    assert not long, f"{path.name}: cells {long} (index, statements) hold more than 15 statements: move the plumbing into rgo"
 
 
-def test_logical_lines_count_statements_not_physical_lines():
-    assert _logical_lines("x = f(1,\n      2)\ny = 3\n# a comment\n") == 2
+def test_statements_are_counted_from_the_syntax_tree():
+    assert _statements("x = f(1,\n      2)\ny = 3\n# a comment\n") == 2
+    assert _statements("a = 1; b = 2; c = 3") == 3                       # semicolons do not hide statements
+    assert _statements("for k in range(3):\n    x = k\n    y = k\n") == 3  # the loop and its body

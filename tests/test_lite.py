@@ -141,8 +141,12 @@ def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live
     page.goto(base + "exercises/06d_explorer.html")
     t0 = time.monotonic()
     page.get_by_role("link", name="▶ Open the live explorer").click()
-    _poll(page, f"() => !!{CONSOLE} && !!{CONSOLE}.querySelector('.rgo-explorer img')", timeout_ms=RUN_MS,
-          what="the live explorer to open from its page")
+    # the explorer, or an error (a traceback in the console's output ends the wait at once)
+    _poll(page, f"() => !!{CONSOLE} && (!!{CONSOLE}.querySelector('.rgo-explorer img') || "
+                f"!!{CONSOLE}.querySelector('.jp-OutputArea-output[data-mime-type=\"application/vnd.jupyter.stderr\"]'))",
+          timeout_ms=RUN_MS, what="the live explorer to open from its page")
+    errors = page.locator(".jp-CodeConsole .jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']")
+    assert not errors.count(), f"the live explorer failed: {errors.first.inner_text()[-1500:]}"
     ready = time.monotonic() - t0
     redraw = _explorer_redraws(page, page.locator(".jp-CodeConsole"), 0.86, "model 1, n_p = 6", drag=True,
                                root=CONSOLE)

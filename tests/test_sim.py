@@ -4,14 +4,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rgo import robust, sim
-from rgo.workbook import synthetic
+from rgo import data, robust, sim
 
 
 @pytest.fixture(scope="module")
 def setup():
     Ai, B, T, C = robust.thesis_design()
-    A1, B1 = synthetic.orthosis_truth(1)
+    A1, B1 = data.orthosis_model(1)
     return A1, B1, C
 
 

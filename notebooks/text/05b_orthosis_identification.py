@@ -153,10 +153,7 @@ f_Hz = np.logspace(-2, np.log10(12.5), 400)
 cross = {}
 for exp in range(1, 6):
     A, B = rgo.data.orthosis_model(exp)
-    g = ident.to_tf(A, B, Ts)
-    mag = np.abs(g(np.exp(1j * 2 * np.pi * f_Hz * Ts)))
-    below = np.flatnonzero((mag[:-1] >= 1) & (mag[1:] < 1))
-    cross[exp] = float(f_Hz[below[0]]) if below.size else float("nan")
+    mag, cross[exp] = ident.gain_crossing(A, B, Ts, f_Hz)
     fig, ax = plt.subplots()
     ax.semilogx(f_Hz, 20 * np.log10(mag))
     ax.axhline(0, color="0.5", lw=0.8)

@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 import rgo
-from rgo import design, robust
+from rgo import design, poly, robust
 from rgo.workbook import figures, ledger, notebook
 
 run = notebook.start("06_pole_placement", globals())   # checks every parameter; a thesis run or a variant
@@ -334,28 +334,30 @@ L.claim("6.8-bandwidth", reproduced=f_bw, note="the -3 dB frequency of B H / T")
 # thesis's T beside them, and draws the orders up to its `max_np`; the line under the cell says what is drawn.
 
 # %%
-w = np.linspace(1e-3, np.pi, 800)
-z1 = np.exp(-1j * w)
-ev = lambda p: np.polyval(np.asarray(p, dtype=float)[::-1], z1)
 # the thesis's T and two around it; a variant's T, two around it and the thesis's beside them
 designs = design.comparison(roots, run.default("closed_loop_roots") if "closed_loop_roots" in run.changed else None)
-fig3, ax3 = plt.subplots(); fig4, ax4 = plt.subplots()
-for name, rr in designs.items():
-    Tv, style = design.poly_from_roots(rr), {"color": "0.4", "ls": "--"} if name.startswith("the thesis") else {}
-    ax3.semilogy(w / (2 * np.pi * Ts), np.abs(ev(Tv) / ev(Ai)), label=name, **style)
-    ax4.semilogx(w / (2 * np.pi * Ts), 20 * np.log10(np.abs(ev(B_r) * Tv.sum() / B_r.sum() / ev(Tv))), label=name, **style)
-ax3.set(xlabel="frequency [Hz]", ylabel="|T/Â| [-]", title="Fig 6.3: |T/Â| for several T"); ax3.legend()
-ax4.set(xlabel="frequency [Hz]", ylabel="|B̂H/T| [dB]", title="Fig 6.4: B̂H/T for several T", ylim=(-60, 5)); ax4.legend()
-figures.save_figure(fig3, "6.3", output_dir); figures.save_figure(fig4, "6.4", output_dir)
+f_Hz, curves = design.comparison_responses(designs, Ai, B_r, Ts)
+fig3, ax3 = plt.subplots()
+fig4, ax4 = plt.subplots()
+for name, (t_over_a, tracking_dB) in curves.items():
+    style = {"color": "0.4", "ls": "--"} if name.startswith("the thesis") else {}
+    ax3.semilogy(f_Hz, t_over_a, label=name, **style)
+    ax4.semilogx(f_Hz, tracking_dB, label=name, **style)
+ax3.set(xlabel="frequency [Hz]", ylabel="|T/Â| [-]", title="Fig 6.3: |T/Â| for several T")
+ax4.set(xlabel="frequency [Hz]", ylabel="|B̂H/T| [dB]", title="Fig 6.4: B̂H/T for several T", ylim=(-60, 5))
+for fig, ax, number in ((fig3, ax3, "6.3"), (fig4, ax4, "6.4")):
+    ax.legend()
+    figures.save_figure(fig, number, output_dir)
 print("Figs 6.3-6.4 draw:", "; ".join(designs), f"| Fig 6.5: the minimal-order controller and n_p = 0...{max_np}")
 
 # %% [markdown]
 # Fig 6.5 draws |G| on the unit circle for each controller order; ‖G‖₂ must not rise with the order:
 
 # %%
+w = np.linspace(1e-3, np.pi, 800)
 fig5, ax5 = plt.subplots()
 for name, (_F, G, _P) in controllers.items():
-    ax5.semilogy(w / (2 * np.pi * Ts), np.abs(ev(G)), lw=0.9, label=name)
+    ax5.semilogy(w / (2 * np.pi * Ts), np.abs(poly.on_unit_circle(G, w)), lw=0.9, label=name)
 ax5.set(xlabel="frequency [Hz]", ylabel="|G| [-]", title="Fig 6.5: |G| per controller order")
 ax5.legend(ncol=3, fontsize=7)
 figures.save_figure(fig5, "6.5", output_dir)

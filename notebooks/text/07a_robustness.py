@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 import rgo
-from rgo import design, ident, robust
+from rgo import design, ident, poly, robust
 from rgo.workbook import figures, notebook
 
 run = notebook.start("07a_robustness", globals())   # checks every parameter; a thesis run or a variant
@@ -38,20 +38,20 @@ loops = {name: robust.loop(Ai, B, F, G) for name, (F, G, P) in C.items()}
 f_Hz = np.logspace(-2, np.log10(12.49), 1500)
 
 # %%
-fig1, ax1 = plt.subplots(); fig2, ax2 = plt.subplots(); fig3, ax3 = plt.subplots()
-z1 = np.exp(-1j * 2 * np.pi * f_Hz * robust.TS)
+fig1, ax1 = plt.subplots()
+fig2, ax2 = plt.subplots()
+fig3, ax3 = plt.subplots()
 for name, Lg in loops.items():
     resp = robust.frequency_response(Lg, f_Hz)
     lab = "minimal" if name == "min" else f"{above[name]}+min (n_p={name[2:]})"
     ax1.semilogx(f_Hz, 20 * np.log10(np.abs(resp)), lw=0.9, label=lab)
     ax2.semilogx(f_Hz, np.degrees(np.unwrap(np.angle(resp))), lw=0.9, label=lab)
-    ax3.semilogx(f_Hz, np.abs(np.polyval(C[name][1][::-1], z1)), lw=0.9, label=lab)
+    ax3.semilogx(f_Hz, np.abs(poly.on_unit_circle(C[name][1], 2 * np.pi * f_Hz * robust.TS)), lw=0.9, label=lab)
 ax1.set(xlabel="frequency [Hz]", ylabel="|B̂G/ÂF| [dB]", title="Fig 7.1: loop gain per controller order")
 ax2.set(xlabel="frequency [Hz]", ylabel="phase [deg]", title="Fig 7.2: phase of the loop gain")
 ax3.set(xlabel="frequency [Hz]", ylabel="|G| [-]", yscale="log", title="Fig 7.3: |G| per controller order")
-for ax in (ax1, ax2, ax3):
+for fig, ax, n in ((fig1, ax1, "7.1"), (fig2, ax2, "7.2"), (fig3, ax3, "7.3")):
     ax.legend(fontsize=7, ncol=2)
-for fig, n in ((fig1, "7.1"), (fig2, "7.2"), (fig3, "7.3")):
     figures.save_figure(fig, n, output_dir)
 
 # %% [markdown]
@@ -198,7 +198,7 @@ for exp in (2, 3, 4, 5):
     fail = f[(lhs >= rhs) & (f > 0)]
     bands[exp] = (fail.min(), fail.max()) if fail.size else (np.nan, np.nan)
     ax10.semilogy(f, rhs, lw=0.9, label=f"|T/Â| / |B/A - B̂/Â|, model {exp}")
-ax10.semilogy(f, np.abs(np.polyval(C["min"][1][::-1], np.exp(-1j * w))), "g", label="|G| minimal order")
+ax10.semilogy(f, np.abs(poly.on_unit_circle(C["min"][1], w)), "g", label="|G| minimal order")
 ax10.semilogy(f, lhs, "r", label="|G| n_p = 6")
 ax10.set(xlabel="frequency [Hz]", ylabel="[-]", title="Fig 7.10: eq 6.23 with models 2-5 as the true plant")
 ax10.legend(fontsize=7)

@@ -34,7 +34,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from matplotlib.ticker import FuncFormatter, NullFormatter
 
-from .. import data, design, robust
+from .. import data, design, poly, robust
 from ..workbook import figures
 
 
@@ -69,8 +69,8 @@ class Plant:
     name: str = "your plant"
 
     def __post_init__(self):
-        A = design.check_poly("A", self.A, monic=True)
-        B = design.check_poly("B", self.B, strictly_proper=True)
+        A = poly.check("A", self.A, monic=True)
+        B = poly.check("B", self.B, strictly_proper=True)
         if not np.any(B):
             raise ValueError("B must have a non-zero coefficient")
         if isinstance(self.Ts, bool) or not isinstance(self.Ts, (int, float)) or not math.isfinite(self.Ts) or self.Ts <= 0:

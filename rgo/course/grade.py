@@ -954,7 +954,7 @@ def _draw05(rng):
 
 
 # ---------------------------------------------------------------- 06a: Sylvester and Diophantine
-THESIS_ROOTS = [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]
+THESIS_ROOTS = data.closed_loop_roots()
 
 
 def _06a_a(ans, A, B, roots, model):
@@ -1062,7 +1062,7 @@ def _orders06c(roots, model, max_np):
     phase margin (deg) and modulus margin."""
     Ai, B, T, C = _family(list(roots), model, max_np)
     Ts = _plant(model)[2]
-    f = np.linspace(2.0, 12.49, 400) * 0.04 / Ts
+    f = np.linspace(2.0, 12.49, 400) * data.TS / Ts
     rows = []
     for k in range(max_np + 1):
         F, G, _ = C[f"np{k}"]

@@ -272,31 +272,6 @@ def generate_all(root) -> dict:
     return {d.name: d / f"{d.name}.ipynb" for d in sorted(release.iterdir()) if (d / f"{d.name}.ipynb").is_file()}
 
 
-def submit(root, student, name, nb) -> Path:
-    """Put a student's notebook where ``nbgrader autograde`` looks for it (as ``nbgrader collect`` would).
-
-    Parameters
-    ----------
-    root : path-like
-        The course directory.
-    student : str
-        The student's id.
-    name : str
-        The assignment.
-    nb : nbformat.NotebookNode
-        The student's notebook.
-
-    Returns
-    -------
-    pathlib.Path
-        The submitted file.
-    """
-    d = Path(root) / "submitted" / student / name
-    d.mkdir(parents=True, exist_ok=True)
-    nbformat.write(nb, d / f"{name}.ipynb")
-    return d / f"{name}.ipynb"
-
-
 def autograde(root, name, student=None) -> str:
     """``nbgrader autograde``: execute the submissions of an assignment with the source's tests and score them.
 
@@ -316,30 +291,6 @@ def autograde(root, name, student=None) -> str:
     """
     args = ["autograde", name, "--force"] + ([f"--student={student}"] if student else [])
     return nbgrader(root, *args)
-
-
-def scores(root, name, student) -> dict:
-    """A student's autograded score for each test cell of an assignment, from the course's gradebook.
-
-    Parameters
-    ----------
-    root : path-like
-        The course directory.
-    name : str
-        The assignment.
-    student : str
-        The student.
-
-    Returns
-    -------
-    dict
-        Grade id -> points scored (``{"test-a": 2.0, "test-b": 0.0, ...}``).
-    """
-    from nbgrader.api import Gradebook
-
-    with Gradebook(f"sqlite:///{Path(root).resolve() / 'gradebook.db'}") as gb:
-        sub = gb.find_submission_notebook(name, name, student)
-        return {g.name: float(g.score) for g in sub.grades if g.cell.max_score}
 
 
 def autograded(submission, source):
@@ -447,42 +398,9 @@ def score(submission, source, cwd, student=None) -> dict:
     Returns
     -------
     dict
-        Grade id -> points scored (``{"test-a": 2.0, "test-b": 0.0, ...}``), like :func:`scores`.
+        Grade id -> points scored (``{"test-a": 2.0, "test-b": 0.0, ...}``), like the gradebook's.
     """
     return execute(submission, source, cwd, student)[0]
-
-
-def answered(release, source, answers=None):
-    """A submission: the release version with its answer cells filled in.
-
-    Parameters
-    ----------
-    release : nbformat.NotebookNode
-        The students' version.
-    source : nbformat.NotebookNode
-        The assignment with its solutions.
-    answers : dict, optional
-        Part label -> the code a student wrote in that part's answer cell. Without it, every answer cell gets the
-        solution's code (a full-marks submission); a part left out stays unanswered.
-
-    Returns
-    -------
-    nbformat.NotebookNode
-        The submission.
-    """
-    solutions = {c.metadata.nbgrader.grade_id: c.source for c in source.cells
-                 if c.metadata.get("nbgrader", {}).get("solution")}
-    out = nbformat.from_dict(release)
-    for c in out.cells:
-        if not c.metadata.get("nbgrader", {}).get("solution"):
-            continue
-        gid = c.metadata.nbgrader.grade_id
-        label = gid.removeprefix("answer-")
-        if answers is None:
-            c.source = "\n".join(ln for ln in solutions[gid].splitlines() if "### " not in ln)
-        elif label in answers:
-            c.source = c.source.replace(CODE_STUB["python"], answers[label].strip())
-    return out
 
 
 def guide_rows() -> list[str]:

@@ -297,11 +297,13 @@ def main(argv=None, prog="python -m rgo bench") -> int:
         "issue 23: a redraw in at most 150 ms natively (the live book's browser figure: tests/test_lite.py)")
 def _bench_explorer():
     # what Explorer.redraw does: the next design of a slider's small steps into the explorer's picture
+    from .. import data
     from ..course import explore
     if not hasattr(_bench_explorer, "picture"):
         _bench_explorer.picture, _bench_explorer.k = explore.Picture(sticky=True), 0
     _bench_explorer.k = (_bench_explorer.k + 1) % 5                      # another root at every move
-    _bench_explorer.picture.show([0.86 - 0.01 * _bench_explorer.k, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], 6, 1)
+    roots = data.closed_loop_roots()
+    _bench_explorer.picture.show([roots[0] - 0.01 * _bench_explorer.k, *roots[1:]], 6, 1)
     _bench_explorer.picture.png()
 
 
@@ -310,7 +312,7 @@ def _bench_design():
     from .. import data, design
     if not hasattr(_bench_design, "plant"):
         A1, B = data.table_5_3_model(1)
-        _bench_design.plant = (design.with_integrator(A1), B, design.poly_from_roots([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]))
+        _bench_design.plant = (design.with_integrator(A1), B, design.poly_from_roots(data.closed_loop_roots()))
     design.controller_family(*_bench_design.plant)
 
 

@@ -29,7 +29,7 @@ REFERENCE = ("*Design and implementation of a control system for a powered recip
 #: The API reference: what users call. The thesis's methods, the course (grading, the explorer, the students'
 #: versions), and of the machinery only what a notebook calls (its start, its figures and its claims); the build
 #: tools (runner, report, book, lite, bench, synthetic) are documented in their modules, not in the book.
-API_MODULES = ("rgo.data", "rgo.mechanics", "rgo.motor", "rgo.driver", "rgo.pendulum", "rgo.ident", "rgo.design",
+API_MODULES = ("rgo.data", "rgo.poly", "rgo.mechanics", "rgo.motor", "rgo.driver", "rgo.pendulum", "rgo.ident", "rgo.design",
                "rgo.robust", "rgo.sim", "rgo.sampling", "rgo.course.grade", "rgo.course.explore",
                "rgo.course.release", "rgo.workbook.notebook", "rgo.workbook.figures", "rgo.workbook.ledger")
 
@@ -292,7 +292,7 @@ def live_link(folder, name) -> str:
 
 
 #: what the explorer's page runs in the live book's console to open the explorer with one click
-EXPLORER_CODE = "from rgo import explore\nexplore.widget()   # the roots of §6.8, n_p = 6, model 1 of Table 5.3"
+EXPLORER_CODE = "from rgo.course import explore\nexplore.widget()   # the roots of §6.8, n_p = 6, model 1 of Table 5.3"
 
 
 def live_explorer_link() -> str:
@@ -306,7 +306,7 @@ def live_explorer_link() -> str:
 
     Examples
     --------
-    >>> live_explorer_link().startswith("../lite/repl/index.html?kernel=python&toolbar=1&code=from%20rgo")
+    >>> live_explorer_link().startswith("../lite/repl/index.html?kernel=python&toolbar=1&code=from%20rgo.course")
     True
     """
     from urllib.parse import quote

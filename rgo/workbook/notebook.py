@@ -691,7 +691,8 @@ _SEED = "the workbook's fixed seed"
 _POS_V = dict(open_low=True, unit="V")
 _MAX_NP = 10
 _MAX_ROOTS = 9      # deg T <= deg(A (1 - z^-1)) + deg B - 1 = 5 + 5 - 1 for the Table 5.3 models (na = nb = 4, nk = 2)
-_THESIS_ROOTS = [[0.86, 0], [0.77, 0], [-0.5, 0], [0.6, 0.5], [0.6, -0.5]]
+# §6.8's roots as the notebooks' [re, im] pairs (a real root's imaginary part an integer 0, as the cells write it)
+_THESIS_ROOTS = [[complex(r).real, complex(r).imag or 0] for r in _data.closed_loop_roots()]
 
 #: Every notebook's parameters: name -> :class:`Parameter`, in the order of its parameters cell.
 SPECS = {

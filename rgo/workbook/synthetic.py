@@ -251,29 +251,11 @@ def main(argv=None, prog="python -m rgo data") -> int:
 
 # --- Chapter 5 ---------------------------------------------------------------------------------------------
 TRUTH["bench"] = {"dt_s": 0.01, "n": 600, "clock": 1, "noise_V": 0.02, "amplitudes_V": [1.0, 4.0, 7.0], "seed": 501}
-TRUTH["orthosis"] = {"dt_s": 0.04, "n": 1500, "clock": 3, "noise_V": 0.02, "amplitudes_V": [4.0, 3.0, 2.0, 2.0, 3.0],
+TRUTH["orthosis"] = {"dt_s": _data.TS, "n": 1500, "clock": 3, "noise_V": 0.02, "amplitudes_V": [4.0, 3.0, 2.0, 2.0, 3.0],
                      "seed": 510,
                      # the models come from rgo.data (orthosis_model), corrected where rgo.data.TABLE_5_3_CORRECTIONS
                      # says why: the printed model 5 is unstable, so the corrected one generates experiment 5
                      "corrections": {e: c["coefficients"] for e, c in _data.TABLE_5_3_CORRECTIONS.items()}}
-
-
-def orthosis_truth(exp):
-    """(A, B) generating synthetic orthosis experiment ``exp`` (1-5): :func:`rgo.data.orthosis_model`'s, corrected.
-
-    Kept for notebooks written against it; the workbook itself calls :func:`rgo.data.orthosis_model`.
-
-    Parameters
-    ----------
-    exp : int
-        The experiment (1-5).
-
-    Returns
-    -------
-    tuple of numpy.ndarray
-        (A, B).
-    """
-    return _data.orthosis_model(exp)
 
 
 def _bench(k):
