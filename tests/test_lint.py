@@ -4,6 +4,7 @@ ruff lints ``rgo/``, ``tests/`` and the notebooks (natively) with the rules in `
 (``notebooks/text/*.py``, jupytext's percent format) are what a review reads; they must say what the notebooks say
 (``make sync`` brings a pair in step).
 """
+import shutil
 import subprocess
 import sys
 
@@ -93,3 +94,16 @@ def test_statements_are_counted_from_the_syntax_tree():
     assert _statements("x = f(1,\n      2)\ny = 3\n# a comment\n") == 2
     assert _statements("a = 1; b = 2; c = 3") == 3                       # semicolons do not hide statements
     assert _statements("for k in range(3):\n    x = k\n    y = k\n") == 3  # the loop and its body
+
+
+def test_ruff_checks_the_notebooks_for_long_lines_and_semicolons(tmp_path):
+    """The notebooks' lint can fail: a cell with a line over 120 characters and two statements joined by a
+    semicolon is refused (the rules of pyproject.toml, applied to a notebook beside the workbook's)."""
+    import nbformat
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("x = 1; y = 2\nz = '" + "a" * 130 + "'\n")])
+    (tmp_path / "notebooks").mkdir()
+    nbformat.write(nb, tmp_path / "notebooks" / "probe.ipynb")
+    shutil.copy(ROOT / "pyproject.toml", tmp_path / "pyproject.toml")
+    r = subprocess.run([sys.executable, "-m", "ruff", "check", "--no-cache", "--output-format", "concise", "."],
+                       cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 1 and "E702" in r.stdout and "E501" in r.stdout, r.stdout + r.stderr

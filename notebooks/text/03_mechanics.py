@@ -25,12 +25,17 @@ import rgo
 from rgo import mechanics as m
 from rgo.workbook import figures, notebook
 
-run = notebook.start("03_mechanics", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("03_mechanics", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=3)
-p = rgo.data.inputs("chapter3_inputs")   # the thesis's inputs, each with its source
-pd.DataFrame({"value": {k: float(v) for k, v in p.items()}, "unit": {k: v.unit for k, v in p.items()},
-              "source": {k: v.source for k, v in p.items()}})
+p = rgo.data.inputs("chapter3_inputs")  # the thesis's inputs, each with its source
+pd.DataFrame(
+    {
+        "value": {k: float(v) for k, v in p.items()},
+        "unit": {k: v.unit for k, v in p.items()},
+        "source": {k: v.source for k, v in p.items()},
+    }
+)
 
 # %% [markdown]
 # ## §3.11 — Table 3.1: range and speed of the hip
@@ -43,8 +48,11 @@ pd.DataFrame({"value": {k: float(v) for k, v in p.items()}, "unit": {k: v.unit f
 L.claim("3.11-hip-range", reproduced=p["hip_extension_deg"] + p["hip_flexion_deg"])
 low, high = m.rpm_to_rad_s([p["hip_speed_low_rpm"], p["hip_speed_high_rpm"]])
 inverse = [float(v) * 60 / (2 * math.pi) for v in (p["hip_speed_low_rad_s"], p["hip_speed_high_rad_s"])]
-why = (f"Table 3.1 gives the speed range twice, in rpm and rad/s, and they disagree: 11-16 rpm = {low:.2f}-{high:.2f} rad/s, "
-       f"1.3-1.8 rad/s = {inverse[0]:.1f}-{inverse[1]:.1f} rpm; the two were rounded or taken from different sources")
+why = (
+    f"Table 3.1 gives the speed range twice, in rpm and rad/s, and they disagree: 11-16 rpm = {low:.2f}-{high:.2f} "
+    "rad/s, "
+    f"1.3-1.8 rad/s = {inverse[0]:.1f}-{inverse[1]:.1f} rpm; the two were rounded or taken from different sources"
+)
 L.claim("3.11-hip-speed-low", reproduced=low, expect="discrepancy", note=why)
 L.claim("3.11-hip-speed-high", reproduced=high, expect="discrepancy", note=why);
 
@@ -59,14 +67,22 @@ L.claim("3.11-hip-speed-high", reproduced=high, expect="discrepancy", note=why);
 MR = m.mechanical_ratio(p["motor_no_load_speed_rpm"], p["hip_speed_high_rpm"])
 L.claim("3.13-mechanical-ratio", reproduced=MR)
 n0_table = rgo.data.cell("table_4_3", "value", name="no_load_speed")
-L.claim("3.13-no-load-speed", reproduced=n0_table, rel_tol=1e-9, expect="discrepancy",
-        note=f"§3.13 takes 4450 rpm, but Table 4.3 (OCR line 784) and §4.2.6 give n0 = {n0_table:g} rpm for the same motor; "
-             f"with {n0_table:g} rpm the ratio would be {m.mechanical_ratio(n0_table, p['hip_speed_high_rpm']):.1f}, not 278. "
-             "Likely a different line of the data sheet (a speed under load) or a slip")
+L.claim(
+    "3.13-no-load-speed",
+    reproduced=n0_table,
+    rel_tol=1e-9,
+    expect="discrepancy",
+    note=f"§3.13 takes 4450 rpm, but Table 4.3 (OCR line 784) and §4.2.6 give n0 = {n0_table:g} rpm for the same "
+         "motor; "
+    f"with {n0_table:g} rpm the ratio would be {m.mechanical_ratio(n0_table, p['hip_speed_high_rpm']):.1f}, not 278. "
+    "Likely a different line of the data sheet (a speed under load) or a slip",
+)
 N_max = m.screw_speed_limit(p["screw_speed_product_rpm_mm"], p["screw_diameter_mm"])
 L.claim("3.13-screw-speed-limit", reproduced=N_max)
-print(f"MR = {MR:.3f}; screw limit {N_max:.0f} rpm, {N_max / p['motor_no_load_speed_rpm']:.2f} x the motor's 4450 rpm "
-      "(the thesis calls that margin too low)")
+print(
+    f"MR = {MR:.3f}; screw limit {N_max:.0f} rpm, {N_max / p['motor_no_load_speed_rpm']:.2f} x the motor's 4450 rpm "
+    "(the thesis calls that margin too low)"
+)
 
 # %% [markdown]
 # ## §3.13 b — efficiency and axial force (eq 3.1)
@@ -79,15 +95,26 @@ print(f"MR = {MR:.3f}; screw limit {N_max:.0f} rpm, {N_max / p['motor_no_load_sp
 rho = m.screw_theoretical_efficiency(p["screw_friction_K"], p["screw_diameter_mm"], p["screw_lead_mm"])
 rho_P = p["screw_efficiency_E"] * rho
 L.claim("3.13-theoretical-efficiency", reproduced=rho)
-L.claim("3.13-practical-efficiency", reproduced=100 * rho_P, rel_tol=0.01, expect="discrepancy",
-        note=f"E x rho = {p['screw_efficiency_E']:g} x {rho:.4f} = {rho_P:.4f}, i.e. {100 * rho_P:.1f} %; the printed '0.975 %' "
-             "swaps two digits of 0.795 (which eq 3.1 then uses) and keeps a stray '%'")
+L.claim(
+    "3.13-practical-efficiency",
+    reproduced=100 * rho_P,
+    rel_tol=0.01,
+    expect="discrepancy",
+    note=f"E x rho = {p['screw_efficiency_E']:g} x {rho:.4f} = {rho_P:.4f}, i.e. {100 * rho_P:.1f} %; the printed "
+         "'0.975 %' "
+    "swaps two digits of 0.795 (which eq 3.1 then uses) and keeps a stray '%'",
+)
 L.claim("3.13-practical-efficiency-used", reproduced=rho_P)
 F = m.screw_axial_force(p["motor_torque_Nm"], p["screw_lead_mm"], rho_P)
 F_rounded = m.screw_axial_force(p["motor_torque_Nm"], p["screw_lead_mm"], 0.795)
-L.claim("3.13-axial-force", reproduced=F, rel_tol=1e-3,
-        note=f"with rho_P unrounded F = {F:.2f} N; with the printed rho_P = 0.795, {F_rounded:.2f} N; both within 0.1 % of 574.5 N "
-             "(the thesis's own rounding of rho_P moves the last digit)")
+L.claim(
+    "3.13-axial-force",
+    reproduced=F,
+    rel_tol=1e-3,
+    note=f"with rho_P unrounded F = {F:.2f} N; with the printed rho_P = 0.795, {F_rounded:.2f} N; both within 0.1 % "
+         "of 574.5 N "
+    "(the thesis's own rounding of rho_P moves the last digit)",
+)
 print(f"rho = {rho:.4f}, rho_P = {rho_P:.4f}, F = {F:.2f} N")
 
 # %% [markdown]
@@ -98,12 +125,18 @@ print(f"rho = {rho:.4f}, rho_P = {rho_P:.4f}, F = {F:.2f} N")
 # eq 3.2 already contains, it is 37; 41 is what 7171/174.5 gives, a keying slip.
 
 # %%
-F_buckle = m.buckling_load(p["buckling_constant"], p["screw_root_diameter_mm"], p["bearing_distance_mm"], p["support_factor_b"])
+F_buckle = m.buckling_load(
+    p["buckling_constant"], p["screw_root_diameter_mm"], p["bearing_distance_mm"], p["support_factor_b"]
+)
 L.claim("3.13-buckling-load", reproduced=F_buckle)
 sf = F_buckle / F
-L.claim("3.13-buckling-safety-factor", reproduced=sf, expect="discrepancy",
-        note=f"7171/574.5 = {F_buckle / 574.5:.2f}, not 41 (x3 for the factor inside eq 3.2: {3 * F_buckle / 574.5:.1f}); "
-             f"41 is what 7171/174.5 = {F_buckle / 174.5:.1f} gives: a keying slip. The screw is still safe (12.5x)")
+L.claim(
+    "3.13-buckling-safety-factor",
+    reproduced=sf,
+    expect="discrepancy",
+    note=f"7171/574.5 = {F_buckle / 574.5:.2f}, not 41 (x3 for the factor inside eq 3.2: {3 * F_buckle / 574.5:.1f}); "
+    f"41 is what 7171/174.5 = {F_buckle / 174.5:.1f} gives: a keying slip. The screw is still safe (12.5x)",
+)
 print(f"buckling load {F_buckle:.1f} N, safety factor {sf:.2f}")
 
 # %% [markdown]
@@ -121,14 +154,28 @@ F_table = m.fit_force_from_torques(t32.lever_radius_mm, t32.hip_torque_Nm)
 rho_P_implied = F_table / m.screw_axial_force(p["motor_torque_Nm"], p["screw_lead_mm"], 1.0)
 E_implied = rho_P_implied / rho
 F_E = m.screw_axial_force(p["motor_torque_Nm"], p["screw_lead_mm"], round(E_implied, 2) * rho)
-why = (f"the table follows from F = {F_table:.1f} N (least squares over its 5 rows), not 574.5 N; that force means rho_P = "
-       f"{rho_P_implied:.4f}, E = {E_implied:.3f}; with E = {round(E_implied, 2):g} (F = {F_E:.1f} N) all 5 rows round to the printed digits")
-table = pd.DataFrame({"lever radius [mm]": t32.lever_radius_mm, "thesis hip torque [N m]": t32.hip_torque_Nm,
-                      "hip torque from F of eq 3.1 [N m]": m.hip_torque(F, t32.lever_radius_mm),
-                      f"hip torque from E = {round(E_implied, 2):g} [N m]": m.hip_torque(F_E, t32.lever_radius_mm)})
+why = (
+    f"the table follows from F = {F_table:.1f} N (least squares over its 5 rows), not 574.5 N; that force means rho_P "
+    "= "
+    f"{rho_P_implied:.4f}, E = {E_implied:.3f}; with E = {round(E_implied, 2):g} (F = {F_E:.1f} N) all 5 rows round "
+    "to the printed digits"
+)
+table = pd.DataFrame(
+    {
+        "lever radius [mm]": t32.lever_radius_mm,
+        "thesis hip torque [N m]": t32.hip_torque_Nm,
+        "hip torque from F of eq 3.1 [N m]": m.hip_torque(F, t32.lever_radius_mm),
+        f"hip torque from E = {round(E_implied, 2):g} [N m]": m.hip_torque(F_E, t32.lever_radius_mm),
+    }
+)
 for R, T in zip(t32.lever_radius_mm, m.hip_torque(F, t32.lever_radius_mm)):
-    L.claim(f"table-3.2-R{R:g}", thesis=rgo.data.cell("table_3_2", "hip_torque_Nm", lever_radius_mm=R), reproduced=T,
-            expect="discrepancy", note=why)
+    L.claim(
+        f"table-3.2-R{R:g}",
+        thesis=rgo.data.cell("table_3_2", "hip_torque_Nm", lever_radius_mm=R),
+        reproduced=T,
+        expect="discrepancy",
+        note=why,
+    )
 L.claim("3.13-hip-torque-chosen", reproduced=m.hip_torque(F, p["lever_radius_mm"]), expect="discrepancy", note=why)
 figures.save_table(table, "3.2", output_dir);
 
@@ -141,7 +188,9 @@ ax.plot(t32.lever_radius_mm, t32.hip_torque_Nm, "ko", label="Table 3.2 (printed)
 ax.plot(R, m.hip_torque(F, R), label=f"F = {F:.1f} N (eq 3.1, E = {float(p['screw_efficiency_E']):g})")
 ax.plot(R, m.hip_torque(F_E, R), "--", label=f"F = {F_E:.1f} N (E = {round(E_implied, 2):g})")
 ax.axvline(p["lever_radius_mm"], color="0.6", lw=0.8)
-ax.set(xlabel="lever radius R [mm]", ylabel="hip torque $T_H$ [N m]", title="Table 3.2: hip torque against lever radius")
+ax.set(
+    xlabel="lever radius R [mm]", ylabel="hip torque $T_H$ [N m]", title="Table 3.2: hip torque against lever radius"
+)
 ax.legend()
 figures.save_figure(fig, "3.x1", output_dir);
 
@@ -160,21 +209,35 @@ stroke = m.nut_stroke(p["lever_radius_mm"], theta)
 L.claim("3.13-nut-stroke", reproduced=stroke)
 t_stroke = m.stroke_time(rgo.data.printed("3.13-nut-stroke"), p["screw_lead_mm"], p["motor_no_load_speed_rpm"])
 t_slip = m.stroke_time(p["lever_radius_mm"], p["screw_lead_mm"], p["motor_no_load_speed_rpm"])
-L.claim("3.13-stroke-time", reproduced=t_stroke, expect="discrepancy",
-        note=f"43 mm / 2 mm per turn at 4450 rpm takes {t_stroke:.3f} s; the printed formula uses the lever radius 70 mm in place "
-             f"of the 43 mm stroke: 70*60/(2*4450) = {t_slip:.3f} s")
+L.claim(
+    "3.13-stroke-time",
+    reproduced=t_stroke,
+    expect="discrepancy",
+    note=f"43 mm / 2 mm per turn at 4450 rpm takes {t_stroke:.3f} s; the printed formula uses the lever radius 70 mm "
+         "in place "
+    f"of the 43 mm stroke: 70*60/(2*4450) = {t_slip:.3f} s",
+)
 omega = math.radians(theta) / t_stroke
-L.claim("3.13-hip-velocity", reproduced=omega, expect="discrepancy",
-        note=f"35 deg in {t_stroke:.3f} s is {omega:.2f} rad/s; the printed 1.3 rad/s follows from the wrong 0.47 s "
-             f"(35*2pi/(0.47*360) = {math.radians(theta) / 0.47:.2f}); it is a mean, not a maximum, speed")
-print(f"stroke {stroke:.2f} mm (chord {2 * p['lever_radius_mm'] * math.sin(math.radians(theta) / 2):.2f} mm), "
-      f"time {t_stroke:.3f} s, hip speed {omega:.2f} rad/s")
+L.claim(
+    "3.13-hip-velocity",
+    reproduced=omega,
+    expect="discrepancy",
+    note=f"35 deg in {t_stroke:.3f} s is {omega:.2f} rad/s; the printed 1.3 rad/s follows from the wrong 0.47 s "
+    f"(35*2pi/(0.47*360) = {math.radians(theta) / 0.47:.2f}); it is a mean, not a maximum, speed",
+)
+print(
+    f"stroke {stroke:.2f} mm (chord {2 * p['lever_radius_mm'] * math.sin(math.radians(theta) / 2):.2f} mm), "
+    f"time {t_stroke:.3f} s, hip speed {omega:.2f} rad/s"
+)
 
 # %%
 r = float(p["lever_radius_mm"])
 fig, ax = plt.subplots(figsize=(5, 5))
-for ang, style, lab in ((-float(p["hip_extension_deg"]), "C0-", "full extension (-15°)"), (0.0, "0.6", "neutral"),
-                        (float(p["hip_flexion_deg"]), "C1-", "full flexion (+20°)")):
+for ang, style, lab in (
+    (-float(p["hip_extension_deg"]), "C0-", "full extension (-15°)"),
+    (0.0, "0.6", "neutral"),
+    (float(p["hip_flexion_deg"]), "C1-", "full flexion (+20°)"),
+):
     a = math.radians(ang)
     ax.plot([0, r * math.cos(a)], [0, r * math.sin(a)], style, lw=2, label=lab)
 arc = np.radians(np.linspace(-float(p["hip_extension_deg"]), float(p["hip_flexion_deg"]), 60))
@@ -191,8 +254,14 @@ figures.save_figure(fig, "3.7", output_dir);
 # C = 0.1 µF cuts off at "approximately 28 Hz".
 
 # %%
-Vs = m.supply_voltage(p["supply_nominal_voltage_V"], p["supply_no_load_speed_rpm"], p["supply_operating_speed_rpm"],
-                      p["supply_speed_torque_gradient_rpm_per_mNm"], p["supply_operating_torque_mNm"], p["supply_driver_drop_V"])
+Vs = m.supply_voltage(
+    p["supply_nominal_voltage_V"],
+    p["supply_no_load_speed_rpm"],
+    p["supply_operating_speed_rpm"],
+    p["supply_speed_torque_gradient_rpm_per_mNm"],
+    p["supply_operating_torque_mNm"],
+    p["supply_driver_drop_V"],
+)
 L.claim("4.2.6-supply-voltage", reproduced=Vs)
 fc = m.rc_cutoff_Hz(p["filter_R1_ohm"], p["filter_C_F"])
 L.claim("4.7-filter-cutoff", reproduced=fc)
@@ -209,20 +278,29 @@ print(f"Vs = {Vs:.3f} V, filter cut-off {fc:.2f} Hz")
 # %%
 k_pot = m.pot_gain(p["pot_supply_V"], p["pot_travel_deg"])
 L.claim("6.7-pot-gain", reproduced=k_pot)
-L.claim("6.7-pot-gain-used", reproduced=k_pot, expect="discrepancy",
-        note=f"the gain computed two lines earlier is {k_pot:.3f} V/rad; 3.37 transposes its digits")
+L.claim(
+    "6.7-pot-gain-used",
+    reproduced=k_pot,
+    expect="discrepancy",
+    note=f"the gain computed two lines earlier is {k_pot:.3f} V/rad; 3.37 transposes its digits",
+)
 step = p["step_pot_V"] / k_pot
 t_step, t_cycle, f_gait = m.gait_frequency_Hz(step, p["hip_speed_high_rad_s"])
 chain = m.gait_frequency_Hz(p["step_pot_V"] / rgo.data.printed("6.7-pot-gain-used"), p["hip_speed_high_rad_s"])
-inherit = (f"inherits the 3.37 V/rad slip: with 3.37 the chain gives {p['step_pot_V'] / 3.37:.3f} rad, {chain[0]:.3f} s, "
-           f"{chain[1]:.3f} s, {chain[2]:.2f} Hz as printed; with the computed {k_pot:.3f} V/rad it gives the reproduced value")
+inherit = (
+    f"inherits the 3.37 V/rad slip: with 3.37 the chain gives {p['step_pot_V'] / 3.37:.3f} rad, {chain[0]:.3f} s, "
+    f"{chain[1]:.3f} s, {chain[2]:.2f} Hz as printed; with the computed {k_pot:.3f} V/rad it gives the reproduced value"
+)
 L.claim("6.7-step-angle", reproduced=step, expect="discrepancy", note=inherit)
 L.claim("6.7-step-time", reproduced=t_step, expect="discrepancy", note=inherit)
 L.claim("6.7-cycle-time", reproduced=t_cycle, expect="discrepancy", note=inherit)
 L.claim("6.7-gait-frequency", reproduced=f_gait, expect="discrepancy", note=inherit)
-L.claim("6.7-bandwidth", reproduced=f_gait / 3,
-        note=f"a design choice: a third of {f_gait:.2f} Hz is {f_gait / 3:.2f} Hz, which rounds to 0.5 Hz "
-             f"(a third of the printed chain's {chain[2]:.2f} Hz would be {chain[2] / 3:.2f} Hz)")
+L.claim(
+    "6.7-bandwidth",
+    reproduced=f_gait / 3,
+    note=f"a design choice: a third of {f_gait:.2f} Hz is {f_gait / 3:.2f} Hz, which rounds to 0.5 Hz "
+    f"(a third of the printed chain's {chain[2]:.2f} Hz would be {chain[2] / 3:.2f} Hz)",
+)
 print(f"pot gain {k_pot:.4f} V/rad, step {step:.3f} rad, {t_step:.3f} s, cycle {t_cycle:.3f} s, {f_gait:.3f} Hz")
 
 # %% [markdown]

@@ -19,11 +19,11 @@ import rgo
 from rgo import motor
 from rgo.workbook import figures, notebook
 
-run = notebook.start("04a_motor_calibration", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("04a_motor_calibration", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=4)
-m = motor.table_4_3_si()                   # Table 4.3 in SI units
-p4 = rgo.data.inputs("chapter4_inputs")    # tacho constant, choke, gearbox
+m = motor.table_4_3_si()  # Table 4.3 in SI units
+p4 = rgo.data.inputs("chapter4_inputs")  # tacho constant, choke, gearbox
 Kt = float(p4["tacho_constant_V_per_rad_s"])
 
 # %% [markdown]
@@ -50,12 +50,20 @@ for name, sign in (("table_4_1", 1.0), ("table_4_2", -1.0)):
     t = rgo.data.thesis_table(name)
     W = sign * motor.tacho_speed(t.tacho_V, Kt)
     for v, w in zip(t.input_V, W):
-        L.claim(f"table-{name[6:].replace('_', '.')}-W-{v:g}V", thesis=rgo.data.cell(name, "speed_rad_s", input_V=v),
-                reproduced=w, abs_tol=0.5, note="printed as whole rad/s with a trailing .0")
+        L.claim(
+            f"table-{name[6:].replace('_', '.')}-W-{v:g}V",
+            thesis=rgo.data.cell(name, "speed_rad_s", input_V=v),
+            reproduced=w,
+            abs_tol=0.5,
+            note="printed as whole rad/s with a trailing .0",
+        )
     rows.append(pd.DataFrame({"V": t.input_V, "W": W}))
 cal = pd.concat(rows, ignore_index=True)
 line = motor.fit_line(cal.V, cal.W)
-print(f"W = {line.slope:.3f} (± {line.slope_se:.3f}) V + {line.intercept:.3g}  rad/s, rms residual {line.rms_residual:.2f} rad/s")
+print(
+    f"W = {line.slope:.3f} (± {line.slope_se:.3f}) V + {line.intercept:.3g}  rad/s, rms residual "
+    f"{line.rms_residual:.2f} rad/s"
+)
 
 # %% [markdown]
 # The thesis reads the gradient of this line as 72.99 rad/s per volt and takes H3 = 1/72.99 = 0.0137 V/(rad/s)
@@ -66,14 +74,24 @@ print(f"W = {line.slope:.3f} (± {line.slope_se:.3f}) V + {line.intercept:.3g}  
 
 # %%
 ccw = motor.fit_line(cal.V[cal.V > 0], cal.W[cal.V > 0]).slope
-note = (f"least squares over Tables 4.1-4.2 gives {line.slope:.2f} (+- {line.slope_se:.2f}); "
-        f"the CCW table alone {ccw:.2f}; 72.99 is {(72.99 / line.slope - 1):.1%} above: a misreading of the graph or a slip")
+note = (
+    f"least squares over Tables 4.1-4.2 gives {line.slope:.2f} (+- {line.slope_se:.2f}); "
+    f"the CCW table alone {ccw:.2f}; 72.99 is {(72.99 / line.slope - 1):.1%} above: a misreading of the graph or a slip"
+)
 L.claim("4.6-gradient", reproduced=line.slope, expect="discrepancy", note=note)
 H3 = 1 / line.slope
-L.claim("4.6-H3", reproduced=H3, expect="discrepancy",
-        note=f"1/{line.slope:.2f} = {H3:.5f}; the printed 0.0137 = 1/72.99 follows from the printed gradient")
-L.claim("4.6-Kp-term", reproduced=2000 * H3, expect="discrepancy",
-        note=f"2000 H3 = {2000 * H3:.2f}; the printed 27.4 = 2000 x 0.0137 inherits the gradient")
+L.claim(
+    "4.6-H3",
+    reproduced=H3,
+    expect="discrepancy",
+    note=f"1/{line.slope:.2f} = {H3:.5f}; the printed 0.0137 = 1/72.99 follows from the printed gradient",
+)
+L.claim(
+    "4.6-Kp-term",
+    reproduced=2000 * H3,
+    expect="discrepancy",
+    note=f"2000 H3 = {2000 * H3:.2f}; the printed 27.4 = 2000 x 0.0137 inherits the gradient",
+)
 fig, ax = plt.subplots()
 ax.plot(cal.V, cal.W, "ko", label="Tables 4.1-4.2 (V_tacho / K_t)")
 v = np.linspace(-10, 10, 3)
@@ -94,14 +112,27 @@ figures.save_figure(fig, "4.10", output_dir);
 t44, t45 = rgo.data.thesis_table("table_4_4"), rgo.data.thesis_table("table_4_5")
 Bf = motor.viscous_friction(t44.current_A, t44.speed_rad_s, m["K"])
 Beq = motor.viscous_friction(t45.current_A, t45.speed_rad_s, m["K"])
-L.claim("4.4-Bf", reproduced=Bf.slope, expect="discrepancy",
-        note=f"the fit is {Bf.slope:.5g} N m s/rad: 2.045e-5 truncates it (§4.9 prints the rounded 2.046e-5)")
+L.claim(
+    "4.4-Bf",
+    reproduced=Bf.slope,
+    expect="discrepancy",
+    note=f"the fit is {Bf.slope:.5g} N m s/rad: 2.045e-5 truncates it (§4.9 prints the rounded 2.046e-5)",
+)
 L.claim("4.9-Bf", reproduced=Bf.slope)
 L.claim("4.9-Beq", reproduced=Beq.slope)
-L.claim("4.9-friction-ratio", reproduced=Beq.slope / Bf.slope, expect="discrepancy",
-        note=f"{Beq.slope:.3g}/{Bf.slope:.4g} = {Beq.slope / Bf.slope:.2f}: 'approximately 3.5' overstates it")
-fits = pd.DataFrame({"parameter [-]": ["Bf unloaded", "Beq with gearbox"],
-                     "value [N m s/rad]": [Bf.slope, Beq.slope], "standard error [N m s/rad]": [Bf.slope_se, Beq.slope_se]})
+L.claim(
+    "4.9-friction-ratio",
+    reproduced=Beq.slope / Bf.slope,
+    expect="discrepancy",
+    note=f"{Beq.slope:.3g}/{Bf.slope:.4g} = {Beq.slope / Bf.slope:.2f}: 'approximately 3.5' overstates it",
+)
+fits = pd.DataFrame(
+    {
+        "parameter [-]": ["Bf unloaded", "Beq with gearbox"],
+        "value [N m s/rad]": [Bf.slope, Beq.slope],
+        "standard error [N m s/rad]": [Bf.slope_se, Beq.slope_se],
+    }
+)
 figures.save_table(fits, "4.x1", output_dir);
 
 # %% [markdown]
@@ -110,17 +141,32 @@ figures.save_table(fits, "4.x1", output_dir);
 
 # %%
 K = m["K"]
-t46 = pd.DataFrame({"reference voltage [V]": t45.input_V,
-                    "loaded motor torque [N m]": K * t45.current_A, "loaded viscous torque [N m]": Beq.slope * t45.speed_rad_s,
-                    "unloaded motor torque [N m]": K * t44.current_A, "unloaded viscous torque [N m]": Bf.slope * t44.speed_rad_s})
-columns = dict(zip(t46.columns[1:], ["loaded_torque_Nm", "loaded_viscous_torque_Nm", "unloaded_torque_Nm",
-                                     "unloaded_viscous_torque_Nm"]))
+t46 = pd.DataFrame(
+    {
+        "reference voltage [V]": t45.input_V,
+        "loaded motor torque [N m]": K * t45.current_A,
+        "loaded viscous torque [N m]": Beq.slope * t45.speed_rad_s,
+        "unloaded motor torque [N m]": K * t44.current_A,
+        "unloaded viscous torque [N m]": Bf.slope * t44.speed_rad_s,
+    }
+)
+columns = dict(
+    zip(
+        t46.columns[1:],
+        ["loaded_torque_Nm", "loaded_viscous_torque_Nm", "unloaded_torque_Nm", "unloaded_viscous_torque_Nm"],
+    )
+)
 volts = t46["reference voltage [V]"]
 at_8V = float(t46.loc[volts == 8, "loaded viscous torque [N m]"].iloc[0])
 slip = {"table-4.6-loaded_viscous_torque-8V": f"the row gives {at_8V:.4f}; 0.380 drops the zero after the point"}
 for col, src in columns.items():
-    L.claim_table("table_4_6", src, [({"input_V": v}, x) for v, x in zip(volts, t46[col])],
-                  f"table-4.6-{src[:-3]}-{{input_V:g}}V", discrepancies=slip if src == "loaded_viscous_torque_Nm" else None)
+    L.claim_table(
+        "table_4_6",
+        src,
+        [({"input_V": v}, x) for v, x in zip(volts, t46[col])],
+        f"table-4.6-{src[:-3]}-{{input_V:g}}V",
+        discrepancies=slip if src == "loaded_viscous_torque_Nm" else None,
+    )
 figures.save_table(t46, "4.6", output_dir);
 
 # %% [markdown]
@@ -128,8 +174,13 @@ figures.save_table(t46, "4.6", output_dir);
 
 # %%
 ratio = t46["unloaded motor torque [N m]"][0] / t46["unloaded viscous torque [N m]"][0]
-L.claim("4.12-low-speed-torque-ratio", reproduced=ratio, expect="discrepancy",
-        note=f"at 1 V the unloaded K I / (Bf W) = {ratio:.2f} (loaded {t46.iloc[0, 1] / t46.iloc[0, 2]:.2f}): 'three times' understates it");
+L.claim(
+    "4.12-low-speed-torque-ratio",
+    reproduced=ratio,
+    expect="discrepancy",
+    note=f"at 1 V the unloaded K I / (Bf W) = {ratio:.2f} (loaded {t46.iloc[0, 1] / t46.iloc[0, 2]:.2f}): 'three "
+         "times' understates it",
+);
 
 # %% [markdown]
 # Figs 4.27 and 4.27b draw both torques against speed, without and with the gearbox:
@@ -155,17 +206,35 @@ Lh = m["Lm"] + p4["choke_mH"] / 1000
 A, B, C, D = motor.motor_state_space(m["R"], Lh, m["Ea"], m["K"], m["J"], Bf.slope)
 for cid, value in (("4.4-A11", A[0, 0]), ("4.4-A12", A[0, 1]), ("4.4-A21", A[1, 0]), ("4.4-B1", B[0, 0])):
     L.claim(cid, reproduced=value)
-L.claim("4.4-A22", reproduced=A[1, 1], expect="discrepancy",
-        note=f"-Bf/J = {A[1, 1]:.3f}: the magnitude is right, the printed + sign is not (eq 4.3 has -Bf W/J; §4.9 prints -7.811)")
+L.claim(
+    "4.4-A22",
+    reproduced=A[1, 1],
+    expect="discrepancy",
+    note=f"-Bf/J = {A[1, 1]:.3f}: the magnitude is right, the printed + sign is not (eq 4.3 has -Bf W/J; §4.9 prints "
+         "-7.811)",
+)
 Jeq = motor.reflected_inertia(m["J"], p4["load_inertia_kg_m2"], p4["gearbox_ratio"], p4["gearbox_efficiency"])
 L.claim("4.9-Jeq", reproduced=Jeq)
 A9, *_ = motor.motor_state_space(m["R"], Lh, m["Ea"], m["K"], Jeq, Beq.slope)
 L.claim("4.9-A21", reproduced=A9[1, 0])
-L.claim("4.9-A22", reproduced=A9[1, 1], expect="discrepancy",
-        note=f"-Beq/Jeq = {A9[1, 1]:.4f} with the fitted Beq, {-float(rgo.data.printed('4.9-Beq')) / Jeq:.4f} with the printed 6.64e-5: "
-             "both round to -7.812; -7.811 truncates, as 2.045e-5 does in §4.4")
+L.claim(
+    "4.9-A22",
+    reproduced=A9[1, 1],
+    expect="discrepancy",
+    note=f"-Beq/Jeq = {A9[1, 1]:.4f} with the fitted Beq, {-float(rgo.data.printed('4.9-Beq')) / Jeq:.4f} with the "
+         "printed 6.64e-5: "
+    "both round to -7.812; -7.811 truncates, as 2.045e-5 does in §4.4",
+)
 sys_m = motor.motor_ss(m["R"], Lh, m["Ea"], m["K"], m["J"], Bf.slope)
-print("eq 4.4:\n", A.round(3), "\npoles", np.round(sys_m.poles(), 2), "1/s; DC gain", round(float(sys_m.dcgain()), 2), "rad/s per V")
+print(
+    "eq 4.4:\n",
+    A.round(3),
+    "\npoles",
+    np.round(sys_m.poles(), 2),
+    "1/s; DC gain",
+    round(float(sys_m.dcgain()), 2),
+    "rad/s per V",
+)
 
 # %% [markdown]
 # ## §4.12 — Tables 4.7–4.9 under the PI driver (Figs 4.29–4.34)
@@ -182,16 +251,29 @@ for name in ("table_4_7", "table_4_8", "table_4_9"):
     t = rgo.data.thesis_table(name)
     V, W, label = float(t.input_V[0]), motor.tacho_speed(t.tacho_V, Kt), name[6:].replace("_", ".")
     cut = {f"table-{label}-W-{tq:g}Nm": f"15.0 V / Kt = {w:.2f}, truncated to 364.9" for tq, w in zip(t.torque_Nm, W)}
-    L.claim_table(name, "speed_rad_s", [({"torque_Nm": tq}, w) for tq, w in zip(t.torque_Nm, W)],
-                  f"table-{label}-W-{{torque_Nm:g}}Nm", discrepancies=cut if name == "table_4_8" else None)
+    L.claim_table(
+        name,
+        "speed_rad_s",
+        [({"torque_Nm": tq}, w) for tq, w in zip(t.torque_Nm, W)],
+        f"table-{label}-W-{{torque_Nm:g}}Nm",
+        discrepancies=cut if name == "table_4_8" else None,
+    )
     unloaded = float(t44.current_A[t44.input_V == V].iloc[0])
-    print(f"{V:g} V: no-load current {t.current_A[0]:.2f} A with gearbox and dynamometer, {unloaded:.2f} A unloaded (Table 4.4); "
-          f"current rises {motor.fit_line(t.torque_Nm, t.current_A).slope:.2f} A per N m of output torque")
-    for number, col, lab in sorted(((fig_no[V][0], W, "speed [rad/s]"), (fig_no[V][1], t.current_A, "current [A]")),
-                                   key=lambda f: float(f[0][2:])):      # in the thesis's order
+    print(
+        f"{V:g} V: no-load current {t.current_A[0]:.2f} A with gearbox and dynamometer, {unloaded:.2f} A unloaded "
+        "(Table 4.4); "
+        f"current rises {motor.fit_line(t.torque_Nm, t.current_A).slope:.2f} A per N m of output torque"
+    )
+    for number, col, lab in sorted(
+        ((fig_no[V][0], W, "speed [rad/s]"), (fig_no[V][1], t.current_A, "current [A]")), key=lambda f: float(f[0][2:])
+    ):  # in the thesis's order
         fig, ax = plt.subplots()
         ax.plot(t.torque_Nm, col, "o-")
-        ax.set(xlabel="load torque at the gearbox output [N m]", ylabel=lab, title=f"Fig {number}: {V:g} V set point (Table {label})")
+        ax.set(
+            xlabel="load torque at the gearbox output [N m]",
+            ylabel=lab,
+            title=f"Fig {number}: {V:g} V set point (Table {label})",
+        )
         figures.save_figure(fig, number, output_dir)
         plt.close(fig)
 
@@ -199,8 +281,11 @@ for name in ("table_4_7", "table_4_8", "table_4_9"):
 # The 150 mA "theoretical" no-load current comes from the motor's data sheet, which the thesis does not reproduce:
 
 # %%
-L.claim("4.12-no-load-current", expect="unverifiable",
-        note="a data-sheet value (Appendix D, not transcribed); Table 4.4's unloaded currents at 2-10 V are 0.16-0.34 A");
+L.claim(
+    "4.12-no-load-current",
+    expect="unverifiable",
+    note="a data-sheet value (Appendix D, not transcribed); Table 4.4's unloaded currents at 2-10 V are 0.16-0.34 A",
+);
 
 # %% [markdown]
 # ## The ledger of this notebook

@@ -27,10 +27,10 @@ import rgo
 from rgo import driver
 from rgo.workbook import figures, notebook, synthetic
 
-run = notebook.start("04b_pi_gains", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("04b_pi_gains", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=4)
-p = driver.MotorParameters.thesis()                # unloaded motor, H3 = 0.0137, filter 1/(R1 C)
+p = driver.MotorParameters.thesis()  # unloaded motor, H3 = 0.0137, filter 1/(R1 C)
 rec = rgo.data.read_csv(rgo.data.path("synthetic", "synthetic_tacho_square_2Hz.csv"))
 print("\n".join(rec.attrs["comments"]))
 t, vref, raw, tacho = rec.t_s.values, rec.vref_V.values, rec.tacho_raw_V.values, rec.tacho_filtered_V.values
@@ -48,7 +48,12 @@ att = 1 / np.sqrt(1 + (2 * np.pi * 50 * p.tau_filter) ** 2)
 fig, ax = plt.subplots()
 ax.semilogy(f, P, lw=0.8)
 ax.axvline(f_line, color="C3", ls="--", label=f"line at {f_line:.0f} Hz; the RC filter passes {att:.2f} of it")
-ax.set(xlim=(0, 200), xlabel="frequency [Hz]", ylabel="power [V²/Hz]", title="Fig 4.x1: spectrum of the raw tacho (SYNTHETIC)")
+ax.set(
+    xlim=(0, 200),
+    xlabel="frequency [Hz]",
+    ylabel="power [V²/Hz]",
+    title="Fig 4.x1: spectrum of the raw tacho (SYNTHETIC)",
+)
 ax.legend()
 figures.save_figure(fig, "4.x1", output_dir);
 
@@ -99,19 +104,32 @@ figures.save_figure(fig, "4.19", output_dir);
 # %%
 fit = driver.fit_gains(t, vref, tacho, p)
 truth = synthetic.TRUTH["tacho"]
-fitted = pd.DataFrame({"parameter [-]": ["Kp", "Ki"], "fitted [-]": [fit.Kp, fit.Ki], "standard error [-]": [fit.Kp_se, fit.Ki_se],
-                       "95% low [-]": [fit.interval("Kp")[0], fit.interval("Ki")[0]],
-                       "95% high [-]": [fit.interval("Kp")[1], fit.interval("Ki")[1]],
-                       "generating value [-]": [truth["Kp"], truth["Ki"]]})
+fitted = pd.DataFrame(
+    {
+        "parameter [-]": ["Kp", "Ki"],
+        "fitted [-]": [fit.Kp, fit.Ki],
+        "standard error [-]": [fit.Kp_se, fit.Ki_se],
+        "95% low [-]": [fit.interval("Kp")[0], fit.interval("Ki")[0]],
+        "95% high [-]": [fit.interval("Kp")[1], fit.interval("Ki")[1]],
+        "generating value [-]": [truth["Kp"], truth["Ki"]],
+    }
+)
 for name in ("Kp", "Ki"):
     lo, hi = fit.interval(name)
     if not lo <= truth[name] <= hi:
-        raise AssertionError(f"the fit does not recover the generating {name}: {truth[name]} outside [{lo:.4g}, {hi:.4g}]")
+        raise AssertionError(
+            f"the fit does not recover the generating {name}: {truth[name]} outside [{lo:.4g}, {hi:.4g}]"
+        )
 figures.save_table(fitted, "4.x3", output_dir)
 for name in ("Kp", "Ki"):
-    L.claim(f"4.8-{name}", reproduced=getattr(fit, name), expect="unverifiable",
-            note="chosen by eye against the lost recording; the SYNTHETIC recording was generated with these gains, so the fit "
-                 f"({getattr(fit, name):.5g} +- {1.96 * getattr(fit, name + '_se'):.2g}) tests the method only")
+    L.claim(
+        f"4.8-{name}",
+        reproduced=getattr(fit, name),
+        expect="unverifiable",
+        note="chosen by eye against the lost recording; the SYNTHETIC recording was generated with these gains, so "
+             "the fit "
+        f"({getattr(fit, name):.5g} +- {1.96 * getattr(fit, name + '_se'):.2g}) tests the method only",
+    )
 fitted
 
 # %%
@@ -140,16 +158,27 @@ y = driver.simulate(12, 20000, p, t, vref)
 dt = t[1] - t[0]
 over = np.abs(y[0]) > 10
 edges = np.flatnonzero(np.diff(vref) != 0) + 1
-per_edge = [over[e:e + int(0.1 / dt)].sum() * dt for e in edges]
-L.claim("4.8-current-overrun-time", reproduced=float(np.mean(per_edge)), expect="unverifiable",
-        note=f"depends on the unprinted step size; a 4 V step of the synthetic run keeps |I| > 10 A for {np.mean(per_edge) * 1e3:.1f} ms per edge "
-             f"(peak {np.abs(y[0]).max():.0f} A) and drives Vt to {np.abs(y[1]).max():.0f} V, beyond the 30 V supply")
+per_edge = [over[e : e + int(0.1 / dt)].sum() * dt for e in edges]
+L.claim(
+    "4.8-current-overrun-time",
+    reproduced=float(np.mean(per_edge)),
+    expect="unverifiable",
+    note="depends on the unprinted step size; a 4 V step of the synthetic run keeps |I| > 10 A for "
+         f"{np.mean(per_edge) * 1e3:.1f} ms per edge "
+    f"(peak {np.abs(y[0]).max():.0f} A) and drives Vt to {np.abs(y[1]).max():.0f} V, beyond the 30 V supply",
+)
 for number, row, lab in (("4.20", 1, "control signal Vt [V]"), ("4.21", 0, "motor current I [A]")):
     fig, ax = plt.subplots()
     ax.plot(t, y[row])
     if row == 0:
-        ax.axhline(10, color="C3", ls="--"); ax.axhline(-10, color="C3", ls="--")
-    ax.set(xlim=(0.24, 0.30), xlabel="t [s]", ylabel=lab, title=f"Fig {number}: Kp = 12, Ki = 20000 (model, SYNTHETIC set point)")
+        ax.axhline(10, color="C3", ls="--")
+        ax.axhline(-10, color="C3", ls="--")
+    ax.set(
+        xlim=(0.24, 0.30),
+        xlabel="t [s]",
+        ylabel=lab,
+        title=f"Fig {number}: Kp = 12, Ki = 20000 (model, SYNTHETIC set point)",
+    )
     figures.save_figure(fig, number, output_dir)
     plt.close(fig)
 
@@ -160,7 +189,11 @@ for number, name in (("4.22", "synthetic_tacho_square_20Hz.csv"), ("4.23", "synt
     fig, ax = plt.subplots()
     ax.plot(r.t_s, r.tacho_filtered_V, lw=0.8, label="recording (SYNTHETIC)")
     ax.plot(r.t_s, ys, label=f"model, rms misfit {np.sqrt(np.mean((ys - r.tacho_filtered_V) ** 2)):.3f} V")
-    ax.set(xlabel="t [s]", ylabel="filtered tacho [V]", title=f"Fig {number}: {name.split('_')[-1][:-4]} square wave, Kp = 12, Ki = 20000")
+    ax.set(
+        xlabel="t [s]",
+        ylabel="filtered tacho [V]",
+        title=f"Fig {number}: {name.split('_')[-1][:-4]} square wave, Kp = 12, Ki = 20000",
+    )
     ax.legend(loc="lower right")
     figures.save_figure(fig, number, output_dir)
     plt.close(fig)
@@ -199,10 +232,21 @@ e436 = rgo.data.thesis_table("eq_4_36")
 for _, r in e436[e436.matrix.isin(["Ad", "Bd"])].iterrows():
     i, j = int(r.row), int(r.col)
     mine = (Ad if r.matrix == "Ad" else Bd)[i, j]
-    L.claim(f"4.9-{r.matrix}{i}{j}", thesis=rgo.data.cell("eq_4_36", "value", matrix=r.matrix, row=i, col=j), reproduced=mine,
-            note="exact ZOH at Ts = 0.04 s of eq 4.33 as printed (not 10 ms, not the series of eq 4.36)")
-pd.DataFrame({"printed A_d row 0": e436.value[:3].values, "ZOH 0.04 s, printed A": Ad[0], "ZOH 0.04 s, unrounded Beq/Jeq": Ad_fit[0],
-              "ZOH 10 ms": Ad_10ms[0], "eq 4.36 series, 10 ms": Ad_series[0]})
+    L.claim(
+        f"4.9-{r.matrix}{i}{j}",
+        thesis=rgo.data.cell("eq_4_36", "value", matrix=r.matrix, row=i, col=j),
+        reproduced=mine,
+        note="exact ZOH at Ts = 0.04 s of eq 4.33 as printed (not 10 ms, not the series of eq 4.36)",
+    )
+pd.DataFrame(
+    {
+        "printed A_d row 0": e436.value[:3].values,
+        "ZOH 0.04 s, printed A": Ad[0],
+        "ZOH 0.04 s, unrounded Beq/Jeq": Ad_fit[0],
+        "ZOH 10 ms": Ad_10ms[0],
+        "eq 4.36 series, 10 ms": Ad_series[0],
+    }
+)
 
 # %%
 import control
@@ -212,16 +256,36 @@ pc = poles[np.abs(poles.imag) > 0]
 for k, z in enumerate(sorted(pc, key=lambda z: -z.imag)):
     L.claim(f"4.9-pole{k}-re", thesis=rgo.data.cell("eq_4_36", "value", matrix="pole_re", row=k), reproduced=z.real)
     L.claim(f"4.9-pole{k}-im", thesis=rgo.data.cell("eq_4_36", "value", matrix="pole_im", row=k), reproduced=z.imag)
-L.claim("4.9-pole2-re", thesis=rgo.data.cell("eq_4_36", "value", matrix="pole_re", row=2), reproduced=poles[np.abs(poles.imag) == 0][0].real)
+L.claim(
+    "4.9-pole2-re",
+    thesis=rgo.data.cell("eq_4_36", "value", matrix="pole_re", row=2),
+    reproduced=poles[np.abs(poles.imag) == 0][0].real,
+)
 to_Z = control.ss(Ad, Bd, [[0, 0, 1]], 0, 0.04)
 zeros = sorted(np.real(to_Z.zeros()))
 for k, z in enumerate(zeros):
-    L.claim(f"4.9-zero{k}", thesis=rgo.data.cell("eq_4_36", "value", matrix="zero", row=k), reproduced=z,
-            note="the zeros of the transfer function from Vref to the integrator state Z")
-gains = {name: float(control.ss(Ad, Bd, [c], 0, 0.04).dcgain()) for name, c in
-         (("I", [1, 0, 0]), ("W", [0, 1, 0]), ("Z", [0, 0, 1]), ("H3 W", [0, pg.H3, 0]), ("Kt W", [0, pg.Kt, 0]))}
-L.claim("4.9-dc-gain", reproduced=gains["H3 W"], expect="discrepancy",
-        note="no output gives 0.90: DC gains to " + ", ".join(f"{k} {v:.4g}" for k, v in gains.items()))
+    L.claim(
+        f"4.9-zero{k}",
+        thesis=rgo.data.cell("eq_4_36", "value", matrix="zero", row=k),
+        reproduced=z,
+        note="the zeros of the transfer function from Vref to the integrator state Z",
+    )
+gains = {
+    name: float(control.ss(Ad, Bd, [c], 0, 0.04).dcgain())
+    for name, c in (
+        ("I", [1, 0, 0]),
+        ("W", [0, 1, 0]),
+        ("Z", [0, 0, 1]),
+        ("H3 W", [0, pg.H3, 0]),
+        ("Kt W", [0, pg.Kt, 0]),
+    )
+}
+L.claim(
+    "4.9-dc-gain",
+    reproduced=gains["H3 W"],
+    expect="discrepancy",
+    note="no output gives 0.90: DC gains to " + ", ".join(f"{k} {v:.4g}" for k, v in gains.items()),
+)
 gains
 
 # %% [markdown]

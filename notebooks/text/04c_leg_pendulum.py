@@ -26,12 +26,13 @@ import rgo
 from rgo import pendulum
 from rgo.workbook import figures, notebook, synthetic
 
-run = notebook.start("04c_leg_pendulum", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("04c_leg_pendulum", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=4)
 q = rgo.data.inputs("chapter4_leg_inputs")
-leg = pendulum.Leg(m=q["leg_mass_kg"], a1=q["cog_distance_m"], J1=q["leg_inertia_kg_m2"], C1=q["friction_N_Nms"],
-                   g=q["gravity_m_s2"])
+leg = pendulum.Leg(
+    m=q["leg_mass_kg"], a1=q["cog_distance_m"], J1=q["leg_inertia_kg_m2"], C1=q["friction_N_Nms"], g=q["gravity_m_s2"]
+)
 
 # %% [markdown]
 # ## The theoretical model (eq 4.46)
@@ -43,15 +44,38 @@ leg = pendulum.Leg(m=q["leg_mass_kg"], a1=q["cog_distance_m"], J1=q["leg_inertia
 
 # %%
 am, bm = leg.state_space()
-L.claim("4.11-ma2", reproduced=leg.m * leg.a1 ** 2, expect="discrepancy",
-        note=f"13 x 0.73^2 = {leg.m * leg.a1 ** 2:.4f}: a rounding slip, carried into M and 1/M")
-L.claim("4.11-M", reproduced=leg.M, expect="discrepancy", note=f"0.849 + {leg.m * leg.a1 ** 2:.4f} = {leg.M:.4f}; 7.79 follows from 6.94")
-L.claim("4.11-Minv", reproduced=1 / leg.M, expect="discrepancy", note=f"1/{leg.M:.4f} = {1 / leg.M:.4f}; 0.128 = 1/7.79 follows from the slip")
+L.claim(
+    "4.11-ma2",
+    reproduced=leg.m * leg.a1**2,
+    expect="discrepancy",
+    note=f"13 x 0.73^2 = {leg.m * leg.a1**2:.4f}: a rounding slip, carried into M and 1/M",
+)
+L.claim(
+    "4.11-M",
+    reproduced=leg.M,
+    expect="discrepancy",
+    note=f"0.849 + {leg.m * leg.a1**2:.4f} = {leg.M:.4f}; 7.79 follows from 6.94",
+)
+L.claim(
+    "4.11-Minv",
+    reproduced=1 / leg.M,
+    expect="discrepancy",
+    note=f"1/{leg.M:.4f} = {1 / leg.M:.4f}; 0.128 = 1/7.79 follows from the slip",
+)
 L.claim("4.11-P", reproduced=leg.P)
-L.claim("4.11-am21", reproduced=am[1, 0], expect="discrepancy",
-        note=f"-P/M = {am[1, 0]:.3f}; the printed -11.90 is -93.10 x 0.128 = {-93.10 * 0.128:.3f} with the rounded 1/M")
-L.claim("4.11-am22", reproduced=am[1, 1], expect="discrepancy",
-        note=f"-N/M = -0.283/{leg.M:.3f} = {am[1, 1]:.4f} (and -0.283 x 0.128 = {-0.283 * 0.128:.4f}); -0.05 follows from no printed number")
+L.claim(
+    "4.11-am21",
+    reproduced=am[1, 0],
+    expect="discrepancy",
+    note=f"-P/M = {am[1, 0]:.3f}; the printed -11.90 is -93.10 x 0.128 = {-93.10 * 0.128:.3f} with the rounded 1/M",
+)
+L.claim(
+    "4.11-am22",
+    reproduced=am[1, 1],
+    expect="discrepancy",
+    note=f"-N/M = -0.283/{leg.M:.3f} = {am[1, 1]:.4f} (and -0.283 x 0.128 = {-0.283 * 0.128:.4f}); -0.05 follows from "
+         "no printed number",
+)
 pd.DataFrame(am, columns=["theta", "theta'"], index=["theta'", "theta''"])
 
 # %% [markdown]
@@ -72,8 +96,12 @@ hold, swing_ = t < 0, t >= 0
 theta0_m1 = (v[hold].mean() - up.pot_V.mean()) / gain
 theta0_m2 = (v[swing_][0] - v[swing_].mean()) / gain
 truth = synthetic.TRUTH["leg"]
-pd.DataFrame({"method [-]": ["1: release - upright", "2: first sample - mean", "generating value"],
-              "initial angle [deg]": np.degrees([theta0_m1, theta0_m2, np.radians(truth["theta0_deg"])])})
+pd.DataFrame(
+    {
+        "method [-]": ["1: release - upright", "2: first sample - mean", "generating value"],
+        "initial angle [deg]": np.degrees([theta0_m1, theta0_m2, np.radians(truth["theta0_deg"])]),
+    }
+)
 
 # %% [markdown]
 # ## Inertia and friction from the swing (Fig 4.26)
@@ -91,8 +119,15 @@ full = pendulum.fit_swing(t[w], angle[w], linear=False, with_coulomb=True)
 rows = []
 for name in ("k", "c"):
     for label, f in (("linear (thesis)", lin), ("sin + Coulomb", full)):
-        rows.append({"model [-]": label, "parameter [-]": name, "fitted [-]": f[name], "standard error [-]": f.error(name),
-                     "generating value [-]": truth[name]})
+        rows.append(
+            {
+                "model [-]": label,
+                "parameter [-]": name,
+                "fitted [-]": f[name],
+                "standard error [-]": f.error(name),
+                "generating value [-]": truth[name],
+            }
+        )
     lo, hi = full[name] - 1.96 * full.error(name), full[name] + 1.96 * full.error(name)
     if not lo <= truth[name] <= hi:
         raise AssertionError(f"the full model does not recover {name}: {truth[name]} outside [{lo:.4g}, {hi:.4g}]")
@@ -103,18 +138,31 @@ figures.save_table(fits, "4.x2", output_dir);
 # The linear fit's k and c are the entries of eq 4.47's a_m. Fitted to a recording that eq 4.47 itself generated, they cannot confirm the thesis's numbers, so the ledger records them as unverifiable:
 
 # %%
-L.claim("4.11-am21-identified", reproduced=-lin["k"], expect="unverifiable",
-        note="fitted to the SYNTHETIC recording, which eq 4.47 itself generated; the thesis's recording is lost")
-L.claim("4.11-am22-identified", reproduced=-lin["c"], expect="unverifiable",
-        note="fitted to the SYNTHETIC recording, which eq 4.47 itself generated; the linear fit overestimates c (Coulomb friction)")
+L.claim(
+    "4.11-am21-identified",
+    reproduced=-lin["k"],
+    expect="unverifiable",
+    note="fitted to the SYNTHETIC recording, which eq 4.47 itself generated; the thesis's recording is lost",
+)
+L.claim(
+    "4.11-am22-identified",
+    reproduced=-lin["c"],
+    expect="unverifiable",
+    note="fitted to the SYNTHETIC recording, which eq 4.47 itself generated; the linear fit overestimates c (Coulomb "
+         "friction)",
+)
 fits
 
 # %%
 fig, ax = plt.subplots()
 ax.plot(t, angle, lw=0.8, label="recording (SYNTHETIC)")
 tt = t[t >= 0]
-ax.plot(tt, pendulum.swing(tt, lin["theta0"], lin["k"], lin["c"], linear=True) + lin["offset"], "--",
-        label=f"linear fit over {fit_window_s:g} s: k = {lin['k']:.2f}, c = {lin['c']:.2f}")
+ax.plot(
+    tt,
+    pendulum.swing(tt, lin["theta0"], lin["k"], lin["c"], linear=True) + lin["offset"],
+    "--",
+    label=f"linear fit over {fit_window_s:g} s: k = {lin['k']:.2f}, c = {lin['c']:.2f}",
+)
 ax.axvline(fit_window_s, color="0.6", lw=0.8)
 ax.set(xlabel="t [s]", ylabel="hip angle [rad]", title="Fig 4.26: leg released, model against recording")
 ax.legend()
@@ -132,11 +180,19 @@ moving = np.abs(np.gradient(pendulum.swing(tt, full["theta0"], full["k"], full["
 t_stop = tt[np.flatnonzero(moving)[-1]] if moving.any() else 0.0
 rest = angle[t > t_stop + 0.5].mean()
 late = (t > fit_window_s) & (t < t_stop)
-lin_all = pendulum.swing(tt, lin["theta0"], lin["k"], lin["c"], linear=True) + lin["offset"]   # t = 0 is the release
+lin_all = pendulum.swing(tt, lin["theta0"], lin["k"], lin["c"], linear=True) + lin["offset"]  # t = 0 is the release
 resid = angle[late] - lin_all[late[t >= 0]]
-tail = pd.DataFrame({"quantity [-]": ["leg stops at [s]", "resting angle [deg]", "Coulomb friction per unit M [rad/s^2]",
-                                      "rms misfit of the linear fit after the window [deg]"],
-                     "value [-]": [t_stop, np.degrees(rest), full["coulomb"], np.degrees(np.sqrt(np.mean(resid ** 2)))]})
+tail = pd.DataFrame(
+    {
+        "quantity [-]": [
+            "leg stops at [s]",
+            "resting angle [deg]",
+            "Coulomb friction per unit M [rad/s^2]",
+            "rms misfit of the linear fit after the window [deg]",
+        ],
+        "value [-]": [t_stop, np.degrees(rest), full["coulomb"], np.degrees(np.sqrt(np.mean(resid**2)))],
+    }
+)
 tail
 
 # %% [markdown]
@@ -148,18 +204,41 @@ tail
 # C₁ = 0.7 M is 4.49 or 5.83 N m s/rad by the two M. Neither 1.77 nor 4.73 follows from any of these.
 
 # %%
-k47, c47, b47 = -rgo.data.printed("4.11-am21-identified"), -rgo.data.printed("4.11-am22-identified"), rgo.data.printed("4.11-bm-identified")
+k47, c47, b47 = (
+    -rgo.data.printed("4.11-am21-identified"),
+    -rgo.data.printed("4.11-am22-identified"),
+    rgo.data.printed("4.11-bm-identified"),
+)
 M_from_a, M_from_b = leg.P / k47, 1 / b47
-cands = pd.DataFrame({"M from [-]": ["eq 4.48 (P/M = 14.5)", "b_m = 0.12"], "M [kg m^2]": [M_from_a, M_from_b],
-                      "J1 = M - m a1^2 [kg m^2]": [M_from_a - leg.m * leg.a1 ** 2, M_from_b - leg.m * leg.a1 ** 2],
-                      "C1 = 0.7 M [N m s/rad]": [c47 * M_from_a, c47 * M_from_b]})
-L.claim("4.11-inertia-back", reproduced=M_from_a - leg.m * leg.a1 ** 2, expect="discrepancy",
-        note=f"J1 = P/14.5 - m a1^2 = {M_from_a - leg.m * leg.a1 ** 2:.2f} (negative); with M = 1/0.12, {M_from_b - leg.m * leg.a1 ** 2:.2f}; "
-             "1.77 follows from neither, and eq 4.47's a_m and b_m imply different M")
-L.claim("4.11-friction-back", reproduced=c47 * M_from_a, expect="discrepancy",
-        note=f"C1 = 0.7 M = {c47 * M_from_a:.2f} (M = P/14.5) or {c47 * M_from_b:.2f} (M = 1/0.12); 4.73 follows from neither")
-L.claim("4.11-bm-identified", reproduced=1 / M_from_a, expect="discrepancy",
-        note=f"if P/M = 14.5 with P = {leg.P:.2f}, then 1/M = {1 / M_from_a:.3f}, not 0.12: eq 4.47 is inconsistent with P")
+cands = pd.DataFrame(
+    {
+        "M from [-]": ["eq 4.48 (P/M = 14.5)", "b_m = 0.12"],
+        "M [kg m^2]": [M_from_a, M_from_b],
+        "J1 = M - m a1^2 [kg m^2]": [M_from_a - leg.m * leg.a1**2, M_from_b - leg.m * leg.a1**2],
+        "C1 = 0.7 M [N m s/rad]": [c47 * M_from_a, c47 * M_from_b],
+    }
+)
+L.claim(
+    "4.11-inertia-back",
+    reproduced=M_from_a - leg.m * leg.a1**2,
+    expect="discrepancy",
+    note=f"J1 = P/14.5 - m a1^2 = {M_from_a - leg.m * leg.a1**2:.2f} (negative); with M = 1/0.12, "
+         f"{M_from_b - leg.m * leg.a1**2:.2f}; "
+    "1.77 follows from neither, and eq 4.47's a_m and b_m imply different M",
+)
+L.claim(
+    "4.11-friction-back",
+    reproduced=c47 * M_from_a,
+    expect="discrepancy",
+    note=f"C1 = 0.7 M = {c47 * M_from_a:.2f} (M = P/14.5) or {c47 * M_from_b:.2f} (M = 1/0.12); 4.73 follows from "
+         "neither",
+)
+L.claim(
+    "4.11-bm-identified",
+    reproduced=1 / M_from_a,
+    expect="discrepancy",
+    note=f"if P/M = 14.5 with P = {leg.P:.2f}, then 1/M = {1 / M_from_a:.3f}, not 0.12: eq 4.47 is inconsistent with P",
+)
 cands
 
 # %% [markdown]
@@ -184,9 +263,13 @@ rows = []
 for a in release_angles_deg:
     lin_s = pendulum.swing(tg, np.radians(a), k47, c47, linear=True)
     non_s = pendulum.swing(tg, np.radians(a), k47, c47)
-    rows.append({"release angle [deg]": a,
-                 "rms error / release angle [%]": 100 * np.sqrt(np.mean((lin_s - non_s) ** 2)) / np.radians(a),
-                 "period lengthening [%]": 100 * (first_period(non_s) / first_period(lin_s) - 1)})
+    rows.append(
+        {
+            "release angle [deg]": a,
+            "rms error / release angle [%]": 100 * np.sqrt(np.mean((lin_s - non_s) ** 2)) / np.radians(a),
+            "period lengthening [%]": 100 * (first_period(non_s) / first_period(lin_s) - 1),
+        }
+    )
 small = pd.DataFrame(rows)
 
 # %% [markdown]
@@ -194,8 +277,12 @@ small = pd.DataFrame(rows)
 
 # %%
 e30 = float(np.interp(30, small["release angle [deg]"], small["rms error / release angle [%]"]))
-L.claim("4.11-small-angle-limit", expect="unverifiable",
-        note=f"a judgement: at 30 deg the linear model's rms error over {fit_window_s:g} s is {e30:.1f} % of the release angle");
+L.claim(
+    "4.11-small-angle-limit",
+    expect="unverifiable",
+    note=f"a judgement: at 30 deg the linear model's rms error over {fit_window_s:g} s is {e30:.1f} % of the release "
+         "angle",
+);
 
 # %% [markdown]
 # Fig 4.x3 draws both measures against the release angle:

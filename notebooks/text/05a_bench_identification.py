@@ -24,7 +24,7 @@ import rgo
 from rgo import driver, ident
 from rgo.workbook import figures, notebook
 
-run = notebook.start("05a_bench_identification", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("05a_bench_identification", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=5)
 t51 = rgo.data.thesis_table("table_5_1")
@@ -44,16 +44,44 @@ for test in (1, 2, 3):
     g = ident.to_tf(A, B, 1.0)
     poles = np.sort(g.poles().real)[::-1] if test != 2 else np.sort(g.poles().real)
     zero, dc = float(np.real(g.zeros()[np.abs(g.zeros()) > 1e-12][0])), ident.dc_gain(A, B)
-    L.claim_table("table_5_1", "value", [({"test": test, "poly": "pole", "index": k}, p) for k, p in enumerate(poles)],
-                  "table-5.1-test{test}-pole{index}")
-    L.claim(f"table-5.2-test{test}-zero", thesis=rgo.data.cell("table_5_1", "value", test=test, poly="zero", index=0), reproduced=zero,
-            source="Table 5.2 (OCR line 1896)",
-            **({"expect": "discrepancy", "note": f"-b2/b1 = {zero:.6f} rounds to {zero:.4f}: the last printed digit is one unit off, "
-                "as if computed from unrounded coefficients"} if test in (1, 2) else {}))
-    L.claim(f"table-5.1-test{test}-dc-gain", thesis=rgo.data.cell("table_5_1", "value", test=test, poly="dc_gain", index=0), reproduced=dc,
-            expect="discrepancy", note=f"B(1)/A(1) = {dc:.3f}; the printed value is its reciprocal A(1)/B(1) = {1 / dc:.3f}")
-    rows.append({"test [-]": test, "input [V]": m.input_V.iloc[0], "poles [-]": ", ".join(f"{p:.4f}" for p in poles),
-                 "zero [-]": zero, "DC gain B(1)/A(1) [-]": dc, "A(1)/B(1) [-]": 1 / dc})
+    L.claim_table(
+        "table_5_1",
+        "value",
+        [({"test": test, "poly": "pole", "index": k}, p) for k, p in enumerate(poles)],
+        "table-5.1-test{test}-pole{index}",
+    )
+    L.claim(
+        f"table-5.2-test{test}-zero",
+        thesis=rgo.data.cell("table_5_1", "value", test=test, poly="zero", index=0),
+        reproduced=zero,
+        source="Table 5.2 (OCR line 1896)",
+        **(
+            {
+                "expect": "discrepancy",
+                "note": f"-b2/b1 = {zero:.6f} rounds to {zero:.4f}: the last printed digit is one unit off, "
+                "as if computed from unrounded coefficients",
+            }
+            if test in (1, 2)
+            else {}
+        ),
+    )
+    L.claim(
+        f"table-5.1-test{test}-dc-gain",
+        thesis=rgo.data.cell("table_5_1", "value", test=test, poly="dc_gain", index=0),
+        reproduced=dc,
+        expect="discrepancy",
+        note=f"B(1)/A(1) = {dc:.3f}; the printed value is its reciprocal A(1)/B(1) = {1 / dc:.3f}",
+    )
+    rows.append(
+        {
+            "test [-]": test,
+            "input [V]": m.input_V.iloc[0],
+            "poles [-]": ", ".join(f"{p:.4f}" for p in poles),
+            "zero [-]": zero,
+            "DC gain B(1)/A(1) [-]": dc,
+            "A(1)/B(1) [-]": 1 / dc,
+        }
+    )
 table = pd.DataFrame(rows)
 figures.save_table(table.drop(columns=["zero [-]"]), "5.1", output_dir)
 figures.save_table(table[["test [-]", "input [V]", "zero [-]"]], "5.2", output_dir);
@@ -75,14 +103,34 @@ for k in (1, 2, 3):
     m = ident.arx(d.u_V, d.y_V, 1, 2, 1, Ts=float(d.t_s[1] - d.t_s[0]))
     r = ident.residual_test(m, d.u_V, d.y_V, max_lag=max_lag, level=confidence_level)
     bench[k], fit = (d, m), ident.fit_percent(d.y_V, m.simulate(d.u_V))
-    summary.append({"test [-]": k, "a1 [-]": m.A[1], "b1 [-]": m.B[1], "b2 [-]": m.B[2], "DC gain [-]": m.dcgain(),
-                    "fit [%]": fit, "residuals white [-]": r.autocorr_ok, "independent of input [-]": r.crosscorr_ok})
-    figs = {f"5.{3 * k - 2}": figures.input_figure(d.t_s, d.u_V, f"Fig 5.{3 * k - 2}: PRBS input, test {k} (SYNTHETIC)", (0, 1)),
-            f"5.{3 * k - 1}": figures.compare_figure(d.t_s, d.y_V, {f"ARX(1,2,1), fit {fit:.1f} %": m.simulate(d.u_V)},
-                                                         f"Fig 5.{3 * k - 1}: data against simulated model, test {k}", (0, 1)),
-            f"5.{3 * k}": figures.residual_plot(r, f"Fig 5.{3 * k}: residual tests, test {k} (SYNTHETIC recording)")}
+    summary.append(
+        {
+            "test [-]": k,
+            "a1 [-]": m.A[1],
+            "b1 [-]": m.B[1],
+            "b2 [-]": m.B[2],
+            "DC gain [-]": m.dcgain(),
+            "fit [%]": fit,
+            "residuals white [-]": r.autocorr_ok,
+            "independent of input [-]": r.crosscorr_ok,
+        }
+    )
+    figs = {
+        f"5.{3 * k - 2}": figures.input_figure(
+            d.t_s, d.u_V, f"Fig 5.{3 * k - 2}: PRBS input, test {k} (SYNTHETIC)", (0, 1)
+        ),
+        f"5.{3 * k - 1}": figures.compare_figure(
+            d.t_s,
+            d.y_V,
+            {f"ARX(1,2,1), fit {fit:.1f} %": m.simulate(d.u_V)},
+            f"Fig 5.{3 * k - 1}: data against simulated model, test {k}",
+            (0, 1),
+        ),
+        f"5.{3 * k}": figures.residual_plot(r, f"Fig 5.{3 * k}: residual tests, test {k} (SYNTHETIC recording)"),
+    }
     for number, fig in figs.items():
-        figures.save_figure(fig, number, output_dir); plt.close(fig)
+        figures.save_figure(fig, number, output_dir)
+        plt.close(fig)
 pd.DataFrame(summary)
 
 # %% [markdown]

@@ -28,7 +28,7 @@ import rgo
 from rgo import ident
 from rgo.workbook import figures, notebook
 
-run = notebook.start("05b_orthosis_identification", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("05b_orthosis_identification", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=5)
 t53, t54, t55 = (rgo.data.thesis_table(n) for n in ("table_5_3", "table_5_4", "table_5_5"))
@@ -63,11 +63,20 @@ for exp in range(1, 6):
     rs = ident.rounding_study(A, B, n=rounding_draws, seed=seed + exp)
     studies[exp] = rs
     p_pr = np.sort(t55[t55.exp == exp].pole_magnitude.to_numpy())[::-1]
-    rng_rows.append({"model [-]": exp, "A(1) [-]": A.sum(), "max pole [-]": np.abs(g.poles()).max(),
-                     "max pole, rounding range [-]": f"{rs.max_pole.min():.4f}-{rs.max_pole.max():.4f}",
-                     "printed max pole [-]": p_pr[0], "stable [-]": bool(np.abs(g.poles()).max() < 1),
-                     "DC gain [-]": ident.dc_gain(A, B), "DC gain, rounding 1-99 % [-]": f"{rs.dc_gain.quantile(0.01):.2f} to {rs.dc_gain.quantile(0.99):.2f}",
-                     "printed DC gain [-]": t55[t55.exp == exp].dc_gain.iloc[0], "unstable under rounding [%]": 100 * (rs.max_pole >= 1).mean()})
+    rng_rows.append(
+        {
+            "model [-]": exp,
+            "A(1) [-]": A.sum(),
+            "max pole [-]": np.abs(g.poles()).max(),
+            "max pole, rounding range [-]": f"{rs.max_pole.min():.4f}-{rs.max_pole.max():.4f}",
+            "printed max pole [-]": p_pr[0],
+            "stable [-]": bool(np.abs(g.poles()).max() < 1),
+            "DC gain [-]": ident.dc_gain(A, B),
+            "DC gain, rounding 1-99 % [-]": f"{rs.dc_gain.quantile(0.01):.2f} to {rs.dc_gain.quantile(0.99):.2f}",
+            "printed DC gain [-]": t55[t55.exp == exp].dc_gain.iloc[0],
+            "unstable under rounding [%]": 100 * (rs.max_pole >= 1).mean(),
+        }
+    )
 rounding = pd.DataFrame(rng_rows)
 figures.save_table(rounding, "5.x1", output_dir);
 
@@ -84,8 +93,16 @@ grid = np.round(best.edited + np.arange(-3, 4) * 1e-4, 4)
 target = np.sort(t55[(t55.exp == 5) & (t55.pole_magnitude > 0)].pole_magnitude.to_numpy())[::-1]
 miss = [np.abs(np.sort(np.abs(np.roots(np.r_[1, a, A5[2:]])))[::-1] - target).max() for a in grid]
 a2_fixed = float(grid[int(np.argmin(miss))])
-print(f"model 5: best single edit {best.edit} of {best.coefficient}; a2 = {a2_fixed} reproduces the printed poles to {min(miss):.1e}")
-pd.concat({f"model {k}": v[["edit", "coefficient", "printed", "edited", "max_pole", "dc_gain", "mismatch"]] for k, v in typos.items()})
+print(
+    f"model 5: best single edit {best.edit} of {best.coefficient}; a2 = {a2_fixed} reproduces the printed poles to "
+    f"{min(miss):.1e}"
+)
+pd.concat(
+    {
+        f"model {k}": v[["edit", "coefficient", "printed", "edited", "max_pole", "dc_gain", "mismatch"]]
+        for k, v in typos.items()
+    }
+)
 
 # %% [markdown]
 # The findings, which the claims below record:
@@ -104,39 +121,89 @@ pd.concat({f"model {k}": v[["edit", "coefficient", "printed", "edited", "max_pol
 #   precision of a single coefficient but within what four-decimal rounding of four B coefficients can move them.
 
 # %%
-known = {3: "the printed poles, zeros and DC gain of model 3 are not those of its Table 5.3 row; no single-digit typo reconciles them",
-         5: f"model 5 as printed is unstable (a pole at 1.0056); with a2 = {a2_fixed} for the printed -1.0412 (two digits swapped gives -1.0142) "
-            "the printed poles and DC gain follow"}
-zero_off = {1: (2,), 2: (0, 1, 2), 3: (0, 1, 2), 4: (0, 1, 2)}   # the zeros whose printed magnitude does not follow
+known = {
+    3: "the printed poles, zeros and DC gain of model 3 are not those of its Table 5.3 row; no single-digit typo "
+       "reconciles them",
+    5: f"model 5 as printed is unstable (a pole at 1.0056); with a2 = {a2_fixed} for the printed -1.0412 (two digits "
+       "swapped gives -1.0142) "
+    "the printed poles and DC gain follow",
+}
+zero_off = {1: (2,), 2: (0, 1, 2), 3: (0, 1, 2), 4: (0, 1, 2)}  # the zeros whose printed magnitude does not follow
 rows = []
 for exp in range(1, 6):
     A, B = printed_model(exp)
     g, rs, st, dc = ident.to_tf(A, B, Ts), rounding.iloc[exp - 1], studies[exp], ident.dc_gain(A, B)
     poles, zeros = np.sort(np.abs(g.poles()))[::-1], np.sort(np.abs(g.zeros()[np.abs(g.zeros()) > 1e-9]))[::-1]
-    p_at = [{"exp": exp, "index": i} for i in t55[t55.exp == exp].sort_values("pole_magnitude", ascending=False)["index"]]
-    z_at = [{"exp": exp, "index": i} for i in t54[t54.exp == exp].sort_values("zero_magnitude", ascending=False)["index"]]
-    L.claim_table("table_5_5", "pole_magnitude", list(zip(p_at, poles)), "table-5.5-model{exp}-pole{k}", discrepancies={
-        f"table-5.5-model{exp}-pole{k}": known.get(exp, f"|pole| = {p:.5f} from the rounded coefficients; rounding allows "
-                                                        f"{rs['max pole, rounding range [-]']}, which contains the printed value")
-        for k, p in enumerate(poles[:len(p_at)]) if exp in known and k < 4 or (exp == 1 and k == 0)})
-    span = {k: (st[f"zero{k}"].min(), st[f"zero{k}"].max(), float(rgo.data.cell("table_5_4", "zero_magnitude", **z_at[k])))
-            for k in zero_off.get(exp, ())}
-    L.claim_table("table_5_4", "zero_magnitude", list(zip(z_at, zeros)), "table-5.4-model{exp}-zero{k}", discrepancies={
-        f"table-5.4-model{exp}-zero{k}": known[3] if exp == 3 else f"|zero| = {zeros[k]:.5f}; rounding the coefficients allows "
-                                                                   f"{lo:.4f}-{hi:.4f}, {'inside' if lo <= th <= hi else 'outside'} which the printed value lies"
-        for k, (lo, hi, th) in span.items()})
-    L.claim(f"table-5.5-model{exp}-dc-gain", thesis=rgo.data.cell("table_5_5", "dc_gain", exp=exp, index=0), reproduced=dc, expect="discrepancy",
-            note=known.get(exp, f"B(1)/A(1) = {dc:.2f} with A(1) = {A.sum():.4f}; rounding of the printed coefficients allows "
-                                f"{rs['DC gain, rounding 1-99 % [-]']} (1-99 %), so {float(rgo.data.cell('table_5_5', 'dc_gain', exp=exp, index=0)):g} was computed from other (unrounded?) coefficients"))
-    rows.append({"model [-]": exp, "|poles| [-]": ", ".join(f"{v:.4f}" for v in poles), "|zeros| [-]": ", ".join(f"{v:.4f}" for v in zeros),
-                 "DC gain [-]": dc})
+    p_at = [
+        {"exp": exp, "index": i} for i in t55[t55.exp == exp].sort_values("pole_magnitude", ascending=False)["index"]
+    ]
+    z_at = [
+        {"exp": exp, "index": i} for i in t54[t54.exp == exp].sort_values("zero_magnitude", ascending=False)["index"]
+    ]
+    L.claim_table(
+        "table_5_5",
+        "pole_magnitude",
+        list(zip(p_at, poles)),
+        "table-5.5-model{exp}-pole{k}",
+        discrepancies={
+            f"table-5.5-model{exp}-pole{k}": known.get(
+                exp,
+                f"|pole| = {p:.5f} from the rounded coefficients; rounding allows "
+                f"{rs['max pole, rounding range [-]']}, which contains the printed value",
+            )
+            for k, p in enumerate(poles[: len(p_at)])
+            if exp in known and k < 4 or (exp == 1 and k == 0)
+        },
+    )
+    span = {
+        k: (st[f"zero{k}"].min(), st[f"zero{k}"].max(), float(rgo.data.cell("table_5_4", "zero_magnitude", **z_at[k])))
+        for k in zero_off.get(exp, ())
+    }
+    L.claim_table(
+        "table_5_4",
+        "zero_magnitude",
+        list(zip(z_at, zeros)),
+        "table-5.4-model{exp}-zero{k}",
+        discrepancies={
+            f"table-5.4-model{exp}-zero{k}": known[3]
+            if exp == 3
+            else f"|zero| = {zeros[k]:.5f}; rounding the coefficients allows "
+            f"{lo:.4f}-{hi:.4f}, {'inside' if lo <= th <= hi else 'outside'} which the printed value lies"
+            for k, (lo, hi, th) in span.items()
+        },
+    )
+    L.claim(
+        f"table-5.5-model{exp}-dc-gain",
+        thesis=rgo.data.cell("table_5_5", "dc_gain", exp=exp, index=0),
+        reproduced=dc,
+        expect="discrepancy",
+        note=known.get(
+            exp,
+            f"B(1)/A(1) = {dc:.2f} with A(1) = {A.sum():.4f}; rounding of the printed coefficients allows "
+            f"{rs['DC gain, rounding 1-99 % [-]']} (1-99 %), so "
+            f"{float(rgo.data.cell('table_5_5', 'dc_gain', exp=exp, index=0)):g} was computed from other (unrounded?) "
+            "coefficients",
+        ),
+    )
+    rows.append(
+        {
+            "model [-]": exp,
+            "|poles| [-]": ", ".join(f"{v:.4f}" for v in poles),
+            "|zeros| [-]": ", ".join(f"{v:.4f}" for v in zeros),
+            "DC gain [-]": dc,
+        }
+    )
 
 # %% [markdown]
 # §5.7 quotes model 1's DC gain again; then the reproduced Tables 5.4 and 5.5:
 
 # %%
-L.claim("5.7-dc-gain-model1", reproduced=ident.dc_gain(*printed_model(1)), expect="discrepancy",
-        note="the same number as Table 5.5: B(1)/A(1) of the printed model 1 is 23.99")
+L.claim(
+    "5.7-dc-gain-model1",
+    reproduced=ident.dc_gain(*printed_model(1)),
+    expect="discrepancy",
+    note="the same number as Table 5.5: B(1)/A(1) of the printed model 1 is 23.99",
+)
 t_5_5 = pd.DataFrame(rows)
 figures.save_table(t_5_5, "5.5", output_dir)
 figures.save_table(t_5_5[["model [-]", "|zeros| [-]"]], "5.4", output_dir);
@@ -158,16 +225,27 @@ for exp in range(1, 6):
     ax.semilogx(f_Hz, 20 * np.log10(mag))
     ax.axhline(0, color="0.5", lw=0.8)
     ax.axvline(cross[exp], color="C3", ls="--", label=f"0 dB at {cross[exp]:.2f} Hz")
-    ax.set(xlabel="frequency [Hz]", ylabel="|G| [dB]", title=f"Fig 5.{11 + exp}: frequency response of model {exp}" + (" (a2 corrected)" if exp == 5 else ""))
+    ax.set(
+        xlabel="frequency [Hz]",
+        ylabel="|G| [dB]",
+        title=f"Fig 5.{11 + exp}: frequency response of model {exp}" + (" (a2 corrected)" if exp == 5 else ""),
+    )
     ax.legend()
-    figures.save_figure(fig, f"5.{11 + exp}", output_dir); plt.close(fig)
+    figures.save_figure(fig, f"5.{11 + exp}", output_dir)
+    plt.close(fig)
 
 # %% [markdown]
 # The crossover the thesis reads (about 1.2 Hz), and the Nyquist and sampling frequencies of §5.13 and §5.1.2:
 
 # %%
-L.claim("5.13-crossover", reproduced=cross[1], rel_tol=0.25,
-        note="'approximately': the 0 dB crossings of the five models are " + ", ".join(f"{v:.2f}" for v in cross.values()) + " Hz")
+L.claim(
+    "5.13-crossover",
+    reproduced=cross[1],
+    rel_tol=0.25,
+    note="'approximately': the 0 dB crossings of the five models are "
+    + ", ".join(f"{v:.2f}" for v in cross.values())
+    + " Hz",
+)
 L.claim("5.13-nyquist", reproduced=1 / (2 * Ts))
 L.claim("5.13-sampling-frequency", reproduced=1 / Ts)
 L.claim("5.1.2-sampling-frequency-10ms", reproduced=1 / 0.01)
@@ -192,8 +270,17 @@ for exp in range(1, 6):
     truth = np.r_[At[1:], Bt[2:]]
     r = t53[t53.exp == exp].iloc[0]
     for name, est, se, tv in zip(names, m.theta, m.se, truth):
-        coef_rows.append({"model [-]": exp, "coefficient [-]": name, "Table 5.3 [-]": r[name], "generating [-]": tv,
-                          "identified [-]": est, "standard error [-]": se, "(identified - generating)/se [-]": (est - tv) / se})
+        coef_rows.append(
+            {
+                "model [-]": exp,
+                "coefficient [-]": name,
+                "Table 5.3 [-]": r[name],
+                "generating [-]": tv,
+                "identified [-]": est,
+                "standard error [-]": se,
+                "(identified - generating)/se [-]": (est - tv) / se,
+            }
+        )
 
 # %% [markdown]
 # Every identified coefficient must lie within four standard errors of the one that generated its recording:
@@ -214,14 +301,23 @@ coefs.pivot(index="coefficient [-]", columns="model [-]", values="(identified - 
 
 # %%
 m1 = exps[1][1]
-plan = {1: (17, "input", 18, "both", 19, "own"), 2: (20, "input", 21, "both", 22, "own"),
-        3: (23, "input", 24, "both", 25, "own"),
-        4: (26, "input", 27, "alone", 28, "own", 29, "both", 30, "model 1"), 5: (31, "input", 32, "both")}
+plan = {
+    1: (17, "input", 18, "both", 19, "own"),
+    2: (20, "input", 21, "both", 22, "own"),
+    3: (23, "input", 24, "both", 25, "own"),
+    4: (26, "input", 27, "alone", 28, "own", 29, "both", 30, "model 1"),
+    5: (31, "input", 32, "both"),
+}
 cv = []
 for exp, (d, m) in exps.items():
     own, by1 = m.simulate(d.u_V), m1.simulate(d.u_V)
-    cv.append({"experiment [-]": exp, "own model fit [%]": ident.fit_percent(d.y_V, own),
-               "model 1 fit [%]": ident.fit_percent(d.y_V, by1)})
+    cv.append(
+        {
+            "experiment [-]": exp,
+            "own model fit [%]": ident.fit_percent(d.y_V, own),
+            "model 1 fit [%]": ident.fit_percent(d.y_V, by1),
+        }
+    )
     for number, kind in zip(plan[exp][::2], plan[exp][1::2]):
         fig = figures.experiment_figure(kind, f"5.{number}", exp, d, {"own": m, "model 1": m1}, confidence_level)
         figures.save_figure(fig, f"5.{number}", output_dir)
@@ -244,13 +340,19 @@ pd.DataFrame(cv)
 # %%
 d, _ = exps[1]
 half = len(d) // 2
-scan = ident.order_scan(d.u_V[:half], d.y_V[:half], d.u_V[half:], d.y_V[half:], range(1, 7), range(1, 7), range(1, 4), Ts=Ts)
+scan = ident.order_scan(
+    d.u_V[:half], d.y_V[:half], d.u_V[half:], d.y_V[half:], range(1, 7), range(1, 7), range(1, 4), Ts=Ts
+)
 chosen = ident.select_structure(scan, tolerance=0.02)
 best_per_n = scan.groupby("n_params")[["loss_est", "loss_val"]].min()
 fig, ax = plt.subplots()
 ax.semilogy(best_per_n.index, best_per_n.loss_est, "o-", label="estimation half")
 ax.semilogy(best_per_n.index, best_per_n.loss_val, "s--", label="validation half")
-ax.set(xlabel="number of parameters na + nb", ylabel="loss [V²]", title=f"Fig 5.x1: loss against order, experiment 1 (SYNTHETIC); chosen {chosen}")
+ax.set(
+    xlabel="number of parameters na + nb",
+    ylabel="loss [V²]",
+    title=f"Fig 5.x1: loss against order, experiment 1 (SYNTHETIC); chosen {chosen}",
+)
 ax.legend()
 figures.save_figure(fig, "5.x1", output_dir)
 print("chosen (na, nb, nk):", chosen)
@@ -271,9 +373,12 @@ A1t, B1t = rgo.data.orthosis_model(1)
 study = sampling.repeat_study(A1t, B1t, repeats=sampling_repeats, seed=seed)
 figures.save_table(study, "5.x3", output_dir)
 at40 = study[study["Ts [s]"] == 0.04]
-print("at 40 ms the scan chose", sorted(set(zip(at40["na [-]"], at40["nb [-]"], at40["nk [-]"]))),
-      f"; the thesis's (4, 4, 2) has {at40['(4, 4, 2) loss / best loss [-]'].min():.1f}"
-      f"-{at40['(4, 4, 2) loss / best loss [-]'].max():.1f} times the best validation loss")
+print(
+    "at 40 ms the scan chose",
+    sorted(set(zip(at40["na [-]"], at40["nb [-]"], at40["nk [-]"]))),
+    f"; the thesis's (4, 4, 2) has {at40['(4, 4, 2) loss / best loss [-]'].min():.1f}"
+    f"-{at40['(4, 4, 2) loss / best loss [-]'].max():.1f} times the best validation loss",
+)
 L.save()
 
 # %% [markdown]

@@ -24,11 +24,11 @@ import rgo
 from rgo import design, poly, robust
 from rgo.workbook import figures, ledger, notebook
 
-run = notebook.start("06_pole_placement", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("06_pole_placement", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=6)
 Ts = 0.04
-roots = run["closed_loop_roots"]   # checked, as complex numbers (papermill passes [re, im] pairs)
+roots = run["closed_loop_roots"]  # checked, as complex numbers (papermill passes [re, im] pairs)
 
 # %% [markdown]
 # ## §6.1–6.2 — degrees, the three cases, and the Sylvester matrix
@@ -42,7 +42,8 @@ roots = run["closed_loop_roots"]   # checked, as complex numbers (papermill pass
 
 # %%
 ex = rgo.data.thesis_table("example_6_2")
-A62 = np.zeros(5); B62 = np.zeros(6)
+A62 = np.zeros(5)
+B62 = np.zeros(6)
 for _, r in ex.iterrows():
     (A62 if r.poly == "A" else B62)[int(r["index"])] = r.value
 case = design.solution_case(design.degree(A62), design.degree(B62), 8)
@@ -60,7 +61,9 @@ match = []
 for i, row in enumerate(printed):
     d = np.abs(M - row).max(axis=1)
     j = int(np.argmin(d))
-    match.append({"printed row [-]": i, "best matching true row [-]": j, "max difference [-]": d[j], "same position [-]": i == j})
+    match.append(
+        {"printed row [-]": i, "best matching true row [-]": j, "max difference [-]": d[j], "same position [-]": i == j}
+    )
 missing = sorted(set(range(8)) - {m["best matching true row [-]"] for m in match})
 print(case, "\ntrue rows never printed:", missing)
 pd.DataFrame(match)
@@ -74,18 +77,38 @@ pd.DataFrame(match)
 src = "§6.2 Sylvester matrix (OCR line 2239)"
 syl = dict(source=src, unit="-", expect="discrepancy")
 repeated = [m["printed row [-]"] for m in match if not m["same position [-]"] and m["max difference [-]"] == 0]
-L.claim("6.2-sylvester-rows", reproduced=len({m["best matching true row [-]"] for m in match}), expect="discrepancy",
-        note=f"counting rows from 1 (row k holds z^-k): printed row {repeated[0] + 1} repeats row {repeated[0]} and the "
-             f"row of z^-{missing[0] + 1} is missing, so the rows after the repeat sit one place low")
-L.claim("6.2-sylvester-b4", reproduced=B62[4], thesis=rgo.data.cell("sylvester_6_2", "c7", row=6), **syl,
-        quantity="b4 in the matrix (row 6, column g3)",
-        note="1.77e-3 in the matrix for the model's 1.177e-3 (§6.2): a digit lost in printing")
-L.claim("6.2-sylvester-a4", reproduced=A62[4], thesis=rgo.data.cell("sylvester_6_2", "c0", row=5), **syl,
-        quantity="a4 in the matrix (row 5, column f1)",
-        note="0.2448 in the matrix and the expansion, 0.2446 in the model: one of the two is a misprint")
-L.claim("6.2-sylvester-a3", reproduced=A62[3], thesis=rgo.data.cell("sylvester_6_2", "c3", row=6), source=src, unit="-",
-        quantity="a3 in the matrix (row 6, column f4)",
-        note="printed -1.244 where the model has -1.2444: one digit fewer, the same number");
+L.claim(
+    "6.2-sylvester-rows",
+    reproduced=len({m["best matching true row [-]"] for m in match}),
+    expect="discrepancy",
+    note=f"counting rows from 1 (row k holds z^-k): printed row {repeated[0] + 1} repeats row {repeated[0]} and the "
+    f"row of z^-{missing[0] + 1} is missing, so the rows after the repeat sit one place low",
+)
+L.claim(
+    "6.2-sylvester-b4",
+    reproduced=B62[4],
+    thesis=rgo.data.cell("sylvester_6_2", "c7", row=6),
+    **syl,
+    quantity="b4 in the matrix (row 6, column g3)",
+    note="1.77e-3 in the matrix for the model's 1.177e-3 (§6.2): a digit lost in printing",
+)
+L.claim(
+    "6.2-sylvester-a4",
+    reproduced=A62[4],
+    thesis=rgo.data.cell("sylvester_6_2", "c0", row=5),
+    **syl,
+    quantity="a4 in the matrix (row 5, column f1)",
+    note="0.2448 in the matrix and the expansion, 0.2446 in the model: one of the two is a misprint",
+)
+L.claim(
+    "6.2-sylvester-a3",
+    reproduced=A62[3],
+    thesis=rgo.data.cell("sylvester_6_2", "c3", row=6),
+    source=src,
+    unit="-",
+    quantity="a3 in the matrix (row 6, column f4)",
+    note="printed -1.244 where the model has -1.2444: one digit fewer, the same number",
+);
 
 # %% [markdown]
 # ## §6.4 — stability under model mismatch (eq 6.20–6.23)
@@ -113,12 +136,21 @@ F0, G0 = design.diophantine(Ah, Bh, T5)
 L.claim("6.5-F0-f1", reproduced=F0[1])
 L.claim("6.5-G0-g1", reproduced=G0[1])
 typo = np.array([rgo.data.printed("6.5-G0-g0"), G0[1]])
-L.claim("6.5-G0-g0", reproduced=G0[0], expect="discrepancy",
-        note=f"A F0 + B G0 = T needs g0 = {G0[0]:.4f}; with the printed -222.577 the z^-1 coefficient of A F0 + B G0 is "
-             f"{design.characteristic(Ah, Bh, F0, typo)[1]:.2f}, not -2: an extra 2")
+L.claim(
+    "6.5-G0-g0",
+    reproduced=G0[0],
+    expect="discrepancy",
+    note=f"A F0 + B G0 = T needs g0 = {G0[0]:.4f}; with the printed -222.577 the z^-1 coefficient of A F0 + B G0 is "
+    f"{design.characteristic(Ah, Bh, F0, typo)[1]:.2f}, not -2: an extra 2",
+)
 for cid, value in (("6.6-T-t1", T5[1]), ("6.6-T-t2", T5[2]), ("6.6-T-t3", T5[3])):
     L.claim(cid, reproduced=value)
-L.claim("6.6-T-t2-z", reproduced=T5[2], expect="discrepancy", note="0.8 x 1.2 + 0.52 = 1.48 exactly; 1.482 is a slip (eq 6.34 itself prints 1.48 a line above)");
+L.claim(
+    "6.6-T-t2-z",
+    reproduced=T5[2],
+    expect="discrepancy",
+    note="0.8 x 1.2 + 0.52 = 1.48 exactly; 1.482 is a slip (eq 6.34 itself prints 1.48 a line above)",
+);
 
 
 # %% [markdown]
@@ -127,10 +159,19 @@ L.claim("6.6-T-t2-z", reproduced=T5[2], expect="discrepancy", note="0.8 x 1.2 + 
 # %%
 def cost_terms(g):
     # ||g - A P||^2 = c + l0 P0 + l1 P1 + q00 P0^2 + q11 P1^2 + q01 P0 P1: the coefficients by exact polynomial algebra
-    Cm = np.zeros((4, 2)); Cm[:3, 0] = Ah; Cm[1:, 1] = Ah
+    Cm = np.zeros((4, 2))
+    Cm[:3, 0] = Ah
+    Cm[1:, 1] = Ah
     gp = np.pad(g, (0, 2))
     Q = Cm.T @ Cm
-    return {"constant": gp @ gp, "P0": -2 * gp @ Cm[:, 0], "P1": -2 * gp @ Cm[:, 1], "P0P0": Q[0, 0], "P1P1": Q[1, 1], "P0P1": 2 * Q[0, 1]}
+    return {
+        "constant": gp @ gp,
+        "P0": -2 * gp @ Cm[:, 0],
+        "P1": -2 * gp @ Cm[:, 1],
+        "P0P0": Q[0, 0],
+        "P1P1": Q[1, 1],
+        "P0P1": 2 * Q[0, 1],
+    }
 
 
 def thesis_expansion(g):
@@ -138,7 +179,14 @@ def thesis_expansion(g):
     lin = np.array([[1, 0], [-1.065, -2.065], [-0.0833, -0.0833]])
     gv = np.array([g[0], g[1], 0.0])
     Q = lin.T @ lin
-    return {"constant": gv @ gv, "P0": -2 * gv @ lin[:, 0], "P1": -2 * gv @ lin[:, 1], "P0P0": Q[0, 0], "P1P1": Q[1, 1], "P0P1": 2 * Q[0, 1]}
+    return {
+        "constant": gv @ gv,
+        "P0": -2 * gv @ lin[:, 0],
+        "P1": -2 * gv @ lin[:, 1],
+        "P0P0": Q[0, 0],
+        "P1P1": Q[1, 1],
+        "P0P1": 2 * Q[0, 1],
+    }
 
 
 # %% [markdown]
@@ -146,24 +194,41 @@ def thesis_expansion(g):
 
 # %%
 right, with_typo, theirs = cost_terms(G0), cost_terms(typo), thesis_expansion(typo)
-costs = pd.DataFrame({"term [-]": list(right), "printed [-]": [float(rgo.data.printed(f"6.5-cost-{k}")) for k in right],
-                      "exact, right g0 [-]": list(right.values()), "exact, printed g0 [-]": list(with_typo.values()),
-                      "printed expansion, printed g0 [-]": list(theirs.values())})
+costs = pd.DataFrame(
+    {
+        "term [-]": list(right),
+        "printed [-]": [float(rgo.data.printed(f"6.5-cost-{k}")) for k in right],
+        "exact, right g0 [-]": list(right.values()),
+        "exact, printed g0 [-]": list(with_typo.values()),
+        "printed expansion, printed g0 [-]": list(theirs.values()),
+    }
+)
 for k in right:
-    L.claim(f"6.5-cost-{k}", reproduced=right[k], expect="discrepancy",
-            note=f"exact with the right g0: {right[k]:.4g}; exact with the printed g0 = -222.577: {with_typo[k]:.4g}; "
-                 f"the printed (faulty) expansion with the printed g0: {theirs[k]:.4g}")
+    L.claim(
+        f"6.5-cost-{k}",
+        reproduced=right[k],
+        expect="discrepancy",
+        note=f"exact with the right g0: {right[k]:.4g}; exact with the printed g0 = -222.577: {with_typo[k]:.4g}; "
+        f"the printed (faulty) expansion with the printed g0: {theirs[k]:.4g}",
+    )
 costs
 
 # %%
 F2, G2, P2 = design.youla(Ah, Bh, F0, G0, 1)
-P_printed = np.array([rgo.data.printed("6.6-F2-f1") - F0[1], -10 * rgo.data.printed("6.6-F2-f3")])   # f1 = 21.64 + p0, f3 = -0.1 p1
+P_printed = np.array(
+    [rgo.data.printed("6.6-F2-f1") - F0[1], -10 * rgo.data.printed("6.6-F2-f3")]
+)  # f1 = 21.64 + p0, f3 = -0.1 p1
 F2p = design.padd(F0, np.convolve(Bh, P_printed))
 G2p = design.padd(G0, -np.convolve(Ah, P_printed))
 for k, cid in ((1, "6.6-F2-f1"), (2, "6.6-F2-f2"), (3, "6.6-F2-f3")):
-    L.claim(cid, reproduced=F2[k], expect="discrepancy",
-            note=f"the L2-optimal P = {P2[0]:.3f} {P2[1]:+.3f} z^-1 gives F2 = {np.round(F2, 3).tolist()}; the printed F2 is that of "
-                 f"P = {P_printed[0]:.2f} {P_printed[1]:+.2f} z^-1 (its f2 = {F2p[2]:.3f} checks), close to but not the optimum")
+    L.claim(
+        cid,
+        reproduced=F2[k],
+        expect="discrepancy",
+        note=f"the L2-optimal P = {P2[0]:.3f} {P2[1]:+.3f} z^-1 gives F2 = {np.round(F2, 3).tolist()}; the printed F2 "
+             "is that of "
+        f"P = {P_printed[0]:.2f} {P_printed[1]:+.2f} z^-1 (its f2 = {F2p[2]:.3f} checks), close to but not the optimum",
+    )
 
 # %% [markdown]
 # With the plant gain 10 % high (B = 1.1 B̂), the closed-loop poles under F0, G0 (eq 6.36) and under the printed F2, G2 (eq 6.37):
@@ -182,8 +247,13 @@ L.claim("6.6-pole-F2-im1", reproduced=pair[0].imag)
 L.claim("6.6-pole-F2-real", reproduced=[z for z in big if abs(z.imag) < 1e-9][0].real)
 L.claim("6.6-pole-F2-re2", reproduced=pair[1].real)
 L.claim("6.6-pole-F2-im2", reproduced=pair[1].imag)
-pd.DataFrame({"F0, G0 (eq 6.36)": pd.Series(np.round(cl0, 3)), "printed F2, G2 (eq 6.37)": pd.Series(np.round(np.sort_complex(cl2), 3)),
-              "L2-optimal F2, G2": pd.Series(np.round(np.sort_complex(cl2_opt), 3))})
+pd.DataFrame(
+    {
+        "F0, G0 (eq 6.36)": pd.Series(np.round(cl0, 3)),
+        "printed F2, G2 (eq 6.37)": pd.Series(np.round(np.sort_complex(cl2), 3)),
+        "L2-optimal F2, G2": pd.Series(np.round(np.sort_complex(cl2_opt), 3)),
+    }
+)
 
 # %% [markdown]
 # Both high-order controllers keep the mismatched loop stable where the minimal-order one does not (a pole at 3.03),
@@ -195,10 +265,17 @@ pd.DataFrame({"F0, G0 (eq 6.36)": pd.Series(np.round(cl0, 3)), "printed F2, G2 (
 fig, ax = plt.subplots()
 for name, G in (("G0 (minimal order)", G0), ("G2 (n_p = 1, L2-optimal)", G2)):
     w, lhs, rhs = design.mismatch_condition(Ah, Bh, Ah, true_B, G, T5)
-    ax.semilogy(w / np.pi, lhs, label=f"|{name.split()[0]}|, condition {'holds' if np.all(lhs < rhs) else 'fails'} everywhere"
-                if np.all(lhs < rhs) else f"|{name.split()[0]}|: condition fails on {np.mean(lhs >= rhs):.0%} of the band")
+    ax.semilogy(
+        w / np.pi,
+        lhs,
+        label=f"|{name.split()[0]}|, condition {'holds' if np.all(lhs < rhs) else 'fails'} everywhere"
+        if np.all(lhs < rhs)
+        else f"|{name.split()[0]}|: condition fails on {np.mean(lhs >= rhs):.0%} of the band",
+    )
 ax.semilogy(w / np.pi, rhs, "k--", label="|T/Â| / |B/A - B̂/Â| (eq 6.23)")
-ax.set(xlabel="frequency [x pi rad/sample]", ylabel="magnitude [-]", title="Eq 6.23 for the §6.5 example, plant gain +10 %")
+ax.set(
+    xlabel="frequency [x pi rad/sample]", ylabel="magnitude [-]", title="Eq 6.23 for the §6.5 example, plant gain +10 %"
+)
 ax.legend(fontsize=8)
 figures.save_figure(fig, "6.x1", output_dir);
 
@@ -216,40 +293,64 @@ figures.save_figure(fig, "6.x1", output_dir);
 
 # %%
 A1, B1 = rgo.data.table_5_3_model(1)
-T = design.poly_from_roots(roots)                                    # your design
+T = design.poly_from_roots(roots)  # your design
 T_thesis = design.poly_from_roots(run.default("closed_loop_roots"))  # the design the printed controller came from
 pF, pG, _ = rgo.data.printed_controller("min")
 literal = design.diophantine(design.with_integrator(A1), B1, T_thesis)
 A_r, B_r, info = design.reconstruct_plant(A1, B1, T_thesis, pF, pG)
-assert np.array_equal(np.round(A_r, 4), A1) and np.array_equal(np.round(B_r, 4), B1), "the reconstruction must print as Table 5.3"
+assert np.array_equal(np.round(A_r, 4), A1) and np.array_equal(np.round(B_r, 4), B1), (
+    "the reconstruction must print as Table 5.3"
+)
 Ai = design.with_integrator(A_r)
 controllers = design.controller_family(Ai, B_r, T, max_np)
 F0, G0, _ = controllers["min"]
 tab = rgo.data.thesis_table("tables_6_1_to_6_3")
-pd.DataFrame({"printed model": np.r_[A1[1:], B1[2:]], "reconstructed": np.r_[A_r[1:], B_r[2:]],
-              "shift / 0.00005": (np.r_[A_r[1:], B_r[2:]] - np.r_[A1[1:], B1[2:]]) / 5e-5},
-             index=["a2", "a3", "a4", "a5", "b2", "b3", "b4", "b5"]).assign(**{"literal G0 misfit": np.abs(literal[1] - pG).max()})
+pd.DataFrame(
+    {
+        "printed model": np.r_[A1[1:], B1[2:]],
+        "reconstructed": np.r_[A_r[1:], B_r[2:]],
+        "shift / 0.00005": (np.r_[A_r[1:], B_r[2:]] - np.r_[A1[1:], B1[2:]]) / 5e-5,
+    },
+    index=["a2", "a3", "a4", "a5", "b2", "b3", "b4", "b5"],
+).assign(**{"literal G0 misfit": np.abs(literal[1] - pG).max()})
 
 # %%
 slips = []
-compared = tab[tab.controller.isin(list(controllers))]   # the printed orders this run designed
+compared = tab[tab.controller.isin(list(controllers))]  # the printed orders this run designed
 for _, r in compared.iterrows():
     F, G, P = controllers[r.controller]
     value = {"F": F, "G": G, "P": P, "normG": np.array([design.l2_norm(G)])}[r.poly][int(r["index"])]
-    cid, th = (f"table-6-{r.controller}-{r.poly}{int(r['index'])}",
-               rgo.data.cell("tables_6_1_to_6_3", "value", controller=r.controller, poly=r.poly, index=r["index"]))
-    if r.controller == "min" and r.poly in ("F", "G"):   # the calibration: the reconstruction fits these
-        L.claim(cid, thesis=th, reproduced=value, expect="unverifiable",
-                note=f"used to reconstruct the unrounded model; the literal printed model gives "
-                     f"{(literal[0] if r.poly == 'F' else literal[1])[int(r['index'])]:.4f}")
+    cid, th = (
+        f"table-6-{r.controller}-{r.poly}{int(r['index'])}",
+        rgo.data.cell("tables_6_1_to_6_3", "value", controller=r.controller, poly=r.poly, index=r["index"]),
+    )
+    if r.controller == "min" and r.poly in ("F", "G"):  # the calibration: the reconstruction fits these
+        L.claim(
+            cid,
+            thesis=th,
+            reproduced=value,
+            expect="unverifiable",
+            note=f"used to reconstruct the unrounded model; the literal printed model gives "
+            f"{(literal[0] if r.poly == 'F' else literal[1])[int(r['index'])]:.4f}",
+        )
         continue
     kind = ledger.misprint_kind(value, th)
-    note = {"sign slip": f"sign slip: the magnitude {abs(value):.4f} is right, the sign read from the OCR's trailing +/- is not",
-            "last digit": f"{value:.5f}: one unit off in the last printed digit"}.get(kind, "")
+    note = {
+        "sign slip": f"sign slip: the magnitude {abs(value):.4f} is right, the sign read from the OCR's trailing +/- "
+                     "is not",
+        "last digit": f"{value:.5f}: one unit off in the last printed digit",
+    }.get(kind, "")
     L.claim(cid, thesis=th, reproduced=value, expect="discrepancy" if kind else "reproduced", note=note)
     if kind:
-        slips.append({"controller [-]": r.controller, "term [-]": f"{r.poly}{int(r['index'])}", "printed [-]": float(th),
-                      "reproduced [-]": value, "kind [-]": kind})
+        slips.append(
+            {
+                "controller [-]": r.controller,
+                "term [-]": f"{r.poly}{int(r['index'])}",
+                "printed [-]": float(th),
+                "reproduced [-]": value,
+                "kind [-]": kind,
+            }
+        )
 pd.DataFrame(slips)
 
 # %% [markdown]
@@ -258,35 +359,62 @@ pd.DataFrame(slips)
 # written down below as well, so that a change in the design that moved any of them would fail this notebook.
 
 # %%
-expected_slips = {("np3", "G1"), ("np4", "G1"), ("np4", "G2"), ("np7", "G2"), ("np7", "G3"), ("np7", "G4"), ("np7", "G7")}
+expected_slips = {
+    ("np3", "G1"),
+    ("np4", "G1"),
+    ("np4", "G2"),
+    ("np7", "G2"),
+    ("np7", "G3"),
+    ("np7", "G4"),
+    ("np7", "G7"),
+}
 found_slips = {(s["controller [-]"], s["term [-]"]) for s in slips if s["kind [-]"] == "sign slip"}
-L.require(found_slips == expected_slips, f"sign slips changed: found {sorted(found_slips)}, expected {sorted(expected_slips)}")
+L.require(
+    found_slips == expected_slips, f"sign slips changed: found {sorted(found_slips)}, expected {sorted(expected_slips)}"
+)
 n_last = sum(s["kind [-]"] == "last digit" for s in slips)
 L.require(n_last <= 12, f"{n_last} last-digit misses: the reconstruction no longer reproduces Tables 6.1-6.3")
 predicted = [c for c in L.claims if c.id.startswith("table-6-") and c.status != "unverifiable"]
 n_match = sum(c.status in ("reproduced", "agrees") for c in predicted)
-print(f"{len(predicted)} predicted numbers: {n_match} to the printed digit, {len(found_slips)} sign slips, {n_last} last-digit misses"
-      + ("" if L.enforcing else f", {len(predicted) - n_match - len(slips)} other differences: your design is not the thesis's"))
+print(
+    f"{len(predicted)} predicted numbers: {n_match} to the printed digit, {len(found_slips)} sign slips, {n_last} "
+    "last-digit misses"
+    + (
+        ""
+        if L.enforcing
+        else f", {len(predicted) - n_match - len(slips)} other differences: your design is not the thesis's"
+    )
+)
 
 # %%
 out_rows = []
-nonzero_roots = np.array([r for r in roots if r != 0])   # roots at the origin are dropped like those of A F + B G
+nonzero_roots = np.array([r for r in roots if r != 0])  # roots at the origin are dropped like those of A F + B G
 for name, (F, G, P) in controllers.items():
-    out_rows.append({"controller [-]": name, "n_p [-]": -1 if name == "min" else int(name[2:]),
-                     "P [-]": " ".join(f"{v:.4f}" for v in P), "F [-]": " ".join(f"{v:.4f}" for v in F),
-                     "G [-]": " ".join(f"{v:.4f}" for v in G), "||G||_2 [-]": design.l2_norm(G),
-                     "H = G(1) [-]": design.integrator_precompensator(G),
-                     "max |A F + B G - T| [-]": np.abs(design.padd(design.characteristic(Ai, B_r, F, G), -T)).max(),
-                     "max |closed-loop root - T root| [-]": np.abs(np.sort_complex(design.closed_loop_roots(Ai, B_r, F, G))
-                                                                   - np.sort_complex(nonzero_roots)).max()})
+    out_rows.append(
+        {
+            "controller [-]": name,
+            "n_p [-]": -1 if name == "min" else int(name[2:]),
+            "P [-]": " ".join(f"{v:.4f}" for v in P),
+            "F [-]": " ".join(f"{v:.4f}" for v in F),
+            "G [-]": " ".join(f"{v:.4f}" for v in G),
+            "||G||_2 [-]": design.l2_norm(G),
+            "H = G(1) [-]": design.integrator_precompensator(G),
+            "max |A F + B G - T| [-]": np.abs(design.padd(design.characteristic(Ai, B_r, F, G), -T)).max(),
+            "max |closed-loop root - T root| [-]": np.abs(
+                np.sort_complex(design.closed_loop_roots(Ai, B_r, F, G)) - np.sort_complex(nonzero_roots)
+            ).max(),
+        }
+    )
     design.export_controller(F, G, f"{output_dir}/controllers/controller_{name}.json", name=name)
     design.export_controller(F, G, f"{output_dir}/controllers/controller_{name}.csv", name=name)
 table = pd.DataFrame(out_rows)
-for number, lo, hi in (("6.1", -1, 2), ("6.2", 3, 5), ("6.3", 6, max_np)):   # the thesis's split of the orders
+for number, lo, hi in (("6.1", -1, 2), ("6.2", 3, 5), ("6.3", 6, max_np)):  # the thesis's split of the orders
     part = table[(table["n_p [-]"] >= lo) & (table["n_p [-]"] <= hi)]
     if len(part):
         figures.save_table(part, number, output_dir)
-table[["controller [-]", "||G||_2 [-]", "H = G(1) [-]", "max |A F + B G - T| [-]", "max |closed-loop root - T root| [-]"]]
+table[
+    ["controller [-]", "||G||_2 [-]", "H = G(1) [-]", "max |A F + B G - T| [-]", "max |closed-loop root - T root| [-]"]
+]
 
 # %% [markdown]
 # The margins of these controllers follow at once. Chapter 7 reads the thesis's off its Bode plots (Table 7.1,
@@ -315,12 +443,18 @@ cl = design.closed_loop(Ai, B_r, F0, G0, design.integrator_precompensator(G0), T
 t = np.arange(0, 4, Ts)
 resp = control.step_response(cl, T=t)
 y = np.asarray(resp.outputs).ravel()
-t_settle = design.settling_time(t, y, 0.02)          # inf if it has not settled within the 4 s
+t_settle = design.settling_time(t, y, 0.02)  # inf if it has not settled within the 4 s
 overshoot = max(0.0, 100 * (y.max() - 1))
 f_bw = design.bandwidth_Hz(cl, Ts)
 settle = {band: design.settling_time(t, y, band) for band in (0.05, 0.02, 0.01, 0.005, 0.001)}
-L.claim("6.8-settling-time", reproduced=t_settle, rel_tol=0.1, expect="discrepancy",
-        note="read off a figure with no criterion stated; settling into " + ", ".join(f"{100 * b:g} %: {v:.2f} s" for b, v in settle.items()))
+L.claim(
+    "6.8-settling-time",
+    reproduced=t_settle,
+    rel_tol=0.1,
+    expect="discrepancy",
+    note="read off a figure with no criterion stated; settling into "
+    + ", ".join(f"{100 * b:g} %: {v:.2f} s" for b, v in settle.items()),
+)
 L.claim("6.8-overshoot", reproduced=overshoot, abs_tol=1.0, note=f"peak {y.max():.4f}: {overshoot:.2f} %")
 L.claim("6.8-bandwidth", reproduced=f_bw, note="the -3 dB frequency of B H / T");
 

@@ -29,11 +29,11 @@ import rgo
 from rgo import design, ident, poly, robust
 from rgo.workbook import figures, notebook
 
-run = notebook.start("07a_robustness", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("07a_robustness", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=7)
 Ai, B, T, C = robust.thesis_design()
-above = {"min": 0, **{f"np{k}": k + 1 for k in range(8)}}          # orders above the minimum
+above = {"min": 0, **{f"np{k}": k + 1 for k in range(8)}}  # orders above the minimum
 loops = {name: robust.loop(Ai, B, F, G) for name, (F, G, P) in C.items()}
 f_Hz = np.logspace(-2, np.log10(12.49), 1500)
 
@@ -59,10 +59,18 @@ for fig, ax, n in ((fig1, ax1, "7.1"), (fig2, ax2, "7.2"), (fig3, ax3, "7.3")):
 
 # %%
 hf = {name: float(20 * np.log10(np.abs(robust.frequency_response(Lg, [12.49]))[0])) for name, Lg in loops.items()}
-L.claim("7.1-hf-attenuation-min", reproduced=hf["min"], abs_tol=10,
-        note=f"|L| at the Nyquist frequency: {hf['min']:.1f} dB ('approximately -20 dB')")
-L.claim("7.1-hf-attenuation-selected", reproduced=hf["np6"], abs_tol=10,
-        note=f"|L| at the Nyquist frequency with n_p = 6: {hf['np6']:.1f} dB (n_p = 7: {hf['np7']:.1f} dB)");
+L.claim(
+    "7.1-hf-attenuation-min",
+    reproduced=hf["min"],
+    abs_tol=10,
+    note=f"|L| at the Nyquist frequency: {hf['min']:.1f} dB ('approximately -20 dB')",
+)
+L.claim(
+    "7.1-hf-attenuation-selected",
+    reproduced=hf["np6"],
+    abs_tol=10,
+    note=f"|L| at the Nyquist frequency with n_p = 6: {hf['np6']:.1f} dB (n_p = 7: {hf['np7']:.1f} dB)",
+);
 
 # %% [markdown]
 # ## Table 7.1 — every crossing
@@ -79,16 +87,25 @@ L.claim("7.1-hf-attenuation-selected", reproduced=hf["np6"], abs_tol=10,
 rows = []
 for name, Lg in loops.items():
     m = robust.margins(Lg)
-    rows.append({"controller [-]": name, "above minimum [-]": above[name],
-                 "gain margin, first crossing [dB]": m["gm_dB"][0], "at [Hz]": m["gm_f_Hz"][0],
-                 "phase margin, first crossing [deg]": m["pm_deg"][0], "at  [Hz]": m["pm_f_Hz"][0],
-                 "smallest gain margin [dB]": m["gain_margin_dB"], "smallest phase margin [deg]": m["phase_margin_deg"],
-                 "modulus margin [-]": m["modulus_margin"], "delay margin [s]": m["delay_margin_s"],
-                 "delay margin [samples]": m["delay_margin_samples"],
-                 "phase crossings (gain margins) [Hz]": " ".join(f"{f:.2f}" for f in m["gm_f_Hz"]),
-                 "all gain margins [dB]": " ".join(f"{g:.1f}" for g in m["gm_dB"]),
-                 "gain crossings (phase margins) [Hz]": " ".join(f"{f:.2f}" for f in m["pm_f_Hz"]),
-                 "closed loop (Nyquist) [-]": "stable" if m["closed_loop_stable"] else "unstable"})
+    rows.append(
+        {
+            "controller [-]": name,
+            "above minimum [-]": above[name],
+            "gain margin, first crossing [dB]": m["gm_dB"][0],
+            "at [Hz]": m["gm_f_Hz"][0],
+            "phase margin, first crossing [deg]": m["pm_deg"][0],
+            "at  [Hz]": m["pm_f_Hz"][0],
+            "smallest gain margin [dB]": m["gain_margin_dB"],
+            "smallest phase margin [deg]": m["phase_margin_deg"],
+            "modulus margin [-]": m["modulus_margin"],
+            "delay margin [s]": m["delay_margin_s"],
+            "delay margin [samples]": m["delay_margin_samples"],
+            "phase crossings (gain margins) [Hz]": " ".join(f"{f:.2f}" for f in m["gm_f_Hz"]),
+            "all gain margins [dB]": " ".join(f"{g:.1f}" for g in m["gm_dB"]),
+            "gain crossings (phase margins) [Hz]": " ".join(f"{f:.2f}" for f in m["pm_f_Hz"]),
+            "closed loop (Nyquist) [-]": "stable" if m["closed_loop_stable"] else "unstable",
+        }
+    )
 
 # %% [markdown]
 # Table 7.1's margins against the first crossings, order by order:
@@ -98,25 +115,52 @@ margin_table = pd.DataFrame(rows)
 by_above = margin_table.set_index("above minimum [-]")
 for k in (0, 2, 4, 6, 7):
     r = by_above.loc[k]
-    for col, tcol, what in (("gain margin, first crossing [dB]", "gain_margin_dB", "gm"), ("at [Hz]", "gm_frequency_Hz", "gm-f"),
-                            ("phase margin, first crossing [deg]", "phase_margin_deg", "pm"), ("at  [Hz]", "pm_frequency_Hz", "pm-f")):
+    for col, tcol, what in (
+        ("gain margin, first crossing [dB]", "gain_margin_dB", "gm"),
+        ("at [Hz]", "gm_frequency_Hz", "gm-f"),
+        ("phase margin, first crossing [deg]", "phase_margin_deg", "pm"),
+        ("at  [Hz]", "pm_frequency_Hz", "pm-f"),
+    ):
         th = rgo.data.cell("table_7_1", tcol, extra_order=k)
         read_off = what.endswith("f")
-        L.claim(f"table-7.1-{k}above-{what}", thesis=th, reproduced=r[col], abs_tol=0.05 if read_off else None,
-                rel_tol=None if read_off else 0.005,
-                note="the thesis read its margins off the Bode plots of Figs 7.1-7.2 ('working out the margins from these two "
-                     "figures'): frequencies to 0.05 Hz on a log axis, margins to 0.5 %; the first crossing")
+        L.claim(
+            f"table-7.1-{k}above-{what}",
+            thesis=th,
+            reproduced=r[col],
+            abs_tol=0.05 if read_off else None,
+            rel_tol=None if read_off else 0.005,
+            note="the thesis read its margins off the Bode plots of Figs 7.1-7.2 ('working out the margins from these "
+                 "two "
+            "figures'): frequencies to 0.05 Hz on a log axis, margins to 0.5 %; the first crossing",
+        )
 figures.save_table(margin_table, "7.1", output_dir)
-margin_table[["controller [-]", "above minimum [-]", "gain margin, first crossing [dB]", "at [Hz]",
-              "phase margin, first crossing [deg]", "at  [Hz]", "smallest gain margin [dB]", "modulus margin [-]",
-              "delay margin [samples]", "phase crossings (gain margins) [Hz]", "all gain margins [dB]",
-              "closed loop (Nyquist) [-]"]]
+margin_table[
+    [
+        "controller [-]",
+        "above minimum [-]",
+        "gain margin, first crossing [dB]",
+        "at [Hz]",
+        "phase margin, first crossing [deg]",
+        "at  [Hz]",
+        "smallest gain margin [dB]",
+        "modulus margin [-]",
+        "delay margin [samples]",
+        "phase crossings (gain margins) [Hz]",
+        "all gain margins [dB]",
+        "closed loop (Nyquist) [-]",
+    ]
+]
 
 # %%
-differ = margin_table[(margin_table["smallest gain margin [dB]"] != margin_table["gain margin, first crossing [dB]"])
-                      | (margin_table["smallest phase margin [deg]"] != margin_table["phase margin, first crossing [deg]"])]
-print("first crossing = smallest margin for every loop" if differ.empty else
-      f"the smallest margin is not the first crossing's for: {', '.join(differ['controller [-]'])}")
+differ = margin_table[
+    (margin_table["smallest gain margin [dB]"] != margin_table["gain margin, first crossing [dB]"])
+    | (margin_table["smallest phase margin [deg]"] != margin_table["phase margin, first crossing [deg]"])
+]
+print(
+    "first crossing = smallest margin for every loop"
+    if differ.empty
+    else f"the smallest margin is not the first crossing's for: {', '.join(differ['controller [-]'])}"
+)
 
 
 # %% [markdown]
@@ -141,8 +185,11 @@ def nyq(ax, names):
     ax.legend(fontsize=7)
 
 
-for number, names, title in (("7.4", list(loops), "all orders"), ("7.5", ["np6"], "the selected controller (n_p = 6)"),
-                             ("7.6", ["min", "np6"], "minimal order against the selected controller")):
+for number, names, title in (
+    ("7.4", list(loops), "all orders"),
+    ("7.5", ["np6"], "the selected controller (n_p = 6)"),
+    ("7.6", ["min", "np6"], "minimal order against the selected controller"),
+):
     fig, ax = plt.subplots(figsize=(6, 5))
     nyq(ax, names)
     ax.set_title(f"Fig {number}: Nyquist plot, {title} (circle: modulus margin 0.5)")
@@ -156,7 +203,8 @@ for number, names, title in (("7.4", list(loops), "all orders"), ("7.5", ["np6"]
 # Fig 7.9 scales e → y by a 5 mV quantisation-noise amplitude for the selected controller.
 
 # %%
-fig7, ax7 = plt.subplots(); fig8, ax8 = plt.subplots()
+fig7, ax7 = plt.subplots()
+fig8, ax8 = plt.subplots()
 noise = {}
 for name, (F, G, _P) in C.items():
     nr = robust.noise_responses(Ai, B, F, G, f_Hz)
@@ -165,8 +213,10 @@ for name, (F, G, _P) in C.items():
     ax8.semilogx(f_Hz, 20 * np.log10(nr["e->y"]), lw=0.9, label=name)
 ax7.set(xlabel="frequency [Hz]", ylabel="|e -> u| [dB]", title="Fig 7.7: noise to the control signal")
 ax8.set(xlabel="frequency [Hz]", ylabel="|e -> y| [dB]", title="Fig 7.8: noise to the output, F(1-z^-1)/T")
-ax7.legend(fontsize=7, ncol=3); ax8.legend(fontsize=7, ncol=3)
-figures.save_figure(fig7, "7.7", output_dir); figures.save_figure(fig8, "7.8", output_dir);
+ax7.legend(fontsize=7, ncol=3)
+ax8.legend(fontsize=7, ncol=3)
+figures.save_figure(fig7, "7.7", output_dir)
+figures.save_figure(fig8, "7.8", output_dir);
 
 # %% [markdown]
 # Fig 7.9 scales the n_p = 6 response from noise to output by the converters' quantisation noise:
@@ -174,10 +224,22 @@ figures.save_figure(fig7, "7.7", output_dir); figures.save_figure(fig8, "7.8", o
 # %%
 fig9, ax9 = plt.subplots()
 ax9.semilogx(f_Hz, 1e3 * quantisation_noise_V * noise["np6"]["e->y"])
-ax9.set(xlabel="frequency [Hz]", ylabel="output amplitude [mV]", title=f"Fig 7.9: {1e3 * quantisation_noise_V:g} mV noise to the output, n_p = 6")
+ax9.set(
+    xlabel="frequency [Hz]",
+    ylabel="output amplitude [mV]",
+    title=f"Fig 7.9: {1e3 * quantisation_noise_V:g} mV noise to the output, n_p = 6",
+)
 figures.save_figure(fig9, "7.9", output_dir)
-pd.DataFrame({name: {"peak e->u [dB]": 20 * np.log10(v["e->u"].max()), "e->u at Nyquist [dB]": 20 * np.log10(v["e->u"][-1]),
-                     "peak e->y [-]": v["e->y"].max()} for name, v in noise.items()}).T
+pd.DataFrame(
+    {
+        name: {
+            "peak e->u [dB]": 20 * np.log10(v["e->u"].max()),
+            "e->u at Nyquist [dB]": 20 * np.log10(v["e->u"][-1]),
+            "peak e->y [-]": v["e->y"].max(),
+        }
+        for name, v in noise.items()
+    }
+).T
 
 # %% [markdown]
 # ## Modelling errors (§7.3, Fig 7.10) and the exact answer
@@ -208,19 +270,39 @@ figures.save_figure(fig10, "7.10", output_dir);
 # Where eq 6.23 fails for each model, against the band §7.3 gives for its own plant:
 
 # %%
-txt = "; ".join(f"model {k}: {lo:.2f}-{hi:.2f} Hz" if np.isfinite(lo) else f"model {k}: holds everywhere" for k, (lo, hi) in bands.items())
-L.claim("7.3-band-low", expect="unverifiable", note=f"the thesis's plant is not printed; with n_p = 6 eq 6.23 fails on {txt}")
-L.claim("7.3-band-high", expect="unverifiable", note=f"the thesis's plant is not printed; with n_p = 6 eq 6.23 fails on {txt}");
+txt = "; ".join(
+    f"model {k}: {lo:.2f}-{hi:.2f} Hz" if np.isfinite(lo) else f"model {k}: holds everywhere"
+    for k, (lo, hi) in bands.items()
+)
+L.claim(
+    "7.3-band-low",
+    expect="unverifiable",
+    note=f"the thesis's plant is not printed; with n_p = 6 eq 6.23 fails on {txt}",
+)
+L.claim(
+    "7.3-band-high",
+    expect="unverifiable",
+    note=f"the thesis's plant is not printed; with n_p = 6 eq 6.23 fails on {txt}",
+);
 
 # %% [markdown]
 # Eq 6.23 is sufficient, not necessary. Exactly: the largest closed-loop root of each controller with each Table 5.3 model as the true plant:
 
 # %%
-roots_table = pd.DataFrame({name: {f"model {exp}": robust.max_root_magnitude(*rgo.data.orthosis_model(exp), F, G) for exp in range(1, 6)}
-                            for name, (F, G, P) in C.items()})
+roots_table = pd.DataFrame(
+    {
+        name: {f"model {exp}": robust.max_root_magnitude(*rgo.data.orthosis_model(exp), F, G) for exp in range(1, 6)}
+        for name, (F, G, P) in C.items()
+    }
+)
 roots_table.index.name = "true plant"
-figures.save_table(roots_table.reset_index().rename(columns={"true plant": "true plant [-]", **{c: f"{c} max |root| [-]" for c in roots_table.columns}}),
-                       "7.x1", output_dir)
+figures.save_table(
+    roots_table.reset_index().rename(
+        columns={"true plant": "true plant [-]", **{c: f"{c} max |root| [-]" for c in roots_table.columns}}
+    ),
+    "7.x1",
+    output_dir,
+)
 roots_table.round(4)
 
 # %% [markdown]
@@ -239,11 +321,16 @@ m1 = ident.arx(d.u_V, d.y_V, 4, 4, 2)
 theta = np.r_[m1.A[1:], m1.B[2:]]
 studies = []
 for scale in covariance_scales:
-    mc = robust.monte_carlo(theta, m1.cov * scale ** 2, C, n=monte_carlo_plants, seed=seed)
+    mc = robust.monte_carlo(theta, m1.cov * scale**2, C, n=monte_carlo_plants, seed=seed)
     studies.append(mc.assign(**{"standard errors x": scale}))
 mc = pd.concat(studies, ignore_index=True)
 stable = mc.pivot(index="controller", columns="standard errors x", values="stable_fraction").loc[list(C)]
-figures.save_table(stable.reset_index().rename(columns={"controller": "controller [-]",
-                       **{s: f"stable fraction, se x {s:g} [-]" for s in covariance_scales}}), "7.x2", output_dir)
+figures.save_table(
+    stable.reset_index().rename(
+        columns={"controller": "controller [-]", **{s: f"stable fraction, se x {s:g} [-]" for s in covariance_scales}}
+    ),
+    "7.x2",
+    output_dir,
+)
 L.save()
 stable

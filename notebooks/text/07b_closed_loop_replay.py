@@ -33,7 +33,7 @@ import rgo
 from rgo import robust, sim
 from rgo.workbook import figures, notebook
 
-run = notebook.start("07b_closed_loop_replay", globals())   # checks every parameter; a thesis run or a variant
+run = notebook.start("07b_closed_loop_replay", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=7)
 
@@ -44,13 +44,15 @@ L = run.ledger(chapter=7)
 Ai, B, T, C = robust.thesis_design()
 A1, B1 = rgo.data.orthosis_model(1)
 n = int(round(duration_s / sim.TS))
-selected = "np6"                        # "7 above the minimal order" (Chapter 7a)
+selected = "np6"  # "7 above the minimal order" (Chapter 7a)
 orders = {"minimal": "min", "2+minimal": "np1", "4+minimal": "np3", "selected (7+)": "np6"}
 leg = lambda **kw: sim.FrictionLeg(A1, B1, coulomb_V=coulomb_V, stiction_V=stiction_V, noise_V=noise_V, seed=seed, **kw)
 ref0 = sim.reference(n, "sine", 0.13, sine_amplitude_V)
 check = sim.realtime_loop(sim.ARXPlant(A1, B1), *C[selected][:2], ref0, adc_bits=None, dac_bits=None)
-print(f"port against the linear closed loop of Chapter 6 (no saturation, ideal converters): "
-      f"max difference {np.abs(check.y - sim.linear_response(A1, B1, *C[selected][:2], ref0)).max():.1e} V")
+print(
+    f"port against the linear closed loop of Chapter 6 (no saturation, ideal converters): "
+    f"max difference {np.abs(check.y - sim.linear_response(A1, B1, *C[selected][:2], ref0)).max():.1e} V"
+)
 
 # %% [markdown]
 # ## Figs 7.11–7.18 — filtered square and sine waves with the selected controller
@@ -64,12 +66,22 @@ for kind, amp in (("square", square_amplitude_V), ("sine", sine_amplitude_V)):
         ref = sim.reference(n, kind, f, amp)
         lin = sim.realtime_loop(sim.ARXPlant(A1, B1), *C[selected][:2], ref)
         fr = sim.realtime_loop(leg(), *C[selected][:2], ref)
-        fig = figures.replay_figure(ref, {"model 1": lin, "friction leg": fr},
-                                        f"Fig 7.{fig_no}: filtered {f:g} Hz {kind} wave (SIMULATION)")
-        figures.save_figure(fig, f"7.{fig_no}", output_dir); plt.close(fig)
+        fig = figures.replay_figure(
+            ref, {"model 1": lin, "friction leg": fr}, f"Fig 7.{fig_no}: filtered {f:g} Hz {kind} wave (SIMULATION)"
+        )
+        figures.save_figure(fig, f"7.{fig_no}", output_dir)
+        plt.close(fig)
         for plant, r in (("model 1", lin), ("friction leg", fr)):
-            rows.append({"figure [-]": f"7.{fig_no}", "reference [-]": f"{kind} {f:g} Hz", "plant [-]": plant, "tracking rms [V]": r.tracking_rms,
-                         "max |u| [V]": np.abs(r.u).max(), "u peak to peak [V]": np.ptp(r.u)})
+            rows.append(
+                {
+                    "figure [-]": f"7.{fig_no}",
+                    "reference [-]": f"{kind} {f:g} Hz",
+                    "plant [-]": plant,
+                    "tracking rms [V]": r.tracking_rms,
+                    "max |u| [V]": np.abs(r.u).max(),
+                    "u peak to peak [V]": np.ptp(r.u),
+                }
+            )
         fig_no += 1
 runs = pd.DataFrame(rows)
 figures.save_table(runs, "7.x3", output_dir);
@@ -79,10 +91,15 @@ figures.save_table(runs, "7.x3", output_dir);
 
 # %%
 sq = runs[runs["reference [-]"].str.startswith("square") & (runs["plant [-]"] == "model 1")]["max |u| [V]"]
-L.claim("7.4-control-effort", reproduced=float(sq.iloc[0]), expect="unverifiable",
-        note=f"a measured effort; replayed on model 1 with a +-{square_amplitude_V:g} V square the effort peaks at "
-             f"{sq.min():.2f}-{sq.max():.2f} V, on the friction leg {runs[runs['plant [-]'] == 'friction leg']['max |u| [V]'].max():.2f} V at most "
-             "(the printed reference amplitudes are not given)");
+L.claim(
+    "7.4-control-effort",
+    reproduced=float(sq.iloc[0]),
+    expect="unverifiable",
+    note=f"a measured effort; replayed on model 1 with a +-{square_amplitude_V:g} V square the effort peaks at "
+    f"{sq.min():.2f}-{sq.max():.2f} V, on the friction leg "
+    f"{runs[runs['plant [-]'] == 'friction leg']['max |u| [V]'].max():.2f} V at most "
+    "(the printed reference amplitudes are not given)",
+);
 
 # %% [markdown]
 # ## What makes the leg "stick near the peaks"?
@@ -97,21 +114,30 @@ L.claim("7.4-control-effort", reproduced=float(sq.iloc[0]), expect="unverifiable
 ref = sim.reference(n, "sine", 0.04, sine_amplitude_V)
 dref = np.abs(np.gradient(ref))
 near_peak = dref < 0.2 * dref.max()
-variants = {"linear model 1": sim.ARXPlant(A1, B1),
-            "Coulomb only": sim.FrictionLeg(A1, B1, coulomb_V=coulomb_V, stiction_V=0.0),
-            "stiction only": sim.FrictionLeg(A1, B1, coulomb_V=0.0, stiction_V=stiction_V),
-            "Coulomb + stiction": sim.FrictionLeg(A1, B1, coulomb_V=coulomb_V, stiction_V=stiction_V),
-            "+ saturation at 1 V": sim.FrictionLeg(A1, B1, coulomb_V=coulomb_V, stiction_V=stiction_V, u_max=1.0),
-            "+ pot noise": leg()}
+variants = {
+    "linear model 1": sim.ARXPlant(A1, B1),
+    "Coulomb only": sim.FrictionLeg(A1, B1, coulomb_V=coulomb_V, stiction_V=0.0),
+    "stiction only": sim.FrictionLeg(A1, B1, coulomb_V=0.0, stiction_V=stiction_V),
+    "Coulomb + stiction": sim.FrictionLeg(A1, B1, coulomb_V=coulomb_V, stiction_V=stiction_V),
+    "+ saturation at 1 V": sim.FrictionLeg(A1, B1, coulomb_V=coulomb_V, stiction_V=stiction_V, u_max=1.0),
+    "+ pot noise": leg(),
+}
 stick_rows, traces = [], {}
 for name, plant in variants.items():
     r = sim.realtime_loop(plant, *C[selected][:2], ref)
-    still = np.asarray(getattr(plant, "held", np.zeros(n, dtype=bool)), dtype=bool)   # the plant's own record of being held
+    still = np.asarray(
+        getattr(plant, "held", np.zeros(n, dtype=bool)), dtype=bool
+    )  # the plant's own record of being held
     traces[name] = r
-    stick_rows.append({"plant [-]": name, "stuck near peaks [%]": 100 * np.mean(still[near_peak]),
-                       "stuck elsewhere [%]": 100 * np.mean(still[~near_peak]),
-                       "error near peaks rms [V]": float(np.sqrt(np.mean((r.y - ref)[near_peak] ** 2))),
-                       "effort total variation [V]": r.effort_total_variation})
+    stick_rows.append(
+        {
+            "plant [-]": name,
+            "stuck near peaks [%]": 100 * np.mean(still[near_peak]),
+            "stuck elsewhere [%]": 100 * np.mean(still[~near_peak]),
+            "error near peaks rms [V]": float(np.sqrt(np.mean((r.y - ref)[near_peak] ** 2))),
+            "effort total variation [V]": r.effort_total_variation,
+        }
+    )
 sticking = pd.DataFrame(stick_rows)
 figures.save_table(sticking, "7.x4", output_dir);
 
@@ -124,7 +150,9 @@ win = (traces["linear model 1"].t > 5) & (traces["linear model 1"].t < 30)
 ax.plot(traces["linear model 1"].t[win], ref[win], "k", lw=0.8, label="reference")
 for name in ("linear model 1", "Coulomb only", "stiction only", "Coulomb + stiction"):
     ax.plot(traces[name].t[win], traces[name].y[win], lw=0.9, label=name)
-ax.set(xlabel="t [s]", ylabel="pot [V]", title="Fig 7.x1: which friction makes the leg stick near the peaks (SIMULATION)")
+ax.set(
+    xlabel="t [s]", ylabel="pot [V]", title="Fig 7.x1: which friction makes the leg stick near the peaks (SIMULATION)"
+)
 ax.legend(fontsize=7)
 figures.save_figure(fig, "7.x1", output_dir)
 sticking
@@ -152,13 +180,29 @@ for kind, amp in (("square", square_amplitude_V), ("sine", sine_amplitude_V)):
     for k, (label, name) in enumerate(orders.items()):
         r = sim.realtime_loop(leg(), *C[name][:2], ref)
         rl = sim.realtime_loop(sim.ARXPlant(A1, B1), *C[name][:2], ref)
-        cmp_rows.append({"reference [-]": f"{kind} 0.13 Hz", "controller [-]": label, "tracking rms [V]": r.tracking_rms,
-                         "effort rms [V]": r.effort_rms, "effort total variation [V]": r.effort_total_variation,
-                         "effort total variation, model 1 [V]": rl.effort_total_variation})
-        for number, series, lab, behind in ((nums[kind][0] + k, r.y, "pot [V]", ref), (nums[kind][1] + k, r.u, "control effort [V]", None)):
-            figs[number] = figures.trace_figure(r.t, series, label, lab, f"Fig 7.{number}: {label} controller, {kind} "
-                                                    "(SIMULATION, friction leg)", ref=behind)
-    for number in sorted(figs):            # the thesis's order: the four responses, then the four efforts
+        cmp_rows.append(
+            {
+                "reference [-]": f"{kind} 0.13 Hz",
+                "controller [-]": label,
+                "tracking rms [V]": r.tracking_rms,
+                "effort rms [V]": r.effort_rms,
+                "effort total variation [V]": r.effort_total_variation,
+                "effort total variation, model 1 [V]": rl.effort_total_variation,
+            }
+        )
+        for number, series, lab, behind in (
+            (nums[kind][0] + k, r.y, "pot [V]", ref),
+            (nums[kind][1] + k, r.u, "control effort [V]", None),
+        ):
+            figs[number] = figures.trace_figure(
+                r.t,
+                series,
+                label,
+                lab,
+                f"Fig 7.{number}: {label} controller, {kind} (SIMULATION, friction leg)",
+                ref=behind,
+            )
+    for number in sorted(figs):  # the thesis's order: the four responses, then the four efforts
         figures.save_figure(figs[number], f"7.{number}", output_dir)
         plt.close(figs[number])
 orders_table = pd.DataFrame(cmp_rows)
@@ -174,14 +218,22 @@ figures.save_table(orders_table, "7.x5", output_dir);
 # %%
 ref = sim.reference(n, "square", 0.13, square_amplitude_V)
 left = sim.realtime_loop(leg(), *C[selected][:2], ref)
-right = sim.realtime_loop(sim.FrictionLeg(A1, B1, coulomb_V=coulomb_V, stiction_V=stiction_V, noise_V=noise_V, seed=seed + 1),
-                          *C[selected][:2], -ref)
+right = sim.realtime_loop(
+    sim.FrictionLeg(A1, B1, coulomb_V=coulomb_V, stiction_V=stiction_V, noise_V=noise_V, seed=seed + 1),
+    *C[selected][:2],
+    -ref,
+)
 fig, ax = plt.subplots()
-ax.plot(left.t, left.y, label="left leg"); ax.plot(right.t, right.y, label="right leg"); ax.plot(left.t, ref, "k", lw=0.6, label="left reference")
+ax.plot(left.t, left.y, label="left leg")
+ax.plot(right.t, right.y, label="right leg")
+ax.plot(left.t, ref, "k", lw=0.6, label="left reference")
 ax.set(xlabel="t [s]", ylabel="pot [V]", title="Fig 7.x2: both legs in antiphase (SIMULATION)")
 ax.legend(fontsize=7)
 figures.save_figure(fig, "7.x2", output_dir)
-print(f"antiphase: left + right outputs differ from a mirror image by {np.abs(left.y + right.y).max():.3f} V at most (noise, stiction)")
+print(
+    f"antiphase: left + right outputs differ from a mirror image by {np.abs(left.y + right.y).max():.3f} V at most "
+    "(noise, stiction)"
+)
 
 # %% [markdown]
 # The loaded models of Table 5.3 (experiments 4 and 5, with a volunteer) as the true plant under the selected controller:
@@ -190,8 +242,18 @@ print(f"antiphase: left + right outputs differ from a mirror image by {np.abs(le
 loaded = []
 for exp in (1, 4, 5):
     A_t, B_t = rgo.data.orthosis_model(exp)
-    r = sim.realtime_loop(sim.FrictionLeg(A_t, B_t, coulomb_V=coulomb_V, stiction_V=stiction_V, noise_V=noise_V, seed=seed), *C[selected][:2], ref)
-    loaded.append({"plant [-]": f"model {exp}" + (" (loaded)" if exp > 1 else ""), "tracking rms [V]": r.tracking_rms,
-                   "max |u| [V]": np.abs(r.u).max(), "closed-loop max |root| [-]": robust.max_root_magnitude(A_t, B_t, *C[selected][:2])})
+    r = sim.realtime_loop(
+        sim.FrictionLeg(A_t, B_t, coulomb_V=coulomb_V, stiction_V=stiction_V, noise_V=noise_V, seed=seed),
+        *C[selected][:2],
+        ref,
+    )
+    loaded.append(
+        {
+            "plant [-]": f"model {exp}" + (" (loaded)" if exp > 1 else ""),
+            "tracking rms [V]": r.tracking_rms,
+            "max |u| [V]": np.abs(r.u).max(),
+            "closed-loop max |root| [-]": robust.max_root_magnitude(A_t, B_t, *C[selected][:2]),
+        }
+    )
 L.save()
 pd.DataFrame(loaded)

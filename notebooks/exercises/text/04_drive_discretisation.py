@@ -123,7 +123,8 @@ answer_d = None   # one of 'A', 'B', 'C', 'D'
 ### BEGIN SOLUTION
 As, Bs = driver.series_discretise(A, B, Ts, terms=4)
 err = np.abs(As - answer_b[0]).max() / np.abs(answer_b[0]).max()
-print(f"largest |A_series - A_d| / largest |A_d| = {err:.3g}; largest |eigenvalue of A Ts| = {np.abs(np.linalg.eigvals(A * Ts)).max():.3g}")
+print(f"largest |A_series - A_d| / largest |A_d| = {err:.3g}; largest |eigenvalue of A Ts| = "
+      f"{np.abs(np.linalg.eigvals(A * Ts)).max():.3g}")
 answer_d = "D" if err < 1e-12 else "A" if err <= 0.01 else "B" if err <= 10 else 'C'
 ### END SOLUTION
 

@@ -32,7 +32,8 @@ variant = grade.variant("05_arx_structure", student_id)
 print(variant)   # the thesis designed on experiment 1
 u, y = grade.exercise_data(variant["exp"])   # SYNTHETIC PRBS recording, Ts = 0.04 s
 n = int(variant["split"] * len(u))   # the models are estimated on u[:n], y[:n] and judged on the rest
-print(f"{len(u)} samples of experiment {variant['exp']}, u from {np.min(u):g} to {np.max(u):g} V; the first {n} to estimate")
+print(f"{len(u)} samples of experiment {variant['exp']}, u from {np.min(u):g} to {np.max(u):g} V; the first {n} to "
+      "estimate")
 
 # %% [markdown] nbgrader={"grade": false, "grade_id": "task-a", "locked": true, "schema_version": 3, "solution": false, "task": false}
 # ## (a) choose the structure  

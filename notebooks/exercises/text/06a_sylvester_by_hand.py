@@ -32,7 +32,8 @@ variant = grade.variant("06a_sylvester_by_hand", student_id)
 print(variant)
 A, B = np.array(variant["A"]), np.array(variant["B"])       # the §6.5 example has other numbers
 T = design.poly_from_roots(variant["roots"])
-Am, Bm, Ts, name = explore.plant_of(variant["model"])   # for (c) and (d): a Table 5.3 model, or a plant of your teacher's
+# for (c) and (d): a Table 5.3 model, or a plant of your teacher's
+Am, Bm, Ts, name = explore.plant_of(variant["model"])
 print("A =", A, " B =", B, " T =", T.round(4), f" and {name} for (c) and (d)")
 
 # %% [markdown] nbgrader={"grade": false, "grade_id": "task-a", "locked": true, "schema_version": 3, "solution": false, "task": false}
