@@ -748,7 +748,8 @@ def comparison(roots, thesis_roots=None) -> dict:
 
 
 def comparison_responses(designs, A, B, Ts, n=800) -> tuple:
-    """What Figs 6.3-6.4 draw for each design: |T/Â| and the reference-to-output gain |B̂ H / T| in dB, H = T(1) / B(1).
+    """What Figs 6.3-6.4 draw for each design: the magnitude of T/Â, and that of B̂ H / T (the reference-to-output
+    gain, H = T(1) / B(1)) in dB.
 
     Parameters
     ----------
@@ -766,7 +767,7 @@ def comparison_responses(designs, A, B, Ts, n=800) -> tuple:
     Returns
     -------
     tuple
-        (f_Hz, {label: (|T/Â|, |B̂H/T| [dB])}).
+        (f_Hz, {label: (magnitude of T/Â, magnitude of B̂H/T in dB)}).
 
     Examples
     --------

@@ -399,7 +399,7 @@ def fit_percent(y, yhat) -> float:
 
 
 def gain_crossing(A, B, Ts, f_Hz):
-    """The model's gain |B/A| on the frequencies ``f_Hz`` and where it first falls through 1 (0 dB): the crossover
+    """The model's gain, the magnitude of B/A, on the frequencies ``f_Hz`` and where it first falls through 1 (0 dB): the crossover
     frequency §5.2 reads off Figs 5.12-5.16, as the last frequency of ``f_Hz`` before the fall.
 
     Parameters

@@ -208,22 +208,38 @@ def _ledger_counts():
     return ledger.read(BUILD / "ledger.csv")
 
 
+def _pane_pick(page, pane, value):
+    """Pick ``value`` in the ledger's search pane for column ``pane`` (DataTables' SearchPanes, from itables)."""
+    box = page.locator(".dtsp-searchPane", has=page.locator(f"input[placeholder='{pane}']"))
+    box.locator("tr", has=page.locator("span.dtsp-name", has_text=value)).first.click()
+
+
 @needs_browser
-def test_ledger_filters_to_its_discrepancies(site, page):
+def test_ledger_is_the_library_table_full_width_and_filters_to_its_discrepancies(site, page):
     rows = _ledger_counts()
     page.goto(site + "ledger.html")
-    page.locator("select.rgo-filter-status").select_option("discrepancy")
-    shown = page.locator("table#ledger tbody tr:visible").count()
+    page.wait_for_selector("table#ledger.dataTable tbody tr")
+    assert page.locator("table#ledger tbody tr").count() == len(rows), "every claim on one page"
+    width = page.evaluate("() => [document.querySelector('table#ledger').getBoundingClientRect().width, innerWidth]")
+    assert width[0] > 0.85 * width[1], f"the table is {width[0]:.0f} px wide in a {width[1]} px window"
+    _pane_pick(page, "status", "discrepancy")
+    shown = page.locator("table#ledger tbody tr").count()
     assert shown == sum(r["status"] == "discrepancy" for r in rows) > 0
-    page.locator("select.rgo-filter-chapter").select_option("6")
-    both = page.locator("table#ledger tbody tr:visible").count()
+    _pane_pick(page, "chapter", "6")
+    both = page.locator("table#ledger tbody tr").count()
     assert both == sum(r["status"] == "discrepancy" and r["chapter"] == "6" for r in rows) > 0
+    long = next(r for r in rows if r["chapter"] == "6" and r["status"] == "discrepancy" and len(r["note"]) > 90)
+    row = page.locator("table#ledger tbody tr", has_text=long["id"])
+    assert row.locator("details").count() == 1 and not row.locator("details").get_attribute("open"), "long notes fold"
+    page.locator("div.dt-search input").fill(long["id"])
+    assert page.locator("table#ledger tbody tr").count() == 1
     assert not page.errors, page.errors
 
 
 @needs_browser
 def test_ledger_sorts_by_a_column(site, page):
     page.goto(site + "ledger.html")
+    page.wait_for_selector("table#ledger.dataTable tbody tr")      # DataTables has taken the table over
     page.locator("table#ledger th", has_text="error [%]").click()   # ascending
     page.locator("table#ledger th", has_text="error [%]").click()   # descending
     first = page.locator("table#ledger tbody tr").first.locator("td").nth(7).inner_text()

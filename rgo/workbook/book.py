@@ -190,13 +190,41 @@ def _gallery(build, figs) -> str:
     return "\n".join(lines)
 
 
-def _ledger_page(build, pages) -> str:
+#: a note longer than this is folded in the ledger's table (its first words, the rest a click away)
+NOTE_FOLD = 90
+
+
+def _folded(note) -> str:
+    import html
+    if len(note) <= NOTE_FOLD:
+        return html.escape(note)
+    head = note[:NOTE_FOLD].rsplit(" ", 1)[0]
+    return f"<details><summary>{html.escape(head)} …</summary>{html.escape(note[len(head):])}</details>"
+
+
+def ledger_table(build, pages) -> str:
+    """The ledger's interactive table: itables' DataTables, offline (its bundle inside the page), every claim on one
+    page, searchable, with chapter and status panes to filter by, every column sortable, long notes folded.
+
+    Parameters
+    ----------
+    build : path-like
+        The build folder (its ``ledger.csv``).
+    pages : dict
+        Claim id -> the page and anchor of the cell that records it, relative to the book's root.
+
+    Returns
+    -------
+    str
+        The HTML: the library's offline set-up once, then the table.
+    """
     import html
 
+    import itables
     import pandas as pd
+    from itables.javascript import generate_init_offline_itables_html
     e = html.escape
     df = pd.read_csv(Path(build) / "ledger.csv", dtype=str, keep_default_na=False)
-    counts = df.status.value_counts()
 
     def num(text, digits):
         return "" if text == "" else f"{float(text):.{digits}g}"
@@ -207,18 +235,36 @@ def _ledger_page(build, pages) -> str:
         "unit": df.unit.map(e), "thesis": df.thesis_value.map(e),
         "reproduced": df.reproduced_value.map(lambda t: num(t, 6)),
         "error [%]": df.rel_error.map(lambda t: "" if t == "" else f"{100 * float(t):.3g}"),
-        "status": df.status.map(e), "note": df.note.map(e)})
-    body = table.to_html(index=False, escape=False, table_id="ledger", classes="rgo-ledger", border=0)
+        "status": df.status.map(e), "note": df.note.map(_folded)})
+    columns = list(table.columns)
+    body = itables.to_html_datatable(
+        table, connected=False, allow_html=True, table_id="ledger", maxBytes=0, paging=False, showIndex=False,
+        classes="display compact rgo-ledger", style="width:100%", order=[], text_in_header_can_be_selected=False,
+        layout={"top1": "searchPanes", "topStart": None, "topEnd": "search", "bottomStart": "info",
+                "bottomEnd": None},
+        searchPanes={"columns": [columns.index("chapter"), columns.index("status")], "layout": "columns-2",
+                     "cascadePanes": True, "initCollapsed": False, "threshold": 1},
+        columnDefs=[{"targets": [columns.index("note")], "className": "rgo-note"},
+                    {"targets": [columns.index(c) for c in ("reproduced", "error [%]")], "type": "num"}])
+    return generate_init_offline_itables_html(itables.options.dt_bundle) + "\n" + body
+
+
+def _ledger_page(build, pages) -> str:
+    import pandas as pd
+    df = pd.read_csv(Path(build) / "ledger.csv", dtype=str, keep_default_na=False)
+    counts = df.status.value_counts()
     summary = ", ".join(f"{counts.get(s, 0)} {s}" for s in ("reproduced", "discrepancy", "unverifiable"))
     return "\n".join([
+        "---", "html_theme.sidebar_primary.remove: true", "html_theme.sidebar_secondary.remove: true", "---", "",
         "# Claims ledger", "",
         f"Every number of the thesis the workbook recomputes: **{len(df)} claims: {summary}**. The thesis value is "
         "as printed (OCR digits kept), the reproduced value to six significant digits, the error relative to the "
         "thesis value. Each claim's source is the thesis's chapter, section, table, equation or figure (the OCR "
-        "line after it is a secondary key); its id opens the cell of the chapter that records it. Filter by chapter "
-        "and status, search, or click a column's header to sort by it. The same ledger as "
+        "line after it is a secondary key); its id opens the cell of the chapter that records it. Pick chapters and "
+        "statuses in the two panes above the table to filter by them, search, or click a column's header to sort "
+        "by it; a long note opens with a click. The same ledger as "
         "{download}`CSV <_extra/ledger.csv>` and {download}`Markdown <_extra/ledger.md>`.", "",
-        "```{raw} html", body, "```", ""])
+        "```{raw} html", ledger_table(build, pages), "```", ""])
 
 
 def _api_page() -> str:

@@ -21,6 +21,8 @@
   }
 
   function enhance(table, n) {
+    if (table.id === "ledger") return;      // the ledger page's table is itables' (DataTables): it does all this
+
     var head = table.tHead ? table.tHead.rows[0] : table.rows[0];
     if (!head) return;
     var names = Array.prototype.map.call(head.cells, function (c) { return c.textContent.trim().toLowerCase(); });
