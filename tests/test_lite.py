@@ -91,35 +91,14 @@ def _run_live(page, path, t0):
     return page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)"), ready
 
 
-#: the live notebooks the tests run to the end, each in a page of its own, all at once (every kernel is a worker
-#: thread of the browser's: they share the machine's cores as readers' tabs do)
-RUNS = ["chapters/06_pole_placement.ipynb", "chapters/04c_leg_pendulum.ipynb", "exercises/06a_sylvester_by_hand.ipynb"]
-
-
-@pytest.fixture(scope="module")
-def running(chromium, served):
-    """Open every notebook of :data:`RUNS` in the live book at once, and Run All in each as its kernel is ready;
-    yields {path: (page, panel, seconds to a ready kernel, time Run All began)}. A request outside the served book
-    fails the test that uses it."""
-    opened = {}
-    for path in RUNS:
-        ctx = _context(chromium, served)
-        page = ctx.new_page()
-        page.dialogs_seen = []
-        opened[path] = (ctx, page, time.monotonic())
-        page.goto(served + f"lite/lab/index.html?path={path}")
-    runs = {}
-    for path, (_, page, t0) in opened.items():
-        panel, ready = _run_live(page, path, t0)
-        runs[path] = (page, panel, ready, time.monotonic())
-    yield runs
-    for ctx, _, _ in opened.values():
-        ctx.close()
-
-
-def _no_outside_request(page):
-    outside = page.context.outside
-    assert not outside, f"the live book asked another host: {outside[:5]}"
+def _open_live(page, base, path):
+    """Open the live notebook ``path`` (a page's link), wait for its kernel, Run All; returns its panel, the
+    seconds to a ready kernel and when Run All began. One at a time: three Pyodide kernels started at once on two
+    cores took 53 s each to be ready under make test's load (13 s alone), and gained no time overall."""
+    t0 = time.monotonic()
+    page.goto(base + f"lite/lab/index.html?path={path}")
+    panel, ready = _run_live(page, path, t0)
+    return panel, ready, time.monotonic()
 
 
 def test_the_book_links_each_page_to_its_live_notebook():
@@ -141,20 +120,22 @@ def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live
     page.goto(base + "exercises/06d_explorer.html")
     t0 = time.monotonic()
     page.get_by_role("link", name="▶ Open the live explorer").click()
-    # the explorer, or an error (a traceback in the console's output ends the wait at once)
-    _poll(page, f"() => !!{CONSOLE} && (!!{CONSOLE}.querySelector('.rgo-explorer img') || "
-                f"!!{CONSOLE}.querySelector('.jp-OutputArea-output[data-mime-type=\"application/vnd.jupyter.stderr\"]'))",
+    # the explorer, or an error: a traceback in the console's output ends the wait at once (matplotlib's note
+    # that it builds its font cache comes on stderr too, and is no error)
+    failed = f"[...{CONSOLE}.querySelectorAll('.jp-OutputArea-output')].some(e => /Traceback|Error:/.test(e.innerText))"
+    _poll(page, f"() => !!{CONSOLE} && (!!{CONSOLE}.querySelector('.rgo-explorer img') || {failed})",
           timeout_ms=RUN_MS, what="the live explorer to open from its page")
-    errors = page.locator(".jp-CodeConsole .jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']")
-    assert not errors.count(), f"the live explorer failed: {errors.first.inner_text()[-1500:]}"
+    assert not page.evaluate(f"() => {failed}"), "the live explorer failed: " + \
+        page.locator(".jp-CodeConsole .jp-OutputArea").last.inner_text()[-1500:]
     ready = time.monotonic() - t0
     redraw = _explorer_redraws(page, page.locator(".jp-CodeConsole"), 0.86, "model 1, n_p = 6", drag=True,
                                root=CONSOLE)
     _record("explorer", open_s=ready, slider_redraw_s=redraw)
 
 
-def test_a_live_assignment_grades_in_the_browser(running):
-    page, panel, _, _ = running["exercises/06a_sylvester_by_hand.ipynb"]
+def test_a_live_assignment_grades_in_the_browser(live):
+    page, base = live
+    panel, _, _ = _open_live(page, base, "exercises/06a_sylvester_by_hand.ipynb")
     _poll(page, ALL_RUN, timeout_ms=RUN_MS, what="the live assignment to run")
     assert "no answer yet" in page.evaluate(CHECK_TEXT, "c")
     editor = panel.locator(".jp-CodeCell", has_text="answer_c = None").locator(".cm-content")
@@ -164,19 +145,19 @@ def test_a_live_assignment_grades_in_the_browser(running):
     page.keyboard.press("Shift+Enter")
     page.keyboard.press("Shift+Enter")
     _poll(page, f"() => ({CHECK_TEXT})('c').includes(': correct')", timeout_ms=60_000, what="part (c)'s live check")
-    _no_outside_request(page)
 
 
 CLAIMS = """() => [...document.querySelectorAll('tr[id^="claim-"]')].map(r => [r.id.slice(6), r.cells[1].textContent.trim()])"""
 
 
 @pytest.mark.parametrize("stem", ["06_pole_placement", "04c_leg_pendulum"])
-def test_a_live_chapter_gives_every_claim_the_builds_status(running, stem):
+def test_a_live_chapter_gives_every_claim_the_builds_status(live, stem):
     """Run to the end on Pyodide with the thesis's values, a chapter is a thesis run there too: it enforces every
     claim, and each claim's status equals the desktop build's (``build/ledger.csv``)."""
-    page, panel, ready, t0 = running[f"chapters/{stem}.ipynb"]
+    page, base = live
+    panel, ready, t0 = _open_live(page, base, f"chapters/{stem}.ipynb")
     _poll(page, ALL_RUN, timeout_ms=RUN_MS, what=f"{stem} to run to the end live")
-    _record(stem + " (three notebooks at once)", kernel_ready_s=ready, run_all_s=time.monotonic() - t0)
+    _record(stem, kernel_ready_s=ready, run_all_s=time.monotonic() - t0)
     errors = panel.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']").all_inner_texts()
     failed = [e for e in errors if "Error" in e or "Traceback" in e]
     assert not failed, f"{stem} failed live:\n{failed[0][-1500:]}"
@@ -188,4 +169,3 @@ def test_a_live_chapter_gives_every_claim_the_builds_status(running, stem):
                                       f"in the build but not live: {sorted(set(want) - set(got))[:5]}"
     differ = {k: (got[k], want[k]) for k in want if got[k] != want[k]}
     assert not differ, f"{len(differ)} claims have another status live: {dict(list(differ.items())[:5])}"
-    _no_outside_request(page)

@@ -95,6 +95,18 @@ def _merged(points, tol=1e-9):
     return out
 
 
+def _rounding(L, f_Hz):
+    """The rounding error of L = n/d evaluated on the unit circle at ``f_Hz``, from Horner's forward error bound
+    (each polynomial's error at most about deg * eps * the sum of its coefficients' magnitudes, |z| = 1): where
+    |L| is tiny beside its coefficients no computation of it, rgo's or the reference's, is closer than this."""
+    n = np.atleast_1d(np.asarray(L.num[0][0], dtype=float))
+    d = np.atleast_1d(np.asarray(L.den[0][0], dtype=float))
+    z = np.exp(2j * np.pi * f_Hz * L.dt)
+    gamma = 4 * max(n.size, d.size) * np.finfo(float).eps
+    dz = abs(np.polyval(d, z))
+    return gamma * (np.abs(n).sum() + abs(np.polyval(n, z)) / dz * np.abs(d).sum()) / dz
+
+
 def check_against_reference(L, skip_marginal=assume):
     m = robust.margins(L)
     c = robust.crossings(L)
@@ -114,14 +126,15 @@ def check_against_reference(L, skip_marginal=assume):
         assert np.allclose(got, want, rtol=0, atol=1e-7 * nyq), f"{what} crossings: {got} against {want}"
         for (f, v), (_, w) in zip(ours, ref):
             assert abs(v - w) <= 1e-6 * max(1, abs(w)), f"{what} crossing at {f} Hz: L = {v} against {w}"
-            if what == "phase":              # (+ 1e-14: rounding, where |L| is tiny beside its coefficients)
-                assert v.real < 0 and abs(w.imag) <= 1e-6 * abs(w) + 1e-14
+            if what == "phase":              # (+ the rounding of L there: it counts where |L| is tiny)
+                assert v.real < 0 and abs(w.imag) <= 1e-6 * abs(w) + _rounding(L, f)
             else:
                 assert abs(abs(w) - 1) < 1e-8
     # every listed margin is the crossing's own; the smallest is the one nearest instability
-    for g, (_, w) in zip([g for g, (f, _) in zip(m["gm_dB"], c["phase"]) if f not in touches], phase):
-        # |L|'s rounding (about 1e-15 beside coefficients of order 1) is 1e-6 dB where |L| ~ 1e-8
-        assert abs(g + 20 * np.log10(abs(w))) <= 1e-6 + 1e-14 / abs(w), f"gain margin {g} dB against |L| = {abs(w)}"
+    for g, (f, w) in zip([g for g, (f, _) in zip(m["gm_dB"], c["phase"]) if f not in touches], phase):
+        # |L|'s rounding is 1e-6 dB where |L| ~ 1e-8 beside coefficients of order 1; relative to |L|, in dB
+        tol = 1e-6 + 20 / np.log(10) * _rounding(L, f) / abs(w)
+        assert abs(g + 20 * np.log10(abs(w))) <= tol, f"gain margin {g} dB against |L| = {abs(w)}"
     pm = [(np.degrees(np.angle(w)) + 180 + 180) % 360 - 180 for _, w in gain]
     assert np.allclose(m["pm_deg"], pm, rtol=0, atol=1e-6) or np.allclose(np.abs(m["pm_deg"]), 180, atol=1e-6)
     assert m["modulus_margin"] == pytest.approx(mm, rel=1e-7, abs=1e-9), "modulus margin"
