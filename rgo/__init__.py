@@ -11,6 +11,7 @@ The thesis's methods, what a chapter, a teacher or a student calls:
 - :mod:`rgo.robust`: Chapter 7's margins, Bode and Nyquist
 - :mod:`rgo.sim`: the closed loop in discrete time (Chapter 7's replays)
 - :mod:`rgo.sampling`: the sampling-time study of §5.1.2
+- :mod:`rgo.poly`, :mod:`rgo.checks`: what they share: polynomials in z^-1 and the checks on their arguments
 
 Two rooms of their own: :mod:`rgo.workbook`, the machinery that builds and checks the book (notebook runs, the
 ledger, figures, the book), and :mod:`rgo.course`, the course (grading, the explorer, the students' versions).
@@ -25,7 +26,8 @@ Examples
 
 import importlib
 
-__all__ = ["data", "mechanics", "motor", "driver", "pendulum", "ident", "design", "robust", "sim", "sampling"]
+__all__ = ["data", "mechanics", "motor", "driver", "pendulum", "ident", "design", "robust", "sim", "sampling", "poly",
+           "checks"]
 __version__ = "0.1.0"
 _ROOMS = ("workbook", "course")
 

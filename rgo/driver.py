@@ -15,6 +15,8 @@ import control
 import numpy as np
 from scipy import optimize, signal
 
+from . import checks
+
 
 @dataclass(frozen=True)
 class MotorParameters:
@@ -73,13 +75,6 @@ class MotorParameters:
                    tau_filter=float(c3["filter_R1_ohm"]) * float(c3["filter_C_F"]))
 
 
-def _gain(name, v) -> float:
-    v = float(v)
-    if not np.isfinite(v) or v <= 0:
-        raise ValueError(f"{name} must be a positive finite number, got {v!r}")
-    return v
-
-
 def closed_loop_matrices(Kp, Ki, p: MotorParameters, *, with_filter: bool = True):
     """A, B of the motor + PI driver (eq 4.13, 4.22), states (I, W, Z[, y]), inputs (Vref, hum).
 
@@ -106,7 +101,7 @@ def closed_loop_matrices(Kp, Ki, p: MotorParameters, *, with_filter: bool = True
     >>> A[0].round(1).tolist(), B[:, 0].tolist()
     ([-2520.0, -405.2, 40000000.0], [24000.0, 0.0, 1.0])
     """
-    Kp, Ki = _gain("Kp", Kp), _gain("Ki", Ki)
+    Kp, Ki = checks.positive("Kp", Kp), checks.positive("Ki", Ki)
     a = 1.0 / p.L
     A = np.array([[-p.R * a, -p.Ea * a - a * Kp * p.H3, a * Ki],
                   [p.K / p.J, -p.B / p.J, 0.0],
@@ -387,7 +382,7 @@ def discretise(A, B, Ts):
     (0.6065, 0.3935)
     """
     from scipy.signal import cont2discrete
-    Ts = _gain("Ts", Ts)
+    Ts = checks.positive("Ts", Ts)
     A, B = np.atleast_2d(np.asarray(A, dtype=float)), np.atleast_2d(np.asarray(B, dtype=float))
     n = A.shape[0]
     Ad, Bd, *_ = cont2discrete((A, B, np.zeros((1, n)), np.zeros((1, B.shape[1]))), Ts, method="zoh")
@@ -414,7 +409,7 @@ def series_discretise(A, B, Ts, terms: int = 4):
         (Ad, Bd).
     """
     A, B = np.asarray(A, dtype=float), np.asarray(B, dtype=float)
-    Ts = _gain("Ts", Ts)
+    Ts = checks.positive("Ts", Ts)
     n = A.shape[0]
     Ad, S, term = np.eye(n), np.eye(n) * Ts, np.eye(n)
     for k in range(1, terms):

@@ -11,15 +11,7 @@ import math
 
 import numpy as np
 
-
-def _positive(name: str, value) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v) or v <= 0:
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
-    return v
+from . import checks
 
 
 def rpm_to_rad_s(speed_rpm):
@@ -63,7 +55,7 @@ def mechanical_ratio(motor_speed_rpm, hip_speed_rpm):
     >>> mechanical_ratio(4450, 16)
     278.125
     """
-    return _positive("motor_speed_rpm", motor_speed_rpm) / _positive("hip_speed_rpm", hip_speed_rpm)
+    return checks.positive("motor_speed_rpm", motor_speed_rpm) / checks.positive("hip_speed_rpm", hip_speed_rpm)
 
 
 def screw_speed_limit(speed_product_rpm_mm, diameter_mm):
@@ -86,7 +78,7 @@ def screw_speed_limit(speed_product_rpm_mm, diameter_mm):
     >>> screw_speed_limit(60000, 10)
     6000.0
     """
-    return _positive("speed_product_rpm_mm", speed_product_rpm_mm) / _positive("diameter_mm", diameter_mm)
+    return checks.positive("speed_product_rpm_mm", speed_product_rpm_mm) / checks.positive("diameter_mm", diameter_mm)
 
 
 def screw_theoretical_efficiency(K, diameter_mm, lead_mm):
@@ -111,7 +103,7 @@ def screw_theoretical_efficiency(K, diameter_mm, lead_mm):
     >>> round(screw_theoretical_efficiency(0.02, 10, 2), 4)
     0.9091
     """
-    return 1.0 / (1.0 + _positive("K", K) * _positive("diameter_mm", diameter_mm) / _positive("lead_mm", lead_mm))
+    return 1.0 / (1.0 + checks.positive("K", K) * checks.positive("diameter_mm", diameter_mm) / checks.positive("lead_mm", lead_mm))
 
 
 def screw_axial_force(torque_Nm, lead_mm, efficiency):
@@ -140,10 +132,10 @@ def screw_axial_force(torque_Nm, lead_mm, efficiency):
     ...
     ValueError: efficiency must be a fraction in (0, 1], got 79.5
     """
-    eff = _positive("efficiency", efficiency)
+    eff = checks.positive("efficiency", efficiency)
     if eff > 1:
         raise ValueError(f"efficiency must be a fraction in (0, 1], got {efficiency!r}")
-    return _positive("torque_Nm", torque_Nm) * 2000 * math.pi * eff / _positive("lead_mm", lead_mm)
+    return checks.positive("torque_Nm", torque_Nm) * 2000 * math.pi * eff / checks.positive("lead_mm", lead_mm)
 
 
 def buckling_load(constant, root_diameter_mm, length_mm, support_factor=1.0):
@@ -170,8 +162,8 @@ def buckling_load(constant, root_diameter_mm, length_mm, support_factor=1.0):
     >>> round(buckling_load(34000, 8.3, 150, 1))
     7171
     """
-    return (_positive("constant", constant) * _positive("support_factor", support_factor)
-            * _positive("root_diameter_mm", root_diameter_mm) ** 4 / _positive("length_mm", length_mm) ** 2)
+    return (checks.positive("constant", constant) * checks.positive("support_factor", support_factor)
+            * checks.positive("root_diameter_mm", root_diameter_mm) ** 4 / checks.positive("length_mm", length_mm) ** 2)
 
 
 def hip_torque(force_N, lever_radius_mm):
@@ -197,7 +189,7 @@ def hip_torque(force_N, lever_radius_mm):
     r = np.asarray(lever_radius_mm, dtype=float)
     if not np.all(np.isfinite(r)) or np.any(r <= 0):
         raise ValueError(f"lever_radius_mm must be positive and finite, got {lever_radius_mm!r}")
-    return _positive("force_N", force_N) * r / 1000.0
+    return checks.positive("force_N", force_N) * r / 1000.0
 
 
 def nut_stroke(lever_radius_mm, angle_deg):
@@ -223,7 +215,7 @@ def nut_stroke(lever_radius_mm, angle_deg):
     >>> round(nut_stroke(70, 35), 2)
     42.76
     """
-    return _positive("lever_radius_mm", lever_radius_mm) * math.radians(_positive("angle_deg", angle_deg))
+    return checks.positive("lever_radius_mm", lever_radius_mm) * math.radians(checks.positive("angle_deg", angle_deg))
 
 
 def stroke_time(stroke_mm, lead_mm, motor_speed_rpm):
@@ -248,8 +240,8 @@ def stroke_time(stroke_mm, lead_mm, motor_speed_rpm):
     >>> round(stroke_time(43, 2, 4450), 4)
     0.2899
     """
-    revolutions = _positive("stroke_mm", stroke_mm) / _positive("lead_mm", lead_mm)
-    return revolutions * 60.0 / _positive("motor_speed_rpm", motor_speed_rpm)
+    revolutions = checks.positive("stroke_mm", stroke_mm) / checks.positive("lead_mm", lead_mm)
+    return revolutions * 60.0 / checks.positive("motor_speed_rpm", motor_speed_rpm)
 
 
 def supply_voltage(nominal_V, no_load_speed_rpm, operating_speed_rpm, gradient_rpm_per_mNm,
@@ -281,11 +273,11 @@ def supply_voltage(nominal_V, no_load_speed_rpm, operating_speed_rpm, gradient_r
     >>> round(supply_voltage(18, 4500, 4500, 8.2, 230, 4), 3)
     29.544
     """
-    return (_positive("nominal_V", nominal_V) / _positive("no_load_speed_rpm", no_load_speed_rpm)
-            * (_positive("operating_speed_rpm", operating_speed_rpm)
-               + _positive("gradient_rpm_per_mNm", gradient_rpm_per_mNm)
-               * _positive("operating_torque_mNm", operating_torque_mNm))
-            + _positive("driver_drop_V", driver_drop_V))
+    return (checks.positive("nominal_V", nominal_V) / checks.positive("no_load_speed_rpm", no_load_speed_rpm)
+            * (checks.positive("operating_speed_rpm", operating_speed_rpm)
+               + checks.positive("gradient_rpm_per_mNm", gradient_rpm_per_mNm)
+               * checks.positive("operating_torque_mNm", operating_torque_mNm))
+            + checks.positive("driver_drop_V", driver_drop_V))
 
 
 def rc_cutoff_Hz(R_ohm, C_F):
@@ -308,7 +300,7 @@ def rc_cutoff_Hz(R_ohm, C_F):
     >>> round(rc_cutoff_Hz(56e3, 0.1e-6), 2)
     28.42
     """
-    return 1.0 / (2 * math.pi * _positive("R_ohm", R_ohm) * _positive("C_F", C_F))
+    return 1.0 / (2 * math.pi * checks.positive("R_ohm", R_ohm) * checks.positive("C_F", C_F))
 
 
 def pot_gain(supply_V, travel_deg):
@@ -331,7 +323,7 @@ def pot_gain(supply_V, travel_deg):
     >>> round(pot_gain(22, 340), 4)
     3.7074
     """
-    return _positive("supply_V", supply_V) / math.radians(_positive("travel_deg", travel_deg))
+    return checks.positive("supply_V", supply_V) / math.radians(checks.positive("travel_deg", travel_deg))
 
 
 def gait_frequency_Hz(step_rad, hip_speed_rad_s):
@@ -354,7 +346,7 @@ def gait_frequency_Hz(step_rad, hip_speed_rad_s):
     >>> [round(v, 3) for v in gait_frequency_Hz(0.71, 1.8)]
     [0.394, 0.789, 1.268]
     """
-    t = _positive("step_rad", step_rad) / _positive("hip_speed_rad_s", hip_speed_rad_s)
+    t = checks.positive("step_rad", step_rad) / checks.positive("hip_speed_rad_s", hip_speed_rad_s)
     return t, 2 * t, 1.0 / (2 * t)
 
 

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
+from . import checks
+
 
 def _vectors(**arrays):
     out = []
@@ -32,13 +34,6 @@ def _vectors(**arrays):
         n = v.size
         out.append(v)
     return out
-
-
-def _positive(name, value) -> float:
-    v = float(value)
-    if not np.isfinite(v) or v <= 0:
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
-    return v
 
 
 @dataclass(frozen=True)
@@ -123,7 +118,7 @@ def tacho_speed(tacho_V, Kt_V_per_rad_s):
     >>> round(float(tacho_speed(29.5, 41.1e-3)), 2)
     717.76
     """
-    return np.asarray(tacho_V, dtype=float) / _positive("Kt_V_per_rad_s", Kt_V_per_rad_s)
+    return np.asarray(tacho_V, dtype=float) / checks.positive("Kt_V_per_rad_s", Kt_V_per_rad_s)
 
 
 def viscous_friction(current_A, speed_rad_s, torque_constant_Nm_A) -> LineFit:
@@ -149,7 +144,7 @@ def viscous_friction(current_A, speed_rad_s, torque_constant_Nm_A) -> LineFit:
     >>> f.slope
     5e-05
     """
-    K = _positive("torque_constant_Nm_A", torque_constant_Nm_A)
+    K = checks.positive("torque_constant_Nm_A", torque_constant_Nm_A)
     current, W = _vectors(current_A=current_A, speed_rad_s=speed_rad_s)
     return fit_line(W, K * current, through_origin=True)
 
@@ -178,9 +173,9 @@ def reflected_inertia(motor_inertia, load_inertia, ratio, efficiency):
     >>> round(reflected_inertia(85e-7, 2.118e-7, 50, 0.5) * 1e7, 5)
     85.00169
     """
-    return (_positive("motor_inertia", motor_inertia)
-            + _positive("load_inertia", load_inertia)
-            / (_positive("efficiency", efficiency) * _positive("ratio", ratio) ** 2))
+    return (checks.positive("motor_inertia", motor_inertia)
+            + checks.positive("load_inertia", load_inertia)
+            / (checks.positive("efficiency", efficiency) * checks.positive("ratio", ratio) ** 2))
 
 
 def motor_state_space(R, L, Ea, K, J, Bf):
@@ -212,7 +207,7 @@ def motor_state_space(R, L, Ea, K, J, Bf):
     >>> A.round(3).tolist(), B.ravel().tolist()
     ([[-2520.0, -76.4], [4494.118, -2.406]], [2000.0, 0.0])
     """
-    R, L, Ea, K, J = (_positive(n, v) for n, v in (("R", R), ("L", L), ("Ea", Ea), ("K", K), ("J", J)))
+    R, L, Ea, K, J = (checks.positive(n, v) for n, v in (("R", R), ("L", L), ("Ea", Ea), ("K", K), ("J", J)))
     Bf = float(Bf)
     if not np.isfinite(Bf) or Bf < 0:
         raise ValueError(f"Bf must be a non-negative finite number, got {Bf!r}")

@@ -18,6 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import integrate, optimize
 
+from . import checks
+
 G = 9.81
 
 
@@ -53,9 +55,7 @@ class Leg:
 
     def __post_init__(self):
         for name in ("m", "a1", "J1", "g"):
-            v = getattr(self, name)
-            if not np.isfinite(v) or v <= 0:
-                raise ValueError(f"{name} must be a positive finite number, got {v!r}")
+            checks.positive(name, getattr(self, name))
         if not np.isfinite(self.C1) or self.C1 < 0:
             raise ValueError(f"C1 must be a non-negative finite number, got {self.C1!r}")
 

@@ -215,7 +215,7 @@ class FrictionLeg:
 
 
 @dataclass
-class Run:
+class Replay:
     """One replay of the real-time loop.
 
     Parameters
@@ -269,7 +269,7 @@ def realtime_loop(plant, F, G, ref, *, u_limit=10.0, adc_bits=12, dac_bits=12):
 
     Returns
     -------
-    Run
+    Replay
         The replay: times, reference, output, control signal and saturated samples.
     """
     F, G = poly.check("F", F, monic=True), poly.check("G", G)
@@ -300,7 +300,7 @@ def realtime_loop(plant, F, G, ref, *, u_limit=10.0, adc_bits=12, dac_bits=12):
         plant.step(dac(u))
         wl[1:] = wl[:-1].copy()
         yl[1:] = yl[:-1].copy()
-    return Run(np.arange(n) * TS, ref, Y, U, sat)
+    return Replay(np.arange(n) * TS, ref, Y, U, sat)
 
 
 def linear_response(A, B, F, G, ref):

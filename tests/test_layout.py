@@ -82,7 +82,7 @@ def test_import_rgo_opens_onto_the_methods():
             "print(rgo.workbook.ledger.__name__, rgo.course.grade.__name__)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.splitlines()
     assert out[0] == str(sorted(["data", "mechanics", "motor", "driver", "pendulum", "ident", "design", "robust", "sim",
-                                 "sampling"]))
+                                 "sampling", "poly", "checks"]))
     assert out[1] == "[0.3]"          # (1 - 0.5 z^-1) 1 + z^-1 0.3 = 1 - 0.2 z^-1
     assert out[2] == "rgo.workbook.ledger rgo.course.grade"
 

@@ -1311,10 +1311,10 @@ ASSIGNMENTS = {a.name: a for a in [
          "orders": ("min", "np3", "np6")},
         {"a": Part("the total variation of u for each controller", 2, "numeric", _07b_measure(
              "effort_total_variation", "a", "the total variations",
-             "sum |u(k) - u(k-1)| over the run (rgo.sim.Run.effort_total_variation)")),
+             "sum |u(k) - u(k-1)| over the run (rgo.sim.Replay.effort_total_variation)")),
          "b": Part("the controllers ranked by the smoothness of their effort", 1, "ranking", _07b_b),
          "c": Part("the RMS tracking error for each controller", 2, "numeric", _07b_measure(
-             "tracking_rms", "c", "the RMS errors", "sqrt(mean((y - ref)^2)) over the run (rgo.sim.Run.tracking_rms)")),
+             "tracking_rms", "c", "the RMS errors", "sqrt(mean((y - ref)^2)) over the run (rgo.sim.Replay.tracking_rms)")),
          "d": Part("friction leg against the linear loop (multiple choice)", 1, "choice", _07b_d, FRICTION)},
         _draw07b),
 ]}

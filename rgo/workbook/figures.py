@@ -386,7 +386,7 @@ def replay_figure(ref, runs: dict, title: str):
     ref : array_like
         The reference (V), drawn in black.
     runs : dict
-        ``{label: rgo.sim.Run}``, drawn in order; the first gives the time axis.
+        ``{label: rgo.sim.Replay}``, drawn in order; the first gives the time axis.
     title : str
         The upper panel's title.
 
