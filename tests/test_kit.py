@@ -186,15 +186,18 @@ def test_the_guide_counts_every_part():
 
 
 def test_book_index_lists_everything_in_order():
+    """The checked-in index (rgo/workbook/book_src/index.md): the chapters by a glob, in file order, and every
+    assignment by name, so that an assignment added to notebooks/exercises/ and not to the index fails here."""
     from conftest import NOTEBOOK_DIR
-    chs, kit = book.chapters(NOTEBOOK_DIR), book.chapters(NOTEBOOK_DIR / "exercises")
-    index = book._index(chs, kit, [], 0)
+    kit = book.chapters(NOTEBOOK_DIR / "exercises")
+    index = (book.BOOK_SRC / "index.md").read_text(encoding="utf-8")
     entries = [ln for ln in index.splitlines() if ln.startswith(("chapters/", "exercises/")) or ln in
                ("teachers", "reproducing", "ledger", "gallery", "api")]
-    assert entries == ([f"chapters/{c['stem']}" for c in chs] + ["teachers"]
+    assert entries == (["chapters/*", "teachers"]
                        + [f"exercises/{c['stem']}" for c in kit if "explorer" not in c["stem"]]
                        + ["exercises/06d_explorer", "reproducing", "ledger", "gallery", "api"])
-    assert "University of Salford" in index and "1997" in index
+    assert ":glob:" in index.split("chapters/*")[0].rsplit("```{toctree}", 1)[1]
+    assert "University of Salford" in index and "1997" in index and book.REFERENCE in index
 
 
 def test_book_api_page_documents_what_users_call_and_not_the_build_tools():

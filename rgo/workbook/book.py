@@ -2,12 +2,15 @@
 
 The book renders the executed notebooks of ``build/notebooks/`` (MyST-NB does not run them again), the students'
 versions of the exercises (``make exercises``), the reviewer's report, the claims ledger, a figure gallery and the
-API reference (Sphinx's autodoc, through numpydoc).  This module writes only the book's *source*, as Markdown
-pages and a ``conf.py``, into ``<build>/book/``; Sphinx writes the HTML into ``<build>/html/``.
+API reference (Sphinx's autodoc, through numpydoc).  The book's configuration and its index, with the tables of
+contents, are files (``rgo/workbook/book_src/conf.py`` and ``index.md``); this module copies them into
+``<build>/book/`` and writes there only the pages made from the build (the chapters' pages, the ledger, the
+gallery, the API reference, the teacher's guide); Sphinx writes the HTML into ``<build>/html/``.
 
-No list of chapters is kept by hand: the chapter-ordered notebook names (``03_mechanics.ipynb``, ``04a_...``) give
-the order, each notebook's first heading its title; the figures are found in the build folder with what
-:func:`rgo.workbook.figures.save_figure` recorded of them, the claims in the ledger parts.
+The chapters are listed by a glob of the chapter-ordered notebook names (``03_mechanics``, ``04a_...``), each
+notebook's first heading its title; the assignments by name (a test keeps the list whole); the figures are found
+in the build folder with what :func:`rgo.workbook.figures.save_figure` recorded of them, the claims in the ledger
+parts.
 """
 
 from __future__ import annotations
@@ -33,31 +36,8 @@ API_MODULES = ("rgo.data", "rgo.poly", "rgo.checks", "rgo.mechanics", "rgo.motor
                "rgo.robust", "rgo.sim", "rgo.sampling", "rgo.course.grade", "rgo.course.explore",
                "rgo.course.release", "rgo.workbook.notebook", "rgo.workbook.figures", "rgo.workbook.ledger")
 
-_CONF = '''# written by rgo.workbook.book: the workbook's HTML book (make html)
-project = "Powered RGO thesis workbook"
-author = "the workbook's authors"
-copyright = "the workbook's authors; the numbers it checks are the thesis's"
-extensions = ["myst_nb", "sphinx.ext.autodoc", "numpydoc"]
-nb_execution_mode = "off"          # the notebooks were executed by make figures
-nb_output_stderr = "show"
-myst_enable_extensions = ["colon_fence"]
-myst_heading_anchors = 3
-numpydoc_show_class_members = False
-numpydoc_class_members_toctree = False
-autodoc_member_order = "bysource"
-html_theme = "sphinx_book_theme"
-html_title = "Powered RGO thesis workbook"
-html_static_path = ["_static"]
-html_favicon = "_static/favicon.png"
-html_css_files = ["rgo.css"]
-html_js_files = ["claims.js", "ledger.js"]
-html_theme_options = {"home_page_in_toc": True, "show_navbar_depth": 1, "use_download_button": False,
-                      "show_toc_level": 2}
-html_last_updated_fmt = None
-html_context = {"default_mode": "light"}   # the theme logs an error for an unset mode
-exclude_patterns = ["_build", "_extra"]
-suppress_warnings = ["myst.header", "mystnb.unknown_mime_type", "toc.not_included"]
-'''
+#: the book's checked-in sources: its Sphinx configuration and its index with the tables of contents
+BOOK_SRC = Path(__file__).with_name("book_src")
 
 
 def chapters(notebook_dir) -> list[dict]:
@@ -277,29 +257,6 @@ def _api_page() -> str:
     return "\n".join(lines)
 
 
-def _index(chs, kit, figs, n_claims) -> str:
-    def toc(caption, entries):
-        return ["```{toctree}", f":caption: {caption}", ":maxdepth: 1", ""] + entries + ["```", ""]
-    exercises = [f"exercises/{c['stem']}" for c in kit if "explorer" not in c["stem"]]
-    explorer = [f"exercises/{c['stem']}" for c in kit if "explorer" in c["stem"]]
-    return "\n".join(
-        ["# Powered RGO thesis workbook", "",
-         "A chapter-by-chapter reproduction of the thesis", "", f"> {REFERENCE}.", "",
-         "Its arithmetic, models, tables and figures are recomputed from the numbers it prints; every printed number "
-         f"the workbook recomputes is a claim of the [ledger](ledger.md) ({n_claims} claims) with the thesis's "
-         "chapter, section, table, equation or figure it comes from. The thesis's recordings are lost: where a "
-         "chapter needs measured signals it uses synthetic ones generated from the thesis's own models, labelled "
-         "SYNTHETIC wherever they appear.", "",
-         f"The chapters are the notebooks `make figures` executed, with their {len(figs)} figures drawn where they "
-         "are made; the [gallery](gallery.md) shows them all. The [reviewer's report](reproducing.md) sums up what "
-         "reproduces and what does not, and why.", ""]
-        + toc("Chapters", [f"chapters/{c['stem']}" for c in chs])
-        + toc("Course kit", ["teachers"] + exercises)
-        + toc("Explorer", explorer)
-        + toc("Results", ["reproducing", "ledger", "gallery"])
-        + toc("Reference", ["api"]))
-
-
 def _page_of(executed, target):
     """A chapter's page: its executed notebook, less papermill's injected parameters cell (a second parameters cell
     on the page; the run's values are in the parameters cell and the start cell's line), tagged for MyST-NB to
@@ -437,9 +394,8 @@ def source_tree(build) -> Path:
     (src / "ledger.md").write_text(_ledger_page(build, pages), encoding="utf-8")
     (src / "gallery.md").write_text(_gallery(build, figs), encoding="utf-8")
     (src / "api.md").write_text(_api_page(), encoding="utf-8")
-    n_claims = len(pages)
-    (src / "index.md").write_text(_index(chs, kit, figs, n_claims), encoding="utf-8")
-    (src / "conf.py").write_text(_CONF, encoding="utf-8")
+    for f in ("conf.py", "index.md"):                 # the configuration and the tables of contents: files
+        shutil.copy2(BOOK_SRC / f, src / f)
     return src
 
 
