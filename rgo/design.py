@@ -877,7 +877,6 @@ def export_controller(F, G, path, *, name="controller") -> dict:
         n = max(F.size, G.size)
         lines = ["index,F,G"] + [f"{i},{F[i] if i < F.size else ''},{G[i] if i < G.size else ''}" for i in range(n)]
         p.write_text("\n".join(lines) + f"\n# h = sum G = {G.sum():.10g}\n")
-    from . import data
     data.wrote(p)
     return rec
 

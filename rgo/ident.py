@@ -285,10 +285,6 @@ def arx(u, y, na, nb, nk, Ts=data.TS) -> ARXModel:
     return ARXModel(A, B, float(Ts), na, nb, nk, cov, loss, N, resid)
 
 
-def _poly(name, p, lead_one=False):
-    return poly.check(name, p, monic=lead_one)     # one validator for every polynomial of the workbook
-
-
 def simulate(A, B, u):
     """Output of B/A (polynomials in z^-1) to input u from rest, with scipy's ``lfilter``.
 
@@ -311,7 +307,7 @@ def simulate(A, B, u):
     >>> simulate([1, -0.5], [0, 1], [1, 0, 0, 0]).tolist()
     [0.0, 1.0, 0.5, 0.25]
     """
-    A, B = _poly("A", A, lead_one=True), _poly("B", B)
+    A, B = poly.check("A", A, monic=True), poly.check("B", B)
     u = np.asarray(u, dtype=float)
     if u.ndim != 1 or not np.all(np.isfinite(u)):
         raise ValueError("u must be a finite 1-D signal")
@@ -341,7 +337,7 @@ def to_tf(A, B, Ts) -> control.TransferFunction:
     >>> g.poles().real.tolist(), g.dt
     ([0.5], 0.04)
     """
-    A, B = _poly("A", A, lead_one=True), _poly("B", B)
+    A, B = poly.check("A", A, monic=True), poly.check("B", B)
     n = max(A.size, B.size)
     return control.tf(np.pad(B, (0, n - B.size)), np.pad(A, (0, n - A.size)), Ts)
 
@@ -366,7 +362,7 @@ def dc_gain(A, B) -> float:
     >>> round(dc_gain([1, -0.0495], [0, 0.8387, -0.0412]), 4)
     0.839
     """
-    A, B = _poly("A", A, lead_one=True), _poly("B", B)
+    A, B = poly.check("A", A, monic=True), poly.check("B", B)
     if A.sum() == 0:
         raise ValueError("A(1) = 0: the model has a pole at z = 1 (an integrator), no finite DC gain")
     return float(B.sum() / A.sum())
@@ -578,7 +574,7 @@ def rounding_study(A, B, half_ulp=5e-5, n=20000, seed=0) -> pd.DataFrame:
         One row per draw: ``max_pole`` (largest pole magnitude), ``dc_gain`` and
         ``zero0``, ``zero1``... (zero magnitudes, largest first).
     """
-    A, B = _poly("A", A, lead_one=True), _poly("B", B)
+    A, B = poly.check("A", A, monic=True), poly.check("B", B)
     rng = np.random.default_rng(seed)
     dA = rng.uniform(-half_ulp, half_ulp, (n, A.size - 1))
     nzb = np.flatnonzero(B != 0)
@@ -653,7 +649,7 @@ def typo_candidates(A, B, pole_magnitudes, dc_gain_printed, names=None, top=5) -
     pandas.DataFrame
         The ``top`` edits by combined mismatch, the printed model's own row first.
     """
-    A, B = _poly("A", A, lead_one=True), _poly("B", B)
+    A, B = poly.check("A", A, monic=True), poly.check("B", B)
     target = np.sort(np.asarray(pole_magnitudes, dtype=float))[::-1]
     names = names or ([f"a{i}" for i in range(1, A.size)] + [f"b{i}" for i in range(B.size)])
 

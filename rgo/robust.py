@@ -27,7 +27,6 @@ def thesis_design():
     Â and B̂ are model 1 of Table 5.3 as reconstructed in Chapter 6 (it prints
     as Table 5.3 and reproduces Tables 6.1-6.3), Â with the integrator.
     """
-    from . import data
     A1, B1 = data.table_5_3_model(1)
     T = design.poly_from_roots(data.closed_loop_roots())
     pF, pG, _ = data.printed_controller("min")

@@ -49,19 +49,14 @@ def served():
     server.shutdown()
 
 
-def _context(chromium, served):
-    """A fresh browser context (its own origin storage) on the served book, recording every request outside it."""
+@pytest.fixture
+def live(chromium, served):
+    """A fresh browser context (its own origin storage) on the served book; every request outside it is recorded
+    and fails the test."""
     ctx = chromium.new_context(viewport={"width": 1300, "height": 950})
     ctx.outside = []
     ctx.on("request", lambda r: ctx.outside.append(r.url)
            if not r.url.startswith((served, "data:", "blob:", "about:")) else None)
-    return ctx
-
-
-@pytest.fixture
-def live(chromium, served):
-    """A page in a context of its own on the served book; a request outside it fails the test."""
-    ctx = _context(chromium, served)
     page = ctx.new_page()
     page.dialogs_seen = []
     yield page, served
@@ -79,26 +74,19 @@ def _record(what, **seconds):
     f.write_text(json.dumps(times, indent=1, sort_keys=True) + "\n", encoding="utf-8")
 
 
-def _run_live(page, path, t0):
-    """Wait for the Pyodide kernel of the live notebook ``path`` (opened at ``t0``), then Run All; returns its panel
-    and the seconds from opening to a ready kernel."""
+def _open_live(page, base, path):
+    """Open the live notebook ``path`` (a page's link), wait for its Pyodide kernel, Run All; returns its panel, the
+    seconds to a ready kernel and when Run All began. One at a time: three Pyodide kernels started at once on two
+    cores took 53 s each to be ready under make test's load (13 s alone), and gained no time overall."""
+    t0 = time.monotonic()
+    page.goto(base + f"lite/lab/index.html?path={path}")
     _poll(page, f"() => !!{PANEL}", timeout_ms=60_000, what=f"{path} to open in the live book")
     _poll(page, IDLE, timeout_ms=90_000, what=f"the Pyodide kernel of {path} to be ready")
     ready = time.monotonic() - t0
     page.get_by_role("menuitem", name="Run", exact=True).click()
     page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
     _poll(page, STARTED, timeout_ms=30_000, what=f"Run All to start {path}")
-    return page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)"), ready
-
-
-def _open_live(page, base, path):
-    """Open the live notebook ``path`` (a page's link), wait for its kernel, Run All; returns its panel, the
-    seconds to a ready kernel and when Run All began. One at a time: three Pyodide kernels started at once on two
-    cores took 53 s each to be ready under make test's load (13 s alone), and gained no time overall."""
-    t0 = time.monotonic()
-    page.goto(base + f"lite/lab/index.html?path={path}")
-    panel, ready = _run_live(page, path, t0)
-    return panel, ready, time.monotonic()
+    return page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)"), ready, time.monotonic()
 
 
 def test_the_book_links_each_page_to_its_live_notebook():
