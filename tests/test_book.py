@@ -240,8 +240,13 @@ def test_ledger_is_the_library_table_full_width_and_filters_to_its_discrepancies
 def test_ledger_sorts_by_a_column(site, page):
     page.goto(site + "ledger.html")
     page.wait_for_selector("table#ledger.dataTable tbody tr")      # DataTables has taken the table over
-    page.locator("table#ledger th", has_text="error [%]").click()   # ascending
-    page.locator("table#ledger th", has_text="error [%]").click()   # descending
+    header = page.locator("table#ledger th", has_text="error [%]")
+    # each click is waited for until the header says it is sorted that way: on a loaded machine a second click
+    # sent before the first had been handled left the table ascending (an empty error first)
+    for way in ("ascending", "descending"):
+        header.click()
+        page.wait_for_function(f"""() => [...document.querySelectorAll('table#ledger th')].some(
+            th => th.innerText.includes('error [%]') && th.getAttribute('aria-sort') === '{way}')""", timeout=30_000)
     first = page.locator("table#ledger tbody tr").first.locator("td").nth(7).inner_text()
     errors = [float(r["rel_error"]) * 100 for r in _ledger_counts() if r["rel_error"]]
     assert float(first) == pytest.approx(max(errors), rel=1e-2)
