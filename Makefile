@@ -25,7 +25,7 @@ NOTEBOOKS   := $(sort $(wildcard notebooks/[0-9][0-9]*.ipynb))
 NAMES       := $(patsubst notebooks/%.ipynb,%,$(NOTEBOOKS))
 EXECUTED    := $(patsubst %,$(BUILD)/notebooks/%.ipynb,$(NAMES))
 PARTS       := $(patsubst %,$(BUILD)/ledger.d/%.csv,$(NAMES))
-RGO_SRC     := $(wildcard rgo/*.py rgo/*/*.py) pyproject.toml
+RGO_SRC     := $(wildcard rgo/*.py rgo/*/*.py rgo/*/*/*.py) pyproject.toml
 DATA_FILES  := $(shell find data -type f -not -name '*.md' 2>/dev/null)
 
 .PHONY: figures test check html lab lab-student data bench clean distclean venv exercises course report sync FORCE

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from conftest import NOTEBOOK_DIR, solution_answers, variant_line
 
-from rgo import design
-from rgo.course import grade, release
+from rgo import data, design, robust
+from rgo.course import grade, grading, release
 from rgo.workbook import book
 
 EXERCISES = release.assignments(NOTEBOOK_DIR / "exercises")
@@ -59,7 +59,7 @@ def test_the_notebooks_variant_is_the_graders_and_its_choices_are_listed(path, m
     assert _nbg(student)["solution"] and "student_id = None" in student.source
     value = compile(ast.Expression(node.value), "setup", "eval")
     assert eval(value, {"grade": grade, "student_id": None}) == a.variant
-    assert eval(value, {"grade": grade, "student_id": "s1"}) == a.draw(np.random.default_rng(grade._seed(path.stem, "s1")))
+    assert eval(value, {"grade": grade, "student_id": "s1"}) == a.draw(np.random.default_rng(grading.seed(path.stem, "s1")))
     for k, part in a.parts.items():
         if part.options:
             task = next(c.source for c in nb.cells if _nbg(c)["grade_id"] == f"task-{k}")
@@ -105,12 +105,12 @@ def test_numeric_grader_says_where_and_which_way_without_the_value():
 def test_the_thesis_answers_are_not_the_assignments():
     """A variant's solution cannot be copied from the chapter notebook: the thesis's printed answer fails."""
     assert not grade.check("06b_closed_loop_poles", "b", grade.THESIS_ROOTS).ok
-    assert not grade.check("05_arx_structure", "b", grade.data.orthosis_model(1)).ok
-    A1, B1 = grade.data.orthosis_model(1)
+    assert not grade.check("05_arx_structure", "b", data.orthosis_model(1)).ok
+    A1, B1 = data.orthosis_model(1)
     Ai = design.with_integrator(A1)
     assert not grade.check("06a_sylvester_by_hand", "d",
                            design.diophantine(Ai, B1, design.poly_from_roots(grade.THESIS_ROOTS))).ok
-    thesis = grade.robust.thesis_design()[3]
+    thesis = robust.thesis_design()[3]
     assert not grade.check("06c_youla_order", "b", [design.l2_norm(thesis[f"np{k}"][1]) for k in range(5)]).ok
 
 
@@ -287,15 +287,15 @@ def _candidates(value):
 
 
 def _harvest(name, variant, given):
-    """What every public function of rgo.course.grade returns when a student calls it with nothing, with a setting of the
+    """What every public function of rgo.course.grade and rgo.course.grading returns when a student calls it with nothing, with a setting of the
     variant, one of rgo.course.grade's own values (the §6.8 roots, ...) or an answer they already have (``given``), alone,
     after the assignment's name, or with the whole variant as keywords."""
     import inspect
-    values = [v for k, v in vars(grade).items() if not k.startswith("_") and isinstance(v, (list, tuple))]
+    values = [v for m in (grade, grading) for k, v in vars(m).items()
+              if not k.startswith("_") and isinstance(v, (list, tuple))]
     pool = [*variant.values(), *values, *given]
     found = []
-    for attr in dir(grade):
-        f = getattr(grade, attr)
+    for attr, f in [(a, getattr(m, a)) for m in (grade, grading) for a in dir(m)]:
         if attr.startswith("_") or not callable(f) or inspect.isclass(f) or attr in ("check", "total"):
             continue
         calls = [(), *[(v,) for v in pool], *[(name, v) for v in pool]]
@@ -305,9 +305,25 @@ def _harvest(name, variant, given):
                     value = f(*args, **kwargs)
                 except Exception:           # noqa: BLE001 -- a call that makes no sense gives nothing
                     continue
-                if not isinstance(value, (grade.Feedback, type(None))):
-                    found += [c for c in _candidates(value) if not any(_same(c, g) for g in args)]
+                if isinstance(value, (grade.Feedback, type(None))) or any(_echo(value, g) for g in args):
+                    continue
+                found += [c for c in _candidates(value) if not any(_same(c, g) for g in args)]
     return found
+
+
+def _leaves(v):
+    """The numbers and strings in a nested value, sorted: what it holds, whatever its shape and order."""
+    if isinstance(v, dict):
+        v = list(v.values())
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return sorted((x for e in v for x in _leaves(e)), key=repr)
+    return [repr(complex(v)) if isinstance(v, (int, float, complex, np.number)) and not isinstance(v, bool) else repr(v)]
+
+
+def _echo(value, arg):
+    """Whether a helper handed back what it was given, reshaped or reordered (a hashable copy of the variant's
+    controllers, an answer flattened): a student who has the argument has that already."""
+    return _leaves(value) == _leaves(arg)
 
 
 def _same(a, b):

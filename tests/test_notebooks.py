@@ -157,6 +157,20 @@ def test_runs_write_nothing_into_data(executed, root):
 
 
 @pytest.mark.notebook
+def test_each_run_records_what_make_must_rebuild_it_on(executed, root):
+    """The make rules of each run name files that exist, by their paths in the repository: the rgo modules it
+    imported (those of the methods at the top as well as the rooms') and the data it read. A module named by a
+    wrong path would make every notebook run again at every make, and an edit of rgo/design.py none."""
+    out, results = executed
+    records = {p.stem: json.loads(p.read_text()) for p in sorted((out / "deps").glob("*.json"))}
+    assert records, "no run records"
+    for name, rec in records.items():
+        for f in rec["modules"] + rec["inputs"]:
+            assert not Path(f).is_absolute() and (root / f).is_file(), f"{name}: {f} is not a file of the repository"
+    assert {"rgo/design.py", "rgo/poly.py", "rgo/workbook/ledger.py"} <= set(records["06_pole_placement"]["modules"])
+
+
+@pytest.mark.notebook
 def test_every_printed_value_is_claimed(executed):
     out, results = executed
     failed = [n for n, r in results.items() if r is not None]

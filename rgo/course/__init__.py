@@ -1,6 +1,8 @@
 """The course: what a teacher hands out and grades.
 
-- :mod:`rgo.course.grade`: the assignments' variants, checks and graders
+- :mod:`rgo.course.grade`: the assignments' variants, checks and graders (what the notebooks call)
+- :mod:`rgo.course.grading`: the machinery the graders share (feedback, answers, parts, assignments)
+- :mod:`rgo.course.assignments`: one module per assignment, its graders beside its registry entry
 - :mod:`rgo.course.explore`: the pole-placement explorer
 - :mod:`rgo.course.release`: the students' versions of the assignments, and an nbgrader course of them
 

@@ -1033,17 +1033,17 @@ def run_record(target, repo=None) -> dict:
     Examples
     --------
     >>> rec = run_record("build/notebooks/x.ipynb")
-    >>> "rgo/workbook/notebook.py" in rec["modules"]
-    True
+    >>> "rgo/workbook/notebook.py" in rec["modules"], "rgo/data.py" in rec["modules"]
+    (True, True)
     """
     import sys
 
     from .. import data
     repo = Path(repo).resolve() if repo is not None else data.root().resolve().parent
-    pkg = Path(__file__).resolve().parent
+    pkg = Path(__file__).resolve().parent.parent          # the rgo package, with its rooms
     modules = sorted({_repo_path(m.__file__, repo) for name, m in list(sys.modules.items())
                       if (name == "rgo" or name.startswith("rgo.")) and getattr(m, "__file__", None)
-                      and Path(m.__file__).resolve().parent == pkg})
+                      and pkg in Path(m.__file__).resolve().parents})
     return {"target": _repo_path(target, repo), "modules": modules,
             "inputs": [_repo_path(p, repo) for p in data.USED],
             "outputs": [_repo_path(p, repo) for p in data.WRITTEN]}

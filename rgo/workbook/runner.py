@@ -147,7 +147,8 @@ def run(notebook, target, build, *, timeout=900) -> int:
     import nbformat
     import papermill as pm
     notebook, target, build = Path(notebook).resolve(), Path(target).resolve(), Path(build).resolve()
-    repo = Path(__file__).resolve().parent.parent
+    from .. import data
+    repo = data.root().resolve().parent        # the repository: the folder that holds data/
     name = notebook.stem
     part = build / "ledger.d" / f"{name}.csv"
     for stale in (target, part, build / "ledger.csv", build / "ledger.md"):

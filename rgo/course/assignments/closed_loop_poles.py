@@ -1,0 +1,185 @@
+"""Assignment 06b, closed-loop roots for a specification (§6.6–6.8): its graders, :func:`pole_choice` for a
+teacher's own notebook, and its registry entry.
+
+The notebook is ``notebooks/exercises/06b_closed_loop_poles.ipynb``; :data:`ASSIGNMENT` is what :data:`rgo.course.grade.ASSIGNMENTS` lists for it.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+
+from ... import design
+from ..grading import (
+    THESIS_ROOTS,
+    AnswerError,
+    Assignment,
+    Feedback,
+    Part,
+    as_roots,
+    choice,
+    design_plant,
+    hashable,
+    no_answer,
+    numeric,
+    pick,
+    plant,
+)
+
+
+@lru_cache(maxsize=256)
+def _metrics(roots, model=1):
+    """Bandwidth (-3 dB, Hz), 2 % settling time (s) and overshoot (%) of r -> y for closed-loop ``roots`` on
+    ``model`` with an integrator, computed with the chapter's own tools (:func:`rgo.design.closed_loop`,
+    :func:`rgo.design.settling_time`, :func:`rgo.design.bandwidth_Hz`) over 400 samples."""
+    import control
+    Ai, B, Ts = design_plant(model)
+    T = design.poly_from_roots(list(roots))
+    F, G = design.diophantine(Ai, B, T)
+    r_y = design.closed_loop(Ai, B, F, G, design.precompensator(B, T), Ts)["r->y"]
+    t, y = control.step_response(r_y, T=np.arange(400) * Ts)
+    y = np.ravel(y)
+    return {"bandwidth_Hz": design.bandwidth_Hz(r_y, Ts), "settling_s": design.settling_time(t, y),
+            "overshoot_pct": float(max(0.0, 100 * (y.max() - 1)))}
+
+
+def _step_metrics(roots, model=1):
+    return _metrics(tuple(complex(r) for r in roots), hashable(model))
+
+
+def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5.0, model=1) -> Feedback:
+    """Five closed-loop roots (complex in conjugate pairs) for a specification, on a model with an integrator.
+
+    The defaults are the thesis's own design (about 0.5 Hz, smooth); the assignment asks for a faster one.
+
+    Parameters
+    ----------
+    answer : list
+        Five roots (complex in conjugate pairs).
+    bandwidth_Hz : tuple of float
+        Allowed bandwidth range (Hz).
+    settling_s : float
+        Longest 2 % settling time (s).
+    overshoot_pct : float
+        Largest overshoot (%).
+    model : int or dict
+        The plant: a Table 5.3 model (1-5) or ``{"A": [...], "B": [...], "Ts": ...}`` of one's own.
+
+    Returns
+    -------
+    Feedback
+        The verdict.
+    """
+    name = "closed-loop poles"
+    if answer is None:
+        return no_answer(name)
+    roots = as_roots(answer)
+    fb = Feedback(name)
+    if roots.size != 5:
+        fb.wrong.append(f"{roots.size} roots given; deg T must be 5 here (na + nb - 1 allows up to 9, the thesis used 5)")
+        return fb
+    if np.any(np.abs(roots) >= 1):
+        fb.wrong.append("a root lies on or outside the unit circle: the closed loop would be unstable")
+        fb.hint = "all roots of T must satisfy |z| < 1"
+        return fb
+    if np.any(np.abs(np.sort_complex(roots) - np.sort_complex(roots.conj())) > 1e-9):
+        fb.wrong.append("complex roots must come in conjugate pairs (a +- bj): T must have real coefficients")
+        return fb
+    try:
+        m = _step_metrics(roots, model)
+    except ValueError as exc:
+        fb.wrong.append(str(exc))
+        return fb
+    lo, hi = bandwidth_Hz
+    (fb.right if lo <= m["bandwidth_Hz"] <= hi else fb.wrong).append(
+        f"bandwidth {'in' if lo <= m['bandwidth_Hz'] <= hi else 'outside'} the {lo:g}-{hi:g} Hz band")
+    (fb.right if m["settling_s"] <= settling_s else fb.wrong).append(
+        f"2 % settling {'within' if m['settling_s'] <= settling_s else 'slower than'} {settling_s:g} s")
+    (fb.right if m["overshoot_pct"] <= overshoot_pct else fb.wrong).append(
+        f"overshoot {'below' if m['overshoot_pct'] <= overshoot_pct else 'above'} {overshoot_pct:g} %")
+    if fb.wrong:
+        fb.hint = ("roots nearer the origin make the loop faster and widen the bandwidth; complex roots with a large angle "
+                   "make it oscillate; the dominant (largest) roots set the speed")
+    return fb
+
+
+# ---------------------------------------------------------------- 06b: closed-loop roots for a specification
+BANDWIDTH = {"falls": "the bandwidth falls",
+             "same": "it changes by less than 1 %",
+             "up-10": "it rises by 1 % to 10 %",
+             "up-30": "it rises by 10 % to 30 %",
+             "up-more": "it rises by more than 30 %"}
+
+
+def _06b_a(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
+    if ans is None:
+        return no_answer("(a)")
+    pair = (isinstance(ans, (tuple, list)) and len(ans) == 2) or (isinstance(ans, np.ndarray) and ans.shape == (2,))
+    if not pair:
+        raise AnswerError("answer must be a pair (bandwidth_Hz, settling_s) of numbers")
+    m = _step_metrics(THESIS_ROOTS, model)
+    Ts = plant(model)[2]
+    how = "the closed loop r -> y of the minimal-order design (rgo.design.closed_loop) over 400 samples"
+    bw = numeric(ans[0], m["bandwidth_Hz"], name="(a)", what="the bandwidth", rtol=0.01,
+                 hint=f"rgo.design.bandwidth_Hz of {how}")
+    st = numeric(ans[1], m["settling_s"], name="(a)", what="the settling time", rtol=0, atol=Ts * 1.01,
+                 hint=f"rgo.design.settling_time of the step response of {how}: a time, in seconds")
+    return Feedback("(a)", right=bw.right + st.right, wrong=bw.wrong + st.wrong,
+                    hint="; ".join(h for h, f in ((bw.hint, bw), (st.hint, st)) if not f.ok))
+
+
+def _06b_b(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
+    return pole_choice(ans, bandwidth_Hz=bandwidth_Hz, settling_s=settling_s, overshoot_pct=overshoot_pct,
+                       model=model)
+
+
+def _06b_c(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor, roots=None):
+    if roots is None:
+        return Feedback("(c)", wrong=["answer part (b) first: this part is graded on its roots"],
+                        hint="fill in answer_b")
+    Ai, B, _ = design_plant(model)
+    return numeric(ans, design.l2_norm(design.diophantine(Ai, B, design.poly_from_roots(roots))[1]), name="(c)",
+                   what="||G||_2 for your roots of part (b)",
+                   hint="solve the Diophantine equation for your T with rgo.design.diophantine")
+
+
+def _06b_d(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
+    before = _step_metrics(THESIS_ROOTS, model)["bandwidth_Hz"]
+    after = _step_metrics([factor * r for r in THESIS_ROOTS[:2]] + THESIS_ROOTS[2:], model)["bandwidth_Hz"]
+    ratio = after / before - 1
+    right = ("falls" if ratio < -0.01 else "same" if ratio <= 0.01 else "up-10" if ratio <= 0.1
+             else "up-30" if ratio <= 0.3 else "up-more")
+    return choice(ans, BANDWIDTH, right, name="(d)",
+                  hint="compute both bandwidths as in part (a) and their ratio; do not guess from the roots alone")
+
+
+def _draw06b(rng):
+    """A specification that some roots of the thesis's kind meet and the thesis's roots miss, on a drawn model."""
+    model = pick(rng, [1, 2, 3, 4, 5])
+    thesis = _step_metrics(THESIS_ROOTS, model)
+    for _ in range(50):
+        r, th = pick(rng, [round(0.55 + 0.01 * i, 2) for i in range(21)]), pick(rng, [0.3, 0.4, 0.5])
+        m = _step_metrics([r, r - 0.05, -0.5, 0.6 * np.exp(1j * th), 0.6 * np.exp(-1j * th)], model)
+        band = (math.floor(m["bandwidth_Hz"] / 1.1 * 20) / 20, math.ceil(m["bandwidth_Hz"] * 1.1 * 20) / 20)
+        spec = {"bandwidth_Hz": band, "settling_s": math.ceil(m["settling_s"] * 1.2 * 10) / 10,
+                "overshoot_pct": float(max(1, math.ceil(m["overshoot_pct"] + 1)))}
+        if not band[0] <= thesis["bandwidth_Hz"] <= band[1] or thesis["settling_s"] > spec["settling_s"]:
+            return {**spec, "model": model, "factor": pick(rng, [0.8, 0.85, 0.9, 0.95])}
+    raise RuntimeError(f"no specification found for model {model}")   # pragma: no cover -- every model has one
+
+
+ASSIGNMENT = Assignment(
+    "06b_closed_loop_poles", "Closed-loop roots for a specification", "§6.6–6.8", "06_pole_placement", 45,
+    ("relate closed-loop roots to bandwidth, settling and overshoot",
+     "choose roots that meet a specification, and check it",
+     "see what the roots cost in controller gain"),
+    {"bandwidth_Hz": (0.8, 1.0), "settling_s": 1.0, "overshoot_pct": 2.0, "model": 1, "factor": 0.9},
+    {"a": Part("the bandwidth (Hz) and 2 % settling time (s) of the thesis's roots", 1, "numeric", _06b_a),
+     "b": Part("five roots that meet the specification", 3, "design", _06b_b),
+     "c": Part("||G||_2 of the minimal-order controller for those roots (graded on your roots of (b))", 2,
+               "numeric", _06b_c, carries="b"),
+     "d": Part("what moving the real dominant roots towards the origin does to the bandwidth (multiple choice)",
+               1, "choice", _06b_d, BANDWIDTH)},
+    _draw06b)
