@@ -148,9 +148,11 @@ lab-student: $(STAMP)
 	@echo '{"ServerApp": {"jpserver_extensions": {$(foreach e,formgrader validate_assignment assignment_list course_list,"nbgrader.server_extensions.$(e)": false,) "jupyterlab": true}}}' > $(STUDENT_CONFIG)/jupyter_server_config.json
 	env -u MPLBACKEND JUPYTER_CONFIG_DIR=$(abspath $(STUDENT_CONFIG)) $(PY) -m jupyter lab $(ALLOW_ROOT) $(LAB_ARGS) $(STUDENT_DIR)
 
-# each notebook and its text twin (notebooks/text/<name>.py): whichever was edited last updates the other
+# each notebook and its text twin (notebooks/text/<name>.py): whichever was edited last updates the other; then
+# the parameters cells as the workbook ships them (rgo/workbook/parameters.json: what a run calls the defaults)
 sync: $(STAMP)
 	$(PY) -m jupytext --sync $(NOTEBOOKS) $(wildcard notebooks/exercises/*.ipynb)
+	$(PY) -m rgo parameters notebooks
 
 data: $(STAMP)
 	$(BATCH) $(PY) -m rgo data

@@ -18,6 +18,8 @@ COMMANDS = {
     "book": ("rgo.workbook.book", "main", "the HTML book (make html)"),
     "lite": ("rgo.workbook.lite", "main", "the live book in build/html/lite (make html)"),
     "data": ("rgo.workbook.synthetic", "main", "regenerate data/synthetic/ (make data)"),
+    "parameters": ("rgo.workbook.notebook", "main", "ship the notebooks' parameters cells as rgo/workbook/parameters.json "
+                                                    "(make sync)"),
     "bench": ("rgo.workbook.bench", "main", "time the workbook against a trivial notebook (make bench)"),
 }
 
@@ -58,7 +60,7 @@ def main(argv=None) -> int:
     >>> main(["no-such-command"])
     Traceback (most recent call last):
     ...
-    SystemExit: python -m rgo: unknown command 'no-such-command' (one of runner, ledger, report, exercises, course, book, lite, data, bench)
+    SystemExit: python -m rgo: unknown command 'no-such-command' (one of runner, ledger, report, exercises, course, book, lite, data, parameters, bench)
     """
     argv = sys.argv[1:] if argv is None else list(argv)
     if not argv or argv[0] in ("-h", "--help"):

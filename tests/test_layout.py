@@ -98,9 +98,9 @@ def test_one_command_line_runs_every_command(command):
 #: the §6.8 roots of T
 ONE_HOME = {0.04: "the sampling time (rgo.data.TS)", 0.86: "a §6.8 root (rgo.data.closed_loop_roots)",
             0.77: "a §6.8 root (rgo.data.closed_loop_roots)"}
-#: literals equal to one of them that are another fact: 07b's reference frequencies of Figs 7.11-7.18 (0.04 Hz), and
-#: the slower dominant pair (0.92, 0.86) the workbook sets beside §6.8's T for Figs 6.3-6.4
-OTHER_FACTS = {("rgo/workbook/notebook.py", 0.04), ("rgo/design.py", 0.86)}
+#: literals equal to one of them that are another fact: the slower dominant pair (0.92, 0.86) the workbook sets beside
+#: §6.8's T for Figs 6.3-6.4
+OTHER_FACTS = {("rgo/design.py", 0.86)}
 
 
 def typed_numbers(source):

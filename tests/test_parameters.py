@@ -103,25 +103,62 @@ def _parameters_index(nb):
 
 
 # ------------------------------------------------------------------------------------------ the specification
-def test_every_notebook_has_a_specification_matching_its_parameters_cell():
-    assert set(KEYS) == set(notebook.SPECS), "rgo.workbook.notebook.SPECS and notebooks/ disagree"
+def test_the_shipped_parameters_are_the_parameters_cells():
+    """rgo/workbook/parameters.json is what papermill reads from every notebook's parameters cell (make sync writes
+    it), and each notebook's next cell starts the run under the notebook's own name."""
+    assert set(KEYS) == set(notebook.notebooks()), "rgo/workbook/parameters.json and notebooks/ disagree: make sync"
+    assert notebook.read_cells(NOTEBOOK_DIR) == notebook.shipped(), \
+        "a parameters cell changed and rgo/workbook/parameters.json did not follow: run make sync"
     for key, path in KEYS.items():
         nb = nbformat.read(path, as_version=4)
-        cell = nb.cells[_parameters_index(nb)]
-        ns = {}
-        exec(cell.source, ns)   # literals only (test_notebooks checks it)
-        ns.pop("__builtins__")
-        spec = notebook.SPECS[key]
-        assert list(ns) == list(spec), f"{key}: parameters cell {list(ns)} against rgo.workbook.notebook.SPECS {list(spec)}"
-        for name, p in spec.items():
-            assert ns[name] == p.default, f"{key}: {name} = {ns[name]!r} in the cell, {p.default!r} in SPECS"
         setup = nb.cells[_parameters_index(nb) + 1].source
         assert f'notebook.start("{key}", globals())' in setup, \
             f"{key}: the cell after the parameters cell must call notebook.start({key!r}, globals())"
 
 
+def test_every_parameter_has_a_rule_and_every_rule_a_parameter(monkeypatch):
+    for key in KEYS:
+        params = notebook.spec(key)
+        assert list(params)[0] == "output_dir", key
+        assert all(p.source for p in params.values()), key
+    rules = {**notebook.RULES, "06_pole_placement": dict(notebook.RULES["06_pole_placement"])}
+    del rules["06_pole_placement"]["max_np"]
+    monkeypatch.setattr(notebook, "RULES", rules)
+    with pytest.raises(KeyError, match="'max_np' of notebook '06_pole_placement' has no rule"):
+        notebook.spec("06_pole_placement")
+    rules["06_pole_placement"] = {**notebook.RULES["06_pole_placement"], "max_np": notebook.Rule(notebook.Integer(0, 9)),
+                                  "max_n": notebook.Rule(notebook.Integer(0, 9))}
+    with pytest.raises(KeyError, match=r"rules for \['max_n'\], which its parameters cell does not assign"):
+        notebook.spec("06_pole_placement")
+
+
+def test_the_cells_roots_are_the_thesis_roots_of_rgo_data():
+    """The §6.8 roots a reader sees in the parameters cells are rgo.data's (their one home in rgo)."""
+    from rgo import data
+    for key, name in (("06_pole_placement", "closed_loop_roots"), ("exercises/06d_explorer", "poles")):
+        p = notebook.spec(key)[name]
+        assert p.check.check(name, p.default) == data.closed_loop_roots() and p.source == "§6.8", key
+
+
+def test_a_parameter_line_needs_a_literal_and_a_comment(tmp_path):
+    def cell(source):
+        nb = nbformat.v4.new_notebook(metadata={"kernelspec": {"name": "python3", "language": "python",
+                                                               "display_name": "Python 3"}})
+        nb.cells = [nbformat.v4.new_code_cell(source, metadata={"tags": ["parameters"]})]
+        path = tmp_path / "x.ipynb"
+        nbformat.write(nb, path)
+        return path
+    assert notebook.read_cell(cell('output_dir = "b"  # the build\nseed = 2  # mine')) == [
+        {"name": "output_dir", "default": "b", "source": "the build"}, {"name": "seed", "default": 2, "source": "mine"}]
+    with pytest.raises(ParameterError, match="'seed': its line in the parameters cell needs a comment"):
+        notebook.read_cell(cell('output_dir = "b"  # the build\nseed = 2'))
+    with pytest.raises(ParameterError, match="'seed': the parameters cell holds values only"):
+        notebook.read_cell(cell('output_dir = "b"  # the build\nseed = 2 * 3  # mine'))
+
+
 def test_every_parameter_has_a_variant_and_an_invalid_value():
-    for key, spec in notebook.SPECS.items():
+    for key in KEYS:
+        spec = notebook.spec(key)
         for name in spec:
             assert name in INVALID, f"{key}: no invalid value tested for {name}"
             if name != "output_dir":
@@ -135,7 +172,7 @@ def test_defaults_make_a_thesis_run_and_any_change_a_variant(tmp_path, monkeypat
     (tmp_path / "build").mkdir()
     (tmp_path / "nb").mkdir()
     monkeypatch.chdir(tmp_path / "nb")
-    spec = notebook.SPECS["06_pole_placement"]
+    spec = notebook.spec("06_pole_placement")
     values = {k: p.default for k, p in spec.items()}
     run = notebook.start("06_pole_placement", dict(values))
     assert run.thesis and run.output_dir == "../build" and run.ledger(6).enforcing
@@ -209,14 +246,14 @@ def test_missing_and_unknown_parameters_are_named():
     with pytest.raises(ParameterError, match="unknown notebook parameter 'max_n'"):
         notebook.check_values("06_pole_placement", {"output_dir": "x", "closed_loop_roots": [[0.5, 0]], "max_np": 1,
                                                     "max_n": 2})
-    with pytest.raises(ParameterError, match="no parameter specification"):
+    with pytest.raises(ParameterError, match="no parameters cell known for notebook '99_nothing'"):
         notebook.check_values("99_nothing", {})
 
 
 # ------------------------------------------------------------------------------------------ invalid values, in a kernel
 def _invalid_cases():
     for key, path in KEYS.items():
-        for name in notebook.SPECS[key]:
+        for name in notebook.spec(key):
             for pname, value, phrase in INVALID[name]:
                 yield key, path, pname, value, phrase
     # and a misspelt name, which papermill itself would only warn about
@@ -287,13 +324,13 @@ def test_variant_runs_to_the_end_in_its_own_folder(key, tmp_path):
     assert not (folder / "variants").exists(), "a run given its own output_dir must write there, not to variants/"
     stem = key.split("/")[-1]
     run_json = folder / "ledger.d" / f"{stem}.run.json"
-    changed = {k: v for k, v in VARIANTS[key].items() if notebook.SPECS[key][k].results}
+    changed = {k: v for k, v in VARIANTS[key].items() if notebook.spec(key)[k].results}
     if changed:
         info = json.loads(run_json.read_text())
         assert set(info["changed"]) == set(changed), f"{run_json.name} records {sorted(info['changed'])}"
         for name, value in changed.items():
             assert info["changed"][name]["given"] == json.loads(json.dumps(notebook._plain(
-                notebook.SPECS[key][name].check.check(name, value))))
+                notebook.spec(key)[name].check.check(name, value))))
     else:
         assert not run_json.exists(), "a run with the thesis's values is a thesis run"
     if key.startswith("exercises/"):

@@ -12,7 +12,7 @@
 # Several printed numbers do not follow from their own inputs; each is recorded as a `discrepancy` with its likely cause.
 
 # %% tags=["parameters"]
-output_dir = "../build"
+output_dir = "../build"  # the thesis build folder
 
 # %%
 import math

@@ -8,7 +8,7 @@
 # and the claims about the no-load current). All inputs are the thesis's printed tables (`data/thesis/`); no synthetic data.
 
 # %% tags=["parameters"]
-output_dir = "../build"
+output_dir = "../build"  # the thesis build folder
 
 # %%
 import matplotlib.pyplot as plt

@@ -13,9 +13,9 @@
 # gains; neither can confirm the thesis's gains against its real motor.
 
 # %% tags=["parameters"]
-output_dir = "../build"
-trials = [[10, 15000], [10, 18000], [10, 20000], [12, 18000], [12, 20000]]
-contour_points = 17
+output_dir = "../build"  # the thesis build folder
+trials = [[10, 15000], [10, 18000], [10, 20000], [12, 18000], [12, 20000]]  # Figs 4.14-4.18
+contour_points = 17  # the workbook's choice
 
 # %%
 import matplotlib.pyplot as plt

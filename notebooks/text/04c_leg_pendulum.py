@@ -13,9 +13,9 @@
 # method, and cannot confirm eq 4.47, which generated it.
 
 # %% tags=["parameters"]
-output_dir = "../build"
-fit_window_s = 5.0
-release_angles_deg = [5, 10, 15, 20, 30, 40, 50, 60]
+output_dir = "../build"  # the thesis build folder
+fit_window_s = 5.0  # §4.11 (first 5 s)
+release_angles_deg = [5, 10, 15, 20, 30, 40, 50, 60]  # the workbook's choice around §4.11's 30 deg
 
 # %%
 import matplotlib.pyplot as plt

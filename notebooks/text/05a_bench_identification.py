@@ -11,9 +11,9 @@
 # gain is 1 by construction; the thesis's output scaling is not stated, so its models' gains cannot be matched.
 
 # %% tags=["parameters"]
-output_dir = "../build"
-confidence_level = 0.95
-max_lag = 25
+output_dir = "../build"  # the thesis build folder
+confidence_level = 0.95  # §5.3 (95 % bands)
+max_lag = 25  # Figs 5.4-5.9
 
 # %%
 import matplotlib.pyplot as plt

@@ -13,11 +13,11 @@
 # which is unstable as printed and is replaced by the corrected model found below.
 
 # %% tags=["parameters"]
-output_dir = "../build"
-seed = 5
-rounding_draws = 20000
-confidence_level = 0.95
-sampling_repeats = 4
+output_dir = "../build"  # the thesis build folder
+seed = 5  # the workbook's fixed seed
+rounding_draws = 20000  # the workbook's choice
+confidence_level = 0.95  # §5.7 (95 % bands)
+sampling_repeats = 4  # the workbook's choice
 
 # %%
 import matplotlib.pyplot as plt

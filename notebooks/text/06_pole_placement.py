@@ -10,9 +10,9 @@
 # Everything is computed with `rgo.design` from the printed numbers; no recordings are involved.
 
 # %% tags=["parameters"]
-output_dir = "../build"
-closed_loop_roots = [[0.86, 0], [0.77, 0], [-0.5, 0], [0.6, 0.5], [0.6, -0.5]]
-max_np = 7
+output_dir = "../build"  # the thesis build folder
+closed_loop_roots = [[0.86, 0], [0.77, 0], [-0.5, 0], [0.6, 0.5], [0.6, -0.5]]  # §6.8
+max_np = 7  # Tables 6.1-6.3 (n_p from 0 to 7)
 
 # %%
 import control

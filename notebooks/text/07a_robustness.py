@@ -14,11 +14,11 @@
 # F and G grows by n_p + 1, so "2 above" is n_p = 1 and the selected "7 above" is **n_p = 6**, which the margins confirm.
 
 # %% tags=["parameters"]
-output_dir = "../build"
-seed = 7
-monte_carlo_plants = 10000
-covariance_scales = [1, 10, 30, 60]
-quantisation_noise_V = 0.005
+output_dir = "../build"  # the thesis build folder
+seed = 7  # the workbook's fixed seed
+monte_carlo_plants = 10000  # the workbook's choice
+covariance_scales = [1, 10, 30, 60]  # the workbook's choice
+quantisation_noise_V = 0.005  # §7.2 (5 mV)
 
 # %%
 import matplotlib.pyplot as plt

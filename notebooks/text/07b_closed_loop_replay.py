@@ -14,15 +14,15 @@
 # that the hardware must have inverted back; and the OCR has merged `u1` and `ul` in the integrator line.
 
 # %% tags=["parameters"]
-output_dir = "../build"
-seed = 3
-duration_s = 60.0
-sine_amplitude_V = 2.0
-square_amplitude_V = 4.0
-coulomb_V = 0.15
-stiction_V = 0.4
-noise_V = 0.002
-frequencies_Hz = [0.04, 0.13, 0.25, 0.33]
+output_dir = "../build"  # the thesis build folder
+seed = 3  # the workbook's fixed seed
+duration_s = 60.0  # §7.4 (60 s runs)
+sine_amplitude_V = 2.0  # the workbook's choice
+square_amplitude_V = 4.0  # the workbook's choice
+coulomb_V = 0.15  # the workbook's choice
+stiction_V = 0.4  # the workbook's choice
+noise_V = 0.002  # the workbook's choice
+frequencies_Hz = [0.04, 0.13, 0.25, 0.33]  # Figs 7.11-7.18
 
 # %%
 import matplotlib.pyplot as plt

@@ -12,7 +12,8 @@ cell::
 1. it refuses a parameter the notebook does not declare (papermill only warns
    about one, so ``-p sed 3`` would silently run with the default seed), by
    reading the kernel's input history for the cell papermill injected;
-2. it checks every parameter against the notebook's entry in :data:`SPECS`
+2. it checks every parameter against its rule (:data:`RULES`; the names, defaults and sources are the
+   parameters cell's own, :func:`spec`)
    and raises :class:`ParameterError` naming the parameter, the value and what
    is allowed (a root outside the unit disc, a list that arrived as a string,
    a count that is not an integer...);
@@ -35,6 +36,7 @@ import math
 import numbers
 import sys
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 
 from .. import data as _data
@@ -153,7 +155,7 @@ def check_parameters(shell=None, name=None) -> dict:
     shell : IPython.core.interactiveshell.InteractiveShell, optional
         The kernel's shell (default: the running one).
     name : str, optional
-        The notebook (a key of :data:`SPECS`), for the check in JupyterLab.
+        The notebook (one of :func:`notebooks`), for the check in JupyterLab.
 
     Returns
     -------
@@ -187,20 +189,20 @@ def check_parameters(shell=None, name=None) -> dict:
         declared = assigned_names(history[i - 1]) if i > 0 else []
         check_names(declared, given)
         return dict.fromkeys(given)
-    if name is None or name not in SPECS:
+    if name is None or name not in shipped():
         return {}
     cell = _parameters_cell(history)
     if cell is None:
         raise ParameterError("no parameters cell has run in this kernel: run the notebook from its first cell "
                              "(Run All), or run its parameters cell before this one")
-    declared = list(SPECS[name])
+    declared = list(spec(name))
     assigned = assigned_names(cell)
     check_names(declared, assigned)
     missing = [k for k in declared if k not in assigned]
     if missing:
         raise ParameterError(f"parameter(s) {', '.join(repr(k) for k in missing)} missing from the parameters cell: "
                              f"put them back (their defaults: "
-                             + ", ".join(f"{k} = {SPECS[name][k].default!r}" for k in missing)
+                             + ", ".join(f"{k} = {spec(name)[k].default!r}" for k in missing)
                              + "); a value left in the kernel from an earlier run is not used")
     return _literal_values(cell)
 
@@ -662,123 +664,317 @@ def _show(z: complex) -> str:
 
 # ---------------------------------------------------------------------------------------------- the notebooks' parameters
 @dataclass(frozen=True)
-class Parameter:
-    """One notebook parameter: its check, its default (the thesis's value where it has one) and where that comes from.
+class Rule:
+    """What a notebook parameter's value must be: its check, and whether it changes results.
+
+    A rule holds no name and no default: those are the notebook's parameters cell's (:func:`spec`).
 
     Parameters
     ----------
     check : Check
         The rule a value must follow.
-    default : object
-        The value in the notebook's parameters cell.
-    source : str
-        Where the default comes from (the thesis's section, or the workbook's choice).
     results : bool
-        Whether the value changes results (a setting such as ``output_dir`` does not make a run a variant).
+        Whether the value changes results (a setting such as ``output_dir`` changes where a run writes, not what
+        it computes, and does not make a variant run).
     """
 
     check: Check
-    default: object
-    source: str = "the workbook's choice"
     #: False for a setting that changes how a run reports, not what it computes (``output_dir``):
     #: changing it does not make a variant run.
     results: bool = True
 
 
-_OUT = Parameter(Text(), "../build", "the thesis build folder", results=False)
-_OUT_KIT = Parameter(Text(), "../../build", "the thesis build folder", results=False)
-_SEED = "the workbook's fixed seed"
-_POS_V = dict(open_low=True, unit="V")
+@dataclass(frozen=True)
+class Parameter:
+    """One notebook parameter as a run checks it: its rule, and its default and source from the parameters cell.
+
+    Parameters
+    ----------
+    check : Check
+        The rule a value must follow (from :data:`RULES`).
+    default : object
+        The value in the notebook's parameters cell (the thesis's value where it has one).
+    source : str
+        Where the default comes from: the cell's comment on its line (the thesis's section, or the workbook's
+        choice).
+    results : bool
+        Whether the value changes results (from :data:`RULES`).
+    """
+
+    check: Check
+    default: object
+    source: str = "the workbook's choice"
+    results: bool = True
+
+
+#: every notebook's first parameter: where it writes
+OUTPUT_DIR = Rule(Text(), results=False)
 _MAX_NP = 10
 _MAX_ROOTS = 9      # deg T <= deg(A (1 - z^-1)) + deg B - 1 = 5 + 5 - 1 for the Table 5.3 models (na = nb = 4, nk = 2)
-# §6.8's roots as the notebooks' [re, im] pairs (a real root's imaginary part an integer 0, as the cells write it)
-_THESIS_ROOTS = [[complex(r).real, complex(r).imag or 0] for r in _data.closed_loop_roots()]
+_SEED = Rule(Integer(0, 2 ** 32 - 1, "a random seed"))
+_POS_V = dict(open_low=True, unit="V")
 
-#: Every notebook's parameters: name -> :class:`Parameter`, in the order of its parameters cell.
-SPECS = {
-    "03_mechanics": {"output_dir": _OUT},
-    "04a_motor_calibration": {"output_dir": _OUT},
+#: The rules of the notebooks' parameters: notebook -> parameter -> :class:`Rule`. Only the rules: each parameter's
+#: name, order, default and source are its notebook's parameters cell's (read by :func:`spec`); ``output_dir``, every
+#: notebook's, follows :data:`OUTPUT_DIR`, so a notebook with no other parameter has no entry.
+RULES = {
     "04b_pi_gains": {
-        "output_dir": _OUT,
-        "trials": Parameter(Sequence(Pair(Real(0, None, "Kp", open_low=True), Real(0, None, "Ki", open_low=True, unit="1/s"),
-                                          "[Kp, Ki]"), 1, 12, "the PI gains tried"),
-                            [[10, 15000], [10, 18000], [10, 20000], [12, 18000], [12, 20000]], "Figs 4.14-4.18"),
-        "contour_points": Parameter(Integer(3, 101, "grid points per axis of the misfit contour"), 17),
+        "trials": Rule(Sequence(Pair(Real(0, None, "Kp", open_low=True), Real(0, None, "Ki", open_low=True, unit="1/s"),
+                                     "[Kp, Ki]"), 1, 12, "the PI gains tried")),
+        "contour_points": Rule(Integer(3, 101, "grid points per axis of the misfit contour")),
     },
     "04c_leg_pendulum": {
-        "output_dir": _OUT,
-        "fit_window_s": Parameter(Real(2, 15, "the part of the 15 s swing recording fitted, at least one 1.65 s period",
-                                       unit="s"), 5.0, "§4.11 (first 5 s)"),
-        "release_angles_deg": Parameter(Sequence(Real(0, 90, "a release angle", open_low=True, unit="deg"), 2, 20,
-                                                 "release angles", increasing=True),
-                                        [5, 10, 15, 20, 30, 40, 50, 60], "the workbook's choice around §4.11's 30 deg"),
+        "fit_window_s": Rule(Real(2, 15, "the part of the 15 s swing recording fitted, at least one 1.65 s period",
+                                  unit="s")),
+        "release_angles_deg": Rule(Sequence(Real(0, 90, "a release angle", open_low=True, unit="deg"), 2, 20,
+                                            "release angles", increasing=True)),
     },
     "05a_bench_identification": {
-        "output_dir": _OUT,
-        "confidence_level": Parameter(Real(0, 1, "the residual tests' confidence level", open_low=True, open_high=True),
-                                      0.95, "§5.3 (95 % bands)"),
-        "max_lag": Parameter(Integer(1, 100, "lags of the residual correlations, of 600 samples"), 25, "Figs 5.4-5.9"),
+        "confidence_level": Rule(Real(0, 1, "the residual tests' confidence level", open_low=True, open_high=True)),
+        "max_lag": Rule(Integer(1, 100, "lags of the residual correlations, of 600 samples")),
     },
     "05b_orthosis_identification": {
-        "output_dir": _OUT,
-        "seed": Parameter(Integer(0, 2 ** 32 - 1, "a random seed"), 5, _SEED),
-        "rounding_draws": Parameter(Integer(10, 10 ** 6, "Monte Carlo draws of the rounding study"), 20000),
-        "confidence_level": Parameter(Real(0, 1, "the residual tests' confidence level", open_low=True, open_high=True),
-                                      0.95, "§5.7 (95 % bands)"),
-        "sampling_repeats": Parameter(Integer(1, 50, "repeats of the §5.1.2 sampling study"), 4),
+        "seed": _SEED,
+        "rounding_draws": Rule(Integer(10, 10 ** 6, "Monte Carlo draws of the rounding study")),
+        "confidence_level": Rule(Real(0, 1, "the residual tests' confidence level", open_low=True, open_high=True)),
+        "sampling_repeats": Rule(Integer(1, 50, "repeats of the §5.1.2 sampling study")),
     },
     "06_pole_placement": {
-        "output_dir": _OUT,
-        "closed_loop_roots": Parameter(Roots(1, _MAX_ROOTS, f"deg T <= {_MAX_ROOTS} for model 1 with an integrator"),
-                                       _THESIS_ROOTS, "§6.8"),
-        "max_np": Parameter(Integer(0, _MAX_NP, "the largest Youla order n_p designed"), 7, "Tables 6.1-6.3 (n_p = 0...7)"),
+        "closed_loop_roots": Rule(Roots(1, _MAX_ROOTS, f"deg T <= {_MAX_ROOTS} for model 1 with an integrator")),
+        "max_np": Rule(Integer(0, _MAX_NP, "the largest Youla order n_p designed")),
     },
     "07a_robustness": {
-        "output_dir": _OUT,
-        "seed": Parameter(Integer(0, 2 ** 32 - 1, "a random seed"), 7, _SEED),
-        "monte_carlo_plants": Parameter(Integer(1, 10 ** 6, "plants drawn per covariance scale"), 10000),
-        "covariance_scales": Parameter(Sequence(Real(0, 1000, "a factor on the standard errors", open_low=True), 1, 8,
-                                                "factors on the standard errors"), [1, 10, 30, 60]),
-        "quantisation_noise_V": Parameter(Real(0, 10, "a noise amplitude", open_low=True, unit="V"), 0.005, "§7.2 (5 mV)"),
+        "seed": _SEED,
+        "monte_carlo_plants": Rule(Integer(1, 10 ** 6, "plants drawn per covariance scale")),
+        "covariance_scales": Rule(Sequence(Real(0, 1000, "a factor on the standard errors", open_low=True), 1, 8,
+                                           "factors on the standard errors")),
+        "quantisation_noise_V": Rule(Real(0, 10, "a noise amplitude", open_low=True, unit="V")),
     },
     "07b_closed_loop_replay": {
-        "output_dir": _OUT,
-        "seed": Parameter(Integer(0, 2 ** 32 - 1, "a random seed"), 3, _SEED),
-        "duration_s": Parameter(Real(5, 3600, "the length of each replay", unit="s"), 60.0, "§7.4 (60 s runs)"),
-        "sine_amplitude_V": Parameter(Real(0, 10, "an amplitude within the +-10 V converters", **_POS_V), 2.0),
-        "square_amplitude_V": Parameter(Real(0, 10, "an amplitude within the +-10 V converters", **_POS_V), 4.0),
-        "coulomb_V": Parameter(Real(0, 10, "a friction level", unit="V"), 0.15),
-        "stiction_V": Parameter(Real(0, 10, "a friction level", unit="V"), 0.4),
-        "noise_V": Parameter(Real(0, 1, "a noise level", unit="V"), 0.002),
-        "frequencies_Hz": Parameter(Sequence(Real(0, 12.5, "a reference frequency below Nyquist", open_low=True,
-                                                  open_high=True, unit="Hz"), 1, 4,
-                                             "reference frequencies, one figure each of Figs 7.11-7.18"),
-                                    [0.04, 0.13, 0.25, 0.33], "Figs 7.11-7.18"),
+        "seed": _SEED,
+        "duration_s": Rule(Real(5, 3600, "the length of each replay", unit="s")),
+        "sine_amplitude_V": Rule(Real(0, 10, "an amplitude within the +-10 V converters", **_POS_V)),
+        "square_amplitude_V": Rule(Real(0, 10, "an amplitude within the +-10 V converters", **_POS_V)),
+        "coulomb_V": Rule(Real(0, 10, "a friction level", unit="V")),
+        "stiction_V": Rule(Real(0, 10, "a friction level", unit="V")),
+        "noise_V": Rule(Real(0, 1, "a noise level", unit="V")),
+        "frequencies_Hz": Rule(Sequence(Real(0, 12.5, "a reference frequency below Nyquist", open_low=True,
+                                             open_high=True, unit="Hz"), 1, 4,
+                                        "reference frequencies, one figure each of Figs 7.11-7.18")),
     },
-    "exercises/04_drive_discretisation": {"output_dir": _OUT_KIT},
-    "exercises/05_arx_structure": {"output_dir": _OUT_KIT},
-    "exercises/06a_sylvester_by_hand": {"output_dir": _OUT_KIT},
-    "exercises/06b_closed_loop_poles": {"output_dir": _OUT_KIT},
-    "exercises/06c_youla_order": {"output_dir": _OUT_KIT},
     "exercises/06d_explorer": {
-        "output_dir": _OUT_KIT,
-        "poles": Parameter(Roots(1, _MAX_ROOTS, f"deg T <= {_MAX_ROOTS} for the Table 5.3 models with an integrator"),
-                           _THESIS_ROOTS, "§6.8"),
-        "n_p": Parameter(Integer(-1, _MAX_NP, "the Youla order, -1 for the minimal order"), 6, "§7.2 (the selected controller)"),
-        "model": Parameter(OneOf((1, 2, 3, 4, 5, "own"), "a model of Table 5.3, or 'own' for plant_A, plant_B, "
-                                                         "plant_Ts"), 1, "§6.8 (model 1)"),
-        "plant_A": Parameter(Coefficients("your plant's A", monic=True), [1, -1.5, 0.7],
-                             "the workbook's example of a plant of one's own"),
-        "plant_B": Parameter(Coefficients("your plant's B", strictly_proper=True), [0, 1, 0.5],
-                             "the workbook's example of a plant of one's own"),
-        "plant_Ts": Parameter(Real(0, 10, "your plant's sampling time", open_low=True, unit="s"), 0.1,
-                              "the workbook's example of a plant of one's own"),
-        "live": Parameter(Flag(), True, "the sliders (False in a batch run, which has no one to move them)",
-                          results=False),
+        "poles": Rule(Roots(1, _MAX_ROOTS, f"deg T <= {_MAX_ROOTS} for the Table 5.3 models with an integrator")),
+        "n_p": Rule(Integer(-1, _MAX_NP, "the Youla order, -1 for the minimal order")),
+        "model": Rule(OneOf((1, 2, 3, 4, 5, "own"), "a model of Table 5.3, or 'own' for plant_A, plant_B, plant_Ts")),
+        "plant_A": Rule(Coefficients("your plant's A", monic=True)),
+        "plant_B": Rule(Coefficients("your plant's B", strictly_proper=True)),
+        "plant_Ts": Rule(Real(0, 10, "your plant's sampling time", open_low=True, unit="s")),
+        "live": Rule(Flag(), results=False),
     },
-    "exercises/07a_model_mismatch": {"output_dir": _OUT_KIT},
-    "exercises/07b_realtime_replay": {"output_dir": _OUT_KIT},
 }
+
+#: The notebooks' parameters cells as the workbook ships them: notebook -> ``[{"name", "default", "source"}]``, in
+#: the cell's order, written by ``python -m rgo parameters`` (``make sync``) from the cells with papermill's
+#: ``inspect_notebook``. A run compares its values with these, not with the notebook file it runs from: a reader's
+#: edit of the parameters cell, saved by JupyterLab's autosave (or kept in the live book's browser drive), must
+#: make a variant run, not move the thesis's defaults. ``make test`` checks that it matches the cells.
+PARAMETERS_FILE = Path(__file__).with_name("parameters.json")
+
+
+def read_cell(path) -> list[dict]:
+    """A notebook's parameters as papermill reads its ``parameters`` cell: name, default and the line's comment.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The notebook (``.ipynb``).
+
+    Returns
+    -------
+    list of dict
+        ``{"name", "default", "source"}`` per parameter, in the cell's order; the default is the literal's value,
+        the source is the comment that ends its line.
+
+    Raises
+    ------
+    ParameterError
+        A value is not a literal, or a line has no comment saying where its default comes from.
+
+    Examples
+    --------
+    >>> from rgo import data
+    >>> [p["name"] for p in read_cell(data.root().parent / "notebooks" / "06_pole_placement.ipynb")]
+    ['output_dir', 'closed_loop_roots', 'max_np']
+    """
+    import papermill as pm
+    out = []
+    for name, p in pm.inspect_notebook(str(path)).items():
+        try:
+            default = ast.literal_eval(p["default"])
+        except (ValueError, SyntaxError):
+            raise ParameterError(f"{path}: parameter {name!r}: the parameters cell holds values only (numbers, "
+                                 f"strings, lists), got {p['default']!r}") from None
+        if not p["help"].strip():
+            raise ParameterError(f"{path}: parameter {name!r}: its line in the parameters cell needs a comment "
+                                 f"saying where its default comes from ('# §6.8', \"# the workbook's choice\")")
+        out.append({"name": name, "default": default, "source": p["help"].strip()})
+    return out
+
+
+def read_cells(notebook_dir) -> dict:
+    """Every notebook's parameters, read from its parameters cell (:func:`read_cell`).
+
+    Parameters
+    ----------
+    notebook_dir : str or path-like
+        The ``notebooks/`` folder: its chapters and its ``exercises/``.
+
+    Returns
+    -------
+    dict
+        Notebook (its path under ``notebooks/`` without ``.ipynb``) -> its parameters.
+
+    Examples
+    --------
+    >>> from rgo import data
+    >>> cells = read_cells(data.root().parent / "notebooks")
+    >>> cells == shipped()
+    True
+    """
+    d = Path(notebook_dir)
+    paths = sorted(d.glob("[0-9][0-9]*.ipynb")) + sorted((d / "exercises").glob("[0-9][0-9]*.ipynb"))
+    return {p.relative_to(d).with_suffix("").as_posix(): read_cell(p) for p in paths}
+
+
+def write_shipped(notebook_dir, out=PARAMETERS_FILE) -> Path:
+    """Write :data:`PARAMETERS_FILE` from the notebooks' parameters cells (``python -m rgo parameters``).
+
+    Parameters
+    ----------
+    notebook_dir : str or path-like
+        The ``notebooks/`` folder.
+    out : path-like
+        Where to write (default: :data:`PARAMETERS_FILE`).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
+    out = Path(out)
+    blocks = [f" {json.dumps(nb)}: [\n" + ",\n".join(f"  {json.dumps(p, ensure_ascii=False)}" for p in params) + "\n ]"
+              for nb, params in read_cells(notebook_dir).items()]         # one line per parameter, as in its cell
+    out.write_text("{\n" + ",\n".join(blocks) + "\n}\n", encoding="utf-8")
+    shipped.cache_clear()
+    return out
+
+
+@lru_cache(maxsize=1)
+def shipped() -> dict:
+    """The notebooks' parameters as the workbook ships them (:data:`PARAMETERS_FILE`).
+
+    Returns
+    -------
+    dict
+        Notebook -> ``[{"name", "default", "source"}]``.
+
+    Examples
+    --------
+    >>> [p["default"] for p in shipped()["06_pole_placement"]][2]
+    7
+    """
+    return json.loads(PARAMETERS_FILE.read_text(encoding="utf-8"))
+
+
+def notebooks() -> list[str]:
+    """The notebooks with a parameters cell, chapters first, as :func:`spec` knows them.
+
+    Returns
+    -------
+    list of str
+        Their paths under ``notebooks/`` without ``.ipynb``.
+
+    Examples
+    --------
+    >>> notebooks()[0], "exercises/06d_explorer" in notebooks()
+    ('03_mechanics', True)
+    """
+    return list(shipped())
+
+
+def spec(name: str) -> dict:
+    """A notebook's parameters: the names, defaults and sources of its parameters cell, each with its rule.
+
+    Parameters
+    ----------
+    name : str
+        The notebook, as its path under ``notebooks/`` without ``.ipynb``.
+
+    Returns
+    -------
+    dict
+        Parameter name -> :class:`Parameter`, in the cell's order.
+
+    Raises
+    ------
+    ParameterError
+        The notebook has no parameters cell the workbook knows.
+    KeyError
+        A parameter of the cell has no rule in :data:`RULES`, or a rule names no parameter of the cell (the
+        workbook's mistake, not the reader's).
+
+    Examples
+    --------
+    >>> p = spec("06_pole_placement")["max_np"]
+    >>> p.default, p.source, p.check.describe()
+    (7, 'Tables 6.1-6.3 (n_p from 0 to 7)', 'an integer from 0 to 10 (the largest Youla order n_p designed)')
+    """
+    if name not in shipped():
+        raise ParameterError(f"no parameters cell known for notebook {name!r} (rgo/workbook/parameters.json, written "
+                             f"by make sync); known: {', '.join(shipped())}")
+    rules = RULES.get(name, {})
+    cell = shipped()[name]
+    extra = set(rules) - {p["name"] for p in cell}
+    if extra:
+        raise KeyError(f"rgo.workbook.notebook.RULES[{name!r}] has rules for {sorted(extra)}, which its parameters "
+                       f"cell does not assign")
+    out = {}
+    for p in cell:
+        rule = OUTPUT_DIR if p["name"] == "output_dir" else rules.get(p["name"])
+        if rule is None:
+            raise KeyError(f"parameter {p['name']!r} of notebook {name!r} has no rule in rgo.workbook.notebook.RULES")
+        out[p["name"]] = Parameter(rule.check, p["default"], p["source"], rule.results)
+    return out
+
+
+def main(argv=None, prog="python -m rgo parameters") -> int:
+    """Command line: ``python -m rgo parameters`` (``make sync``): write :data:`PARAMETERS_FILE` from the cells.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line (default: ``sys.argv[1:]``).
+    prog : str
+        The command's name in its help (:mod:`rgo.__main__` runs it).
+
+    Returns
+    -------
+    int
+        The exit status: 0, or 1 with ``--check`` when the shipped file differs from the cells.
+    """
+    import argparse
+    a = argparse.ArgumentParser(prog=prog, description="write rgo/workbook/parameters.json, the notebooks' "
+                                                       "parameters as the workbook ships them, from their cells")
+    a.add_argument("notebook_dir", nargs="?", default="notebooks")
+    a.add_argument("--check", action="store_true", help="only compare, and fail if the file is not up to date")
+    args = a.parse_args(argv)
+    if args.check:
+        if read_cells(args.notebook_dir) != shipped():
+            print(f"{PARAMETERS_FILE} differs from the notebooks' parameters cells: run make sync")
+            return 1
+        return 0
+    print(f"-> {write_shipped(args.notebook_dir)}")
+    return 0
 
 
 def _plain(value):
@@ -842,24 +1038,24 @@ class Run:
 
     def variant(self) -> dict | None:
         """``name -> {"thesis", "given", "source"}`` for each parameter that differs (JSON-able), or None."""
-        return {k: {"thesis": _plain(d), "given": _plain(g), "source": SPECS[self.name][k].source}
+        return {k: {"thesis": _plain(d), "given": _plain(g), "source": spec(self.name)[k].source}
                 for k, (d, g) in self.changed.items()} or None
 
     def describe(self) -> str:
         """One paragraph saying what kind of run this is."""
         # an assignment of the course kit: every parameter a setting (the explorer has parameters of its own)
-        if self.thesis and self.name.startswith("exercises/") and not any(p.results for p in SPECS[self.name].values()):
+        if self.thesis and self.name.startswith("exercises/") and not any(p.results for p in spec(self.name).values()):
             return f"{self.name}: parameters checked (an assignment: it records no claim and writes no file)"
         if self.name.startswith("exercises/"):      # a lecture's view: what the values are, not how a run is checked
             if self.thesis:
                 return f"{self.name}: parameters checked; these are the thesis's values"
-            diffs = "; ".join(f"{k} = {_fmt(g)} (default {_fmt(d)}: {SPECS[self.name][k].source})"
+            diffs = "; ".join(f"{k} = {_fmt(g)} (default {_fmt(d)}: {spec(self.name)[k].source})"
                               for k, (d, g) in self.changed.items())
             return f"{self.name}: parameters checked; your values: {diffs}"
         if self.thesis:
             return (f"{self.name}: thesis run (every parameter at its default, the thesis's value); every claim "
                     f"and check is enforced; outputs to {self.output_dir}")
-        diffs = "; ".join(f"{k} = {_fmt(g)} instead of {_fmt(d)} ({SPECS[self.name][k].source})"
+        diffs = "; ".join(f"{k} = {_fmt(g)} instead of {_fmt(d)} ({spec(self.name)[k].source})"
                           for k, (d, g) in self.changed.items())
         return (f"{self.name}: VARIANT run ({diffs}). Every comparison with the thesis is reported, none is "
                 f"enforced; outputs to {self.output_dir} (never the thesis build's ledger)")
@@ -884,7 +1080,7 @@ class Run:
 
 
 def _default(name, key):
-    p = SPECS[name][key]
+    p = spec(name)[key]
     return p.check.check(key, p.default)
 
 
@@ -893,7 +1089,7 @@ def _fmt(v) -> str:
 
 
 def check_values(name: str, values: dict) -> dict:
-    """Check every parameter of notebook ``name`` (a key of :data:`SPECS`) and return them converted.
+    """Check every parameter of notebook ``name`` (one of :func:`notebooks`) and return them converted.
 
     Parameters
     ----------
@@ -921,14 +1117,12 @@ def check_values(name: str, values: dict) -> dict:
     ...
     rgo.workbook.notebook.ParameterError: parameter 'max_np' = 11: must be an integer from 0 to 10 (the largest Youla order n_p designed)
     """
-    if name not in SPECS:
-        raise ParameterError(f"no parameter specification for notebook {name!r}; known: {', '.join(SPECS)}")
-    spec = SPECS[name]
-    check_names(spec, values)
-    missing = [k for k in spec if k not in values]
+    params = spec(name)
+    check_names(params, values)
+    missing = [k for k in params if k not in values]
     if missing:
         raise ParameterError(f"notebook {name!r}: parameter(s) {', '.join(missing)} missing from the parameters cell")
-    return {k: p.check.check(k, values[k]) for k, p in spec.items()}
+    return {k: p.check.check(k, values[k]) for k, p in params.items()}
 
 
 def start(name: str, namespace: dict, *, shell=None) -> Run:
@@ -972,15 +1166,15 @@ def start(name: str, namespace: dict, *, shell=None) -> Run:
     from . import figures  # noqa: F401
 
     from_cell = check_parameters(shell, name)
-    given = {k: namespace[k] for k in SPECS.get(name, {}) if k in namespace}
+    params = spec(name)
+    given = {k: namespace[k] for k in params if k in namespace}
     if from_cell and not all(v is None for v in from_cell.values()):     # JupyterLab: the cell's own values
-        given = {k: from_cell[k] for k in SPECS[name]}
+        given = {k: from_cell[k] for k in params}
     values = check_values(name, given)
-    spec = SPECS[name]
-    changed = {k: (_default(name, k), values[k]) for k, p in spec.items()
+    changed = {k: (_default(name, k), values[k]) for k, p in params.items()
                if p.results and not _same(_default(name, k), values[k])}
     out = values["output_dir"]
-    on_default = Path(out).resolve() == Path(spec["output_dir"].default).resolve()
+    on_default = Path(out).resolve() == Path(params["output_dir"].default).resolve()
     if sys.platform == "emscripten" and on_default:
         out = BROWSER_BUILD        # the live book: outputs stay in the page's memory, not in the browser's drive
     if changed and on_default:

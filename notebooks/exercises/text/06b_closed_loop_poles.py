@@ -18,7 +18,7 @@ student_id = None   # your student id, as a string: "s1234"
 ### END SOLUTION
 
 # %% nbgrader={"grade": false, "grade_id": "parameters", "locked": true, "schema_version": 3, "solution": false, "task": false} tags=["parameters"]
-output_dir = "../../build"
+output_dir = "../../build"  # the thesis build folder
 
 # %% nbgrader={"grade": false, "grade_id": "setup", "locked": true, "schema_version": 3, "solution": false, "task": false}
 import control

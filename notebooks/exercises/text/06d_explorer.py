@@ -17,14 +17,14 @@
 # executing a cell that shows live widgets can hang nbclient (papermill's executor) once in a while.
 
 # %% tags=["parameters"]
-output_dir = "../../build"
-poles = [[0.86, 0], [0.77, 0], [-0.5, 0], [0.6, 0.5], [0.6, -0.5]]
-n_p = 6
-model = 1
-plant_A = [1, -1.5, 0.7]
-plant_B = [0, 1, 0.5]
-plant_Ts = 0.1
-live = True
+output_dir = "../../build"  # the thesis build folder
+poles = [[0.86, 0], [0.77, 0], [-0.5, 0], [0.6, 0.5], [0.6, -0.5]]  # §6.8
+n_p = 6  # §7.2 (the selected controller)
+model = 1  # §6.8 (model 1)
+plant_A = [1, -1.5, 0.7]  # the workbook's example of a plant of one's own
+plant_B = [0, 1, 0.5]  # the workbook's example of a plant of one's own
+plant_Ts = 0.1  # the workbook's example of a plant of one's own
+live = True  # the sliders (False in a batch run, which has no one to move them)
 
 # %%
 from rgo.course import explore
