@@ -85,7 +85,7 @@ def path(*parts: str) -> Path:
 
 
 #: Every file of ``data/`` this process found through :func:`path`, in order: a run's inputs (``make`` re-runs a
-#: notebook when one of them changes; :func:`rgo.workbook.notebook.write_deps`).
+#: notebook when one of them changes; :func:`rgo.workbook.runner.write_deps`).
 USED: list = []
 #: Every file a notebook wrote (figures, tables, controllers, its ledger part), recorded by :func:`wrote`.
 WRITTEN: list = []

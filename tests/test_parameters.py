@@ -23,7 +23,7 @@ from nbclient.exceptions import CellExecutionError
 from papermill.translators import PythonTranslator
 
 from rgo.course import release
-from rgo.workbook import ledger, notebook
+from rgo.workbook import ledger, notebook, rules
 from rgo.workbook.notebook import ParameterError
 
 NOTEBOOKS = chapter_notebooks()
@@ -121,13 +121,13 @@ def test_every_parameter_has_a_rule_and_every_rule_a_parameter(monkeypatch):
         params = notebook.spec(key)
         assert list(params)[0] == "output_dir", key
         assert all(p.source for p in params.values()), key
-    rules = {**notebook.RULES, "06_pole_placement": dict(notebook.RULES["06_pole_placement"])}
-    del rules["06_pole_placement"]["max_np"]
-    monkeypatch.setattr(notebook, "RULES", rules)
+    table = {**rules.RULES, "06_pole_placement": dict(rules.RULES["06_pole_placement"])}
+    del table["06_pole_placement"]["max_np"]
+    monkeypatch.setattr(rules, "RULES", table)
     with pytest.raises(KeyError, match="'max_np' of notebook '06_pole_placement' has no rule"):
         notebook.spec("06_pole_placement")
-    rules["06_pole_placement"] = {**notebook.RULES["06_pole_placement"], "max_np": notebook.Rule(notebook.Integer(0, 9)),
-                                  "max_n": notebook.Rule(notebook.Integer(0, 9))}
+    table["06_pole_placement"] = {"closed_loop_roots": rules.Rule(rules.Roots(1, 9)),
+                                  "max_np": rules.Rule(rules.Integer(0, 9)), "max_n": rules.Rule(rules.Integer(0, 9))}
     with pytest.raises(KeyError, match=r"rules for \['max_n'\], which its parameters cell does not assign"):
         notebook.spec("06_pole_placement")
 
@@ -210,7 +210,7 @@ def test_defaults_make_a_thesis_run_and_any_change_a_variant(tmp_path, monkeypat
     (0.5, "must be a list"),
 ])
 def test_roots_check(value, phrase):
-    check = notebook.Roots(1, 9)
+    check = rules.Roots(1, 9)
     if phrase is None:
         roots = check.check("closed_loop_roots", value)
         assert all(isinstance(r, complex) for r in roots)
@@ -221,16 +221,16 @@ def test_roots_check(value, phrase):
 
 
 @pytest.mark.parametrize("check, value, expected", [
-    (notebook.Integer(0, 7), 5.0, 5),
-    (notebook.Integer(0, 7), True, ParameterError),
-    (notebook.Integer(0, 7), float("inf"), ParameterError),
-    (notebook.Real(0, 1, open_low=True, open_high=True), 0.0, ParameterError),
-    (notebook.Real(0, 1, open_low=True, open_high=True), 1, ParameterError),
-    (notebook.Real(0, None, open_low=True), 3, 3.0),
-    (notebook.Flag(), 1, ParameterError),
-    (notebook.Sequence(notebook.Real(0, None), 1, 2), (1, 2), [1.0, 2.0]),
-    (notebook.Sequence(notebook.Real(0, None), 1, 2), [1, 2, 3], ParameterError),
-    (notebook.Pair(notebook.Real(), notebook.Real()), [1], ParameterError),
+    (rules.Integer(0, 7), 5.0, 5),
+    (rules.Integer(0, 7), True, ParameterError),
+    (rules.Integer(0, 7), float("inf"), ParameterError),
+    (rules.Real(0, 1, open_low=True, open_high=True), 0.0, ParameterError),
+    (rules.Real(0, 1, open_low=True, open_high=True), 1, ParameterError),
+    (rules.Real(0, None, open_low=True), 3, 3.0),
+    (rules.Flag(), 1, ParameterError),
+    (rules.Sequence(rules.Real(0, None), 1, 2), (1, 2), [1.0, 2.0]),
+    (rules.Sequence(rules.Real(0, None), 1, 2), [1, 2, 3], ParameterError),
+    (rules.Pair(rules.Real(), rules.Real()), [1], ParameterError),
 ])
 def test_scalar_and_list_checks(check, value, expected):
     if expected is ParameterError:

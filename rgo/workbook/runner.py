@@ -3,7 +3,7 @@
 ``python -m rgo runner run NOTEBOOK TARGET --build BUILD`` executes ``NOTEBOOK`` with papermill (kernel
 ``python3``, working directory the notebook's folder, ``output_dir`` the build folder) into ``TARGET``, written
 under a temporary name and renamed only on success.  It adds one last cell to the run that writes
-``BUILD/deps/<name>.mk`` (:func:`rgo.workbook.notebook.write_deps`: the ``rgo`` modules the run imported, the data it read,
+``BUILD/deps/<name>.mk`` (:func:`rgo.workbook.runner.write_deps`: the ``rgo`` modules the run imported, the data it read,
 the files it wrote) and removes that cell again from the executed notebook.  The kernel's own chatter on stderr
 (its TCP warning, the interrupt it logs while shutting down) is kept out of the terminal; on success the runner
 prints one line, on failure the failing cell's traceback and whatever the kernel printed.
@@ -34,8 +34,8 @@ _NOISE = ("Kernel is running over TCP without encryption", "KeyboardInterrupt ca
 def _manifest_cell(name, target, build, repo):
     import nbformat
     src = (f"# {MANIFEST_TAG}: added by rgo.workbook.runner and removed from the executed notebook\n"
-           "import rgo.workbook.notebook as _rgo_notebook\n"
-           f"_rgo_notebook.write_deps({name!r}, {str(target)!r}, {str(Path(build) / 'deps')!r}, {str(repo)!r})\n")
+           "import rgo.workbook.runner as _rgo_runner\n"
+           f"_rgo_runner.write_deps({name!r}, {str(target)!r}, {str(Path(build) / 'deps')!r}, {str(repo)!r})\n")
     cell = nbformat.v4.new_code_cell(src)
     cell.metadata["tags"] = [MANIFEST_TAG]
     return cell
@@ -259,3 +259,89 @@ def main(argv=None, prog="python -m rgo runner") -> int:
     print(summary(a.build))
     return 0
 
+
+# ---------------------------------------------------------------------------------------------- what a run used and made
+def _repo_path(p, repo: Path) -> str:
+    p = Path(p).resolve()
+    try:
+        return p.relative_to(repo).as_posix()
+    except ValueError:
+        return p.as_posix()
+
+
+def run_record(target, repo=None) -> dict:
+    """What this process's notebook run imported from ``rgo``, read from ``data/`` and wrote, as repository paths.
+
+    Parameters
+    ----------
+    target : str or path-like
+        The executed notebook that ``make`` builds from this run.
+    repo : path-like, optional
+        The repository's top folder (default: the parent of ``data/``).
+
+    Returns
+    -------
+    dict
+        ``target``, ``modules`` (the ``rgo`` source files in ``sys.modules``, so those imported through other
+        ``rgo`` modules too), ``inputs`` (the files found through :func:`rgo.data.path`) and ``outputs``.
+
+    Examples
+    --------
+    >>> rec = run_record("build/notebooks/x.ipynb")
+    >>> "rgo/workbook/notebook.py" in rec["modules"], "rgo/data.py" in rec["modules"]
+    (True, True)
+    """
+    import sys
+
+    from .. import data
+    repo = Path(repo).resolve() if repo is not None else data.root().resolve().parent
+    pkg = Path(__file__).resolve().parent.parent          # the rgo package, with its rooms
+    modules = sorted({_repo_path(m.__file__, repo) for name, m in list(sys.modules.items())
+                      if (name == "rgo" or name.startswith("rgo.")) and getattr(m, "__file__", None)
+                      and pkg in Path(m.__file__).resolve().parents})
+    return {"target": _repo_path(target, repo), "modules": modules,
+            "inputs": [_repo_path(p, repo) for p in data.USED],
+            "outputs": [_repo_path(p, repo) for p in data.WRITTEN]}
+
+
+def write_deps(name: str, target, deps_dir, repo=None) -> Path:
+    """Write ``<deps_dir>/<name>.mk``: the make rules that tie a notebook's executed copy to what its run used and made.
+
+    The executed notebook depends on the ``rgo`` modules the run actually imported (directly or through other
+    ``rgo`` modules), the data files it read and ``pyproject.toml``; and on ``FORCE`` whenever one of the files it
+    wrote is missing, so that deleting a figure and running ``make figures`` brings it back.  Every prerequisite also
+    gets an empty rule, so that a deleted module or data file re-runs the notebook instead of stopping make (as
+    ``gcc -MP`` does).
+
+    Parameters
+    ----------
+    name : str
+        The notebook's name (its file name without ``.ipynb``).
+    target : str or path-like
+        The executed notebook make builds.
+    deps_dir : str or path-like
+        Where to write (``build/deps``).
+    repo : path-like, optional
+        The repository's top folder.
+
+    Returns
+    -------
+    pathlib.Path
+        The ``.mk`` file written.
+    """
+    rec = run_record(target, repo)
+    var = "OUTPUTS_" + "".join(c if c.isalnum() else "_" for c in name)
+    prereqs = rec["modules"] + rec["inputs"] + ["pyproject.toml"]
+    lines = [f"# {name}: what its last run imported, read and wrote (rgo.workbook.runner.write_deps); included by the Makefile",
+             f"{rec['target']}: " + " ".join(prereqs),
+             f"{var} := " + " ".join(rec["outputs"]),
+             f"{rec['target']}: $(if $(filter-out $(wildcard $({var})),$({var})),FORCE)",
+             " ".join(prereqs) + ":"]
+    d = Path(deps_dir)
+    d.mkdir(parents=True, exist_ok=True)
+    p = d / f"{name}.mk"
+    tmp = p.with_suffix(".mk.tmp")
+    tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    tmp.replace(p)
+    (d / f"{name}.json").write_text(json.dumps(rec, indent=1) + "\n", encoding="utf-8")
+    return p
