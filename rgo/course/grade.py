@@ -26,7 +26,9 @@ from .assignments.arx_structure import arx_structure, exercise_data
 from .assignments.closed_loop_poles import pole_choice
 from .assignments.sylvester_by_hand import sylvester_matrix
 from .assignments.youla_order import youla_norms
-from .grading import (
+
+# handed on from the machinery, for the check cells and teachers' notebooks that call them as grade.<name>
+from .grading import (  # noqa: F401
     ROOT_FORMATS,
     STUDENT_ENV,
     THESIS_ROOTS,
@@ -45,10 +47,10 @@ from .grading import (
 from .grading import plant as _plant
 from .grading import seed as _seed
 
-__all__ = ["ASSIGNMENTS", "ROOT_FORMATS", "STUDENT_ENV", "THESIS_ROOTS", "TRENDS", "AnswerError", "Assignment",
-           "Feedback", "Part", "Variant", "arx_structure", "as_roots", "check", "choice", "exercise_data", "guide",
-           "numeric", "pole_choice", "student_id", "sylvester_matrix", "total", "trend_choice", "variant",
-           "youla_norms"]
+#: what this module documents: the registry and what the notebooks call, and the graders a teacher's own notebook may
+#: call; the machinery it also hands on (Feedback, numeric, choice, as_roots, ...) is documented in rgo.course.grading
+__all__ = ["ASSIGNMENTS", "check", "total", "variant", "guide", "exercise_data", "arx_structure", "sylvester_matrix",
+           "pole_choice", "youla_norms"]
 
 #: Every assignment, by name (its notebook's stem), in the course's order: each one's ``ASSIGNMENT``.
 ASSIGNMENTS = {m.ASSIGNMENT.name: m.ASSIGNMENT for m in (_drive, _arx, _sylvester, _poles, _youla, _mismatch,
