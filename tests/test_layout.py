@@ -1,6 +1,6 @@
 """The package's rooms (README, "Layout"): the thesis's methods at the top of ``rgo``, the workbook's machinery in
 ``rgo.workbook``, the course in ``rgo.course``. The methods import neither room; every import of an ``rgo`` module
-names one that exists; ``import rgo`` is a front door to the methods.
+names one that exists; ``import rgo`` is a front door to the methods; no notebook reaches into a private name.
 """
 import ast
 import subprocess
@@ -127,3 +127,32 @@ def test_the_thesis_numbers_named_have_one_home_in_rgo_data():
 
 def test_the_one_home_check_can_fail():
     assert typed_numbers('"""0.86 in a docstring"""\nTS = 0.04  # 0.77\n') == [(0.04, 2)]
+
+
+def private_uses(source):
+    """The private names (one leading underscore, not a dunder) that ``source`` reaches into: ``mod._helper``
+    attributes and ``from mod import _helper``, with their lines. IPython magics are left out before parsing."""
+    code = "\n".join("" if line.lstrip().startswith(("%", "!")) else line for line in source.splitlines())
+    found = []
+    for node in ast.walk(ast.parse(code)):
+        names = [node.attr] if isinstance(node, ast.Attribute) else \
+            [a.name for a in node.names] if isinstance(node, ast.ImportFrom) else []
+        found += [(n, node.lineno) for n in names if n.startswith("_") and not n.startswith("__")]
+    return sorted(found, key=lambda u: u[1])
+
+
+def test_notebooks_call_no_private_function():
+    import nbformat
+    paths = sorted((ROOT / "notebooks").glob("*.ipynb")) + sorted((ROOT / "notebooks" / "exercises").glob("*.ipynb"))
+    assert len(paths) >= 17
+    used = []
+    for path in paths:
+        for i, cell in enumerate(nbformat.read(path, as_version=4).cells):
+            if cell.cell_type == "code":
+                used += [f"{path.name} cell {i} line {line}: {name}" for name, line in private_uses(cell.source)]
+    assert not used, "notebooks reaching into private names:\n" + "\n".join(used)
+
+
+def test_the_private_use_check_can_fail():
+    assert (private_uses("%matplotlib inline\nx = robust._freq(1)\nfrom rgo.design import _poly\ny = a.__name__")
+            == [("_freq", 2), ("_poly", 3)])
