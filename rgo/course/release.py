@@ -52,7 +52,7 @@ def is_assignment(nb) -> bool:
     >>> is_assignment(nbformat.v4.new_notebook())
     False
     """
-    return any(c.metadata.get("nbgrader", {}).get("grade") for c in nb.cells)
+    return bool(points(nb))
 
 
 def assignments(src_dir) -> list[Path]:

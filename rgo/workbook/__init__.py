@@ -3,7 +3,8 @@
 - :mod:`rgo.workbook.notebook`: a notebook's start (its parameters checked, a thesis run or a variant)
 - :mod:`rgo.workbook.ledger`: the claims ledger
 - :mod:`rgo.workbook.figures`: figures and tables saved under their thesis numbers
-- :mod:`rgo.workbook.runner`: ``make figures``'s runs of the notebooks (papermill)
+- :mod:`rgo.workbook.rules`: what each notebook parameter's value must be
+- :mod:`rgo.workbook.runner`: ``make figures``'s runs of the notebooks (papermill), and the make rules each leaves
 - :mod:`rgo.workbook.report`: ``REPRODUCING.md`` from the ledger
 - :mod:`rgo.workbook.synthetic`: the generators behind ``make data``
 - :mod:`rgo.workbook.book`, :mod:`rgo.workbook.lite`: the HTML book and its live part

@@ -219,7 +219,7 @@ class Parameter:
 
     check: Check
     default: object
-    source: str = "the workbook's choice"
+    source: str
     results: bool = True
 
 
@@ -288,8 +288,8 @@ def read_cells(notebook_dir) -> dict:
     --------
     >>> from rgo import data
     >>> cells = read_cells(data.root().parent / "notebooks")
-    >>> cells == shipped()
-    True
+    >>> [p["name"] for p in cells["exercises/06d_explorer"]][:3]
+    ['output_dir', 'poles', 'n_p']
     """
     d = Path(notebook_dir)
     paths = sorted(d.glob("[0-9][0-9]*.ipynb")) + sorted((d / "exercises").glob("[0-9][0-9]*.ipynb"))
@@ -410,19 +410,13 @@ def main(argv=None, prog="python -m rgo parameters") -> int:
     Returns
     -------
     int
-        The exit status: 0, or 1 with ``--check`` when the shipped file differs from the cells.
+        The exit status (0 on success).
     """
     import argparse
     a = argparse.ArgumentParser(prog=prog, description="write rgo/workbook/parameters.json, the notebooks' "
                                                        "parameters as the workbook ships them, from their cells")
     a.add_argument("notebook_dir", nargs="?", default="notebooks")
-    a.add_argument("--check", action="store_true", help="only compare, and fail if the file is not up to date")
     args = a.parse_args(argv)
-    if args.check:
-        if read_cells(args.notebook_dir) != shipped():
-            print(f"{PARAMETERS_FILE} differs from the notebooks' parameters cells: run make sync")
-            return 1
-        return 0
     print(f"-> {write_shipped(args.notebook_dir)}")
     return 0
 

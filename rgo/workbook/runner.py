@@ -25,6 +25,8 @@ import time
 from collections import Counter
 from pathlib import Path
 
+from .. import data
+
 MANIFEST_TAG = "rgo-manifest"
 _ANSI = re.compile(r"\x1b\[[0-9;]*m")
 #: kernel stderr lines that say nothing about the notebook (ipykernel's notices on a local TCP kernel)
@@ -147,8 +149,7 @@ def run(notebook, target, build, *, timeout=900) -> int:
     import nbformat
     import papermill as pm
     notebook, target, build = Path(notebook).resolve(), Path(target).resolve(), Path(build).resolve()
-    from .. import data
-    repo = data.root().resolve().parent        # the repository: the folder that holds data/
+    repo = _repo()
     name = notebook.stem
     part = build / "ledger.d" / f"{name}.csv"
     for stale in (target, part, build / "ledger.csv", build / "ledger.md"):
@@ -261,6 +262,11 @@ def main(argv=None, prog="python -m rgo runner") -> int:
 
 
 # ---------------------------------------------------------------------------------------------- what a run used and made
+def _repo() -> Path:
+    """The repository: the folder that holds ``data/``."""
+    return data.root().resolve().parent
+
+
 def _repo_path(p, repo: Path) -> str:
     p = Path(p).resolve()
     try:
@@ -291,10 +297,7 @@ def run_record(target, repo=None) -> dict:
     >>> "rgo/workbook/notebook.py" in rec["modules"], "rgo/data.py" in rec["modules"]
     (True, True)
     """
-    import sys
-
-    from .. import data
-    repo = Path(repo).resolve() if repo is not None else data.root().resolve().parent
+    repo = Path(repo).resolve() if repo is not None else _repo()
     pkg = Path(__file__).resolve().parent.parent          # the rgo package, with its rooms
     modules = sorted({_repo_path(m.__file__, repo) for name, m in list(sys.modules.items())
                       if (name == "rgo" or name.startswith("rgo.")) and getattr(m, "__file__", None)
