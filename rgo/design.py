@@ -13,13 +13,12 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import control
 import numpy as np
 
-from . import data, poly
+from . import checks, data, poly
 
 _TOL = 1e-4   # relative: a root of multiplicity 3 is only found to about 1e-5 by numpy.roots
-
-
 
 
 def degree(p) -> int:
@@ -259,8 +258,68 @@ def check_stable_roots(T, allow_unstable=False):
     return r
 
 
-def diophantine(A, B, T, tol=_TOL, allow_unstable=False):
+class NearCommonRootWarning(UserWarning):
+    """A and B nearly share a root: the design exists, but its Sylvester matrix is ill-conditioned, so the
+    controller's coefficients are large and sensitive to the plant's (:func:`diophantine`)."""
+
+
+#: the column-scaled Sylvester matrix's condition number above which :func:`diophantine` warns (its gains are then
+#: large: a pole and a zero about 1e-4 apart, for plants of the thesis's size) ...
+WARN_CONDITION = 1e4
+#: ... and the reciprocal condition number below which it refuses (``tol``): the solve has lost most of its digits
+REFUSE_RCOND = 1e-12
+
+
+def _nearest_pair(A, B):
+    """The roots of A and B (in z) nearest each other, and their distance; (None, inf) where either has none."""
+    pairs = [(abs(a - b), a, b) for a in roots_z(A) for b in roots_z(B)]
+    if not pairs:
+        return None, float("inf")
+    dist, a, b = min(pairs, key=lambda p: p[0])
+    return (a + b) / 2, float(dist)
+
+
+def _z_text(z):
+    z = complex(z)
+    return f"{z.real:.6g}" if abs(z.imag) < 1e-12 else f"{z.real:.6g} ± {abs(z.imag):.6g}j"
+
+
+def sylvester_condition(A, B) -> float:
+    """The condition number of the minimal-order Sylvester matrix of A and B with its columns scaled to unit norm:
+    how near A and B are to sharing a root, whatever the size of B's coefficients (inf for a common root).
+
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+
+    Returns
+    -------
+    float
+        The 2-norm condition number (numpy's, from the singular values).
+
+    Examples
+    --------
+    >>> round(sylvester_condition([1, -1.065, 0.0833], [0, 1, -0.1]), 2)      # the worked example of §6.5
+    223.07
+    >>> sylvester_condition([1, -1.5, 0.5], [0, 1, -0.5]) > 1e15       # a common root at z = 0.5
+    True
+    """
+    M = sylvester(A, B)
+    norms = np.linalg.norm(M, axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return float(np.linalg.cond(M / np.where(norms > 0, norms, 1.0)))
+
+
+def diophantine(A, B, T, tol=REFUSE_RCOND, allow_unstable=False):
     """Minimal-order solution (F monic, deg F = nb - 1, deg G = na - 1) of A F + B G = T (eq 6.9, 6.13).
+
+    Whether A and B are coprime is judged on the Sylvester matrix the solution needs (:func:`sylvester_condition`),
+    not on the distance between computed roots: above a condition number of :data:`WARN_CONDITION` the design is
+    made with a :class:`NearCommonRootWarning` (A and B nearly share a root; its gains are large), and below a
+    reciprocal condition number of ``tol`` it is refused (the roots A and B share are named).
 
     Parameters
     ----------
@@ -271,7 +330,8 @@ def diophantine(A, B, T, tol=_TOL, allow_unstable=False):
     T : array_like
         Desired closed-loop polynomial, monic, deg T <= na + nb - 1.
     tol : float
-        Relative tolerance for the common-root test.
+        The reciprocal condition number of the (column-scaled) Sylvester matrix below which A and B are taken to
+        share a root and the design is refused (default :data:`REFUSE_RCOND`, 1e-12).
     allow_unstable : bool
         Design from a T with roots on or outside the unit circle (with a warning) instead of refusing it.
 
@@ -295,11 +355,12 @@ def diophantine(A, B, T, tol=_TOL, allow_unstable=False):
     >>> diophantine([1, -1.5, 0.5], [0, 1, -0.5], [1, -0.5])
     Traceback (most recent call last):
     ...
-    ValueError: A and B have a common root at z = 0.5: A F + B G = T has no solution for a general T (cancel it first)
+    ValueError: A and B have a common root at z = 0.5 (the Sylvester matrix is singular: condition number above 1/tol = 1e+12): A F + B G = T has no solution for a general T (cancel it first)
     """
     A = poly.check("A", A, monic=True)
     B = poly.check("B", B, strictly_proper=True)
     T = poly.check("T", T, monic=True)
+    tol = checks.positive("tol", tol)
     check_stable_roots(T, allow_unstable)
     na, nb, nt = degree(A), degree(B), degree(T)
     if nb < 1 or not np.any(B):
@@ -308,26 +369,24 @@ def diophantine(A, B, T, tol=_TOL, allow_unstable=False):
     if nt > n_eq:
         raise ValueError(f"T has degree {nt}, more than na + nb - 1 = {n_eq}: no minimal-order solution "
                          "(raise the controller order or lower T's degree)")
-    shared = common_roots(A, B, tol)
-    if shared:
-        z = ", ".join(f"{r:.6g}" for r in shared)
-        raise ValueError(f"A and B have a common root at z = {z}: A F + B G = T has no solution for a general T "
-                         "(cancel it first)")
+    cond = sylvester_condition(A, B)
+    if not cond * tol < 1:
+        near, _ = _nearest_pair(A, B)
+        where = f" at z = {_z_text(near)}" if near is not None else ""
+        raise ValueError(f"A and B have a common root{where} (the Sylvester matrix is singular: condition number "
+                         f"above 1/tol = {1 / tol:.3g}): A F + B G = T has no solution for a general T (cancel it first)")
+    if cond > WARN_CONDITION:
+        import warnings
+        near, dist = _nearest_pair(A, B)
+        warnings.warn(f"A and B nearly share a root (z = {_z_text(near)}, {dist:.3g} apart): the Sylvester matrix's "
+                      f"condition number is {cond:.3g}, so the controller's gains are large and sensitive to the "
+                      "plant's coefficients", NearCommonRootWarning, stacklevel=2)
     M = sylvester(A, B)
     n = M.shape[0]
     rhs = np.zeros(n)
     rhs[: nt] = T[1: nt + 1]
     rhs[: na] -= A[1: na + 1]
-    try:
-        if np.linalg.cond(M) > 1e12:
-            raise np.linalg.LinAlgError
-        x = np.linalg.solve(M, rhs)
-    except np.linalg.LinAlgError:
-        pairs = [(abs(a - b), a) for a in roots_z(A) for b in roots_z(B)]
-        near = min(pairs, key=lambda p: p[0])[1] if pairs else None
-        where = f" (nearest pair of roots at z = {near:.6g})" if near is not None else ""
-        raise ValueError(f"the Sylvester matrix is singular: A and B (nearly) share a root{where}; "
-                         "A F + B G = T has no reliable solution") from None
+    x = np.linalg.solve(M, rhs)
     nf = nb - 1
     return np.concatenate([[1.0], x[:nf]]), x[nf:]
 
@@ -402,7 +461,7 @@ def padd(p, q) -> np.ndarray:
     return np.pad(p, (0, n - p.size)) + np.pad(q, (0, n - q.size))
 
 
-def controller_family(A, B, T, max_np=7, allow_unstable=False) -> dict:
+def controller_family(A, B, T, max_np=7, allow_unstable=False, tol=REFUSE_RCOND) -> dict:
     """The minimal-order controller and the L2-optimal ones of n_p = 0..max_np: {"min", "np0", ...} -> (F, G, P).
 
     Parameters
@@ -417,6 +476,9 @@ def controller_family(A, B, T, max_np=7, allow_unstable=False) -> dict:
         Highest Youla order designed.
     allow_unstable : bool
         As :func:`diophantine`'s: design from a T with roots on or outside the unit circle.
+    tol : float
+        As :func:`diophantine`'s: the Sylvester matrix's reciprocal condition number below which A and B count as
+        sharing a root.
 
     Returns
     -------
@@ -429,7 +491,7 @@ def controller_family(A, B, T, max_np=7, allow_unstable=False) -> dict:
     >>> sorted(C), C["np1"][2].round(3).tolist()
     (['min', 'np0', 'np1'], [-22.542, -1.783])
     """
-    F0, G0 = diophantine(A, B, T, allow_unstable=allow_unstable)
+    F0, G0 = diophantine(A, B, T, tol=tol, allow_unstable=allow_unstable)
     out = {"min": (F0, G0, np.array([]))}
     for n_p in range(max_np + 1):
         out[f"np{n_p}"] = youla(A, B, F0, G0, n_p)
@@ -479,7 +541,7 @@ def characteristic(A, B, F, G) -> np.ndarray:
     return padd(np.convolve(poly.check("A", A), poly.check("F", F)), np.convolve(poly.check("B", B), poly.check("G", G)))
 
 
-def closed_loop_roots(A, B, F, G, tol=1e-10) -> np.ndarray:
+def characteristic_roots(A, B, F, G, tol=1e-10) -> np.ndarray:
     """Roots in z of A F + B G, with coefficients below ``tol`` (relative) treated as zero (roots at the origin dropped).
 
     Parameters
@@ -504,7 +566,7 @@ def closed_loop_roots(A, B, F, G, tol=1e-10) -> np.ndarray:
     --------
     >>> A, B = [1, -1.065, 0.0833], [0, 1, -0.1]
     >>> F, G = diophantine(A, B, [1, -2, 1.48, -0.416])
-    >>> np.round(np.sort_complex(closed_loop_roots(A, B, F, G)), 4).tolist()
+    >>> np.round(np.sort_complex(characteristic_roots(A, B, F, G)), 4).tolist()
     [(0.6-0.4j), (0.6+0.4j), (0.8+0j)]
     """
     c = characteristic(A, B, F, G)
@@ -533,8 +595,9 @@ def precompensator(B, T) -> float:
     0.0711
     """
     B, T = poly.check("B", B), poly.check("T", T)
-    if B.sum() == 0:
-        raise ValueError("B(1) = 0: the plant has a zero at z = 1, no precompensator gives unit DC gain")
+    if poly.vanishes_at_one(B):
+        raise ValueError(f"B(1) = {B.sum():.3g}, zero to rounding: the plant has a zero at z = 1, no precompensator "
+                         "gives unit DC gain")
     return float(T.sum() / B.sum())
 
 
@@ -570,36 +633,140 @@ def l2_norm(p) -> float:
     return float(np.linalg.norm(poly.check("p", p)))
 
 
-def closed_loop(A, B, F, G, H, Ts=data.TS) -> dict:
-    """The four closed-loop transfer functions of eq 6.10-6.11 (python-control, in z).
+def without_integrator(Ai) -> np.ndarray:
+    """A from Â = A (1 - z^-1): the plant's own denominator, the design plant's integrator taken out again.
+
+    Parameters
+    ----------
+    Ai : array_like
+        Â(z^-1), monic, with a root at z = 1.
+
+    Returns
+    -------
+    numpy.ndarray
+        A(z^-1), one coefficient shorter.
+
+    Raises
+    ------
+    ValueError
+        Â has no root at z = 1 (it is not a plant with the controller's integrator).
+
+    Examples
+    --------
+    >>> without_integrator([1.0, -1.5, 0.5]).tolist()
+    [1.0, -0.5]
+    """
+    Ai = poly.check("Ai", Ai, monic=True)
+    if Ai.size < 2 or not poly.vanishes_at_one(Ai):
+        raise ValueError(f"Ai must be a design plant with the controller's integrator, A (1 - z^-1), with a root at "
+                         f"z = 1; got Ai(1) = {Ai.sum():.3g} (for a controller without an integrator pass "
+                         "integral=False)")
+    return np.cumsum(Ai)[:-1]
+
+
+def loop_polynomials(A, B, F, G, integral=True) -> dict:
+    """The polynomials of a loop in both of the workbook's words: the plant's own denominator, the controller's
+    R (S = G) and the characteristic polynomial A R + B S.
+
+    The convention every function of :mod:`rgo.design` and :mod:`rgo.robust` that takes a loop follows: with
+    ``integral`` (the thesis's, §6.8), ``A`` is the design plant Â = A (1 - z^-1) and ``F`` the controller's
+    polynomial *without* its integrator, so the controller is F (1 - z^-1) u = H r - G y and R = F (1 - z^-1);
+    without it, ``A`` is the plant's own denominator and the controller F u = H r - G y (R = F). Either way the
+    characteristic polynomial is A F + B G.
 
     Parameters
     ----------
     A : array_like
-        A(z^-1), monic, coefficients in ascending powers of z^-1.
+        Â(z^-1) with ``integral``, else A(z^-1); monic.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    F, G : array_like
+        The controller (F monic).
+    integral : bool
+        Whether the controller holds an integrator that ``A`` carries (see above).
+
+    Returns
+    -------
+    dict
+        ``A`` (the plant's own denominator), ``R`` (the whole controller denominator), ``S`` (= G) and ``T``
+        (A F + B G as passed, normalised to T[0] = 1).
+
+    Examples
+    --------
+    >>> p = loop_polynomials([1, -1.5, 0.5], [0, 1], [1], [0.25])        # Â = (1 - 0.5 z^-1)(1 - z^-1)
+    >>> p["A"].tolist(), p["R"].tolist(), p["T"].tolist()
+    ([1.0, -0.5], [1.0, -1.0], [1.0, -1.25, 0.5])
+    """
+    A, B = poly.check("A", A, monic=True), poly.check("B", B)
+    F, G = poly.check("F", F, monic=True), poly.check("G", G)
+    if not isinstance(integral, (bool, np.bool_)):
+        raise TypeError(f"integral must be True or False, got {integral!r}")
+    Tc = characteristic(A, B, F, G)
+    if integral:
+        try:
+            plant = without_integrator(A)
+        except ValueError as exc:
+            raise ValueError(str(exc).replace("Ai must be", "with integral=True, A must be")) from None
+        R = np.convolve(F, [1.0, -1.0])
+    else:
+        plant, R = A, F
+    return {"A": plant, "R": R, "S": G, "T": Tc / Tc[0]}
+
+
+def closed_loop(A, B, F, G, H, Ts=data.TS, integral=True) -> dict:
+    """The four closed-loop transfer functions of eq 6.10-6.11 (python-control, in z).
+
+    The loop follows :func:`loop_polynomials`'s convention: by default (``integral``, the thesis's) ``A`` is the
+    design plant Â = A (1 - z^-1) and ``F`` excludes the integrator, the controller being F (1 - z^-1) u = H r - G y;
+    with ``integral=False``, ``A`` is the plant's own and the controller F u = H r - G y. With R the whole controller
+    denominator and e the equation error of A y = B u + e: r -> y = B H / T, e -> y = R / T, r -> u = A H / T
+    (the control signal u itself, not its increment) and e -> u = -G / T, where T = A R + B G.
+
+    Parameters
+    ----------
+    A : array_like
+        Â(z^-1) = A (1 - z^-1) with ``integral``, else A(z^-1); monic.
     B : array_like
         B(z^-1), its delay as leading zeros.
     F : array_like
-        The controller's F(z^-1), monic.
+        The controller's F(z^-1), monic (without the integrator when ``integral``).
     G : array_like
         The controller's G(z^-1).
     H : float
         The precompensator.
     Ts : float
-        Sampling time (s).
+        Sampling time (s); default the thesis's 0.04 s (:data:`rgo.data.TS`).
+    integral : bool
+        Whether the controller holds the integrator that ``A`` carries.
 
     Returns
     -------
     dict
-        ``"r->y"`` = B H / (A F + B G), ``"e->y"`` = F / (..), ``"r->u"`` = A H / (..), ``"e->u"`` = -G / (..).
+        ``"r->y"``, ``"e->y"``, ``"r->u"``, ``"e->u"``.
+
+    Examples
+    --------
+    >>> cl = closed_loop([1, -1.5, 0.5], [0, 1], [1], [0.25], 0.25, Ts=1.0)
+    >>> round(float(cl["r->y"].dcgain()), 6), round(float(cl["r->u"].dcgain()), 6)     # u settles at A(1)/B(1)
+    (1.0, 0.5)
     """
-    Tc = characteristic(A, B, F, G)
-    Tc = Tc / Tc[0]
+    Ts = checks.positive("Ts", Ts)
+    H = _finite("H", H)
+    p = loop_polynomials(A, B, F, G, integral)
+    Tc = p["T"]
 
     def mk(num):
         return poly.to_tf(num, Tc, Ts)
-    return {"r->y": mk(H * np.asarray(B, dtype=float)), "e->y": mk(np.asarray(F, dtype=float)),
-            "r->u": mk(H * np.asarray(A, dtype=float)), "e->u": mk(-np.asarray(G, dtype=float))}
+    return {"r->y": mk(H * poly.check("B", B)), "e->y": mk(p["R"]), "r->u": mk(H * p["A"]), "e->u": mk(-p["S"])}
+
+
+def _finite(name, value) -> float:
+    """A real finite number, refused by name otherwise."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a real number, got {value!r}")
+    if not np.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return float(value)
 
 
 def settling_time(t, y, band=0.02, final=1.0) -> float:
@@ -641,32 +808,74 @@ def settling_time(t, y, band=0.02, final=1.0) -> float:
 
 
 def bandwidth_Hz(G, Ts=data.TS, f_Hz=None) -> float:
-    """The -3 dB frequency of a discrete transfer function: the first frequency where ``|G| < 1/sqrt(2)``.
+    """The -3 dB frequency of a discrete transfer function: the first frequency where ``|G|`` falls below its DC gain
+    ``|G(1)|`` over sqrt(2), found on a grid and refined by root finding (``brentq``).
 
     Parameters
     ----------
     G : control.TransferFunction or callable
-        Evaluated at ``exp(j 2 pi f Ts)``.
+        Evaluated at ``exp(j 2 pi f Ts)`` (and at z = 1 for the DC gain).
     Ts : float
-        Sampling time [s].
+        Sampling time [s]; default the thesis's 0.04 s (:data:`rgo.data.TS`).
     f_Hz : array_like, optional
-        The frequency grid (default: 2000 points, log-spaced from 0.01 Hz to Nyquist).
+        The frequency grid that brackets the crossing (default: 2000 points, log-spaced from 0.01 Hz to Nyquist);
+        increasing, positive, up to the Nyquist frequency.
 
     Returns
     -------
     float
-        The frequency in Hz, or ``inf`` if ``|G|`` stays above 1/sqrt(2) up to the last frequency.
+        The frequency in Hz, or ``inf`` if ``|G|`` stays above ``|G(1)|`` / sqrt(2) up to the last frequency.
+
+    Raises
+    ------
+    ValueError
+        A zero, infinite or undefined DC gain (no -3 dB point relative to it), a bad ``Ts`` or grid.
 
     Examples
     --------
     >>> import control
-    >>> round(bandwidth_Hz(control.tf([0.2], [1, -0.8], 0.04)), 2)
-    0.89
+    >>> round(bandwidth_Hz(control.tf([0.2], [1, -0.8], 0.04)), 3)
+    0.892
+    >>> round(bandwidth_Hz(control.tf([0.1], [1, -0.8], 0.04)), 3)     # DC gain 0.5: the same -3 dB point
+    0.892
     """
-    f_Hz = np.logspace(-2, np.log10(0.5 / Ts), 2000) if f_Hz is None else np.asarray(f_Hz, dtype=float)
-    mag = np.abs(G(np.exp(1j * 2 * np.pi * f_Hz * Ts)))
-    below = np.flatnonzero(mag < 1 / np.sqrt(2))
-    return float(f_Hz[below[0]]) if below.size else float("inf")
+    from scipy.optimize import brentq
+    Ts = checks.positive("Ts", Ts)
+    if not callable(G):
+        raise TypeError(f"G must be a python-control transfer function or a callable of z, got {type(G).__name__}")
+    nyq = 0.5 / Ts
+    if f_Hz is None:
+        f_Hz = np.logspace(-2, np.log10(nyq), 2000) if nyq > 0.01 else np.linspace(nyq / 2000, nyq, 2000)
+    f_Hz = np.asarray(f_Hz, dtype=float)
+    if f_Hz.ndim != 1 or f_Hz.size == 0 or not np.all(np.isfinite(f_Hz)) or f_Hz[0] <= 0 or np.any(np.diff(f_Hz) <= 0) \
+            or f_Hz[-1] > nyq * (1 + 1e-12):
+        raise ValueError(f"f_Hz must be increasing positive frequencies up to the Nyquist frequency {nyq:g} Hz")
+    dc = _dc_gain(G)
+    if not np.isfinite(dc) or dc == 0:
+        raise ValueError(f"G's DC gain G(1) = {dc:.3g} is {'zero' if dc == 0 else 'not finite'}: it has no -3 dB point "
+                         "relative to it")
+    mag = lambda f: np.abs(np.asarray(G(np.exp(1j * 2 * np.pi * np.asarray(f) * Ts)))).ravel() / abs(dc)
+    below = np.flatnonzero(mag(f_Hz) < 1 / np.sqrt(2))
+    if not below.size:
+        return float("inf")
+    k = below[0]
+    lo = f_Hz[k - 1] if k else 0.0
+    return float(brentq(lambda f: float(mag(f)[0]) - 1 / np.sqrt(2), lo, f_Hz[k], xtol=1e-12, rtol=1e-12))
+
+
+def _dc_gain(G) -> complex:
+    """G(1): from a transfer function's coefficients (0 or inf where they vanish at z = 1 to rounding), else by a
+    call."""
+    if isinstance(G, control.TransferFunction):
+        if G.ninputs != 1 or G.noutputs != 1:
+            raise ValueError(f"G must be SISO, got {G.noutputs} outputs x {G.ninputs} inputs")
+        num = np.atleast_1d(np.asarray(G.num[0][0], dtype=float))
+        den = np.atleast_1d(np.asarray(G.den[0][0], dtype=float))
+        if poly.vanishes_at_one(den):
+            return complex(np.inf)
+        return 0j if poly.vanishes_at_one(num) else complex(num.sum() / den.sum())
+    with np.errstate(all="ignore"):
+        return complex(np.ravel(G(1.0 + 0j))[0])
 
 
 def around(roots, faster=0.87, slower=0.58):

@@ -202,7 +202,7 @@ class ARXModel:
 
     def tf(self) -> control.TransferFunction:
         """The model as a python-control discrete transfer function B/A in z."""
-        return to_tf(self.A, self.B, self.Ts)
+        return poly.to_tf(self.B, self.A, self.Ts)
 
     def poles(self):
         return self.tf().poles()
@@ -279,10 +279,39 @@ def arx(u, y, na, nb, nk, Ts=data.TS) -> ARXModel:
     N = Y.size
     loss = float(resid @ resid / N)
     s2 = resid @ resid / (N - d)
-    cov = s2 * np.linalg.inv(Phi.T @ Phi)
+    cov = s2 * inverse_gram(Phi)
     A = np.concatenate([[1.0], theta[:na]])
     B = np.concatenate([np.zeros(nk), theta[na:]])
     return ARXModel(A, B, float(Ts), na, nb, nk, cov, loss, N, resid)
+
+
+def inverse_gram(Phi) -> np.ndarray:
+    """(Phi^T Phi)^-1 from the singular value decomposition of Phi, V S^-2 V^T: the unscaled covariance of a least-squares
+    fit, without forming Phi^T Phi (whose condition number is cond(Phi) squared: at cond(Phi) = 1e9 the normal
+    equations' inverse has no correct digit left).
+
+    Parameters
+    ----------
+    Phi : array_like
+        The regression matrix, (N, d) with N >= d and full column rank.
+
+    Returns
+    -------
+    numpy.ndarray
+        The (d, d) matrix.
+
+    Examples
+    --------
+    >>> inverse_gram([[2.0, 0.0], [0.0, 0.5], [0.0, 0.0]]).tolist()
+    [[0.25, 0.0], [0.0, 4.0]]
+    """
+    Phi = np.asarray(Phi, dtype=float)
+    if Phi.ndim != 2 or Phi.shape[0] < Phi.shape[1] or Phi.shape[1] == 0:
+        raise ValueError(f"Phi must be an N x d regression matrix with N >= d >= 1, got shape {Phi.shape}")
+    _, sv, Vt = np.linalg.svd(Phi, full_matrices=False)
+    if not sv[-1] > 0:
+        raise ValueError("Phi is rank deficient: its parameters have no finite covariance")
+    return (Vt.T / sv ** 2) @ Vt
 
 
 def simulate(A, B, u):
@@ -314,34 +343,6 @@ def simulate(A, B, u):
     return signal.lfilter(B, A, u)
 
 
-def to_tf(A, B, Ts) -> control.TransferFunction:
-    """B(z^-1)/A(z^-1) as a python-control transfer function in z (both padded to one length).
-
-    Parameters
-    ----------
-    A : array_like
-        A(z^-1), monic, coefficients in ascending powers of z^-1.
-    B : array_like
-        B(z^-1), its delay as leading zeros.
-    Ts : float
-        Sampling time (s).
-
-    Returns
-    -------
-    control.TransferFunction
-        B/A in z.
-
-    Examples
-    --------
-    >>> g = to_tf([1, -0.5], [0, 2], 0.04)
-    >>> g.poles().real.tolist(), g.dt
-    ([0.5], 0.04)
-    """
-    A, B = poly.check("A", A, monic=True), poly.check("B", B)
-    n = max(A.size, B.size)
-    return control.tf(np.pad(B, (0, n - B.size)), np.pad(A, (0, n - A.size)), Ts)
-
-
 def dc_gain(A, B) -> float:
     """B(1)/A(1), the steady-state gain of B/A.
 
@@ -363,8 +364,9 @@ def dc_gain(A, B) -> float:
     0.839
     """
     A, B = poly.check("A", A, monic=True), poly.check("B", B)
-    if A.sum() == 0:
-        raise ValueError("A(1) = 0: the model has a pole at z = 1 (an integrator), no finite DC gain")
+    if poly.vanishes_at_one(A):
+        raise ValueError(f"A(1) = {A.sum():.3g}, zero to rounding: the model has a pole at z = 1 (an integrator), no "
+                         "finite DC gain")
     return float(B.sum() / A.sum())
 
 
@@ -420,7 +422,8 @@ def gain_crossing(A, B, Ts, f_Hz):
     5.0
     """
     f_Hz = np.asarray(f_Hz, dtype=float)
-    mag = np.abs(to_tf(A, B, Ts)(np.exp(1j * 2 * np.pi * f_Hz * Ts)))
+    A, B = poly.check("A", A, monic=True), poly.check("B", B)
+    mag = np.abs(poly.to_tf(B, A, Ts)(np.exp(1j * 2 * np.pi * f_Hz * Ts)))
     below = np.flatnonzero((mag[:-1] >= 1) & (mag[1:] < 1))
     return mag, float(f_Hz[below[0]]) if below.size else float("nan")
 
@@ -640,7 +643,8 @@ def typo_candidates(A, B, pole_magnitudes, dc_gain_printed, names=None, top=5) -
     dc_gain_printed : float
         The printed DC gain.
     names : list of str, optional
-        Names of the coefficients (default a2.., b2..).
+        A name for each coefficient, A[1]..A[na] then B[0]..B[nb] (``len(A) - 1 + len(B)`` names), shown in the
+        ``coefficient`` column; default ``"A[1]"``, ..., ``"B[0]"``, ....
     top : int
         Candidates kept.
 
@@ -651,7 +655,13 @@ def typo_candidates(A, B, pole_magnitudes, dc_gain_printed, names=None, top=5) -
     """
     A, B = poly.check("A", A, monic=True), poly.check("B", B)
     target = np.sort(np.asarray(pole_magnitudes, dtype=float))[::-1]
-    names = names or ([f"a{i}" for i in range(1, A.size)] + [f"b{i}" for i in range(B.size)])
+    default = [f"A[{i}]" for i in range(1, A.size)] + [f"B[{i}]" for i in range(B.size)]
+    if names is None:
+        names = default
+    elif isinstance(names, str) or len(names) != len(default) or not all(isinstance(n, str) for n in names):
+        raise ValueError(f"names must be {len(default)} strings, one per coefficient A[1]..A[{A.size - 1}], "
+                         f"B[0]..B[{B.size - 1}], got {names!r}")
+    label_of = dict(zip(default, names))
 
     def score(a, b):
         p = np.sort(np.abs(np.roots(a)))[::-1][:target.size]
@@ -669,7 +679,7 @@ def typo_candidates(A, B, pole_magnitudes, dc_gain_printed, names=None, top=5) -
             a, b = A.copy(), B.copy()
             (a if which == "A" else b)[i] = v
             pm, dm, p, g = score(a, b)
-            rows.append({"edit": label, "coefficient": f"{which}[{i}]", "printed": src[i], "edited": v,
+            rows.append({"edit": label, "coefficient": label_of[f"{which}[{i}]"], "printed": src[i], "edited": v,
                          "pole_mismatch": pm, "dc_mismatch": dm, "max_pole": p[0], "dc_gain": g})
     df = pd.DataFrame(rows)
     df["mismatch"] = df[["pole_mismatch", "dc_mismatch"]].max(axis=1)

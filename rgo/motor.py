@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from . import checks
+from . import checks, ident
 
 
 def _vectors(**arrays):
@@ -92,7 +92,7 @@ def fit_line(x, y, *, through_origin: bool = False) -> LineFit:
     theta, *_ = np.linalg.lstsq(X, y, rcond=None)
     resid = y - X @ theta
     s2 = resid @ resid / dof
-    se = np.sqrt(np.diag(s2 * np.linalg.inv(X.T @ X)))
+    se = np.sqrt(np.diag(s2 * ident.inverse_gram(X)))
     if through_origin:
         return LineFit(float(theta[0]), 0.0, float(se[0]), 0.0, float(np.sqrt(resid @ resid / x.size)))
     return LineFit(float(theta[0]), float(theta[1]), float(se[0]), float(se[1]), float(np.sqrt(resid @ resid / x.size)))

@@ -59,7 +59,8 @@ def to_tf(num, den, Ts) -> control.TransferFunction:
     Parameters
     ----------
     num, den : array_like
-        Coefficients in ascending powers of z^-1 (padded to the same length: z^-1 is then z^(n-1) / z^n).
+        Numerator and denominator, in python-control's order, as coefficients in ascending powers of z^-1 (padded
+        to the same length: z^-1 is then z^(n-1) / z^n); a plant B/A is ``to_tf(B, A, Ts)``.
     Ts : float
         The sampling time (s).
 
@@ -74,9 +75,40 @@ def to_tf(num, den, Ts) -> control.TransferFunction:
     >>> float(g.dcgain())
     1.0
     """
-    num, den = np.asarray(num, dtype=float), np.asarray(den, dtype=float)
+    num, den = check("num", num), check("den", den)
+    if den[0] == 0:
+        raise ValueError("den must have a non-zero first coefficient den[0] (ascending powers of z^-1): with den[0] = 0 "
+                         "the ratio is not causal")
+    if isinstance(Ts, bool) or not isinstance(Ts, (int, float, np.integer, np.floating)) or not np.isfinite(Ts) or Ts <= 0:
+        raise ValueError(f"Ts must be a positive sampling time in seconds, got {Ts!r}")
     n = max(num.size, den.size)
     return control.tf(np.pad(num, (0, n - num.size)), np.pad(den, (0, n - den.size)), Ts)
+
+
+def vanishes_at_one(p) -> bool:
+    """Whether p(1), the sum of the coefficients, is zero to within the rounding of that sum.
+
+    A sum of n coefficients is computed with an error of up to about n eps sum |p_i|; a value within a few times
+    that is zero (p has a root at z = 1), whatever the coefficients' size. Exact equality with 0 would take
+    B = [0, 0.1, 0.2, -0.3], whose computed sum is 5.6e-17, for a polynomial without that root.
+
+    Parameters
+    ----------
+    p : array_like
+        Coefficients in ascending powers of z^-1.
+
+    Returns
+    -------
+    bool
+        True where p(1) is zero to rounding.
+
+    Examples
+    --------
+    >>> vanishes_at_one([0, 0.1, 0.2, -0.3]), vanishes_at_one([1, -0.5])
+    (True, False)
+    """
+    p = check("p", p)
+    return bool(abs(p.sum()) <= 4 * p.size * np.finfo(float).eps * np.abs(p).sum())
 
 
 def on_unit_circle(p, w) -> np.ndarray:

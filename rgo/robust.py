@@ -15,18 +15,36 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq, minimize_scalar
 
-from . import data, design, poly
+from . import checks, data, design, poly
 
 TS = data.TS   # the one home of the thesis's Ts is rgo.data
 
 
-@lru_cache(maxsize=1)
 def thesis_design():
     """The §6.8 design: (Â, B̂, T, controllers) with controllers {"min", "np0".."np7"} -> (F, G, P).
 
     Â and B̂ are model 1 of Table 5.3 as reconstructed in Chapter 6 (it prints
-    as Table 5.3 and reproduces Tables 6.1-6.3), Â with the integrator.
+    as Table 5.3 and reproduces Tables 6.1-6.3), Â with the integrator. The design is computed once; each call hands
+    out a copy of it, so a caller that changes its arrays changes nobody else's.
+
+    Returns
+    -------
+    tuple
+        (Â, B̂, T, controllers), new arrays and a new dict at every call.
+
+    Examples
+    --------
+    >>> Ai, B, T, C = thesis_design()
+    >>> C["np6"][1][:] = 0                       # the caller's copy only
+    >>> bool(thesis_design()[3]["np6"][1].any())
+    True
     """
+    Ai, B, T, C = _thesis_design()
+    return Ai.copy(), B.copy(), T.copy(), {k: tuple(np.array(p) for p in v) for k, v in C.items()}
+
+
+@lru_cache(maxsize=1)
+def _thesis_design():
     A1, B1 = data.table_5_3_model(1)
     T = design.poly_from_roots(data.closed_loop_roots())
     pF, pG, _ = data.printed_controller("min")
@@ -58,11 +76,11 @@ def controller(order):
     ...
     ValueError: no controller of order n_p = 9: Tables 6.1-6.3 have the minimal order ('min') and n_p = 0..7
     """
-    C = thesis_design()[3]
+    C = _thesis_design()[3]
     if order in ("min", "minimal"):
-        return C["min"]
+        return tuple(np.array(p) for p in C["min"])
     if isinstance(order, (int, np.integer)) and not isinstance(order, bool) and f"np{order}" in C:
-        return C[f"np{order}"]
+        return tuple(np.array(p) for p in C[f"np{order}"])
     raise ValueError(f"no controller of order n_p = {order}: Tables 6.1-6.3 have the minimal order ('min') and n_p = 0..7")
 
 
@@ -522,11 +540,13 @@ def margin_summary(Ai, B, controllers, Ts=TS) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def noise_responses(Ai, B, F, G, f_Hz, Ts=TS) -> dict:
-    """``|e -> u| = |G / T|`` and ``|e -> y| = |F (1 - z^-1) / T|`` with T = Â F + B G, on a frequency grid (Hz).
+def noise_responses(Ai, B, F, G, f_Hz, Ts=TS, integral=True) -> dict:
+    """``|e -> u| = |G / T|`` and ``|e -> y| = |R / T|`` with T = Â F + B G, on a frequency grid (Hz).
 
-    Here e is the ARX equation error of A y = B u + e and the controller is
-    F (1 - z^-1) u = H r - G y, so Â F = A (1 - z^-1) F.
+    Here e is the ARX equation error of A y = B u + e. The loop follows :func:`rgo.design.loop_polynomials`'s
+    convention, as :func:`rgo.design.closed_loop` does: by default the controller is F (1 - z^-1) u = H r - G y
+    (R = F (1 - z^-1)) and ``Ai`` = A (1 - z^-1); with ``integral=False`` ``Ai`` is the plant's own A and R = F.
+    The magnitudes are those of :func:`rgo.design.closed_loop`'s "e->u" and "e->y".
 
     Parameters
     ----------
@@ -541,18 +561,32 @@ def noise_responses(Ai, B, F, G, f_Hz, Ts=TS) -> dict:
     f_Hz : array_like
         Frequencies (Hz).
     Ts : float
-        Sampling time (s).
+        Sampling time (s); default the thesis's 0.04 s (:data:`rgo.data.TS`).
+    integral : bool
+        Whether the controller holds the integrator that ``Ai`` carries.
 
     Returns
     -------
     dict
         ``{"e->u": magnitudes, "e->y": magnitudes}``.
     """
-    w = 2 * np.pi * np.asarray(f_Hz, dtype=float) * Ts
-    ev = lambda p: poly.on_unit_circle(p, w)
-    Tc = ev(design.characteristic(Ai, B, F, G))
-    Fint = np.convolve(F, [1.0, -1.0])
-    return {"e->u": np.abs(ev(G) / Tc), "e->y": np.abs(ev(Fint) / Tc)}
+    Ts = checks.positive("Ts", Ts)
+    p = design.loop_polynomials(Ai, B, F, G, integral)
+    w = 2 * np.pi * _frequencies(f_Hz) * Ts
+    ev = lambda q: poly.on_unit_circle(q, w)
+    Tc = ev(p["T"])
+    return {"e->u": np.abs(ev(p["S"]) / Tc), "e->y": np.abs(ev(p["R"]) / Tc)}
+
+
+def _frequencies(f_Hz) -> np.ndarray:
+    """Frequencies in Hz as a finite 1-D float array, refused by name otherwise."""
+    try:
+        f = np.asarray(f_Hz, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"f_Hz must be an array of frequencies in Hz, got {f_Hz!r}") from None
+    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)):
+        raise ValueError("f_Hz must be a non-empty 1-D array of finite frequencies (Hz)")
+    return f
 
 
 def max_root_magnitude(A, B, F, G) -> float:
@@ -574,12 +608,14 @@ def max_root_magnitude(A, B, F, G) -> float:
 
     Examples
     --------
-    >>> F, G = design.diophantine([1, -0.5], [0, 1], [1, -0.2])
-    >>> round(max_root_magnitude([1], [0, 1], F, G), 3) >= 0
-    True
+    >>> F, G = design.diophantine([1, -1.5, 0.5], [0, 1], [1, -0.5])     # for 1 / (1 - 0.5 z^-1), with the integrator
+    >>> round(max_root_magnitude([1, -0.5], [0, 1], F, G), 6)         # the designed loop: T's root 0.5
+    0.5
+    >>> round(max_root_magnitude([1, -0.9], [0, 1], F, G), 6)         # pole at 0.9: z^2 - 0.9 z + 0.4, |z| = sqrt(0.4)
+    0.632456
     """
     Ai = design.with_integrator(A)
-    return float(np.abs(design.closed_loop_roots(Ai, B, F, G)).max())
+    return float(np.abs(design.characteristic_roots(Ai, B, F, G)).max())
 
 
 def _stack_conv(P, q):
@@ -704,7 +740,7 @@ def monte_carlo(theta, cov, controllers, n=10000, seed=0, na=4, nk=2, max_roots=
     cov : array_like
         Their covariance.
     controllers : dict
-        name -> (F, G, P).
+        name -> (F, G, P), as :func:`rgo.design.controller_family` returns ((F, G) is enough).
     n : int
         Plants drawn.
     seed : int
@@ -729,7 +765,7 @@ def monte_carlo(theta, cov, controllers, n=10000, seed=0, na=4, nk=2, max_roots=
     A_stack = np.column_stack([np.ones(n), draws[:, :na]])
     B_stack = np.column_stack([np.zeros((n, nk)), draws[:, na:]])
     rows = []
-    for name, (F, G, _) in controllers.items():
+    for name, (F, G, *_) in controllers.items():
         row = {"controller": name, "stable_fraction": float(np.mean(stacked_stable(A_stack, B_stack, F, G)))}
         if max_roots:
             row["median_max_root"] = float(np.median(stacked_max_roots(A_stack, B_stack, F, G)))

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import signal
 
-from . import data, design, poly
+from . import checks, data, design, poly
 
 TS = data.TS   # the one home of the thesis's Ts is rgo.data
 FULL_SCALE_V = 10.0
@@ -81,7 +81,7 @@ def reference(n, kind="sine", f_Hz=0.13, amplitude=2.0, Ts=TS, filtered=True):
     n : int
         Samples.
     Ts : float
-        Sampling time (s).
+        Sampling time (s); default the thesis's 0.04 s (:data:`rgo.data.TS`).
     amplitude : float
         Amplitude (V).
     filtered : bool
@@ -251,7 +251,7 @@ class Replay:
         return float(np.abs(np.diff(self.u)).sum())
 
 
-def realtime_loop(plant, F, G, ref, *, u_limit=10.0, adc_bits=12, dac_bits=12):
+def realtime_loop(plant, F, G, ref, *, u_limit=10.0, adc_bits=12, dac_bits=12, Ts=TS):
     """Run the Appendix A loop around ``plant`` for the reference ``ref`` (one leg).
 
     Parameters
@@ -266,12 +266,22 @@ def realtime_loop(plant, F, G, ref, *, u_limit=10.0, adc_bits=12, dac_bits=12):
         Converter resolution; None for an ideal converter.
     u_limit : float
         Saturation of u (V).
+    Ts : float
+        The loop's sampling time (s), which the replay's time axis counts in; default the thesis's 0.04 s
+        (:data:`rgo.data.TS`).
 
     Returns
     -------
     Replay
         The replay: times, reference, output, control signal and saturated samples.
+
+    Examples
+    --------
+    >>> r = realtime_loop(ARXPlant([1, -0.5], [0, 0.5]), [1], [0.5], np.ones(4), Ts=0.01, adc_bits=None, dac_bits=None)
+    >>> r.t.tolist(), r.y.round(4).tolist()
+    ([0.0, 0.01, 0.02, 0.03], [0.0, 0.25, 0.5625, 0.8281])
     """
+    Ts = checks.positive("Ts", Ts)
     F, G = poly.check("F", F, monic=True), poly.check("G", G)
     ref = np.asarray(ref, dtype=float)
     if ref.ndim != 1 or ref.size < 2 or not np.all(np.isfinite(ref)):
@@ -300,7 +310,7 @@ def realtime_loop(plant, F, G, ref, *, u_limit=10.0, adc_bits=12, dac_bits=12):
         plant.step(dac(u))
         wl[1:] = wl[:-1].copy()
         yl[1:] = yl[:-1].copy()
-    return Replay(np.arange(n) * TS, ref, Y, U, sat)
+    return Replay(np.arange(n) * Ts, ref, Y, U, sat)
 
 
 def linear_response(A, B, F, G, ref):

@@ -79,7 +79,7 @@ def test_worked_example_of_section_6_5():
     F0, G0 = design.diophantine(A, B, T)
     assert F0[1] == pytest.approx(21.6424, abs=1e-4) and G0 == pytest.approx([-22.5774, 22.1881], abs=1e-4)
     assert design.precompensator(B, T) == pytest.approx(T.sum() / 0.9)
-    cl = design.closed_loop(A, B, F0, G0, design.precompensator(B, T), 1.0)
+    cl = design.closed_loop(A, B, F0, G0, design.precompensator(B, T), 1.0, integral=False)
     assert float(cl["r->y"].dcgain()) == pytest.approx(1.0)
 
 

@@ -4,7 +4,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from rgo import design, ident
+from rgo import design, ident, poly
 
 A1 = np.array([1, -1.7167, 0.7520, 0.3061, -0.3341])      # Table 5.3, model 1
 B1 = np.array([0, 0, 0.0743, 0.0285, 0.0291, 0.0432])
@@ -68,7 +68,7 @@ def test_noisy_arx_coefficients_within_their_standard_errors():
 
 
 def test_dc_gain_poles_and_frequency_response_through_control():
-    g = ident.to_tf(A1, B1, 0.04)
+    g = poly.to_tf(B1, A1, 0.04)
     assert float(g.dcgain()) == pytest.approx(ident.dc_gain(A1, B1))
     assert np.max(np.abs(g.poles())) == pytest.approx(0.9886, abs=1e-4)
     assert g.dt == 0.04

@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 import rgo
-from rgo import driver, ident
+from rgo import driver, ident, poly
 from rgo.workbook import figures, notebook
 
 run = notebook.start("05a_bench_identification", globals())  # checks every parameter; a thesis run or a variant
@@ -41,7 +41,7 @@ rows = []
 for test in (1, 2, 3):
     m = t51[t51.test == test]
     A, B = (m[m.poly == p].sort_values("index").value.to_numpy() for p in ("A", "B"))
-    g = ident.to_tf(A, B, 1.0)
+    g = poly.to_tf(B, A, 1.0)
     poles = np.sort(g.poles().real)[::-1] if test != 2 else np.sort(g.poles().real)
     zero, dc = float(np.real(g.zeros()[np.abs(g.zeros()) > 1e-12][0])), ident.dc_gain(A, B)
     L.claim_table(

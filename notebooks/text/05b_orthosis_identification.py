@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 import rgo
-from rgo import ident
+from rgo import ident, poly
 from rgo.workbook import figures, notebook
 
 run = notebook.start("05b_orthosis_identification", globals())  # checks every parameter; a thesis run or a variant
@@ -59,7 +59,7 @@ t53
 rows, rng_rows, studies = [], [], {}
 for exp in range(1, 6):
     A, B = printed_model(exp)
-    g = ident.to_tf(A, B, Ts)
+    g = poly.to_tf(B, A, Ts)
     rs = ident.rounding_study(A, B, n=rounding_draws, seed=seed + exp)
     studies[exp] = rs
     p_pr = np.sort(t55[t55.exp == exp].pole_magnitude.to_numpy())[::-1]
@@ -132,7 +132,7 @@ zero_off = {1: (2,), 2: (0, 1, 2), 3: (0, 1, 2), 4: (0, 1, 2)}  # the zeros whos
 rows = []
 for exp in range(1, 6):
     A, B = printed_model(exp)
-    g, rs, st, dc = ident.to_tf(A, B, Ts), rounding.iloc[exp - 1], studies[exp], ident.dc_gain(A, B)
+    g, rs, st, dc = poly.to_tf(B, A, Ts), rounding.iloc[exp - 1], studies[exp], ident.dc_gain(A, B)
     poles, zeros = np.sort(np.abs(g.poles()))[::-1], np.sort(np.abs(g.zeros()[np.abs(g.zeros()) > 1e-9]))[::-1]
     p_at = [
         {"exp": exp, "index": i} for i in t55[t55.exp == exp].sort_values("pole_magnitude", ascending=False)["index"]

@@ -401,7 +401,7 @@ for name, (F, G, P) in controllers.items():
             "H = G(1) [-]": design.integrator_precompensator(G),
             "max |A F + B G - T| [-]": np.abs(design.padd(design.characteristic(Ai, B_r, F, G), -T)).max(),
             "max |closed-loop root - T root| [-]": np.abs(
-                np.sort_complex(design.closed_loop_roots(Ai, B_r, F, G)) - np.sort_complex(nonzero_roots)
+                np.sort_complex(design.characteristic_roots(Ai, B_r, F, G)) - np.sort_complex(nonzero_roots)
             ).max(),
         }
     )

@@ -308,7 +308,7 @@ class Picture:
         line = lambda key, *args, **kw: a[key].plot([], [], *args, **kw)[0]
         self.lines = {"y": line("y", drawstyle="steps-post"), "u": line("u", drawstyle="steps-post")}
         a["y"].set(title="step response r -> y", xlabel="t [s]")
-        a["u"].set(title="control effort r -> u", xlabel="t [s]")
+        a["u"].set(title="control effort u (r -> u)", xlabel="t [s]")
         a["pz"].add_patch(Circle((0, 0), 1, fill=False, color="0.5", lw=0.8))
         for key, style, label in (("poles", dict(marker="x", color="C0"), "plant poles"),
                                   ("zeros", dict(marker="o", mfc="none", color="C0"), "plant zeros"),
@@ -382,7 +382,7 @@ class Picture:
         A, _, Ts, _ = plant_of(model)
         Ai, B, T, F, G = design_for(roots, n_p, model)
         H = design.integrator_precompensator(G)
-        cl = design.closed_loop(Ai, B, F, G, H, Ts)
+        cl = design.closed_loop(Ai, B, F, G, H, Ts, integral=True)     # u itself: the controller holds the integrator
         t = np.arange(0, seconds, Ts)
         y = np.asarray(control.step_response(cl["r->y"], T=t).outputs).ravel()
         u = np.asarray(control.step_response(cl["r->u"], T=t).outputs).ravel()

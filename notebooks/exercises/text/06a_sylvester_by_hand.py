@@ -113,7 +113,7 @@ assert feedback.ok, str(feedback)
 answer_d = None   # (F, G)
 ### BEGIN SOLUTION
 answer_d = design.diophantine(Ai, Bm, design.poly_from_roots(grade.THESIS_ROOTS))
-print("closed-loop roots:", np.sort_complex(design.closed_loop_roots(Ai, Bm, *answer_d)).round(4))
+print("closed-loop roots:", np.sort_complex(design.characteristic_roots(Ai, Bm, *answer_d)).round(4))
 ### END SOLUTION
 
 # %% nbgrader={"grade": true, "grade_id": "test-d", "locked": true, "points": 2, "schema_version": 3, "solution": false, "task": false}
