@@ -28,7 +28,7 @@ PARTS       := $(patsubst %,$(BUILD)/ledger.d/%.csv,$(NAMES))
 RGO_SRC     := $(wildcard rgo/*.py rgo/*/*.py rgo/*/*/*.py) pyproject.toml
 DATA_FILES  := $(shell find data -type f -not -name '*.md' 2>/dev/null)
 
-.PHONY: figures test check html lab lab-student data bench clean distclean venv exercises course report sync FORCE
+.PHONY: figures test test-deep check html lab lab-student data bench clean distclean venv exercises course report sync FORCE
 
 venv: $(STAMP)
 
@@ -114,6 +114,12 @@ test: $(STAMP)
 	@$(MAKE) --no-print-directory -j$(TEST_JOBS) figures BUILD=$(BUILD)
 	@$(MAKE) --no-print-directory html BUILD=$(BUILD) > /dev/null
 	@$(BATCH) RGO_BUILD=$(abspath $(BUILD)) $(PY) -m pytest -n $(TEST_JOBS) --dist loadgroup
+
+# the property tests (hypothesis) exploring afresh: new examples at every run, ten times as many, a failure replayed
+# from build/hypothesis (tests/conftest.py's "deep" profile); not part of make test, which stays derandomized
+test-deep: $(STAMP)
+	@$(BATCH) RGO_HYPOTHESIS=deep $(PY) -m pytest -n $(TEST_JOBS) -q -p no:cacheprovider -m "not (notebook or course or book or browser)" \
+		tests/test_design.py tests/test_ident.py tests/test_robust.py tests/test_sim.py tests/test_margins.py
 
 # the book: Sphinx with MyST-NB renders the notebooks make figures executed (without running them again), the
 # students' exercises, the report, the ledger, the figure gallery and the API reference (rgo.workbook.book); rebuilt when

@@ -84,9 +84,16 @@ def poly_from_roots(roots) -> np.ndarray:
     --------
     >>> poly_from_roots([0.8, 0.6 + 0.4j, 0.6 - 0.4j]).round(4).tolist()
     [1.0, -2.0, 1.48, -0.416]
+    >>> poly_from_roots([]).tolist()
+    [1.0]
     """
-    r = np.asarray(roots, dtype=complex)
-    c = np.poly(r)
+    try:
+        r = np.asarray(roots, dtype=complex)
+    except (TypeError, ValueError):
+        raise TypeError(f"roots must be numbers (complex ones in conjugate pairs), got {roots!r}") from None
+    if r.ndim > 1 or not np.all(np.isfinite(r)):
+        raise ValueError(f"roots must be a 1-D sequence of finite numbers, got {roots!r}")
+    c = np.atleast_1d(np.poly(r.ravel())).astype(complex)         # no roots: the polynomial 1
     if np.max(np.abs(c.imag)) > 1e-9:
         raise ValueError("roots must come in complex-conjugate pairs for a real polynomial")
     return c.real

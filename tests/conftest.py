@@ -29,6 +29,33 @@ def _import_every_rgo_module():
 _import_every_rgo_module()
 
 
+# Hypothesis's profiles. "stable" (make check, make test): derandomized, the same examples on every run, so a run
+# cannot turn red by chance and a red run is a bug to find. "deep" (make test-deep, RGO_HYPOTHESIS=deep): fresh
+# examples on every run, DEEP times as many, and a database under build/ that replays a failure found.
+DEEP = 10
+
+
+def _hypothesis_profiles():
+    from hypothesis import settings
+    from hypothesis.database import DirectoryBasedExampleDatabase
+    settings.register_profile("stable", derandomize=True, database=None, deadline=None)
+    settings.register_profile("deep", derandomize=False, deadline=None,
+                              database=DirectoryBasedExampleDatabase(str(ROOT / "build" / "hypothesis")))
+    profile = os.environ.get("RGO_HYPOTHESIS", "stable")
+    if profile not in ("stable", "deep"):
+        raise RuntimeError(f"RGO_HYPOTHESIS must be 'stable' or 'deep', got {profile!r}")
+    settings.load_profile(profile)
+    return profile
+
+
+PROFILE = _hypothesis_profiles()
+
+
+def examples(n):
+    """A property test's number of examples: n under the stable profile, DEEP n under the deep one."""
+    return n * DEEP if PROFILE == "deep" else n
+
+
 def variant_line(nb):
     """An assignment's setup cell and the ``variant = {...}`` statement in it (an ast.Assign node)."""
     import ast

@@ -1,16 +1,19 @@
 """The design toolkit: the Diophantine solver, Youla's parameterisation, and their refusals (with hypothesis)."""
+import control
 import numpy as np
 import pytest
+from conftest import examples
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from rgo import design
 
-# derandomized: the same examples on every run, so CI cannot turn red by chance. max_examples counts passing
+# derandomized by the stable profile (tests/conftest.py): the same examples on every run, so CI cannot turn red by
+# chance; make test-deep draws afresh. max_examples counts passing
 # examples only: a draw filtered by assume() is discarded and another drawn, so each test runs this many real cases
-SETTINGS = settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
-SOLVER = settings(SETTINGS, max_examples=300)
-YOULA = settings(SETTINGS, max_examples=150)
+SETTINGS = settings(max_examples=examples(60), suppress_health_check=[HealthCheck.too_slow])
+SOLVER = settings(SETTINGS, max_examples=examples(300))
+YOULA = settings(SETTINGS, max_examples=examples(150))
 ROOT = st.floats(-1.5, 1.5).filter(lambda r: abs(r) > 0.05)   # a root near 0 only lowers the degree in z^-1
 
 
@@ -78,9 +81,18 @@ def test_worked_example_of_section_6_5():
     T = design.poly_from_roots([0.8, 0.6 + 0.4j, 0.6 - 0.4j])
     F0, G0 = design.diophantine(A, B, T)
     assert F0[1] == pytest.approx(21.6424, abs=1e-4) and G0 == pytest.approx([-22.5774, 22.1881], abs=1e-4)
-    assert design.precompensator(B, T) == pytest.approx(T.sum() / 0.9)
-    cl = design.closed_loop(A, B, F0, G0, design.precompensator(B, T), 1.0, integral=False)
-    assert float(cl["r->y"].dcgain()) == pytest.approx(1.0)
+    H = design.precompensator(B, T)
+    y = np.zeros(300)                                    # the loop F u = H r - G y around A y = B u, stepped by hand
+    u = np.zeros(300)
+    for k in range(300):
+        y[k] = 1.065 * (y[k - 1] if k >= 1 else 0) - 0.0833 * (y[k - 2] if k >= 2 else 0) \
+            + (u[k - 1] if k >= 1 else 0) - 0.1 * (u[k - 2] if k >= 2 else 0)
+        u[k] = H - G0[0] * y[k] - G0[1] * (y[k - 1] if k >= 1 else 0) - F0[1] * (u[k - 1] if k >= 1 else 0)
+    assert y[-1] == pytest.approx(1.0, abs=1e-9), "the precompensator must give unit DC gain from r to y"
+    cl = design.closed_loop(A, B, F0, G0, H, 1.0, integral=False)
+    t = np.arange(300.0)
+    assert np.ravel(control.step_response(cl["r->y"], T=t).outputs) == pytest.approx(y, abs=1e-9)
+    assert np.ravel(control.step_response(cl["r->u"], T=t).outputs) == pytest.approx(u, abs=1e-9)
 
 
 def test_solution_cases_and_sylvester_shape():

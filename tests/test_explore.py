@@ -7,7 +7,6 @@ message at a time: under load a student saw margins and no plot. Here two thread
 drawing slowed down so that they overlap, and the explorer must end on the sliders' last values.
 """
 import threading
-import time
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -60,16 +59,42 @@ def explorer(monkeypatch):
     return explore.widget(ROOTS, n_p=1, model=1)
 
 
+class CountingLock:
+    """The explorer's lock, counting the threads that have come to it (holding it or waiting for it), so that a test
+    knows, without sleeping, when every move it made is at the lock."""
+
+    def __init__(self):
+        self._lock, self._arrived, self._cv = threading.Lock(), 0, threading.Condition()
+
+    def __enter__(self):
+        with self._cv:
+            self._arrived += 1
+            self._cv.notify_all()
+        self._lock.acquire()
+        return self
+
+    def __exit__(self, *exc):
+        self._lock.release()
+
+    def wait_for(self, n, timeout=30):
+        with self._cv:
+            return self._cv.wait_for(lambda: self._arrived >= n, timeout)
+
+
 def test_overlapping_slider_moves_end_on_the_last_design(explorer, monkeypatch):
-    """The first move's drawing is held until two more moves have arrived (as on a loaded machine): without the
-    lock the later moves draw meanwhile and the first, finishing last, leaves a stale plot and line."""
-    calls, released = [], threading.Event()
+    """The first move's drawing is held until two more moves have come to the explorer's lock (as on a loaded
+    machine): without the lock the later moves draw meanwhile and the first, finishing last, leaves a stale plot and
+    line. The moves are ordered by events, not by sleeping: the test proceeds only once each has happened."""
+    calls, drawing, released = [], threading.Event(), threading.Event()
     show = explorer.picture.show
+    lock = CountingLock()
+    monkeypatch.setattr(explorer, "_lock", lock)
 
     def held(roots, n_p, model):
         calls.append((roots[0], n_p))
         if len(calls) == 1:
-            assert released.wait(10), "the test's moves never arrived"
+            drawing.set()
+            assert released.wait(30), "the test never released the first drawing"
         return show(roots, n_p, model)
 
     monkeypatch.setattr(explorer.picture, "show", held)
@@ -78,13 +103,10 @@ def test_overlapping_slider_moves_end_on_the_last_design(explorer, monkeypatch):
              threading.Thread(target=setattr, args=(n_p, "value", 3)),
              threading.Thread(target=setattr, args=(r1, "value", 0.7))]
     moves[0].start()
-    deadline = time.monotonic() + 10
-    while not calls:                    # the first move is drawing
-        assert time.monotonic() < deadline, "the first move never reached the explorer's picture"
-        time.sleep(0.01)
+    assert drawing.wait(30), "the first move never reached the explorer's picture"
     for t in moves[1:]:
         t.start()
-    time.sleep(0.2)                     # the later moves are waiting (or, without the lock, drawing)
+    assert lock.wait_for(3), "the later moves never came to the explorer's lock"
     released.set()
     for t in moves:
         t.join()

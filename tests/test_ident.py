@@ -1,6 +1,7 @@
 """ARX identification: exact on noise-free data, honest standard errors on noisy data, clear refusals."""
 import numpy as np
 import pytest
+from conftest import examples
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -44,7 +45,7 @@ def stable_systems(draw):
     return A, B, nk, gap, draw(st.integers(0, 2**31 - 1))
 
 
-@settings(max_examples=200, deadline=None, derandomize=True)
+@settings(max_examples=examples(200))
 @given(stable_systems())
 def test_arx_recovers_random_stable_systems_exactly_from_noise_free_data(system):
     A, B, nk, gap, seed = system
@@ -56,15 +57,47 @@ def test_arx_recovers_random_stable_systems_exactly_from_noise_free_data(system)
     assert m.B[:nk].tolist() == [0.0] * nk and m.loss < 1e-12
 
 
-def test_noisy_arx_coefficients_within_their_standard_errors():
-    rng = np.random.default_rng(11)
-    u = ident.prbs(4000, amplitude=4.0, clock=3, seed=7)
-    y = ident.simulate(A1, B1, u) + ident.simulate(A1, [1.0], rng.normal(0, 0.02, u.size))
-    m = ident.arx(u, y, 4, 4, 2)
-    z = (m.theta - np.r_[A1[1:], B1[2:]]) / m.se
-    assert np.all(np.abs(z) < 4), z
-    assert np.mean(np.abs(z) < 2) >= 0.6
-    assert m.fpe > m.loss and np.isfinite(m.aic)
+def _noisy_fits(seeds, n=1000):
+    """ARX(4, 4, 2) fits of model 1 driven by one PRBS, each with its own white equation error (the ARX model is then
+    the true structure): (estimates, standard errors, models, validation losses on fresh data of the same input)."""
+    u = ident.prbs(n, amplitude=4.0, clock=3, seed=7)
+    theta_true = np.r_[A1[1:], B1[2:]]
+    est, se, models, val = [], [], [], []
+    for seed in seeds:
+        rng = np.random.default_rng(seed)
+        y = ident.simulate(A1, B1, u) + ident.simulate(A1, [1.0], rng.normal(0, 0.05, n))
+        m = ident.arx(u, y, 4, 4, 2)
+        est.append(m.theta - theta_true)
+        se.append(m.se)
+        models.append(m)
+        y_new = ident.simulate(A1, B1, u) + ident.simulate(A1, [1.0], rng.normal(0, 0.05, n))
+        Phi, Y = ident.regressors(u, y_new, 4, 4, 2)
+        val.append(np.mean((Y - Phi @ m.theta) ** 2))                     # one-step prediction error, fresh data
+    return np.array(est), np.array(se), models, np.array(val)
+
+
+def test_arx_standard_errors_are_honest_both_ways_over_200_seeds():
+    """The spread of the estimates over 200 noise seeds against the standard errors each fit reports: their ratio
+    within [0.85, 1.15] for every parameter (a covariance ten times too large or too small fails either side)."""
+    est, se, _, _ = _noisy_fits(range(200))
+    ratio = est.std(axis=0, ddof=1) / se.mean(axis=0)
+    assert np.all((ratio > 0.85) & (ratio < 1.15)), ratio
+    assert np.all(np.abs(est.mean(axis=0)) < 4 * se.mean(axis=0) / np.sqrt(200))      # unbiased, to its error
+
+
+def test_fpe_predicts_the_error_on_fresh_data_and_aic_is_akaikes():
+    """FPE is the loss expected on new data (Akaike): averaged over 200 seeds it matches the one-step prediction error
+    of each model on a fresh noise realisation, to 3 % (the loss itself is 1 - 2d/N, 1.6 %, lower; N = 200 makes the
+    difference 8 %). AIC is N log V + 2 d, that is -2 log L + 2 d less N (1 + log 2 pi) for Gaussian residuals,
+    the log-likelihood from scipy's normal density."""
+    from scipy import stats
+    _, _, models, val = _noisy_fits(range(200), n=200)
+    fpe, loss = np.array([m.fpe for m in models]), np.array([m.loss for m in models])
+    assert fpe.mean() / val.mean() == pytest.approx(1.0, abs=0.03)
+    assert loss.mean() / val.mean() < 0.95                              # the loss alone is optimistic
+    m = models[0]
+    loglik = stats.norm.logpdf(m.residuals, scale=np.sqrt(m.loss)).sum()
+    assert m.aic == pytest.approx(-2 * loglik + 2 * m.n_params - m.n * (1 + np.log(2 * np.pi)), rel=1e-10)
 
 
 def test_dc_gain_poles_and_frequency_response_through_control():

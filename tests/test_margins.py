@@ -9,7 +9,8 @@ the closed-loop roots (numpy.roots of the numerator plus the denominator).
 
 The loops: the explorer's whole space (Table 5.3 models 1-5, three real roots and a pair, n_p -1 ... 7), designs
 for random plants (stable and unstable, with and without the integrator) and raw random loops whose closed loop may
-be unstable. 1,020 passing examples in all, derandomized (the same loops on every run).
+be unstable. 1,020 passing examples in all, derandomized under the stable profile (the same loops on every run;
+make test-deep draws ten times as many, afresh: tests/conftest.py).
 """
 import cmath
 import warnings
@@ -17,6 +18,7 @@ import warnings
 import control
 import numpy as np
 import pytest
+from conftest import examples
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq, minimize_scalar
@@ -24,8 +26,7 @@ from scipy.optimize import brentq, minimize_scalar
 from rgo import design, robust
 from rgo.course import explore
 
-SETTINGS = settings(deadline=None, derandomize=True, database=None,
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+SETTINGS = settings(suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 GRID = 6000
 
 
@@ -136,7 +137,8 @@ def check_against_reference(L, skip_marginal=assume):
         tol = 1e-6 + 20 / np.log(10) * _rounding(L, f) / abs(w)
         assert abs(g + 20 * np.log10(abs(w))) <= tol, f"gain margin {g} dB against |L| = {abs(w)}"
     pm = [(np.degrees(np.angle(w)) + 180 + 180) % 360 - 180 for _, w in gain]
-    assert np.allclose(m["pm_deg"], pm, rtol=0, atol=1e-6) or np.allclose(np.abs(m["pm_deg"]), 180, atol=1e-6)
+    turn = lambda d: (np.asarray(d, dtype=float) + 180) % 360 - 180          # an angle's difference, on the circle
+    assert len(m["pm_deg"]) == len(pm) and np.all(np.abs(turn(np.subtract(m["pm_deg"], pm))) <= 1e-6), (m["pm_deg"], pm)
     assert m["modulus_margin"] == pytest.approx(mm, rel=1e-7, abs=1e-9), "modulus margin"
     # the Nyquist verdict against the closed-loop roots
     n = np.atleast_1d(np.asarray(L.num[0][0], dtype=float))
@@ -148,15 +150,19 @@ def check_against_reference(L, skip_marginal=assume):
         assert m["open_loop_unstable_poles"] == int(np.sum(poles > 1 + 1e-7))
     assert m["closed_loop_unstable_poles"] == int(np.sum(closed > 1)), (
         f"Nyquist count {m['encirclements']} with P = {m['open_loop_unstable_poles']}; closed-loop |roots| {np.sort(closed)}")
-    if m["closed_loop_stable"] and gm_finite(m):
-        assert abs(m["gain_margin_dB"]) == pytest.approx(min(abs(g) for g in m["gm_dB"]))
-        delays = [np.radians(p % 360) / (2 * np.pi * f) for p, (f, _) in zip(m["pm_deg"], gain) if f > 0]
+    if m["closed_loop_stable"]:
+        # the summary margins from the reference's own crossings: the gain margin nearest 0 dB over every phase
+        # crossing (touches included, read off L there), the phase margin nearest 0 deg, the smallest delay margin
+        gm_ref = [-20 * np.log10(abs(w)) for _, w in phase] + [-20 * np.log10(abs(ev(2 * np.pi * f * L.dt))) for f in touches]
+        if gm_ref:
+            assert abs(m["gain_margin_dB"]) == pytest.approx(min(abs(g) for g in gm_ref), rel=1e-6, abs=1e-6)
+        else:
+            assert m["gain_margin_dB"] == np.inf
+        if pm:
+            assert abs(m["phase_margin_deg"]) == pytest.approx(min(abs(p) for p in pm), abs=1e-6)
+        delays = [np.radians(p % 360) / (2 * np.pi * f) for p, (f, _) in zip(pm, gain) if f > 0]
         assert m["delay_margin_s"] == pytest.approx(min(delays) if delays else np.inf, rel=1e-6)
     return m
-
-
-def gm_finite(m):
-    return bool(m["gm_dB"])
 
 
 # ------------------------------------------------------------------------------------------------ the loops
@@ -169,10 +175,23 @@ def explorer_loops(draw):
     pair = draw(st.floats(0.0, 0.95)) * np.exp(1j * np.radians(draw(st.floats(0.0, 180.0))))
     roots = [draw(unit), draw(unit), draw(unit), pair, np.conj(pair)]
     try:
-        Ai, B, T, F, G = explore.design_for(roots, draw(st.integers(-1, 7)), draw(st.integers(1, 5)))
-    except ValueError:
-        assume(False)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", design.NearCommonRootWarning)
+            Ai, B, T, F, G = explore.design_for(roots, draw(st.integers(-1, 7)), draw(st.integers(1, 5)))
+    except ValueError as exc:
+        refused(exc)
     return robust.loop(Ai, B, F, G)
+
+
+#: the refusals of the design functions that a random draw may meet, and only those
+REFUSALS = ("common root", "more than na + nb - 1", "on or outside the unit circle")
+
+
+def refused(exc):
+    """Discard a draw the design functions refused by name (:data:`REFUSALS`); any other ValueError is a failure."""
+    if not any(r in str(exc) for r in REFUSALS):
+        raise exc
+    assume(False)
 
 
 @st.composite
@@ -199,8 +218,8 @@ def plant_loops(draw):
             n_p = draw(st.integers(-1, 4))
             if n_p >= 0:
                 F, G, _ = design.youla(Ai, B, F, G, n_p)
-    except ValueError:
-        assume(False)
+    except ValueError as exc:
+        refused(exc)
     assume(np.all(np.isfinite(G)) and 1e-6 < np.abs(G).max() < 1e6)       # G ~ 0: T ~ A F, no loop to speak of
     return robust.loop(Ai, B, F, G, Ts)
 
@@ -222,21 +241,21 @@ def raw_loops(draw):
 
 
 @pytest.mark.property
-@settings(SETTINGS, max_examples=420)
+@settings(SETTINGS, max_examples=examples(420))
 @given(explorer_loops())
 def test_margins_of_the_explorers_loops_match_the_reference(L):
     check_against_reference(L)
 
 
 @pytest.mark.property
-@settings(SETTINGS, max_examples=300)
+@settings(SETTINGS, max_examples=examples(300))
 @given(plant_loops())
 def test_margins_of_designs_for_random_plants_match_the_reference(L):
     check_against_reference(L)
 
 
 @pytest.mark.property
-@settings(SETTINGS, max_examples=300)
+@settings(SETTINGS, max_examples=examples(300))
 @given(raw_loops())
 def test_margins_of_random_loops_match_the_reference(L):
     try:

@@ -25,12 +25,15 @@ def test_hip_torque_is_linear_in_radius_and_fit_recovers_force():
 
 
 def test_stroke_time_and_arc():
-    assert m.stroke_time(43, 2, 4450) == pytest.approx(21.5 / 4450 * 60)
+    # worked by hand: 43 mm at 2 mm a turn is 21.5 turns; 4450 rpm is 74.1667 turns a second
+    assert m.stroke_time(43, 2, 4450) == pytest.approx(0.289888, abs=1e-6)
     assert m.nut_stroke(70, 180) == pytest.approx(70 * math.pi)
 
 
 def test_sizing_rules():
-    assert m.supply_voltage(18, 4500, 4500, 8.2, 230, 4) == pytest.approx(0.004 * 6386 + 4)
+    # §4.2.6 prints Vs = 29.5 V from these inputs (one decimal: half a unit of it)
+    assert m.supply_voltage(18, 4500, 4500, 8.2, 230, 4) == pytest.approx(29.5, abs=0.05)
+    assert m.supply_voltage(18, 4500, 4500, 8.2, 0.001, 4) == pytest.approx(22.0, abs=1e-4)   # no load: Un + drop
     assert m.rc_cutoff_Hz(1.0, 1 / (2 * math.pi)) == pytest.approx(1.0)
     assert m.pot_gain(2 * math.pi, 360) == pytest.approx(1.0)
     t, tc, f = m.gait_frequency_Hz(1.0, 2.0)

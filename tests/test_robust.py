@@ -1,6 +1,7 @@
 """Robustness helpers: stacked roots against numpy.roots, Schur-Cohn, Monte Carlo, refusals (margins: test_margins)."""
 import numpy as np
 import pytest
+from conftest import examples
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -32,7 +33,7 @@ def polynomials(draw):
     return draw(st.floats(0.1, 10.0)) * design.poly_from_roots(roots)
 
 
-@settings(max_examples=300, deadline=None, derandomize=True)
+@settings(max_examples=examples(300))
 @given(polynomials())
 def test_schur_cohn_agrees_with_numpy_roots(c):
     c = c[: np.flatnonzero(c)[-1] + 1]          # a zero last coefficient is a root at z = 0: drop it
@@ -55,3 +56,25 @@ def test_monte_carlo_fraction_is_one_without_uncertainty():
 def test_bad_input(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def _roots_stable(A, B, F, G):
+    """The closed loop (A (1 - z^-1)) F + B G stable, by numpy.roots of a characteristic polynomial built here."""
+    c = np.polyadd(np.convolve(np.convolve(A, [1.0, -1.0]), F)[::-1], np.convolve(B, G)[::-1])[::-1]
+    c = np.trim_zeros(c, "b")
+    return bool(np.all(np.abs(np.roots(c)) < 1))
+
+
+def test_stacked_stability_and_monte_carlo_agree_with_numpy_roots_plant_by_plant():
+    """Plants spread so wide that about half of them are lost: the verdict on each must be numpy.roots', and the
+    Monte Carlo fraction the fraction of those verdicts over the same draws."""
+    F, G = design.diophantine(design.with_integrator([1, -0.7]), [0, 1.0, 0.5], [1, -0.5, 0.06])
+    theta, cov = np.array([-0.7, 1.0, 0.5]), np.diag([0.5, 1.0, 1.0]) ** 2
+    draws = np.random.default_rng(3).multivariate_normal(theta, cov, size=400, method="eigh")
+    A = np.column_stack([np.ones(400), draws[:, :1]])
+    B = np.column_stack([np.zeros(400), draws[:, 1:]])
+    want = np.array([_roots_stable(a, b, F, G) for a, b in zip(A, B)])
+    assert 0.2 < want.mean() < 0.8
+    assert np.array_equal(robust.stacked_stable(A, B, F, G), want)
+    df = robust.monte_carlo(theta, cov, {"c": (F, G, None)}, n=400, seed=3, na=1, nk=1)
+    assert df.stable_fraction.iloc[0] == pytest.approx(want.mean())

@@ -1,6 +1,7 @@
 """The Appendix A loop port: it is the linear closed loop of Chapter 6 when nothing saturates."""
 import numpy as np
 import pytest
+from conftest import examples
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -34,7 +35,7 @@ def test_quantisation_and_clamp_are_what_the_c_program_does(setup):
     assert big.saturated > 0 and np.abs(big.u).max() <= 10
 
 
-@settings(max_examples=200, deadline=None, derandomize=True)
+@settings(max_examples=examples(200))
 @given(st.floats(-30.0, 30.0), st.integers(2, 16))
 def test_the_loops_scalar_converter_is_the_array_one_and_rounds_to_its_grid(v, bits):
     lsb = 2 * sim.FULL_SCALE_V / 2 ** bits
