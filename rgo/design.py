@@ -39,7 +39,7 @@ def degree(p) -> int:
     >>> degree([0, 0, 1.0, 2.0, 0.0])
     3
     """
-    p = np.asarray(p, dtype=float)
+    p = poly.check("p", p)
     nz = np.flatnonzero(p)
     return int(nz[-1]) if nz.size else 0
 
@@ -62,9 +62,49 @@ def roots_z(p) -> np.ndarray:
     >>> np.round(np.sort(roots_z([1, -1.065, 0.0833])), 4).tolist()
     [0.0851, 0.9799]
     """
-    p = np.trim_zeros(np.asarray(p, dtype=float), "b")
+    p = np.trim_zeros(poly.check("p", p), "b")
     p = np.trim_zeros(p, "f")
     return np.roots(p) if p.size > 1 else np.array([])
+
+
+def check_roots(name, roots, *, pairs=True) -> np.ndarray:
+    """Roots in z as a 1-D complex array, refused by ``name`` unless they are finite numbers (and, with ``pairs``,
+    complex ones come with their conjugates, as a real polynomial's do).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for messages.
+    roots : sequence of complex
+        The roots.
+    pairs : bool
+        Require complex roots in conjugate pairs.
+
+    Returns
+    -------
+    numpy.ndarray
+        The roots, complex.
+
+    Examples
+    --------
+    >>> check_roots("roots", [0.5, 0.3 + 0.2j])
+    Traceback (most recent call last):
+    ...
+    ValueError: roots must come in complex-conjugate pairs: 0.3+0.2j has no conjugate
+    """
+    if isinstance(roots, (str, bytes, dict)) or roots is None:
+        raise TypeError(f"{name} must be a sequence of numbers (roots in z), got {roots!r}")
+    try:
+        r = np.asarray(roots, dtype=complex)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a sequence of numbers (roots in z), got {roots!r}") from None
+    if r.ndim != 1 or not np.all(np.isfinite(r)):
+        raise ValueError(f"{name} must be a 1-D sequence of finite numbers (roots in z), got {roots!r}")
+    if pairs:
+        for z in r[r.imag > 1e-12]:
+            if not np.any(np.abs(r - np.conj(z)) <= 1e-9 * max(1.0, abs(z))):
+                raise ValueError(f"{name} must come in complex-conjugate pairs: {z:.4g} has no conjugate")
+    return r
 
 
 def poly_from_roots(roots) -> np.ndarray:
@@ -87,13 +127,8 @@ def poly_from_roots(roots) -> np.ndarray:
     >>> poly_from_roots([]).tolist()
     [1.0]
     """
-    try:
-        r = np.asarray(roots, dtype=complex)
-    except (TypeError, ValueError):
-        raise TypeError(f"roots must be numbers (complex ones in conjugate pairs), got {roots!r}") from None
-    if r.ndim > 1 or not np.all(np.isfinite(r)):
-        raise ValueError(f"roots must be a 1-D sequence of finite numbers, got {roots!r}")
-    c = np.atleast_1d(np.poly(r.ravel())).astype(complex)         # no roots: the polynomial 1
+    r = check_roots("roots", roots, pairs=False)
+    c = np.atleast_1d(np.poly(r)).astype(complex)         # no roots: the polynomial 1
     if np.max(np.abs(c.imag)) > 1e-9:
         raise ValueError("roots must come in complex-conjugate pairs for a real polynomial")
     return c.real
@@ -121,6 +156,7 @@ def common_roots(A, B, tol=_TOL) -> list:
     >>> common_roots([1, -1.5, 0.5], [0, 1, -0.5])
     [0.5]
     """
+    A, B, tol = poly.check("A", A, monic=True), poly.check("B", B), checks.positive("tol", tol)
     ra, rb = roots_z(A), roots_z(B)
     out = []
     for a in ra:
@@ -212,10 +248,12 @@ def sylvester(A, B, nf=None, ng=None) -> np.ndarray:
     >>> sylvester([1, -1.065, 0.0833], [0, 1, -0.1]).round(4).tolist()
     [[1.0, 1.0, 0.0], [-1.065, -0.1, 1.0], [0.0833, 0.0, -0.1]]
     """
-    A, B = poly.check("A", A, monic=True), poly.check("B", B)
+    A, B = poly.check("A", A, monic=True), poly.check("B", B, strictly_proper=True)
     na, nb = degree(A), degree(B)
-    nf = nb - 1 if nf is None else nf
-    ng = max(na - 1, 0) if ng is None else ng
+    if nb < 1:
+        raise ValueError("B must have a non-zero coefficient")
+    nf = nb - 1 if nf is None else checks.integer("nf", nf, 0)
+    ng = max(na - 1, 0) if ng is None else checks.integer("ng", ng, 0)
     n = max(na + nf, nb + ng)
     M = np.zeros((n, nf + ng + 1))
     for i in range(1, nf + 1):                   # f_i multiplies A shifted by i
@@ -252,7 +290,8 @@ def check_stable_roots(T, allow_unstable=False):
     ...
     ValueError: T has a root at z = 1.2 (|z| = 1.2), on or outside the unit circle: the closed loop would be unstable; pass allow_unstable=True to design it anyway
     """
-    r = roots_z(T)
+    r = roots_z(poly.check("T", T, monic=True))
+    allow_unstable = checks.flag("allow_unstable", allow_unstable)
     bad = r[np.abs(r) >= 1 - 1e-12]
     if bad.size:
         z = ", ".join((f"{x.real:.4g}" if abs(x.imag) < 1e-12 else f"{x.real:.4g} ± {abs(x.imag):.4g}j")
@@ -463,7 +502,7 @@ def padd(p, q) -> np.ndarray:
     >>> padd([1, 2], [0, 0, 3]).tolist()
     [1.0, 2.0, 3.0]
     """
-    p, q = np.asarray(p, dtype=float), np.asarray(q, dtype=float)
+    p, q = poly.check("p", p), poly.check("q", q)
     n = max(p.size, q.size)
     return np.pad(p, (0, n - p.size)) + np.pad(q, (0, n - q.size))
 
@@ -498,6 +537,7 @@ def controller_family(A, B, T, max_np=7, allow_unstable=False, tol=REFUSE_RCOND)
     >>> sorted(C), C["np1"][2].round(3).tolist()
     (['min', 'np0', 'np1'], [-22.542, -1.783])
     """
+    max_np = checks.integer("max_np", max_np, 0)
     F0, G0 = diophantine(A, B, T, tol=tol, allow_unstable=allow_unstable)
     out = {"min": (F0, G0, np.array([]))}
     for n_p in range(max_np + 1):
@@ -577,6 +617,9 @@ def characteristic_roots(A, B, F, G, tol=1e-10) -> np.ndarray:
     [(0.6-0.4j), (0.6+0.4j), (0.8+0j)]
     """
     c = characteristic(A, B, F, G)
+    tol = checks.positive("tol", tol)
+    if not np.any(c):
+        raise ValueError("A F + B G is identically zero: it has no roots")
     c = np.where(np.abs(c) < tol * np.abs(c).max(), 0.0, c)
     return roots_z(c)
 
@@ -801,7 +844,8 @@ def settling_time(t, y, band=0.02, final=1.0) -> float:
     >>> settling_time([0, 1, 2], [0.5, 0.9, 0.95])
     inf
     """
-    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    t, y = checks.array("t", t), checks.array("y", y)
+    band, final = checks.positive("band", band), checks.real("final", final)
     if t.shape != y.shape or t.ndim != 1 or t.size == 0:
         raise ValueError(f"t and y must be 1-D arrays of the same non-zero length, got shapes {t.shape} and {y.shape}")
     if not band > 0:
@@ -850,6 +894,8 @@ def bandwidth_Hz(G, Ts=data.TS, f_Hz=None) -> float:
     Ts = checks.positive("Ts", Ts)
     if not callable(G):
         raise TypeError(f"G must be a python-control transfer function or a callable of z, got {type(G).__name__}")
+    if isinstance(G, control.TransferFunction) and not (G.isdtime(strict=True) and G.dt is not True):
+        raise ValueError("G must be a discrete-time transfer function with a numeric sampling time (G.dt in s)")
     nyq = 0.5 / Ts
     if f_Hz is None:
         f_Hz = np.logspace(-2, np.log10(nyq), 2000) if nyq > 0.01 else np.linspace(nyq / 2000, nyq, 2000)
@@ -912,7 +958,8 @@ def around(roots, faster=0.87, slower=0.58):
     >>> around([0.5, 0.7 + 0.2j, 0.7 - 0.2j])[0].round(3).tolist()
     [(0.5+0j), (0.609+0.174j), (0.609-0.174j)]
     """
-    r = np.asarray(roots, dtype=complex).ravel()
+    r = check_roots("roots", roots)
+    faster, slower = checks.real("faster", faster), checks.real("slower", slower)
     if r.size < 2 or not np.all(np.abs(r) < 1):
         raise ValueError(f"roots must be two or more closed-loop roots inside the unit circle, got {roots!r}")
     for name, k in (("faster", faster), ("slower", slower)):
@@ -954,7 +1001,7 @@ def comparison(roots, thesis_roots=None) -> dict:
     >>> list(comparison([0.9, 0.8, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]))
     ['your T (0.9, 0.8, -0.5, 0.6 ± 0.5j)', 'faster (0.783, 0.696, -0.5, 0.6 ± 0.5j)', 'slower (0.942, 0.884, -0.5, 0.6 ± 0.5j)', "the thesis's T (§6.8)"]
     """
-    roots = list(roots)
+    roots = list(check_roots("roots", roots))
     if thesis_roots is None:
         return {"T of §6.8": roots, "faster (0.75, 0.65)": [0.75, 0.65] + roots[2:],
                 "slower (0.92, 0.86)": [0.92, 0.86] + roots[2:]}
@@ -991,9 +1038,12 @@ def comparison_responses(designs, A, B, Ts, n=800) -> tuple:
     >>> round(float(curves["one root"][1][0]), 6)     # unit gain at low frequency: 0 dB
     0.0
     """
+    A, B = poly.check("A", A, monic=True), poly.check("B", B, strictly_proper=True)
+    Ts, n = checks.positive("Ts", Ts), checks.integer("n", n, 2)
+    if poly.vanishes_at_one(B):
+        raise ValueError("B(1) = 0 to rounding: B H / T has no unit DC gain to draw")
     w = np.linspace(1e-3, np.pi, n)
     ev = lambda p: poly.on_unit_circle(p, w)
-    B = np.asarray(B, dtype=float)
     curves = {}
     for name, roots in designs.items():
         T = poly_from_roots(roots)
@@ -1019,7 +1069,7 @@ def roots_text(roots) -> str:
     >>> roots_text([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j])
     '0.86, 0.77, -0.5, 0.6 ± 0.5j'
     """
-    roots = [complex(r) for r in roots]
+    roots = [complex(r) for r in check_roots("roots", roots)]
     real = [f"{r.real:.3g}" for r in roots if abs(r.imag) < 1e-12]
     pairs = [f"{r.real:.3g} ± {r.imag:.3g}j" for r in roots if r.imag > 1e-12]
     return ", ".join(real + pairs)
@@ -1050,6 +1100,10 @@ def mismatch_condition(A_hat, B_hat, A, B, G, T, n=2048):
     tuple of numpy.ndarray
         (w, lhs, rhs): frequencies in rad/sample on (0, pi] and the two sides of eq 6.23.
     """
+    A_hat, A = poly.check("A_hat", A_hat, monic=True), poly.check("A", A, monic=True)
+    B_hat, B = poly.check("B_hat", B_hat, strictly_proper=True), poly.check("B", B, strictly_proper=True)
+    G, T = poly.check("G", G), poly.check("T", T, monic=True)
+    n = checks.integer("n", n, 2)
     w = np.linspace(np.pi / n, np.pi, n)           # from just above 0: an integrator makes both sides infinite at z = 1
     ev = lambda p: poly.on_unit_circle(p, w)
     lhs = np.abs(ev(G))

@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 from scipy import signal, stats
 
-from . import data, poly
+from . import checks, data, poly
 
 #: feedback taps of maximum-length linear feedback shift registers, by register length
 _LFSR_TAPS = {2: (2, 1), 3: (3, 2), 4: (4, 3), 5: (5, 3), 6: (6, 5), 7: (7, 6), 8: (8, 6, 5, 4), 9: (9, 5),
@@ -65,8 +65,7 @@ def prbs(n, amplitude=1.0, clock=1, seed=0, register=None):
     """
     n = _order("n", n, 1)
     clock = _order("clock", clock, 1)
-    if not np.isfinite(amplitude) or amplitude <= 0:
-        raise ValueError(f"amplitude must be a positive finite number, got {amplitude!r}")
+    amplitude = checks.positive("amplitude", amplitude)
     bits = -(-n // clock)
     if register is None:
         register = max(6, int(np.ceil(np.log2(bits + 1))))
@@ -87,16 +86,19 @@ def prbs(n, amplitude=1.0, clock=1, seed=0, register=None):
     return np.repeat(amplitude * (2 * out - 1), clock)[:n]
 
 
-def _check_data(u, y):
-    u = np.asarray(u, dtype=float)
-    y = np.asarray(y, dtype=float)
-    if u.ndim != 1 or y.ndim != 1:
-        raise ValueError(f"u and y must be 1-D signals, got shapes {u.shape} and {y.shape}")
+def _check_data(u, y, names=("u", "y")):
+    out = []
+    for name, v in zip(names, (u, y)):
+        try:
+            out.append(checks.array(name, v))
+        except ValueError as exc:
+            if "NaN" in str(exc):
+                a = np.asarray(v, dtype=float)
+                raise ValueError(f"{name} holds NaN or inf at sample {int(np.flatnonzero(~np.isfinite(a))[0])}") from None
+            raise
+    u, y = out
     if u.size != y.size:
-        raise ValueError(f"u and y must have the same length, got {u.size} and {y.size}")
-    for name, v in (("u", u), ("y", y)):
-        if not np.all(np.isfinite(v)):
-            raise ValueError(f"{name} holds NaN or inf at sample {int(np.flatnonzero(~np.isfinite(v))[0])}")
+        raise ValueError(f"{names[0]} and {names[1]} must have the same length, got {u.size} and {y.size}")
     return u, y
 
 
@@ -123,7 +125,11 @@ def regressors(u, y, na, nb, nk):
     >>> Phi.tolist(), Y.tolist()
     ([[-0.0, 0.0], [-10.0, 1.0], [-20.0, 2.0], [-30.0, 3.0]], [10.0, 20.0, 30.0, 40.0])
     """
+    na, nb, nk = _order("na", na, 0), _order("nb", nb, 1), _order("nk", nk, 1)
+    u, y = _check_data(u, y)
     start = max(na, nk + nb - 1)
+    if len(y) <= start:
+        raise ValueError(f"u and y must be longer than {start} samples for this structure, got {len(y)}")
     n = len(y)
     cols = [-y[start - i:n - i] for i in range(1, na + 1)] + [u[start - nk - j:n - nk - j] for j in range(nb)]
     return np.column_stack(cols), y[start:]
@@ -261,8 +267,7 @@ def arx(u, y, na, nb, nk, Ts=data.TS) -> ARXModel:
     if isinstance(nk, (int, np.integer)) and not isinstance(nk, bool) and nk == 0:
         raise ValueError("nk must be >= 1: the workbook's convention has at least one sample of delay (B[0] == 0)")
     nk = _order("nk", nk, 1)
-    if not np.isfinite(Ts) or Ts <= 0:
-        raise ValueError(f"Ts must be a positive sampling time, got {Ts!r}")
+    Ts = checks.positive("Ts", Ts)
     u, y = _check_data(u, y)
     d = na + nb
     start = max(na, nk + nb - 1)
@@ -305,8 +310,8 @@ def inverse_gram(Phi) -> np.ndarray:
     >>> inverse_gram([[2.0, 0.0], [0.0, 0.5], [0.0, 0.0]]).tolist()
     [[0.25, 0.0], [0.0, 4.0]]
     """
-    Phi = np.asarray(Phi, dtype=float)
-    if Phi.ndim != 2 or Phi.shape[0] < Phi.shape[1] or Phi.shape[1] == 0:
+    Phi = checks.array("Phi", Phi, ndim=2)
+    if Phi.shape[0] < Phi.shape[1]:
         raise ValueError(f"Phi must be an N x d regression matrix with N >= d >= 1, got shape {Phi.shape}")
     _, sv, Vt = np.linalg.svd(Phi, full_matrices=False)
     if not sv[-1] > 0:
@@ -337,10 +342,7 @@ def simulate(A, B, u):
     [0.0, 1.0, 0.5, 0.25]
     """
     A, B = poly.check("A", A, monic=True), poly.check("B", B)
-    u = np.asarray(u, dtype=float)
-    if u.ndim != 1 or not np.all(np.isfinite(u)):
-        raise ValueError("u must be a finite 1-D signal")
-    return signal.lfilter(B, A, u)
+    return signal.lfilter(B, A, checks.array("u", u))
 
 
 def dc_gain(A, B) -> float:
@@ -390,9 +392,11 @@ def fit_percent(y, yhat) -> float:
     >>> fit_percent([0.0, 1, 2, 3], [0.0, 1, 2, 3])
     100.0
     """
-    y, yhat = np.asarray(y, dtype=float), np.asarray(yhat, dtype=float)
+    y, yhat = checks.array("y", y, min_size=2), checks.array("yhat", yhat, min_size=2)
     if y.shape != yhat.shape:
         raise ValueError(f"y and yhat must have the same length, got {y.size} and {yhat.size}")
+    if np.ptp(y) == 0:
+        raise ValueError("y is constant: the fit is measured against its variation")
     return float(100 * (1 - np.linalg.norm(y - yhat) / np.linalg.norm(y - y.mean())))
 
 
@@ -421,8 +425,11 @@ def gain_crossing(A, B, Ts, f_Hz):
     >>> f_c
     5.0
     """
-    f_Hz = np.asarray(f_Hz, dtype=float)
     A, B = poly.check("A", A, monic=True), poly.check("B", B)
+    Ts = checks.positive("Ts", Ts)
+    f_Hz = checks.array("f_Hz", f_Hz)
+    if np.any(f_Hz < 0) or np.any(np.diff(f_Hz) <= 0):
+        raise ValueError("f_Hz must be increasing non-negative frequencies (Hz)")
     mag = np.abs(poly.to_tf(B, A, Ts)(np.exp(1j * 2 * np.pi * f_Hz * Ts)))
     below = np.flatnonzero((mag[:-1] >= 1) & (mag[1:] < 1))
     return mag, float(f_Hz[below[0]]) if below.size else float("nan")
@@ -450,8 +457,9 @@ def order_scan(u_est, y_est, u_val, y_val, na_range=range(1, 7), nb_range=range(
     pandas.DataFrame
         Columns na, nb, nk, n_params, loss_est, loss_val, sorted by loss_val.
     """
-    u_est, y_est = _check_data(u_est, y_est)
-    u_val, y_val = _check_data(u_val, y_val)
+    u_est, y_est = _check_data(u_est, y_est, ("u_est", "y_est"))
+    u_val, y_val = _check_data(u_val, y_val, ("u_val", "y_val"))
+    Ts = checks.positive("Ts", Ts)
     rows = []
     for na, nb, nk in itertools.product(na_range, nb_range, nk_range):
         m = arx(u_est, y_est, na, nb, nk, Ts)
@@ -535,9 +543,15 @@ def residual_test(model: ARXModel, u, y, max_lag=25, level=0.95) -> ResidualTest
     ResidualTest
         The correlations and the band.
     """
+    if not isinstance(model, ARXModel):
+        raise TypeError(f"model must be an ARXModel (as arx returns), got {type(model).__name__}")
+    level = checks.real("level", level)
     if not 0 < level < 1:
         raise ValueError(f"level must be in (0, 1), got {level!r}")
+    max_lag = _order("max_lag", max_lag, 1)
     u, y = _check_data(u, y)
+    if max_lag >= u.size - max(model.na, model.nk + model.nb - 1):
+        raise ValueError(f"max_lag must be below the number of residuals, got {max_lag}")
     Phi, Y = regressors(u, y, model.na, model.nb, model.nk)
     e = Y - Phi @ model.theta
     uu = u[len(u) - len(e):]
@@ -578,6 +592,9 @@ def rounding_study(A, B, half_ulp=5e-5, n=20000, seed=0) -> pd.DataFrame:
         ``zero0``, ``zero1``... (zero magnitudes, largest first).
     """
     A, B = poly.check("A", A, monic=True), poly.check("B", B)
+    half_ulp, n = checks.positive("half_ulp", half_ulp), _order("n", n, 1)
+    if A.size < 2:
+        raise ValueError("A must have at least one coefficient after its leading 1 (a pole to perturb)")
     rng = np.random.default_rng(seed)
     dA = rng.uniform(-half_ulp, half_ulp, (n, A.size - 1))
     nzb = np.flatnonzero(B != 0)
@@ -654,7 +671,11 @@ def typo_candidates(A, B, pole_magnitudes, dc_gain_printed, names=None, top=5) -
         The ``top`` edits by combined mismatch, the printed model's own row first.
     """
     A, B = poly.check("A", A, monic=True), poly.check("B", B)
-    target = np.sort(np.asarray(pole_magnitudes, dtype=float))[::-1]
+    target = np.sort(checks.array("pole_magnitudes", pole_magnitudes))[::-1]
+    dc_gain_printed = checks.real("dc_gain_printed", dc_gain_printed)
+    if dc_gain_printed == 0:
+        raise ValueError("dc_gain_printed must be non-zero: the DC mismatch is relative to it")
+    top = _order("top", top, 1)
     default = [f"A[{i}]" for i in range(1, A.size)] + [f"B[{i}]" for i in range(B.size)]
     if names is None:
         names = default

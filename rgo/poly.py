@@ -11,6 +11,8 @@ from __future__ import annotations
 import control
 import numpy as np
 
+from . import checks
+
 
 def check(name, p, *, monic=False, strictly_proper=False):
     """Validate a polynomial in z^-1 (1-D, non-empty, finite; optionally monic or strictly proper), naming it in errors.
@@ -39,13 +41,11 @@ def check(name, p, *, monic=False, strictly_proper=False):
     ValueError: A must be monic (A[0] == 1), got A[0] = 2
     """
     try:
-        p = np.asarray(p, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be an array of numbers") from None
-    if p.ndim != 1 or p.size == 0:
-        raise ValueError(f"{name} must be a non-empty 1-D array of coefficients (ascending powers of z^-1)")
-    if not np.all(np.isfinite(p)):
-        raise ValueError(f"{name} holds NaN or inf")
+        p = checks.array(name, p)
+    except ValueError as exc:
+        if "NaN" in str(exc):
+            raise
+        raise ValueError(f"{name} must be a non-empty 1-D array of coefficients (ascending powers of z^-1)") from None
     if monic and p[0] != 1:
         raise ValueError(f"{name} must be monic ({name}[0] == 1), got {name}[0] = {p[0]:g}")
     if strictly_proper and p[0] != 0:
@@ -131,5 +131,5 @@ def on_unit_circle(p, w) -> np.ndarray:
     >>> on_unit_circle([1, -0.5], [0.0, np.pi]).real.tolist()
     [0.5, 1.5]
     """
-    z1 = np.exp(-1j * np.asarray(w, dtype=float))
+    z1 = np.exp(-1j * checks.array("w", w))
     return np.polyval(check("p", p)[::-1], z1)

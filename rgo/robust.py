@@ -137,7 +137,7 @@ def frequency_response(L, f_Hz) -> np.ndarray:
     >>> frequency_response(control.tf([0, 1], [1, 0], 1.0), [0.25]).round(6).tolist()    # 1 / z at a quarter turn
     [-1j]
     """
-    z = np.exp(1j * 2 * np.pi * np.asarray(f_Hz, dtype=float) * _sampling_time(L))
+    z = np.exp(1j * 2 * np.pi * _frequencies(f_Hz) * _sampling_time(L))
     return np.asarray(L(z)).ravel()
 
 
@@ -530,7 +530,7 @@ def margin_summary(Ai, B, controllers, Ts=TS) -> pd.DataFrame:
     (11.7, 47.7, 'stable')
     """
     rows = []
-    for name, (F, G, *_) in controllers.items():
+    for name, (F, G, *_) in _controllers(controllers).items():
         m = margins(loop(Ai, B, F, G, Ts))
         rows.append({"controller [-]": name, "gain margin [dB]": m["gain_margin_dB"], "gm at [Hz]": m["gain_margin_f_Hz"],
                      "phase margin [deg]": m["phase_margin_deg"], "pm at [Hz]": m["phase_margin_f_Hz"],
@@ -571,22 +571,29 @@ def noise_responses(Ai, B, F, G, f_Hz, Ts=TS, integral=True) -> dict:
         ``{"e->u": magnitudes, "e->y": magnitudes}``.
     """
     Ts = checks.positive("Ts", Ts)
-    p = design.loop_polynomials(Ai, B, F, G, integral)
+    p = design.loop_polynomials(poly.check("Ai", Ai, monic=True), B, F, G, integral)
     w = 2 * np.pi * _frequencies(f_Hz) * Ts
     ev = lambda q: poly.on_unit_circle(q, w)
     Tc = ev(p["T"])
     return {"e->u": np.abs(ev(p["S"]) / Tc), "e->y": np.abs(ev(p["R"]) / Tc)}
 
 
+def _controllers(controllers) -> dict:
+    """name -> (F, G, ...) checked: a dict of tuples whose first two entries are F (monic) and G."""
+    if not isinstance(controllers, dict):
+        raise TypeError(f"controllers must be a dict name -> (F, G, P) (or (F, G)), got {type(controllers).__name__}")
+    out = {}
+    for name, c in controllers.items():
+        if not isinstance(c, (tuple, list)) or len(c) < 2:
+            raise ValueError(f"controllers[{name!r}] must be (F, G) or (F, G, P), got {c!r:.80}")
+        out[name] = (poly.check(f"controllers[{name!r}] F", c[0], monic=True),
+                     poly.check(f"controllers[{name!r}] G", c[1]), *c[2:])
+    return out
+
+
 def _frequencies(f_Hz) -> np.ndarray:
     """Frequencies in Hz as a finite 1-D float array, refused by name otherwise."""
-    try:
-        f = np.asarray(f_Hz, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"f_Hz must be an array of frequencies in Hz, got {f_Hz!r}") from None
-    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)):
-        raise ValueError("f_Hz must be a non-empty 1-D array of finite frequencies (Hz)")
-    return f
+    return checks.array("f_Hz", f_Hz)
 
 
 def max_root_magnitude(A, B, F, G) -> float:
@@ -629,7 +636,9 @@ def _stack_conv(P, q):
 
 def _stacked_characteristic(A_stack, B_stack, F, G):
     """Rows of (A_i (1 - z^-1)) F + B_i G, normalised to a leading 1, with all-zero trailing columns dropped."""
-    A_stack, B_stack = np.atleast_2d(np.asarray(A_stack, dtype=float)), np.atleast_2d(np.asarray(B_stack, dtype=float))
+    A_stack, B_stack = (checks.array(n, np.atleast_2d(checks.array(n, v, ndim=np.ndim(v) if np.ndim(v) in (1, 2) else 2)), ndim=2)
+                        for n, v in (("A_stack", A_stack), ("B_stack", B_stack)))
+    F, G = poly.check("F", F, monic=True), poly.check("G", G)
     if A_stack.shape[0] != B_stack.shape[0]:
         raise ValueError(f"A_stack and B_stack must have the same number of rows, got {A_stack.shape[0]} and {B_stack.shape[0]}")
     if not np.allclose(A_stack[:, 0], 1):
@@ -695,7 +704,7 @@ def schur_cohn_stable(c) -> np.ndarray:
     >>> schur_cohn_stable([[1, -1.5, 0.56], [1, -2.1, 1.1], [1, 0, 0.25]]).tolist()   # 0.7, 0.8 | 1.1, 1.0 | +-0.5j
     [True, False, True]
     """
-    c = np.atleast_2d(np.asarray(c, dtype=float)).copy()
+    c = checks.array("c", np.atleast_2d(checks.array("c", c, ndim=np.ndim(c) if np.ndim(c) in (1, 2) else 2)), ndim=2).copy()
     if c.shape[1] == 0 or np.any(c[:, 0] == 0) or not np.all(np.isfinite(c)):
         raise ValueError("each row needs a non-zero leading coefficient c_0 and finite coefficients")
     stable = np.ones(c.shape[0], dtype=bool)
@@ -755,11 +764,17 @@ def monte_carlo(theta, cov, controllers, n=10000, seed=0, na=4, nk=2, max_roots=
     pandas.DataFrame
         One row per controller: ``controller``, ``stable_fraction`` (and ``median_max_root``).
     """
-    theta, cov = np.asarray(theta, dtype=float), np.asarray(cov, dtype=float)
+    theta = checks.array("theta", theta)
+    cov = checks.array("cov", cov, ndim=2) if np.ndim(cov) == 2 else checks.array("cov", cov, ndim=2)
     if cov.shape != (theta.size, theta.size):
         raise ValueError(f"cov must be {theta.size} x {theta.size}, got {cov.shape}")
-    if not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n must be a positive integer, got {n!r}")
+    if not np.allclose(cov, cov.T) or np.linalg.eigvalsh((cov + cov.T) / 2).min() < -1e-12 * max(1.0, np.abs(cov).max()):
+        raise ValueError("cov must be a symmetric positive semi-definite covariance matrix")
+    n = checks.integer("n", n, 1)
+    na, nk = checks.integer("na", na, 0), checks.integer("nk", nk, 1)
+    if na >= theta.size:
+        raise ValueError(f"na = {na} leaves no b parameter in theta (of {theta.size})")
+    controllers = _controllers(controllers)
     rng = np.random.default_rng(seed)
     draws = rng.multivariate_normal(theta, cov, size=n, method="eigh")
     A_stack = np.column_stack([np.ones(n), draws[:, :na]])

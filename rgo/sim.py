@@ -50,8 +50,19 @@ def quantise(v, bits=12, full_scale=FULL_SCALE_V):
     >>> float(quantise(1.0)), float(quantise(20.0))
     (1.0009765625, 9.9951171875)
     """
+    bits, full_scale = checks.integer("bits", bits, 1), checks.positive("full_scale", full_scale)
+    if isinstance(v, (str, bytes)) or v is None:
+        raise TypeError(f"v must be a voltage or an array of them, got {v!r}")
+    try:
+        x = np.asarray(v)
+    except (TypeError, ValueError):
+        raise TypeError(f"v must be a voltage or an array of them, got {v!r}") from None
+    if x.dtype.kind not in "biuf":
+        raise TypeError(f"v must hold real numbers, got {x.dtype} values")
+    if np.any(np.isnan(x)):
+        raise ValueError("v holds NaN (a converter reads a voltage; inf is clipped to its range)")
     lsb = 2 * full_scale / 2 ** bits
-    code = np.clip(np.round(np.asarray(v, dtype=float) / lsb) + 2 ** (bits - 1), 0, 2 ** bits - 1)
+    code = np.clip(np.round(x.astype(float) / lsb) + 2 ** (bits - 1), 0, 2 ** bits - 1)
     return (code - 2 ** (bits - 1)) * lsb
 
 
@@ -98,8 +109,8 @@ def reference(n, kind="sine", f_Hz=0.13, amplitude=2.0, Ts=TS, filtered=True):
     >>> r.tolist()
     [-2.0, 1.0, 2.5, 3.25]
     """
-    if not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n must be a positive number of samples, got {n!r}")
+    n = checks.integer("n", n, 1)
+    Ts, amplitude, f_Hz = checks.positive("Ts", Ts), checks.positive("amplitude", amplitude), checks.positive("f_Hz", f_Hz)
     if kind not in ("sine", "square", "as_printed"):
         raise ValueError(f"kind must be 'sine', 'square' or 'as_printed', got {kind!r}")
     if not np.isfinite(f_Hz) or f_Hz <= 0 or f_Hz >= 0.5 / Ts:
@@ -132,7 +143,7 @@ class ARXPlant:
     def __init__(self, A, B, y0=0.0):
         self.A = poly.check("A", A, monic=True)
         self.B = poly.check("B", B, strictly_proper=True)
-        self.y = np.full(self.A.size, float(y0))
+        self.y = np.full(self.A.size, checks.real("y0", y0))
         self.u = np.zeros(self.B.size)
 
     def output(self) -> float:
@@ -186,8 +197,8 @@ class FrictionLeg:
 
     def __post_init__(self):
         for name in ("coulomb_V", "stiction_V", "rest_V", "u_max", "noise_V"):
-            v = getattr(self, name)
-            if not np.isfinite(v) or v < 0:
+            v = checks.real(name, getattr(self, name))
+            if v < 0:
                 raise ValueError(f"{name} must be a non-negative finite number, got {v!r}")
         self._lin = ARXPlant(self.A, self.B)
         self._rng = np.random.default_rng(self.seed)
@@ -283,9 +294,13 @@ def realtime_loop(plant, F, G, ref, *, u_limit=10.0, adc_bits=12, dac_bits=12, T
     """
     Ts = checks.positive("Ts", Ts)
     F, G = poly.check("F", F, monic=True), poly.check("G", G)
-    ref = np.asarray(ref, dtype=float)
-    if ref.ndim != 1 or ref.size < 2 or not np.all(np.isfinite(ref)):
-        raise ValueError("ref must be a finite 1-D reference of at least 2 samples")
+    try:
+        ref = checks.array("ref", ref, min_size=2)
+    except ValueError as exc:
+        raise ValueError(f"ref must be a finite 1-D reference of at least 2 samples ({exc})") from None
+    if not (callable(getattr(plant, "output", None)) and callable(getattr(plant, "step", None))):
+        raise TypeError(f"plant must have output() and step(u) (an ARXPlant or a FrictionLeg), got {type(plant).__name__}")
+    u_limit = checks.positive("u_limit", u_limit)
     adc = (lambda v: _quantise_scalar(float(v), adc_bits)) if adc_bits else float
     dac = (lambda v: _quantise_scalar(float(v), dac_bits)) if dac_bits else float
     h = float(G.sum())
@@ -335,6 +350,7 @@ def linear_response(A, B, F, G, ref):
         y.
     """
     Ai = design.with_integrator(A)
+    B, F, G = poly.check("B", B), poly.check("F", F, monic=True), poly.check("G", G)
     Tc = design.characteristic(Ai, B, F, G)
     h = float(np.sum(G))
-    return signal.lfilter(h * np.asarray(B, dtype=float), Tc, np.asarray(ref, dtype=float))
+    return signal.lfilter(h * B, Tc, checks.array("ref", ref))

@@ -38,6 +38,7 @@ def plants(draw):
 
 
 @SOLVER
+@pytest.mark.filterwarnings("ignore::rgo.design.NearCommonRootWarning")   # a close pole and zero: designed, and said
 @given(plants())
 def test_diophantine_solves_the_equation(p):
     A, B, T, gap = p

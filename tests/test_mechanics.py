@@ -55,5 +55,5 @@ def test_bad_input_names_the_argument(call, name):
 
 
 def test_non_number_refused():
-    with pytest.raises(TypeError, match="motor_speed_rpm must be a number"):
+    with pytest.raises(TypeError, match="motor_speed_rpm must be a real number"):
         m.mechanical_ratio("fast", 16)
