@@ -238,7 +238,7 @@ def arx(u, y, na, nb, nk, Ts=data.TS) -> ARXModel:
     nk : int
         Input delay in samples (>= 1: the workbook's models are strictly proper).
     Ts : float
-        Sampling time (s), 0.04 for the orthosis.
+        Sampling time (s); default the thesis's 0.04 s for the orthosis (:data:`rgo.data.TS`).
 
     Returns
     -------
@@ -450,7 +450,7 @@ def order_scan(u_est, y_est, u_val, y_val, na_range=range(1, 7), nb_range=range(
     na_range, nb_range, nk_range : iterable of int
         The structures tried.
     Ts : float
-        Sampling time (s).
+        Sampling time (s); default the thesis's 0.04 s (:data:`rgo.data.TS`).
 
     Returns
     -------

@@ -88,7 +88,7 @@ def to_tf(num, den, Ts) -> control.TransferFunction:
 def vanishes_at_one(p) -> bool:
     """Whether p(1), the sum of the coefficients, is zero to within the rounding of that sum.
 
-    A sum of n coefficients is computed with an error of up to about n eps sum |p_i|; a value within a few times
+    A sum of n coefficients is computed with an error of up to about n eps times the sum of their magnitudes; a value within a few times
     that is zero (p has a root at z = 1), whatever the coefficients' size. Exact equality with 0 would take
     B = [0, 0.1, 0.2, -0.3], whose computed sum is 5.6e-17, for a polynomial without that root.
 

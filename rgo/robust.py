@@ -98,7 +98,7 @@ def loop(Ai, B, F, G, Ts=TS) -> control.TransferFunction:
     G : array_like
         The controller's G(z^-1).
     Ts : float
-        Sampling time (s).
+        Sampling time (s); default the thesis's 0.04 s (:data:`rgo.data.TS`).
 
     Returns
     -------
@@ -513,7 +513,7 @@ def margin_summary(Ai, B, controllers, Ts=TS) -> pd.DataFrame:
     controllers : dict
         name -> (F, G, P), as :func:`rgo.design.controller_family` returns ((F, G) is enough).
     Ts : float
-        The sampling time (s).
+        The sampling time (s); default the thesis's 0.04 s (:data:`rgo.data.TS`).
 
     Returns
     -------

@@ -50,7 +50,7 @@ def continuous_plant(A, B, Ts=data.TS, delay_s=data.TS):
     B : array_like
         B(z^-1), its delay as leading zeros.
     Ts : float
-        Sampling time (s).
+        Sampling time (s); default the thesis's 0.04 s (:data:`rgo.data.TS`).
     delay_s : float
         The delay (s), returned separately.
 
