@@ -145,8 +145,8 @@ def array(name: str, value, *, ndim=1, min_size=1) -> np.ndarray:
         The argument's name, for the message.
     value : array_like
         What was given.
-    ndim : int
-        The number of dimensions required.
+    ndim : int or tuple of int
+        The number of dimensions required (or those allowed).
     min_size : int
         The fewest elements allowed (along each dimension).
 
@@ -178,10 +178,11 @@ def array(name: str, value, *, ndim=1, min_size=1) -> np.ndarray:
         except (TypeError, ValueError):
             raise TypeError(f"{name} must be an array of numbers") from None
     a = a.astype(float)
-    shape = "a 1-D array" if ndim == 1 else f"a {ndim}-D array"
-    if a.ndim != ndim or min(a.shape, default=0) < min_size:
-        raise ValueError(f"{name} must be {shape} with at least {min_size} element{'s' * (min_size != 1)}"
-                         f"{' along each axis' if ndim > 1 else ''}, got shape {a.shape}")
+    dims = ndim if isinstance(ndim, tuple) else (ndim,)
+    shape = " or ".join(f"{d}-D" for d in dims)
+    if a.ndim not in dims or min(a.shape, default=0) < min_size:
+        raise ValueError(f"{name} must be a {shape} array with at least {min_size} element{'s' * (min_size != 1)}"
+                         f"{' along each axis' if max(dims) > 1 else ''}, got shape {a.shape}")
     if not np.all(np.isfinite(a)):
         raise ValueError(f"{name} holds NaN or inf")
     return a

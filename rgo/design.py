@@ -353,7 +353,11 @@ def sylvester_condition(A, B) -> float:
     >>> sylvester_condition([1, -1.5, 0.5], [0, 1, -0.5]) > 1e15       # a common root at z = 0.5
     True
     """
-    M = sylvester(A, B)
+    return _scaled_condition(sylvester(A, B))
+
+
+def _scaled_condition(M) -> float:
+    """The 2-norm condition number of M with its columns scaled to unit norm (inf where it is singular)."""
     norms = np.linalg.norm(M, axis=0)
     with np.errstate(divide="ignore", invalid="ignore"):
         return float(np.linalg.cond(M / np.where(norms > 0, norms, 1.0)))
@@ -415,7 +419,8 @@ def diophantine(A, B, T, tol=REFUSE_RCOND, allow_unstable=False):
     if nt > n_eq:
         raise ValueError(f"T has degree {nt}, more than na + nb - 1 = {n_eq}: no minimal-order solution "
                          "(raise the controller order or lower T's degree)")
-    cond = sylvester_condition(A, B)
+    M = sylvester(A, B)
+    cond = _scaled_condition(M)
     if not cond * tol < 1:
         near, _ = _nearest_pair(A, B)
         where = f" at z = {_z_text(near)}" if near is not None else ""
@@ -427,7 +432,6 @@ def diophantine(A, B, T, tol=REFUSE_RCOND, allow_unstable=False):
         warnings.warn(f"A and B nearly share a root (z = {_z_text(near)}, {dist:.3g} apart): the Sylvester matrix's "
                       f"condition number is {cond:.3g}, so the controller's gains are large and sensitive to the "
                       "plant's coefficients", NearCommonRootWarning, stacklevel=2)
-    M = sylvester(A, B)
     n = M.shape[0]
     rhs = np.zeros(n)
     rhs[: nt] = T[1: nt + 1]
@@ -749,8 +753,7 @@ def loop_polynomials(A, B, F, G, integral=True) -> dict:
     """
     A, B = poly.check("A", A, monic=True), poly.check("B", B)
     F, G = poly.check("F", F, monic=True), poly.check("G", G)
-    if not isinstance(integral, (bool, np.bool_)):
-        raise TypeError(f"integral must be True or False, got {integral!r}")
+    integral = checks.flag("integral", integral)
     Tc = characteristic(A, B, F, G)
     if integral:
         try:
@@ -801,22 +804,13 @@ def closed_loop(A, B, F, G, H, Ts=data.TS, integral=True) -> dict:
     (1.0, 0.5)
     """
     Ts = checks.positive("Ts", Ts)
-    H = _finite("H", H)
+    H = checks.real("H", H)
     p = loop_polynomials(A, B, F, G, integral)
     Tc = p["T"]
 
     def mk(num):
         return poly.to_tf(num, Tc, Ts)
     return {"r->y": mk(H * poly.check("B", B)), "e->y": mk(p["R"]), "r->u": mk(H * p["A"]), "e->u": mk(-p["S"])}
-
-
-def _finite(name, value) -> float:
-    """A real finite number, refused by name otherwise."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be a real number, got {value!r}")
-    if not np.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return float(value)
 
 
 def settling_time(t, y, band=0.02, final=1.0) -> float:

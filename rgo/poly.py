@@ -79,8 +79,7 @@ def to_tf(num, den, Ts) -> control.TransferFunction:
     if den[0] == 0:
         raise ValueError("den must have a non-zero first coefficient den[0] (ascending powers of z^-1): with den[0] = 0 "
                          "the ratio is not causal")
-    if isinstance(Ts, bool) or not isinstance(Ts, (int, float, np.integer, np.floating)) or not np.isfinite(Ts) or Ts <= 0:
-        raise ValueError(f"Ts must be a positive sampling time in seconds, got {Ts!r}")
+    Ts = checks.positive("Ts", Ts)
     n = max(num.size, den.size)
     return control.tf(np.pad(num, (0, n - num.size)), np.pad(den, (0, n - den.size)), Ts)
 

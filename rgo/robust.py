@@ -137,7 +137,7 @@ def frequency_response(L, f_Hz) -> np.ndarray:
     >>> frequency_response(control.tf([0, 1], [1, 0], 1.0), [0.25]).round(6).tolist()    # 1 / z at a quarter turn
     [-1j]
     """
-    z = np.exp(1j * 2 * np.pi * _frequencies(f_Hz) * _sampling_time(L))
+    z = np.exp(1j * 2 * np.pi * checks.array("f_Hz", f_Hz) * _sampling_time(L))
     return np.asarray(L(z)).ravel()
 
 
@@ -572,7 +572,7 @@ def noise_responses(Ai, B, F, G, f_Hz, Ts=TS, integral=True) -> dict:
     """
     Ts = checks.positive("Ts", Ts)
     p = design.loop_polynomials(poly.check("Ai", Ai, monic=True), B, F, G, integral)
-    w = 2 * np.pi * _frequencies(f_Hz) * Ts
+    w = 2 * np.pi * checks.array("f_Hz", f_Hz) * Ts
     ev = lambda q: poly.on_unit_circle(q, w)
     Tc = ev(p["T"])
     return {"e->u": np.abs(ev(p["S"]) / Tc), "e->y": np.abs(ev(p["R"]) / Tc)}
@@ -590,10 +590,6 @@ def _controllers(controllers) -> dict:
                      poly.check(f"controllers[{name!r}] G", c[1]), *c[2:])
     return out
 
-
-def _frequencies(f_Hz) -> np.ndarray:
-    """Frequencies in Hz as a finite 1-D float array, refused by name otherwise."""
-    return checks.array("f_Hz", f_Hz)
 
 
 def max_root_magnitude(A, B, F, G) -> float:
@@ -636,8 +632,7 @@ def _stack_conv(P, q):
 
 def _stacked_characteristic(A_stack, B_stack, F, G):
     """Rows of (A_i (1 - z^-1)) F + B_i G, normalised to a leading 1, with all-zero trailing columns dropped."""
-    A_stack, B_stack = (checks.array(n, np.atleast_2d(checks.array(n, v, ndim=np.ndim(v) if np.ndim(v) in (1, 2) else 2)), ndim=2)
-                        for n, v in (("A_stack", A_stack), ("B_stack", B_stack)))
+    A_stack, B_stack = (np.atleast_2d(checks.array(n, v, ndim=(1, 2))) for n, v in (("A_stack", A_stack), ("B_stack", B_stack)))
     F, G = poly.check("F", F, monic=True), poly.check("G", G)
     if A_stack.shape[0] != B_stack.shape[0]:
         raise ValueError(f"A_stack and B_stack must have the same number of rows, got {A_stack.shape[0]} and {B_stack.shape[0]}")
@@ -704,7 +699,7 @@ def schur_cohn_stable(c) -> np.ndarray:
     >>> schur_cohn_stable([[1, -1.5, 0.56], [1, -2.1, 1.1], [1, 0, 0.25]]).tolist()   # 0.7, 0.8 | 1.1, 1.0 | +-0.5j
     [True, False, True]
     """
-    c = checks.array("c", np.atleast_2d(checks.array("c", c, ndim=np.ndim(c) if np.ndim(c) in (1, 2) else 2)), ndim=2).copy()
+    c = np.atleast_2d(checks.array("c", c, ndim=(1, 2))).copy()
     if c.shape[1] == 0 or np.any(c[:, 0] == 0) or not np.all(np.isfinite(c)):
         raise ValueError("each row needs a non-zero leading coefficient c_0 and finite coefficients")
     stable = np.ones(c.shape[0], dtype=bool)
@@ -765,7 +760,7 @@ def monte_carlo(theta, cov, controllers, n=10000, seed=0, na=4, nk=2, max_roots=
         One row per controller: ``controller``, ``stable_fraction`` (and ``median_max_root``).
     """
     theta = checks.array("theta", theta)
-    cov = checks.array("cov", cov, ndim=2) if np.ndim(cov) == 2 else checks.array("cov", cov, ndim=2)
+    cov = checks.array("cov", cov, ndim=2)
     if cov.shape != (theta.size, theta.size):
         raise ValueError(f"cov must be {theta.size} x {theta.size}, got {cov.shape}")
     if not np.allclose(cov, cov.T) or np.linalg.eigvalsh((cov + cov.T) / 2).min() < -1e-12 * max(1.0, np.abs(cov).max()):
