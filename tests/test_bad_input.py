@@ -179,7 +179,7 @@ def test_there_are_a_thousand_cases_and_every_public_method_has_a_valid_call():
     assert sum(len(_cases(f)) for f in CALLS) >= 1000
     public = {f for mod in (poly, design, robust, ident, sim) for name, f in vars(mod).items()
               if not name.startswith("_") and (inspect.isfunction(f) or (inspect.isclass(f) and not issubclass(f, Warning)))
-              and f.__module__ == mod.__name__}
+              and f.__module__ == mod.__name__ and "__mutmut" not in name}    # not a mutation tester's copies
     skipped = {robust.thesis_design, design.export_controller, design.reconstruct_plant, ident.select_structure,
                ident.ARXModel, ident.ResidualTest, sim.Replay}   # no argument to malform; a file; a frame; records
     assert public - skipped - set(CALLS) == set(), "a public function with no valid call here"
