@@ -28,7 +28,7 @@ PARTS       := $(patsubst %,$(BUILD)/ledger.d/%.csv,$(NAMES))
 RGO_SRC     := $(wildcard rgo/*.py rgo/*/*.py rgo/*/*/*.py) pyproject.toml
 DATA_FILES  := $(shell find data -type f -not -name '*.md' 2>/dev/null)
 
-.PHONY: figures test test-deep check html lab lab-student data bench clean distclean venv exercises course report sync FORCE
+.PHONY: figures test test-deep check mutation html lab lab-student data bench clean distclean venv exercises course report sync FORCE
 
 venv: $(STAMP)
 
@@ -120,6 +120,15 @@ test: $(STAMP)
 test-deep: $(STAMP)
 	@$(BATCH) RGO_HYPOTHESIS=deep $(PY) -m pytest -n $(TEST_JOBS) -q -p no:cacheprovider -m "not (notebook or course or book or browser)" \
 		tests/test_design.py tests/test_ident.py tests/test_robust.py tests/test_sim.py tests/test_margins.py
+
+# mutation testing of the methods (rgo.workbook.mutation): mutmut (pinned in environment.txt) changes rgo/design.py,
+# robust.py, ident.py, poly.py and sim.py one fault at a time in a copy under $(BUILD)/mutation/work and runs the fast
+# layer's tests of them on each; the score per module goes to $(BUILD)/mutation.csv, the survivors with their changes
+# to $(BUILD)/mutation-survivors.md; the equivalent mutants are listed, with a reason each, in
+# tests/mutation_equivalents.txt. Not part of make test (about half an hour on two cores); it fails when a module
+# scores below 85 %.
+mutation: $(STAMP)
+	@$(BATCH) $(PY) -m rgo mutation --build $(BUILD) --jobs $(TEST_JOBS)
 
 # the book: Sphinx with MyST-NB renders the notebooks make figures executed (without running them again), the
 # students' exercises, the report, the ledger, the figure gallery and the API reference (rgo.workbook.book); rebuilt when

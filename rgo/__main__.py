@@ -21,6 +21,7 @@ COMMANDS = {
     "parameters": ("rgo.workbook.notebook", "main", "ship the notebooks' parameters cells as rgo/workbook/parameters.json "
                                                     "(make sync)"),
     "bench": ("rgo.workbook.bench", "main", "time the workbook against a trivial notebook (make bench)"),
+    "mutation": ("rgo.workbook.mutation", "main", "mutation-test the method modules (make mutation)"),
 }
 
 
@@ -60,7 +61,7 @@ def main(argv=None) -> int:
     >>> main(["no-such-command"])
     Traceback (most recent call last):
     ...
-    SystemExit: python -m rgo: unknown command 'no-such-command' (one of runner, ledger, report, exercises, course, book, lite, data, parameters, bench)
+    SystemExit: python -m rgo: unknown command 'no-such-command' (one of runner, ledger, report, exercises, course, book, lite, data, parameters, bench, mutation)
     """
     argv = sys.argv[1:] if argv is None else list(argv)
     if not argv or argv[0] in ("-h", "--help"):

@@ -359,8 +359,9 @@ def sylvester_condition(A, B) -> float:
 def _scaled_condition(M) -> float:
     """The 2-norm condition number of M with its columns scaled to unit norm (inf where it is singular)."""
     norms = np.linalg.norm(M, axis=0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return float(np.linalg.cond(M / np.where(norms > 0, norms, 1.0)))
+    with np.errstate(divide="ignore", invalid="ignore"):         # a singular M: s_max / 0, or 0 / 0 for M = 0
+        c = float(np.linalg.cond(M / np.where(norms > 0, norms, 1.0)))
+    return c if c == c else float("inf")
 
 
 def diophantine(A, B, T, tol=REFUSE_RCOND, allow_unstable=False):
@@ -840,10 +841,8 @@ def settling_time(t, y, band=0.02, final=1.0) -> float:
     """
     t, y = checks.array("t", t), checks.array("y", y)
     band, final = checks.positive("band", band), checks.real("final", final)
-    if t.shape != y.shape or t.ndim != 1 or t.size == 0:
+    if t.shape != y.shape:
         raise ValueError(f"t and y must be 1-D arrays of the same non-zero length, got shapes {t.shape} and {y.shape}")
-    if not band > 0:
-        raise ValueError(f"band must be positive, got {band!r}")
     outside = np.flatnonzero(np.abs(y - final) > band * abs(final))
     if not outside.size:
         return float(t[0])

@@ -639,8 +639,8 @@ def _stacked_characteristic(A_stack, B_stack, F, G):
     if not np.allclose(A_stack[:, 0], 1):
         raise ValueError("every A in A_stack must be monic")
     Ai = _stack_conv(A_stack, np.array([1.0, -1.0]))
-    c1 = _stack_conv(Ai, np.asarray(F, dtype=float))
-    c2 = _stack_conv(B_stack, np.asarray(G, dtype=float))
+    c1 = _stack_conv(Ai, F)
+    c2 = _stack_conv(B_stack, G)
     m = max(c1.shape[1], c2.shape[1])
     c = np.pad(c1, ((0, 0), (0, m - c1.shape[1]))) + np.pad(c2, ((0, 0), (0, m - c2.shape[1])))
     # drop trailing columns that are zero for every plant (exact roots at the origin)
@@ -701,7 +701,7 @@ def schur_cohn_stable(c) -> np.ndarray:
     """
     c = np.atleast_2d(checks.array("c", c, ndim=(1, 2))).copy()
     if c.shape[1] == 0 or np.any(c[:, 0] == 0) or not np.all(np.isfinite(c)):
-        raise ValueError("each row needs a non-zero leading coefficient c_0 and finite coefficients")
+        raise ValueError("c: each row needs a non-zero leading coefficient c_0 and finite coefficients")
     stable = np.ones(c.shape[0], dtype=bool)
     while c.shape[1] > 1:
         r = c[:, -1] / c[:, 0]

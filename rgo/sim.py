@@ -113,7 +113,7 @@ def reference(n, kind="sine", f_Hz=0.13, amplitude=2.0, Ts=TS, filtered=True):
     Ts, amplitude, f_Hz = checks.positive("Ts", Ts), checks.positive("amplitude", amplitude), checks.positive("f_Hz", f_Hz)
     if kind not in ("sine", "square", "as_printed"):
         raise ValueError(f"kind must be 'sine', 'square' or 'as_printed', got {kind!r}")
-    if not np.isfinite(f_Hz) or f_Hz <= 0 or f_Hz >= 0.5 / Ts:
+    if f_Hz >= 0.5 / Ts:
         raise ValueError(f"f_Hz must be in (0, {0.5 / Ts:g}) Hz for Ts = {Ts:g} s, got {f_Hz!r}")
     xref = np.mod(np.arange(n) * 2 * np.pi * f_Hz * Ts, 2 * np.pi)
     ref1 = amplitude * np.sin(xref)

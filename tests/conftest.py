@@ -31,7 +31,9 @@ _import_every_rgo_module()
 
 # Hypothesis's profiles. "stable" (make check, make test): derandomized, the same examples on every run, so a run
 # cannot turn red by chance and a red run is a bug to find. "deep" (make test-deep, RGO_HYPOTHESIS=deep): fresh
-# examples on every run, DEEP times as many, and a database under build/ that replays a failure found.
+# examples on every run, DEEP times as many, and a database under build/ that replays a failure found. "mutation"
+# (make mutation): the stable profile's examples without the shrinking phase, which only makes a failure smaller
+# to read; whether a mutant is caught does not change, only how long a caught one takes.
 DEEP = 10
 
 
@@ -41,9 +43,12 @@ def _hypothesis_profiles():
     settings.register_profile("stable", derandomize=True, database=None, deadline=None)
     settings.register_profile("deep", derandomize=False, deadline=None,
                               database=DirectoryBasedExampleDatabase(str(ROOT / "build" / "hypothesis")))
+    from hypothesis import Phase
+    settings.register_profile("mutation", derandomize=True, database=None, deadline=None,
+                              phases=[Phase.explicit, Phase.reuse, Phase.generate])
     profile = os.environ.get("RGO_HYPOTHESIS", "stable")
-    if profile not in ("stable", "deep"):
-        raise RuntimeError(f"RGO_HYPOTHESIS must be 'stable' or 'deep', got {profile!r}")
+    if profile not in ("stable", "deep", "mutation"):
+        raise RuntimeError(f"RGO_HYPOTHESIS must be 'stable', 'deep' or 'mutation', got {profile!r}")
     settings.load_profile(profile)
     return profile
 

@@ -8,6 +8,7 @@ result (a silent NaN or a wrong answer).
 Each function has a valid call here (the test checks that it runs); the cases are generated from it, argument by
 argument, from the malformed values of the argument's kind.
 """
+import re
 import warnings
 
 import control
@@ -196,7 +197,9 @@ def _problem(f, where, i, name, bad):
         try:
             result = _call(f, where, i, bad)
         except (ValueError, TypeError) as exc:
-            return None if name in str(exc) else f"{name}={bad!r}: the message does not name {name}: {exc}"
+            if re.search(rf"(?<!\w){re.escape(name)}(?!\w)", str(exc)):   # the name as a word, as spelt
+                return None
+            return f"{name}={bad!r}: the message does not name {name}: {exc}"
         except Exception as exc:                        # an IndexError, LinAlgError, a warning raised as an error ...
             return f"{name}={bad!r}: {type(exc).__name__}: {exc}"
     return f"{name}={bad!r}: accepted, returned {result!r:.120}"

@@ -341,3 +341,81 @@ def test_a_simple_loop_by_hand():
 def test_bad_loops_are_refused_by_name(L, message):
     with pytest.raises(ValueError, match=message):
         robust.margins(L)
+
+
+# ------------------------------------------------------------------------------------------------ a zoo of named loops
+_p = lambda *roots: np.real(np.poly(roots))
+#: name -> (numerator, denominator in z, Ts, (open-loop unstable poles, encirclements, stable)): poles on the unit
+#: circle at 1, -1 and +-j (single and double), open-loop unstable plants, a non-minimum-phase zero, a conditionally
+#: stable loop, pure delays; verdicts as the closed-loop roots give them (check_against_reference asserts that too)
+ZOO = {
+    "integrator": ([0.3], _p(0, 1), 1.0, (0, 0, True)),
+    "double integrator with a lead": (0.05 * _p(0.8), _p(1, 1, 0.2), 0.04, (0, 0, True)),
+    "a pole at -1": ([0.3], _p(-1, 0.5), 1.0, (0, 0, True)),
+    "poles at +-j": (0.2 * _p(0.5), _p(1j, -1j, 0.2), 0.1, (0, -2, False)),
+    "poles at +-j and an integrator": (0.1 * _p(0.5), _p(1j, -1j, 1), 1.0, (0, -2, False)),
+    "one unstable pole": ([1.0], _p(1.5), 1.0, (1, 1, True)),
+    "two unstable poles": ([2.0, 0.3], _p(1.2, 1.1, 0.1), 0.04, (2, 0, False)),
+    "a zero outside": (0.2 * _p(2.0), _p(0.9, 0.5), 1.0, (0, -1, False)),
+    "conditionally stable": (0.5 * _p(0.9, 0.9), _p(0.95, 0.6, 0.3), 0.04, (0, 0, True)),
+    "too much gain": ([3.0], _p(0, 1), 1.0, (0, -2, False)),
+    "a resonance": (0.05 * _p(-0.9), _p(0.95 * np.exp(0.3j), 0.95 * np.exp(-0.3j), 1), 0.01, (0, -2, False)),
+    "a gain crossing near Nyquist": ([-0.9, 0.0], _p(-0.2, 0.1), 1.0, (0, 0, True)),
+    "a triple integrator": (0.01 * _p(0.9, 0.9), _p(1, 1, 1, 0.1), 1.0, (0, -2, False)),
+    "a double pole at -1": (0.1 * _p(0.2), _p(-1, -1, 0.3), 1.0, (0, -2, False)),
+    "five samples of delay": ([0.2], _p(1, 0, 0, 0, 0, 0), 0.04, (0, 0, True)),
+    "no gain crossing": ([0.85], _p(0.1), 1.0, (0, 0, True)),
+}
+
+
+@pytest.mark.parametrize("name", list(ZOO))
+def test_margins_of_named_loops_match_the_reference(name):
+    num, den, Ts, (P, W, stable) = ZOO[name]
+    m = check(control.tf(np.atleast_1d(num), den, Ts))
+    assert (m["open_loop_unstable_poles"], m["encirclements"], m["closed_loop_stable"]) == (P, W, stable)
+    assert m["closed_loop_unstable_poles"] == P - W
+
+
+def test_merge_adds_the_directions_of_crossings_closer_than_its_tolerance():
+    pts = [(0.3, 3j, 1), (0.1, 1j, 1), (0.1 + 5e-8, 2j, -1), (0.2, 4j, -1), (0.2 + 1e-7 * 1.01, 5j, -1)]
+    assert robust._merge(pts) == [(0.1, 1j, 0), (0.2, 4j, -1), (0.2 + 1e-7 * 1.01, 5j, -1), (0.3, 3j, 1)]
+    assert robust._merge([(0.5, 1, 1), (0.5 + 1e-3, 2, 1)], tol=2e-3) == [(0.5, 1, 2)]
+    assert robust._merge([]) == []
+
+
+def test_open_loop_poles_on_the_circle_with_their_multiplicities():
+    d = _p(1, 1, -1, 1j, -1j, 1.5, 0.3)
+    on, outside = robust._open_loop_poles(d)
+    assert outside == 1
+    got = sorted((round(th, 9), mult, sorted(np.round(np.abs(o), 6))) for th, mult, o in on)
+    assert got == [(0.0, 2, [0.3, 1.0, 1.0, 1.0, 1.5]), (round(np.pi / 2, 9), 1, [0.3, 1.0, 1.0, 1.0, 1.0, 1.5]),
+                   (round(np.pi, 9), 1, [0.3, 1.0, 1.0, 1.0, 1.0, 1.5])]
+    assert robust._open_loop_poles(_p(0.5, 1.2, -1.3)) == ([], 2)
+
+
+def test_circle_angles_are_those_of_roots_near_the_circle():
+    c = np.real(np.poly([np.exp(0.5j), np.exp(-0.5j), 0.5, 3.0, 1.04, 1.06]))[::-1]     # ascending powers of z
+    assert np.allclose(robust._circle_angles(c), [0.0, 0.5])
+    # negligible end terms (rounding) are dropped before the roots are taken
+    padded = np.r_[1e-17, c, 1e-17]
+    assert np.allclose(robust._circle_angles(padded), [0.0, 0.5])
+    assert robust._circle_angles([1.0]).size == 0 and robust._circle_angles([0.0, 0.0]).size == 0
+    assert np.allclose(robust._circle_angles([1.0, 1.0]), [np.pi])                      # 1 + z: its root is -1
+
+
+def test_bracketed_finds_each_sign_change_with_its_direction():
+    f = lambda th: np.sin(th) - 0.5
+    got = robust._bracketed(np.array([]), f, (-1.0, -1.0))
+    assert [(round(t, 12), s) for t, s in got] == [(round(np.pi / 6, 12), 1), (round(5 * np.pi / 6, 12), -1)]
+    # a function exactly zero at theta = 0 and pi takes the signs it is given just inside them
+    g = lambda th: np.where((np.asarray(th) == 0) | (np.asarray(th) == np.pi), 0.0, np.sin(th) * (np.cos(th) - 0.5))
+    got = robust._bracketed(np.array([]), g, (1.0, 1.0))
+    assert [s for _, s in got] == [-1, 1] and got[0][0] == pytest.approx(np.pi / 3) and got[1][0] == pytest.approx(np.pi)
+    got = robust._bracketed(np.array([]), g, (-1.0, -1.0))
+    assert [s for _, s in got] == [1, -1] and got[0][0] == pytest.approx(0, abs=1e-12)
+    assert got[1][0] == pytest.approx(np.pi / 3)
+    # an interior edge where the function is exactly 0 is a root itself, with the sign that follows it
+    c = np.unique(robust._GRID)
+    edge = ((c[1:] + c[:-1]) / 2)[99]
+    assert robust._bracketed(np.array([]), lambda th: np.asarray(th) - edge, (-1.0, 1.0)) == [(edge, 1)]
+    assert robust._bracketed(np.array([]), lambda th: edge - np.asarray(th), (1.0, -1.0)) == [(edge, -1)]

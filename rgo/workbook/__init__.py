@@ -9,6 +9,7 @@
 - :mod:`rgo.workbook.synthetic`: the generators behind ``make data``
 - :mod:`rgo.workbook.book`, :mod:`rgo.workbook.lite`: the HTML book and its live part
 - :mod:`rgo.workbook.bench`: ``make bench``
+- :mod:`rgo.workbook.mutation`: ``make mutation``
 
 The thesis's methods (:mod:`rgo.design`, ...) never import from here.
 """

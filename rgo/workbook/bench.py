@@ -257,6 +257,9 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
         t = best_of(fn)
         rows.append(_row(name, t, t0, target=f"{target:g}", note=note))
         print(f"{name}: {t:.4f} s (target {target:g} s)")
+    for r in mutation_rows(Path(out_csv).parent / "mutation.csv"):
+        print(r["what"])
+    rows += mutation_rows(Path(out_csv).parent / "mutation.csv")
     out_csv = Path(out_csv)
     out_csv.parent.mkdir(parents=True, exist_ok=True)
     with out_csv.open("w", newline="") as fh:
@@ -266,6 +269,33 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
         w.writerows(rows)
     print(f"-> {out_csv}")
     return rows
+
+
+def mutation_rows(path) -> list[dict]:
+    """The last ``make mutation``'s scores (``build/mutation.csv``) as rows of bench.csv, one per module.
+
+    ``make bench`` does not run the mutation tester (half an hour); it reports what the last run found, or one
+    row saying that there is none.
+
+    Parameters
+    ----------
+    path : path-like
+        ``build/mutation.csv``.
+
+    Returns
+    -------
+    list of dict
+        Rows of bench.csv (``what``, ``seconds`` empty, ``note`` with the counts).
+    """
+    path = Path(path)
+    if not path.is_file():
+        return [{"what": "mutation score", "seconds": "", "T0_multiple": "", "script_seconds": "",
+                 "target_seconds": "", "note": "no build/mutation.csv: run make mutation"}]
+    with path.open(newline="") as fh:
+        return [{"what": f"mutation score rgo/{r['module']}.py: {r['score']} %", "seconds": "", "T0_multiple": "",
+                 "script_seconds": "", "target_seconds": "",
+                 "note": f"make mutation: {r['killed']} of {r['mutants']} mutants killed, {r['survived']} survived, "
+                         f"{r['equivalent']} of them equivalent; target 85 %"} for r in csv.DictReader(fh)]
 
 
 def main(argv=None, prog="python -m rgo bench") -> int:

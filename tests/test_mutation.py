@@ -1,0 +1,94 @@
+"""``make mutation``'s bookkeeping (rgo.workbook.mutation): the score per module from mutmut's results, the
+equivalents honoured only while they still make the change they record, and the reviewed list itself well formed.
+mutmut is not run here (make mutation does that); its results are written by hand in its own file format."""
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from rgo.workbook import bench, mutation
+
+REPO = Path(__file__).resolve().parent.parent
+
+SOURCE = '''def f(a):
+    return a
+
+def x_f__mutmut_orig(a):
+    return a + 1
+
+def x_f__mutmut_1(a):
+    return a - 1
+
+def x_f__mutmut_2(a):
+    return a + 2
+
+def x_f__mutmut_3(a):
+    return a * 1
+
+def x_f__mutmut_4(a):
+    return 1 + a
+
+def x_f__mutmut_5(a):
+    return a + 1.0
+'''
+
+
+def _work(tmp_path, codes):
+    d = tmp_path / "mutants" / "rgo"
+    d.mkdir(parents=True)
+    (d / "poly.py").write_text(SOURCE)
+    (d / "poly.py.meta").write_text(json.dumps({"exit_code_by_key": {f"rgo.poly.x_f__mutmut_{k}": c
+                                                                     for k, c in codes.items()}}))
+    return tmp_path
+
+
+def test_the_score_counts_unreached_mutants_as_survivors_and_timeouts_as_kills(tmp_path):
+    work = _work(tmp_path, {1: 1, 2: 0, 3: 33, 4: 36, 5: 0})       # killed, survived, no tests, timeout, survived
+    equivalents = {"rgo.poly.x_f__mutmut_5": ("return a + 1 -> return a + 1.0", "the same number"),
+                   "rgo.poly.x_f__mutmut_2": ("return a + 1 -> return a + 3", "a stale entry")}
+    rows, survivors = mutation.tally(work, ["poly"], equivalents)
+    assert rows == [{"module": "poly", "mutants": 5, "killed": 2, "survived": 3, "equivalent": 1, "score": "50.0"}]
+    by = {s["mutant"]: s for s in survivors}
+    assert set(by) == {"rgo.poly.x_f__mutmut_2", "rgo.poly.x_f__mutmut_3"}
+    assert by["rgo.poly.x_f__mutmut_3"]["status"] == "no tests"
+    assert by["rgo.poly.x_f__mutmut_2"]["change"] == "return a + 1 -> return a + 2"
+    assert "listed as equivalent, but it now changes" in by["rgo.poly.x_f__mutmut_2"]["note"]
+
+
+def test_an_equivalent_that_no_longer_survives_is_not_counted(tmp_path):
+    work = _work(tmp_path, {1: 1, 2: 1, 3: 1, 4: 1, 5: 1})
+    rows, survivors = mutation.tally(work, ["poly"], {"rgo.poly.x_f__mutmut_5": ("return a + 1 -> return a + 1.0", "x")})
+    assert rows[0]["equivalent"] == 0 and rows[0]["score"] == "100.0" and survivors == []
+
+
+def test_the_csv_has_the_issues_columns_and_bench_reports_it(tmp_path):
+    rows = [{"module": "poly", "mutants": 4, "killed": 3, "survived": 1, "equivalent": 1, "score": "100.0"}]
+    mutation.write(rows, [{"module": "poly", "mutant": "m", "change": "a -> b", "status": "survived", "note": ""}],
+                   tmp_path / "mutation.csv", tmp_path / "s.md")
+    with (tmp_path / "mutation.csv").open(newline="") as fh:
+        r = list(csv.DictReader(fh))
+    assert list(r[0]) == ["module", "mutants", "killed", "survived", "equivalent", "score"]
+    assert "`m` (survived): `a -> b`" in (tmp_path / "s.md").read_text()
+    (b,) = bench.mutation_rows(tmp_path / "mutation.csv")
+    assert b["what"] == "mutation score rgo/poly.py: 100.0 %" and "3 of 4 mutants killed" in b["note"]
+    assert "run make mutation" in bench.mutation_rows(tmp_path / "missing.csv")[0]["note"]
+
+
+def test_the_reviewed_equivalents_are_well_formed_and_name_the_mutated_modules():
+    eq = mutation.read_equivalents(REPO / mutation.EQUIVALENTS)
+    for name, (change, reason) in eq.items():
+        assert name.split(".")[1] in mutation.MODULES and "__mutmut_" in name, name
+        assert " -> " in change and len(reason) > 10, name
+
+
+def test_a_malformed_equivalents_line_is_refused_with_its_line_number(tmp_path):
+    p = tmp_path / "eq.txt"
+    p.write_text("# a comment\nrgo.poly.x_f__mutmut_1 | only two fields\n")
+    with pytest.raises(ValueError, match=r"eq\.txt:2: expected 'mutant \| change \| reason'"):
+        mutation.read_equivalents(p)
+
+
+def test_prepare_refuses_a_module_it_does_not_mutate(tmp_path):
+    with pytest.raises(ValueError, match=r"^modules: \['data'\] are not among the mutated method modules"):
+        mutation.prepare(tmp_path / "w", ["data"])
