@@ -252,8 +252,8 @@ def sylvester(A, B, nf=None, ng=None) -> np.ndarray:
     na, nb = degree(A), degree(B)
     if nb < 1:
         raise ValueError("B must have a non-zero coefficient")
-    nf = nb - 1 if nf is None else checks.integer("nf", nf, 0)
-    ng = max(na - 1, 0) if ng is None else checks.integer("ng", ng, 0)
+    nf = nb - 1 if nf is None else checks.integer("nf", nf)
+    ng = max(na - 1, 0) if ng is None else checks.integer("ng", ng)
     n = max(na + nf, nb + ng)
     M = np.zeros((n, nf + ng + 1))
     for i in range(1, nf + 1):                   # f_i multiplies A shifted by i
@@ -542,7 +542,7 @@ def controller_family(A, B, T, max_np=7, allow_unstable=False, tol=REFUSE_RCOND)
     >>> sorted(C), C["np1"][2].round(3).tolist()
     (['min', 'np0', 'np1'], [-22.542, -1.783])
     """
-    max_np = checks.integer("max_np", max_np, 0)
+    max_np = checks.integer("max_np", max_np)
     F0, G0 = diophantine(A, B, T, tol=tol, allow_unstable=allow_unstable)
     out = {"min": (F0, G0, np.array([]))}
     for n_p in range(max_np + 1):

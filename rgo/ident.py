@@ -598,6 +598,8 @@ def rounding_study(A, B, half_ulp=5e-5, n=20000, seed=0) -> pd.DataFrame:
     rng = np.random.default_rng(seed)
     dA = rng.uniform(-half_ulp, half_ulp, (n, A.size - 1))
     nzb = np.flatnonzero(B != 0)
+    if not nzb.size:
+        raise ValueError("B must have a non-zero coefficient (a gain to perturb)")
     dB = np.zeros((n, B.size))
     dB[:, nzb] = rng.uniform(-half_ulp, half_ulp, (n, nzb.size))
     a = A[1:] + dA
@@ -609,7 +611,7 @@ def rounding_study(A, B, half_ulp=5e-5, n=20000, seed=0) -> pd.DataFrame:
     maxp = np.abs(np.linalg.eigvals(comp)).max(axis=1)
     a1 = 1 + a.sum(axis=1)
     out = {"max_pole": maxp, "dc_gain": b.sum(axis=1) / a1}
-    bz = b[:, nzb[0]:nzb[-1] + 1] if nzb.size else b
+    bz = b[:, nzb[0]:nzb[-1] + 1]
     if bz.shape[1] > 1:   # zeros: companion matrices of B / its leading coefficient
         m = bz.shape[1] - 1
         cz = np.zeros((n, m, m))

@@ -111,9 +111,7 @@ def loop(Ai, B, F, G, Ts=TS) -> control.TransferFunction:
         A non-proper loop (more zeros than poles in z).
     """
     num = np.convolve(poly.check("B", B), poly.check("G", G))
-    den = np.convolve(poly.check("Ai", Ai, monic=True), poly.check("F", F, monic=True))
-    if num[0] != 0 and den[0] == 0:
-        raise ValueError("the loop B G / (A F) is not proper")
+    den = np.convolve(poly.check("Ai", Ai, monic=True), poly.check("F", F, monic=True))   # den[0] = 1: causal
     return poly.to_tf(num, den, Ts)
 
 
@@ -530,7 +528,7 @@ def margin_summary(Ai, B, controllers, Ts=TS) -> pd.DataFrame:
     (11.7, 47.7, 'stable')
     """
     rows = []
-    for name, (F, G, *_) in _controllers(controllers).items():
+    for name, (F, G) in _controllers(controllers).items():
         m = margins(loop(Ai, B, F, G, Ts))
         rows.append({"controller [-]": name, "gain margin [dB]": m["gain_margin_dB"], "gm at [Hz]": m["gain_margin_f_Hz"],
                      "phase margin [deg]": m["phase_margin_deg"], "pm at [Hz]": m["phase_margin_f_Hz"],
@@ -587,7 +585,7 @@ def _controllers(controllers) -> dict:
         if not isinstance(c, (tuple, list)) or len(c) < 2:
             raise ValueError(f"controllers[{name!r}] must be (F, G) or (F, G, P), got {c!r:.80}")
         out[name] = (poly.check(f"controllers[{name!r}] F", c[0], monic=True),
-                     poly.check(f"controllers[{name!r}] G", c[1]), *c[2:])
+                     poly.check(f"controllers[{name!r}] G", c[1]))
     return out
 
 
@@ -766,7 +764,7 @@ def monte_carlo(theta, cov, controllers, n=10000, seed=0, na=4, nk=2, max_roots=
     if not np.allclose(cov, cov.T) or np.linalg.eigvalsh((cov + cov.T) / 2).min() < -1e-12 * max(1.0, np.abs(cov).max()):
         raise ValueError("cov must be a symmetric positive semi-definite covariance matrix")
     n = checks.integer("n", n, 1)
-    na, nk = checks.integer("na", na, 0), checks.integer("nk", nk, 1)
+    na, nk = checks.integer("na", na), checks.integer("nk", nk, 1)
     if na >= theta.size:
         raise ValueError(f"na = {na} leaves no b parameter in theta (of {theta.size})")
     controllers = _controllers(controllers)
@@ -775,7 +773,7 @@ def monte_carlo(theta, cov, controllers, n=10000, seed=0, na=4, nk=2, max_roots=
     A_stack = np.column_stack([np.ones(n), draws[:, :na]])
     B_stack = np.column_stack([np.zeros((n, nk)), draws[:, na:]])
     rows = []
-    for name, (F, G, *_) in controllers.items():
+    for name, (F, G) in controllers.items():
         row = {"controller": name, "stable_fraction": float(np.mean(stacked_stable(A_stack, B_stack, F, G)))}
         if max_roots:
             row["median_max_root"] = float(np.median(stacked_max_roots(A_stack, B_stack, F, G)))

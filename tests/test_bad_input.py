@@ -9,7 +9,9 @@ Each function has a valid call here (the test checks that it runs); the cases ar
 argument, from the malformed values of the argument's kind.
 """
 import re
+import tempfile
 import warnings
+from pathlib import Path
 
 import control
 import numpy as np
@@ -67,7 +69,7 @@ CALLS = {
     design.check_roots: ([("name", "roots", None), ("roots", [0.5, 0.2], "roots")], []),
     design.common_roots: ([("A", A, "monic"), ("B", B, "poly")], [("tol", 1e-4, "positive")]),
     design.solution_case: ([("na", 1, "order"), ("nb", 1, "order"), ("nt", 1, "order")], []),
-    design.sylvester: ([("A", A, "monic"), ("B", B, "proper")], []),
+    design.sylvester: ([("A", A, "monic"), ("B", B, "proper")], [("nf", 0, "order"), ("ng", 0, "order")]),
     design.sylvester_condition: ([("A", A, "monic"), ("B", B, "proper")], []),
     design.check_stable_roots: ([("T", T, "monic")], [("allow_unstable", False, "flag")]),
     design.diophantine: ([("A", A, "monic"), ("B", B, "proper"), ("T", T, "monic")],
@@ -96,6 +98,10 @@ CALLS = {
     design.comparison_responses: ([("designs", {"a": [0.5]}, None), ("A", Ai, "monic"), ("B", B, "proper"), ("Ts", 0.1, "Ts")],
                                   [("n", 5, "count")]),
     design.roots_text: ([("roots", [0.5, 0.4], "roots")], []),
+    design.reconstruct_plant: ([("A", A, "monic"), ("B", B, "proper"), ("T", T, "monic"), ("F_printed", [1.0], "monic"),
+                                ("G_printed", [0.5, -0.2], "poly")], []),
+    design.export_controller: ([("F", [1.0, 0.2], "monic"), ("G", G, "poly"),
+                                ("path", Path(tempfile.gettempdir()) / "rgo-bad-input" / "c.json", None)], []),
     design.mismatch_condition: ([("A_hat", A, "monic"), ("B_hat", B, "proper"), ("A", A, "monic"), ("B", B, "proper"),
                                  ("G", G, "poly"), ("T", T, "monic")], [("n", 16, "count")]),
     robust.controller: ([("order", 6, None)], []),
@@ -144,7 +150,7 @@ CALLS = {
 
 #: values of a kind that are fine for a particular argument (it means more than its kind says)
 ALLOWED = {
-    (design.common_roots, "B", "[[1.0, -0.5]]"): None,
+    (design.sylvester, "nf", "None"), (design.sylvester, "ng", "None"),        # None: the minimal order
 }
 
 
@@ -161,7 +167,8 @@ def _cases(f):
     """(where, index, name, bad value) for every malformed value of every argument of ``f``."""
     args, kwargs = CALLS[f]
     return [(where, i, name, bad) for where, items in (("arg", args), ("kw", kwargs))
-            for i, (name, _, kind) in enumerate(items) for bad in KINDS.get(kind, [])]
+            for i, (name, _, kind) in enumerate(items) for bad in KINDS.get(kind, [])
+            if (f, name, repr(bad)) not in ALLOWED]
 
 
 def _call(f, where=None, i=None, bad=None):
@@ -181,8 +188,8 @@ def test_there_are_a_thousand_cases_and_every_public_method_has_a_valid_call():
     public = {f for mod in (poly, design, robust, ident, sim) for name, f in vars(mod).items()
               if not name.startswith("_") and (inspect.isfunction(f) or (inspect.isclass(f) and not issubclass(f, Warning)))
               and f.__module__ == mod.__name__ and "__mutmut" not in name}    # not a mutation tester's copies
-    skipped = {robust.thesis_design, design.export_controller, design.reconstruct_plant, ident.select_structure,
-               ident.ARXModel, ident.ResidualTest, sim.Replay}   # no argument to malform; a file; a frame; records
+    skipped = {robust.thesis_design, ident.select_structure, ident.ARXModel, ident.ResidualTest,
+               sim.Replay}   # no argument to malform; a frame; records
     assert public - skipped - set(CALLS) == set(), "a public function with no valid call here"
     with warnings.catch_warnings():
         warnings.simplefilter("error")

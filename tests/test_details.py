@@ -5,13 +5,20 @@ closed form, or with numpy built differently (convolution matrices, polyval, bru
 """
 import json
 import re
+import sys
+import tempfile
 import warnings
+from pathlib import Path
 
 import control
 import numpy as np
 import pytest
 
 from rgo import design, poly
+
+#: under make mutation, mutmut's trampoline stands between a caller and each mutated function: one more frame, so
+#: where a warning's stacklevel points cannot be checked there (the check runs in make check and make test)
+UNDER_MUTMUT = "mutmut" in sys.modules
 
 
 def _zinv(p, w):
@@ -392,7 +399,7 @@ def test_diophantine_names_the_common_root_and_warns_near_one():
                                                           r"[0-9.e+]+, so the controller's gains are large and "
                                                           r"sensitive to the plant's coefficients$") as rec:
         F, G = design.diophantine(A, B, [1.0, -0.5])
-    assert rec[0].filename == __file__                  # the warning points at the caller's line
+    assert UNDER_MUTMUT or rec[0].filename == __file__  # the warning points at the caller's line
     assert np.allclose(np.convolve(A, F)[:3] + np.pad(np.convolve(B, G), (0, 0))[:3], [1.0, -0.5, 0.0])
     # a looser tol refuses it
     with pytest.raises(ValueError, match=r"common root at z = 0\.9001 .*1/tol = 1e\+04"):
@@ -626,7 +633,7 @@ def test_an_unstable_t_designed_anyway_warns_at_the_callers_line():
     with pytest.warns(UserWarning, match=r"^T has a root at z = 1\.2 \(\|z\| = 1\.2\), on or outside the unit circle: "
                                          r"the closed loop would be unstable$") as rec:
         F, G = design.diophantine([1.0, -0.5], [0.0, 1.0], [1.0, -1.2], allow_unstable=True)
-    assert rec[0].filename == __file__
+    assert UNDER_MUTMUT or rec[0].filename == __file__
     assert np.allclose(design.characteristic([1.0, -0.5], [0.0, 1.0], F, G), [1.0, -1.2])
     with pytest.raises(ValueError, match="^B must have a non-zero coefficient$"):
         design.diophantine([1.0, -0.5], [0.0, 0.0], [1.0, -0.2])
@@ -987,3 +994,192 @@ def test_prbs_from_a_seed_whose_register_starts_at_zero():
     seed = next(s for s in range(10_000) if not np.random.default_rng(s).integers(0, 2, 2).any())
     x = ident.prbs(6, register=2, seed=seed)                     # register 2: period 3, state (1, 0) first
     assert x.tolist() == [-1.0, 1.0, 1.0, -1.0, 1.0, 1.0]
+
+
+# ------------------------------------------------------------------------------------------------ robust: margins
+def test_margins_without_crossings_and_of_an_unstable_closed_loop():
+    from rgo import robust
+    m = robust.margins(control.tf([0.5, 0.0], [1.0, -0.5], 1.0))          # 0.5 z / (z - 0.5): L never real negative
+    assert m["gm_dB"] == [] and m["gain_margin_dB"] == float("inf") and np.isnan(m["gain_margin_f_Hz"])
+    m = robust.margins(control.tf([0.85], [1.0, -0.1], 1.0))                # |L| < 1 everywhere
+    assert m["pm_deg"] == [] and m["phase_margin_deg"] == float("inf") and np.isnan(m["phase_margin_f_Hz"])
+    assert m["delay_margin_s"] == float("inf") and m["delay_margin_samples"] == float("inf")
+    m = robust.margins(control.tf([3.0], [1.0, -1.0, 0.0], 0.5))            # 3 / (z (z - 1)): Z = 2
+    for k in ("gain_margin_dB", "gain_margin_f_Hz", "phase_margin_deg", "phase_margin_f_Hz", "delay_margin_s",
+              "delay_margin_samples"):
+        assert np.isnan(m[k]), k
+    assert m["gm_dB"] == [pytest.approx(-20 * np.log10(3.0))]             # the crossings themselves are kept
+    assert m["note"] == ("the closed loop is unstable (2 roots outside the unit circle, by the Nyquist count): gain, "
+                         "phase and delay margins mean nothing here")
+    m = robust.margins(control.tf([0.5, -0.25], [1.0, -1.3, 0.0], 1.0))     # 0.5 (z - 0.5) / (z (z - 1.3)): Z = 1
+    assert m["note"].startswith("the closed loop is unstable (1 root outside the unit circle")
+
+
+def test_the_note_of_an_open_loop_unstable_loop_counts_its_poles():
+    from rgo import robust
+    m = robust.margins(control.tf([1.0], [1.0, -1.5], 1.0))
+    assert m["note"] == ("open-loop unstable (1 pole outside the unit circle), closed loop stable: the Nyquist curve "
+                         "encircles -1 1 time counter-clockwise; each margin is the change that destabilises it (a "
+                         "negative gain margin: a gain reduction)")
+    # two unstable poles, stabilised: 2 poles, 2 times
+    L = control.tf(np.r_[0.0, 2.9, -1.2], np.real(np.poly([1.2, 1.1])), 1.0)
+    m = robust.margins(L)
+    if m["closed_loop_stable"]:
+        assert "(2 poles outside the unit circle)" in m["note"] and "encircles -1 2 times" in m["note"]
+    else:
+        pytest.fail(f"the two-pole loop is unstable: {m['note']}")
+
+
+def test_margins_take_the_smallest_phase_margin_over_every_gain_crossing():
+    from rgo import robust
+    L = control.tf([0.3787, -0.2227], [1.0, -0.3095, 0.2257, -0.5167, 0.0677, 0.0393], 0.04)
+    m = robust.margins(L)
+    assert len(m["pm_deg"]) == 2 and abs(m["pm_deg"][1]) < abs(m["pm_deg"][0])
+    assert (m["phase_margin_deg"], m["phase_margin_f_Hz"]) == (m["pm_deg"][1], m["pm_f_Hz"][1])
+    assert (m["gain_margin_dB"], m["gain_margin_f_Hz"]) == (m["gm_dB"][1], m["gm_f_Hz"][1])
+    # a phase margin just past 180 deg is wrapped to just past -180 (the same angle)
+    m = robust.margins(control.tf([-1.0001], [1.0, -2.0], 1.0))
+    w = complex(control.tf([-1.0001], [1.0, -2.0], 1.0)(np.exp(2j * np.pi * m["pm_f_Hz"][0])))
+    assert m["pm_deg"][0] == pytest.approx(np.degrees(np.angle(w)) + 180 - 360) and m["pm_deg"][0] < -179
+
+
+def test_crossings_of_a_zero_loop_and_the_refusals_of_a_loop():
+    from rgo import robust
+    assert robust.crossings(control.tf([0.0], [1.0, -0.5], 1.0)) == {"phase": [], "phase_direction": [], "gain": []}
+    with pytest.raises(ValueError, match=r"^L must be a discrete-time python-control TransferFunction$"):
+        robust.margins(control.tf([1.0], [1.0, -0.5], None))
+    # ill-posed to 1e-12 relative to d[0]: n[0] = -d[0] (1 - 1e-13) is; -d[0] (1 - 1e-11) is not
+    d = np.array([1000.0, 1e-3, 0.5])
+    with pytest.raises(ValueError, match=r"^the loop is ill-posed: L -> -1 as z -> infinity, so the closed loop 1 / "
+                                         r"\(1 \+ L\) is not proper$"):
+        robust.margins(control.tf([-1000.0 * (1 - 1e-13), 0.3, 0.0], d, 1.0))
+    robust.crossings(control.tf([-1000.0 * (1 - 1e-11), 0.3, 0.0], d, 1.0))
+    with pytest.raises(ValueError, match=r"^L is not proper \(more zeros than poles in z\): it has no frequency response "
+                                         r"to take margins of$"):
+        robust.margins(control.tf([1.0, 0.0, 0.0], [1.0, -0.5], 1.0))
+    with pytest.raises(ValueError, match=r"^L is real at every frequency \(a constant gain\?\): its Nyquist curve lies "
+                                         r"on the real axis, so it has no phase crossings to take margins at$"):
+        robust.margins(control.tf([-2.0, 0.0], [1.0, 0.0], 1.0))
+    with pytest.raises(ValueError, match=r"^\|L\| = 1 at every frequency \(an all-pass loop\): every frequency is a "
+                                         r"gain crossing$"):
+        robust.margins(control.tf([0.0, -1.0], [1.0, 0.0], 1.0))
+
+
+def test_merge_keeps_equal_angles_in_order_and_merges_below_its_tolerance_only():
+    from rgo import robust
+    assert robust._merge([(0.1, 1j, 1), (0.1, 2j, -1)]) == [(0.1, 1j, 0)]        # a tie: complex values not compared
+    assert robust._merge([(0.0, 1, 1), (1e-7, 2, 1)]) == [(0.0, 1, 1), (1e-7, 2, 1)]     # exactly tol apart: two
+
+
+def test_schur_cohn_a_root_on_the_circle_is_not_stable():
+    from rgo import robust
+    assert robust.schur_cohn_stable([[1.0, -1.0], [1.0, -0.5]]).tolist() == [False, True]
+    assert robust.schur_cohn_stable([[1.0, 0.0, 1.0], [1.0, 0.0, 0.25]]).tolist() == [False, True]
+    # a row found unstable early stays unstable whatever the later steps give
+    assert robust.schur_cohn_stable([[1.0, 0.0, 2.0], [1.0, -2.5, 1.0]]).tolist() == [False, False]
+
+
+def test_stacked_stability_of_one_plant_given_as_1d_arrays():
+    from rgo import robust
+    A, B = [1.0, -0.5], [0.0, 1.0]
+    F, G = design.diophantine(np.convolve(A, [1.0, -1.0]), B, [1.0, -0.6, 0.08])
+    assert robust.stacked_stable(A, B, F, G).tolist() == [True]
+    assert robust.stacked_max_roots(A, B, F, G) == pytest.approx([0.4])
+
+
+def test_monte_carlo_accepts_a_covariance_negative_by_rounding_only():
+    from rgo import robust
+    theta = np.array([-0.5, 1.0])
+    F, G = design.diophantine([1.0, -1.5, 0.5], [0.0, 1.0], [1.0, -0.6, 0.08])
+    ok = robust.monte_carlo(theta, np.diag([1e-4, -4e-13]), {"c": (F, G)}, n=3, na=1, nk=1)
+    assert ok["stable_fraction"].tolist() == [1.0]
+
+
+def test_a_non_monic_design_plant_is_refused_even_with_a_root_at_one():
+    with pytest.raises(ValueError, match=r"^Ai must be monic \(Ai\[0\] == 1\), got Ai\[0\] = 2$"):
+        design.without_integrator([2.0, -2.0])
+    with pytest.raises(ValueError, match=r"^A must be monic \(A\[0\] == 1\), got A\[0\] = 2$"):
+        design.loop_polynomials([2.0, -2.0], [0.0, 1.0], [1.0], [0.5])
+    with pytest.raises(ValueError, match=r"^A must be monic"):
+        design.diophantine([2.0, -1.0], [0.0, 1.0], [1.0, -0.5])
+    with pytest.raises(ValueError, match=r"^F must be monic \(F\[0\] == 1\), got F\[0\] = 2$"):
+        design.export_controller([2.0, 0.5], [1.0], Path(tempfile.gettempdir()) / "rgo-details" / "c.json")
+
+
+# ------------------------------------------------------------------------------------------------ more boundaries
+def test_more_boundaries_of_ident():
+    from rgo import ident
+    with pytest.raises(ValueError, match=r"^y must be a 1-D array with at least 2 elements"):
+        ident.fit_percent([1.0], [1.0, 2.0])
+    with pytest.raises(ValueError, match=r"^yhat must be a 1-D array with at least 2 elements"):
+        ident.fit_percent([1.0, 2.0], [1.0])
+    # a gain exactly 1 at a grid point that falls after it crosses there; a gain that rises through 1 first
+    assert ident.gain_crossing([1.0, -0.5], [0.0, 0.5], 0.04, [0.0, 1.0, 2.0])[1] == 0.0
+    A = np.real(np.poly([0.9 * np.exp(0.5j), 0.9 * np.exp(-0.5j)]))
+    B = np.array([0.0, 0.5 * A.sum()])                          # DC gain 0.5, a resonance near 0.5 rad above 1
+    f = np.linspace(0.0, 12.5, 2001)
+    mag, fc = ident.gain_crossing(A, B, 0.04, f)
+    m = np.abs(0.5 * A.sum() * np.exp(-1j * 2 * np.pi * f * 0.04) / np.polyval(A[::-1], np.exp(-1j * 2 * np.pi * f * 0.04)))
+    assert m[0] < 1 and m.max() > 1
+    k = np.flatnonzero((m[:-1] >= 1) & (m[1:] < 1))[0]
+    assert fc == f[k] and np.allclose(mag, m)
+    # max_lag 1 is the least; a longer shortest structure
+    u = ident.prbs(100, seed=1)
+    y = ident.simulate([1.0, -0.5], [0.0, 1.0], u) + 0.01 * np.random.default_rng(2).normal(size=100)
+    assert ident.residual_test(ident.arx(u, y, 1, 1, 1), u, y, max_lag=1).lags.tolist() == [0, 1]
+
+
+def test_more_of_rounding_study_and_the_selection():
+    from rgo import ident
+    import pandas as pd
+    A, B = np.array([1.0, -1.5, 0.56]), np.array([0.0, 0.5, 0.4, 0.06, 0.0])   # a trailing zero: no zero at 0
+    got = ident.rounding_study(A, B, half_ulp=1e-3, n=1, seed=4)
+    assert list(got.columns) == ["max_pole", "dc_gain", "zero0", "zero1"] and len(got) == 1
+    rng = np.random.default_rng(4)
+    dA = rng.uniform(-1e-3, 1e-3, (1, 2))
+    dB = rng.uniform(-1e-3, 1e-3, (1, 3))
+    z = np.sort(np.abs(np.roots(B[1:4] + dB[0])))[::-1]
+    assert [got["zero0"][0], got["zero1"][0]] == pytest.approx(list(z)) and z[0] > z[1]
+    with pytest.raises(ValueError, match=r"^B must have a non-zero coefficient \(a gain to perturb\)$"):
+        ident.rounding_study(A, [0.0, 0.0])
+    s = pd.DataFrame({"na": [2, 1, 1, 1], "nb": [2, 1, 2, 0], "nk": [1, 1, 1, 1], "n_params": [4, 2, 3, 1],
+                      "loss_val": [1.0, 1.05, 1.04, 1.5]})
+    assert ident.select_structure(s) == (1, 1, 1)               # n_params 1 is 50 % worse: out
+
+
+def test_typo_candidates_edits_every_coefficient_and_ranks_them_all():
+    from rgo import ident
+    A, B = np.real(np.poly([0.8, 0.7])), np.array([0.0, 0.1, 0.05])
+    A[2] = 0.65
+    n_edits = sum(len(ident._digit_edits(v)) for v in (A[1], A[2], B[1], B[2]))
+    t = ident.typo_candidates(A, B, [0.7, 0.8], 2.5, top=10 ** 6)
+    assert len(t) == 1 + n_edits
+    assert set(t["coefficient"].iloc[1:]) == {"A[1]", "A[2]", "B[1]", "B[2]"}
+
+
+def test_prbs_from_a_known_register_state():
+    from rgo import ident
+    # a seed whose register of 3 starts 1 0 0; taps (3, 2): the output is the last stage, fed back from stages 3, 2
+    seed = next(s for s in range(10_000) if np.random.default_rng(s).integers(0, 2, 3).tolist() == [1, 0, 0])
+    assert ident.prbs(7, register=3, seed=seed).tolist() == [-1.0, -1.0, 1.0, -1.0, 1.0, 1.0, 1.0]
+
+
+def test_more_boundaries_of_sim():
+    from rgo import sim
+    assert sim._quantise_scalar(float("inf"), 9) == sim.quantise(float("inf"), 9) == pytest.approx(255 * 20 / 512)
+    with pytest.raises(TypeError, match=r"^v must be a voltage or an array of them, got \[\[1\.0, 2\.0\], \[3\.0\]\]$"):
+        sim.quantise([[1.0, 2.0], [3.0]])
+    # u exactly at the limit is not clipped: not counted as saturated
+    r = sim.realtime_loop(sim.ARXPlant([1.0, -0.5], [0.0, 0.1]), [1.0], [2.0], [5.0, 0.0], adc_bits=None, dac_bits=None)
+    assert r.u[0] == 10.0 and r.saturated == 0
+
+
+def test_a_friction_leg_that_sticks_again_after_moving():
+    from rgo import sim
+    A, B = [1.0, -1.2, 0.36], [0.0, 0.05, 0.03]
+    us = [2.0, 2.0, 2.0] + [0.0] * 40 + [0.3, 0.3, 0.45, 0.0]
+    for rest in (1e-3, 0.02):
+        leg = sim.FrictionLeg(np.array(A), np.array(B), rest_V=rest)
+        got = [leg.step(u) for u in us]
+        want, held = _friction_reference(A, B, us, 0.15, 0.4, rest, 10.0)
+        assert held[3:].count(True) > 0 and np.allclose(got, want, atol=1e-15) and leg.held == held, rest

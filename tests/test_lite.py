@@ -49,19 +49,29 @@ def served():
     server.shutdown()
 
 
-@pytest.fixture
-def live(chromium, served):
-    """A fresh browser context (its own origin storage) on the served book; every request outside it is recorded
-    and fails the test."""
+@pytest.fixture(scope="module")
+def reader(chromium, served):
+    """One browser context for the module's live checks, as one reader's browser is: its cache (Pyodide's core and
+    wheels, compiled once) and its origin storage are shared by the checks, each in a page of its own. Every request
+    to another host is recorded."""
     ctx = chromium.new_context(viewport={"width": 1300, "height": 950})
     ctx.outside = []
     ctx.on("request", lambda r: ctx.outside.append(r.url)
            if not r.url.startswith((served, "data:", "blob:", "about:")) else None)
-    page = ctx.new_page()
+    yield ctx
+    ctx.close()
+
+
+@pytest.fixture
+def live(reader, served):
+    """A new page of the reader's browser on the served book; a request outside it during the test fails the
+    test."""
+    seen = len(reader.outside)
+    page = reader.new_page()
     page.dialogs_seen = []
     yield page, served
-    ctx.close()
-    assert not ctx.outside, f"the live book asked another host: {ctx.outside[:5]}"
+    page.close()
+    assert not reader.outside[seen:], f"the live book asked another host: {reader.outside[seen:][:5]}"
 
 
 def _record(what, **seconds):

@@ -365,6 +365,14 @@ ZOO = {
     "a double pole at -1": (0.1 * _p(0.2), _p(-1, -1, 0.3), 1.0, (0, -2, False)),
     "five samples of delay": ([0.2], _p(1, 0, 0, 0, 0, 0), 0.04, (0, 0, True)),
     "no gain crossing": ([0.85], _p(0.1), 1.0, (0, 0, True)),
+    "three lags, a crossing left of -1 at 0.27 rad": ([0.5], _p(0.9, 0.8, 0.7), 1.0, (0, -2, False)),
+    "three lags, low gain": ([0.002], _p(0.9, 0.8, 0.7), 0.04, (0, 0, True)),
+    "poles on the circle at 0.5 rad": (0.05 * _p(0.5), _p(np.exp(0.5j), np.exp(-0.5j), 0.3), 1.0, (0, -2, False)),
+    "an integrator and three lags": ([0.2], _p(1, 0.9, 0.8, 0.5), 1.0, (0, -2, False)),
+    "unstable, with an integrator": (0.5 * _p(0.5), _p(1, 1.3), 1.0, (1, -1, False)),
+    "a negative gain and an unstable pole": ([-1.0001], _p(2.0), 1.0, (1, 0, False)),
+    "two gain and two phase crossings": ([0.3787, -0.2227], [1.0, -0.3095, 0.2257, -0.5167, 0.0677, 0.0393], 0.04,
+                                         (0, 0, True)),
 }
 
 
@@ -374,6 +382,17 @@ def test_margins_of_named_loops_match_the_reference(name):
     m = check(control.tf(np.atleast_1d(num), den, Ts))
     assert (m["open_loop_unstable_poles"], m["encirclements"], m["closed_loop_stable"]) == (P, W, stable)
     assert m["closed_loop_unstable_poles"] == P - W
+    assert all(-180 < p <= 180 for p in m["pm_deg"]), m["pm_deg"]
+    assert m["delay_margin_samples"] == pytest.approx(m["delay_margin_s"] / Ts, nan_ok=True)
+    # the modulus margin's frequency: where |1 + L| is least on a dense grid (to the grid's spacing)
+    ev = _evaluator(control.tf(np.atleast_1d(num), den, Ts))
+    th = np.linspace(1e-6, np.pi, 50_001)
+    with np.errstate(all="ignore"):
+        dist = np.abs(1 + ev(th))
+    k = int(np.nanargmin(dist))
+    assert m["modulus_margin"] == pytest.approx(dist[k], rel=1e-6, abs=1e-9)
+    if dist[k] < 0.999 * np.sort(dist)[min(2000, dist.size - 1)]:       # a distinct minimum: its frequency is defined
+        assert m["modulus_margin_f_Hz"] == pytest.approx(th[k] / (2 * np.pi * Ts), abs=np.pi / 50_000 / (2 * np.pi * Ts))
 
 
 def test_merge_adds_the_directions_of_crossings_closer_than_its_tolerance():

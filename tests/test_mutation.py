@@ -92,3 +92,16 @@ def test_a_malformed_equivalents_line_is_refused_with_its_line_number(tmp_path):
 def test_prepare_refuses_a_module_it_does_not_mutate(tmp_path):
     with pytest.raises(ValueError, match=r"^modules: \['data'\] are not among the mutated method modules"):
         mutation.prepare(tmp_path / "w", ["data"])
+
+
+def test_the_mutation_runs_use_every_test_file_of_the_methods():
+    """A test file of the methods left out of the runs would leave its kills uncounted."""
+    import re
+    uses = {p.name for p in (REPO / "tests").glob("test_*.py")
+            if re.search(r"^from rgo import .*\b(design|robust|ident|poly|sim)\b", p.read_text(), re.M)}
+    assert uses <= {Path(t).name for t in mutation.TESTS} | {"test_explore.py", "test_kit.py", "test_course.py",
+                                                             "test_notebooks.py", "test_parameters.py", "test_lite.py",
+                                                             "test_browser.py", "test_figures.py", "test_data.py",
+                                                             "test_driver_pendulum.py", "test_mechanics.py",
+                                                             "test_motor.py", "test_ledger.py", "test_layout.py"}, uses
+    assert all((REPO / t).is_file() for t in mutation.TESTS)
