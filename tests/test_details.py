@@ -1130,13 +1130,14 @@ def test_more_boundaries_of_ident():
 
 
 def test_more_of_rounding_study_and_the_selection():
-    from rgo import ident
     import pandas as pd
+
+    from rgo import ident
     A, B = np.array([1.0, -1.5, 0.56]), np.array([0.0, 0.5, 0.4, 0.06, 0.0])   # a trailing zero: no zero at 0
     got = ident.rounding_study(A, B, half_ulp=1e-3, n=1, seed=4)
     assert list(got.columns) == ["max_pole", "dc_gain", "zero0", "zero1"] and len(got) == 1
     rng = np.random.default_rng(4)
-    dA = rng.uniform(-1e-3, 1e-3, (1, 2))
+    rng.uniform(-1e-3, 1e-3, (1, 2))                            # the draw of A comes first
     dB = rng.uniform(-1e-3, 1e-3, (1, 3))
     z = np.sort(np.abs(np.roots(B[1:4] + dB[0])))[::-1]
     assert [got["zero0"][0], got["zero1"][0]] == pytest.approx(list(z)) and z[0] > z[1]

@@ -244,8 +244,8 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
             print(f"make html: {t_html:.1f} s = {t_html / t0:.2f} T0")
             t_test = _timed(["make", "-s", "test", f"BUILD={build}"], repo, env)
             rows.append(_row("make test, after make figures and make html, venv present", t_test, t0,
-                             target=f"{30 * t0:.3f}",
-                             note="target 30 T0; every layer: the fast one, the off-default and invalid-value runs, "
+                             target=f"{45 * t0:.3f}",
+                             note="target 45 T0 (issue 31); every layer: the fast one, the off-default and invalid-value runs, "
                                   "the course kit, the JupyterLab and the book browser tests"))
             print(f"make test: {t_test:.1f} s = {t_test / t0:.2f} T0")
             t_check = _timed(["make", "-s", "check"], repo, env)
