@@ -105,3 +105,12 @@ def test_the_mutation_runs_use_every_test_file_of_the_methods():
                                                              "test_driver_pendulum.py", "test_mechanics.py",
                                                              "test_motor.py", "test_ledger.py", "test_layout.py"}, uses
     assert all((REPO / t).is_file() for t in mutation.TESTS)
+
+
+def test_a_default_argument_mutant_is_shown_by_its_signature_for_functions_and_methods():
+    f = {"x_f__mutmut_orig": "def x_f__mutmut_orig(a, n=800):\n    return a",
+         "x_f__mutmut_1": "def x_f__mutmut_1(a, n=801):\n    return a",
+         "xǁCǁm__mutmut_orig": "def xǁCǁm__mutmut_orig(self, k=0):\n    return k",
+         "xǁCǁm__mutmut_2": "def xǁCǁm__mutmut_2(self, k=1):\n    return k"}
+    assert mutation.change(f, "rgo.design.x_f__mutmut_1") == "def (a, n=800): -> def (a, n=801):"
+    assert mutation.change(f, "rgo.sim.xǁCǁm__mutmut_2") == "def (self, k=0): -> def (self, k=1):"

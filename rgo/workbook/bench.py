@@ -257,9 +257,10 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
         t = best_of(fn)
         rows.append(_row(name, t, t0, target=f"{target:g}", note=note))
         print(f"{name}: {t:.4f} s (target {target:g} s)")
-    for r in mutation_rows(Path(out_csv).parent / "mutation.csv"):
+    scores = mutation_rows(Path(out_csv).parent / "mutation.csv")
+    for r in scores:
         print(r["what"])
-    rows += mutation_rows(Path(out_csv).parent / "mutation.csv")
+    rows += scores
     out_csv = Path(out_csv)
     out_csv.parent.mkdir(parents=True, exist_ok=True)
     with out_csv.open("w", newline="") as fh:

@@ -153,9 +153,9 @@ def change(functions: dict, key: str) -> str:
             old += [s.strip() for s in a[i1:i2]]
             new += [s.strip() for s in b[j1:j2]]
     if not old and not new:                       # only the signature line differs (a default argument)
-        old, new = [orig.splitlines()[0].strip()], [mutant.splitlines()[0].strip()]
-        old[0] = old[0].replace("x_" + name.rsplit("__mutmut_", 1)[0].split("x_", 1)[-1] + "__mutmut_orig", "")
-        new[0] = new[0].replace(name, "")
+        base = name.rsplit("__mutmut_", 1)[0]
+        old = [orig.splitlines()[0].strip().replace(base + "__mutmut_orig", "")]
+        new = [mutant.splitlines()[0].strip().replace(name, "")]
     return " / ".join(old) + " -> " + " / ".join(new)
 
 
@@ -273,7 +273,7 @@ def write(rows, survivors, out_csv, out_md) -> None:
     out_md.write_text("\n".join(lines) + "\n")
 
 
-def run(work, out_csv, out_md, *, modules=MODULES, max_children=2, names=()) -> list[dict]:
+def run(work, out_csv, out_md, *, modules=MODULES, max_children=2) -> list[dict]:
     """Prepare ``work``, run mutmut there, and write the scores and the survivors.
 
     Parameters
@@ -286,28 +286,17 @@ def run(work, out_csv, out_md, *, modules=MODULES, max_children=2, names=()) -> 
         The modules mutated (default: all of :data:`MODULES`).
     max_children : int
         mutmut's parallel workers.
-    names : sequence of str
-        Re-run only these mutants (mutmut's names or globs) in an existing ``work``; its sources and tests are
-        refreshed from the repository first.
 
     Returns
     -------
     list of dict
         The rows written to ``out_csv``.
     """
-    work = Path(work)
-    if names and (work / "mutants").is_dir():
-        for name in _COPY:                       # refresh the copy, keep mutmut's results
-            src = _REPO / name
-            if src.is_dir():
-                shutil.copytree(src, work / name, dirs_exist_ok=True,
-                                ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
-    else:
-        prepare(work, modules)
+    work = prepare(work, modules)
     mutmut = Path(sys.executable).with_name("mutmut")
     env = dict(os.environ, MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1", RGO_HYPOTHESIS="mutation")
     env.pop("RGO_BUILD", None)
-    cmd = [str(mutmut), "run", "--max-children", str(max_children), *names]
+    cmd = [str(mutmut), "run", "--max-children", str(max_children)]
     done = subprocess.run(cmd, cwd=work, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if done.returncode != 0:
         raise RuntimeError(f"mutmut failed ({done.returncode}): {done.stderr[-2000:]}")
@@ -336,7 +325,6 @@ def main(argv=None, prog="python -m rgo mutation") -> int:
     p.add_argument("--modules", nargs="*", default=list(MODULES))
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--target", type=float, default=85.0, help="the least score per module (%%)")
-    p.add_argument("--only", nargs="*", default=[], help="re-run these mutants (names or globs) in the last work folder")
     p.add_argument("--tally", action="store_true", help="only count the last run's results again")
     a = p.parse_args(argv)
     build = Path(a.build)
@@ -345,7 +333,7 @@ def main(argv=None, prog="python -m rgo mutation") -> int:
         rows, survivors = tally(work, a.modules, read_equivalents(_REPO / EQUIVALENTS))
         write(rows, survivors, out_csv, out_md)
     else:
-        rows = run(work, out_csv, out_md, modules=a.modules, max_children=a.jobs, names=a.only)
+        rows = run(work, out_csv, out_md, modules=a.modules, max_children=a.jobs)
     for r in rows:
         print(f"{r['module']:8s} {r['mutants']:5d} mutants, {r['killed']:5d} killed, {r['survived']:4d} survived "
               f"({r['equivalent']} equivalent): {r['score']} %")
