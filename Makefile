@@ -17,6 +17,10 @@ BATCH       := MPLBACKEND=Agg RGO_SVG=$(SVG)
 LAB_DIR     ?= notebooks
 LAB_ARGS    ?=
 ALLOW_ROOT  := $(if $(filter 0,$(shell id -u)),--allow-root,)
+# Python keeps its compiled modules (__pycache__, git-ignored) even where the environment says not to
+# (PYTHONDONTWRITEBYTECODE=1, as some containers set it): otherwise every kernel compiles rgo from source and every
+# pytest worker rewrites every test module's asserts again, about 14 s of make check's 46 s here
+unexport PYTHONDONTWRITEBYTECODE
 # pytest's workers: the notebook tests run in parallel on the machine's cores
 TEST_JOBS   ?= 2
 

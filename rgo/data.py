@@ -162,6 +162,15 @@ def read_csv(file: str | os.PathLike, *, display_name: str | None = None) -> pd.
     name = display_name or str(p)
     if not p.is_file():
         raise DataFileError(f"{name}: file not found")
+    st = p.stat()
+    return _parsed(str(p.resolve()), name, st.st_mtime_ns, st.st_size).copy(deep=True)
+
+
+@lru_cache(maxsize=64)
+def _parsed(path: str, name: str, mtime_ns: int, size: int) -> pd.DataFrame:
+    """:func:`read_csv`'s reading of one file, kept while the file is unchanged (its modification time and size are
+    part of the key): the graders and the notebooks read the same recordings many times. The caller gets a copy."""
+    p = Path(path)
     comments, header, rows, lines, raw = [], None, [], [], []
     with p.open(newline="", encoding="utf-8") as fh:
         for lineno, fields in enumerate(csv.reader(fh), start=1):

@@ -88,3 +88,22 @@ def test_no_data_file_points_outside_the_repository():
         if f.is_file():
             text = f.read_text(encoding="utf-8")
             assert "../" not in text and "shared/thesis" not in text, f"{f.relative_to(ROOT)} points outside the repository"
+
+
+def test_a_file_read_again_is_the_same_until_it_changes_and_a_caller_cannot_change_it(tmp_path):
+    """read_csv keeps what it read (the graders read one recording many times): every call gets a frame of its own,
+    and a file rewritten is read afresh."""
+    import os
+    f = tmp_path / "rec.csv"
+    f.write_text("# a recording\nt_s,u_V\n0,1.5\n0.04,2.5\n", encoding="utf-8")
+    first = data.read_csv(f)
+    first.loc[0, "u_V"] = -99.0
+    first.attrs["file"] = "changed"
+    again = data.read_csv(f)
+    assert again["u_V"].tolist() == [1.5, 2.5] and again.attrs["file"] == str(f)
+    assert list(again.attrs["lines"]) == [3, 4] and list(again.attrs["comments"]) == ["a recording"]
+    f.write_text("t_s,u_V\n0,7\n0.04,8\n0.08,9\n", encoding="utf-8")
+    st = f.stat()
+    os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns + 10**9))     # a later modification time, however coarse the clock
+    assert data.read_csv(f)["u_V"].tolist() == [7.0, 8.0, 9.0]
+    assert data.read_csv(f, display_name="mine").attrs["file"] == "mine"

@@ -49,6 +49,53 @@ RGO_DEPENDS = ["numpy", "scipy", "pandas", "matplotlib", "control", "ipywidgets"
 #: micropip and piplite install the rest), and the inline backend.
 KERNEL_NEEDS = ["micropip", "packaging", "ssl", "sqlite3", "comm", "jedi", "ipython", "matplotlib-inline",
                 "matplotlib-pyodide", "pyodide-unix-timezones"]
+#: The kernel's own wheels, which the Pyodide kernel's extension carries (its ``static/pypi/``): entered in the site's
+#: lock so that Pyodide loads them with everything else, instead of piplite installing them one after another.
+KERNEL_WHEELS = {"piplite": ("piplite", ["micropip"]), "ipykernel": ("ipykernel", []),
+                 "pyodide_kernel": ("pyodide-kernel", [])}
+#: What the kernel loads as Pyodide starts, in one batch (``loadPyodideOptions.packages``: fetched in parallel, and
+#: the kernel's one-by-one installs of these skipped): the kernel's own needs under the names its worker checks, and
+#: rgo with everything it imports, so that a notebook's first ``import rgo`` finds them loaded.
+PRELOAD = ["micropip", "piplite", "ssl", "sqlite3", "ipykernel", "comm", "pyodide_kernel", "jedi", "ipython",
+           "matplotlib-inline", "matplotlib-pyodide", "rgo"]
+#: Byte-compiles the site's wheels in Pyodide's own Python (run by Node): every module gets its ``__pycache__`` entry
+#: (PEP 552, unchecked hash, named as installed), so that an import in the browser unmarshals instead of compiling;
+#: the sources stay, for tracebacks. Run as ``node <script> <pyodide dir> <its lock> <in dir> <out dir> <wheel>...``.
+PYC_SCRIPT = r"""
+import { pathToFileURL } from "node:url";
+const [core, lock, src, out, ...wheels] = process.argv.slice(2);
+const { loadPyodide } = await import(pathToFileURL(core + "/pyodide.mjs").href);
+const py = await loadPyodide({ indexURL: core + "/", lockFileURL: lock, stdout: () => {},
+                               stderr: (s) => console.error(s) });
+for (const [dir, at] of [[src, "/src"], [out, "/out"]]) {
+  py.FS.mkdirTree(at);
+  py.FS.mount(py.FS.filesystems.NODEFS, { root: dir }, at);
+}
+py.globals.set("wheels", py.toPy(wheels));
+await py.runPythonAsync(`
+import base64, compileall, hashlib, pathlib, py_compile, shutil, sys, zipfile
+site = f"/lib/python{sys.version_info[0]}.{sys.version_info[1]}/site-packages"
+for name in wheels:
+    tmp = pathlib.Path("/tmp/wheel")
+    shutil.rmtree(tmp, ignore_errors=True)
+    with zipfile.ZipFile(f"/src/{name}") as z:
+        z.extractall(tmp)
+        members = [i.filename for i in z.infolist() if not i.is_dir()]
+    compileall.compile_dir(str(tmp), ddir=site, quiet=2, workers=1,
+                           invalidation_mode=py_compile.PycInvalidationMode.UNCHECKED_HASH)
+    pycs = sorted(str(f.relative_to(tmp)) for f in tmp.rglob("*.pyc") if str(f.relative_to(tmp)) not in members)
+    record = next(m for m in members if m.endswith(".dist-info/RECORD"))
+    lines = (tmp / record).read_text().splitlines()
+    for m in pycs:
+        data = (tmp / m).read_bytes()
+        digest = base64.urlsafe_b64encode(hashlib.sha256(data).digest()).rstrip(b"=").decode()
+        lines.append(f"{m},sha256={digest},{len(data)}")
+    (tmp / record).write_text("\\n".join(lines) + "\\n")
+    with zipfile.ZipFile(f"/out/{name}", "w", zipfile.ZIP_DEFLATED) as z:
+        for m in [x for x in members if x != record] + pycs + [record]:
+            z.writestr(zipfile.ZipInfo(m, (1980, 1, 1, 0, 0, 0)), (tmp / m).read_bytes(), zipfile.ZIP_DEFLATED)
+`);
+"""
 #: The core files of Pyodide the site serves.
 CORE = ("pyodide.js", "pyodide.mjs", "pyodide.asm.js", "pyodide.asm.wasm", "python_stdlib.zip")
 
@@ -68,7 +115,8 @@ def _sha256(path) -> str:
 def _run(cmd, what):
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
-        tail = (r.stderr or r.stdout).strip().splitlines()[-1:] or [""]
+        lines = (r.stderr or r.stdout).strip().splitlines()
+        tail = [x for x in lines if "Error" in x][-1:] or lines[-1:] or [""]
         raise LiteError(f"{what} failed ({' '.join(map(str, cmd[:3]))} ...): {tail[0]}")
     return r.stdout
 
@@ -225,13 +273,69 @@ def _canon(name) -> str:
     return re.sub(r"[-_.]+", "-", name).lower()
 
 
+def byte_compile(static, files, cache, lock) -> dict:
+    """Byte-compile wheels for the site's Pyodide, in that Pyodide (run by Node, :data:`PYC_SCRIPT`); each result is
+    kept in ``cache`` under its source's sha256, so a rebuild compiles only what changed (rgo's wheel).
+
+    Parameters
+    ----------
+    static : path-like
+        The site's ``static/pyodide`` folder: Pyodide's core and the wheels, replaced by their compiled versions.
+    files : list of str
+        The wheels' file names.
+    cache : path-like
+        The download cache (its ``pyc/``).
+    lock : dict
+        Pyodide's official lock (:func:`official_lock`), which Pyodide reads as it starts.
+
+    Returns
+    -------
+    dict
+        File name -> the compiled wheel's sha256.
+
+    Raises
+    ------
+    LiteError
+        Node is missing or the compilation failed.
+    """
+    static, cache = Path(static), Path(cache) / "pyc"
+    todo, done = [], {}
+    for f in files:
+        kept = cache / _sha256(static / f) / f
+        if kept.is_file():
+            done[f] = kept
+        else:
+            todo.append(f)
+    if todo:
+        node = shutil.which("node")
+        if node is None:
+            raise LiteError("node (Node.js) is needed to byte-compile the live book's wheels, and is not on PATH")
+        fresh = cache / "fresh"
+        shutil.rmtree(fresh, ignore_errors=True)
+        fresh.mkdir(parents=True)
+        script, lockfile = cache / "compile.mjs", cache / "pyodide-lock.json"
+        script.write_text(PYC_SCRIPT, encoding="utf-8")
+        lockfile.write_text(json.dumps(lock), encoding="utf-8")
+        _run([node, str(script), str(static.resolve()), str(lockfile.resolve()), str(static.resolve()),
+              str(fresh.resolve()), *todo], "byte-compiling the wheels in Pyodide")
+        for f in todo:
+            kept = cache / _sha256(static / f) / f
+            kept.parent.mkdir(parents=True, exist_ok=True)
+            shutil.move(str(fresh / f), kept)
+            done[f] = kept
+        shutil.rmtree(fresh)
+    for f, kept in done.items():
+        shutil.copyfile(kept, static / f)
+    return {f: _sha256(static / f) for f in files}
+
+
 def _entry(wheel, name, version, imports, depends) -> dict:
     return {"name": name, "version": version, "file_name": Path(wheel).name, "install_dir": "site",
             "sha256": _sha256(wheel), "package_type": "package", "imports": imports, "depends": depends,
             "unvendored_tests": False, "shared_library": False}
 
 
-def assemble(parts, repo, static) -> dict:
+def assemble(parts, repo, static, cache) -> dict:
     """Lay out the site's ``static/pyodide/``: Pyodide's core, the verified wheels, the pure ones and rgo's, and the
     lock that names them.
 
@@ -243,6 +347,8 @@ def assemble(parts, repo, static) -> dict:
         The working tree.
     static : path-like
         The ``static/pyodide`` folder to write.
+    cache : path-like
+        The download cache (the compiled wheels are kept there, :func:`byte_compile`).
 
     Returns
     -------
@@ -263,11 +369,23 @@ def assemble(parts, repo, static) -> dict:
     for pkg, (version, imports, depends) in PURE.items():
         shutil.copy2(parts["pure"][pkg], static / parts["pure"][pkg].name)
         packages[pkg] = _entry(static / parts["pure"][pkg].name, pkg, version, imports, depends)
+    kernel = next((w for w in parts["extensions"] if Path(w).name.startswith("jupyterlite_pyodide_kernel-")), None)
+    if kernel is None:
+        raise LiteError("no jupyterlite-pyodide-kernel wheel among the extensions")
+    with zipfile.ZipFile(kernel) as z:
+        carried = {Path(n).name: n for n in z.namelist() if "/static/pypi/" in n and n.endswith(".whl")}
+        for module, (name, depends) in KERNEL_WHEELS.items():
+            found = [f for f in carried if f.startswith(f"{module}-")]
+            if len(found) != 1:
+                raise LiteError(f"{Path(kernel).name} carries {len(found)} {module} wheels, not one")
+            with z.open(carried[found[0]]) as src, open(static / found[0], "wb") as dst:
+                shutil.copyfileobj(src, dst)
+            packages[name] = _entry(static / found[0], name, found[0].split("-")[1], [module], depends)
     wheel = rgo_wheel(repo, static)
     packages["rgo"] = _entry(wheel, "rgo", wheel.name.split("-")[1], ["rgo"], RGO_DEPENDS)
     # only what rgo and the kernel need, and all of it: the carrier's other packages stay out of the site
     by_name = {_canon(k): k for k in packages}
-    need, todo = set(), ["rgo", *KERNEL_NEEDS]
+    need, todo = set(), ["rgo", *KERNEL_NEEDS, *PRELOAD]
     while todo:
         name = _canon(todo.pop())
         if name in need:
@@ -279,18 +397,22 @@ def assemble(parts, repo, static) -> dict:
     for k in list(packages):
         if _canon(k) not in need:
             (static / packages.pop(k)["file_name"]).unlink()
+    wheels = {v["file_name"]: k for k, v in packages.items() if v["file_name"].endswith(".whl")}
+    for f, digest in byte_compile(static, sorted(wheels), cache, lock).items():
+        packages[wheels[f]] = {**packages[wheels[f]], "sha256": digest}
     site_lock = {**lock, "packages": packages}
     (static / "pyodide-lock.json").write_text(json.dumps(site_lock, indent=1, sort_keys=True), encoding="utf-8")
     return site_lock
 
 
-#: The kernel's settings: Pyodide from the site, never from PyPI.
+#: The kernel's settings: Pyodide from the site, never from PyPI, and everything a notebook needs loaded as it starts.
 SETTINGS = {"jupyter-lite-schema-version": 0, "jupyter-config-data": {
     "appName": "rgo workbook, live", "disabledExtensions": ["@jupyterlite/application-extension:logo"],
     # every cell stays on the page (JupyterLab's windowing would drop those out of view): find-in-page works
     "settingsOverrides": {"@jupyterlab/notebook-extension:tracker": {"windowingMode": "none"}},
     "litePluginSettings": {"@jupyterlite/pyodide-kernel-extension:kernel": {
-        "pyodideUrl": "./static/pyodide/pyodide.js", "disablePyPIFallback": True}}}}
+        "pyodideUrl": "./static/pyodide/pyodide.js", "disablePyPIFallback": True,
+        "loadPyodideOptions": {"packages": PRELOAD}}}}}
 
 
 def contents(repo, build, into) -> list[Path]:
@@ -368,7 +490,7 @@ def build(repo, build_dir, out, cache) -> Path:
         shutil.rmtree(src)
     (src / "site").mkdir(parents=True)
     parts = fetch(cache)
-    assemble(parts, repo, src / "site" / "static" / "pyodide")
+    assemble(parts, repo, src / "site" / "static" / "pyodide", cache)
     (src / "site" / "jupyter-lite.json").write_text(json.dumps(SETTINGS, indent=1), encoding="utf-8")
     config = {"LiteBuildConfig": {"ignore_sys_prefix": ["federated_extensions"],
                                   "federated_extensions": [str(w.resolve()) for w in parts["extensions"]]}}
