@@ -1,3 +1,4 @@
+import contextlib
 import os
 import shutil
 import sys
@@ -113,6 +114,41 @@ def chromium():
         browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
         yield browser
         browser.close()
+
+
+@contextlib.contextmanager
+def shared_kernel(path, timeout_s=600):
+    """One kernel (``python3``, the venv's) for many notebook runs by :func:`run_in_kernel`, started in ``path``: the
+    runs share its imported modules, not their namespaces. A kernel's start and the imports cost a papermill run
+    about 4.5 s of its own before its work; the thesis runs (``make figures``) still get a fresh kernel each."""
+    import nbformat
+    from nbclient import NotebookClient
+    client = NotebookClient(nbformat.v4.new_notebook(), kernel_name="python3", timeout=timeout_s,
+                            resources={"metadata": {"path": str(path)}})
+    with client.setup_kernel():
+        yield client
+
+
+def run_in_kernel(client, nb, parameters, cwd):
+    """Execute ``nb`` in a :func:`shared_kernel` as papermill would: its cells in order, the parameters injected (as
+    papermill's translator writes them) after the parameters cell, from an empty namespace (``%reset -f``) in
+    ``cwd``; returns the executed notebook. A failing cell raises nbclient's ``CellExecutionError``."""
+    import nbformat
+    from papermill.translators import PythonTranslator
+    reset = nbformat.v4.new_code_cell(f"%reset -f\nimport os\nos.chdir({str(cwd)!r})")
+    injected = nbformat.v4.new_code_cell(PythonTranslator.codify(parameters))
+    if nb.nbformat_minor < 5:                 # the notebook's own format: cell ids came with 4.5
+        del reset["id"], injected["id"]
+    cells = [reset]
+    for c in nb.cells:
+        cells.append(c)
+        if "parameters" in c.metadata.get("tags", []):
+            cells.append(injected)
+    client.nb.nbformat_minor, client.nb.metadata, client.nb.cells = nb.nbformat_minor, nb.metadata, cells
+    for i, c in enumerate(cells):
+        if c.cell_type == "code":
+            client.execute_cell(c, i)
+    return client.nb
 
 
 def solution_answers(path, student=None):

@@ -7,10 +7,18 @@ solutions must follow."""
 import nbformat
 import numpy as np
 import pytest
-from conftest import NOTEBOOK_DIR, answered, data_digest, scores, solution_answers, submit, variant_line
-from nbclient import NotebookClient
+from conftest import (
+    NOTEBOOK_DIR,
+    answered,
+    data_digest,
+    run_in_kernel,
+    scores,
+    shared_kernel,
+    solution_answers,
+    submit,
+    variant_line,
+)
 from nbclient.exceptions import CellExecutionError
-from papermill.translators import PythonTranslator
 
 from rgo.course import grade, release
 
@@ -221,29 +229,9 @@ def with_variant(nb, variant):
 
 @pytest.fixture(scope="module")
 def kernel():
-    """One kernel for the assignments' runs (as for the invalid values in test_parameters): each run starts from an
-    empty namespace (``%reset -f``) in the assignment's folder; only imported modules carry over."""
-    client = NotebookClient(nbformat.v4.new_notebook(), kernel_name="python3", timeout=300,
-                            resources={"metadata": {"path": str(NOTEBOOK_DIR / "exercises")}})
-    with client.setup_kernel():
+    """One kernel for the assignments' runs (as for the variants and the invalid values in test_parameters)."""
+    with shared_kernel(NOTEBOOK_DIR / "exercises") as client:
         yield client
-
-
-def _run(client, nb, parameters, cwd):
-    """Execute ``nb`` in the shared kernel as papermill would: its cells in order, the parameters injected after the
-    parameters cell, from a clean namespace in ``cwd``; returns the executed notebook."""
-    reset = nbformat.v4.new_code_cell(f"%reset -f\nimport os\nos.chdir({str(cwd)!r})")
-    injected = nbformat.v4.new_code_cell(PythonTranslator.codify(parameters))
-    cells = [reset]
-    for c in nb.cells:
-        cells.append(c)
-        if "parameters" in c.metadata.get("tags", []):
-            cells.append(injected)
-    client.nb.cells = cells
-    for i, c in enumerate(cells):
-        if c.cell_type == "code":
-            client.execute_cell(c, i)
-    return client.nb
 
 
 @pytest.mark.parametrize("path", ASSIGNMENTS, ids=IDS)
@@ -254,7 +242,7 @@ def test_the_solution_follows_another_variant(path, kernel, tmp_path):
     nb = with_variant(nbformat.read(path, as_version=4), OTHER[path.stem])
     before = data_digest()
     try:
-        out = _run(kernel, nb, {"output_dir": str(tmp_path)}, path.parent)
+        out = run_in_kernel(kernel, nb, {"output_dir": str(tmp_path)}, path.parent)
     except CellExecutionError as exc:
         pytest.fail(f"{path.stem} under {OTHER[path.stem]}: {exc.ename}: {exc.evalue}", pytrace=False)
     assert data_digest() == before, f"running {path.stem} changed data/"

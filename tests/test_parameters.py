@@ -6,18 +6,18 @@ Three layers:
 - every parameter of every notebook given one invalid value, executed in a real kernel (one kernel for all
   notebooks: each value runs the parameters cell, papermill's injected cell and the setup cell), and the error
   must be a ``ParameterError`` naming the parameter and saying what is allowed;
-- every notebook run to the end by papermill with every parameter changed (small values, to keep it short): it
-  must complete, write its figures and ledger part to its own folder, record which parameters differed, and
-  leave the thesis build alone.
+- every notebook run to the end with every parameter changed (small values, to keep it short), as papermill runs
+  it (the parameters injected after the parameters cell) in a kernel that serves every run of a worker, each from
+  an empty namespace: it must complete, write its figures and ledger part to its own folder, record which
+  parameters differed, and leave the thesis build alone.
 """
 import json
 import os
 from pathlib import Path
 
 import nbformat
-import papermill as pm
 import pytest
-from conftest import NOTEBOOK_DIR, chapter_notebooks, data_digest
+from conftest import NOTEBOOK_DIR, chapter_notebooks, data_digest, run_in_kernel, shared_kernel
 from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 from papermill.translators import PythonTranslator
@@ -306,20 +306,26 @@ def test_every_invalid_value_is_refused_clearly():
 ASSIGNMENTS = {f"exercises/{p.stem}" for p in release.assignments(NOTEBOOK_DIR / "exercises")}
 
 
+@pytest.fixture(scope="module")
+def kernel():
+    """One kernel for the variant runs of a worker, each from an empty namespace in its notebook's folder."""
+    with shared_kernel(NOTEBOOK_DIR, TIMEOUT_S) as client:
+        yield client
+
+
 @pytest.mark.notebook
 @pytest.mark.parametrize("key", [k for k in KEYS if k not in ASSIGNMENTS])
-def test_variant_runs_to_the_end_in_its_own_folder(key, tmp_path):
+def test_variant_runs_to_the_end_in_its_own_folder(key, kernel, tmp_path):
     path = KEYS[key]
     folder = tmp_path / "out"
     folder.mkdir()
     before = data_digest()
     params = {"output_dir": str(folder), **VARIANTS[key]}
     try:
-        pm.execute_notebook(str(path), str(folder / "run.ipynb"), parameters=params, kernel_name="python3",
-                            cwd=str(path.parent), execution_timeout=TIMEOUT_S, progress_bar=False)
-    except pm.PapermillExecutionError as exc:
-        pytest.fail(f"{key} with {VARIANTS[key]}: cell {exc.cell_index} failed:\n{exc.source}\n\n{exc.ename}: "
-                    f"{exc.evalue}\n" + "".join(exc.traceback), pytrace=False)
+        nbformat.write(run_in_kernel(kernel, nbformat.read(path, as_version=4), params, path.parent),
+                       folder / "run.ipynb")
+    except CellExecutionError as exc:
+        pytest.fail(f"{key} with {VARIANTS[key]}: {exc}", pytrace=False)
     assert data_digest() == before, f"running {key} changed data/"
     assert not (folder / "variants").exists(), "a run given its own output_dir must write there, not to variants/"
     stem = key.split("/")[-1]

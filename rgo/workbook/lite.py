@@ -12,8 +12,9 @@ nothing):
 - the pure wheels the workbook needs beside them (:data:`PURE`: python-control, ipywidgets) from PyPI, and ``rgo``
   itself, as a wheel built from this working tree with a copy of ``data/`` inside (``rgo/_data/``).
 
-The pure wheels and ``rgo`` are entered in the site's ``pyodide-lock.json``, so that a plain ``import rgo`` in a
-live notebook loads it and everything it needs. The site is built by ``jupyter lite build`` (jupyterlite-core with
+The pure wheels, the kernel's own (from its extension) and ``rgo`` are entered in the site's ``pyodide-lock.json``,
+so that a plain ``import rgo`` in a live notebook loads it and everything it needs; the kernel loads all of it as
+Pyodide starts (:data:`PRELOAD`), and every wheel is byte-compiled for the site's Pyodide (:func:`byte_compile`). The site is built by ``jupyter lite build`` (jupyterlite-core with
 the Pyodide kernel), its kernel told never to fall back to PyPI, and its one request outside the site (JupyterLite's
 stylesheet asks a fonts service for its logo's font) removed: the live book asks nothing of any host but its own.
 """
