@@ -27,7 +27,12 @@ def _import_every_rgo_module():
         importlib.import_module(m.name)
 
 
-_import_every_rgo_module()
+def pytest_configure(config):
+    """Every rgo module imported before any test is collected, in each process that runs tests: not in pytest-xdist's
+    controller, which only hands the tests out (importing there cost make check's start about 3 s)."""
+    if getattr(config.option, "numprocesses", None) and not hasattr(config, "workerinput"):
+        return
+    _import_every_rgo_module()
 
 
 # Hypothesis's profiles. "stable" (make check, make test): derandomized, the same examples on every run, so a run

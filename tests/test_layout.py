@@ -5,6 +5,7 @@ names one that exists; ``import rgo`` is a front door to the methods; no noteboo
 import ast
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from conftest import ROOT
@@ -156,3 +157,11 @@ def test_notebooks_call_no_private_function():
 def test_the_private_use_check_can_fail():
     assert (private_uses("%matplotlib inline\nx = robust._freq(1)\nfrom rgo.design import _poly\ny = a.__name__")
             == [("_freq", 2), ("_poly", 3)])
+
+
+def test_make_bench_times_the_make_targets_of_this_working_tree():
+    """make bench runs make -j2 figures, make html, make test and make check where the Makefile is (it ran them in
+    rgo/ once the module had moved into rgo/workbook/, and failed: "No rule to make target 'figures'")."""
+    from rgo.workbook import bench
+    assert bench.REPO == Path(__file__).resolve().parent.parent
+    assert "\nfigures:" in (bench.REPO / "Makefile").read_text(encoding="utf-8")

@@ -23,6 +23,10 @@ from pathlib import Path
 TIMINGS: dict = {}
 
 
+#: The working tree whose Makefile ``make bench`` times (this file is ``rgo/workbook/bench.py`` in it).
+REPO = Path(__file__).resolve().parents[2]
+
+
 def timing(name, target_s, note):
     """Register a timing for ``make bench`` (a decorator).
 
@@ -204,7 +208,7 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
     env.pop("MAKEFLAGS", None)
     env.pop("MFLAGS", None)
     env.pop("MAKELEVEL", None)
-    repo = Path(__file__).resolve().parent.parent
+    repo = REPO
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
