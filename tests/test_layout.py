@@ -88,11 +88,26 @@ def test_import_rgo_opens_onto_the_methods():
     assert out[2] == "rgo.workbook.ledger rgo.course.grade"
 
 
+def test_the_command_line_is_python_m_rgo():
+    """``python -m rgo`` itself, in a process of its own: it lists the commands and runs one."""
+    r = subprocess.run([sys.executable, "-m", "rgo"], capture_output=True, text=True)
+    assert "usage: python -m rgo <command>" in r.stdout + r.stderr and "runner" in r.stdout + r.stderr
+    r = subprocess.run([sys.executable, "-m", "rgo", "runner", "--help"], capture_output=True, text=True)
+    assert r.returncode == 0 and "python -m rgo runner" in r.stdout, r.stderr
+
+
 @pytest.mark.parametrize("command", ["runner", "ledger", "report", "exercises", "course", "book", "lite", "data",
-                                     "bench"])
-def test_one_command_line_runs_every_command(command):
-    r = subprocess.run([sys.executable, "-m", "rgo", command, "--help"], capture_output=True, text=True)
-    assert r.returncode == 0 and f"python -m rgo {command}" in r.stdout, r.stderr
+                                     "bench", "parameters", "mutation"])
+def test_one_command_line_runs_every_command(command, capsys):
+    """Each command answers ``--help`` under its own name, through the command line's dispatch (rgo.__main__.main,
+    in this process: a process each cost 0.7 s)."""
+    from rgo.__main__ import main
+    try:
+        status = main([command, "--help"])
+    except SystemExit as exc:                # argparse's --help
+        status = exc.code
+    out = capsys.readouterr().out
+    assert status in (0, None) and f"python -m rgo {command}" in out, out
 
 
 #: the thesis's numbers the issue named, each with its one home in rgo.data (data/thesis/design_inputs.csv): Ts and
