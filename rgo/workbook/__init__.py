@@ -15,6 +15,12 @@ The thesis's methods (:mod:`rgo.design`, ...) never import from here.
 """
 
 import importlib
+from pathlib import Path
+
+#: The working tree this package sits in (``rgo/workbook/`` in it): where ``make bench`` runs make and ``make
+#: mutation`` copies from. (The notebooks' runs find it from ``data/``, :func:`rgo.data.root`, which ``RGO_DATA`` may
+#: move; these two need the Makefile's tree itself.)
+REPO = Path(__file__).resolve().parents[2]
 
 
 def __getattr__(name):

@@ -19,12 +19,10 @@ import tempfile
 import time
 from pathlib import Path
 
+from . import REPO
+
 #: name -> (callable taking no argument, target in seconds, what it measures)
 TIMINGS: dict = {}
-
-
-#: The working tree whose Makefile ``make bench`` times (this file is ``rgo/workbook/bench.py`` in it).
-REPO = Path(__file__).resolve().parents[2]
 
 
 def timing(name, target_s, note):
@@ -208,7 +206,7 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
     env.pop("MAKEFLAGS", None)
     env.pop("MFLAGS", None)
     env.pop("MAKELEVEL", None)
-    repo = REPO
+    repo = REPO                                   # the working tree whose Makefile is timed
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)

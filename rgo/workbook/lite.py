@@ -276,7 +276,8 @@ def _canon(name) -> str:
 
 def byte_compile(static, files, cache, lock) -> dict:
     """Byte-compile wheels for the site's Pyodide, in that Pyodide (run by Node, :data:`PYC_SCRIPT`); each result is
-    kept in ``cache`` under its source's sha256, so a rebuild compiles only what changed (rgo's wheel).
+    kept in ``cache`` under its source's sha256 (and the script's), so a rebuild compiles only what changed (rgo's
+    wheel).
 
     Parameters
     ----------
@@ -299,14 +300,10 @@ def byte_compile(static, files, cache, lock) -> dict:
     LiteError
         Node is missing or the compilation failed.
     """
-    static, cache = Path(static), Path(cache) / "pyc"
-    todo, done = [], {}
-    for f in files:
-        kept = cache / _sha256(static / f) / f
-        if kept.is_file():
-            done[f] = kept
-        else:
-            todo.append(f)
+    static = Path(static)
+    cache = Path(cache) / "pyc" / hashlib.sha256(PYC_SCRIPT.encode()).hexdigest()[:16]     # another script, afresh
+    kept = {f: cache / _sha256(static / f) / f for f in files}
+    todo = [f for f in files if not kept[f].is_file()]
     if todo:
         node = shutil.which("node")
         if node is None:
@@ -320,13 +317,11 @@ def byte_compile(static, files, cache, lock) -> dict:
         _run([node, str(script), str(static.resolve()), str(lockfile.resolve()), str(static.resolve()),
               str(fresh.resolve()), *todo], "byte-compiling the wheels in Pyodide")
         for f in todo:
-            kept = cache / _sha256(static / f) / f
-            kept.parent.mkdir(parents=True, exist_ok=True)
-            shutil.move(str(fresh / f), kept)
-            done[f] = kept
+            kept[f].parent.mkdir(parents=True, exist_ok=True)
+            shutil.move(str(fresh / f), kept[f])
         shutil.rmtree(fresh)
-    for f, kept in done.items():
-        shutil.copyfile(kept, static / f)
+    for f in files:
+        shutil.copyfile(kept[f], static / f)
     return {f: _sha256(static / f) for f in files}
 
 

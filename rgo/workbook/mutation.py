@@ -36,6 +36,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from . import REPO
+
 #: the method modules mutated, in the order of the CSV's rows
 MODULES = ("design", "robust", "ident", "poly", "sim")
 
@@ -51,7 +53,6 @@ _COPY = ("rgo", "tests", "data", "pyproject.toml")
 
 #: mutmut's exit codes (mutmut.stats.status_by_exit_code) as the CSV counts them
 _KILLED = {1, 3, 24, -24, 36, 152, 255, 37}
-_REPO = Path(__file__).resolve().parent.parent.parent
 
 
 def _config(modules, tests) -> str:
@@ -97,7 +98,7 @@ def prepare(work, modules=MODULES, tests=TESTS) -> Path:
     work.mkdir(parents=True)
     ignore = shutil.ignore_patterns("__pycache__", "*.egg-info", "mutants")
     for name in _COPY:
-        src = _REPO / name
+        src = REPO / name
         if src.is_dir():
             shutil.copytree(src, work / name, ignore=ignore)
         else:
@@ -300,7 +301,7 @@ def run(work, out_csv, out_md, *, modules=MODULES, max_children=2) -> list[dict]
     done = subprocess.run(cmd, cwd=work, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if done.returncode != 0:
         raise RuntimeError(f"mutmut failed ({done.returncode}): {done.stderr[-2000:]}")
-    rows, survivors = tally(work, modules, read_equivalents(_REPO / EQUIVALENTS))
+    rows, survivors = tally(work, modules, read_equivalents(REPO / EQUIVALENTS))
     write(rows, survivors, out_csv, out_md)
     return rows
 
@@ -330,7 +331,7 @@ def main(argv=None, prog="python -m rgo mutation") -> int:
     build = Path(a.build)
     work, out_csv, out_md = build / "mutation" / "work", build / "mutation.csv", build / "mutation-survivors.md"
     if a.tally:
-        rows, survivors = tally(work, a.modules, read_equivalents(_REPO / EQUIVALENTS))
+        rows, survivors = tally(work, a.modules, read_equivalents(REPO / EQUIVALENTS))
         write(rows, survivors, out_csv, out_md)
     else:
         rows = run(work, out_csv, out_md, modules=a.modules, max_children=a.jobs)
