@@ -4,13 +4,23 @@ Debian's Chromium, every request the page makes recorded.
 From the built book: the explorer runs live and a slider move redraws its plot and its margins line; an assignment's
 students' version runs live and a part answered says correct; Chapter 6, and Chapter 4c, which reads
 ``data/synthetic/``, run to the end on Pyodide and give every claim the status ``build/ledger.csv`` gives it. No
-request leaves 127.0.0.1. Where the live book could not be built (``build/lite-missing.txt`` says why) the tests
+request leaves 127.0.0.1.
+
+A Pyodide kernel costs about half a minute to start here, so the live lab's checks share one (the explorer, a page
+of JupyterLite's REPL, has its own): the assignment opens from its link and runs in the notebook as a student runs
+it, and the two chapters then run cell by cell on that kernel, each from an empty namespace (``%reset -f``) in its
+own folder, as ``conftest.run_in_kernel`` runs the desktop variants. JupyterLite cannot attach a second notebook to
+a running kernel, so the chapters' cells go to the kernel through JupyterLab's own API (``window.jupyterapp``, which
+the test's page asks for with the ``exposeAppInBrowser`` option, as ``test_browser`` does), and their claims are read
+from the outputs the kernel sent. Where the live book could not be built (``build/lite-missing.txt`` says why) the tests
 are skipped with that reason, and ``RGO_REQUIRE_BROWSER=1`` (``.ci/run``) makes it a failure.
 """
 import csv
 import functools
 import http.server
+import json
 import os
+import re
 import threading
 import time
 from pathlib import Path
@@ -33,6 +43,8 @@ pytestmark = [pytest.mark.skipif(not BUILT, reason="live book tests skipped: " +
 #: how long a live notebook may take to run to the end here (Pyodide on a 2-core machine; Chapter 6 takes about 40 s)
 RUN_MS = 300_000
 #: the kernel is idle (the notebook's status bar says so)
+#: the assignment the live lab opens on (its live link), and whose part (c) the student answers there
+ASSIGNMENT = "exercises/06a_sylvester_by_hand.ipynb"
 IDLE = """() => [...document.querySelectorAll('.jp-StatusBar-Widget')].some(e => /Pyodide\\)? \\| Idle/.test(e.innerText))"""
 
 
@@ -77,26 +89,102 @@ def live(reader, served):
 def _record(what, **seconds):
     """Note how long the live book took (``build/lite-timings.json``, for the README and the closing note): a
     measurement, not a pass mark; the targets are judged over repeated runs, not by one test under load."""
-    import json
     f = BUILD / "lite-timings.json"
     times = json.loads(f.read_text(encoding="utf-8")) if f.is_file() else {}
     times[what] = {k: round(v, 2) for k, v in seconds.items()}
     f.write_text(json.dumps(times, indent=1, sort_keys=True) + "\n", encoding="utf-8")
 
 
-def _open_live(page, base, path):
-    """Open the live notebook ``path`` (a page's link), wait for its Pyodide kernel, Run All; returns its panel, the
-    seconds to a ready kernel and when Run All began. One at a time: three Pyodide kernels started at once on two
-    cores took 53 s each to be ready under make test's load (13 s alone), and gained no time overall."""
+def _expose_app(route):
+    """The live lab's settings with ``exposeAppInBrowser`` on (``window.jupyterapp``), for this test's page only."""
+    response = route.fetch()
+    config = json.loads(response.text())
+    config.setdefault("jupyter-config-data", {})["exposeAppInBrowser"] = "true"
+    route.fulfill(response=response, body=json.dumps(config))
+
+
+@pytest.fixture(scope="module")
+def lab_kernel(chromium, served):
+    """One page of the live lab, opened on the assignment's live link, and its Pyodide kernel, shared by the lab's
+    checks (the module's docstring says why); ``used`` says whether a check has run code on it yet. A browser
+    context of its own, every request to another host recorded: in the reader's, JupyterLite's service worker,
+    registered by the explorer's page, answers the lab's settings before the test's page can see them."""
+    ctx = chromium.new_context(viewport={"width": 1300, "height": 950})
+    ctx.outside = []
+    ctx.on("request", lambda r: ctx.outside.append(r.url)
+           if not r.url.startswith((served, "data:", "blob:", "about:")) else None)
+    page = ctx.new_page()
+    page.dialogs_seen = []
+    page.route("**/lite/lab/jupyter-lite.json", _expose_app)
     t0 = time.monotonic()
-    page.goto(base + f"lite/lab/index.html?path={path}")
-    _poll(page, f"() => !!{PANEL}", timeout_ms=60_000, what=f"{path} to open in the live book")
-    _poll(page, IDLE, timeout_ms=90_000, what=f"the Pyodide kernel of {path} to be ready")
-    ready = time.monotonic() - t0
-    page.get_by_role("menuitem", name="Run", exact=True).click()
-    page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
-    _poll(page, STARTED, timeout_ms=30_000, what=f"Run All to start {path}")
-    return page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)"), ready, time.monotonic()
+    page.goto(served + f"lite/lab/index.html?path={ASSIGNMENT}")
+    _poll(page, f"() => !!{PANEL}", timeout_ms=60_000, what=f"{ASSIGNMENT} to open in the live book")
+    _poll(page, IDLE, timeout_ms=90_000, what=f"the Pyodide kernel of {ASSIGNMENT} to be ready")
+    assert page.evaluate("() => !!window.jupyterapp"), "the live lab's page has no window.jupyterapp"
+    state = {"page": page, "base": served, "ready_s": time.monotonic() - t0, "used": False, "context": ctx}
+    yield state
+    ctx.close()
+
+
+@pytest.fixture
+def lab(lab_kernel):
+    """The shared live lab for one check; a request outside the book during it (or during the lab's start) fails
+    the check."""
+    outside = lab_kernel["context"].outside
+    seen = 0 if not lab_kernel["used"] else len(outside)
+    yield lab_kernel
+    lab_kernel["used"] = True
+    assert not outside[seen:], f"the live book asked another host: {outside[seen:][:5]}"
+
+
+#: run code cells one after another on the live lab's kernel, from an empty namespace in ``cwd``: each cell's
+#: status and the outputs the kernel sent for it (stream, display data and results, errors); stops at an error
+RUN_CELLS = """async ([cells, cwd]) => {
+    const kernel = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
+    const run = code => new Promise(resolve => {
+        const outputs = [];
+        const future = kernel.requestExecute({code, stop_on_error: true, store_history: false});
+        future.onIOPub = msg => {
+            if (['stream', 'display_data', 'execute_result', 'error'].includes(msg.header.msg_type))
+                outputs.push({type: msg.header.msg_type, content: msg.content});
+        };
+        future.done.then(reply => resolve({status: reply.content.status, outputs}),
+                         err => resolve({status: 'error', outputs: [{type: 'error', content: {ename: String(err)}}]}));
+    });
+    const start = await run('%reset -f\\nimport os\\nos.chdir(' + JSON.stringify(cwd) + ')');
+    if (start.status !== 'ok') return [start];
+    const done = [];
+    for (const code of cells) {
+        const r = await run(code);
+        done.push(r);
+        if (r.status !== 'ok') break;
+    }
+    return done;
+}"""
+#: where the live book's kernel starts for a notebook in ``folder`` (JupyterLite's drive, mounted at /drive)
+DRIVE = "/drive"
+
+
+def _text(output):
+    """An output's text as a reader sees it: a stream's text, an error's name, message and traceback, or the
+    HTML and plain text of a display."""
+    c = output["content"]
+    if output["type"] == "stream":
+        return c.get("text", "")
+    if output["type"] == "error":
+        return "\n".join([f"{c.get('ename', '')}: {c.get('evalue', '')}", *c.get("traceback", [])])
+    data = c.get("data", {})
+    return "\n".join(str(data.get(k, "")) for k in ("text/html", "text/plain"))
+
+
+def _run_on_lab_kernel(lab, notebook):
+    """Run the live book's copy of ``notebook`` (a path under ``lite/files``) cell by cell on the shared kernel, in
+    its own folder; returns the cells' sources and what each sent back."""
+    nb = json.loads((LITE / "files" / notebook).read_text(encoding="utf-8"))
+    cells = ["".join(c["source"]) if isinstance(c["source"], list) else c["source"]
+             for c in nb["cells"] if c["cell_type"] == "code"]
+    folder = f"{DRIVE}/{Path(notebook).parent.as_posix()}"
+    return cells, lab["page"].evaluate(RUN_CELLS, [cells, folder])
 
 
 def test_the_book_links_each_page_to_its_live_notebook():
@@ -131,9 +219,16 @@ def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live
     _record("explorer", open_s=ready, slider_redraw_s=redraw)
 
 
-def test_a_live_assignment_grades_in_the_browser(live):
-    page, base = live
-    panel, _, _ = _open_live(page, base, "exercises/06a_sylvester_by_hand.ipynb")
+def test_a_live_assignment_grades_in_the_browser(lab):
+    """The assignment's live link opens its students' version on a Pyodide kernel; Run All runs it unanswered, and
+    part (c) answered in its cell says correct."""
+    page = lab["page"]
+    if lab["used"]:                     # a check ran before this one on the shared kernel: start from where it began
+        page.evaluate(RUN_CELLS, [[], f"{DRIVE}/{Path(ASSIGNMENT).parent.as_posix()}"])
+    page.get_by_role("menuitem", name="Run", exact=True).click()
+    page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
+    _poll(page, STARTED, timeout_ms=30_000, what=f"Run All to start {ASSIGNMENT}")
+    panel = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)")
     _poll(page, ALL_RUN, timeout_ms=RUN_MS, what="the live assignment to run")
     assert "no answer yet" in page.evaluate(CHECK_TEXT, "c")
     editor = panel.locator(".jp-CodeCell", has_text="answer_c = None").locator(".cm-content")
@@ -143,26 +238,32 @@ def test_a_live_assignment_grades_in_the_browser(live):
     page.keyboard.press("Shift+Enter")
     page.keyboard.press("Shift+Enter")
     _poll(page, f"() => ({CHECK_TEXT})('c').includes(': correct')", timeout_ms=60_000, what="part (c)'s live check")
+    _record("lab", kernel_ready_s=lab["ready_s"])
 
 
-CLAIMS = """() => [...document.querySelectorAll('tr[id^="claim-"]')].map(r => [r.id.slice(6), r.cells[1].textContent.trim()])"""
+#: a claim's row in a chapter's output: its id and its status (the row's second cell)
+CLAIM_ROW = re.compile(r'<tr id="claim-([^"]+)"[^>]*>\s*<td>.*?</td>\s*<td>([^<]*)</td>', re.S)
 
 
 @pytest.mark.parametrize("stem", ["06_pole_placement", "04c_leg_pendulum"])
-def test_a_live_chapter_gives_every_claim_the_builds_status(live, stem):
+def test_a_live_chapter_gives_every_claim_the_builds_status(lab, stem):
     """Run to the end on Pyodide with the thesis's values, a chapter is a thesis run there too: it enforces every
     claim, and each claim's status equals the desktop build's (``build/ledger.csv``)."""
-    page, base = live
-    panel, ready, t0 = _open_live(page, base, f"chapters/{stem}.ipynb")
-    _poll(page, ALL_RUN, timeout_ms=RUN_MS, what=f"{stem} to run to the end live")
-    _record(stem, kernel_ready_s=ready, run_all_s=time.monotonic() - t0)
-    errors = panel.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']").all_inner_texts()
+    t0 = time.monotonic()
+    cells, done = _run_on_lab_kernel(lab, f"chapters/{stem}.ipynb")
+    _record(stem, run_all_s=time.monotonic() - t0)
+    failed = [r for r in done if r["status"] != "ok"]
+    assert not failed and len(done) == len(cells), f"{stem} failed live at cell {len(done)} of {len(cells)}:\n" + \
+        "\n".join(_text(o) for o in (failed or done[-1:])[0]["outputs"])[-1500:]
+    errors = [_text(o) for r in done for o in r["outputs"] if o["type"] == "stream" and o["content"]["name"] == "stderr"]
     failed = [e for e in errors if "Error" in e or "Traceback" in e]
-    assert not failed, f"{stem} failed live:\n{failed[0][-1500:]}"
-    assert "thesis run" in panel.locator(".jp-CodeCell", has_text="notebook.start(").first.inner_text()
+    assert not failed, f"{stem} wrote an error live:\n{failed[0][-1500:]}"
+    start = next(i for i, c in enumerate(cells) if "notebook.start(" in c)
+    assert "thesis run" in "".join(_text(o) for o in done[start]["outputs"])
     with open(BUILD / "ledger.d" / f"{stem}.csv", newline="", encoding="utf-8") as fh:
         want = {r["id"]: r["status"] for r in csv.DictReader(fh)}
-    got = dict(page.evaluate(CLAIMS))
+    got = dict(m for r in done for o in r["outputs"] if o["type"] in ("display_data", "execute_result")
+               for m in CLAIM_ROW.findall(o["content"].get("data", {}).get("text/html", "")))
     assert got.keys() == want.keys(), f"claims live but not in the build: {sorted(set(got) - set(want))[:5]}, " \
                                       f"in the build but not live: {sorted(set(want) - set(got))[:5]}"
     differ = {k: (got[k], want[k]) for k in want if got[k] != want[k]}
