@@ -27,6 +27,15 @@ def _import_every_rgo_module():
         importlib.import_module(m.name)
 
 
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_makereport(item, call):
+    """Each phase's report kept on the test (``item.rep_setup``, ``item.rep_call``), for fixtures that tidy up
+    differently after a failure (``test_browser.lab_page``)."""
+    report = yield
+    setattr(item, f"rep_{report.when}", report)
+    return report
+
+
 def pytest_configure(config):
     """Every rgo module imported before any test is collected, in each process that runs tests: not in pytest-xdist's
     controller, which only hands the tests out (importing there cost make check's start about 3 s)."""

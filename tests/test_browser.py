@@ -5,7 +5,9 @@ nothing is written into the repository), opens a chapter notebook, runs all its 
 appear; then it opens the explorer, moves a slider and checks that the plots and the margins line change; then it
 opens the students' version of an assignment (``make exercises``), runs it unanswered, types an answer into one
 part and runs that part's check, as a student would. All three work in one JupyterLab page of one Chromium (shared
-with the book's tests), each closing its notebook and kernel after it. Nothing is retried and nothing waits for a
+with the book's tests), each closing its notebook after it; the first check's kernel serves the next ones, each
+starting from an empty namespace (``%reset -f``) in its notebook's folder (a kernel's start and rgo's imports cost a
+check about 4.5 s). Nothing is retried and nothing waits for a
 fixed time: each step waits for the condition it needs (a connected, idle kernel before Run All, the explorer's line
 naming the root its slider reads), so that a loaded machine makes the checks slower, not red.
 
@@ -107,7 +109,7 @@ def _stop_lab(proc, base):
 
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
-    """`make lab` on a copy of the notebooks; yields the base URL."""
+    """`make lab` on a copy of the notebooks; yields the base URL and the folder it serves."""
     work = tmp_path_factory.mktemp("lab")
     shutil.copytree(NOTEBOOK_DIR, work / "notebooks")
     nb = release.student_version(nbformat.read(NOTEBOOK_DIR / "exercises" / f"{STUDENT}.ipynb", as_version=4))
@@ -121,19 +123,23 @@ def lab(tmp_path_factory):
                              if not line.startswith(("poles", "model", "plant_A", "n_p"))) + "\n" + OWN_PARAMETERS
     nbformat.write(nb, work / "notebooks" / "exercises" / "06d_explorer_own.ipynb")
     # expose_app_in_browser: window.jupyterapp, through which the test sees when the notebook's kernel is connected
-    yield from _make_lab("lab", [f"LAB_DIR={work / 'notebooks'}"], work, "--LabApp.expose_app_in_browser=True")
+    for base in _make_lab("lab", [f"LAB_DIR={work / 'notebooks'}"], work, "--LabApp.expose_app_in_browser=True"):
+        yield base, work / "notebooks"
 
 
 @pytest.fixture(scope="module")
 def lab_session(chromium, lab):
-    """One JupyterLab page for every check (each opens its notebook in it, and closes it and its kernel after)."""
+    """One JupyterLab page for every check (each opens its notebook in it and closes it after; they share a
+    kernel, :func:`lab_page`)."""
     page = chromium.new_page(viewport={"width": 1400, "height": 1000})
     # JupyterLab may put up a dialog at any moment while it loads, most often to ask which kernel to start: note
     # what it said (failures report it) and take its default answer (for the kernel: the one proposed, python3)
+    base, page.lab_dir = lab
     page.dialogs_seen = []
+    page.kernel = None                  # the kernel the checks share, once the first has started it
     page.add_locator_handler(page.locator(".jp-Dialog"), lambda dialog: _answer(page, dialog))
     # a fresh workspace, so that no tab of an earlier run is restored
-    page.goto(f"{lab}/lab/workspaces/rgo-test?reset&token={TOKEN}")
+    page.goto(f"{base}/lab/workspaces/rgo-test?reset&token={TOKEN}")
     _poll(page, "() => !!window.jupyterapp && window.jupyterapp.started !== undefined", timeout_ms=90_000,
           what="JupyterLab to start")
     yield page
@@ -141,10 +147,18 @@ def lab_session(chromium, lab):
 
 
 @pytest.fixture
-def lab_page(lab_session):
-    """The JupyterLab page; the notebook a check opened is closed and its kernel shut down after it, pass or fail."""
+def lab_page(lab_session, request):
+    """The JupyterLab page; the notebook a check opened is closed after it, pass or fail. Its kernel serves the next
+    check (``lab_session.kernel``): each opens its notebook on it and starts from an empty namespace in the
+    notebook's folder, as ``conftest.run_in_kernel`` runs the variants; after a failure it is shut down and the next
+    check starts a kernel of its own, as the first one does."""
     yield lab_session
-    lab_session.evaluate(CLOSE)
+    failed = getattr(request.node, "rep_call", None) is None or request.node.rep_call.failed
+    if failed:
+        lab_session.kernel = None
+    elif lab_session.kernel is None:
+        lab_session.kernel = lab_session.evaluate(KERNEL_ID)
+    lab_session.evaluate(CLOSE, failed)
 
 
 def _answer(page, dialog):
@@ -214,17 +228,45 @@ OPEN = """async path => {
 }"""
 # the notebook in front is ``path``
 SHOWN = """path => { const w = window.jupyterapp.shell.currentWidget; return !!w && !!w.context && w.context.path === path; }"""
-# close the notebook in front and shut its kernel down, so that the next check starts alone
-CLOSE = """async () => {
+# open ``path`` on the running kernel ``id`` (a kernel's start and rgo's imports cost each check about 4.5 s)
+OPEN_ON = """async ([path, id]) => {
+    await window.jupyterapp.started;
+    await window.jupyterapp.commands.execute('docmanager:open', {path, factory: 'Notebook', kernel: {id}});
+}"""
+# the kernel of the notebook in front
+KERNEL_ID = """() => window.jupyterapp.shell.currentWidget.sessionContext.session.kernel.id"""
+# on the notebook in front's kernel, run ``code`` and wait for its reply (its status, "ok" or "error")
+EXECUTE = """async code => {
+    const kernel = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
+    const reply = await kernel.requestExecute({code, store_history: false}).done;
+    return reply.content.status;
+}"""
+# close the notebook in front, its kernel left running for the next check (which starts it from an empty namespace);
+# a check that failed shuts it down, so that the next one starts a kernel of its own
+CLOSE = """async shutdown => {
     const w = window.jupyterapp.shell.currentWidget;
-    if (w && w.sessionContext) { await w.sessionContext.shutdown(); w.dispose(); }
+    if (w && w.sessionContext) { if (shutdown) await w.sessionContext.shutdown(); w.dispose(); }
 }"""
 
 
-def _open_and_run_all(page, notebook):
-    page.evaluate(OPEN, notebook)
+def _open(page, notebook):
+    """Open ``notebook`` (a path under the lab's folder) and wait for its kernel, connected and idle: the checks'
+    shared kernel, emptied (``%reset -f``) and moved to the notebook's folder, or, for the first check, a kernel of
+    its own as a student's is."""
+    if page.kernel is None:
+        page.evaluate(OPEN, notebook)
+    else:
+        page.evaluate(OPEN_ON, [notebook, page.kernel])
     _poll(page, SHOWN, notebook, timeout_ms=60_000, what=f"{notebook} to open")
     _poll(page, READY, timeout_ms=90_000, what=f"a connected, idle kernel for {notebook}")
+    if page.kernel is not None:
+        assert page.evaluate(KERNEL_ID) == page.kernel, f"{notebook} did not open on the shared kernel"
+        folder = (page.lab_dir / notebook).parent
+        assert page.evaluate(EXECUTE, f"%reset -f\nimport os\nos.chdir({str(folder)!r})") == "ok"
+
+
+def _open_and_run_all(page, notebook):
+    _open(page, notebook)
     page.get_by_role("menuitem", name="Run", exact=True).click()
     page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
     if not _poll(page, STARTED, timeout_ms=30_000, fail=False):
@@ -388,9 +430,7 @@ def test_a_misspelt_parameter_is_refused_in_jupyterlab_as_under_papermill(lab_pa
     ``max_np`` in the kernel, and runs it and the cell after it: the run stops with papermill's own message, "did
     you mean 'max_np'", in one line, not a traceback through rgo, and the kernel's old max_np is not used."""
     page = lab_page
-    page.evaluate(OPEN, "06_pole_placement.ipynb")
-    _poll(page, SHOWN, "06_pole_placement.ipynb", timeout_ms=60_000, what="06_pole_placement.ipynb to open")
-    _poll(page, READY, timeout_ms=90_000, what="a connected, idle kernel for 06_pole_placement.ipynb")
+    _open(page, "06_pole_placement.ipynb")
     panel = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)")
     cell = panel.locator(".jp-CodeCell", has_text="max_np = 7").first
     source = cell.locator(".cm-content").inner_text()

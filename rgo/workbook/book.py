@@ -220,10 +220,13 @@ def ledger_table(build, pages) -> str:
     body = itables.to_html_datatable(
         table, connected=False, allow_html=True, table_id="ledger", maxBytes=0, paging=False, showIndex=False,
         classes="display compact rgo-ledger", style="width:100%", order=[], text_in_header_can_be_selected=False,
+        # the browser's own table layout sizes the columns (DataTables' measuring of 492 rows took 0.7 s a load), and
+        # each pane counts all claims (cascading the panes cost 1.2 s a load and more at every filter and sort)
+        autoWidth=False,
         layout={"top1": "searchPanes", "topStart": None, "topEnd": "search", "bottomStart": "info",
                 "bottomEnd": None},
         searchPanes={"columns": [columns.index("chapter"), columns.index("status")], "layout": "columns-2",
-                     "cascadePanes": True, "initCollapsed": False, "threshold": 1},
+                     "cascadePanes": False, "initCollapsed": False, "threshold": 1},
         columnDefs=[{"targets": [columns.index("note")], "className": "rgo-note"},
                     {"targets": [columns.index(c) for c in ("reproduced", "error [%]")], "type": "num"}])
     return generate_init_offline_itables_html(itables.options.dt_bundle) + "\n" + body
