@@ -77,15 +77,30 @@ def test_every_import_of_an_rgo_module_names_one_that_exists():
     assert not missing, "imports of nothing: " + ", ".join(missing)
 
 
+def _rgo_modules():
+    return [k for k in sys.modules if k == "rgo" or k.startswith("rgo.")]
+
+
 def test_import_rgo_opens_onto_the_methods():
-    code = ("import rgo; print(sorted(rgo.__all__)); "
-            "print([round(float(g), 12) for g in rgo.design.diophantine([1, -0.5], [0, 1], [1, -0.2])[1]]); "
-            "print(rgo.workbook.ledger.__name__, rgo.course.grade.__name__)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.splitlines()
-    assert out[0] == str(sorted(["data", "mechanics", "motor", "driver", "pendulum", "ident", "design", "robust", "sim",
-                                 "sampling", "poly", "checks"]))
-    assert out[1] == "[0.3]"          # (1 - 0.5 z^-1) 1 + z^-1 0.3 = 1 - 0.2 z^-1
-    assert out[2] == "rgo.workbook.ledger rgo.course.grade"
+    """``import rgo`` names the methods, and its methods, build machinery and course are reached from it by
+    attribute. In this process, with every rgo module imported afresh (the libraries they import stay loaded: a
+    process of its own cost 3.8 s, nearly all of it python-control's import; ``python -m rgo`` gets one, below),
+    and the session's rgo modules put back after, so that no other test meets a second copy of a class."""
+    import importlib
+    saved = {k: sys.modules.pop(k) for k in _rgo_modules()}
+    try:
+        rgo = importlib.import_module("rgo")
+        assert rgo is not saved["rgo"] and _rgo_modules() == ["rgo"], "rgo's modules were not imported afresh"
+        assert sorted(rgo.__all__) == sorted(["data", "mechanics", "motor", "driver", "pendulum", "ident", "design",
+                                              "robust", "sim", "sampling", "poly", "checks"])
+        g = rgo.design.diophantine([1, -0.5], [0, 1], [1, -0.2])[1]
+        assert [round(float(x), 12) for x in g] == [0.3]     # (1 - 0.5 z^-1) 1 + z^-1 0.3 = 1 - 0.2 z^-1
+        assert (rgo.workbook.ledger.__name__, rgo.course.grade.__name__) == ("rgo.workbook.ledger", "rgo.course.grade")
+        assert rgo.design is not saved["rgo.design"]
+    finally:
+        for k in _rgo_modules():
+            del sys.modules[k]
+        sys.modules.update(saved)
 
 
 def test_the_command_line_is_python_m_rgo():
