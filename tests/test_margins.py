@@ -4,8 +4,8 @@ rgo.robust finds the crossings as the real roots of Chebyshev series (algebra on
 here shares none of that: it evaluates L(e^(j theta)) directly (numpy.polyval of the transfer function's own
 numerator and denominator) on a dense grid, finds every sign change of Im L / |L| and of log |L| and every dip of
 either that touches zero between grid points, and refines each with scipy's brentq; the modulus margin is the grid's
-minimum of |1 + L| refined by a bounded search around every local minimum; the Nyquist verdict is checked against
-the closed-loop roots (numpy.roots of the numerator plus the denominator).
+minimum of |1 + L| refined by a bounded search around every local minimum that could hold it; the Nyquist verdict
+is checked against the closed-loop roots (numpy.roots of the numerator plus the denominator).
 
 The loops: the explorer's whole space (Table 5.3 models 1-5, three real roots and a pair, n_p -1 ... 7), designs
 for random plants (stable and unstable, with and without the integrator) and raw random loops whose closed loop may
@@ -80,9 +80,17 @@ def reference(L):
         gain = [t for t in _zeros(lambda t: np.log(np.abs(ev(t))), th) if abs(abs(ev(t)) - 1) < 1e-9]
         dist = np.abs(1 + ev(th))
         lows = np.flatnonzero(np.r_[True, dist[1:-1] <= np.minimum(dist[:-2], dist[2:]), True])
-        mm = min(minimize_scalar(lambda t: abs(1 + ev(t)), bounds=(th[max(k - 1, 0)], th[min(k + 1, th.size - 1)]),
-                                 method="bounded", options={"xatol": 1e-13}).fun for k in lows)
-        mm = min(mm, float(dist.min()), float(abs(1 + ev(np.pi))))
+        # refined from the lowest up: a local minimum of the grid whose bracket cannot hold a value below the best
+        # found so far is passed over (between grid points |1 + L| falls at most by its steepest step between
+        # neighbours, taken twice); refining every one cost the random loops 7 s of their 10
+        slack = 2 * float(np.max(np.abs(np.diff(dist))))
+        mm = min(float(dist.min()), float(abs(1 + ev(np.pi))))
+        for k in lows[np.argsort(dist[lows], kind="stable")]:
+            if dist[k] - slack > mm:
+                break
+            bracket = (th[max(k - 1, 0)], th[min(k + 1, th.size - 1)])
+            mm = min(mm, minimize_scalar(lambda t: abs(1 + ev(t)), bounds=bracket, method="bounded",
+                                         options={"xatol": 1e-13}).fun)
     f = lambda t: t / (2 * np.pi * Ts)
     return ([(f(t), ev(t)) for t in sorted(phase)], [(f(t), ev(t)) for t in sorted(gain)], mm)
 
@@ -108,9 +116,25 @@ def _rounding(L, f_Hz):
     return gamma * (np.abs(n).sum() + abs(np.polyval(n, z)) / dz * np.abs(d).sum()) / dz
 
 
+def _margins_and_crossings(L):
+    """``robust.margins(L)`` and ``robust.crossings(L)``, the crossings those margins were computed from (recorded as
+    margins calls crossings; computed afresh if it no longer does): finding them twice cost this layer a fifth of
+    its time."""
+    seen, original = [], robust.crossings
+
+    def recording(*args, **kwargs):
+        seen.append(original(*args, **kwargs))
+        return seen[-1]
+    robust.crossings = recording
+    try:
+        m = robust.margins(L)
+    finally:
+        robust.crossings = original
+    return m, seen[0] if len(seen) == 1 else robust.crossings(L)
+
+
 def check_against_reference(L, skip_marginal=assume):
-    m = robust.margins(L)
-    c = robust.crossings(L)
+    m, c = _margins_and_crossings(L)
     phase, gain, mm = reference(L)
     phase, gain = _merged(phase), _merged(gain)
     nyq = 1 / (2 * L.dt)
