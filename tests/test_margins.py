@@ -13,6 +13,7 @@ be unstable. 1,020 passing examples in all, derandomized under the stable profil
 make test-deep draws ten times as many, afresh: tests/conftest.py).
 """
 import cmath
+import copy
 import warnings
 
 import control
@@ -123,8 +124,9 @@ def _margins_and_crossings(L):
     seen, original = [], robust.crossings
 
     def recording(*args, **kwargs):
-        seen.append(original(*args, **kwargs))
-        return seen[-1]
+        out = original(*args, **kwargs)
+        seen.append(copy.deepcopy(out))          # as crossings gave them, whatever margins does with its own
+        return out
     robust.crossings = recording
     try:
         m = robust.margins(L)
