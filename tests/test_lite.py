@@ -61,15 +61,21 @@ def served():
     server.shutdown()
 
 
+def _context(chromium, served):
+    """A browser context on the served book that records, in ``outside``, every request to another host."""
+    ctx = chromium.new_context(viewport={"width": 1300, "height": 950})
+    ctx.outside = []
+    ctx.on("request", lambda r: ctx.outside.append(r.url)
+           if not r.url.startswith((served, "data:", "blob:", "about:")) else None)
+    return ctx
+
+
 @pytest.fixture(scope="module")
 def reader(chromium, served):
     """One browser context for the module's live checks, as one reader's browser is: its cache (Pyodide's core and
     wheels, compiled once) and its origin storage are shared by the checks, each in a page of its own. Every request
     to another host is recorded."""
-    ctx = chromium.new_context(viewport={"width": 1300, "height": 950})
-    ctx.outside = []
-    ctx.on("request", lambda r: ctx.outside.append(r.url)
-           if not r.url.startswith((served, "data:", "blob:", "about:")) else None)
+    ctx = _context(chromium, served)
     yield ctx
     ctx.close()
 
@@ -109,10 +115,7 @@ def lab_kernel(chromium, served):
     checks (the module's docstring says why); ``used`` says whether a check has run code on it yet. A browser
     context of its own, every request to another host recorded: in the reader's, JupyterLite's service worker,
     registered by the explorer's page, answers the lab's settings before the test's page can see them."""
-    ctx = chromium.new_context(viewport={"width": 1300, "height": 950})
-    ctx.outside = []
-    ctx.on("request", lambda r: ctx.outside.append(r.url)
-           if not r.url.startswith((served, "data:", "blob:", "about:")) else None)
+    ctx = _context(chromium, served)
     page = ctx.new_page()
     page.dialogs_seen = []
     page.route("**/lite/lab/jupyter-lite.json", _expose_app)
@@ -121,7 +124,7 @@ def lab_kernel(chromium, served):
     _poll(page, f"() => !!{PANEL}", timeout_ms=60_000, what=f"{ASSIGNMENT} to open in the live book")
     _poll(page, IDLE, timeout_ms=90_000, what=f"the Pyodide kernel of {ASSIGNMENT} to be ready")
     assert page.evaluate("() => !!window.jupyterapp"), "the live lab's page has no window.jupyterapp"
-    state = {"page": page, "base": served, "ready_s": time.monotonic() - t0, "used": False, "context": ctx}
+    state = {"page": page, "ready_s": time.monotonic() - t0, "used": False, "context": ctx}
     yield state
     ctx.close()
 
@@ -161,8 +164,9 @@ RUN_CELLS = """async ([cells, cwd]) => {
     }
     return done;
 }"""
-#: where the live book's kernel starts for a notebook in ``folder`` (JupyterLite's drive, mounted at /drive)
-DRIVE = "/drive"
+def _folder(notebook):
+    """Where the live book's kernel starts for ``notebook``: its folder on JupyterLite's drive, mounted at /drive."""
+    return f"/drive/{Path(notebook).parent.as_posix()}"
 
 
 def _text(output):
@@ -183,8 +187,7 @@ def _run_on_lab_kernel(lab, notebook):
     nb = json.loads((LITE / "files" / notebook).read_text(encoding="utf-8"))
     cells = ["".join(c["source"]) if isinstance(c["source"], list) else c["source"]
              for c in nb["cells"] if c["cell_type"] == "code"]
-    folder = f"{DRIVE}/{Path(notebook).parent.as_posix()}"
-    return cells, lab["page"].evaluate(RUN_CELLS, [cells, folder])
+    return cells, lab["page"].evaluate(RUN_CELLS, [cells, _folder(notebook)])
 
 
 def test_the_book_links_each_page_to_its_live_notebook():
@@ -224,7 +227,7 @@ def test_a_live_assignment_grades_in_the_browser(lab):
     part (c) answered in its cell says correct."""
     page = lab["page"]
     if lab["used"]:                     # a check ran before this one on the shared kernel: start from where it began
-        page.evaluate(RUN_CELLS, [[], f"{DRIVE}/{Path(ASSIGNMENT).parent.as_posix()}"])
+        page.evaluate(RUN_CELLS, [[], _folder(ASSIGNMENT)])
     page.get_by_role("menuitem", name="Run", exact=True).click()
     page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
     _poll(page, STARTED, timeout_ms=30_000, what=f"Run All to start {ASSIGNMENT}")
