@@ -181,6 +181,43 @@ def test_every_printed_value_is_claimed(executed):
     assert not missing, f"printed values in data/thesis/printed_values.csv never claimed: {sorted(missing)}"
 
 
+#: the OCR text the transcriptions were read from (not part of the repository: the workbook carries the thesis's
+#: numbers, not its prose); RGO_THESIS_TEXT names another copy
+THESIS_TEXT = Path(os.environ.get("RGO_THESIS_TEXT", ROOT.parent / "shared" / "thesis" / "000_0157d48d50bd08c6.txt"))
+#: a number as the OCR writes it: digits with thousands commas or a decimal point
+_NUMBER = re.compile(r"\d[\d,]*\.?\d*|\.\d+")
+
+
+def _significant(digits: str) -> str:
+    """The significant digits of a number's text (no sign, point, commas, leading or trailing zeros): the same for
+    0.0550 and 0.055, for 40 in "40 * 10^{6}" and 40000000."""
+    return digits.replace(",", "").replace(".", "").strip("0") or "0"
+
+
+@pytest.mark.notebook
+@pytest.mark.skipif(not THESIS_TEXT.is_file(), reason=f"the thesis's OCR text is not at {THESIS_TEXT} (RGO_THESIS_TEXT)")
+def test_every_claim_cites_the_line_that_prints_its_number(executed):
+    """A reader holding the thesis finds each number on the OCR line its claim cites: the line holds a number with
+    the printed value's significant digits, or, for a value the thesis says in words, the words the claim's
+    quantity quotes ('no overshoots')."""
+    out, results = executed
+    ocr = THESIS_TEXT.read_text(encoding="utf-8", errors="replace").split("\n")
+    rows = [r for p in sorted((out / "ledger.d").glob("*.csv")) for r in ledger.read(p)]
+    assert rows, "no claims in the build"
+    astray = []
+    for r in rows:
+        cited = re.findall(r"OCR lines? (\d+)(?:-(\d+))?", r["source"])
+        assert cited, f"{r['id']}: its source {r['source']!r} cites no OCR line"
+        first, last = int(cited[0][0]), int(cited[0][1] or cited[0][0])
+        text = " ".join(ocr[first - 1:last])
+        mantissa = f"{abs(float(r['thesis_value'])):.10g}".split("e")[0]
+        words = re.findall(r"'([^']+)'", r["quantity"])
+        if _significant(mantissa) not in {_significant(n) for n in _NUMBER.findall(text)} and \
+                not any(w in text for w in words):
+            astray.append(f"{r['id']} ({r['thesis_value']}, {r['source']})")
+    assert not astray, f"{len(astray)} claims cite a line without their number: {astray[:8]}"
+
+
 @pytest.mark.notebook
 def test_chapter_3_ledger_covers_the_printed_values(executed):
     out, results = executed
