@@ -195,3 +195,17 @@ def test_make_bench_times_the_make_targets_of_this_working_tree():
     from rgo.workbook import bench
     assert bench.REPO == Path(__file__).resolve().parent.parent
     assert "\nfigures:" in (bench.REPO / "Makefile").read_text(encoding="utf-8")
+
+
+def test_the_workbook_says_how_to_cite_it_and_the_thesis():
+    """LICENSE is the BSD 3-Clause text; CITATION.cff is valid CFF 1.2 (the keys GitHub's citation reader needs)
+    and carries the thesis, with its institution and year, as its reference."""
+    import yaml
+    licence = (ROOT / "LICENSE").read_text(encoding="utf-8")
+    assert licence.startswith("BSD 3-Clause License") and "Neither the name of the copyright holder" in licence
+    cff = yaml.safe_load((ROOT / "CITATION.cff").read_text(encoding="utf-8"))
+    assert cff["cff-version"] == "1.2.0" and cff["license"] == "BSD-3-Clause"
+    assert {"message", "title", "authors"} <= set(cff) and all("name" in a for a in cff["authors"])
+    thesis = [r for r in cff["references"] if r["type"] == "thesis"]
+    assert len(thesis) == 1 and thesis[0]["year"] == 1997 and thesis[0]["institution"]["name"] == "University of Salford"
+    assert thesis[0]["title"].lower().startswith("design and implementation of a control system for a powered")
