@@ -550,6 +550,91 @@ def controller_family(A, B, T, max_np=7, allow_unstable=False, tol=REFUSE_RCOND)
     return out
 
 
+def family_term(family: dict, controller: str, term: str, index: int) -> float:
+    """One printed number of a controller family (:func:`controller_family`), as Tables 6.1-6.3 index them.
+
+    Parameters
+    ----------
+    family : dict
+        ``{"min": (F, G, P), "np0": ..., ...}``.
+    controller : str
+        ``"min"`` or ``"np<k>"``.
+    term : {"F", "G", "P", "normG"}
+        The coefficient's polynomial (``"normG"``: ||G||_2, :func:`l2_norm`).
+    index : int
+        The power of z^-1 (0 for ``"normG"``).
+
+    Returns
+    -------
+    float
+        The coefficient (or the norm).
+
+    Raises
+    ------
+    TypeError
+        ``family`` is not a family of (F, G, P) triples.
+    ValueError
+        ``controller`` is not in the family, ``term`` is not one of the four, or ``index`` is beyond the polynomial.
+
+    Examples
+    --------
+    >>> C = controller_family([1, -1.065, 0.0833], [0, 1, -0.1], [1, -2, 1.48, -0.416], max_np=1)
+    >>> round(family_term(C, "np1", "P", 0), 3), family_term(C, "min", "normG", 0) > 0
+    (-22.542, True)
+    """
+    if not isinstance(family, dict) or not family or not all(isinstance(v, tuple) and len(v) == 3
+                                                             for v in family.values()):
+        raise TypeError(f"family must be a controller_family dict of (F, G, P) triples, got {family!r:.60}")
+    if not isinstance(controller, str) or controller not in family:
+        raise ValueError(f"controller must be one of {sorted(family)}, got {controller!r}")
+    if not isinstance(term, str):
+        raise ValueError(f"term must be one of 'F', 'G', 'P', 'normG', got {term!r}")
+    F, G, P = family[controller]
+    polys = {"F": F, "G": G, "P": P, "normG": np.array([l2_norm(G)])}
+    if term not in polys:
+        raise ValueError(f"term must be one of {sorted(polys)}, got {term!r}")
+    index = checks.integer("index", index)
+    if not 0 <= index < len(polys[term]):
+        raise ValueError(f"index must be 0..{len(polys[term]) - 1} for {term} of {controller!r}, got {index}")
+    return float(polys[term][index])
+
+
+def family_terms(A, B, T, terms, max_np=7) -> np.ndarray:
+    """The printed numbers ``terms`` of the controller family designed for A, B and T, as one array: the function
+    of a plant's coefficients whose input rounding :func:`rgo.workbook.ledger.input_spread` propagates.
+
+    Parameters
+    ----------
+    A, B, T : array_like
+        As :func:`controller_family`'s.
+    terms : sequence of (str, str, int)
+        ``(controller, term, index)`` triples, as :func:`family_term` takes them.
+    max_np : int
+        Highest Youla order designed.
+
+    Returns
+    -------
+    numpy.ndarray
+        One value per term.
+
+    Examples
+    --------
+    >>> family_terms([1, -1.065, 0.0833], [0, 1, -0.1], [1, -2, 1.48, -0.416], [("np1", "P", 0)], 1).round(3)
+    array([-22.542])
+    """
+    if isinstance(terms, (str, bytes)) or not hasattr(terms, "__iter__") or not all(
+            isinstance(t, (tuple, list)) and len(t) == 3 for t in terms):
+        raise TypeError(f"terms must be (controller, term, index) triples, got {terms!r:.60}")
+    family = controller_family(A, B, T, max_np)
+    out = []
+    for i, t in enumerate(terms):
+        try:
+            out.append(family_term(family, *t))
+        except ValueError as exc:
+            raise ValueError(f"terms[{i}] = {tuple(t)!r}: {exc}") from None
+    return np.array(out)
+
+
 def with_integrator(A) -> np.ndarray:
     """A (1 - z^-1): the plant seen by a design whose integrator belongs to the controller (§6.8).
 

@@ -45,6 +45,9 @@ KINDS = {
     "controllers": [None, "abc", {"c": "FG"}, {"c": ([1.0],)}, [([1.0], [0.5])], {"c": ([2.0], [0.5])}],
     "model": [None, "abc", 3, ident.ResidualTest],
     "plant": [None, "abc", 3],
+    "family": [None, "abc", {}, {"min": "FGP"}, [([1.0], [0.5], [])]],           # a controller_family dict
+    "name": [None, 3, "", "zz"],                                                 # one of a few names
+    "terms": [None, "abc", 3, [("np0",)], [("zz", "F", 0)], [("np0", "F", 99)]],  # (controller, term, index) triples
 }
 
 # ---------------------------------------------------------------------------------------- a valid call of each
@@ -56,6 +59,7 @@ U = ident.prbs(60, seed=1)
 Y = ident.simulate(A, B, U)
 MODEL = ident.arx(U, Y, 1, 1, 1)
 CL = design.closed_loop(Ai, B, F, G, 1.0, 0.1)["r->y"]
+FAMILY = design.controller_family(A, B, T, max_np=1)
 
 #: function -> (positional arguments with their kinds, keyword arguments with their kinds); a kind None is not varied
 CALLS = {
@@ -78,6 +82,10 @@ CALLS = {
     design.padd: ([("p", A, "poly"), ("q", B, "poly")], []),
     design.controller_family: ([("A", A, "monic"), ("B", B, "proper"), ("T", T, "monic")],
                                [("max_np", 1, "order"), ("allow_unstable", False, "flag"), ("tol", 1e-12, "positive")]),
+    design.family_term: ([("family", FAMILY, "family"), ("controller", "np0", "name"), ("term", "F", "name"),
+                          ("index", 0, "order")], []),
+    design.family_terms: ([("A", A, "monic"), ("B", B, "proper"), ("T", T, "monic"), ("terms", [("np0", "F", 0)], "terms")],
+                          [("max_np", 1, "order")]),
     design.with_integrator: ([("A", A, "monic")], []),
     design.without_integrator: ([("Ai", Ai, "monic")], []),
     design.characteristic: ([("A", Ai, "poly"), ("B", B, "poly"), ("F", F, "poly"), ("G", G, "poly")], []),

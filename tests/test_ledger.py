@@ -50,7 +50,9 @@ def test_claim_without_source_refused(L):
         L.claim("my-own", thesis=3.0, reproduced=3.0, rel_tol=1e-3)
     with pytest.raises(ClaimError, match="needs a source"):
         L.claim("my-own", thesis=3.0, reproduced=3.0, rel_tol=1e-3, source="  ")
-    assert L.claim("my-own", thesis=3.0, reproduced=3.0, rel_tol=1e-3, source="eq 9.9").status == "reproduced"
+    # a plain number has no printed digits: agreeing within a stated tolerance is all it can do
+    assert L.claim("my-own", thesis=3.0, reproduced=3.0, rel_tol=1e-3, source="eq 9.9",
+                   note="my own number").status == "approximate"
 
 
 def test_non_numeric_thesis_value_refused(L):
@@ -94,7 +96,9 @@ def test_save_and_gather_are_order_independent(tmp_path):
     assert header[:10] == ["id", "chapter", "source", "quantity", "unit", "thesis_value", "reproduced_value",
                            "rel_error", "tolerance", "status"]
     md = (tmp_path / "l1.md").read_text()
-    assert "| 3 | 1 | 0 | 0 | 1 |" in md and "| **all** | 2 | 0 | 0 | 2 |" in md
+    assert "| chapter | reproduced | approximate | discrepancy | unverifiable | input | total |" in md
+    assert "| 3 | 1 | 0 | 0 | 0 | 0 | 1 |" in md and "| **all** | 2 | 0 | 0 | 0 | 0 | 2 |" in md
+    assert header[10] == "basis" and rows1[0]["basis"] == "printed"
 
 
 def test_gather_refuses_an_id_in_two_parts(tmp_path):
@@ -109,3 +113,62 @@ def test_gather_refuses_an_id_in_two_parts(tmp_path):
 def test_empty_ledger_not_saved(tmp_path):
     with pytest.raises(ClaimError, match="no claims"):
         Ledger("x", chapter=3, output_dir=tmp_path).save()
+
+
+def test_a_wider_tolerance_makes_a_claim_approximate_and_needs_its_reason(L):
+    """The printed precision is tried first: within it a claim is reproduced, whatever wider tolerance it was
+    given; outside it and inside the wider one it is approximate, counted apart, and must say why."""
+    v = data.Printed("47.7", source="Table 9.9", unit="deg")          # printed to 0.1: half a unit 0.05
+    assert L.claim("a", thesis=v, reproduced=47.74, abs_tol=0.5).status == "reproduced"
+    with pytest.raises(ClaimError, match="give the reason in a note"):
+        L.claim("b", thesis=v, reproduced=47.9, abs_tol=0.5)
+    c = L.claim("c", thesis=v, reproduced=47.9, abs_tol=0.5, note="read off a plot")
+    assert c.status == "approximate" and "wider" in c.tolerance
+    assert L.claim("d", thesis=v, reproduced=48.5, abs_tol=0.5, expect="discrepancy", note="x").status == "discrepancy"
+    with pytest.raises(ClaimError, match="expected to reproduce"):
+        L.claim("e", thesis=v, reproduced=48.5, abs_tol=0.5, note="read off a plot")
+
+
+def test_the_rounding_of_the_inputs_widens_what_reproduces(L):
+    """A value whose printed inputs are rounded carries their spread: it reproduces when its interval overlaps the
+    printed value's, and is a discrepancy only outside both."""
+    v = data.Printed("0.7906", source="Table 9.9")                    # half a unit: 0.00005
+    assert L.claim("z1", thesis=v, reproduced=0.7912, spread=0.001).status == "reproduced"
+    assert "0.001 (rounding of the printed inputs)" in L.claims[-1].tolerance
+    with pytest.raises(ClaimError, match="expected to reproduce"):
+        L.claim("z2", thesis=v, reproduced=0.7912, spread=0.0005)
+    with pytest.raises(ClaimError, match="spread must be a finite number >= 0"):
+        L.claim("z3", thesis=v, reproduced=0.79, spread=-1.0)
+
+
+def test_an_input_is_listed_with_what_uses_it_and_every_claim_names_its_basis(L):
+    v = data.Printed("2.1293", source="Table 9.9")
+    with pytest.raises(ClaimError, match="needs a note"):
+        L.claim("i1", thesis=v, reproduced=2.1293, expect="input")
+    c = L.claim("i2", thesis=v, reproduced=2.1293, expect="input", note="the reconstruction is fitted to it",
+                basis="reconstruction: a model refitted to it")
+    assert (c.status, c.reproduced_value, c.basis) == ("input", 2.1293, "reconstruction: a model refitted to it")
+    for bad in ("synthetic", "measured: x", "reconstruction:  ", 3):
+        with pytest.raises(ClaimError, match="basis must be"):
+            L.claim("i3", thesis=v, reproduced=2.1293, basis=bad)
+    L.basis = "synthetic: data/synthetic/x.csv"
+    assert L.claim("i4", thesis=v, reproduced=2.1293).basis == "synthetic: data/synthetic/x.csv"
+
+
+def test_input_spread_is_the_first_order_bound_over_the_rounding_box():
+    """Against the exact bound of a bilinear function (|y| hx + |x| hy + hx hy at a corner) and a brute-force search
+    of the box's corners for a nonlinear one."""
+    import itertools
+    x, y = data.Printed("1.25", source="s"), data.Printed("-0.50", source="s")
+    got = ledger.input_spread(lambda v: v[0] * v[1], [x, y])
+    assert got == pytest.approx(0.5 * 0.005 + 1.25 * 0.005, rel=1e-9)   # one at a time: the hx*hy term is second order
+    f = lambda v: np.array([v[0] / (v[1] + 2.0), np.exp(v[0] - v[1])])   # noqa: E731
+    h = np.array([0.0005, 0.0005])
+    got = ledger.input_spread(f, [0.3, 0.1], half_units=h)
+    corners = [np.abs(f(np.array([0.3, 0.1]) + np.array(s) * h) - f(np.array([0.3, 0.1])))
+               for s in itertools.product((-1, 1), repeat=2)]
+    assert np.allclose(got, np.max(corners, axis=0), rtol=1e-3)
+    with pytest.raises(ValueError, match="give half_units"):
+        ledger.input_spread(f, [0.3, 0.1])
+    with pytest.raises(ValueError, match="inputs\\[1\\] must be a finite number"):
+        ledger.input_spread(f, [0.3, float("nan")], half_units=h)

@@ -219,6 +219,45 @@ def test_every_claim_cites_the_line_that_prints_its_number(executed):
 
 
 @pytest.mark.notebook
+def test_table_6_on_the_printed_model_is_judged_by_the_corners_of_its_rounding_box(executed):
+    """Independently of the ledger's first-order interval (``input_spread``): every corner of the box of models that
+    print as Table 5.3's model 1 (its eight coefficients +- 0.00005: 2^8 models) is designed, and a claim on the
+    printed model reproduces exactly when its number's range over the corners meets the printed number's half
+    unit; the ledger's interval holds that range."""
+    import itertools
+
+    import numpy as np
+
+    from rgo import design
+    out, results = executed
+    if results.get("06_pole_placement.ipynb") is not None:
+        pytest.skip("06_pole_placement failed; reported by its own test")
+    rows = {r["id"]: r for r in ledger.read(out / "ledger.d" / "06_pole_placement.csv")}
+    tab = data.thesis_table("tables_6_1_to_6_3")
+    terms = [(r.controller, r.poly, int(r["index"])) for _, r in tab.iterrows()]
+    T = design.poly_from_roots(data.closed_loop_roots())
+    x0 = np.array([float(data.cell("table_5_3", c, exp=1)) for c in ("a2", "a3", "a4", "a5", "b2", "b3", "b4", "b5")])
+    corners = np.array([design.family_terms(design.with_integrator(np.r_[1.0, x[:4]]), np.r_[0.0, 0.0, x[4:]], T,
+                                            terms, 7)
+                        for x in (x0 + 5e-5 * np.array(s) for s in itertools.product((-1, 1), repeat=8))])
+    lo, hi = corners.min(axis=0), corners.max(axis=0)
+    wrong = []
+    for (name, p_, k), a, b in zip(terms, lo, hi):
+        r = rows[f"table-6-printed-{name}-{p_}{k}"]
+        th = data.cell("tables_6_1_to_6_3", "value", controller=name, poly=p_, index=k)
+        meets = a <= th + th.half_ulp + 1e-12 and b >= th - th.half_ulp - 1e-12
+        spread = float(re.search(r"\+ ([0-9.e-]+) \(rounding", r["tolerance"]).group(1)) if "rounding" in r["tolerance"] \
+            else 0.0
+        value = float(r["reproduced_value"])
+        # the ledger's interval (its spread printed to two digits) holds the corners' range
+        assert value - 1.05 * spread - 1e-9 <= a and b <= value + 1.05 * spread + 1e-9, (r["id"], a, b, value, spread)
+        if meets != (r["status"] == "reproduced"):
+            wrong.append(f"{r['id']}: {r['status']}, corners {a:.5f}..{b:.5f}, printed {th.text}")
+    assert not wrong, f"{len(wrong)} verdicts the corners contradict: {wrong[:5]}"
+    assert sum(r["status"] == "discrepancy" for i, r in rows.items() if i.startswith("table-6-printed-")) == 7
+
+
+@pytest.mark.notebook
 def test_chapter_3_ledger_covers_the_printed_values(executed):
     out, results = executed
     if results.get("03_mechanics.ipynb") is not None:

@@ -126,6 +126,7 @@ for name in ("Kp", "Ki"):
         f"4.8-{name}",
         reproduced=getattr(fit, name),
         expect="unverifiable",
+        basis="synthetic: data/synthetic/synthetic_tacho_square_2Hz.csv",
         note="chosen by eye against the lost recording; the SYNTHETIC recording was generated with these gains, so "
              "the fit "
         f"({getattr(fit, name):.5g} +- {1.96 * getattr(fit, name + '_se'):.2g}) tests the method only",
@@ -163,6 +164,7 @@ L.claim(
     "4.8-current-overrun-time",
     reproduced=float(np.mean(per_edge)),
     expect="unverifiable",
+    basis="simulation: the linear driver model (eq 4.33) on the synthetic run's +-2 V square",
     note="depends on the unprinted step size; a 4 V step of the synthetic run keeps |I| > 10 A for "
          f"{np.mean(per_edge) * 1e3:.1f} ms per edge "
     f"(peak {np.abs(y[0]).max():.0f} A) and drives Vt to {np.abs(y[1]).max():.0f} V, beyond the 30 V supply",

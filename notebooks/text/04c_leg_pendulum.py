@@ -142,12 +142,14 @@ L.claim(
     "4.11-am21-identified",
     reproduced=-lin["k"],
     expect="unverifiable",
+    basis="synthetic: data/synthetic/synthetic_leg_release.csv",
     note="fitted to the SYNTHETIC recording, which eq 4.47 itself generated; the thesis's recording is lost",
 )
 L.claim(
     "4.11-am22-identified",
     reproduced=-lin["c"],
     expect="unverifiable",
+    basis="synthetic: data/synthetic/synthetic_leg_release.csv",
     note="fitted to the SYNTHETIC recording, which eq 4.47 itself generated; the linear fit overestimates c (Coulomb "
          "friction)",
 )
@@ -280,6 +282,7 @@ e30 = float(np.interp(30, small["release angle [deg]"], small["rms error / relea
 L.claim(
     "4.11-small-angle-limit",
     expect="unverifiable",
+    basis="simulation: the linear and the sin-theta leg models (eq 4.47) released from each angle",
     note=f"a judgement: at 30 deg the linear model's rms error over {fit_window_s:g} s is {e30:.1f} % of the release "
          "angle",
 );

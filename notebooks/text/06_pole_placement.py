@@ -318,8 +318,7 @@ pd.DataFrame(
 slips = []
 compared = tab[tab.controller.isin(list(controllers))]  # the printed orders this run designed
 for _, r in compared.iterrows():
-    F, G, P = controllers[r.controller]
-    value = {"F": F, "G": G, "P": P, "normG": np.array([design.l2_norm(G)])}[r.poly][int(r["index"])]
+    value = design.family_term(controllers, r.controller, r.poly, int(r["index"]))
     cid, th = (
         f"table-6-{r.controller}-{r.poly}{int(r['index'])}",
         rgo.data.cell("tables_6_1_to_6_3", "value", controller=r.controller, poly=r.poly, index=r["index"]),
@@ -329,9 +328,10 @@ for _, r in compared.iterrows():
             cid,
             thesis=th,
             reproduced=value,
-            expect="unverifiable",
-            note=f"used to reconstruct the unrounded model; the literal printed model gives "
-            f"{(literal[0] if r.poly == 'F' else literal[1])[int(r['index'])]:.4f}",
+            expect="input",
+            basis=ledger.BASIS_MODEL_1_REFIT,
+            note=f"the reconstruction is fitted to it (and gives {value:.5f}); designed on the printed model it is "
+            f"claimed as table-6-printed-min-{r.poly}{int(r['index'])}",
         )
         continue
     kind = ledger.misprint_kind(value, th)
@@ -340,7 +340,8 @@ for _, r in compared.iterrows():
                      "is not",
         "last digit": f"{value:.5f}: one unit off in the last printed digit",
     }.get(kind, "")
-    L.claim(cid, thesis=th, reproduced=value, expect="discrepancy" if kind else "reproduced", note=note)
+    L.claim(cid, thesis=th, reproduced=value, expect="discrepancy" if kind else "reproduced", note=note,
+            basis=ledger.BASIS_MODEL_1_REFIT)
     if kind:
         slips.append(
             {
@@ -352,6 +353,44 @@ for _, r in compared.iterrows():
             }
         )
 pd.DataFrame(slips)
+
+# %% [markdown]
+# The same numbers designed on Table 5.3's model 1 *as printed*, with nothing fitted: each carries the interval the
+# rounding of the model's eight printed coefficients (±0.00005 each) allows it, from `rgo.workbook.ledger.input_spread`
+# (each coefficient moved half a unit down and up, one at a time, the moves added: a first-order interval bound). A
+# number reproduces when that interval overlaps the printed number's own half unit. Side by side with the claims
+# above, a reader sees what the printed model alone supports and what needs the reconstruction.
+
+# %%
+coefficients = ["a2", "a3", "a4", "a5", "b2", "b3", "b4", "b5"]
+inputs = [rgo.data.cell("table_5_3", c, exp=1) for c in coefficients]
+terms = [(r.controller, r.poly, int(r["index"])) for _, r in compared.iterrows()]
+
+
+def table_6(x):  # the eight coefficients -> every printed term of Tables 6.1-6.3
+    return design.family_terms(design.with_integrator(np.r_[1.0, x[:4]]), np.r_[0.0, 0.0, x[4:]], T, terms, max_np)
+
+
+on_printed, spread = table_6(np.array(inputs, dtype=float)), ledger.input_spread(table_6, inputs)
+
+# %%
+printed_slips = []
+for (name, p_, k), value, w in zip(terms, on_printed, spread):
+    th = rgo.data.cell("tables_6_1_to_6_3", "value", controller=name, poly=p_, index=k)
+    off = abs(value - th) > th.half_ulp + w
+    slip = off and abs(abs(value) - abs(th)) <= th.half_ulp + w
+    via = design.family_term(controllers, name, p_, k)
+    note = "" if not off else (
+        f"sign slip: the magnitude {abs(value):.4f} is right within the rounding, the sign read from the OCR is not"
+        if slip else f"outside the printed model's rounding interval ({value:.5f} +- {w:.2g}); the reconstruction, "
+        f"which prints as Table 5.3, gives {via:.5f}"
+    )
+    L.claim(f"table-6-printed-{name}-{p_}{k}", thesis=th, reproduced=value, spread=w,
+            expect="discrepancy" if off else "reproduced", note=note,
+            basis="printed: Table 5.3 model 1 as printed (its eight coefficients to four decimals)")
+    if off:
+        printed_slips.append((name, f"{p_}{k}", "sign slip" if slip else "outside"))
+pd.DataFrame(printed_slips, columns=["controller [-]", "term [-]", "kind [-]"])
 
 # %% [markdown]
 # The comparison above classifies each disagreement from the numbers themselves (a sign slip when the magnitude agrees
@@ -374,7 +413,8 @@ L.require(
 )
 n_last = sum(s["kind [-]"] == "last digit" for s in slips)
 L.require(n_last <= 12, f"{n_last} last-digit misses: the reconstruction no longer reproduces Tables 6.1-6.3")
-predicted = [c for c in L.claims if c.id.startswith("table-6-") and c.status != "unverifiable"]
+predicted = [c for c in L.claims if c.id.startswith("table-6-") and not c.id.startswith("table-6-printed-")
+             and c.status != "input"]
 n_match = sum(c.status in ("reproduced", "agrees") for c in predicted)
 print(
     f"{len(predicted)} predicted numbers: {n_match} to the printed digit, {len(found_slips)} sign slips, {n_last} "

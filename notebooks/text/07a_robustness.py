@@ -27,11 +27,12 @@ import pandas as pd
 
 import rgo
 from rgo import design, ident, poly, robust
-from rgo.workbook import figures, notebook
+from rgo.workbook import figures, ledger, notebook
 
 run = notebook.start("07a_robustness", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=7)
+L.basis = ledger.BASIS_MODEL_1_REFIT  # the loops are those of the controllers designed on it (Chapter 6)
 Ai, B, T, C = robust.thesis_design()
 above = {"min": 0, **{f"np{k}": k + 1 for k in range(8)}}  # orders above the minimum
 loops = {name: robust.loop(Ai, B, F, G) for name, (F, G, P) in C.items()}

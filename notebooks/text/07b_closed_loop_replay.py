@@ -95,6 +95,7 @@ L.claim(
     "7.4-control-effort",
     reproduced=float(sq.iloc[0]),
     expect="unverifiable",
+    basis="simulation: the Appendix A loop replayed on model 1 (reconstructed) and on the friction leg",
     note=f"a measured effort; replayed on model 1 with a +-{square_amplitude_V:g} V square the effort peaks at "
     f"{sq.min():.2f}-{sq.max():.2f} V, on the friction leg "
     f"{runs[runs['plant [-]'] == 'friction leg']['max |u| [V]'].max():.2f} V at most "

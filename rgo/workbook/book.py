@@ -215,7 +215,8 @@ def ledger_table(build, pages) -> str:
         "unit": df.unit.map(e), "thesis": df.thesis_value.map(e),
         "reproduced": df.reproduced_value.map(lambda t: num(t, 6)),
         "error [%]": df.rel_error.map(lambda t: "" if t == "" else f"{100 * float(t):.3g}"),
-        "status": df.status.map(e), "note": df.note.map(_folded)})
+        "tolerance": df.tolerance.map(e), "status": df.status.map(e), "basis": df.basis.map(e),
+        "note": df.note.map(_folded)})
     columns = list(table.columns)
     body = itables.to_html_datatable(
         table, connected=False, allow_html=True, table_id="ledger", maxBytes=0, paging=False, showIndex=False,
@@ -236,7 +237,8 @@ def _ledger_page(build, pages) -> str:
     import pandas as pd
     df = pd.read_csv(Path(build) / "ledger.csv", dtype=str, keep_default_na=False)
     counts = df.status.value_counts()
-    summary = ", ".join(f"{counts.get(s, 0)} {s}" for s in ("reproduced", "discrepancy", "unverifiable"))
+    from .ledger import STATUSES
+    summary = ", ".join(f"{counts.get(s, 0)} {s}" for s in STATUSES if counts.get(s, 0))
     return "\n".join([
         "---", "html_theme.sidebar_primary.remove: true", "html_theme.sidebar_secondary.remove: true", "---", "",
         "# Claims ledger", "",

@@ -12,16 +12,31 @@ taken from a transcribed table with :func:`rgo.data.cell`.
 Status
 ------
 ``reproduced``
-    the recomputed value agrees with the printed one within the tolerance;
-    a claim expected to reproduce that does not raises :class:`ClaimError`,
-    so the notebook (and ``make figures``, ``make test``) fails.
+    the recomputed value agrees with the printed one within what the printing
+    allows: the reproduced value's interval (its ``spread``, from the rounding
+    of the printed inputs it is computed from, :func:`input_spread`) overlaps
+    the printed value's (half a unit in its last printed digit). A claim
+    expected to reproduce that does not raises :class:`ClaimError`, so the
+    notebook (and ``make figures``, ``make test``) fails.
+``approximate``
+    it agrees only within a wider tolerance the notebook states (``rel_tol``,
+    ``abs_tol``: a value read off a plot, an "approximately" in the text), and
+    the note gives the reason; counted apart from the reproductions.
 ``discrepancy``
-    it does not agree, and a note gives the likely cause and the evidence; a
+    it does not agree, and a note gives the cause and the evidence; a
     claim expected as a discrepancy that does agree also raises, so a stale
     explanation cannot survive a fix.
 ``unverifiable``
-    the thesis states it but nothing in ``data/`` can recompute it (a design
-    choice, a measurement); a note says why.
+    the thesis states it but nothing it prints allows the number to be
+    recomputed (a design choice, a measurement, a data sheet); a note says why.
+``input``
+    a printed number the workbook uses as an input and cannot check (the
+    numbers a reconstruction is fitted to, a coefficient nothing else prints);
+    listed, with what uses it, so that no printed number is silently left out.
+
+Every claim also names its ``basis``, what the recomputation rests on
+(:data:`BASES`): the printed numbers alone, a named reconstruction, synthetic
+data (which file) or a simulation.
 
 Thesis runs and variant runs
 ----------------------------
@@ -55,15 +70,26 @@ from pathlib import Path
 
 from .. import data as _data
 
-STATUSES = ("reproduced", "discrepancy", "unverifiable")
+STATUSES = ("reproduced", "approximate", "discrepancy", "unverifiable", "input")
 #: A variant run's statuses: the run's own number against the printed one, in words that judge the run, not the
 #: thesis (the thesis's own numbers are reproduced or not only in a thesis run).
-VARIANT_STATUSES = ("agrees", "differs", "unverifiable")
-_IN_A_VARIANT = {"reproduced": "agrees", "discrepancy": "differs", "unverifiable": "unverifiable"}
+VARIANT_STATUSES = ("agrees", "agrees approximately", "differs", "unverifiable", "input")
+_IN_A_VARIANT = {"reproduced": "agrees", "approximate": "agrees approximately", "discrepancy": "differs",
+                 "unverifiable": "unverifiable", "input": "input"}
 #: How a claim line says each status.
-STATUS_WORDS = {"agrees": "agrees with the printed value", "differs": "differs from the printed value"}
+STATUS_WORDS = {"reproduced": "reproduced", "approximate": "approximate (within a wider tolerance, see its note)",
+                "agrees": "agrees with the printed value",
+                "agrees approximately": "agrees with the printed value within a wider tolerance",
+                "differs": "differs from the printed value", "input": "used as an input, not checked"}
+#: What a claim's recomputation rests on: its ``basis`` starts with one of these words, then ``:`` and what
+#: exactly (``"reconstruction: model 1 refitted to Table 6.1's minimal-order F and G"``,
+#: ``"synthetic: data/synthetic/pendulum_release.csv"``); ``"printed"`` alone means the printed numbers as printed.
+BASES = ("printed", "reconstruction", "synthetic", "simulation")
+#: The basis of every number computed from model 1 as Chapter 6 reconstructs it (its refit, one name for it everywhere)
+BASIS_MODEL_1_REFIT = ("reconstruction: model 1 of Table 5.3 refitted within its printed digits "
+                       "(rgo.design.reconstruct_plant) so that its minimal-order design gives Table 6.1's nine F and G")
 COLUMNS = ["id", "chapter", "source", "quantity", "unit", "thesis_value", "reproduced_value",
-           "rel_error", "tolerance", "status", "note"]
+           "rel_error", "tolerance", "status", "basis", "note"]
 _ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9.\-_]*$")
 
 
@@ -112,10 +138,11 @@ class Claim:
     tolerance : str
         The tolerance applied, in words.
     status : str
-        ``reproduced``, ``discrepancy`` or ``unverifiable`` (a variant run: ``agrees``, ``differs`` or
-        ``unverifiable``).
+        One of :data:`STATUSES` (a variant run: :data:`VARIANT_STATUSES`).
     note : str
-        The likely cause and the evidence.
+        The cause and the evidence, or the reason for a wider tolerance.
+    basis : str
+        What the recomputation rests on (:data:`BASES`).
     """
 
     id: str
@@ -129,6 +156,7 @@ class Claim:
     tolerance: str
     status: str
     note: str = ""
+    basis: str = "printed"
 
     def row(self) -> dict:
         def fmt(x):
@@ -136,7 +164,7 @@ class Claim:
         return {"id": self.id, "chapter": self.chapter, "source": self.source, "quantity": self.quantity,
                 "unit": self.unit, "thesis_value": fmt(self.thesis_value),
                 "reproduced_value": fmt(self.reproduced_value), "rel_error": fmt(self.rel_error),
-                "tolerance": self.tolerance, "status": self.status, "note": self.note}
+                "tolerance": self.tolerance, "status": self.status, "basis": self.basis, "note": self.note}
 
     def __str__(self):
         rep = "no value" if self.reproduced_value is None else f"reproduced {self.reproduced_value:.6g}"
@@ -166,6 +194,9 @@ class Ledger:
         The claims recorded so far (normally left empty).
     variant : dict, optional
         For a variant run, what differs from the thesis's defaults (:meth:`rgo.workbook.notebook.Run.variant`): claims are then reported, not enforced.
+    basis : str
+        The basis of the claims that do not name their own (:data:`BASES`); a notebook sets it where its claims
+        rest on something other than the printed numbers (``L.basis = "synthetic: data/synthetic/..."``).
 
     Examples
     --------
@@ -191,6 +222,7 @@ class Ledger:
     output_dir: str = "build"
     claims: list = field(default_factory=list)
     variant: dict | None = None
+    basis: str = "printed"
     _shown: int = field(default=0, init=False, repr=False, compare=False)
     _hooked: bool = field(default=False, init=False, repr=False, compare=False)
 
@@ -238,7 +270,8 @@ class Ledger:
 
     def claim(self, claim_id: str, *, reproduced=None, thesis=None, expect: str = "reproduced",
               rel_tol: float | None = None, abs_tol: float | None = None, note: str = "",
-              source: str | None = None, unit: str | None = None, quantity: str | None = None) -> Claim:
+              source: str | None = None, unit: str | None = None, quantity: str | None = None,
+              spread: float | None = None, basis: str | None = None) -> Claim:
         """Record one thesis number and check it.
 
         Parameters
@@ -250,16 +283,24 @@ class Ledger:
         thesis : rgo.data.Printed or float, optional
             The printed value.  Default: the row of ``data/thesis/printed_values.csv``
             with id ``claim_id``.  A plain number needs ``source``.
-        expect : {"reproduced", "discrepancy", "unverifiable"}
-            What the workbook expects the comparison to give.
+        expect : {"reproduced", "discrepancy", "unverifiable", "input"}
+            What the workbook expects the comparison to give ("reproduced" is met by an ``approximate`` agreement
+            too, when a wider tolerance is given).
         rel_tol, abs_tol : float, optional
-            Tolerance on the relative / absolute error.  When neither is given
-            the printed precision is used: half a unit in the printed value's
-            last digit (the value rounds to what the thesis prints).
+            A wider tolerance on the relative / absolute error, for a number the printing alone cannot judge (read
+            off a plot, "approximately"); the note must give the reason, and a claim that needs it is
+            ``approximate``, not ``reproduced``.  The printed precision is always tried first: half a unit in the
+            printed value's last digit, plus ``spread``.
         note : str
-            Required for discrepancies and unverifiable claims: the likely cause and the evidence.
+            Required for discrepancies, approximate, unverifiable and input claims: the cause and the evidence,
+            the reason for the wider tolerance, why nothing printed allows a recomputation, what uses the input.
         source, unit, quantity : str, optional
             Override or supply what the printed value carries.
+        spread : float, optional
+            Half the width of the reproduced value's interval from the rounding of the printed inputs it is
+            computed from (:func:`input_spread`); 0 (the default) when its inputs are exact or are the claim's own.
+        basis : str, optional
+            What the recomputation rests on (:data:`BASES`); default: the ledger's ``basis``.
 
         Returns
         -------
@@ -274,8 +315,17 @@ class Ledger:
             raise ClaimError(f"claim id must be a string of letters, digits and .-_, got {claim_id!r}")
         if any(c.id == claim_id for c in self.claims):
             raise ClaimError(f"claim {claim_id!r} recorded twice in ledger {self.name!r}")
-        if expect not in STATUSES:
-            raise ClaimError(f"claim {claim_id!r}: expect must be one of {STATUSES}, got {expect!r}")
+        if expect not in ("reproduced", "discrepancy", "unverifiable", "input"):
+            raise ClaimError(f"claim {claim_id!r}: expect must be one of 'reproduced', 'discrepancy', "
+                             f"'unverifiable', 'input', got {expect!r}")
+        basis = self.basis if basis is None else basis
+        if not isinstance(basis, str) or basis.split(":")[0].strip() not in BASES or \
+                (basis.strip() != "printed" and not basis.partition(":")[2].strip()):
+            raise ClaimError(f"claim {claim_id!r}: basis must be 'printed' or one of {BASES} followed by ': ' and "
+                             f"what exactly, got {basis!r}")
+        if spread is not None and (isinstance(spread, bool) or not isinstance(spread, numbers.Real)
+                                   or not math.isfinite(spread) or spread < 0):
+            raise ClaimError(f"claim {claim_id!r}: spread must be a finite number >= 0, got {spread!r}")
         if thesis is None:
             try:
                 thesis = _data.printed(claim_id)
@@ -297,13 +347,14 @@ class Ledger:
             except ClaimError as exc:   # e.g. a step that does not settle within the simulated time
                 note = f"no finite value in this variant ({exc}){'; ' + note if note else ''}"
                 reproduced, expect = None, "unverifiable"
-        if reproduced is None:
-            if expect != "unverifiable":
-                raise ClaimError(f"{label}: no reproduced value; only an 'unverifiable' claim may omit it")
+        if reproduced is None or expect == "input":
+            if reproduced is None and expect not in ("unverifiable", "input"):
+                raise ClaimError(f"{label}: no reproduced value; only an 'unverifiable' or 'input' claim may omit it")
+            value = None if reproduced is None else _finite_number(reproduced, "the reproduced value", claim_id)
             if not self.enforcing:
                 note = self._variant_note() + f": {note}"
-            c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, None, None, "",
-                      "unverifiable", note)   # the same word in both kinds of run
+            c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, value, None, "",
+                      expect, note, basis)   # the same words in both kinds of run
             self.claims.append(c)
             self._recorded()
             return c
@@ -313,15 +364,22 @@ class Ledger:
         for name, tol in (("rel_tol", rel_tol), ("abs_tol", abs_tol)):
             if tol is not None and (isinstance(tol, bool) or not isinstance(tol, numbers.Real) or not tol > 0):
                 raise ClaimError(f"{label}: {name} must be a positive number, got {tol!r}")
-        if rel_tol is None and abs_tol is None:
-            if not isinstance(thesis, _data.Printed):
-                raise ClaimError(f"{label}: give rel_tol or abs_tol (a plain number has no printed precision)")
-            abs_tol, tol_text = thesis.half_ulp, f"{thesis.half_ulp:g} (printed precision)"
+        wider = rel_tol is not None or abs_tol is not None
+        if not wider and not isinstance(thesis, _data.Printed):
+            raise ClaimError(f"{label}: give rel_tol or abs_tol (a plain number has no printed precision)")
+        w = float(spread or 0.0)
+        exact_tol = thesis.half_ulp + w if isinstance(thesis, _data.Printed) else None
+        exact_text = "" if exact_tol is None else f"{thesis.half_ulp:g} (printed precision)" + \
+            (f" + {w:.2g} (rounding of the printed inputs)" if w else "")
+        exact = exact_tol is not None and err <= exact_tol * (1 + 1e-12)
+        wide = (rel_tol is not None and rel is not None and rel <= rel_tol) or \
+               (abs_tol is not None and err <= abs_tol * (1 + 1e-12))
+        within = exact or wide
+        if exact or not wider:
+            tol_text = exact_text
         else:
             tol_text = " or ".join(t for t in (f"rel {rel_tol:g}" if rel_tol else "",
-                                                f"abs {abs_tol:g}" if abs_tol else "") if t)
-        within = (rel_tol is not None and rel is not None and rel <= rel_tol) or \
-                 (abs_tol is not None and err <= abs_tol * (1 + 1e-12))
+                                                f"abs {abs_tol:g}" if abs_tol else "") if t) + " (wider: see note)"
         u = f" {unit}" if unit and unit != "-" else ""
         detail = (f"thesis {thesis_value:.6g}{u}, reproduced {value:.6g}{u}, |error| {err:.4g}"
                   + (f" ({rel:.2%})" if rel is not None and rel_tol is not None else ""))
@@ -330,12 +388,15 @@ class Ledger:
         if self.enforcing and expect == "discrepancy" and within:
             raise ClaimError(f"{label}: expected a discrepancy, but it reproduces ({detail}, tolerance "
                              f"{tol_text}); update the expectation and its note")
-        status = "unverifiable" if expect == "unverifiable" else ("reproduced" if within else "discrepancy")
+        status = "unverifiable" if expect == "unverifiable" else \
+            ("reproduced" if exact else "approximate" if wide else "discrepancy")
+        if self.enforcing and status == "approximate" and not note.strip():
+            raise ClaimError(f"{label}: agrees only within the wider tolerance {tol_text}; give the reason in a note")
         if not self.enforcing:
             note = self._variant_note() + (f": {note}" if note else "")
             status = _IN_A_VARIANT[status]
         c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, value, rel, tol_text,
-                  status, note)
+                  status, note, basis)
         self.claims.append(c)
         self._recorded()
         return c
@@ -523,12 +584,80 @@ def claims_html(claims) -> str:
         rep = "" if c.reproduced_value is None else f"{c.reproduced_value:.6g}"
         err = "" if c.rel_error is None else f"{100 * c.rel_error:.3g} %"
         rows.append(f'<tr id="{e(claim_anchor(c.id))}" class="rgo-{e(c.status)}"><td><code>{e(c.id)}</code></td>'
-                    f"<td>{e(STATUS_WORDS.get(c.status, c.status))}</td>"
+                    f"<td>{e(c.status)}</td>"
                     f"<td>{c.thesis_value:.10g}</td><td>{rep}</td><td>{err}</td><td>{e(c.source)}</td></tr>")
     n = len(claims)
     return (f'<details class="rgo-claims"><summary>{n} claim{"s" if n != 1 else ""} recorded: {what}'
             "</summary><table><tr><th>claim</th><th>status</th><th>thesis</th><th>reproduced</th><th>error</th>"
             f"<th>source</th></tr>{''.join(rows)}</table></details>")
+
+
+def input_spread(fn, inputs, half_units=None):
+    """How far the rounding of printed inputs can move a value computed from them: for each output, half the width
+    of its interval over the box of inputs that print the same, to first order.
+
+    Each input is moved by half a unit of its last printed digit, down and up, one at a time; the output's spread is
+    the sum over the inputs of the larger of the two moves (a linearised interval bound: exact for an ``fn`` linear
+    in its inputs over the box, and the first-order term of the bound otherwise).
+
+    Parameters
+    ----------
+    fn : callable
+        The computation: takes a 1-D float array of the inputs, returns a float or an array of floats.
+    inputs : sequence of rgo.data.Printed or float
+        The inputs as printed.
+    half_units : sequence of float, optional
+        Each input's half unit; default: each :class:`rgo.data.Printed`'s ``half_ulp`` (needed for plain floats).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The spread of ``fn``'s value (its shape), >= 0.
+
+    Raises
+    ------
+    ValueError
+        An input is not a finite number, a half unit is missing or negative, or ``fn`` gives a non-finite value.
+
+    Examples
+    --------
+    The sum of two numbers printed to two decimals may lie 0.005 + 0.005 either side of the sum of the printed ones:
+
+    >>> from rgo.data import Printed
+    >>> x, y = Printed("1.25", source="demo"), Printed("0.50", source="demo")
+    >>> round(float(input_spread(lambda v: v[0] + v[1], [x, y])), 12)
+    0.01
+    """
+    import numpy as np
+    x = []
+    for i, v in enumerate(inputs):
+        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(float(v)):
+            raise ValueError(f"inputs[{i}] must be a finite number, got {v!r}")
+        x.append(float(v))
+    x = np.array(x)
+    if half_units is None:
+        missing = [i for i, v in enumerate(inputs) if not isinstance(v, _data.Printed)]
+        if missing:
+            raise ValueError(f"inputs {missing} are plain numbers: give half_units (they have no printed digits)")
+        h = np.array([v.half_ulp for v in inputs])
+    else:
+        h = np.asarray(half_units, dtype=float)
+        if h.shape != x.shape or not np.all(np.isfinite(h)) or np.any(h < 0):
+            raise ValueError(f"half_units must be {x.size} finite numbers >= 0, got {half_units!r}")
+    base = np.asarray(fn(x), dtype=float)
+    if not np.all(np.isfinite(base)):
+        raise ValueError("fn gives a non-finite value at the printed inputs")
+    total = np.zeros_like(base)
+    for i in range(x.size):
+        moves = []
+        for sign in (-1.0, 1.0):
+            xi = x.copy()
+            xi[i] += sign * h[i]
+            moves.append(np.abs(np.asarray(fn(xi), dtype=float) - base))
+        total = total + np.maximum(*moves)
+    if not np.all(np.isfinite(total)):
+        raise ValueError("fn gives a non-finite value inside the rounding box of its inputs")
+    return float(total) if total.ndim == 0 else total
 
 
 def read(file) -> list[dict]:
@@ -633,8 +762,11 @@ def markdown(rows: list[dict]) -> str:
     count = Counter((r["chapter"], r["status"]) for r in rows)
     out = ["# Claims ledger", "",
            "Every number of the thesis that the workbook recomputes, with its status: "
-           "`reproduced` (agrees within the stated tolerance), `discrepancy` (does not; the note gives the "
-           "likely cause), `unverifiable` (stated by the thesis, not recomputable from `data/`).", "",
+           "`reproduced` (agrees within what the printing allows: the printed value's last digit and the rounding "
+           "of the printed inputs), `approximate` (agrees only within a wider tolerance, whose reason the note "
+           "gives), `discrepancy` (does not; the note gives the cause), `unverifiable` (nothing printed allows a "
+           "recomputation), `input` (a printed number used as an input, not checked); and its basis, what the "
+           "recomputation rests on (the printed numbers, a reconstruction, synthetic data, a simulation).", "",
            "| chapter | " + " | ".join(STATUSES) + " | total |", "|---|" + "---:|" * (len(STATUSES) + 1)]
     for ch in chapters:
         n = [count[(ch, s)] for s in STATUSES]
@@ -646,8 +778,8 @@ def markdown(rows: list[dict]) -> str:
         return s.replace("|", "\\|").replace("\n", " ")
     for ch in chapters:
         out += ["", f"## Chapter {ch}", "",
-                "| id | source | quantity | thesis | reproduced | rel. error | status | note |",
-                "|---|---|---|---:|---:|---:|---|---|"]
+                "| id | source | quantity | thesis | reproduced | rel. error | tolerance | status | basis | note |",
+                "|---|---|---|---:|---:|---:|---|---|---|---|"]
         for r in rows:
             if r["chapter"] != ch:
                 continue
@@ -655,7 +787,7 @@ def markdown(rows: list[dict]) -> str:
             rel = f"{float(r['rel_error']):.2%}" if r["rel_error"] else ""
             rep = r["reproduced_value"] + unit if r["reproduced_value"] else ""
             out.append(f"| {r['id']} | {esc(r['source'])} | {esc(r['quantity'])} | {r['thesis_value']}{unit} | "
-                       f"{rep} | {rel} | {r['status']} | {esc(r['note'])} |")
+                       f"{rep} | {rel} | {esc(r['tolerance'])} | {r['status']} | {esc(r['basis'])} | {esc(r['note'])} |")
     return "\n".join(out) + "\n"
 
 

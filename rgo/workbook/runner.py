@@ -83,9 +83,14 @@ def describe(name, seconds, outputs, claims) -> str:
         parts.append(f"{ctrl} controllers")
     n = sum(claims.values())
     if n:
-        parts.append(f"{n} claims (" + ", ".join(f"{claims[s]} {s}" for s in ("reproduced", "discrepancy", "unverifiable")
+        parts.append(f"{n} claims (" + ", ".join(f"{claims[s]} {s}" for s in _ledger_statuses()
                                                 if claims[s]) + ")")
     return f"{name:<22} {seconds:5.1f} s   " + ", ".join(parts)
+
+
+def _ledger_statuses():
+    from .ledger import STATUSES
+    return STATUSES
 
 
 def reproducible(nb):

@@ -36,7 +36,7 @@
     var root = rootPrefix();
 
     rows.forEach(function (r) {
-      if (statusCol >= 0) r.classList.add("rgo-" + cellText(r, statusCol));
+      if (statusCol >= 0) r.classList.add("rgo-" + cellText(r, statusCol).trim().replace(/\s+/g, "-"));
       var idCell = r.cells[idCol];
       var id = cellText(r, idCol);
       if (idCell && claims[id] && !idCell.querySelector("a")) {
