@@ -258,6 +258,40 @@ def test_table_6_on_the_printed_model_is_judged_by_the_corners_of_its_rounding_b
 
 
 @pytest.mark.notebook
+def test_tables_5_4_and_5_5_are_judged_by_the_corners_of_their_rounding_boxes(executed):
+    """Each model's pole (zero) magnitudes over the 2^4 corners of its four printed A (B) coefficients +- 0.00005,
+    from numpy's roots here: a Table 5.4-5.5 claim reproduces exactly when its number's range over the corners meets
+    the printed number's half unit (the poles at the origin, the delay's, are exact)."""
+    import itertools
+
+    import numpy as np
+    out, results = executed
+    if results.get("05b_orthosis_identification.ipynb") is not None:
+        pytest.skip("05b failed; reported by its own test")
+    rows = {r["id"]: r for r in ledger.read(out / "ledger.d" / "05b_orthosis_identification.csv")}
+    t53 = data.thesis_table("table_5_3")
+    wrong, checked = [], 0
+    for exp in range(1, 6):
+        row = t53[t53.exp == exp].iloc[0]
+        for table, column, what, coeffs, lead in (("table_5_5", "pole_magnitude", "pole", ("a2", "a3", "a4", "a5"), [1.0]),
+                                                  ("table_5_4", "zero_magnitude", "zero", ("b2", "b3", "b4", "b5"), [])):
+            x0 = np.array([row[c] for c in coeffs])
+            mags = np.array([np.sort(np.abs(np.roots(np.r_[lead, x0 + 5e-5 * np.array(s)])))[::-1]
+                             for s in itertools.product((-1, 1), repeat=4)])
+            printed = data.thesis_table(table)
+            printed = printed[printed.exp == exp].sort_values(column, ascending=False)
+            for k, idx in enumerate(printed["index"][: mags.shape[1]]):
+                r = rows[f"table-{table[6:].replace('_', '.')}-model{exp}-{what}{k}"]
+                th = data.cell(table, column, exp=exp, index=idx)
+                meets = mags[:, k].min() <= th + th.half_ulp + 1e-12 and mags[:, k].max() >= th - th.half_ulp - 1e-12
+                checked += 1
+                if meets != (r["status"] == "reproduced"):
+                    wrong.append(f"{r['id']}: {r['status']}, corners {mags[:, k].min():.5f}..{mags[:, k].max():.5f}, "
+                                 f"printed {th.text}")
+    assert checked >= 30 and not wrong, f"{len(wrong)} of {checked} verdicts the corners contradict: {wrong[:5]}"
+
+
+@pytest.mark.notebook
 def test_chapter_3_ledger_covers_the_printed_values(executed):
     out, results = executed
     if results.get("03_mechanics.ipynb") is not None:

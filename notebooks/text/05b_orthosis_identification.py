@@ -26,7 +26,7 @@ import pandas as pd
 
 import rgo
 from rgo import ident, poly
-from rgo.workbook import figures, notebook
+from rgo.workbook import figures, ledger, notebook
 
 run = notebook.start("05b_orthosis_identification", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
@@ -118,7 +118,8 @@ pd.concat(
 #   what rounding of the printed coefficients allows; the gains were probably computed from the unrounded models
 #   and the table's coefficients rounded afterwards, or from different models.
 # - The zeros of models 1, 2 and 4 differ from the printed ones in the third or fourth decimal, beyond the printed
-#   precision of a single coefficient but within what four-decimal rounding of four B coefficients can move them.
+#   precision of the zero but within what four-decimal rounding of the four B coefficients can move them: each
+#   magnitude below carries that spread (`rgo.workbook.ledger.input_spread`), and they reproduce.
 
 # %%
 known = {
@@ -128,11 +129,22 @@ known = {
        "swapped gives -1.0142) "
     "the printed poles and DC gain follow",
 }
-zero_off = {1: (2,), 2: (0, 1, 2), 3: (0, 1, 2), 4: (0, 1, 2)}  # the zeros whose printed magnitude does not follow
+# each magnitude's spread from the rounding of the four printed coefficients it is computed from (model 5: its a2 as
+# printed, whose typo the note names)
+spreads = {}
+for exp in range(1, 6):
+    a_in = [rgo.data.cell("table_5_3", c, exp=exp) for c in ("a2", "a3", "a4", "a5")]
+    b_in = [rgo.data.cell("table_5_3", c, exp=exp) for c in ("b2", "b3", "b4", "b5")]
+    spreads[exp] = (
+        ledger.input_spread(lambda v: np.sort(np.abs(np.roots(np.r_[1.0, v])))[::-1], a_in),
+        ledger.input_spread(lambda v: np.sort(np.abs(np.roots(v)))[::-1], b_in),
+    )
+
+# %%
 rows = []
 for exp in range(1, 6):
     A, B = printed_model(exp)
-    g, rs, st, dc = poly.to_tf(B, A, Ts), rounding.iloc[exp - 1], studies[exp], ident.dc_gain(A, B)
+    g, rs, dc = poly.to_tf(B, A, Ts), rounding.iloc[exp - 1], ident.dc_gain(A, B)
     poles, zeros = np.sort(np.abs(g.poles()))[::-1], np.sort(np.abs(g.zeros()[np.abs(g.zeros()) > 1e-9]))[::-1]
     p_at = [
         {"exp": exp, "index": i} for i in t55[t55.exp == exp].sort_values("pole_magnitude", ascending=False)["index"]
@@ -140,38 +152,29 @@ for exp in range(1, 6):
     z_at = [
         {"exp": exp, "index": i} for i in t54[t54.exp == exp].sort_values("zero_magnitude", ascending=False)["index"]
     ]
-    L.claim_table(
-        "table_5_5",
-        "pole_magnitude",
-        list(zip(p_at, poles)),
-        "table-5.5-model{exp}-pole{k}",
-        discrepancies={
-            f"table-5.5-model{exp}-pole{k}": known.get(
-                exp,
-                f"|pole| = {p:.5f} from the rounded coefficients; rounding allows "
-                f"{rs['max pole, rounding range [-]']}, which contains the printed value",
-            )
-            for k, p in enumerate(poles[: len(p_at)])
-            if exp in known and k < 4 or (exp == 1 and k == 0)
-        },
-    )
-    span = {
-        k: (st[f"zero{k}"].min(), st[f"zero{k}"].max(), float(rgo.data.cell("table_5_4", "zero_magnitude", **z_at[k])))
-        for k in zero_off.get(exp, ())
-    }
-    L.claim_table(
-        "table_5_4",
-        "zero_magnitude",
-        list(zip(z_at, zeros)),
-        "table-5.4-model{exp}-zero{k}",
-        discrepancies={
-            f"table-5.4-model{exp}-zero{k}": known[3]
-            if exp == 3
-            else f"|zero| = {zeros[k]:.5f}; rounding the coefficients allows "
-            f"{lo:.4f}-{hi:.4f}, {'inside' if lo <= th <= hi else 'outside'} which the printed value lies"
-            for k, (lo, hi, th) in span.items()
-        },
-    )
+    p_spread, z_spread = spreads[exp]
+    for table, column, what, at, values, spread in (
+        ("table_5_5", "pole_magnitude", "pole", p_at, poles, p_spread),
+        ("table_5_4", "zero_magnitude", "zero", z_at, zeros, z_spread),
+    ):
+        printed = [rgo.data.cell(table, column, **w) for w in at[: len(values)]]
+        spread = np.r_[spread, np.zeros(len(values) - len(spread))]  # the delay's poles at the origin are exact
+        L.claim_table(
+            table,
+            column,
+            list(zip(at, values)),
+            f"table-{table[6:].replace('_', '.')}-model{exp}-{what}{{k}}",
+            spreads=spread,
+            discrepancies={
+                f"table-{table[6:].replace('_', '.')}-model{exp}-{what}{k}": known.get(
+                    exp,
+                    f"|{what}| = {values[k]:.5f} +- {spread[k]:.2g} from the printed coefficients and their rounding: "
+                    f"the printed {th.text} lies outside (cause unknown: no single-digit typo of the row explains it)",
+                )
+                for k, th in enumerate(printed)
+                if abs(values[k] - th) > th.half_ulp + spread[k]
+            },
+        )
     L.claim(
         f"table-5.5-model{exp}-dc-gain",
         thesis=rgo.data.cell("table_5_5", "dc_gain", exp=exp, index=0),

@@ -421,7 +421,8 @@ class Ledger:
             from IPython.display import HTML, display
             display(HTML(claims_html(new)))
 
-    def claim_table(self, table: str, column: str, cells, claim_id: str, *, discrepancies=None, **kwargs) -> list:
+    def claim_table(self, table: str, column: str, cells, claim_id: str, *, discrepancies=None, spreads=None,
+                    **kwargs) -> list:
         """Check a computed table against a transcribed one, cell by cell: one claim per cell, in order.
 
         Parameters
@@ -439,6 +440,8 @@ class Ledger:
         discrepancies : dict, optional
             ``{claim id: note}``: the cells expected to disagree, each with its likely cause; every other cell is
             expected to reproduce.
+        spreads : sequence of float, optional
+            Each cell's ``spread`` (:meth:`claim`), in the order of ``cells``.
         **kwargs
             Passed to every :meth:`claim` (``rel_tol``, ``abs_tol``, ``source``, ``note``...).
 
@@ -456,11 +459,16 @@ class Ledger:
         [('demo-7V', 'reproduced'), ('demo-8V', 'discrepancy')]
         """
         discrepancies = dict(discrepancies or {})
+        cells = list(cells)
+        if spreads is not None and len(spreads) < len(cells):
+            raise ClaimError(f"claim_table({table!r}): {len(spreads)} spreads for {len(cells)} cells")
         out = []
         for k, (where, value) in enumerate(cells):
             cid = claim_id.format(k=k, **where)
             note = discrepancies.pop(cid, None)
             extra = dict(kwargs)
+            if spreads is not None:
+                extra["spread"] = float(spreads[k])
             if note is not None:
                 extra.update(expect="discrepancy", note=note)
             out.append(self.claim(cid, thesis=_data.cell(table, column, **where), reproduced=value, **extra))
