@@ -292,6 +292,31 @@ def test_tables_5_4_and_5_5_are_judged_by_the_corners_of_their_rounding_boxes(ex
 
 
 @pytest.mark.notebook
+def test_every_claim_says_what_it_rests_on_and_each_status_carries_its_evidence(executed):
+    """The ledger as the README defines it: a basis of one of the four kinds on every claim, a synthetic basis naming
+    a file of data/synthetic/; an approximate claim its wider tolerance and its reason, an input what uses it, an
+    unverifiable claim why, a discrepancy its cause."""
+    out, results = executed
+    rows = [r for p in sorted((out / "ledger.d").glob("*.csv")) for r in ledger.read(p)]
+    assert rows, "no claims in the build"
+    bad = []
+    for r in rows:
+        kind, _, what = r["basis"].partition(":")
+        if kind not in ledger.BASES or (r["basis"] != "printed" and not what.strip()):
+            bad.append(f"{r['id']}: basis {r['basis']!r}")
+        elif kind == "synthetic" and not (ROOT / what.strip()).is_file():
+            bad.append(f"{r['id']}: basis names {what.strip()}, which is not a file")
+        if r["status"] != "reproduced" and not r["note"].strip():
+            bad.append(f"{r['id']}: {r['status']} without a note")
+        if r["status"] == "approximate" and "(wider" not in r["tolerance"]:
+            bad.append(f"{r['id']}: approximate, but its tolerance {r['tolerance']!r} is not marked wider")
+        if r["status"] == "reproduced" and "printed precision" not in r["tolerance"]:
+            bad.append(f"{r['id']}: reproduced with the tolerance {r['tolerance']!r}, not the printing's")
+    assert not bad, f"{len(bad)} claims break the ledger's definitions: {bad[:6]}"
+    assert {r["basis"].partition(":")[0] for r in rows} == set(ledger.BASES)
+
+
+@pytest.mark.notebook
 def test_chapter_3_ledger_covers_the_printed_values(executed):
     out, results = executed
     if results.get("03_mechanics.ipynb") is not None:
