@@ -172,3 +172,23 @@ def test_input_spread_is_the_first_order_bound_over_the_rounding_box():
         ledger.input_spread(f, [0.3, 0.1])
     with pytest.raises(ValueError, match="inputs\\[1\\] must be a finite number"):
         ledger.input_spread(f, [0.3, float("nan")], half_units=h)
+
+
+def test_a_finding_cannot_outlive_its_evidence_and_chapters_come_from_the_sources():
+    """The report's key findings name discrepancies: a finding whose claim reproduces (or is gone) stops the report;
+    claims are counted by the thesis chapter their source cites, not by the notebook that records them."""
+    from rgo.workbook import report
+    row = {"id": "x", "source": "§6.7 (OCR line 1)", "unit": "-", "thesis_value": "3.37", "reproduced_value": "3.707",
+           "status": "discrepancy"}
+    ids = {c for _, cs in report.FINDINGS for c in cs}
+    rows = [dict(row, id=c) for c in ids]
+    assert len(report.findings(rows)) == len(report.FINDINGS)
+    first = report.FINDINGS[0][1][0]
+    with pytest.raises(ValueError, match=f"not discrepancies in the ledger: \\['{first}'\\]"):
+        report.findings([dict(r, status="reproduced") if r["id"] == first else r for r in rows])
+    with pytest.raises(ValueError, match="not discrepancies"):
+        report.findings(rows[1:])                  # every row is a finding's: one gone stops the report
+    table = report.per_chapter([dict(row, source="Table 3.1 row 3"), dict(row, source="eq 4.33", status="input"),
+                                dict(row, source="a data sheet")])
+    assert table[2].startswith("| 3 | 0 | 0 | 1 | 0 | 0 | 1 |") and table[3].startswith("| 4 | 0 | 0 | 0 | 0 | 1 | 1 |")
+    assert table[4].startswith("| other |")

@@ -341,6 +341,15 @@ def test_report_lists_every_discrepancy(executed, tmp_path):
         if r["status"] == "discrepancy":
             assert f"**{r['id']}**" in text, f"REPRODUCING.md does not list the discrepancy {r['id']}"
     assert "## Environment" in text and "numpy" in text and "SYNTHETIC" in text
+    # it leads with the findings, then the counts per thesis chapter, which add up to the ledger
+    heads = [line for line in text.splitlines() if line.startswith("## ")]
+    assert heads[:3] == ["## Key findings", "## Claims per thesis chapter", "## Environment"], heads[:3]
+    assert text.count("\n1. **") == 1 and len(report.FINDINGS) >= 5
+    table = text.split("## Claims per thesis chapter")[1].split("## Environment")[0]
+    totals = [int(line.rsplit("|", 2)[1]) for line in table.splitlines() if re.match(r"^\| \d+ \|", line)]
+    assert sum(totals) == len(rows) and len(totals) == 5, totals
+    for cid in {c for _, ids in report.FINDINGS for c in ids}:
+        assert f"`{cid}`" in text
 
 
 def test_readme_chapter_map_lists_every_notebook():

@@ -668,6 +668,31 @@ def input_spread(fn, inputs, half_units=None):
     return float(total) if total.ndim == 0 else total
 
 
+def thesis_chapter(source: str) -> str:
+    """The thesis chapter a claim's source points into, from its first section, table, equation or figure number
+    (a notebook may claim numbers of several chapters: Chapter 3's holds §4.2.6 and §6.7).
+
+    Parameters
+    ----------
+    source : str
+        A claim's source (``"§6.7 (OCR line 2552)"``, ``"Tables 6.1-6.3 (OCR line 2580)"``).
+
+    Returns
+    -------
+    str
+        The chapter (``"6"``), or ``""`` when the source names no numbered place.
+
+    Examples
+    --------
+    >>> thesis_chapter("§4.12 (OCR line 1622)"), thesis_chapter("Tables 6.1-6.3 (OCR line 2580)")
+    ('4', '6')
+    >>> thesis_chapter("Table 3.1 row 3 (OCR line 423)"), thesis_chapter("eq 4.33"), thesis_chapter("a data sheet")
+    ('3', '4', '')
+    """
+    m = re.search(r"(?:§|\b(?:Tables?|eqs?|Figs?|Example|Appendix)\s*)([0-9]+)\b", str(source))
+    return m.group(1) if m else ""
+
+
 def read(file) -> list[dict]:
     """Read a ledger CSV (a part or the gathered ledger) into a list of rows.
 

@@ -70,10 +70,94 @@ def bases(rows: list[dict]) -> list[str]:
     return out
 
 
+#: The thesis's own errors, the workbook's ranking of their consequence for a reader (most first): what each changes,
+#: and the ledger claims that show it (the first gives the numbers). The report refuses a finding whose claims are not
+#: discrepancies in the ledger, so a finding cannot outlive its evidence.
+FINDINGS = [
+    ("Model 5 of Table 5.3 is unstable as printed (a pole outside the unit circle): its a2 has two digits swapped, and "
+     "Table 5.5's poles and DC gain follow from the corrected model", ["table-5.5-model5-pole0", "table-5.5-model5-dc-gain"]),
+    ("The potentiometer gain used in §6.7 is 3.37 V/rad where the line above computes 3.707 V/rad: the step angle, the "
+     "step and cycle times and the gait frequency all inherit it",
+     ["6.7-pot-gain-used", "6.7-step-angle", "6.7-gait-frequency"]),
+    ("§3.13's stroke time uses the 70 mm lever radius in place of the 43 mm stroke, and the hip velocity derived from "
+     "it inherits the slip", ["3.13-stroke-time", "3.13-hip-velocity"]),
+    ("The worked example's minimal-order G0 prints g0 = -222.577 for -22.5774 (eq 6.31), and the six coefficients of "
+     "the cost function §6.5 expands are discrepancies too (each note says which g0 and which expansion it follows)",
+     ["6.5-G0-g0", "6.5-cost-constant", "6.5-cost-P0", "6.5-cost-P1", "6.5-cost-P0P0", "6.5-cost-P1P1",
+      "6.5-cost-P0P1"]),
+    ("Table 3.2's hip torques follow from an axial force of about 624 N, not the 574.5 N §3.13 computes",
+     ["table-3.2-R50", "3.13-hip-torque-chosen"]),
+    ("Table 5.1's DC gains are the reciprocals A(1)/B(1) of the models' gains",
+     ["table-5.1-test1-dc-gain", "table-5.1-test2-dc-gain", "table-5.1-test3-dc-gain"]),
+    ("Table 5.5's poles, zeros and DC gain of model 3 belong to another model than its Table 5.3 row",
+     ["table-5.5-model3-pole0", "table-5.4-model3-zero0"]),
+    ("The DC gains of models 1, 2 and 4 in Table 5.5 (and §5.7) lie outside what the rounding of their printed "
+     "coefficients allows", ["table-5.5-model1-dc-gain", "table-5.5-model2-dc-gain", "table-5.5-model4-dc-gain"]),
+    ("Eq 4.47's leg model is inconsistent with its own definitions: the inertia and friction §4.11 back-calculates "
+     "follow from none of its numbers", ["4.11-bm-identified", "4.11-inertia-back", "4.11-friction-back"]),
+    ("The buckling safety factor is 12.5, not 41 (a keying slip); the screw is still safe",
+     ["3.13-buckling-safety-factor"]),
+]
+
+
+def findings(rows: list[dict]) -> list[str]:
+    """The key findings (:data:`FINDINGS`) as a numbered Markdown list, each with its first claim's numbers.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The ledger's rows.
+
+    Returns
+    -------
+    list of str
+        One item per finding.
+
+    Raises
+    ------
+    ValueError
+        A finding names a claim that is not in the ledger, or is not a discrepancy there.
+    """
+    by_id = {r["id"]: r for r in rows}
+    out = []
+    for i, (text, ids) in enumerate(FINDINGS, start=1):
+        stale = [c for c in ids if by_id.get(c, {}).get("status") != "discrepancy"]
+        if stale:
+            raise ValueError(f"finding {i} rests on claims that are not discrepancies in the ledger: {stale}")
+        r = by_id[ids[0]]
+        unit = "" if r["unit"] in ("", "-") else " " + r["unit"]
+        out.append(f"{i}. **{text}.** {r['source']}: printed {r['thesis_value']}{unit}, recomputed "
+                   f"{float(r['reproduced_value']):.6g}{unit}. Claims: " + ", ".join(f"`{c}`" for c in ids) + ".")
+    return out
+
+
 def _counts(count) -> str:
     """"370 reproduced, 2 approximate, 102 discrepancies, ...": every status, the empty ones left out."""
     words = {"discrepancy": "discrepancies", "input": "inputs"}
     return ", ".join(f"{count[s]} {words.get(s, s) if count[s] != 1 else s}" for s in ledger.STATUSES if count[s])
+
+
+def per_chapter(rows: list[dict]) -> list[str]:
+    """A Markdown table of the claims per thesis chapter (:func:`rgo.workbook.ledger.thesis_chapter`) and status.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The ledger's rows.
+
+    Returns
+    -------
+    list of str
+        The table's lines.
+    """
+    count = Counter((ledger.thesis_chapter(r["source"]) or "other", r["status"]) for r in rows)
+    chapters = sorted({c for c, _ in count}, key=lambda c: (not c.isdigit(), int(c) if c.isdigit() else 0, c))
+    out = ["| thesis chapter | " + " | ".join(ledger.STATUSES) + " | total |",
+           "|---|" + "---:|" * (len(ledger.STATUSES) + 1)]
+    for ch in chapters:
+        n = [count[(ch, s)] for s in ledger.STATUSES]
+        out.append(f"| {ch} | " + " | ".join(map(str, n)) + f" | {sum(n)} |")
+    return out
 
 
 def render(rows: list[dict]) -> str:
@@ -99,7 +183,14 @@ def render(rows: list[dict]) -> str:
     count = Counter(r["status"] for r in rows)
     out = ["# Reproducing *Design and implementation of a control system for a powered reciprocating gait orthosis* (Salford, 1997)",
            "", "Written by `make report` from `build/ledger.csv`; every number below is recomputed by the notebooks.", "",
-           f"**{len(rows)} claims: {_counts(count)}.**", "", "## Environment", "", *env, "",
+           f"**{len(rows)} claims: {_counts(count)}.**", "",
+           "## Key findings", "",
+           "The thesis's own errors, ranked by the workbook by their consequence for a reader, most first (each with "
+           "the ledger's claims that show it; the sections below list every discrepancy):", "", *findings(rows), "",
+           "## Claims per thesis chapter", "",
+           "Counted by the chapter of the section, table, equation or figure each claim cites (a notebook may hold "
+           "several chapters' numbers).", "", *per_chapter(rows), "",
+           "## Environment", "", *env, "",
            "## What had to be reconstructed", "",
            "The thesis survives as an OCR of a scan: its figures are lost, some digits and signs are garbled, and its raw "
            "recordings are not available. Every printed number used was transcribed into `data/thesis/` as printed; every "
@@ -111,7 +202,7 @@ def render(rows: list[dict]) -> str:
             "consistency check of the method, not a validation of the thesis.", "", *bases(rows)]
     by_ch = defaultdict(lambda: defaultdict(list))
     for r in rows:
-        by_ch[r["chapter"]][_group(r["id"])].append(r)
+        by_ch[ledger.thesis_chapter(r["source"]) or "other"][_group(r["id"])].append(r)
     for ch in sorted(by_ch, key=lambda c: int(c) if c.isdigit() else 99):
         c = Counter(r["status"] for g in by_ch[ch].values() for r in g)
         out += ["", f"## Chapter {ch}", "", f"{_counts(c)}."]
