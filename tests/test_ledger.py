@@ -27,10 +27,19 @@ def test_expected_reproduction_that_fails_raises(L):
 def test_discrepancy_needs_a_note_and_must_really_differ(L):
     with pytest.raises(ClaimError, match="needs a note"):
         L.claim("3.13-buckling-safety-factor", reproduced=12.5, expect="discrepancy")
+    with pytest.raises(ClaimError, match="needs its cause category"):
+        L.claim("3.13-buckling-safety-factor", reproduced=12.5, expect="discrepancy", note="keying slip")
+    with pytest.raises(ClaimError, match="cause must be one of"):
+        L.claim("3.13-buckling-safety-factor", reproduced=12.5, expect="discrepancy", note="x", cause="typo")
     with pytest.raises(ClaimError, match="expected a discrepancy, but it reproduces"):
-        L.claim("3.13-buckling-safety-factor", reproduced=41.2, expect="discrepancy", note="x")
-    c = L.claim("3.13-buckling-safety-factor", reproduced=12.5, expect="discrepancy", note="keying slip")
-    assert c.status == "discrepancy" and c.rel_error == pytest.approx(1 - 12.5 / 41)
+        L.claim("3.13-buckling-safety-factor", reproduced=41.2, expect="discrepancy", note="x", cause="unknown")
+    c = L.claim("3.13-buckling-safety-factor", reproduced=12.5, expect="discrepancy", note="keying slip",
+                cause="arithmetic")
+    assert c.status == "discrepancy" and c.rel_error == pytest.approx(1 - 12.5 / 41) and c.cause == "arithmetic"
+    # a cause belongs to a discrepancy only; a variant run names none
+    assert L.claim("3.13-mechanical-ratio", reproduced=278.1, cause="unknown").cause == ""
+    V = Ledger("demo", chapter=3, output_dir="unused", variant={"x": {"thesis": 1, "given": 2}})
+    assert V.claim("3.13-buckling-safety-factor", reproduced=12.5, expect="discrepancy", note="x").status == "differs"
 
 
 def test_unverifiable_needs_no_value_but_a_note(L):
@@ -98,7 +107,7 @@ def test_save_and_gather_are_order_independent(tmp_path):
     md = (tmp_path / "l1.md").read_text()
     assert "| chapter | reproduced | approximate | discrepancy | unverifiable | input | total |" in md
     assert "| 3 | 1 | 0 | 0 | 0 | 0 | 1 |" in md and "| **all** | 2 | 0 | 0 | 0 | 0 | 2 |" in md
-    assert header[10] == "basis" and rows1[0]["basis"] == "printed"
+    assert header[10:12] == ["basis", "cause"] and rows1[0]["basis"] == "printed"
 
 
 def test_gather_refuses_an_id_in_two_parts(tmp_path):
@@ -124,7 +133,8 @@ def test_a_wider_tolerance_makes_a_claim_approximate_and_needs_its_reason(L):
         L.claim("b", thesis=v, reproduced=47.9, abs_tol=0.5)
     c = L.claim("c", thesis=v, reproduced=47.9, abs_tol=0.5, note="read off a plot")
     assert c.status == "approximate" and "wider" in c.tolerance
-    assert L.claim("d", thesis=v, reproduced=48.5, abs_tol=0.5, expect="discrepancy", note="x").status == "discrepancy"
+    assert L.claim("d", thesis=v, reproduced=48.5, abs_tol=0.5, expect="discrepancy", note="x",
+                   cause="unknown").status == "discrepancy"
     with pytest.raises(ClaimError, match="expected to reproduce"):
         L.claim("e", thesis=v, reproduced=48.5, abs_tol=0.5, note="read off a plot")
 

@@ -295,7 +295,7 @@ def test_tables_5_4_and_5_5_are_judged_by_the_corners_of_their_rounding_boxes(ex
 def test_every_claim_says_what_it_rests_on_and_each_status_carries_its_evidence(executed):
     """The ledger as the README defines it: a basis of one of the four kinds on every claim, a synthetic basis naming
     a file of data/synthetic/; an approximate claim its wider tolerance and its reason, an input what uses it, an
-    unverifiable claim why, a discrepancy its cause."""
+    unverifiable claim why, a discrepancy its cause category (and only a discrepancy one) and its note."""
     out, results = executed
     rows = [r for p in sorted((out / "ledger.d").glob("*.csv")) for r in ledger.read(p)]
     assert rows, "no claims in the build"
@@ -306,6 +306,8 @@ def test_every_claim_says_what_it_rests_on_and_each_status_carries_its_evidence(
             bad.append(f"{r['id']}: basis {r['basis']!r}")
         elif kind == "synthetic" and not (ROOT / what.strip()).is_file():
             bad.append(f"{r['id']}: basis names {what.strip()}, which is not a file")
+        if (r["status"] == "discrepancy") != bool(r["cause"]) or (r["cause"] and r["cause"] not in ledger.CAUSES):
+            bad.append(f"{r['id']}: {r['status']} with the cause {r['cause']!r}")
         if r["status"] != "reproduced" and not r["note"].strip():
             bad.append(f"{r['id']}: {r['status']} without a note")
         if r["status"] == "approximate" and "(wider" not in r["tolerance"]:
@@ -343,9 +345,14 @@ def test_report_lists_every_discrepancy(executed, tmp_path):
     assert "## Environment" in text and "numpy" in text and "SYNTHETIC" in text
     # it leads with the findings, then the counts per thesis chapter, which add up to the ledger
     heads = [line for line in text.splitlines() if line.startswith("## ")]
-    assert heads[:3] == ["## Key findings", "## Claims per thesis chapter", "## Environment"], heads[:3]
+    assert heads[:4] == ["## Key findings", "## Claims per thesis chapter", "## Discrepancies by cause",
+                         "## Environment"], heads[:4]
     assert text.count("\n1. **") == 1 and len(report.FINDINGS) >= 5
-    table = text.split("## Claims per thesis chapter")[1].split("## Environment")[0]
+    table = text.split("## Claims per thesis chapter")[1].split("## Discrepancies by cause")[0]
+    causes = text.split("## Discrepancies by cause")[1].split("## Environment")[0]
+    assert sum(int(line.rsplit("|", 2)[1]) for line in causes.splitlines()
+               if line.startswith("| ") and line.split("|")[1].strip() in ledger.CAUSES) == \
+        sum(r["status"] == "discrepancy" for r in rows)
     totals = [int(line.rsplit("|", 2)[1]) for line in table.splitlines() if re.match(r"^\| \d+ \|", line)]
     assert sum(totals) == len(rows) and len(totals) == 5, totals
     for cid in {c for _, ids in report.FINDINGS for c in ids}:

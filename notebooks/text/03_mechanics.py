@@ -51,10 +51,11 @@ inverse = [float(v) * 60 / (2 * math.pi) for v in (p["hip_speed_low_rad_s"], p["
 why = (
     f"Table 3.1 gives the speed range twice, in rpm and rad/s, and they disagree: 11-16 rpm = {low:.2f}-{high:.2f} "
     "rad/s, "
-    f"1.3-1.8 rad/s = {inverse[0]:.1f}-{inverse[1]:.1f} rpm; the two were rounded or taken from different sources"
+    f"1.3-1.8 rad/s = {inverse[0]:.1f}-{inverse[1]:.1f} rpm; no rounding of either gives the other, and which "
+    "one the design used is not said: cause unknown"
 )
-L.claim("3.11-hip-speed-low", reproduced=low, expect="discrepancy", note=why)
-L.claim("3.11-hip-speed-high", reproduced=high, expect="discrepancy", note=why);
+L.claim("3.11-hip-speed-low", reproduced=low, expect="discrepancy", cause="unknown", note=why)
+L.claim("3.11-hip-speed-high", reproduced=high, expect="discrepancy", cause="unknown", note=why);
 
 # %% [markdown]
 # ## §3.13 — mechanical ratio and the ball screw's speed limit
@@ -71,7 +72,7 @@ L.claim(
     "3.13-no-load-speed",
     reproduced=n0_table,
     rel_tol=1e-9,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"§3.13 takes 4450 rpm, but Table 4.3 (OCR line 784) and §4.2.6 give n0 = {n0_table:g} rpm for the same "
          "motor; "
     f"with {n0_table:g} rpm the ratio would be {m.mechanical_ratio(n0_table, p['hip_speed_high_rpm']):.1f}, not 278. "
@@ -99,7 +100,7 @@ L.claim(
     "3.13-practical-efficiency",
     reproduced=100 * rho_P,
     rel_tol=0.01,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"E x rho = {p['screw_efficiency_E']:g} x {rho:.4f} = {rho_P:.4f}, i.e. {100 * rho_P:.1f} %; the printed "
          "'0.975 %' "
     "swaps two digits of 0.795 (which eq 3.1 then uses) and keeps a stray '%'",
@@ -133,7 +134,7 @@ sf = F_buckle / F
 L.claim(
     "3.13-buckling-safety-factor",
     reproduced=sf,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"7171/574.5 = {F_buckle / 574.5:.2f}, not 41 (x3 for the factor inside eq 3.2: {3 * F_buckle / 574.5:.1f}); "
     f"41 is what 7171/174.5 = {F_buckle / 174.5:.1f} gives: a keying slip. The screw is still safe (12.5x)",
 )
@@ -174,9 +175,16 @@ for R, T in zip(t32.lever_radius_mm, m.hip_torque(F, t32.lever_radius_mm)):
         thesis=rgo.data.cell("table_3_2", "hip_torque_Nm", lever_radius_mm=R),
         reproduced=T,
         expect="discrepancy",
+        cause="arithmetic",
         note=why,
     )
-L.claim("3.13-hip-torque-chosen", reproduced=m.hip_torque(F, p["lever_radius_mm"]), expect="discrepancy", note=why)
+L.claim(
+    "3.13-hip-torque-chosen",
+    reproduced=m.hip_torque(F, p["lever_radius_mm"]),
+    expect="discrepancy",
+    cause="arithmetic",
+    note=why,
+)
 figures.save_table(table, "3.2", output_dir);
 
 # %%
@@ -212,7 +220,7 @@ t_slip = m.stroke_time(p["lever_radius_mm"], p["screw_lead_mm"], p["motor_no_loa
 L.claim(
     "3.13-stroke-time",
     reproduced=t_stroke,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"43 mm / 2 mm per turn at 4450 rpm takes {t_stroke:.3f} s; the printed formula uses the lever radius 70 mm "
          "in place "
     f"of the 43 mm stroke: 70*60/(2*4450) = {t_slip:.3f} s",
@@ -221,7 +229,7 @@ omega = math.radians(theta) / t_stroke
 L.claim(
     "3.13-hip-velocity",
     reproduced=omega,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"35 deg in {t_stroke:.3f} s is {omega:.2f} rad/s; the printed 1.3 rad/s follows from the wrong 0.47 s "
     f"(35*2pi/(0.47*360) = {math.radians(theta) / 0.47:.2f}); it is a mean, not a maximum, speed",
 )
@@ -281,8 +289,9 @@ L.claim("6.7-pot-gain", reproduced=k_pot)
 L.claim(
     "6.7-pot-gain-used",
     reproduced=k_pot,
-    expect="discrepancy",
-    note=f"the gain computed two lines earlier is {k_pot:.3f} V/rad; 3.37 transposes its digits",
+    expect="discrepancy", cause="arithmetic",
+    note=f"the gain computed two lines earlier is {k_pot:.3f} V/rad, and the chain below uses 3.37; 3.37 is no "
+    "rearrangement of its digits, and how it arose is unknown",
 )
 step = p["step_pot_V"] / k_pot
 t_step, t_cycle, f_gait = m.gait_frequency_Hz(step, p["hip_speed_high_rad_s"])
@@ -291,10 +300,10 @@ inherit = (
     f"inherits the 3.37 V/rad slip: with 3.37 the chain gives {p['step_pot_V'] / 3.37:.3f} rad, {chain[0]:.3f} s, "
     f"{chain[1]:.3f} s, {chain[2]:.2f} Hz as printed; with the computed {k_pot:.3f} V/rad it gives the reproduced value"
 )
-L.claim("6.7-step-angle", reproduced=step, expect="discrepancy", note=inherit)
-L.claim("6.7-step-time", reproduced=t_step, expect="discrepancy", note=inherit)
-L.claim("6.7-cycle-time", reproduced=t_cycle, expect="discrepancy", note=inherit)
-L.claim("6.7-gait-frequency", reproduced=f_gait, expect="discrepancy", note=inherit)
+L.claim("6.7-step-angle", reproduced=step, expect="discrepancy", cause="arithmetic", note=inherit)
+L.claim("6.7-step-time", reproduced=t_step, expect="discrepancy", cause="arithmetic", note=inherit)
+L.claim("6.7-cycle-time", reproduced=t_cycle, expect="discrepancy", cause="arithmetic", note=inherit)
+L.claim("6.7-gait-frequency", reproduced=f_gait, expect="discrepancy", cause="arithmetic", note=inherit)
 L.claim(
     "6.7-bandwidth",
     reproduced=f_gait / 3,

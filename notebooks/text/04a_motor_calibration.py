@@ -76,20 +76,21 @@ print(
 ccw = motor.fit_line(cal.V[cal.V > 0], cal.W[cal.V > 0]).slope
 note = (
     f"least squares over Tables 4.1-4.2 gives {line.slope:.2f} (+- {line.slope_se:.2f}); "
-    f"the CCW table alone {ccw:.2f}; 72.99 is {(72.99 / line.slope - 1):.1%} above: a misreading of the graph or a slip"
+    f"the CCW table alone {ccw:.2f}; 72.99 is {(72.99 / line.slope - 1):.1%} above, and neither gives it: cause "
+    "unknown"
 )
-L.claim("4.6-gradient", reproduced=line.slope, expect="discrepancy", note=note)
+L.claim("4.6-gradient", reproduced=line.slope, expect="discrepancy", cause="unknown", note=note)
 H3 = 1 / line.slope
 L.claim(
     "4.6-H3",
     reproduced=H3,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"1/{line.slope:.2f} = {H3:.5f}; the printed 0.0137 = 1/72.99 follows from the printed gradient",
 )
 L.claim(
     "4.6-Kp-term",
     reproduced=2000 * H3,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"2000 H3 = {2000 * H3:.2f}; the printed 27.4 = 2000 x 0.0137 inherits the gradient",
 )
 fig, ax = plt.subplots()
@@ -115,7 +116,7 @@ Beq = motor.viscous_friction(t45.current_A, t45.speed_rad_s, m["K"])
 L.claim(
     "4.4-Bf",
     reproduced=Bf.slope,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"the fit is {Bf.slope:.5g} N m s/rad: 2.045e-5 truncates it (§4.9 prints the rounded 2.046e-5)",
 )
 L.claim("4.9-Bf", reproduced=Bf.slope)
@@ -123,7 +124,7 @@ L.claim("4.9-Beq", reproduced=Beq.slope)
 L.claim(
     "4.9-friction-ratio",
     reproduced=Beq.slope / Bf.slope,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"{Beq.slope:.3g}/{Bf.slope:.4g} = {Beq.slope / Bf.slope:.2f}: 'approximately 3.5' overstates it",
 )
 fits = pd.DataFrame(
@@ -158,7 +159,8 @@ columns = dict(
 )
 volts = t46["reference voltage [V]"]
 at_8V = float(t46.loc[volts == 8, "loaded viscous torque [N m]"].iloc[0])
-slip = {"table-4.6-loaded_viscous_torque-8V": f"the row gives {at_8V:.4f}; 0.380 drops the zero after the point"}
+slip = {"table-4.6-loaded_viscous_torque-8V": ("unknown", f"the row gives {at_8V:.4f}; 0.380 drops the zero after "
+                                                 "the point, in printing or in the OCR (the scan cannot tell)")}
 for col, src in columns.items():
     L.claim_table(
         "table_4_6",
@@ -177,7 +179,7 @@ ratio = t46["unloaded motor torque [N m]"][0] / t46["unloaded viscous torque [N 
 L.claim(
     "4.12-low-speed-torque-ratio",
     reproduced=ratio,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"at 1 V the unloaded K I / (Bf W) = {ratio:.2f} (loaded {t46.iloc[0, 1] / t46.iloc[0, 2]:.2f}): 'three "
          "times' understates it",
 );
@@ -209,7 +211,7 @@ for cid, value in (("4.4-A11", A[0, 0]), ("4.4-A12", A[0, 1]), ("4.4-A21", A[1, 
 L.claim(
     "4.4-A22",
     reproduced=A[1, 1],
-    expect="discrepancy",
+    expect="discrepancy", cause="unknown",
     note=f"-Bf/J = {A[1, 1]:.3f}: the magnitude is right, the printed + sign is not (eq 4.3 has -Bf W/J; §4.9 prints "
          "-7.811)",
 )
@@ -220,7 +222,7 @@ L.claim("4.9-A21", reproduced=A9[1, 0])
 L.claim(
     "4.9-A22",
     reproduced=A9[1, 1],
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"-Beq/Jeq = {A9[1, 1]:.4f} with the fitted Beq, {-float(rgo.data.printed('4.9-Beq')) / Jeq:.4f} with the "
          "printed 6.64e-5: "
     "both round to -7.812; -7.811 truncates, as 2.045e-5 does in §4.4",
@@ -250,7 +252,8 @@ fig_no = {10: ("4.29", "4.30"), 5: ("4.32", "4.31"), 2: ("4.33", "4.34")}
 for name in ("table_4_7", "table_4_8", "table_4_9"):
     t = rgo.data.thesis_table(name)
     V, W, label = float(t.input_V[0]), motor.tacho_speed(t.tacho_V, Kt), name[6:].replace("_", ".")
-    cut = {f"table-{label}-W-{tq:g}Nm": f"15.0 V / Kt = {w:.2f}, truncated to 364.9" for tq, w in zip(t.torque_Nm, W)}
+    cut = {f"table-{label}-W-{tq:g}Nm": ("arithmetic", f"15.0 V / Kt = {w:.2f}, truncated to 364.9")
+           for tq, w in zip(t.torque_Nm, W)}
     L.claim_table(
         name,
         "speed_rad_s",

@@ -285,7 +285,7 @@ gains = {
 L.claim(
     "4.9-dc-gain",
     reproduced=gains["H3 W"],
-    expect="discrepancy",
+    expect="discrepancy", cause="unknown",
     note="no output gives 0.90: DC gains to " + ", ".join(f"{k} {v:.4g}" for k, v in gains.items()),
 )
 gains

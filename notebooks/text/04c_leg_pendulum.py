@@ -47,32 +47,32 @@ am, bm = leg.state_space()
 L.claim(
     "4.11-ma2",
     reproduced=leg.m * leg.a1**2,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"13 x 0.73^2 = {leg.m * leg.a1**2:.4f}: a rounding slip, carried into M and 1/M",
 )
 L.claim(
     "4.11-M",
     reproduced=leg.M,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"0.849 + {leg.m * leg.a1**2:.4f} = {leg.M:.4f}; 7.79 follows from 6.94",
 )
 L.claim(
     "4.11-Minv",
     reproduced=1 / leg.M,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"1/{leg.M:.4f} = {1 / leg.M:.4f}; 0.128 = 1/7.79 follows from the slip",
 )
 L.claim("4.11-P", reproduced=leg.P)
 L.claim(
     "4.11-am21",
     reproduced=am[1, 0],
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"-P/M = {am[1, 0]:.3f}; the printed -11.90 is -93.10 x 0.128 = {-93.10 * 0.128:.3f} with the rounded 1/M",
 )
 L.claim(
     "4.11-am22",
     reproduced=am[1, 1],
-    expect="discrepancy",
+    expect="discrepancy", cause="unknown",
     note=f"-N/M = -0.283/{leg.M:.3f} = {am[1, 1]:.4f} (and -0.283 x 0.128 = {-0.283 * 0.128:.4f}); -0.05 follows from "
          "no printed number",
 )
@@ -223,7 +223,7 @@ cands = pd.DataFrame(
 L.claim(
     "4.11-inertia-back",
     reproduced=M_from_a - leg.m * leg.a1**2,
-    expect="discrepancy",
+    expect="discrepancy", cause="unknown",
     note=f"J1 = P/14.5 - m a1^2 = {M_from_a - leg.m * leg.a1**2:.2f} (negative); with M = 1/0.12, "
          f"{M_from_b - leg.m * leg.a1**2:.2f}; "
     "1.77 follows from neither, and eq 4.47's a_m and b_m imply different M",
@@ -231,14 +231,14 @@ L.claim(
 L.claim(
     "4.11-friction-back",
     reproduced=c47 * M_from_a,
-    expect="discrepancy",
+    expect="discrepancy", cause="unknown",
     note=f"C1 = 0.7 M = {c47 * M_from_a:.2f} (M = P/14.5) or {c47 * M_from_b:.2f} (M = 1/0.12); 4.73 follows from "
          "neither",
 )
 L.claim(
     "4.11-bm-identified",
     reproduced=1 / M_from_a,
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"if P/M = 14.5 with P = {leg.P:.2f}, then 1/M = {1 / M_from_a:.3f}, not 0.12: eq 4.47 is inconsistent with P",
 )
 cands

@@ -22,7 +22,7 @@ import pandas as pd
 
 import rgo
 from rgo import driver, ident, poly
-from rgo.workbook import figures, notebook
+from rgo.workbook import figures, ledger, notebook
 
 run = notebook.start("05a_bench_identification", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
@@ -33,7 +33,7 @@ t51 = rgo.data.thesis_table("table_5_1")
 # ## Tables 5.1–5.2 from the printed coefficients
 #
 # Each model is B(z⁻¹)/A(z⁻¹) with A = 1 + a₁z⁻¹ and B = b₁z⁻¹ + b₂z⁻². Its poles are −a₁ and 0, its zero −b₂/b₁, its DC
-# gain B(1)/A(1). The poles and zeros follow (two zeros differ by one unit in the last digit). **The printed DC gains do not: they
+# gain B(1)/A(1). The poles and zeros follow (two zeros only once the rounding of b₁ and b₂ is carried into −b₂/b₁). **The printed DC gains do not: they
 # are the reciprocals A(1)/B(1)** — 1/0.839 = 1.19, 1/0.904 = 1.11, 1/0.892 = 1.12 — i.e. the gain from output to input.
 
 # %%
@@ -50,26 +50,20 @@ for test in (1, 2, 3):
         [({"test": test, "poly": "pole", "index": k}, p) for k, p in enumerate(poles)],
         "table-5.1-test{test}-pole{index}",
     )
+    b_in = [rgo.data.cell("table_5_1", "value", test=test, poly="B", index=k) for k in (1, 2)]
     L.claim(
         f"table-5.2-test{test}-zero",
         thesis=rgo.data.cell("table_5_1", "value", test=test, poly="zero", index=0),
         reproduced=zero,
+        spread=ledger.input_spread(lambda v: -v[1] / v[0], b_in),  # -b2/b1 from the two printed B coefficients
         source="Table 5.2 (OCR line 1896)",
-        **(
-            {
-                "expect": "discrepancy",
-                "note": f"-b2/b1 = {zero:.6f} rounds to {zero:.4f}: the last printed digit is one unit off, "
-                "as if computed from unrounded coefficients",
-            }
-            if test in (1, 2)
-            else {}
-        ),
     )
     L.claim(
         f"table-5.1-test{test}-dc-gain",
         thesis=rgo.data.cell("table_5_1", "value", test=test, poly="dc_gain", index=0),
         reproduced=dc,
         expect="discrepancy",
+        cause="arithmetic",
         note=f"B(1)/A(1) = {dc:.3f}; the printed value is its reciprocal A(1)/B(1) = {1 / dc:.3f}",
     )
     rows.append(

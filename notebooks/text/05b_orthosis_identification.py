@@ -122,6 +122,7 @@ pd.concat(
 #   magnitude below carries that spread (`rgo.workbook.ledger.input_spread`), and they reproduce.
 
 # %%
+known_cause = {3: "unknown", 5: "arithmetic"}  # model 3: no typo reconciles it; model 5: a2's digits swapped
 known = {
     3: "the printed poles, zeros and DC gain of model 3 are not those of its Table 5.3 row; no single-digit typo "
        "reconciles them",
@@ -166,10 +167,13 @@ for exp in range(1, 6):
             f"table-{table[6:].replace('_', '.')}-model{exp}-{what}{{k}}",
             spreads=spread,
             discrepancies={
-                f"table-{table[6:].replace('_', '.')}-model{exp}-{what}{k}": known.get(
-                    exp,
-                    f"|{what}| = {values[k]:.5f} +- {spread[k]:.2g} from the printed coefficients and their rounding: "
-                    f"the printed {th.text} lies outside (cause unknown: no single-digit typo of the row explains it)",
+                f"table-{table[6:].replace('_', '.')}-model{exp}-{what}{k}": (
+                    known_cause.get(exp, "unknown"),
+                    known.get(
+                        exp,
+                        f"|{what}| = {values[k]:.5f} +- {spread[k]:.2g} from the printed coefficients and their "
+                        f"rounding: the printed {th.text} lies outside (cause unknown)",
+                    ),
                 )
                 for k, th in enumerate(printed)
                 if abs(values[k] - th) > th.half_ulp + spread[k]
@@ -180,12 +184,13 @@ for exp in range(1, 6):
         thesis=rgo.data.cell("table_5_5", "dc_gain", exp=exp, index=0),
         reproduced=dc,
         expect="discrepancy",
+        cause=known_cause.get(exp, "unknown"),
         note=known.get(
             exp,
             f"B(1)/A(1) = {dc:.2f} with A(1) = {A.sum():.4f}; rounding of the printed coefficients allows "
-            f"{rs['DC gain, rounding 1-99 % [-]']} (1-99 %), so "
-            f"{float(rgo.data.cell('table_5_5', 'dc_gain', exp=exp, index=0)):g} was computed from other (unrounded?) "
-            "coefficients",
+            f"{rs['DC gain, rounding 1-99 % [-]']} (1-99 %), outside which the printed "
+            f"{float(rgo.data.cell('table_5_5', 'dc_gain', exp=exp, index=0)):g} lies: cause unknown (no single-digit "
+            "typo of the row explains it, and the unrounded model is not printed)",
         ),
     )
     rows.append(
@@ -205,6 +210,7 @@ L.claim(
     "5.7-dc-gain-model1",
     reproduced=ident.dc_gain(*printed_model(1)),
     expect="discrepancy",
+    cause="unknown",
     note="the same number as Table 5.5: B(1)/A(1) of the printed model 1 is 23.99",
 )
 t_5_5 = pd.DataFrame(rows)

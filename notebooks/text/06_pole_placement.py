@@ -81,6 +81,7 @@ L.claim(
     "6.2-sylvester-rows",
     reproduced=len({m["best matching true row [-]"] for m in match}),
     expect="discrepancy",
+    cause="arithmetic",
     note=f"counting rows from 1 (row k holds z^-k): printed row {repeated[0] + 1} repeats row {repeated[0]} and the "
     f"row of z^-{missing[0] + 1} is missing, so the rows after the repeat sit one place low",
 )
@@ -90,7 +91,9 @@ L.claim(
     thesis=rgo.data.cell("sylvester_6_2", "c7", row=6),
     **syl,
     quantity="b4 in the matrix (row 6, column g3)",
-    note="1.77e-3 in the matrix for the model's 1.177e-3 (§6.2): a digit lost in printing",
+    cause="unknown",
+    note="1.77e-3 in the matrix for the model's 1.177e-3 (§6.2): a digit lost, in printing or in the OCR (the scan "
+    "cannot tell)",
 )
 L.claim(
     "6.2-sylvester-a4",
@@ -98,7 +101,9 @@ L.claim(
     thesis=rgo.data.cell("sylvester_6_2", "c0", row=5),
     **syl,
     quantity="a4 in the matrix (row 5, column f1)",
-    note="0.2448 in the matrix and the expansion, 0.2446 in the model: one of the two is a misprint",
+    cause="arithmetic",
+    note="0.2448 in the matrix and the expansion, 0.2446 in the model: the thesis prints the coefficient two ways "
+    "(which is the misprint is unknown)",
 )
 L.claim(
     "6.2-sylvester-a3",
@@ -139,7 +144,7 @@ typo = np.array([rgo.data.printed("6.5-G0-g0"), G0[1]])
 L.claim(
     "6.5-G0-g0",
     reproduced=G0[0],
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note=f"A F0 + B G0 = T needs g0 = {G0[0]:.4f}; with the printed -222.577 the z^-1 coefficient of A F0 + B G0 is "
     f"{design.characteristic(Ah, Bh, F0, typo)[1]:.2f}, not -2: an extra 2",
 )
@@ -148,7 +153,7 @@ for cid, value in (("6.6-T-t1", T5[1]), ("6.6-T-t2", T5[2]), ("6.6-T-t3", T5[3])
 L.claim(
     "6.6-T-t2-z",
     reproduced=T5[2],
-    expect="discrepancy",
+    expect="discrepancy", cause="arithmetic",
     note="0.8 x 1.2 + 0.52 = 1.48 exactly; 1.482 is a slip (eq 6.34 itself prints 1.48 a line above)",
 );
 
@@ -208,6 +213,7 @@ for k in right:
         f"6.5-cost-{k}",
         reproduced=right[k],
         expect="discrepancy",
+        cause="arithmetic",
         note=f"exact with the right g0: {right[k]:.4g}; exact with the printed g0 = -222.577: {with_typo[k]:.4g}; "
         f"the printed (faulty) expansion with the printed g0: {theirs[k]:.4g}",
     )
@@ -225,6 +231,7 @@ for k, cid in ((1, "6.6-F2-f1"), (2, "6.6-F2-f2"), (3, "6.6-F2-f3")):
         cid,
         reproduced=F2[k],
         expect="discrepancy",
+        cause="arithmetic",
         note=f"the L2-optimal P = {P2[0]:.3f} {P2[1]:+.3f} z^-1 gives F2 = {np.round(F2, 3).tolist()}; the printed F2 "
              "is that of "
         f"P = {P_printed[0]:.2f} {P_printed[1]:+.2f} z^-1 (its f2 = {F2p[2]:.3f} checks), close to but not the optimum",
@@ -338,10 +345,12 @@ for _, r in compared.iterrows():
     note = {
         "sign slip": f"sign slip: the magnitude {abs(value):.4f} is right, the sign read from the OCR's trailing +/- "
                      "is not",
-        "last digit": f"{value:.5f}: one unit off in the last printed digit",
+        "last digit": f"{value:.5f}: one unit off in the last printed digit; the reconstruction pins only nine "
+        "numbers, and on the printed model, its rounding propagated, the number reproduces "
+        f"(table-6-printed-{r.controller}-{r.poly}{int(r['index'])})",
     }.get(kind, "")
     L.claim(cid, thesis=th, reproduced=value, expect="discrepancy" if kind else "reproduced", note=note,
-            basis=ledger.BASIS_MODEL_1_REFIT)
+            basis=ledger.BASIS_MODEL_1_REFIT, cause={"sign slip": "OCR", "last digit": "reconstruction"}.get(kind))
     if kind:
         slips.append(
             {
@@ -387,6 +396,7 @@ for (name, p_, k), value, w in zip(terms, on_printed, spread):
     )
     L.claim(f"table-6-printed-{name}-{p_}{k}", thesis=th, reproduced=value, spread=w,
             expect="discrepancy" if off else "reproduced", note=note,
+            cause=("OCR" if slip else "unknown") if off else None,
             basis="printed: Table 5.3 model 1 as printed (its eight coefficients to four decimals)")
     if off:
         printed_slips.append((name, f"{p_}{k}", "sign slip" if slip else "outside"))
@@ -491,7 +501,7 @@ L.claim(
     "6.8-settling-time",
     reproduced=t_settle,
     rel_tol=0.1,
-    expect="discrepancy",
+    expect="discrepancy", cause="method",
     note="read off a figure with no criterion stated; settling into "
     + ", ".join(f"{100 * b:g} %: {v:.2f} s" for b, v in settle.items()),
 )

@@ -85,11 +85,18 @@ STATUS_WORDS = {"reproduced": "reproduced", "approximate": "approximate (within 
 #: exactly (``"reconstruction: model 1 refitted to Table 6.1's minimal-order F and G"``,
 #: ``"synthetic: data/synthetic/pendulum_release.csv"``); ``"printed"`` alone means the printed numbers as printed.
 BASES = ("printed", "reconstruction", "synthetic", "simulation")
+#: What a discrepancy comes from, one word each (the note shows the computation, or says what was ruled out):
+#: ``arithmetic``, the thesis's own slip (a wrong input, a digit swapped, a reciprocal, a number carried from an
+#: earlier slip); ``OCR``, the scan's reading (a sign from a cell's trailing +/-, a lost digit); ``input rounding``,
+#: rounded inputs beyond what their printing allows; ``method``, computed or read another way (off a plot, another
+#: criterion); ``reconstruction``, the workbook's reconstruction, not the thesis; ``unknown``, nothing computed
+#: explains it.
+CAUSES = ("arithmetic", "OCR", "input rounding", "method", "reconstruction", "unknown")
 #: The basis of every number computed from model 1 as Chapter 6 reconstructs it (its refit, one name for it everywhere)
 BASIS_MODEL_1_REFIT = ("reconstruction: model 1 of Table 5.3 refitted within its printed digits "
                        "(rgo.design.reconstruct_plant) so that its minimal-order design gives Table 6.1's nine F and G")
 COLUMNS = ["id", "chapter", "source", "quantity", "unit", "thesis_value", "reproduced_value",
-           "rel_error", "tolerance", "status", "basis", "note"]
+           "rel_error", "tolerance", "status", "basis", "cause", "note"]
 _ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9.\-_]*$")
 
 
@@ -143,6 +150,8 @@ class Claim:
         The cause and the evidence, or the reason for a wider tolerance.
     basis : str
         What the recomputation rests on (:data:`BASES`).
+    cause : str
+        A discrepancy's cause category (:data:`CAUSES`); empty for the other statuses.
     """
 
     id: str
@@ -157,6 +166,7 @@ class Claim:
     status: str
     note: str = ""
     basis: str = "printed"
+    cause: str = ""
 
     def row(self) -> dict:
         def fmt(x):
@@ -164,7 +174,7 @@ class Claim:
         return {"id": self.id, "chapter": self.chapter, "source": self.source, "quantity": self.quantity,
                 "unit": self.unit, "thesis_value": fmt(self.thesis_value),
                 "reproduced_value": fmt(self.reproduced_value), "rel_error": fmt(self.rel_error),
-                "tolerance": self.tolerance, "status": self.status, "basis": self.basis, "note": self.note}
+                "tolerance": self.tolerance, "status": self.status, "basis": self.basis, "cause": self.cause, "note": self.note}
 
     def __str__(self):
         rep = "no value" if self.reproduced_value is None else f"reproduced {self.reproduced_value:.6g}"
@@ -271,7 +281,7 @@ class Ledger:
     def claim(self, claim_id: str, *, reproduced=None, thesis=None, expect: str = "reproduced",
               rel_tol: float | None = None, abs_tol: float | None = None, note: str = "",
               source: str | None = None, unit: str | None = None, quantity: str | None = None,
-              spread: float | None = None, basis: str | None = None) -> Claim:
+              spread: float | None = None, basis: str | None = None, cause: str | None = None) -> Claim:
         """Record one thesis number and check it.
 
         Parameters
@@ -301,6 +311,8 @@ class Ledger:
             computed from (:func:`input_spread`); 0 (the default) when its inputs are exact or are the claim's own.
         basis : str, optional
             What the recomputation rests on (:data:`BASES`); default: the ledger's ``basis``.
+        cause : str, optional
+            Required for a discrepancy in a thesis run: its cause category (:data:`CAUSES`), which the note shows.
 
         Returns
         -------
@@ -323,6 +335,8 @@ class Ledger:
                 (basis.strip() != "printed" and not basis.partition(":")[2].strip()):
             raise ClaimError(f"claim {claim_id!r}: basis must be 'printed' or one of {BASES} followed by ': ' and "
                              f"what exactly, got {basis!r}")
+        if cause is not None and cause not in CAUSES:
+            raise ClaimError(f"claim {claim_id!r}: cause must be one of {CAUSES}, got {cause!r}")
         if spread is not None and (isinstance(spread, bool) or not isinstance(spread, numbers.Real)
                                    or not math.isfinite(spread) or spread < 0):
             raise ClaimError(f"claim {claim_id!r}: spread must be a finite number >= 0, got {spread!r}")
@@ -340,6 +354,8 @@ class Ledger:
         label = f"claim {claim_id!r} ({quantity}, {src})" if quantity else f"claim {claim_id!r} ({src})"
         if expect != "reproduced" and not note.strip():
             raise ClaimError(f"{label}: a claim expected as {expect!r} needs a note with the likely cause")
+        if expect == "discrepancy" and cause is None and self.enforcing:
+            raise ClaimError(f"{label}: a discrepancy needs its cause category (cause=, one of {CAUSES})")
 
         if reproduced is not None and not self.enforcing:
             try:
@@ -396,7 +412,7 @@ class Ledger:
             note = self._variant_note() + (f": {note}" if note else "")
             status = _IN_A_VARIANT[status]
         c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, value, rel, tol_text,
-                  status, note, basis)
+                  status, note, basis, (cause or "") if status in ("discrepancy", "differs") else "")
         self.claims.append(c)
         self._recorded()
         return c
@@ -438,8 +454,8 @@ class Ledger:
             The claims' id, a format string over the selecting columns and ``k``, the cell's place in ``cells``
             (``"table-4.6-W-{input_V:g}V"``, ``"table-5.5-model{exp}-pole{k}"``).
         discrepancies : dict, optional
-            ``{claim id: note}``: the cells expected to disagree, each with its likely cause; every other cell is
-            expected to reproduce.
+            ``{claim id: (cause, note)}``: the cells expected to disagree, each with its cause category
+            (:data:`CAUSES`) and its note; every other cell is expected to reproduce.
         spreads : sequence of float, optional
             Each cell's ``spread`` (:meth:`claim`), in the order of ``cells``.
         **kwargs
@@ -454,7 +470,7 @@ class Ledger:
         --------
         >>> L = Ledger("demo", chapter=4, output_dir="unused")
         >>> cs = L.claim_table("table_4_6", "loaded_viscous_torque_Nm", [({"input_V": 7}, 0.0336), ({"input_V": 8}, 0.038)],
-        ...                    "demo-{input_V:g}V", discrepancies={"demo-8V": "0.380 drops the zero after the point"})
+        ...                    "demo-{input_V:g}V", discrepancies={"demo-8V": ("arithmetic", "0.380 drops a zero")})
         >>> [(c.id, c.status) for c in cs]
         [('demo-7V', 'reproduced'), ('demo-8V', 'discrepancy')]
         """
@@ -470,7 +486,9 @@ class Ledger:
             if spreads is not None:
                 extra["spread"] = float(spreads[k])
             if note is not None:
-                extra.update(expect="discrepancy", note=note)
+                if not (isinstance(note, tuple) and len(note) == 2):
+                    raise ClaimError(f"claim_table({table!r}): discrepancies[{cid!r}] must be (cause, note)")
+                extra.update(expect="discrepancy", cause=note[0], note=note[1])
             out.append(self.claim(cid, thesis=_data.cell(table, column, **where), reproduced=value, **extra))
         if discrepancies:
             raise ClaimError(f"claim_table({table!r}): expected discrepancies {sorted(discrepancies)} name no cell")
@@ -811,8 +829,8 @@ def markdown(rows: list[dict]) -> str:
         return s.replace("|", "\\|").replace("\n", " ")
     for ch in chapters:
         out += ["", f"## Chapter {ch}", "",
-                "| id | source | quantity | thesis | reproduced | rel. error | tolerance | status | basis | note |",
-                "|---|---|---|---:|---:|---:|---|---|---|---|"]
+                "| id | source | quantity | thesis | reproduced | rel. error | tolerance | status | basis | cause | note |",
+                "|---|---|---|---:|---:|---:|---|---|---|---|---|"]
         for r in rows:
             if r["chapter"] != ch:
                 continue
@@ -820,7 +838,7 @@ def markdown(rows: list[dict]) -> str:
             rel = f"{float(r['rel_error']):.2%}" if r["rel_error"] else ""
             rep = r["reproduced_value"] + unit if r["reproduced_value"] else ""
             out.append(f"| {r['id']} | {esc(r['source'])} | {esc(r['quantity'])} | {r['thesis_value']}{unit} | "
-                       f"{rep} | {rel} | {esc(r['tolerance'])} | {r['status']} | {esc(r['basis'])} | {esc(r['note'])} |")
+                       f"{rep} | {rel} | {esc(r['tolerance'])} | {r['status']} | {esc(r['basis'])} | {r['cause']} | {esc(r['note'])} |")
     return "\n".join(out) + "\n"
 
 

@@ -137,6 +137,30 @@ def _counts(count) -> str:
     return ", ".join(f"{count[s]} {words.get(s, s) if count[s] != 1 else s}" for s in ledger.STATUSES if count[s])
 
 
+def by_cause(rows: list[dict]) -> list[str]:
+    """A Markdown table of the discrepancies per cause category (:data:`rgo.workbook.ledger.CAUSES`) and thesis chapter.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The ledger's rows.
+
+    Returns
+    -------
+    list of str
+        The table's lines.
+    """
+    disc = [r for r in rows if r["status"] == "discrepancy"]
+    count = Counter((r["cause"], ledger.thesis_chapter(r["source"]) or "other") for r in disc)
+    chapters = sorted({c for _, c in count}, key=lambda c: (not c.isdigit(), int(c) if c.isdigit() else 0, c))
+    out = ["| cause | " + " | ".join(f"ch. {c}" for c in chapters) + " | total |",
+           "|---|" + "---:|" * (len(chapters) + 1)]
+    for cause in ledger.CAUSES:
+        n = [count[(cause, c)] for c in chapters]
+        out.append(f"| {cause} | " + " | ".join(map(str, n)) + f" | {sum(n)} |")
+    return out
+
+
 def per_chapter(rows: list[dict]) -> list[str]:
     """A Markdown table of the claims per thesis chapter (:func:`rgo.workbook.ledger.thesis_chapter`) and status.
 
@@ -190,6 +214,9 @@ def render(rows: list[dict]) -> str:
            "## Claims per thesis chapter", "",
            "Counted by the chapter of the section, table, equation or figure each claim cites (a notebook may hold "
            "several chapters' numbers).", "", *per_chapter(rows), "",
+           "## Discrepancies by cause", "",
+           "Each discrepancy's cause category; its note shows the computation, or says what was ruled out.", "",
+           *by_cause(rows), "",
            "## Environment", "", *env, "",
            "## What had to be reconstructed", "",
            "The thesis survives as an OCR of a scan: its figures are lost, some digits and signs are garbled, and its raw "
@@ -216,8 +243,8 @@ def render(rows: list[dict]) -> str:
     out += ["", "## Every discrepancy and its cause", ""]
     for r in rows:
         if r["status"] == "discrepancy":
-            out.append(f"- **{r['id']}** ({r['source']}): thesis {r['thesis_value']}, reproduced {r['reproduced_value']}. "
-                       f"{r['note']}")
+            out.append(f"- **{r['id']}** ({r['source']}): thesis {r['thesis_value']}, reproduced {r['reproduced_value']}; "
+                       f"cause: {r['cause']}. {r['note']}")
     out += ["", "## Approximate claims: agreeing within a wider tolerance, and why", ""]
     for r in rows:
         if r["status"] == "approximate":
