@@ -21,7 +21,7 @@ import pandas as pd
 #: Columns that hold text; all other columns of a thesis CSV must be numeric.
 TEXT_COLUMNS = frozenset(
     {"id", "chapter", "quantity", "unit", "source", "note", "name", "kind", "direction",
-     "controller", "symbol", "poly", "matrix"}
+     "controller", "symbol", "poly", "matrix", "form", "coefficient"}
 )
 
 

@@ -319,6 +319,25 @@ def test_every_claim_says_what_it_rests_on_and_each_status_carries_its_evidence(
 
 
 @pytest.mark.notebook
+def test_table_5_3_is_in_the_ledger_against_every_other_printing(executed):
+    """Each of Table 5.3's 45 printed numbers has a claim: model 1's eight coefficients against each of §5.7's two
+    printings (an interval overlap, so the fifth decimals of b5 and a5 agree), the others listed as inputs."""
+    out, results = executed
+    rows = {r["id"]: r for r in ledger.read(out / "ledger.d" / "05b_orthosis_identification.csv")}
+    t53 = data.thesis_table("table_5_3")
+    coeffs = [c for c in t53.columns if c[0] in "ab"]
+    assert len(coeffs) * len(t53) == 45
+    for exp in t53.exp.astype(int):
+        for c in coeffs:
+            r = rows[f"table-5.3-model{exp}-{c}"]
+            if exp == 1 and c != "a1":
+                assert r["status"] == "reproduced" and r["basis"].startswith("printed: §5.7"), r["id"]
+                assert rows[f"table-5.3-model1-{c}-z"]["status"] == "reproduced"
+            else:
+                assert r["status"] == "input" and r["note"], r["id"]
+
+
+@pytest.mark.notebook
 def test_chapter_3_ledger_covers_the_printed_values(executed):
     out, results = executed
     if results.get("03_mechanics.ipynb") is not None:

@@ -47,6 +47,27 @@ printed_model = rgo.data.table_5_3_model
 t53
 
 # %% [markdown]
+# Table 5.3 in the ledger: model 1's coefficients against the two other places the thesis prints them (§5.7's transfer
+# function in z⁻¹ and in z, which give b₅ and a₅ a fifth decimal: each claim's spread is §5.7's own half unit). Nothing
+# else prints models 2–5: their coefficients are `input`s, checked through what is computed from them, the poles, zeros
+# and DC gains of Tables 5.4–5.5 below.
+
+# %%
+for exp in range(1, 6):
+    for c in ("a1", "a2", "a3", "a4", "a5", "b2", "b3", "b4", "b5"):
+        th, cid = rgo.data.cell("table_5_3", c, exp=exp), f"table-5.3-model{exp}-{c}"
+        if exp == 1 and c != "a1":
+            for form, suffix in (("z^-1", ""), ("z", "-z")):
+                again = rgo.data.cell("section_5_7_model1", "value", form=form, coefficient=c)
+                L.claim(cid + suffix, thesis=th, reproduced=float(again), spread=again.half_ulp,
+                        basis=f"printed: §5.7's transfer function of model 1, in {form} ({again.source})")
+            continue
+        L.claim(cid, thesis=th, expect="input",
+                note="A's leading coefficient, 1 by the model's form" if c == "a1" else
+                f"nothing else prints it; the poles, zeros and DC gain computed from it are claimed below "
+                f"(table-5.5-model{exp}-*, table-5.4-model{exp}-*)")
+
+# %% [markdown]
 # ## Tables 5.4–5.5 from Table 5.3, and what rounding can do
 #
 # For each printed model: the pole and zero magnitudes and the DC gain B(1)/A(1), against the printed ones, and a Monte
