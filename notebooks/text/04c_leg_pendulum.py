@@ -165,8 +165,13 @@ ax.plot(
     "--",
     label=f"linear fit over {fit_window_s:g} s: k = {lin['k']:.2f}, c = {lin['c']:.2f}",
 )
+k_printed, c_printed = -rgo.data.printed("4.11-am21-identified"), -rgo.data.printed("4.11-am22-identified")
+ax.plot(tt, pendulum.swing(tt, lin["theta0"], k_printed, c_printed, linear=True) + lin["offset"], ":", lw=1.2,
+        label=f"eq 4.47 as printed (the thesis's model): k = {k_printed:g}, c = {c_printed:g}")
 ax.axvline(fit_window_s, color="0.6", lw=0.8)
-ax.set(xlabel="t [s]", ylabel="hip angle [rad]", title="Fig 4.26: leg released, model against recording")
+ax.set(xlabel="t [s]", ylabel="hip angle [rad]",
+       title="Fig 4.26: leg released; a consistency check, not a validation:\nthe fit to a SYNTHETIC recording "
+             "that eq 4.47's model generated")
 ax.legend()
 figures.save_figure(fig, "4.26", output_dir);
 

@@ -71,6 +71,23 @@ L.claim(
     reproduced=hf["np6"],
     abs_tol=10,
     note=f"|L| at the Nyquist frequency with n_p = 6: {hf['np6']:.1f} dB (n_p = 7: {hf['np7']:.1f} dB)",
+)
+
+# %% [markdown]
+# §7.1 also says the loop gain rises a little at low frequency as the order rises; Fig 7.1 above says how it moves at
+# 0.01 Hz:
+
+# %%
+lf = {name: float(20 * np.log10(np.abs(robust.frequency_response(Lg, [0.01]))[0])) for name, Lg in loops.items()}
+L.claim(
+    "7.1-lf-gain-trend",
+    reproduced=float(np.sign(lf["np6"] - lf["min"])),
+    expect="discrepancy",
+    cause="unknown",
+    note="|L| at 0.01 Hz: " + ", ".join(f"{above[n]} above {v:.1f} dB" if n != "min" else f"minimal {v:.1f} dB"
+                                       for n, v in lf.items())
+    + ": on the reconstructed model the gain falls as the order rises; the thesis's plant is not printed and its "
+    "Fig 7.1 is lost, so why its curves rose is unknown",
 );
 
 # %% [markdown]
