@@ -579,8 +579,10 @@ def family_term(family: dict, controller: str, term: str, index: int) -> float:
     Examples
     --------
     >>> C = controller_family([1, -1.065, 0.0833], [0, 1, -0.1], [1, -2, 1.48, -0.416], max_np=1)
-    >>> round(family_term(C, "np1", "P", 0), 3), family_term(C, "min", "normG", 0) > 0
-    (-22.542, True)
+    >>> round(family_term(C, "np1", "P", 0), 3), round(family_term(C, "np1", "P", 1), 3)
+    (-22.542, -1.783)
+    >>> bool(family_term(C, "min", "G", 1) == C["min"][1][1]), family_term(C, "min", "normG", 0) > 0
+    (True, True)
     """
     if not isinstance(family, dict) or not family or not all(isinstance(v, tuple) and len(v) == 3
                                                              for v in family.values()):

@@ -178,6 +178,9 @@ def test_input_spread_is_the_first_order_bound_over_the_rounding_box():
     corners = [np.abs(f(np.array([0.3, 0.1]) + np.array(s) * h) - f(np.array([0.3, 0.1])))
                for s in itertools.product((-1, 1), repeat=2)]
     assert np.allclose(got, np.max(corners, axis=0), rtol=1e-3)
+    # both moves count: a function that moves one way only (a kink at the printed value)
+    assert ledger.input_spread(lambda v: min(v[0], 0.0), [0.0], half_units=[0.01]) == pytest.approx(0.01)
+    assert ledger.input_spread(lambda v: max(v[0], 0.0), [0.0], half_units=[0.01]) == pytest.approx(0.01)
     with pytest.raises(ValueError, match="give half_units"):
         ledger.input_spread(f, [0.3, 0.1])
     with pytest.raises(ValueError, match="inputs\\[1\\] must be a finite number"):

@@ -77,7 +77,7 @@ VARIANT_STATUSES = ("agrees", "agrees approximately", "differs", "unverifiable",
 _IN_A_VARIANT = {"reproduced": "agrees", "approximate": "agrees approximately", "discrepancy": "differs",
                  "unverifiable": "unverifiable", "input": "input"}
 #: How a claim line says each status.
-STATUS_WORDS = {"reproduced": "reproduced", "approximate": "approximate (within a wider tolerance, see its note)",
+STATUS_WORDS = {"approximate": "approximate (within a wider tolerance, see its note)",
                 "agrees": "agrees with the printed value",
                 "agrees approximately": "agrees with the printed value within a wider tolerance",
                 "differs": "differs from the printed value", "input": "used as an input, not checked"}
@@ -85,6 +85,8 @@ STATUS_WORDS = {"reproduced": "reproduced", "approximate": "approximate (within 
 #: exactly (``"reconstruction: model 1 refitted to Table 6.1's minimal-order F and G"``,
 #: ``"synthetic: data/synthetic/pendulum_release.csv"``); ``"printed"`` alone means the printed numbers as printed.
 BASES = ("printed", "reconstruction", "synthetic", "simulation")
+#: What a notebook may expect a claim to give (an ``approximate`` agreement meets "reproduced", :meth:`Ledger.claim`)
+EXPECTS = ("reproduced", "discrepancy", "unverifiable", "input")
 #: What a discrepancy comes from, one word each (the note shows the computation, or says what was ruled out):
 #: ``arithmetic``, the thesis's own slip (a wrong input, a digit swapped, a reciprocal, a number carried from an
 #: earlier slip); ``OCR``, the scan's reading (a sign from a cell's trailing +/-, a lost digit); ``input rounding``,
@@ -327,9 +329,8 @@ class Ledger:
             raise ClaimError(f"claim id must be a string of letters, digits and .-_, got {claim_id!r}")
         if any(c.id == claim_id for c in self.claims):
             raise ClaimError(f"claim {claim_id!r} recorded twice in ledger {self.name!r}")
-        if expect not in ("reproduced", "discrepancy", "unverifiable", "input"):
-            raise ClaimError(f"claim {claim_id!r}: expect must be one of 'reproduced', 'discrepancy', "
-                             f"'unverifiable', 'input', got {expect!r}")
+        if expect not in EXPECTS:
+            raise ClaimError(f"claim {claim_id!r}: expect must be one of {EXPECTS}, got {expect!r}")
         basis = self.basis if basis is None else basis
         if not isinstance(basis, str) or basis.split(":")[0].strip() not in BASES or \
                 (basis.strip() != "printed" and not basis.partition(":")[2].strip()):

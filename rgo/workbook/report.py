@@ -137,6 +137,21 @@ def _counts(count) -> str:
     return ", ".join(f"{count[s]} {words.get(s, s) if count[s] != 1 else s}" for s in ledger.STATUSES if count[s])
 
 
+def _count_table(corner: str, row_keys, col_keys, count, col_label=str) -> list[str]:
+    """A Markdown table of ``count[(row, column)]``, one row per ``row_keys``, one column per ``col_keys``, and a
+    total column."""
+    out = [f"| {corner} | " + " | ".join(col_label(c) for c in col_keys) + " | total |",
+           "|---|" + "---:|" * (len(col_keys) + 1)]
+    for key in row_keys:
+        n = [count[(key, c)] for c in col_keys]
+        out.append(f"| {key} | " + " | ".join(map(str, n)) + f" | {sum(n)} |")
+    return out
+
+
+def _chapter(r) -> str:
+    return ledger.thesis_chapter(r["source"]) or "other"
+
+
 def by_cause(rows: list[dict]) -> list[str]:
     """A Markdown table of the discrepancies per cause category (:data:`rgo.workbook.ledger.CAUSES`) and thesis chapter.
 
@@ -150,15 +165,9 @@ def by_cause(rows: list[dict]) -> list[str]:
     list of str
         The table's lines.
     """
-    disc = [r for r in rows if r["status"] == "discrepancy"]
-    count = Counter((r["cause"], ledger.thesis_chapter(r["source"]) or "other") for r in disc)
-    chapters = sorted({c for _, c in count}, key=lambda c: (not c.isdigit(), int(c) if c.isdigit() else 0, c))
-    out = ["| cause | " + " | ".join(f"ch. {c}" for c in chapters) + " | total |",
-           "|---|" + "---:|" * (len(chapters) + 1)]
-    for cause in ledger.CAUSES:
-        n = [count[(cause, c)] for c in chapters]
-        out.append(f"| {cause} | " + " | ".join(map(str, n)) + f" | {sum(n)} |")
-    return out
+    count = Counter((r["cause"], _chapter(r)) for r in rows if r["status"] == "discrepancy")
+    chapters = sorted({c for _, c in count}, key=ledger._chapter_key)
+    return _count_table("cause", ledger.CAUSES, chapters, count, col_label=lambda c: f"ch. {c}")
 
 
 def per_chapter(rows: list[dict]) -> list[str]:
@@ -174,14 +183,9 @@ def per_chapter(rows: list[dict]) -> list[str]:
     list of str
         The table's lines.
     """
-    count = Counter((ledger.thesis_chapter(r["source"]) or "other", r["status"]) for r in rows)
-    chapters = sorted({c for c, _ in count}, key=lambda c: (not c.isdigit(), int(c) if c.isdigit() else 0, c))
-    out = ["| thesis chapter | " + " | ".join(ledger.STATUSES) + " | total |",
-           "|---|" + "---:|" * (len(ledger.STATUSES) + 1)]
-    for ch in chapters:
-        n = [count[(ch, s)] for s in ledger.STATUSES]
-        out.append(f"| {ch} | " + " | ".join(map(str, n)) + f" | {sum(n)} |")
-    return out
+    count = Counter((_chapter(r), r["status"]) for r in rows)
+    return _count_table("thesis chapter", sorted({c for c, _ in count}, key=ledger._chapter_key), ledger.STATUSES,
+                        count)
 
 
 def render(rows: list[dict]) -> str:
@@ -229,7 +233,7 @@ def render(rows: list[dict]) -> str:
             "consistency check of the method, not a validation of the thesis.", "", *bases(rows)]
     by_ch = defaultdict(lambda: defaultdict(list))
     for r in rows:
-        by_ch[ledger.thesis_chapter(r["source"]) or "other"][_group(r["id"])].append(r)
+        by_ch[_chapter(r)][_group(r["id"])].append(r)
     for ch in sorted(by_ch, key=lambda c: int(c) if c.isdigit() else 99):
         c = Counter(r["status"] for g in by_ch[ch].values() for r in g)
         out += ["", f"## Chapter {ch}", "", f"{_counts(c)}."]
