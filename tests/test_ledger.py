@@ -39,7 +39,8 @@ def test_discrepancy_needs_a_note_and_must_really_differ(L):
     # a cause belongs to a discrepancy only; a variant run names none
     assert L.claim("3.13-mechanical-ratio", reproduced=278.1, cause="unknown").cause == ""
     V = Ledger("demo", chapter=3, output_dir="unused", variant={"x": {"thesis": 1, "given": 2}})
-    assert V.claim("3.13-buckling-safety-factor", reproduced=12.5, expect="discrepancy", note="x").status == "differs"
+    c = V.claim("3.13-buckling-safety-factor", reproduced=12.5, expect="discrepancy", note="x", cause="arithmetic")
+    assert (c.status, c.cause) == ("differs", "")     # the run's values differ; no cause of the thesis's is claimed
 
 
 def test_unverifiable_needs_no_value_but_a_note(L):

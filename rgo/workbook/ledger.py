@@ -413,7 +413,7 @@ class Ledger:
             note = self._variant_note() + (f": {note}" if note else "")
             status = _IN_A_VARIANT[status]
         c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, value, rel, tol_text,
-                  status, note, basis, (cause or "") if status in ("discrepancy", "differs") else "")
+                  status, note, basis, (cause or "") if status == "discrepancy" else "")  # a variant's difference is the run's
         self.claims.append(c)
         self._recorded()
         return c
