@@ -208,10 +208,25 @@ def _ledger_counts():
     return ledger.read(BUILD / "ledger.csv")
 
 
+def _redrawn(page, act):
+    """Do ``act`` and return once DataTables has redrawn the ledger's rows for it.
+
+    SearchPanes applies a pick in a ``setTimeout`` after the click, so rows counted straight after the click were, on
+    a loaded machine, the unfiltered table's (a CI run counted 751 rows for 100 discrepancies). A draw replaces the
+    body's rows in one task, so the first change an observer sees is a whole draw.
+    """
+    page.evaluate("""() => { window.rgoRedrawn = false;
+        new MutationObserver((_, seen) => { window.rgoRedrawn = true; seen.disconnect(); })
+            .observe(document.querySelector('table#ledger tbody'), {childList: true}); }""")
+    act()
+    page.wait_for_function("() => window.rgoRedrawn", timeout=30_000)
+
+
 def _pane_pick(page, pane, value):
     """Pick ``value`` in the ledger's search pane for column ``pane`` (DataTables' SearchPanes, from itables)."""
     box = page.locator(".dtsp-searchPane", has=page.locator(f"input[placeholder='{pane}']"))
-    box.locator("tr", has=page.locator("span.dtsp-name", has_text=value)).first.click()
+    row = box.locator("tr", has=page.locator("span.dtsp-name", has_text=value)).first
+    _redrawn(page, row.click)
 
 
 @needs_browser
@@ -231,7 +246,7 @@ def test_ledger_is_the_library_table_full_width_and_filters_to_its_discrepancies
     long = next(r for r in rows if r["chapter"] == "6" and r["status"] == "discrepancy" and len(r["note"]) > 90)
     row = page.locator("table#ledger tbody tr", has_text=long["id"])
     assert row.locator("details").count() == 1 and not row.locator("details").get_attribute("open"), "long notes fold"
-    page.locator("div.dt-search input").fill(long["id"])
+    _redrawn(page, lambda: page.locator("div.dt-search input").fill(long["id"]))
     assert page.locator("table#ledger tbody tr").count() == 1
     assert not page.errors, page.errors
 
@@ -257,7 +272,7 @@ def test_a_claim_link_lands_on_the_cell_that_records_it(site, page):
     claim = next(r for r in _ledger_counts() if r["chapter"] == "6" and r["status"] == "discrepancy")
     page.goto(site + "ledger.html")
     page.locator("table#ledger a", has_text=claim["id"]).first.click()
-    page.wait_for_load_state("load")
+    page.wait_for_url("**/chapters/*.html#claim-*")      # the new page, loaded (its own load, not the ledger's)
     assert "/chapters/06_pole_placement.html#claim-" in page.url, page.url
     anchor = f"claim-{claim['id']}"
     assert _in_view(page, anchor), f"{anchor} is not on screen at {page.url}"
@@ -275,7 +290,7 @@ def test_a_gallery_thumbnail_opens_its_chapter_at_the_figure(site, page):
     page.goto(site + "gallery.html")
     link = page.locator("figure.rgo-thumb a[href*='#fig-4-26']").first
     link.click()
-    page.wait_for_load_state("load")
+    page.wait_for_url("**/chapters/*.html#fig-*")
     assert page.url.endswith("chapters/04c_leg_pendulum.html#fig-4-26"), page.url
     assert _in_view(page, "fig-4-26")
     assert page.evaluate("""() => { const p = document.getElementById('fig-4-26');
