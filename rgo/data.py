@@ -410,6 +410,44 @@ def cell(table: str, column: str, **where) -> Printed:
     return Printed(text, source=f"{src}{where_line}", unit=_unit_of(column), quantity=f"{column} at {at}")
 
 
+def column(table: str, name: str) -> list:
+    """Return a column of a transcribed thesis table as printed: one :class:`Printed` per row, in the table's order.
+
+    Parameters
+    ----------
+    table : str
+        File stem in ``data/thesis/``.
+    name : str
+        The column.
+
+    Returns
+    -------
+    list of Printed
+        Each row's value with its digits as printed (so its half unit), its source and unit.
+
+    Examples
+    --------
+    >>> v = column("table_4_4", "current_A")
+    >>> float(v[0]), v[0].half_ulp, v[0].source
+    (0.14, 0.005, 'Table 4.4 (OCR line 849)')
+    """
+    df = thesis_table(table)
+    if name not in df.columns:
+        raise KeyError(f"data/thesis/{table}.csv has no column {name!r}; it has {list(df.columns)}")
+    col = list(df.columns).index(name)
+    src = next((c for c in df.attrs["comments"] if c), table).split(":")[0]
+    out = []
+    for i in range(len(df)):
+        where = f" (OCR line {int(df['line'][i])})" if "line" in df.columns else ""
+        try:
+            out.append(Printed(df.attrs["raw"][i][col], source=f"{src}{where}", unit=_unit_of(name),
+                               quantity=f"{name}, row {i + 1}"))
+        except ValueError:
+            raise ValueError(f"data/thesis/{table}.csv column {name!r} row {i + 1}: "
+                             f"{df.attrs['raw'][i][col]!r} is not a printed number") from None
+    return out
+
+
 def _unit_of(column: str) -> str:
     units = {"mm": "mm", "Nm": "N m", "N": "N", "rpm": "rpm", "V": "V", "A": "A", "rad_s": "rad/s",
              "s": "s", "Hz": "Hz", "dB": "dB", "deg": "deg", "Nms_rad": "N m s/rad"}

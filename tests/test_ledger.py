@@ -188,6 +188,33 @@ def test_input_spread_is_the_first_order_bound_over_the_rounding_box():
         ledger.input_spread(f, [0.3, float("nan")], half_units=h)
 
 
+def test_named_spread_moves_each_printed_input_by_its_own_half_unit():
+    """By hand: d(k * sum(xs)) = sum(xs) hk + k sum(hx), each term from the input's own printed digits."""
+    k = data.Printed("2.00", source="s")                          # half unit 0.005
+    xs = [data.Printed("1.5", source="s"), data.Printed("30", source="s")]    # 0.05 and 0.5
+    got = ledger.named_spread(lambda k, xs: k * xs.sum(), k=k, xs=xs)
+    assert got == pytest.approx(31.5 * 0.005 + 2.0 * (0.05 + 0.5), rel=1e-9)
+    seen = []
+    ledger.named_spread(lambda k, xs: seen.append((type(k), xs.shape)) or 0.0, k=k, xs=xs)
+    assert seen[0] == (float, (2,)), "a Printed arrives as a float, a column as an array"
+    with pytest.raises(ValueError, match="xs must be printed numbers"):
+        ledger.named_spread(lambda k, xs: k, k=k, xs=[1.5, 30.0])
+    with pytest.raises(ValueError, match="xs must hold at least one"):
+        ledger.named_spread(lambda k, xs: k, k=k, xs=[])
+    with pytest.raises(ValueError, match="at least one printed input"):
+        ledger.named_spread(lambda: 0.0)
+
+
+def test_a_printed_column_keeps_each_cells_digits():
+    """Table 4.4 as transcribed: 70.60 keeps its trailing zero (half unit 0.005), 143.6 has one decimal."""
+    speeds = data.column("table_4_4", "speed_rad_s")
+    assert [float(v) for v in speeds[:2]] == [70.6, 143.6]
+    assert [v.half_ulp for v in speeds[:2]] == pytest.approx([0.005, 0.05])
+    assert speeds[1].source == "Table 4.4 (OCR line 850)" and speeds[1].unit == "rad/s"
+    with pytest.raises(KeyError, match="no column 'speed'"):
+        data.column("table_4_4", "speed")
+
+
 def test_a_finding_cannot_outlive_its_evidence_and_chapters_come_from_the_sources():
     """The report's key findings name discrepancies: a finding whose claim reproduces (or is gone) stops the report;
     claims are counted by the thesis chapter their source cites, not by the notebook that records them."""

@@ -257,6 +257,125 @@ def test_table_6_on_the_printed_model_is_judged_by_the_corners_of_its_rounding_b
     assert sum(r["status"] == "discrepancy" for i, r in rows.items() if i.startswith("table-6-printed-")) == 7
 
 
+def _extreme_corners(f, x0, h):
+    """f at the two corners of the box x0 +- h that move every input with (and against) f's slope there: the extremes
+    of f over the box when f is monotone in each input, found without the ledger's one-at-a-time sum."""
+    import numpy as np
+    x0, h = np.asarray(x0, dtype=float), np.asarray(h, dtype=float)
+    slope = np.array([f(x0 + h * e) - f(x0 - h * e) for e in np.eye(x0.size)])
+    up = np.sign(slope)
+    return sorted((f(x0 - h * up), f(x0 + h * up)))
+
+
+def _judged_by_corners(rows, cases):
+    """Each case (claim id, f, printed inputs) against the ledger: reproduced exactly when the value's range over the
+    extreme corners meets the printed value's half unit, and the ledger's spread as wide as that range."""
+    import re
+    wrong = []
+    for cid, f, inputs in cases:
+        r = rows[cid]
+        th = data.printed(cid) if cid in data.printed_ids() else None
+        th_value = float(r["thesis_value"])
+        half = th.half_ulp if th is not None else float(re.match(r"([0-9.e-]+) \(printed", r["tolerance"]).group(1))
+        lo, hi = _extreme_corners(f, [float(v) for v in inputs], [v.half_ulp for v in inputs])
+        meets = lo <= th_value + half + 1e-12 and hi >= th_value - half - 1e-12
+        spread = float(re.search(r"\+ ([0-9.e-]+) \(rounding", r["tolerance"]).group(1))
+        if meets != (r["status"] == "reproduced") or not 0.9 * spread <= (hi - lo) / 2 <= 1.1 * spread:
+            wrong.append(f"{cid}: {r['status']}, corners {lo:.6g}..{hi:.6g}, printed {th_value:g} +- {half:g}, "
+                         f"ledger spread {spread:g}")
+    return wrong
+
+
+@pytest.mark.notebook
+def test_chapter_4s_fits_and_leg_model_are_judged_by_the_corners_of_their_rounding_boxes(executed):
+    """The claims of Chapter 4 computed from printed tables and inputs, recomputed here from their own formulas (the
+    friction a through-origin least-squares slope, the leg's eq 4.46 by hand), at the corners of the box of inputs
+    that print the same."""
+    import numpy as np
+    out, results = executed
+    for nb in ("04a_motor_calibration.ipynb", "04c_leg_pendulum.ipynb"):
+        if results.get(nb) is not None:
+            pytest.skip(f"{nb} failed; reported by its own test")
+    rows = {r["id"]: r for f in ("04a_motor_calibration", "04c_leg_pendulum")
+            for r in ledger.read(out / "ledger.d" / f"{f}.csv")}
+    q = data.inputs("chapter4_leg_inputs")
+    leg = [q[k] for k in ("leg_mass_kg", "cog_distance_m", "leg_inertia_kg_m2", "gravity_m_s2")]
+
+    def M(x):
+        return x[2] + x[0] * x[1] ** 2
+    cases = [("4.11-ma2", lambda x: x[0] * x[1] ** 2, leg), ("4.11-M", M, leg), ("4.11-Minv", lambda x: 1 / M(x), leg),
+             ("4.11-P", lambda x: x[0] * x[3] * x[1], leg), ("4.11-am21", lambda x: -x[0] * x[3] * x[1] / M(x), leg)]
+    i4, w4, i5, w5 = (data.column(t, c) for t in ("table_4_4", "table_4_5") for c in ("current_A", "speed_rad_s"))
+    K = data.cell("table_4_3", "value", name="torque_constant")
+    n4, n5 = len(i4), len(i5)
+
+    def slope(i, w, k):             # K I = B W through the origin, least squares
+        return (k * 1e-3) * np.dot(i, w) / np.dot(w, w)
+    p4 = data.inputs("chapter4_inputs")
+    J, JL = data.cell("table_4_3", "value", name="rotor_inertia"), p4["load_inertia_kg_m2"]
+    cases += [("4.4-Bf", lambda x: slope(x[:n4], x[n4:2 * n4], x[-1]), i4 + w4 + [K]),
+              ("4.9-Beq", lambda x: slope(x[:n5], x[n5:2 * n5], x[-1]), i5 + w5 + [K]),
+              ("4.9-friction-ratio", lambda x: slope(x[2 * n4:2 * n4 + n5], x[2 * n4 + n5:], 1)
+               / slope(x[:n4], x[n4:2 * n4], 1), i4 + w4 + i5 + w5),
+              ("4.9-A22", lambda x: -slope(x[:n5], x[n5:2 * n5], x[2 * n5]) / (x[-2] + x[-1] / (0.5 * 50 ** 2)),
+               i5 + w5 + [K, J, JL])]
+    Kt = p4["tacho_constant_V_per_rad_s"]
+    for name in ("table_4_7", "table_4_8", "table_4_9"):
+        t = data.thesis_table(name)
+        for tq, r in zip(t.torque_Nm, data.column(name, "tacho_reading_V")):
+            cases.append((f"table-{name[6:].replace('_', '.')}-W-{tq:g}Nm", lambda x: 50 * x[0] / x[1], [r, Kt]))
+    wrong = _judged_by_corners(rows, cases)
+    assert not wrong, f"{len(wrong)} verdicts the corners contradict: {wrong[:4]}"
+    assert all(rows[c]["status"] == "reproduced" for c in ("4.11-ma2", "4.4-Bf", "4.9-A22", "table-4.8-W-0Nm"))
+
+
+@pytest.mark.notebook
+def test_table_6_through_the_reconstruction_is_judged_by_the_corners_of_its_fitted_numbers(executed):
+    """Where the reconstruction's number misses the printed one by more than its half unit, the verdict rests on the
+    rounding of the nine printed F0, G0 it is fitted to: here the model is refitted at the two corners of that box
+    that move the number most (from the slopes of all nine), and the verdict is reproduced exactly when the range
+    meets the printed half unit."""
+    import re
+
+    import numpy as np
+
+    from rgo import design
+    out, results = executed
+    if results.get("06_pole_placement.ipynb") is not None:
+        pytest.skip("06_pole_placement failed; reported by its own test")
+    rows = {r["id"]: r for r in ledger.read(out / "ledger.d" / "06_pole_placement.csv")}
+    A1, B1 = data.table_5_3_model(1)
+    T = design.poly_from_roots(data.closed_loop_roots())
+    nine = [data.cell("tables_6_1_to_6_3", "value", controller="min", poly=p_, index=k)
+            for p_, k in [("F", 1), ("F", 2), ("F", 3), ("F", 4), ("G", 0), ("G", 1), ("G", 2), ("G", 3), ("G", 4)]]
+    tab = data.thesis_table("tables_6_1_to_6_3")
+    decided = []
+    for _, r in tab.iterrows():
+        row = rows.get(f"table-6-{r.controller}-{r.poly}{int(r['index'])}")
+        th = data.cell("tables_6_1_to_6_3", "value", controller=r.controller, poly=r.poly, index=r["index"])
+        if row and row["status"] != "input" and abs(float(row["reproduced_value"]) - th) > th.half_ulp:
+            decided.append(((r.controller, r.poly, int(r["index"])), th, row))
+    assert len(decided) == 16, [d[2]["id"] for d in decided]
+    terms = [d[0] for d in decided]
+
+    def refit(x):
+        A_, B_, _ = design.reconstruct_plant(A1, B1, T, np.r_[1.0, x[:4]], x[4:])
+        return design.family_terms(design.with_integrator(A_), B_, T, terms, 7)
+    x0, h = np.array(nine, dtype=float), np.array([v.half_ulp for v in nine])
+    slopes = np.array([refit(x0 + h * e) - refit(x0 - h * e) for e in np.eye(9)])   # (input, term)
+    wrong = []
+    for j, (_, th, row) in enumerate(decided):
+        ends = sorted(refit(x0 + sign * h * np.sign(slopes[:, j]))[j] for sign in (-1, 1))
+        meets = ends[0] <= th + th.half_ulp + 1e-12 and ends[1] >= th - th.half_ulp - 1e-12
+        spread = float(re.search(r"\+ ([0-9.e-]+) \(rounding", row["tolerance"]).group(1))
+        # the ledger's interval holds the corners' range (a refit is not linear: the one-at-a-time sum may exceed it)
+        if meets != (row["status"] == "reproduced") or (ends[1] - ends[0]) / 2 > 1.05 * spread:
+            wrong.append(f"{row['id']}: {row['status']}, corners {ends[0]:.5f}..{ends[1]:.5f}, printed {th.text}, "
+                         f"spread {spread:g}")
+    assert not wrong, f"{len(wrong)} verdicts the corners contradict: {wrong[:4]}"
+    assert sum(d[2]["status"] == "discrepancy" for d in decided) == 7, "the seven OCR sign slips"
+
+
 @pytest.mark.notebook
 def test_tables_5_4_and_5_5_are_judged_by_the_corners_of_their_rounding_boxes(executed):
     """Each model's pole (zero) magnitudes over the 2^4 corners of its four printed A (B) coefficients +- 0.00005,

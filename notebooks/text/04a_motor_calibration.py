@@ -17,7 +17,7 @@ import pandas as pd
 
 import rgo
 from rgo import motor
-from rgo.workbook import figures, notebook
+from rgo.workbook import figures, ledger, notebook
 
 run = notebook.start("04a_motor_calibration", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
@@ -72,25 +72,42 @@ print(
 # alone. H3 = 1/72.2 = 0.0138 then differs from the printed 0.0137 in the last digit, which also moves the 27.4 K_P of
 # eq 4.19 (2000 H3) to 27.7.
 
+# %% [markdown]
+# How far the rounding of the printed tacho voltages (one decimal) and of K_t (41.1 mV) can move these numbers is
+# propagated to each of them (`ledger.named_spread`); the set-point voltages are the settings, exact.
+
+# %%
+volts = cal.V.to_numpy()
+
+
+def gradient(ccw_V, cw_V, Kt):
+    return motor.fit_line(volts, np.r_[ccw_V, -cw_V] / Kt).slope
+
+
+tacho = dict(ccw_V=rgo.data.column("table_4_1", "tacho_V"), cw_V=rgo.data.column("table_4_2", "tacho_V"),
+             Kt=p4["tacho_constant_V_per_rad_s"])
+spreads = [ledger.named_spread(f, **tacho) for f in (gradient, lambda **v: 1 / gradient(**v))]
+print(f"the printed inputs' rounding moves the gradient by up to {spreads[0]:.2f} rad/s per V")
+
 # %%
 ccw = motor.fit_line(cal.V[cal.V > 0], cal.W[cal.V > 0]).slope
 note = (
-    f"least squares over Tables 4.1-4.2 gives {line.slope:.2f} (+- {line.slope_se:.2f}); "
-    f"the CCW table alone {ccw:.2f}; 72.99 is {(72.99 / line.slope - 1):.1%} above, and neither gives it: cause "
-    "unknown"
+    f"least squares over Tables 4.1-4.2 gives {line.slope:.2f} (+- {spreads[0]:.2f} from the printed inputs' "
+    f"rounding); the CCW table alone {ccw:.2f}; 72.99 is {(72.99 / line.slope - 1):.1%} above, and neither gives "
+    "it: cause unknown"
 )
-L.claim("4.6-gradient", reproduced=line.slope, expect="discrepancy", cause="unknown", note=note)
+L.claim("4.6-gradient", reproduced=line.slope, expect="discrepancy", cause="unknown", note=note, spread=spreads[0])
 H3 = 1 / line.slope
 L.claim(
     "4.6-H3",
     reproduced=H3,
-    expect="discrepancy", cause="arithmetic",
+    expect="discrepancy", cause="arithmetic", spread=spreads[1],
     note=f"1/{line.slope:.2f} = {H3:.5f}; the printed 0.0137 = 1/72.99 follows from the printed gradient",
 )
 L.claim(
     "4.6-Kp-term",
     reproduced=2000 * H3,
-    expect="discrepancy", cause="arithmetic",
+    expect="discrepancy", cause="arithmetic", spread=2000 * spreads[1],
     note=f"2000 H3 = {2000 * H3:.2f}; the printed 27.4 = 2000 x 0.0137 inherits the gradient",
 )
 fig, ax = plt.subplots()
@@ -113,19 +130,34 @@ figures.save_figure(fig, "4.10", output_dir);
 t44, t45 = rgo.data.thesis_table("table_4_4"), rgo.data.thesis_table("table_4_5")
 Bf = motor.viscous_friction(t44.current_A, t44.speed_rad_s, m["K"])
 Beq = motor.viscous_friction(t45.current_A, t45.speed_rad_s, m["K"])
+K_mNm = rgo.data.cell("table_4_3", "value", name="torque_constant")  # 38.2 mN m/A as printed
+
+
+def friction(current_A, speed, K_mNm):
+    return motor.viscous_friction(current_A, speed, K_mNm * 1e-3).slope
+
+
+unloaded, loaded = ({"current_A": rgo.data.column(t, "current_A"), "speed": rgo.data.column(t, "speed_rad_s"),
+                     "K_mNm": K_mNm} for t in ("table_4_4", "table_4_5"))
+bf_spread, beq_spread = (ledger.named_spread(friction, **v) for v in (unloaded, loaded))
+ratio_spread = ledger.named_spread(lambda i4, w4, i5, w5: friction(i5, w5, 38.2) / friction(i4, w4, 38.2),
+                                   i4=unloaded["current_A"], w4=unloaded["speed"], i5=loaded["current_A"],
+                                   w5=loaded["speed"])
+
+# %%
 L.claim(
     "4.4-Bf",
-    reproduced=Bf.slope,
-    expect="discrepancy", cause="arithmetic",
-    note=f"the fit is {Bf.slope:.5g} N m s/rad: 2.045e-5 truncates it (§4.9 prints the rounded 2.046e-5)",
+    reproduced=Bf.slope, spread=bf_spread,
+    note=f"the fit is {Bf.slope:.5g} N m s/rad (+- {bf_spread:.2g} from the rounding of Table 4.4's currents and "
+         "speeds and of K): 2.045e-5 truncates it, §4.9 prints the rounded 2.046e-5, and both are inside that",
 )
-L.claim("4.9-Bf", reproduced=Bf.slope)
-L.claim("4.9-Beq", reproduced=Beq.slope)
+L.claim("4.9-Bf", reproduced=Bf.slope, spread=bf_spread)
+L.claim("4.9-Beq", reproduced=Beq.slope, spread=beq_spread)
 L.claim(
     "4.9-friction-ratio",
-    reproduced=Beq.slope / Bf.slope,
-    expect="discrepancy", cause="arithmetic",
-    note=f"{Beq.slope:.3g}/{Bf.slope:.4g} = {Beq.slope / Bf.slope:.2f}: 'approximately 3.5' overstates it",
+    reproduced=Beq.slope / Bf.slope, spread=ratio_spread,
+    note=f"{Beq.slope:.3g}/{Bf.slope:.4g} = {Beq.slope / Bf.slope:.2f}, +- {ratio_spread:.2f} from the rounding of "
+         "Tables 4.4-4.5 (their currents have two or three digits): 'approximately 3.5' is at the edge of that",
 )
 fits = pd.DataFrame(
     {
@@ -219,13 +251,17 @@ Jeq = motor.reflected_inertia(m["J"], p4["load_inertia_kg_m2"], p4["gearbox_rati
 L.claim("4.9-Jeq", reproduced=Jeq)
 A9, *_ = motor.motor_state_space(m["R"], Lh, m["Ea"], m["K"], Jeq, Beq.slope)
 L.claim("4.9-A21", reproduced=A9[1, 0])
+J_printed = rgo.data.cell("table_4_3", "value", name="rotor_inertia")  # 85e-7 kg m^2 as printed
+N, eta = float(p4["gearbox_ratio"]), float(p4["gearbox_efficiency"])  # the gearbox's nominal 50:1 and 50 %
+a22_spread = ledger.named_spread(
+    lambda J, JL, **fit: -friction(**fit) / motor.reflected_inertia(J, JL, N, eta),
+    J=J_printed, JL=p4["load_inertia_kg_m2"], **loaded)
 L.claim(
     "4.9-A22",
-    reproduced=A9[1, 1],
-    expect="discrepancy", cause="arithmetic",
+    reproduced=A9[1, 1], spread=a22_spread,
     note=f"-Beq/Jeq = {A9[1, 1]:.4f} with the fitted Beq, {-float(rgo.data.printed('4.9-Beq')) / Jeq:.4f} with the "
-         "printed 6.64e-5: "
-    "both round to -7.812; -7.811 truncates, as 2.045e-5 does in §4.4",
+    f"printed 6.64e-5: -7.811 truncates -7.8126, well inside the +- {a22_spread:.2f} that the rounding of J_m "
+    "(85e-7), J_L and Table 4.5 allows",
 )
 sys_m = motor.motor_ss(m["R"], Lh, m["Ea"], m["K"], m["J"], Bf.slope)
 print(
@@ -242,24 +278,26 @@ print(
 # ## §4.12 — Tables 4.7–4.9 under the PI driver (Figs 4.29–4.34)
 #
 # Through the 50:1 gearbox into a dynamometer, the PI driver holds the speed while the current rises with the load
-# torque. The speeds recompute from the tacho readings (the 5 V table truncates 364.96 to 364.9). The thesis notes
-# that the first (no-load) currents, 0.85, 0.6 and 0.38 A, are well above the unloaded currents of Table 4.4 at the same
-# voltages and above the "theoretical" 150 mA, which it attributes to the friction the gearbox and coupling add. The
-# 150 mA is not derivable from the printed tables (it is a data-sheet value; Appendix D is not transcribed).
+# torque. The speeds recompute from the tacho readings, each to within what its two-decimal reading (0.30 × 50 V)
+# and K_t allow, about ±6.5 rad/s (the 5 V table prints 364.9 where 15.0/K_t = 364.96 rounds to 365.0). The thesis
+# notes that the first (no-load) currents, 0.85, 0.6 and 0.38 A, are well above the unloaded currents of Table 4.4 at
+# the same voltages and above the "theoretical" 150 mA, which it attributes to the friction the gearbox and coupling
+# add. The 150 mA is not derivable from the printed tables (it is a data-sheet value; Appendix D is not transcribed).
 
 # %%
 fig_no = {10: ("4.29", "4.30"), 5: ("4.32", "4.31"), 2: ("4.33", "4.34")}
 for name in ("table_4_7", "table_4_8", "table_4_9"):
     t = rgo.data.thesis_table(name)
     V, W, label = float(t.input_V[0]), motor.tacho_speed(t.tacho_V, Kt), name[6:].replace("_", ".")
-    cut = {f"table-{label}-W-{tq:g}Nm": ("arithmetic", f"15.0 V / Kt = {w:.2f}, truncated to 364.9")
-           for tq, w in zip(t.torque_Nm, W)}
+    # each speed from the reading as printed (0.30 per 50, so 15.0 V to +- 0.25 V) and K_t to +- 0.05 mV
+    spreads = [ledger.named_spread(lambda r, Kt: 50 * r / Kt, r=r, Kt=p4["tacho_constant_V_per_rad_s"])
+               for r in rgo.data.column(name, "tacho_reading_V")]
     L.claim_table(
         name,
         "speed_rad_s",
         [({"torque_Nm": tq}, w) for tq, w in zip(t.torque_Nm, W)],
         f"table-{label}-W-{{torque_Nm:g}}Nm",
-        discrepancies=cut if name == "table_4_8" else None,
+        spreads=spreads,
     )
     unloaded = float(t44.current_A[t44.input_V == V].iloc[0])
     print(

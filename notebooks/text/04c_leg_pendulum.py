@@ -24,7 +24,7 @@ import pandas as pd
 
 import rgo
 from rgo import pendulum
-from rgo.workbook import figures, notebook, synthetic
+from rgo.workbook import figures, ledger, notebook, synthetic
 
 run = notebook.start("04c_leg_pendulum", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
@@ -37,40 +37,58 @@ leg = pendulum.Leg(
 # %% [markdown]
 # ## The theoretical model (eq 4.46)
 #
-# M = J₁ + m a₁², P = m g a₁, N = C₁. The thesis prints m a₁² = 6.94 where 13 × 0.73² = 6.93, and carries the rounding
-# into M = 7.79 and 1/M = 0.128. Its A-matrix entry −P/M = −11.90 follows from the rounded 93.10 × 0.128 = 11.92; the
-# exact value is −11.97. The damping entry −0.05 follows from nothing printed: with N = 0.283 (the thesis gives N although
-# it calls C₁ unknown), −N/M = −0.036.
+# M = J₁ + m a₁², P = m g a₁, N = C₁. The thesis prints m a₁² = 6.94 where 13 × 0.73² = 6.93, and carries it into
+# M = 7.79 and 1/M = 0.128; its A-matrix entry −P/M = −11.90 follows from the rounded 93.10 × 0.128 = 11.92, where
+# the printed inputs give −11.97. All four lie inside what the rounding of the printed inputs allows (the mass is
+# printed to the whole kilogram), so they are reproduced, not slips. The damping entry −0.05 follows from nothing
+# printed: with N = 0.283 (the thesis gives N although it calls C₁ unknown), −N/M = −0.036.
+#
+# Each of these is given the interval that the rounding of its printed inputs allows (m = 13 kg to ±0.5 kg,
+# a₁ = 0.73 m to ±0.005 m, J₁, C₁ and g to their last digits), propagated by `ledger.named_spread`.
+
+# %%
+leg_in = dict(m=q["leg_mass_kg"], a1=q["cog_distance_m"], J1=q["leg_inertia_kg_m2"], C1=q["friction_N_Nms"],
+              g=q["gravity_m_s2"])
+
+
+def leg_spread(f):
+    """How far f(leg) may move over the rounding of the leg's printed inputs."""
+    return ledger.named_spread(lambda **v: f(pendulum.Leg(**v)), **leg_in)
+
+
+spread = {k: leg_spread(f) for k, f in (("ma2", lambda g: g.m * g.a1**2), ("M", lambda g: g.M),
+                                        ("Minv", lambda g: 1 / g.M), ("P", lambda g: g.P),
+                                        ("am21", lambda g: g.state_space()[0][1, 0]),
+                                        ("am22", lambda g: g.state_space()[0][1, 1]))}
 
 # %%
 am, bm = leg.state_space()
 L.claim(
-    "4.11-ma2",
+    "4.11-ma2", spread=spread["ma2"],
     reproduced=leg.m * leg.a1**2,
-    expect="discrepancy", cause="arithmetic",
-    note=f"13 x 0.73^2 = {leg.m * leg.a1**2:.4f}: a rounding slip, carried into M and 1/M",
+    note=f"13 x 0.73^2 = {leg.m * leg.a1**2:.4f} from the printed inputs, where 6.94 is printed; a whole-kilogram "
+         f"mass allows +- {spread['ma2']:.2f}, so 6.94 may come from the unrounded mass or a1",
 )
 L.claim(
-    "4.11-M",
+    "4.11-M", spread=spread["M"],
     reproduced=leg.M,
-    expect="discrepancy", cause="arithmetic",
-    note=f"0.849 + {leg.m * leg.a1**2:.4f} = {leg.M:.4f}; 7.79 follows from 6.94",
+    note=f"0.849 + {leg.m * leg.a1**2:.4f} = {leg.M:.4f}; 7.79 follows from 6.94, inside the inputs' "
+         f"+- {spread['M']:.2f}",
 )
 L.claim(
-    "4.11-Minv",
+    "4.11-Minv", spread=spread["Minv"],
     reproduced=1 / leg.M,
-    expect="discrepancy", cause="arithmetic",
-    note=f"1/{leg.M:.4f} = {1 / leg.M:.4f}; 0.128 = 1/7.79 follows from the slip",
+    note=f"1/{leg.M:.4f} = {1 / leg.M:.4f}; 0.128 = 1/7.79, inside the inputs' +- {spread['Minv']:.4f}",
 )
-L.claim("4.11-P", reproduced=leg.P)
+L.claim("4.11-P", reproduced=leg.P, spread=spread["P"])
 L.claim(
-    "4.11-am21",
+    "4.11-am21", spread=spread["am21"],
     reproduced=am[1, 0],
-    expect="discrepancy", cause="arithmetic",
-    note=f"-P/M = {am[1, 0]:.3f}; the printed -11.90 is -93.10 x 0.128 = {-93.10 * 0.128:.3f} with the rounded 1/M",
+    note=f"-P/M = {am[1, 0]:.3f} (+- {spread['am21']:.2f} from the inputs' rounding); the printed -11.90 is "
+         f"-93.10 x 0.128 = {-93.10 * 0.128:.3f} with the rounded 1/M",
 )
 L.claim(
-    "4.11-am22",
+    "4.11-am22", spread=spread["am22"],
     reproduced=am[1, 1],
     expect="discrepancy", cause="unknown",
     note=f"-N/M = -0.283/{leg.M:.3f} = {am[1, 1]:.4f} (and -0.283 x 0.128 = {-0.283 * 0.128:.4f}); -0.05 follows from "

@@ -296,7 +296,8 @@ figures.save_figure(fig, "6.x1", output_dir);
 # coefficient within ±0.00005) and whose minimal-order design gives the printed F0 and G0; those nine numbers are then
 # *used*, and recorded as `unverifiable`. The reconstruction concerns the plant, so it always uses the thesis's T; the
 # controllers are then designed for the roots of the parameters cell (the thesis's, unless you changed them). Everything else in Tables 6.1–6.3 — the Youla parameters P, F, G and ‖G‖₂
-# for n_p = 0…7, 196 printed numbers — is *predicted* from that model and checked to the printed digit.
+# for n_p = 0…7, 196 printed numbers — is *predicted* from that model and checked to the printed digit and the
+# rounding of the nine numbers it is fitted to.
 
 # %%
 A1, B1 = rgo.data.table_5_3_model(1)
@@ -321,9 +322,27 @@ pd.DataFrame(
     index=["a2", "a3", "a4", "a5", "b2", "b3", "b4", "b5"],
 ).assign(**{"literal G0 misfit": np.abs(literal[1] - pG).max()})
 
+# %% [markdown]
+# The nine numbers the reconstruction is fitted to are printed to four decimals, so each predicted number carries the
+# interval their rounding allows: each of the nine moved half a unit down and up, the model refitted and the family
+# designed again (`ledger.input_spread`, a first-order bound).
+
+# %%
+compared = tab[tab.controller.isin(list(controllers))]  # the printed orders this run designed
+terms = [(r.controller, r.poly, int(r["index"])) for _, r in compared.iterrows()]
+fitted_to = [rgo.data.cell("tables_6_1_to_6_3", "value", controller="min", poly=p_, index=k)
+             for p_, k in [("F", 1), ("F", 2), ("F", 3), ("F", 4), ("G", 0), ("G", 1), ("G", 2), ("G", 3), ("G", 4)]]
+
+
+def refitted(v):  # the nine printed F0, G0 -> every printed term of Tables 6.1-6.3, through the reconstruction
+    A_, B_, _ = design.reconstruct_plant(A1, B1, T_thesis, np.r_[1.0, v[:4]], v[4:])
+    return design.family_terms(design.with_integrator(A_), B_, T, terms, max_np)
+
+
+refit_spread = dict(zip(terms, ledger.input_spread(refitted, fitted_to)))
+
 # %%
 slips = []
-compared = tab[tab.controller.isin(list(controllers))]  # the printed orders this run designed
 for _, r in compared.iterrows():
     value = design.family_term(controllers, r.controller, r.poly, int(r["index"]))
     cid, th = (
@@ -341,15 +360,15 @@ for _, r in compared.iterrows():
             f"claimed as table-6-printed-min-{r.poly}{int(r['index'])}",
         )
         continue
-    kind = ledger.misprint_kind(value, th)
+    w = refit_spread[(r.controller, r.poly, int(r["index"]))]
+    kind = ledger.misprint_kind(value, th) if abs(value - th) > th.half_ulp + w else None
     note = {
         "sign slip": f"sign slip: the magnitude {abs(value):.4f} is right, the sign read from the OCR's trailing +/- "
                      "is not",
-        "last digit": f"{value:.5f}: one unit off in the last printed digit; the reconstruction pins only nine "
-        "numbers, and on the printed model, its rounding propagated, the number reproduces "
-        f"(table-6-printed-{r.controller}-{r.poly}{int(r['index'])})",
+        "last digit": f"{value:.5f} +- {w:.2g}: one unit off in the last printed digit, outside the rounding of the "
+        "nine numbers the reconstruction is fitted to",
     }.get(kind, "")
-    L.claim(cid, thesis=th, reproduced=value, expect="discrepancy" if kind else "reproduced", note=note,
+    L.claim(cid, thesis=th, reproduced=value, expect="discrepancy" if kind else "reproduced", note=note, spread=w,
             basis=ledger.BASIS_MODEL_1_REFIT, cause={"sign slip": "OCR", "last digit": "reconstruction"}.get(kind))
     if kind:
         slips.append(
@@ -373,7 +392,6 @@ pd.DataFrame(slips)
 # %%
 coefficients = ["a2", "a3", "a4", "a5", "b2", "b3", "b4", "b5"]
 inputs = [rgo.data.cell("table_5_3", c, exp=1) for c in coefficients]
-terms = [(r.controller, r.poly, int(r["index"])) for _, r in compared.iterrows()]
 
 
 def table_6(x):  # the eight coefficients -> every printed term of Tables 6.1-6.3

@@ -687,6 +687,62 @@ def input_spread(fn, inputs, half_units=None):
     return float(total) if total.ndim == 0 else total
 
 
+def named_spread(fn, **inputs):
+    """:func:`input_spread` over named printed inputs, each a :class:`rgo.data.Printed` or a sequence of them (a
+    table's column, :func:`rgo.data.column`).
+
+    Parameters
+    ----------
+    fn : callable
+        The computation: called with the same names, each a float (a ``Printed`` given) or a 1-D float array (a
+        sequence given); returns a float or an array of floats.
+    **inputs : rgo.data.Printed or sequence of rgo.data.Printed
+        The inputs as printed.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The spread of ``fn``'s value, as :func:`input_spread` gives it.
+
+    Raises
+    ------
+    ValueError
+        No input is given, an input is not printed (a plain number has no printed digits), or as
+        :func:`input_spread`.
+
+    Examples
+    --------
+    A product of a printed number and a column printed to one decimal:
+
+    >>> from rgo.data import Printed
+    >>> k = Printed("2.0", source="demo")
+    >>> xs = [Printed("1.5", source="demo"), Printed("3.0", source="demo")]
+    >>> round(float(named_spread(lambda k, xs: k * xs.sum(), k=k, xs=xs)), 12)
+    0.425
+    """
+    if not inputs:
+        raise ValueError("named_spread needs at least one printed input")
+    flat, shape = [], []
+    for name, v in inputs.items():
+        many = not isinstance(v, numbers.Real)
+        items = list(v) if many else [v]
+        if many and not items:
+            raise ValueError(f"{name} must hold at least one printed number, got an empty sequence")
+        bad = [x for x in items if not isinstance(x, _data.Printed)]
+        if bad:
+            raise ValueError(f"{name} must be printed numbers (rgo.data.Printed), got {bad[0]!r}")
+        flat += items
+        shape.append((name, len(items), many))
+
+    def call(x):
+        args, k = {}, 0
+        for name, n, many in shape:
+            args[name] = x[k:k + n] if many else float(x[k])
+            k += n
+        return fn(**args)
+    return input_spread(call, flat)
+
+
 def thesis_chapter(source: str) -> str:
     """The thesis chapter a claim's source points into, from its first section, table, equation or figure number
     (a notebook may claim numbers of several chapters: Chapter 3's holds §4.2.6 and §6.7).
