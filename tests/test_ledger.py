@@ -150,6 +150,9 @@ def test_the_rounding_of_the_inputs_widens_what_reproduces(L):
         L.claim("z2", thesis=v, reproduced=0.7912, spread=0.0005)
     with pytest.raises(ClaimError, match="spread must be a finite number >= 0"):
         L.claim("z3", thesis=v, reproduced=0.79, spread=-1.0)
+    # a spread of 0 says the inputs are exact; none given claims nothing about them
+    assert L.claim("z4", thesis=v, reproduced=0.79058, spread=0.0).tolerance == "5e-05 (printed precision) (inputs exact)"
+    assert L.claim("z5", thesis=v, reproduced=0.79058).tolerance == "5e-05 (printed precision)"
 
 
 def test_an_input_is_listed_with_what_uses_it_and_every_claim_names_its_basis(L):

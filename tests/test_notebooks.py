@@ -324,9 +324,46 @@ def test_chapter_4s_fits_and_leg_model_are_judged_by_the_corners_of_their_roundi
         t = data.thesis_table(name)
         for tq, r in zip(t.torque_Nm, data.column(name, "tacho_reading_V")):
             cases.append((f"table-{name[6:].replace('_', '.')}-W-{tq:g}Nm", lambda x: 50 * x[0] / x[1], [r, Kt]))
+    # eq 4.48-4.49 backwards: M = P/14.5, J1 = M - m a1^2, C1 = 0.7 M, b_m = 1/M (a_m printed as -14.5 and -0.7)
+    back = leg[:2] + [q["gravity_m_s2"], data.printed("4.11-am21-identified"), data.printed("4.11-am22-identified")]
+
+    def M_back(x):
+        return x[0] * x[2] * x[1] / -x[3]
+    cases += [("4.11-inertia-back", lambda x: M_back(x) - x[0] * x[1] ** 2, back),
+              ("4.11-friction-back", lambda x: -x[4] * M_back(x), back),
+              ("4.11-bm-identified", lambda x: 1 / M_back(x), back)]
     wrong = _judged_by_corners(rows, cases)
     assert not wrong, f"{len(wrong)} verdicts the corners contradict: {wrong[:4]}"
-    assert all(rows[c]["status"] == "reproduced" for c in ("4.11-ma2", "4.4-Bf", "4.9-A22", "table-4.8-W-0Nm"))
+    assert all(rows[c]["status"] == "reproduced" for c in ("4.11-ma2", "4.4-Bf", "4.9-A22", "table-4.8-W-0Nm",
+                                                            "4.11-friction-back"))
+
+
+@pytest.mark.notebook
+def test_table_5_5s_dc_gains_and_section_6_7s_chain_are_judged_by_the_corners_of_their_rounding_boxes(executed):
+    """B(1)/A(1) of each printed model over its eight coefficients' rounding, and §6.7's gait frequency, step and
+    cycle times over the rounding of the 2.4 V step, the 22 V supply and the 1.8 rad/s (the 340 degree travel exact),
+    recomputed here by hand."""
+    import math
+    out, results = executed
+    for nb in ("05b_orthosis_identification.ipynb", "03_mechanics.ipynb"):
+        if results.get(nb) is not None:
+            pytest.skip(f"{nb} failed; reported by its own test")
+    rows = {r["id"]: r for f in ("05b_orthosis_identification", "03_mechanics")
+            for r in ledger.read(out / "ledger.d" / f"{f}.csv")}
+    cases = [(f"table-5.5-model{exp}-dc-gain", lambda x: sum(x[4:]) / (1 + sum(x[:4])),
+              [data.cell("table_5_3", c, exp=exp) for c in ("a2", "a3", "a4", "a5", "b2", "b3", "b4", "b5")])
+             for exp in range(1, 6)]
+    p = data.inputs("chapter3_inputs")
+    chain = [p["step_pot_V"], p["pot_supply_V"], p["hip_speed_high_rad_s"]]
+
+    def step_time(x):
+        return x[0] / (x[1] / math.radians(340)) / x[2]
+    cases += [("6.7-step-time", step_time, chain), ("6.7-cycle-time", lambda x: 2 * step_time(x), chain),
+              ("6.7-gait-frequency", lambda x: 1 / (2 * step_time(x)), chain)]
+    wrong = _judged_by_corners(rows, cases)
+    assert not wrong, f"{len(wrong)} verdicts the corners contradict: {wrong[:4]}"
+    assert [rows[c]["status"] for c in ("table-5.5-model4-dc-gain", "6.7-gait-frequency", "6.7-cycle-time")] == \
+        ["reproduced", "reproduced", "discrepancy"]
 
 
 @pytest.mark.notebook
@@ -433,6 +470,11 @@ def test_every_claim_says_what_it_rests_on_and_each_status_carries_its_evidence(
             bad.append(f"{r['id']}: approximate, but its tolerance {r['tolerance']!r} is not marked wider")
         if r["status"] == "reproduced" and "printed precision" not in r["tolerance"]:
             bad.append(f"{r['id']}: reproduced with the tolerance {r['tolerance']!r}, not the printing's")
+        # a discrepancy says it lies outside what the rounding of its inputs allows: the spread propagated, or its
+        # inputs exact (a choice, a definition, printed numbers as they stand), or a wider tolerance of its own
+        if r["status"] == "discrepancy" and not re.search(r"rounding of the printed inputs|\(inputs exact\)|\(wider",
+                                                          r["tolerance"]):
+            bad.append(f"{r['id']}: a discrepancy whose inputs' rounding is not judged ({r['tolerance']!r})")
     assert not bad, f"{len(bad)} claims break the ledger's definitions: {bad[:6]}"
     assert {r["basis"].partition(":")[0] for r in rows} == set(ledger.BASES)
 

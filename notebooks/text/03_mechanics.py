@@ -23,12 +23,17 @@ import pandas as pd
 
 import rgo
 from rgo import mechanics as m
-from rgo.workbook import figures, notebook
+from rgo.workbook import figures, ledger, notebook
 
 run = notebook.start("03_mechanics", globals())  # checks every parameter; a thesis run or a variant
 output_dir = run.output_dir
 L = run.ledger(chapter=3)
 p = rgo.data.inputs("chapter3_inputs")  # the thesis's inputs, each with its source
+# a discrepancy's interval: the rounding of the printed inputs it is computed from, each to its last digit; a
+# dimension or a choice (the 2 mm lead, the 10 mm diameter, the lever radii, the 150 mm bearing distance, b = 1, the
+# hip's 15 and 20 degrees) is exact, a catalogue coefficient or a reading (K, E, the motor's torque and speed) rounded
+spread = ledger.named_spread
+S, Dn = float(p["screw_lead_mm"]), float(p["screw_diameter_mm"])
 pd.DataFrame(
     {
         "value": {k: float(v) for k, v in p.items()},
@@ -54,8 +59,9 @@ why = (
     f"1.3-1.8 rad/s = {inverse[0]:.1f}-{inverse[1]:.1f} rpm; no rounding of either gives the other, and which "
     "one the design used is not said: cause unknown"
 )
-L.claim("3.11-hip-speed-low", reproduced=low, expect="discrepancy", cause="unknown", note=why)
-L.claim("3.11-hip-speed-high", reproduced=high, expect="discrepancy", cause="unknown", note=why);
+for k, v in (("low", low), ("high", high)):
+    L.claim(f"3.11-hip-speed-{k}", reproduced=v, expect="discrepancy", cause="unknown", note=why,
+            spread=spread(lambda rpm: float(m.rpm_to_rad_s(rpm)), rpm=p[f"hip_speed_{k}_rpm"]))
 
 # %% [markdown]
 # ## §3.13 — mechanical ratio and the ball screw's speed limit
@@ -71,7 +77,7 @@ n0_table = rgo.data.cell("table_4_3", "value", name="no_load_speed")
 L.claim(
     "3.13-no-load-speed",
     reproduced=n0_table,
-    rel_tol=1e-9,
+    spread=0.0,  # two printed numbers compared as they stand
     expect="discrepancy", cause="arithmetic",
     note=f"§3.13 takes 4450 rpm, but Table 4.3 (OCR line 784) and §4.2.6 give n0 = {n0_table:g} rpm for the same "
          "motor; "
@@ -96,9 +102,11 @@ print(
 rho = m.screw_theoretical_efficiency(p["screw_friction_K"], p["screw_diameter_mm"], p["screw_lead_mm"])
 rho_P = p["screw_efficiency_E"] * rho
 L.claim("3.13-theoretical-efficiency", reproduced=rho)
+screw_in = dict(E=p["screw_efficiency_E"], K=p["screw_friction_K"])
 L.claim(
     "3.13-practical-efficiency",
     reproduced=100 * rho_P,
+    spread=spread(lambda E, K: 100 * E * m.screw_theoretical_efficiency(K, Dn, S), **screw_in),
     rel_tol=0.01,
     expect="discrepancy", cause="arithmetic",
     note=f"E x rho = {p['screw_efficiency_E']:g} x {rho:.4f} = {rho_P:.4f}, i.e. {100 * rho_P:.1f} %; the printed "
@@ -131,9 +139,19 @@ F_buckle = m.buckling_load(
 )
 L.claim("3.13-buckling-load", reproduced=F_buckle)
 sf = F_buckle / F
+
+
+def force(E, K, torque):  # eq 3.1 from the printed screw data
+    return m.screw_axial_force(torque, S, E * m.screw_theoretical_efficiency(K, Dn, S))
+
+
+force_in = dict(screw_in, torque=p["motor_torque_Nm"])
+buckle_in = dict(c=p["buckling_constant"], do=p["screw_root_diameter_mm"])
 L.claim(
     "3.13-buckling-safety-factor",
     reproduced=sf,
+    spread=spread(lambda c, do, **f: m.buckling_load(c, do, p["bearing_distance_mm"], p["support_factor_b"])
+                  / force(**f), **buckle_in, **force_in),
     expect="discrepancy", cause="arithmetic",
     note=f"7171/574.5 = {F_buckle / 574.5:.2f}, not 41 (x3 for the factor inside eq 3.2: {3 * F_buckle / 574.5:.1f}); "
     f"41 is what 7171/174.5 = {F_buckle / 174.5:.1f} gives: a keying slip. The screw is still safe (12.5x)",
@@ -174,6 +192,7 @@ for R, T in zip(t32.lever_radius_mm, m.hip_torque(F, t32.lever_radius_mm)):
         f"table-3.2-R{R:g}",
         thesis=rgo.data.cell("table_3_2", "hip_torque_Nm", lever_radius_mm=R),
         reproduced=T,
+        spread=spread(lambda R=R, **f: m.hip_torque(force(**f), R), **force_in),
         expect="discrepancy",
         cause="arithmetic",
         note=why,
@@ -181,6 +200,7 @@ for R, T in zip(t32.lever_radius_mm, m.hip_torque(F, t32.lever_radius_mm)):
 L.claim(
     "3.13-hip-torque-chosen",
     reproduced=m.hip_torque(F, p["lever_radius_mm"]),
+    spread=spread(lambda **f: m.hip_torque(force(**f), p["lever_radius_mm"]), **force_in),
     expect="discrepancy",
     cause="arithmetic",
     note=why,
@@ -217,9 +237,11 @@ stroke = m.nut_stroke(p["lever_radius_mm"], theta)
 L.claim("3.13-nut-stroke", reproduced=stroke)
 t_stroke = m.stroke_time(rgo.data.printed("3.13-nut-stroke"), p["screw_lead_mm"], p["motor_no_load_speed_rpm"])
 t_slip = m.stroke_time(p["lever_radius_mm"], p["screw_lead_mm"], p["motor_no_load_speed_rpm"])
+time_in = dict(stroke_mm=rgo.data.printed("3.13-nut-stroke"), motor_speed_rpm=p["motor_no_load_speed_rpm"])
 L.claim(
     "3.13-stroke-time",
     reproduced=t_stroke,
+    spread=spread(lambda **t: m.stroke_time(lead_mm=S, **t), **time_in),
     expect="discrepancy", cause="arithmetic",
     note=f"43 mm / 2 mm per turn at 4450 rpm takes {t_stroke:.3f} s; the printed formula uses the lever radius 70 mm "
          "in place "
@@ -229,6 +251,7 @@ omega = math.radians(theta) / t_stroke
 L.claim(
     "3.13-hip-velocity",
     reproduced=omega,
+    spread=spread(lambda **t: math.radians(theta) / m.stroke_time(lead_mm=S, **t), **time_in),
     expect="discrepancy", cause="arithmetic",
     note=f"35 deg in {t_stroke:.3f} s is {omega:.2f} rad/s; the printed 1.3 rad/s follows from the wrong 0.47 s "
     f"(35*2pi/(0.47*360) = {math.radians(theta) / 0.47:.2f}); it is a mean, not a maximum, speed",
@@ -279,9 +302,11 @@ print(f"Vs = {Vs:.3f} V, filter cut-off {fc:.2f} Hz")
 # ## §6.7 — potentiometer gain, step angle and gait frequency
 #
 # The pot gain is computed as 22/(340·π/180) = 3.71 V/rad, but the step of 2.4 V is then converted with **3.37**
-# V/rad (digits transposed) to 0.71 rad, and everything after inherits the slip: 0.394 s per step, 0.788 s per cycle,
-# 1.3 Hz. With the gain the thesis itself computed, the step is 0.65 rad and the gait frequency 1.39 Hz. The chosen
-# 0.5 Hz bandwidth, "about a third of normal walking speed", is a third of either, rounded.
+# V/rad (no rearrangement of 3.71's digits; how it arose is unknown) to 0.71 rad, and everything after inherits the
+# slip: 0.394 s per step, 0.788 s per cycle, 1.3 Hz. With the gain the thesis itself computed, the step is 0.65 rad
+# and the gait frequency 1.39 Hz; the 1.3 Hz, printed to two digits, lies within what the rounding of the 2.4 V, the
+# 22 V and the 1.8 rad/s allows of either. The chosen 0.5 Hz bandwidth, "about a third of normal walking speed", is a
+# third of either, rounded.
 
 # %%
 k_pot = m.pot_gain(p["pot_supply_V"], p["pot_travel_deg"])
@@ -289,6 +314,7 @@ L.claim("6.7-pot-gain", reproduced=k_pot)
 L.claim(
     "6.7-pot-gain-used",
     reproduced=k_pot,
+    spread=spread(lambda supply: m.pot_gain(supply, p["pot_travel_deg"]), supply=p["pot_supply_V"]),
     expect="discrepancy", cause="arithmetic",
     note=f"the gain computed two lines earlier is {k_pot:.3f} V/rad, and the chain below uses 3.37; 3.37 is no "
     "rearrangement of its digits, and how it arose is unknown",
@@ -300,10 +326,17 @@ inherit = (
     f"inherits the 3.37 V/rad slip: with 3.37 the chain gives {p['step_pot_V'] / 3.37:.3f} rad, {chain[0]:.3f} s, "
     f"{chain[1]:.3f} s, {chain[2]:.2f} Hz as printed; with the computed {k_pot:.3f} V/rad it gives the reproduced value"
 )
-L.claim("6.7-step-angle", reproduced=step, expect="discrepancy", cause="arithmetic", note=inherit)
-L.claim("6.7-step-time", reproduced=t_step, expect="discrepancy", cause="arithmetic", note=inherit)
-L.claim("6.7-cycle-time", reproduced=t_cycle, expect="discrepancy", cause="arithmetic", note=inherit)
-L.claim("6.7-gait-frequency", reproduced=f_gait, expect="discrepancy", cause="arithmetic", note=inherit)
+pot_in = dict(V=p["step_pot_V"], supply=p["pot_supply_V"], w=p["hip_speed_high_rad_s"])  # the 340 deg travel exact
+chain_spread = spread(lambda V, supply, w: np.r_[V / m.pot_gain(supply, p["pot_travel_deg"]),
+                                                 m.gait_frequency_Hz(V / m.pot_gain(supply, p["pot_travel_deg"]), w)],
+                      **pot_in)
+for cid, v, w in zip(("6.7-step-angle", "6.7-step-time", "6.7-cycle-time", "6.7-gait-frequency"),
+                     (step, t_step, t_cycle, f_gait), chain_spread):
+    th = rgo.data.printed(cid)
+    off = abs(v - th) > th.half_ulp + w  # the 1.3 Hz, printed to two digits, cannot tell the gains apart
+    L.claim(cid, reproduced=v, spread=w, expect="discrepancy" if off else "reproduced", cause="arithmetic" if off
+            else None, note=inherit if off else f"{v:.2f} Hz +- {w:.2f} from the rounding of the 2.4 V step, the "
+            "22 V supply and the 1.8 rad/s: the printed 1.3 Hz is inside, though it too came from the 3.37 V/rad")
 L.claim(
     "6.7-bandwidth",
     reproduced=f_gait / 3,

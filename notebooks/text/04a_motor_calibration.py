@@ -193,6 +193,13 @@ volts = t46["reference voltage [V]"]
 at_8V = float(t46.loc[volts == 8, "loaded viscous torque [N m]"].iloc[0])
 slip = {"table-4.6-loaded_viscous_torque-8V": ("unknown", f"the row gives {at_8V:.4f}; 0.380 drops the zero after "
                                                  "the point, in printing or in the OCR (the scan cannot tell)")}
+# each cell's spread, over the rounding of the table's currents and speeds and of K that it (and the fitted B) is
+# computed from
+torque = lambda current_A, speed, K_mNm: K_mNm * 1e-3 * current_A  # noqa: E731
+viscous = lambda current_A, speed, K_mNm: friction(current_A, speed, K_mNm) * speed  # noqa: E731
+cell_spreads = {f"{kind}_{what}_Nm": ledger.named_spread(f, **table)
+                for kind, table in (("loaded", loaded), ("unloaded", unloaded))
+                for what, f in (("torque", torque), ("viscous_torque", viscous))}
 for col, src in columns.items():
     L.claim_table(
         "table_4_6",
@@ -200,6 +207,7 @@ for col, src in columns.items():
         [({"input_V": v}, x) for v, x in zip(volts, t46[col])],
         f"table-4.6-{src[:-3]}-{{input_V:g}}V",
         discrepancies=slip if src == "loaded_viscous_torque_Nm" else None,
+        spreads=cell_spreads[src],
     )
 figures.save_table(t46, "4.6", output_dir);
 
@@ -211,6 +219,7 @@ ratio = t46["unloaded motor torque [N m]"][0] / t46["unloaded viscous torque [N 
 L.claim(
     "4.12-low-speed-torque-ratio",
     reproduced=ratio,
+    spread=ledger.named_spread(lambda **v: torque(**v)[0] / viscous(**v)[0], **unloaded),
     expect="discrepancy", cause="arithmetic",
     note=f"at 1 V the unloaded K I / (Bf W) = {ratio:.2f} (loaded {t46.iloc[0, 1] / t46.iloc[0, 2]:.2f}): 'three "
          "times' understates it",
@@ -243,6 +252,8 @@ for cid, value in (("4.4-A11", A[0, 0]), ("4.4-A12", A[0, 1]), ("4.4-A21", A[1, 
 L.claim(
     "4.4-A22",
     reproduced=A[1, 1],
+    spread=ledger.named_spread(lambda J, **f: -friction(**f) / J,
+                               J=rgo.data.cell("table_4_3", "value", name="rotor_inertia"), **unloaded),
     expect="discrepancy", cause="unknown",
     note=f"-Bf/J = {A[1, 1]:.3f}: the magnitude is right, the printed + sign is not (eq 4.3 has -Bf W/J; §4.9 prints "
          "-7.811)",

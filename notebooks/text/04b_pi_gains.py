@@ -285,8 +285,10 @@ gains = {
 L.claim(
     "4.9-dc-gain",
     reproduced=gains["H3 W"],
+    spread=0.0,  # the integral action makes H3 W's DC gain exactly 1, whatever the printed gains
     expect="discrepancy", cause="unknown",
-    note="no output gives 0.90: DC gains to " + ", ".join(f"{k} {v:.4g}" for k, v in gains.items()),
+    note="no output gives 0.90: DC gains to " + ", ".join(f"{k} {v:.4g}" for k, v in gains.items())
+    + " (H3 W is exactly 1 by the integral action: no rounding moves it)",
 )
 gains
 

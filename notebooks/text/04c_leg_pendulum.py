@@ -226,7 +226,8 @@ tail
 # Eq 4.48 sets P/M = 14.5 and eq 4.49 sets N/M = 0.7. From them the thesis quotes an inertia of 1.77 kg m² and a
 # friction of 4.73. With P = 93.1, eq 4.48 gives M = 6.42 and so J₁ = M − m a₁² = −0.51 kg m², which is impossible, while
 # the b_m = 0.12 of eq 4.47 gives M = 8.33 and J₁ = 1.41: eq 4.47 is not consistent with its own definitions. The friction
-# C₁ = 0.7 M is 4.49 or 5.83 N m s/rad by the two M. Neither 1.77 nor 4.73 follows from any of these.
+# C₁ = 0.7 M is 4.49 or 5.83 N m s/rad by the two M. 1.77 follows from none of these; 4.73 lies within what the
+# rounding of the one-decimal 0.7 (and of m, a₁, g and 14.5) allows of the first.
 
 # %%
 k47, c47, b47 = (
@@ -235,6 +236,10 @@ k47, c47, b47 = (
     rgo.data.printed("4.11-bm-identified"),
 )
 M_from_a, M_from_b = leg.P / k47, 1 / b47
+back_in = dict(leg_in, k=rgo.data.printed("4.11-am21-identified"), c=rgo.data.printed("4.11-am22-identified"))
+back = {name: ledger.named_spread(lambda k, c, f=f, **v: f(pendulum.Leg(**v), -k, -c), **back_in) for name, f in (
+    ("inertia", lambda g, k, c: g.P / k - g.m * g.a1**2), ("friction", lambda g, k, c: c * g.P / k),
+    ("bm", lambda g, k, c: k / g.P))}  # eq 4.47 prints a_m's entries -14.5 and -0.7
 cands = pd.DataFrame(
     {
         "M from [-]": ["eq 4.48 (P/M = 14.5)", "b_m = 0.12"],
@@ -246,6 +251,7 @@ cands = pd.DataFrame(
 L.claim(
     "4.11-inertia-back",
     reproduced=M_from_a - leg.m * leg.a1**2,
+    spread=back["inertia"],
     expect="discrepancy", cause="unknown",
     note=f"J1 = P/14.5 - m a1^2 = {M_from_a - leg.m * leg.a1**2:.2f} (negative); with M = 1/0.12, "
          f"{M_from_b - leg.m * leg.a1**2:.2f}; "
@@ -254,13 +260,14 @@ L.claim(
 L.claim(
     "4.11-friction-back",
     reproduced=c47 * M_from_a,
-    expect="discrepancy", cause="unknown",
-    note=f"C1 = 0.7 M = {c47 * M_from_a:.2f} (M = P/14.5) or {c47 * M_from_b:.2f} (M = 1/0.12); 4.73 follows from "
-         "neither",
+    spread=back["friction"],
+    note=f"C1 = 0.7 M = {c47 * M_from_a:.2f} +- {back['friction']:.2f} (M = P/14.5; the one-decimal 0.7 alone allows "
+         f"7 %), or {c47 * M_from_b:.2f} with M = 1/0.12: 4.73 is inside the first",
 )
 L.claim(
     "4.11-bm-identified",
     reproduced=1 / M_from_a,
+    spread=back["bm"],
     expect="discrepancy", cause="arithmetic",
     note=f"if P/M = 14.5 with P = {leg.P:.2f}, then 1/M = {1 / M_from_a:.3f}, not 0.12: eq 4.47 is inconsistent with P",
 )

@@ -135,9 +135,10 @@ pd.concat(
 #   right model.
 # - **Model 3's** printed poles, zeros and DC gain belong to another model than its Table 5.3 row: no single-digit
 #   typo reconciles them (the best edit still misses the poles), so Table 5.5 column 3 and Table 5.3 row 3 do not agree.
-# - **DC gains**: rounding explains small differences, but the printed 22.30 (model 1) and 23.82 (model 2) are outside
-#   what rounding of the printed coefficients allows; the gains were probably computed from the unrounded models
-#   and the table's coefficients rounded afterwards, or from different models.
+# - **DC gains**: B(1)/A(1) is sensitive to the rounding (A(1) is below 0.01), and each gain below carries the
+#   first-order interval the rounding of the eight printed coefficients allows. Model 4's 47.59 is inside it (though
+#   outside the 1–99 % of uniform rounding draws), but the printed 22.30 (model 1) and 23.82 (model 2) are outside:
+#   those gains were probably computed from the unrounded models, or from different models.
 # - The zeros of models 1, 2 and 4 differ from the printed ones in the third or fourth decimal, beyond the printed
 #   precision of the zero but within what four-decimal rounding of the four B coefficients can move them: each
 #   magnitude below carries that spread (`rgo.workbook.ledger.input_spread`), and they reproduce.
@@ -160,6 +161,7 @@ for exp in range(1, 6):
     spreads[exp] = (
         ledger.input_spread(lambda v: np.sort(np.abs(np.roots(np.r_[1.0, v])))[::-1], a_in),
         ledger.input_spread(lambda v: np.sort(np.abs(np.roots(v)))[::-1], b_in),
+        ledger.input_spread(lambda v: v[4:].sum() / (1.0 + v[:4].sum()), a_in + b_in),  # the DC gain B(1)/A(1)
     )
 
 # %%
@@ -174,7 +176,7 @@ for exp in range(1, 6):
     z_at = [
         {"exp": exp, "index": i} for i in t54[t54.exp == exp].sort_values("zero_magnitude", ascending=False)["index"]
     ]
-    p_spread, z_spread = spreads[exp]
+    p_spread, z_spread, dc_spread = spreads[exp]
     for table, column, what, at, values, spread in (
         ("table_5_5", "pole_magnitude", "pole", p_at, poles, p_spread),
         ("table_5_4", "zero_magnitude", "zero", z_at, zeros, z_spread),
@@ -200,18 +202,22 @@ for exp in range(1, 6):
                 if abs(values[k] - th) > th.half_ulp + spread[k]
             },
         )
+    dc_th = rgo.data.cell("table_5_5", "dc_gain", exp=exp, index=0)
+    dc_off = abs(dc - dc_th) > dc_th.half_ulp + dc_spread
     L.claim(
         f"table-5.5-model{exp}-dc-gain",
-        thesis=rgo.data.cell("table_5_5", "dc_gain", exp=exp, index=0),
+        thesis=dc_th,
         reproduced=dc,
-        expect="discrepancy",
-        cause=known_cause.get(exp, "unknown"),
+        spread=dc_spread,
+        expect="discrepancy" if dc_off else "reproduced",
+        cause=known_cause.get(exp, "unknown") if dc_off else None,
         note=known.get(
             exp,
-            f"B(1)/A(1) = {dc:.2f} with A(1) = {A.sum():.4f}; rounding of the printed coefficients allows "
-            f"{rs['DC gain, rounding 1-99 % [-]']} (1-99 %), outside which the printed "
-            f"{float(rgo.data.cell('table_5_5', 'dc_gain', exp=exp, index=0)):g} lies: cause unknown (no single-digit "
-            "typo of the row explains it, and the unrounded model is not printed)",
+            f"B(1)/A(1) = {dc:.2f} +- {dc_spread:.2f} with A(1) = {A.sum():.4f}, from the rounding of the eight "
+            f"printed coefficients (first order; the 1-99 % of uniform draws is {rs['DC gain, rounding 1-99 % [-]']})"
+            + (f": the printed {float(dc_th):g} lies outside, cause unknown (no single-digit typo of the row explains "
+               "it, and the unrounded model is not printed)" if dc_off else f": the printed {float(dc_th):g} is "
+               "inside, though outside the 1-99 % of the draws"),
         ),
     )
     rows.append(
@@ -230,9 +236,10 @@ for exp in range(1, 6):
 L.claim(
     "5.7-dc-gain-model1",
     reproduced=ident.dc_gain(*printed_model(1)),
+    spread=spreads[1][2],
     expect="discrepancy",
     cause="unknown",
-    note="the same number as Table 5.5: B(1)/A(1) of the printed model 1 is 23.99",
+    note=f"the same number as Table 5.5: B(1)/A(1) of the printed model 1 is 23.99 +- {spreads[1][2]:.2f}",
 )
 t_5_5 = pd.DataFrame(rows)
 figures.save_table(t_5_5, "5.5", output_dir)

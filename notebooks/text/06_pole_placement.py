@@ -75,11 +75,12 @@ pd.DataFrame(match)
 
 # %%
 src = "§6.2 Sylvester matrix (OCR line 2239)"
-syl = dict(source=src, unit="-", expect="discrepancy")
+syl = dict(source=src, unit="-", expect="discrepancy", spread=0.0)  # the matrix against the printed model, as printed
 repeated = [m["printed row [-]"] for m in match if not m["same position [-]"] and m["max difference [-]"] == 0]
 L.claim(
     "6.2-sylvester-rows",
     reproduced=len({m["best matching true row [-]"] for m in match}),
+    spread=0.0,  # a count
     expect="discrepancy",
     cause="arithmetic",
     note=f"counting rows from 1 (row k holds z^-k): printed row {repeated[0] + 1} repeats row {repeated[0]} and the "
@@ -144,6 +145,7 @@ typo = np.array([rgo.data.printed("6.5-G0-g0"), G0[1]])
 L.claim(
     "6.5-G0-g0",
     reproduced=G0[0],
+    spread=0.0,  # the worked example's plant and T are its own definitions: exact
     expect="discrepancy", cause="arithmetic",
     note=f"A F0 + B G0 = T needs g0 = {G0[0]:.4f}; with the printed -222.577 the z^-1 coefficient of A F0 + B G0 is "
     f"{design.characteristic(Ah, Bh, F0, typo)[1]:.2f}, not -2: an extra 2",
@@ -153,6 +155,7 @@ for cid, value in (("6.6-T-t1", T5[1]), ("6.6-T-t2", T5[2]), ("6.6-T-t3", T5[3])
 L.claim(
     "6.6-T-t2-z",
     reproduced=T5[2],
+    spread=0.0,  # T's roots are the example's choice: exact
     expect="discrepancy", cause="arithmetic",
     note="0.8 x 1.2 + 0.52 = 1.48 exactly; 1.482 is a slip (eq 6.34 itself prints 1.48 a line above)",
 );
@@ -212,6 +215,7 @@ for k in right:
     L.claim(
         f"6.5-cost-{k}",
         reproduced=right[k],
+        spread=0.0,  # the example's plant, exact
         expect="discrepancy",
         cause="arithmetic",
         note=f"exact with the right g0: {right[k]:.4g}; exact with the printed g0 = -222.577: {with_typo[k]:.4g}; "
@@ -230,6 +234,7 @@ for k, cid in ((1, "6.6-F2-f1"), (2, "6.6-F2-f2"), (3, "6.6-F2-f3")):
     L.claim(
         cid,
         reproduced=F2[k],
+        spread=0.0,  # the example's plant, exact
         expect="discrepancy",
         cause="arithmetic",
         note=f"the L2-optimal P = {P2[0]:.3f} {P2[1]:+.3f} z^-1 gives F2 = {np.round(F2, 3).tolist()}; the printed F2 "

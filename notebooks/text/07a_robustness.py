@@ -82,6 +82,7 @@ lf = {name: float(20 * np.log10(np.abs(robust.frequency_response(Lg, [0.01]))[0]
 L.claim(
     "7.1-lf-gain-trend",
     reproduced=float(np.sign(lf["np6"] - lf["min"])),
+    spread=0.0,  # a sign of a 4 dB difference: no rounding of the model's coefficients turns it
     expect="discrepancy",
     cause="unknown",
     note="|L| at 0.01 Hz: " + ", ".join(f"{above[n]} above {v:.1f} dB" if n != "min" else f"minimal {v:.1f} dB"

@@ -310,7 +310,9 @@ class Ledger:
             Override or supply what the printed value carries.
         spread : float, optional
             Half the width of the reproduced value's interval from the rounding of the printed inputs it is
-            computed from (:func:`input_spread`); 0 (the default) when its inputs are exact or are the claim's own.
+            computed from (:func:`input_spread`). ``0`` says the inputs are exact (a design choice, a definition,
+            printed numbers compared as they stand: the note says which), and the tolerance reads ``... (printed
+            precision) (inputs exact)``; not given, no propagation is claimed.
         basis : str, optional
             What the recomputation rests on (:data:`BASES`); default: the ledger's ``basis``.
         cause : str, optional
@@ -387,7 +389,7 @@ class Ledger:
         w = float(spread or 0.0)
         exact_tol = thesis.half_ulp + w if isinstance(thesis, _data.Printed) else None
         exact_text = "" if exact_tol is None else f"{thesis.half_ulp:g} (printed precision)" + \
-            (f" + {w:.2g} (rounding of the printed inputs)" if w else "")
+            (f" + {w:.2g} (rounding of the printed inputs)" if w else " (inputs exact)" if spread is not None else "")
         exact = exact_tol is not None and err <= exact_tol * (1 + 1e-12)
         wide = (rel_tol is not None and rel is not None and rel <= rel_tol) or \
                (abs_tol is not None and err <= abs_tol * (1 + 1e-12))

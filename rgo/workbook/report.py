@@ -76,9 +76,9 @@ def bases(rows: list[dict]) -> list[str]:
 FINDINGS = [
     ("Model 5 of Table 5.3 is unstable as printed (a pole outside the unit circle): its a2 has two digits swapped, and "
      "Table 5.5's poles and DC gain follow from the corrected model", ["table-5.5-model5-pole0", "table-5.5-model5-dc-gain"]),
-    ("The potentiometer gain used in §6.7 is 3.37 V/rad where the line above computes 3.707 V/rad: the step angle, the "
-     "step and cycle times and the gait frequency all inherit it",
-     ["6.7-pot-gain-used", "6.7-step-angle", "6.7-gait-frequency"]),
+    ("The potentiometer gain used in §6.7 is 3.37 V/rad where the line above computes 3.707 V/rad: the step angle and "
+     "the step and cycle times inherit it (the gait frequency, printed to two digits, cannot show it)",
+     ["6.7-pot-gain-used", "6.7-step-angle", "6.7-cycle-time"]),
     ("§3.13's stroke time uses the 70 mm lever radius in place of the 43 mm stroke, and the hip velocity derived from "
      "it inherits the slip", ["3.13-stroke-time", "3.13-hip-velocity"]),
     ("The worked example's minimal-order G0 prints g0 = -222.577 for -22.5774 (eq 6.31), and the six coefficients of "
@@ -91,10 +91,10 @@ FINDINGS = [
      ["table-5.1-test1-dc-gain", "table-5.1-test2-dc-gain", "table-5.1-test3-dc-gain"]),
     ("Table 5.5's poles, zeros and DC gain of model 3 belong to another model than its Table 5.3 row",
      ["table-5.5-model3-pole0", "table-5.4-model3-zero0"]),
-    ("The DC gains of models 1, 2 and 4 in Table 5.5 (and §5.7) lie outside what the rounding of their printed "
-     "coefficients allows", ["table-5.5-model1-dc-gain", "table-5.5-model2-dc-gain", "table-5.5-model4-dc-gain"]),
-    ("Eq 4.47's leg model is inconsistent with its own definitions: the inertia and friction §4.11 back-calculates "
-     "follow from none of its numbers", ["4.11-bm-identified", "4.11-inertia-back", "4.11-friction-back"]),
+    ("The DC gains of models 1 and 2 in Table 5.5 (and §5.7) lie outside what the rounding of their printed "
+     "coefficients allows", ["table-5.5-model1-dc-gain", "table-5.5-model2-dc-gain"]),
+    ("Eq 4.47's leg model is inconsistent with its own definitions: the inertia §4.11 back-calculates follows from "
+     "none of its numbers, and its b_m from none with P", ["4.11-bm-identified", "4.11-inertia-back"]),
     ("The buckling safety factor is 12.5, not 41 (a keying slip); the screw is still safe",
      ["3.13-buckling-safety-factor"]),
 ]
