@@ -339,10 +339,10 @@ def test_chapter_4s_fits_and_leg_model_are_judged_by_the_corners_of_their_roundi
 
 
 @pytest.mark.notebook
-def test_table_5_5s_dc_gains_and_section_6_7s_chain_are_judged_by_the_corners_of_their_rounding_boxes(executed):
-    """B(1)/A(1) of each printed model over its eight coefficients' rounding, and §6.7's gait frequency, step and
-    cycle times over the rounding of the 2.4 V step, the 22 V supply and the 1.8 rad/s (the 340 degree travel exact),
-    recomputed here by hand."""
+def test_dc_gains_chapter_3_and_section_6_7_are_judged_by_the_corners_of_their_rounding_boxes(executed):
+    """B(1)/A(1) of each printed model over its eight coefficients' rounding; §6.7's gait frequency, step and cycle
+    times over the rounding of the 2.4 V step, the 22 V supply and the 1.8 rad/s (the 340 degree travel exact); and
+    Chapter 3's arithmetic: each recomputed here by hand."""
     import math
     out, results = executed
     for nb in ("05b_orthosis_identification.ipynb", "03_mechanics.ipynb"):
@@ -360,6 +360,22 @@ def test_table_5_5s_dc_gains_and_section_6_7s_chain_are_judged_by_the_corners_of
         return x[0] / (x[1] / math.radians(340)) / x[2]
     cases += [("6.7-step-time", step_time, chain), ("6.7-cycle-time", lambda x: 2 * step_time(x), chain),
               ("6.7-gait-frequency", lambda x: 1 / (2 * step_time(x)), chain)]
+    # Chapter 3 by the thesis's formulas (eq 3.1: F = 2000 pi Tm E rho / S, rho = 1/(1 + K Dn/S); eq 3.2: 34000 b
+    # do^4 / L^2; a stroke of x mm at S mm per turn and n rpm takes 60 x / (S n) s), the 2 mm lead, 10 mm diameter,
+    # lever radii, 150 mm, b = 1 and the hip's 35 degrees exact
+    screw = [p["screw_efficiency_E"], p["screw_friction_K"], p["motor_torque_Nm"]]
+
+    def force(x):
+        return 2000 * math.pi * x[2] * x[0] / (1 + x[1] * 10 / 2) / 2
+    for R in (50, 60, 70, 80, 100):
+        cases.append((f"table-3.2-R{R}", lambda x, R=R: force(x) * R / 1000, screw))
+    cases += [("3.13-buckling-safety-factor", lambda x: 34000 * x[3] ** 4 / 150 ** 2 / force(x),
+               screw + [p["screw_root_diameter_mm"]]),
+              ("3.13-stroke-time", lambda x: 60 * x[0] / (2 * x[1]), [data.printed("3.13-nut-stroke"),
+                                                                     p["motor_no_load_speed_rpm"]]),
+              ("3.13-hip-velocity", lambda x: math.radians(35) / (60 * x[0] / (2 * x[1])),
+               [data.printed("3.13-nut-stroke"), p["motor_no_load_speed_rpm"]]),
+              ("3.11-hip-speed-low", lambda x: x[0] * 2 * math.pi / 60, [p["hip_speed_low_rpm"]])]
     wrong = _judged_by_corners(rows, cases)
     assert not wrong, f"{len(wrong)} verdicts the corners contradict: {wrong[:4]}"
     assert [rows[c]["status"] for c in ("table-5.5-model4-dc-gain", "6.7-gait-frequency", "6.7-cycle-time")] == \

@@ -58,12 +58,12 @@ for test in (1, 2, 3):
         spread=ledger.input_spread(lambda v: -v[1] / v[0], b_in),  # -b2/b1 from the two printed B coefficients
         source="Table 5.2 (OCR line 1896)",
     )
-    a_in = [rgo.data.cell("table_5_1", "value", test=test, poly="A", index=1)]
     L.claim(
         f"table-5.1-test{test}-dc-gain",
         thesis=rgo.data.cell("table_5_1", "value", test=test, poly="dc_gain", index=0),
         reproduced=dc,
-        spread=ledger.input_spread(lambda v: (v[1] + v[2]) / (1 + v[0]), a_in + b_in),  # B(1)/A(1)
+        spread=ledger.input_spread(lambda v: (v[1] + v[2]) / (1 + v[0]),  # B(1)/A(1) from a1, b1, b2 as printed
+                                   [rgo.data.cell("table_5_1", "value", test=test, poly="A", index=1)] + b_in),
         expect="discrepancy",
         cause="arithmetic",
         note=f"B(1)/A(1) = {dc:.3f}; the printed value is its reciprocal A(1)/B(1) = {1 / dc:.3f}",

@@ -202,6 +202,22 @@ for exp in range(1, 6):
                 if abs(values[k] - th) > th.half_ulp + spread[k]
             },
         )
+    rows.append(
+        {
+            "model [-]": exp,
+            "|poles| [-]": ", ".join(f"{v:.4f}" for v in poles),
+            "|zeros| [-]": ", ".join(f"{v:.4f}" for v in zeros),
+            "DC gain [-]": dc,
+        }
+    )
+
+# %% [markdown]
+# Each DC gain against the interval the rounding of its model's eight printed coefficients allows:
+
+# %%
+for exp in range(1, 6):
+    A, B = printed_model(exp)
+    dc, rs, dc_spread = ident.dc_gain(A, B), rounding.iloc[exp - 1], spreads[exp][2]
     dc_th = rgo.data.cell("table_5_5", "dc_gain", exp=exp, index=0)
     dc_off = abs(dc - dc_th) > dc_th.half_ulp + dc_spread
     L.claim(
@@ -219,14 +235,6 @@ for exp in range(1, 6):
                "it, and the unrounded model is not printed)" if dc_off else f": the printed {float(dc_th):g} is "
                "inside, though outside the 1-99 % of the draws"),
         ),
-    )
-    rows.append(
-        {
-            "model [-]": exp,
-            "|poles| [-]": ", ".join(f"{v:.4f}" for v in poles),
-            "|zeros| [-]": ", ".join(f"{v:.4f}" for v in zeros),
-            "DC gain [-]": dc,
-        }
     )
 
 # %% [markdown]

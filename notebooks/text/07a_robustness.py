@@ -261,6 +261,26 @@ pd.DataFrame(
 ).T
 
 # %% [markdown]
+# §7.1–7.2 say in words what Figs 7.4–7.8 show: each statement, as a sign, against the curves above (the minimal
+# order against the selected controller, n_p = 6):
+
+# %%
+mm = {name: robust.margins(loops[name])["modulus_margin"] for name in ("min", "np6")}
+at3 = {name: abs(1 + robust.frequency_response(loops[name], [3.0])[0]) for name in ("min", "np6")}
+u_dB = {name: 20 * np.log10(noise[name]["e->u"]) for name in ("min", "np6")}
+peak_y = {name: noise[name]["e->y"].max() for name in ("min", "np6")}
+L.claim("7.1-modulus-trend", reproduced=float(np.sign(mm["np6"] - mm["min"])),
+        note=f"modulus margin {mm['min']:.3f} (minimal) against {mm['np6']:.3f} (n_p = 6)")
+L.claim("7.1-stability-3Hz", reproduced=float(np.sign(at3["np6"] - at3["min"])),
+        note=f"|1 + L| at 3.0 Hz: {at3['min']:.3f} (minimal) against {at3['np6']:.3f} (n_p = 6)")
+L.claim("7.2-noise-u-min", reproduced=float(np.sign(u_dB["min"].min())),
+        note=f"|e -> u| of the minimal order is {u_dB['min'].min():.1f} dB at its smallest, on 0.01-12.49 Hz")
+L.claim("7.2-noise-u-hf", reproduced=float(np.sign(u_dB["np6"][-1])),
+        note=f"|e -> u| at 12.49 Hz: {u_dB['np6'][-1]:.1f} dB with n_p = 6 ({u_dB['min'][-1]:.1f} dB minimal)")
+L.claim("7.2-noise-y-trend", reproduced=float(np.sign(peak_y["np6"] - peak_y["min"])),
+        note=f"peak |e -> y|: {peak_y['min']:.2f} (minimal) against {peak_y['np6']:.2f} (n_p = 6)");
+
+# %% [markdown]
 # ## Modelling errors (§7.3, Fig 7.10) and the exact answer
 #
 # The thesis plots eq 6.23 for "one of the models derived for the Orthosis during identification... not used anywhere
