@@ -119,10 +119,10 @@ F_rounded = m.screw_axial_force(p["motor_torque_Nm"], p["screw_lead_mm"], 0.795)
 L.claim(
     "3.13-axial-force",
     reproduced=F,
-    rel_tol=1e-3,
-    note=f"with rho_P unrounded F = {F:.2f} N; with the printed rho_P = 0.795, {F_rounded:.2f} N; both within 0.1 % "
-         "of 574.5 N "
-    "(the thesis's own rounding of rho_P moves the last digit)",
+    spread=spread(lambda E, K, torque: m.screw_axial_force(torque, S, E * m.screw_theoretical_efficiency(K, Dn, S)),
+                  torque=p["motor_torque_Nm"], **screw_in),
+    note=f"with rho_P unrounded F = {F:.2f} N; with the printed rho_P = 0.795, {F_rounded:.2f} N (the thesis's own "
+         "rounding of rho_P moves the last digit); the two-digit torque 0.23 N m alone allows 2 %",
 )
 print(f"rho = {rho:.4f}, rho_P = {rho_P:.4f}, F = {F:.2f} N")
 

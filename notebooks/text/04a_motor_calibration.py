@@ -42,20 +42,20 @@ L.claim("4.3-speed-30V", reproduced=n30 * 2 * np.pi / 60);
 # ## Tables 4.1–4.2 and Fig 4.10 — set-point voltage against speed
 #
 # Each speed is W = V_tacho/K_t with K_t = 41.1 mV/(rad/s). The printed speeds are whole rad/s with a ".0" appended
-# (Table 4.4 gives the same readings unrounded, e.g. 717.76), so each row is checked to ±0.5 rad/s.
+# (Table 4.4 gives the same readings unrounded, e.g. 717.76); each is judged against what the rounding of its
+# one-decimal tacho voltage and of K_t allows (about ±2 rad/s at 10 V).
 
 # %%
 rows = []
 for name, sign in (("table_4_1", 1.0), ("table_4_2", -1.0)):
     t = rgo.data.thesis_table(name)
     W = sign * motor.tacho_speed(t.tacho_V, Kt)
-    for v, w in zip(t.input_V, W):
+    for v, w, tacho in zip(t.input_V, W, rgo.data.column(name, "tacho_V")):
         L.claim(
             f"table-{name[6:].replace('_', '.')}-W-{v:g}V",
             thesis=rgo.data.cell(name, "speed_rad_s", input_V=v),
             reproduced=w,
-            abs_tol=0.5,
-            note="printed as whole rad/s with a trailing .0",
+            spread=ledger.named_spread(lambda V, Kt: V / Kt, V=tacho, Kt=p4["tacho_constant_V_per_rad_s"]),
         )
     rows.append(pd.DataFrame({"V": t.input_V, "W": W}))
 cal = pd.concat(rows, ignore_index=True)
