@@ -496,6 +496,26 @@ def test_every_claim_says_what_it_rests_on_and_each_status_carries_its_evidence(
 
 
 @pytest.mark.notebook
+def test_a_figure_setting_synthetic_data_against_a_model_says_it_is_a_consistency_check(executed):
+    """A SYNTHETIC recording drawn against a model (the one that generated it, or one identified from it), and the
+    residual tests of a model identified from one, are consistency checks: the title's second line says so, and
+    what generated the data."""
+    import json
+    out, _ = executed
+    seen, missing = 0, []
+    for f in sorted((out / "figures").glob("fig_*.json")):
+        info = json.loads(f.read_text(encoding="utf-8"))
+        legend = info.get("legend", [])
+        compares = (any("SYNTHETIC" in x for x in legend) and len(legend) >= 2) or "residual tests" in info["title"]
+        if compares:
+            seen += 1
+            if "a consistency check, not a validation" not in info["title"]:
+                missing.append(f"{f.stem}: {info['title']!r}")
+    assert seen >= 28, f"only {seen} figures set synthetic data against a model"
+    assert not missing, f"{len(missing)} figures do not say they are consistency checks: {missing[:4]}"
+
+
+@pytest.mark.notebook
 def test_table_5_3_is_in_the_ledger_against_every_other_printing(executed):
     """Each of Table 5.3's 45 printed numbers has a claim: model 1's eight coefficients against each of §5.7's two
     printings (an interval overlap, so the fifth decimals of b5 and a5 agree), the others listed as inputs."""

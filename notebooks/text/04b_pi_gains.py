@@ -74,7 +74,8 @@ for i, (kp, ki) in enumerate(trials):
         fig, ax = plt.subplots()
         ax.plot(t, tacho, lw=0.8, label="recording (SYNTHETIC)")
         ax.plot(t, y[3], lw=1.0, label=f"model, Kp = {kp:g}, Ki = {ki:g}")
-        ax.set(xlim=(0.2, 0.35), xlabel="t [s]", ylabel="filtered tacho [V]", title=f"Fig 4.{14 + i}: trial {i + 1}")
+        ax.set(xlim=(0.2, 0.35), xlabel="t [s]", ylabel="filtered tacho [V]",
+               title=figures.consistency(f"Fig 4.{14 + i}: trial {i + 1}", "the model at Kp = 12, Ki = 20000"))
         ax.legend(loc="lower right")
         figures.save_figure(fig, f"4.{14 + i}", output_dir)
         plt.close(fig)
@@ -88,7 +89,8 @@ b, a = signal.iirnotch(50.0, 5.0, fs=1 / (t[1] - t[0]))
 fig, ax = plt.subplots()
 ax.plot(t, signal.filtfilt(b, a, tacho), lw=0.8, label="recording, 50 Hz notch (SYNTHETIC)")
 ax.plot(t, driver.simulate(12, 20000, p, t, vref)[3], label="model, Kp = 12, Ki = 20000")
-ax.set(xlim=(0.2, 0.35), xlabel="t [s]", ylabel="filtered tacho [V]", title="Fig 4.19: chosen gains, signals filtered")
+ax.set(xlim=(0.2, 0.35), xlabel="t [s]", ylabel="filtered tacho [V]",
+       title=figures.consistency("Fig 4.19: chosen gains, signals filtered", "the model drawn"))
 ax.legend(loc="lower right")
 figures.save_figure(fig, "4.19", output_dir);
 
@@ -194,7 +196,8 @@ for number, name in (("4.22", "synthetic_tacho_square_20Hz.csv"), ("4.23", "synt
     ax.set(
         xlabel="t [s]",
         ylabel="filtered tacho [V]",
-        title=f"Fig {number}: {name.split('_')[-1][:-4]} square wave, Kp = 12, Ki = 20000",
+        title=figures.consistency(f"Fig {number}: {name.split('_')[-1][:-4]} square wave, Kp = 12, Ki = 20000",
+                                  "the model drawn"),
     )
     ax.legend(loc="lower right")
     figures.save_figure(fig, number, output_dir)
@@ -305,7 +308,8 @@ ys = driver.simulate(12, 20000, pg, r.t_s, r.vref_V)
 fig, ax = plt.subplots()
 ax.plot(r.t_s, r.tacho_filtered_V / pg.Kt, lw=0.8, label="recording (SYNTHETIC), K_t y")
 ax.plot(r.t_s, ys[2], label="theoretical model (eq 4.33), W")
-ax.set(xlabel="t [s]", ylabel="speed [rad/s]", title="Fig 4.24: motor + gearbox, model against recording")
+ax.set(xlabel="t [s]", ylabel="speed [rad/s]",
+       title=figures.consistency("Fig 4.24: motor + gearbox, model against recording", "the model drawn"))
 ax.legend(loc="lower right")
 figures.save_figure(fig, "4.24", output_dir)
 L.save()

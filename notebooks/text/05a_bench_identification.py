@@ -119,10 +119,12 @@ for k in (1, 2, 3):
             d.t_s,
             d.y_V,
             {f"ARX(1,2,1), fit {fit:.1f} %": m.simulate(d.u_V)},
-            f"Fig 5.{3 * k - 1}: data against simulated model, test {k}",
+            figures.consistency(f"Fig 5.{3 * k - 1}: data against the model identified from them, test {k}",
+                                "Chapter 4's motor and driver"),
             (0, 1),
         ),
-        f"5.{3 * k}": figures.residual_plot(r, f"Fig 5.{3 * k}: residual tests, test {k} (SYNTHETIC recording)"),
+        f"5.{3 * k}": figures.residual_plot(r, figures.consistency(f"Fig 5.{3 * k}: residual tests, test {k}",
+                                                                  "Chapter 4's motor and driver")),
     }
     for number, fig in figs.items():
         figures.save_figure(fig, number, output_dir)
@@ -147,7 +149,8 @@ fig, ax = plt.subplots()
 ax.plot(d.t_s, d.y_V, lw=0.8, label="data (SYNTHETIC)")
 ax.plot(d.t_s, theory, lw=0.8, label=f"Chapter 4 model, fit {ident.fit_percent(d.y_V, theory):.1f} %")
 ax.plot(d.t_s, ident_y, lw=0.8, label=f"ARX(1,2,1), fit {ident.fit_percent(d.y_V, ident_y):.1f} %")
-ax.set(xlim=(0, 1.5), xlabel="t [s]", ylabel="y [V]", title="Fig 5.10: 7 V test, models against data")
+ax.set(xlim=(0, 1.5), xlabel="t [s]", ylabel="y [V]",
+       title=figures.consistency("Fig 5.10: 7 V test, models against data", "Chapter 4's model drawn"))
 ax.legend()
 figures.save_figure(fig, "5.10", output_dir)
 print(f"largest one-step change: data {dy(d.y_V):.2f} V, Chapter 4 model {dy(theory):.2f} V, ARX {dy(ident_y):.2f} V")

@@ -29,6 +29,36 @@ _METADATA = {"png": {"Software": None},
              "svg": {"Date": None, "Creator": None, "Format": None, "Type": None}}
 
 
+#: the second title line of a figure that sets a SYNTHETIC recording against the model that generated it (or models
+#: identified from it): the agreement checks the workbook's code, not the thesis's model
+CONSISTENCY = "a consistency check, not a validation: SYNTHETIC data from {what}"
+
+
+def consistency(title: str, what: str) -> str:
+    """A figure's title with :data:`CONSISTENCY` as its second line.
+
+    Parameters
+    ----------
+    title : str
+        The first line ("Fig 4.24: motor + gearbox, model against recording").
+    what : str
+        What generated the recording ("the model drawn", "Table 5.3's model 1").
+
+    Returns
+    -------
+    str
+        The two-line title.
+
+    Examples
+    --------
+    >>> consistency("Fig 4.24: model against recording", "the model drawn")
+    'Fig 4.24: model against recording\\na consistency check, not a validation: SYNTHETIC data from the model drawn'
+    """
+    if not title or not what:
+        raise ValueError(f"title and what must be non-empty, got {title!r} and {what!r}")
+    return f"{title}\n{CONSISTENCY.format(what=what)}"
+
+
 def _stem(kind: str, number: str) -> str:
     if not isinstance(number, str) or not _NUMBER.match(number):
         what = {"fig": "figure"}.get(kind, kind)
@@ -470,13 +500,15 @@ def experiment_figure(kind: str, number: str, exp: int, recording, models: dict,
             sims["model 1"] = models["model 1"].simulate(u)
         labelled = {f"{k}, fit {ident.fit_percent(y, v):.1f} %": v for k, v in sims.items()}
         loaded = " (loaded)" if kind == "alone" else ""
-        return compare_figure(t, y, labelled, f"Fig {number}: experiment {exp}{loaded}, data against "
-                              + ("models" if kind == "both" else f"model {exp}"), (0, 30), legend_fontsize=8)
+        title = f"Fig {number}: experiment {exp}{loaded}, data against " + (
+            "models identified from it" if kind == "both" else f"model {exp}, identified from it")
+        return compare_figure(t, y, labelled, consistency(title, f"Table 5.3's model {exp}"), (0, 30),
+                              legend_fontsize=8)
     if kind in ("own", "model 1"):
         which = f"model {exp}" if kind == "own" else "model 1"
         return residual_plot(ident.residual_test(models[kind], u, y, level=level),
-                             f"Fig {number}: residual tests of {which}, experiment {exp} ({level:.0%} band, "
-                             "SYNTHETIC recording)")
+                             consistency(f"Fig {number}: residual tests of {which}, experiment {exp} ({level:.0%} "
+                                         "band)", f"Table 5.3's model {exp}"))
     raise ValueError(f"kind must be one of 'input', 'both', 'alone', 'own', 'model 1', got {kind!r}")
 
 
