@@ -500,8 +500,8 @@ def experiment_figure(kind: str, number: str, exp: int, recording, models: dict,
             sims["model 1"] = models["model 1"].simulate(u)
         labelled = {f"{k}, fit {ident.fit_percent(y, v):.1f} %": v for k, v in sims.items()}
         loaded = " (loaded)" if kind == "alone" else ""
-        title = f"Fig {number}: experiment {exp}{loaded}, data against " + (
-            "models identified from it" if kind == "both" else f"model {exp}, identified from it")
+        title = f"Fig {number}: experiment {exp}{loaded}, data against model {exp}, identified from it" + (
+            ", and model 1" if len(sims) > 1 else "")
         return compare_figure(t, y, labelled, consistency(title, f"Table 5.3's model {exp}"), (0, 30),
                               legend_fontsize=8)
     if kind in ("own", "model 1"):
