@@ -218,6 +218,29 @@ def test_a_printed_column_keeps_each_cells_digits():
         data.column("table_4_4", "speed")
 
 
+def test_the_report_lists_the_figures_on_synthetic_data_or_simulations_in_the_thesiss_order(tmp_path):
+    import json
+
+    from rgo.workbook import report
+    figs = {"5.18": ("SYNTHETIC", "Fig 5.18: data against model 1\na consistency check, not a validation: SYNTHETIC x"),
+            "5.2": ("SYNTHETIC", "Fig 5.2: PRBS input"), "7.x1": ("SIMULATION", "Fig 7.x1: legs"),
+            "6.4": ("", "Fig 6.4: B H / T")}
+    for n, (kind, title) in figs.items():
+        (tmp_path / f"fig_{n.replace('.', '_')}.json").write_text(json.dumps(
+            {"number": n, "notebook": "nb", "title": title, "kind": kind}), encoding="utf-8")
+    items = report.figures_on_synthetic(tmp_path)
+    assert items == ["- Fig 5.2 (nb, synthetic): PRBS input",
+                     "- Fig 5.18 (nb, synthetic; **a consistency check**): data against model 1",
+                     "- Fig 7.x1 (nb, simulation): legs"]
+    row = {"id": "x", "chapter": "6", "source": "§6.7 (OCR line 1)", "unit": "-", "thesis_value": "3.37",
+           "reproduced_value": "3.707", "tolerance": "0.005 (printed precision)", "status": "discrepancy",
+           "basis": "printed", "cause": "arithmetic", "note": "n"}
+    rows = [dict(row, id=c) for c in {c for _, cs in report.FINDINGS for c in cs}]
+    text = report.render(rows, items)
+    assert "## Figures drawn from synthetic data or simulations" in text and items[1] in text
+    assert "## Figures drawn" not in report.render(rows)
+
+
 def test_a_finding_cannot_outlive_its_evidence_and_chapters_come_from_the_sources():
     """The report's key findings name discrepancies: a finding whose claim reproduces (or is gone) stops the report;
     claims are counted by the thesis chapter their source cites, not by the notebook that records them."""
