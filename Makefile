@@ -85,7 +85,8 @@ $(BUILD)/ledger.d/%.csv: $(BUILD)/notebooks/%.ipynb
 $(BUILD)/ledger.csv: $(PARTS)
 	@$(PY) -m rgo ledger gather $(PARTS) --csv $@ --md $(BUILD)/ledger.md --quiet
 
-$(BUILD)/REPRODUCING.md: $(BUILD)/ledger.csv
+# the report is written from the ledger and the figures' records (fig_*.json), by rgo/workbook/report.py
+$(BUILD)/REPRODUCING.md: $(BUILD)/ledger.csv rgo/workbook/report.py $(EXECUTED)
 	@$(PY) -m rgo report --ledger $< --out $@ > /dev/null
 
 report: $(BUILD)/REPRODUCING.md
