@@ -93,6 +93,44 @@ def test_the_parts_build_on_the_checks_not_on_printing():
     assert not fb.ok and "one of 'falls', 'same', 'up-10', 'up-30', 'up-more'" in str(fb)
 
 
+@pytest.mark.parametrize("roots, says", [
+    ([0.5, 0.4, 0.3, 0.2, 1.5], "z = 1.5 (|z| = 1.5), on or outside the unit circle"),
+    ([0.5, 0.4, 0.3, 0.6 + 0.9j, 0.6 - 0.9j], "z = 0.6 + 0.9j (|z| = 1.08), on or outside the unit circle"),
+    ([0.5, 0.4, 0.3, 0.2 + 0.1j, 0.5], "do not come in conjugate pairs"),
+    ([0.5, 0.4, 0.3, 0.2, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1], "cannot be designed for: T has degree 11"),
+])
+def test_part_c_says_why_part_bs_roots_cannot_be_designed_for_and_never_raises(roots, says):
+    """Seen in the live book (issue 33): with part (b)'s roots invalid, part (c)'s check cell raised a ValueError whose
+    message suggested allow_unstable=True, and Run All stopped before (d) and the total."""
+    fb = grade.check("06b_closed_loop_poles", "c", 1.0, roots=roots)
+    assert not fb.ok and says in str(fb) and "correct part (b) first" in str(fb), str(fb)
+    assert "allow_unstable" not in str(fb)
+    variant = dict(grade.ASSIGNMENTS["06b_closed_loop_poles"].variant)
+    assert "c 0/2" in grade.total("06b_closed_loop_poles", {"variant": variant, "answer_b": roots, "answer_c": 1.0})
+
+
+
+def test_part_c_grades_valid_roots_against_a_sylvester_solve_of_its_own():
+    """The same part with valid roots: graded against A F + B G = T solved here from the Sylvester matrix by numpy."""
+    import numpy as np
+
+    from rgo.course.grading import design_plant
+    roots = [0.5, 0.4, 0.3, 0.2 + 0.1j, 0.2 - 0.1j]
+    Ai, B, _ = design_plant(1)
+    na, nb = len(Ai) - 1, len(B) - 1
+    T = np.real(np.poly(roots))                                 # ascending in z^-1: the roots' monic polynomial
+    n = na + nb - 1                                              # unknowns f1..f_{nb-1}, g0..g_{na-1}; rows z^-1..z^-n
+    M = np.zeros((n, n))
+    for j in range(nb - 1):                                      # f_{j+1} multiplies A shifted by j + 1
+        M[j:j + na + 1, j] = Ai
+    for j in range(na):                                          # g_j multiplies B shifted by j
+        M[j:j + nb, nb - 1 + j] = B[1:]
+    rhs = np.pad(T, (0, n + 1 - len(T)))[1:] - np.pad(Ai, (0, n + 1 - len(Ai)))[1:]
+    g = np.linalg.solve(M, rhs)[nb - 1:]
+    assert grade.check("06b_closed_loop_poles", "c", float(np.sqrt(np.sum(g ** 2))), roots=roots).ok
+    assert not grade.check("06b_closed_loop_poles", "c", 1.1 * float(np.sqrt(np.sum(g ** 2))), roots=roots).ok
+
+
 def test_numeric_grader_says_where_and_which_way_without_the_value():
     fb = grade.numeric([1.0, 2.5, 3.0], [1.0, 2.0, 3.0], name="(x)", what="the vector")
     assert not fb.ok and "entry [1] is too large" in str(fb) and "2.0" not in str(fb)

@@ -140,9 +140,30 @@ def _06b_c(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor, roots=No
         return Feedback("(c)", wrong=["answer part (b) first: this part is graded on its roots"],
                         hint="fill in answer_b")
     Ai, B, _ = design_plant(model)
-    return numeric(ans, design.l2_norm(design.diophantine(Ai, B, design.poly_from_roots(roots))[1]), name="(c)",
-                   what="||G||_2 for your roots of part (b)",
+    why = _undesignable(roots)
+    if why is None:
+        try:
+            G = design.diophantine(Ai, B, design.poly_from_roots(roots))[1]
+        except ValueError as exc:             # said, never raised: Run All goes on to (d) and the total
+            why = f"part (b)'s roots cannot be designed for: {exc}"
+    if why is not None:
+        return Feedback("(c)", wrong=[why], hint="correct part (b) first: this part is graded on its roots")
+    return numeric(ans, design.l2_norm(G), name="(c)", what="||G||_2 for your roots of part (b)",
                    hint="solve the Diophantine equation for your T with rgo.design.diophantine")
+
+
+def _undesignable(roots):
+    """Why a pole-placement design cannot take these closed-loop roots (None if it can), in the student's terms."""
+    r = np.asarray(roots, dtype=complex)
+    outside = r[np.abs(r) >= 1]
+    if outside.size:
+        z = outside[0]
+        shown = f"{z.real:g}" if z.imag == 0 else f"{z.real:g} {'+' if z.imag > 0 else '-'} {abs(z.imag):g}j"
+        return (f"part (b)'s roots include z = {shown} (|z| = {abs(z):.3g}), on or outside the unit circle: the "
+                "closed loop would be unstable, so no controller is designed for it")
+    if r.size and np.max(np.abs(np.sort_complex(r) - np.sort_complex(r.conj()))) > 1e-9:
+        return "part (b)'s complex roots do not come in conjugate pairs (a +- bj): T would not have real coefficients"
+    return None
 
 
 def _06b_d(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
