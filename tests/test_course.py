@@ -153,7 +153,8 @@ def test_nbgrader_round_trip(released):
                    "dave": answered(out[ROUND_TRIP], source, WRONG[ROUND_TRIP][0])}
     for student, nb in submissions.items():
         submit(root, student, ROUND_TRIP, nb)
-    release.autograde(root, ROUND_TRIP)
+    printed = release.autograde(root, ROUND_TRIP)
+    assert "SAWarning" not in printed and "Autograding" in printed, "the terminal shows nbgrader's own lines only"
     full, _ = _expected(ROUND_TRIP)
     numeric = [f"test-{k}" for k, p in grade.ASSIGNMENTS[ROUND_TRIP].parts.items() if p.kind == "numeric"]
     assert scores(root, ROUND_TRIP, "alice") == pytest.approx(full), "a full solution gets full marks"

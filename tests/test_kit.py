@@ -448,3 +448,25 @@ def test_every_question_is_graded_or_marked_for_discussion(path):
         assert len(asked) <= 1, f"({k}): questions in {len(asked)} paragraphs, only one is graded: {asked}"
         if part.kind == "numeric":
             assert "checked" in task, f"({k}): the task does not say how the answer is checked"
+
+
+def test_the_course_command_says_what_it_did_to_release(tmp_path, monkeypatch, capsys):
+    """Re-running `make course` regenerates release/ from source/: a release edited by hand is said to be replaced,
+    a new one said to be released, the unchanged ones listed in one line (issue 33: it rewrote release/ silently)."""
+    rel = tmp_path / "release"
+    for name, text in (("a", "same"), ("b", "edited by hand")):
+        (rel / name).mkdir(parents=True)
+        (rel / name / f"{name}.ipynb").write_text(text)
+
+    def generate_all(root):                      # what nbgrader writes: a unchanged, b from its source, c new
+        (rel / "b" / "b.ipynb").write_text("from source")
+        (rel / "c").mkdir()
+        (rel / "c" / "c.ipynb").write_text("new")
+        return {n: rel / n / f"{n}.ipynb" for n in "abc"}
+    monkeypatch.setattr(release, "setup", lambda root, src, replace=False: ["a", "b", "c"])
+    monkeypatch.setattr(release, "generate_all", generate_all)
+    assert release.main([str(tmp_path)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[:3] == ["rewrote release/b from source/b (it differed: an edit made in release/ is replaced)",
+                       "released release/c from source/c", "release/ unchanged for a"], out
+    assert out[3].startswith("3 assignments -> ")

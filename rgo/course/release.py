@@ -31,6 +31,10 @@ c = get_config()
 c.CourseDirectory.course_id = "rgo-workbook"
 c.ClearSolutions.code_stub = {CODE_STUB!r}
 c.Execute.timeout = 300
+# nbgrader's gradebook, on SQLAlchemy 2, warns at each autograde that a submission is "not in session" (its own
+# autoflush; the grades are stored all the same): kept out of the teacher's terminal
+import warnings
+warnings.filterwarnings("ignore", message=r"Object of type <\\w+> not in session", module="nbgrader")
 '''
 
 
@@ -508,9 +512,49 @@ def main(argv=None, prog="python -m rgo course") -> int:
     a = p.parse_args(argv)
     replace = False if a.replace is None else (a.replace or True)
     names = setup(a.root, a.src, replace=replace)
-    generate_all(a.root)
+    before = {f.parent.name: f.read_bytes() for f in Path(a.root, "release").glob("*/*.ipynb")}
+    for line in release_report(before, generate_all(a.root)):
+        print(line)
     print(f"{len(names)} assignments -> {a.root}/source (with solutions) and {a.root}/release (for students)")
     return 0
+
+
+def release_report(before, released) -> list[str]:
+    """What a run of the course command did to ``release/``: one line per assignment released afresh over an older
+    release that differed (the students' copy is regenerated from ``source/`` at every run, so an edit made in
+    ``release/`` by hand is lost: said, not silent), or released for the first time; unchanged ones in one line.
+
+    Parameters
+    ----------
+    before : dict
+        Assignment name -> the bytes of its released notebook before the run (absent: none was released).
+    released : dict
+        Assignment name -> its released notebook after the run (:func:`generate_all`).
+
+    Returns
+    -------
+    list of str
+        The lines to print.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     f = Path(d) / "a.ipynb"; _ = f.write_text("new")
+    ...     release_report({"a": b"old"}, {"a": f})
+    ['rewrote release/a from source/a (it differed: an edit made in release/ is replaced)']
+    """
+    out, same = [], []
+    for name, path in sorted(released.items()):
+        if name not in before:
+            out.append(f"released release/{name} from source/{name}")
+        elif before[name] != Path(path).read_bytes():
+            out.append(f"rewrote release/{name} from source/{name} (it differed: an edit made in release/ is replaced)")
+        else:
+            same.append(name)
+    if same:
+        out.append(f"release/ unchanged for {', '.join(same)}")
+    return out
 
 
 def exercises_main(argv=None, prog="python -m rgo exercises") -> int:
