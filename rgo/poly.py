@@ -8,6 +8,8 @@ frequency responses of :mod:`rgo.design`, :mod:`rgo.robust` and the chapters sha
 
 from __future__ import annotations
 
+import math
+
 import control
 import numpy as np
 
@@ -82,6 +84,85 @@ def to_tf(num, den, Ts) -> control.TransferFunction:
     Ts = checks.positive("Ts", Ts)
     n = max(num.size, den.size)
     return control.tf(np.pad(num, (0, n - num.size)), np.pad(den, (0, n - den.size)), Ts)
+
+
+def from_tf(sys, Ts=None):
+    """A plant given as python-control's transfer function, as the toolkit's polynomials in z^-1: ``(A, B, Ts)``.
+
+    The inverse of :func:`to_tf`. A discrete transfer function is read as it is; a continuous one is sampled at
+    ``Ts`` through a zero-order hold (python-control's ``sample_system``, the DAC holding each sample as the
+    thesis's drive does).
+
+    Parameters
+    ----------
+    sys : control.TransferFunction
+        A single-input single-output plant, discrete (its ``dt`` the sampling time) or continuous.
+    Ts : float, optional
+        The sampling time (s): required for a continuous plant, and for a discrete one whose ``dt`` is ``True``
+        (unspecified); for a discrete one with a ``dt`` of its own it may be given only equal to it.
+
+    Returns
+    -------
+    A : numpy.ndarray
+        The denominator, monic, ascending in z^-1.
+    B : numpy.ndarray
+        The numerator over the same power of z, ascending in z^-1: its delay as leading zeros (``B[0] == 0`` for a
+        strictly proper plant, as the designs need).
+    Ts : float
+        The sampling time.
+
+    Raises
+    ------
+    TypeError
+        ``sys`` is not a python-control transfer function (a ``StateSpace`` is converted with ``control.ss2tf``).
+    ValueError
+        ``sys`` is not SISO, is improper (more zeros than poles), or ``Ts`` is missing, not positive, or differs
+        from the plant's own ``dt``.
+
+    Examples
+    --------
+    >>> import control
+    >>> A, B, Ts = from_tf(control.tf([0.5, 1.0], [1, -1.6, 0.64], 0.1))
+    >>> A.tolist(), B.tolist(), Ts
+    ([1.0, -1.6, 0.64], [0.0, 0.5, 1.0], 0.1)
+    >>> A, B, Ts = from_tf(control.tf([1], [1, 1]), Ts=0.1)     # 1/(s + 1) through a zero-order hold
+    >>> A.round(4).tolist(), B.round(4).tolist()
+    ([1.0, -0.9048], [0.0, 0.0952])
+    """
+    if not isinstance(sys, control.TransferFunction):
+        raise TypeError(f"sys must be a control.TransferFunction (control.ss2tf converts a StateSpace), got "
+                        f"{type(sys).__name__}")
+    if sys.ninputs != 1 or sys.noutputs != 1:
+        raise ValueError(f"sys must be single-input single-output, got {sys.noutputs} outputs x {sys.ninputs} inputs")
+    _proper(sys)
+    if sys.isctime():
+        if Ts is None:
+            raise ValueError("Ts must be given for a continuous sys: the sampling time of its zero-order hold")
+        Ts = checks.positive("Ts", Ts)
+        sys = control.sample_system(sys, Ts, method="zoh")
+    else:
+        own = None if sys.dt is True else float(sys.dt)
+        if Ts is None and own is None:
+            raise ValueError("Ts must be given: sys is discrete with an unspecified sampling time (dt=True)")
+        Ts = own if Ts is None else checks.positive("Ts", Ts)
+        if own is not None and not math.isclose(Ts, own, rel_tol=1e-12):
+            raise ValueError(f"Ts = {Ts:g} differs from sys's own sampling time dt = {own:g}")
+    num, den = _proper(sys)
+    A = den / den[0]
+    B = np.r_[np.zeros(den.size - num.size), num / den[0]]
+    return A, B, float(Ts)
+
+
+def _proper(sys):
+    """The numerator and denominator of a SISO transfer function, leading zeros dropped; refused if improper."""
+    num = np.trim_zeros(np.atleast_1d(np.asarray(sys.num[0][0], dtype=float)), "f")
+    den = np.trim_zeros(np.atleast_1d(np.asarray(sys.den[0][0], dtype=float)), "f")
+    if num.size == 0:
+        num = np.zeros(1)
+    if num.size > den.size:
+        raise ValueError(f"sys must be proper: its numerator has degree {num.size - 1}, its denominator "
+                         f"{den.size - 1}")
+    return num, den
 
 
 def vanishes_at_one(p) -> bool:

@@ -45,6 +45,8 @@ KINDS = {
     "controllers": [None, "abc", {"c": "FG"}, {"c": ([1.0],)}, [([1.0], [0.5])], {"c": ([2.0], [0.5])}],
     "model": [None, "abc", 3, ident.ResidualTest],
     "plant": [None, "abc", 3],
+    "tf": [1.0, "G", None, control.tf([1, 2, 3], [1, 1]), control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]),
+           control.tf([[[1]], [[1]]], [[[1, 1]], [[1, 1]]])],                 # a SISO proper TransferFunction
     "family": [None, "abc", {}, {"min": "FGP"}, [([1.0], [0.5], [])]],           # a controller_family dict
     "name": [None, 3, "", "zz"],                                                 # one of a few names
     "terms": [None, "abc", 3, [("np0",)], [("zz", "F", 0)], [("np0", "F", 99)]],  # (controller, term, index) triples
@@ -67,6 +69,7 @@ CALLS = {
     poly.on_unit_circle: ([("p", A, "poly"), ("w", [0.1, 0.2], "signal")], []),
     poly.to_tf: ([("num", B, "poly"), ("den", A, "poly"), ("Ts", 0.1, "Ts")], []),
     poly.vanishes_at_one: ([("p", A, "poly")], []),
+    poly.from_tf: ([("sys", control.tf([12.0], [0.25, 1.0, 0.0]), "tf")], [("Ts", 0.04, "Ts")]),
     design.degree: ([("p", A, "poly")], []),
     design.roots_z: ([("p", A, "poly")], []),
     design.poly_from_roots: ([("roots", [0.5, 0.2], "roots")], []),

@@ -222,3 +222,37 @@ def test_one_to_tf_in_one_order_and_one_meaning_per_name():
     assert not hasattr(design, "closed_loop_roots"), "design.closed_loop_roots was a computation beside data's constant"
     u = ident.prbs(200, seed=1)
     assert ident.arx(u, ident.simulate([1, -0.5], [0, 2.0], u), 1, 1, 1).tf().poles() == pytest.approx([0.5])
+
+
+# ---------------------------------------------------------------------- a plant of one's own from python-control
+def test_a_continuous_python_control_plant_is_sampled_as_scipy_samples_it():
+    """The lecturer's DC motor G(s) = 12/(s(0.25 s + 1)) at Ts = 0.04 s: A and B equal scipy's zero-order-hold
+    discretisation (cont2discrete, not python-control's) read in z^-1, and the pair is a plant the designs take."""
+    from scipy.signal import cont2discrete
+    G = control.tf([12.0], [0.25, 1.0, 0.0])
+    A, B, Ts = poly.from_tf(G, Ts=0.04)
+    numd, dend, _ = cont2discrete(([12.0], [0.25, 1.0, 0.0]), 0.04, method="zoh")
+    numd = np.trim_zeros(np.ravel(numd), "f") / dend[0]
+    assert Ts == 0.04 and np.allclose(A, dend / dend[0], rtol=0, atol=1e-12)
+    assert B[0] == 0 and np.allclose(B, np.r_[np.zeros(len(dend) - len(numd)), numd], rtol=1e-9, atol=1e-14)
+    assert np.isclose(A.sum(), 0, atol=1e-12), "the integrator: a pole at z = 1"
+    F, Gc = design.diophantine(A, B, design.poly_from_roots([0.8, 0.7, 0.6]))
+    assert np.allclose(design.characteristic(A, B, F, Gc)[:4], design.poly_from_roots([0.8, 0.7, 0.6]), atol=1e-12)
+
+
+def test_a_discrete_python_control_plant_keeps_its_response_and_its_delay():
+    """An open-loop unstable discrete plant with two samples of delay: the same frequency response as the object
+    handed in, at frequencies of the test's choosing, and B's delay as two leading zeros."""
+    G = control.tf([0.3, -0.2], [1.0, -1.5, 0.2, 0.0], 0.05)          # (0.3 z - 0.2)/(z^3 - 1.5 z^2 + 0.2 z)
+    A, B, Ts = poly.from_tf(G)
+    assert Ts == 0.05 and A.tolist() == [1.0, -1.5, 0.2, 0.0] and B.tolist() == [0.0, 0.0, 0.3, -0.2]
+    z = np.exp(1j * 2 * np.pi * np.array([0.1, 1.0, 3.7]) * Ts)
+    mine = np.polyval(B[::-1], 1 / z) / np.polyval(A[::-1], 1 / z)   # B(z^-1)/A(z^-1) summed by hand
+    assert np.allclose(mine, G(z), rtol=1e-12)
+    assert poly.from_tf(control.tf([0.3, -0.2], [1.0, -1.5, 0.2, 0.0], True), Ts=0.05)[2] == 0.05
+    with pytest.raises(ValueError, match="differs from sys's own sampling time"):
+        poly.from_tf(G, Ts=0.1)
+    with pytest.raises(ValueError, match="Ts must be given for a continuous sys"):
+        poly.from_tf(control.tf([1.0], [1.0, 1.0]))
+    with pytest.raises(ValueError, match="unspecified sampling time"):
+        poly.from_tf(control.tf([1.0], [1.0, -0.5], True))
