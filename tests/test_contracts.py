@@ -256,3 +256,27 @@ def test_a_discrete_python_control_plant_keeps_its_response_and_its_delay():
         poly.from_tf(control.tf([1.0], [1.0, 1.0]))
     with pytest.raises(ValueError, match="unspecified sampling time"):
         poly.from_tf(control.tf([1.0], [1.0, -0.5], True))
+
+
+def test_a_python_control_plant_is_read_exactly_at_its_edges():
+    """The denominator's leading coefficient divided out, a biproper plant read (B[0] != 0: the designs then refuse
+    it), a zero or constant numerator, and each refusal's exact words."""
+    A, B, _ = poly.from_tf(control.tf([1.0], [2.0, -1.0], 0.1))                     # 1/(2z - 1)
+    assert A.tolist() == [1.0, -0.5] and B.tolist() == [0.0, 0.5]
+    A, B, _ = poly.from_tf(control.tf([1.0, 0.5], [1.0, -0.5], 0.1))                 # biproper: no delay
+    assert A.tolist() == [1.0, -0.5] and B.tolist() == [1.0, 0.5]
+    A, B, _ = poly.from_tf(control.tf([0.0], [1.0, -0.5], 0.1))                    # python-control keeps 0/1
+    assert A.tolist() == [1.0] and B.tolist() == [0.0]
+    assert poly.from_tf(control.tf([3.0], [1.0, -0.5, 0.1], 0.1))[1].tolist() == [0.0, 0.0, 3.0]
+    assert poly.from_tf(control.tf([1.0, 0.0], [1.0, -0.5, 0.1], 0.1))[1].tolist() == [0.0, 1.0, 0.0]   # z/(z^2 ...)
+    with pytest.raises(ValueError, match=r"^sys must be proper: its numerator has degree 2, its denominator 1$"):
+        poly.from_tf(control.tf([1.0, 2.0, 3.0], [1.0, 1.0]))
+    with pytest.raises(ValueError, match=r"^Ts must be given: sys is discrete with an unspecified sampling time "
+                                         r"\(dt=True\)$"):
+        poly.from_tf(control.tf([1.0], [1.0, -0.5], True))
+    with pytest.raises(ValueError, match=r"^Ts must be "):
+        poly.from_tf(control.tf([1.0], [1.0, -0.5], 0.1), Ts=0)
+    with pytest.raises(TypeError, match=r"got float$"):
+        poly.from_tf(1.0)
+    with pytest.raises(ValueError, match="differs"):                                # the same Ts to 1e-12, not 1e-9
+        poly.from_tf(control.tf([1.0], [1.0, -0.5], 0.1), Ts=0.1 * (1 + 1e-10))
