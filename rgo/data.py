@@ -401,13 +401,16 @@ def cell(table: str, column: str, **where) -> Printed:
     hits = df.index[mask].tolist()
     if len(hits) != 1:
         raise KeyError(f"data/thesis/{table}.csv: {where} selects {len(hits)} rows, not one")
-    i = hits[0]
-    text = df.attrs["raw"][i][list(df.columns).index(column)]
-    title = next((c for c in df.attrs["comments"] if c), table)
-    src = title.split(":")[0]
-    where_line = f" (OCR line {int(df['line'][i])})" if "line" in df.columns else ""
     at = ", ".join(f"{k}={v:g}" if isinstance(v, (int, float)) else f"{k}={v}" for k, v in where.items())
-    return Printed(text, source=f"{src}{where_line}", unit=_unit_of(column), quantity=f"{column} at {at}")
+    return _printed_at(df, table, hits[0], column, f"{column} at {at}")
+
+
+def _printed_at(df, table, i, column, quantity) -> Printed:
+    """Row ``i``'s cell of ``column`` as printed, its source the table's title and the row's OCR line."""
+    src = next((c for c in df.attrs["comments"] if c), table).split(":")[0]
+    where_line = f" (OCR line {int(df['line'][i])})" if "line" in df.columns else ""
+    return Printed(df.attrs["raw"][i][list(df.columns).index(column)], source=f"{src}{where_line}",
+                   unit=_unit_of(column), quantity=quantity)
 
 
 def column(table: str, name: str) -> list:
@@ -434,17 +437,13 @@ def column(table: str, name: str) -> list:
     df = thesis_table(table)
     if name not in df.columns:
         raise KeyError(f"data/thesis/{table}.csv has no column {name!r}; it has {list(df.columns)}")
-    col = list(df.columns).index(name)
-    src = next((c for c in df.attrs["comments"] if c), table).split(":")[0]
     out = []
     for i in range(len(df)):
-        where = f" (OCR line {int(df['line'][i])})" if "line" in df.columns else ""
         try:
-            out.append(Printed(df.attrs["raw"][i][col], source=f"{src}{where}", unit=_unit_of(name),
-                               quantity=f"{name}, row {i + 1}"))
+            out.append(_printed_at(df, table, i, name, f"{name}, row {i + 1}"))
         except ValueError:
             raise ValueError(f"data/thesis/{table}.csv column {name!r} row {i + 1}: "
-                             f"{df.attrs['raw'][i][col]!r} is not a printed number") from None
+                             f"{df.attrs['raw'][i][list(df.columns).index(name)]!r} is not a printed number") from None
     return out
 
 

@@ -150,6 +150,9 @@ def test_the_rounding_of_the_inputs_widens_what_reproduces(L):
         L.claim("z2", thesis=v, reproduced=0.7912, spread=0.0005)
     with pytest.raises(ClaimError, match="spread must be a finite number >= 0"):
         L.claim("z3", thesis=v, reproduced=0.79, spread=-1.0)
+    # the same test for a notebook that writes its expectation from the numbers: by hand, 0.7906 +- 0.00005
+    assert [ledger.outside(x, v, w) for x, w in ((0.79065, 0.0), (0.7907, 0.0), (0.7912, 0.00055), (0.7912, 0.0005))] \
+        == [False, True, False, True]
     # a spread of 0 says the inputs are exact; none given claims nothing about them
     assert L.claim("z4", thesis=v, reproduced=0.79058, spread=0.0).tolerance == "5e-05 (printed precision) (inputs exact)"
     assert L.claim("z5", thesis=v, reproduced=0.79058).tolerance == "5e-05 (printed precision)"
@@ -225,9 +228,12 @@ def test_the_report_lists_the_figures_on_synthetic_data_or_simulations_in_the_th
     figs = {"5.18": ("SYNTHETIC", "Fig 5.18: data against model 1\na consistency check, not a validation: SYNTHETIC x"),
             "5.2": ("SYNTHETIC", "Fig 5.2: PRBS input"), "7.x1": ("SIMULATION", "Fig 7.x1: legs"),
             "6.4": ("", "Fig 6.4: B H / T")}
+    (tmp_path / "figures").mkdir()
     for n, (kind, title) in figs.items():
-        (tmp_path / f"fig_{n.replace('.', '_')}.json").write_text(json.dumps(
+        stem = tmp_path / "figures" / f"fig_{n.replace('.', '_')}"
+        stem.with_suffix(".json").write_text(json.dumps(
             {"number": n, "notebook": "nb", "title": title, "kind": kind}), encoding="utf-8")
+        stem.with_suffix(".png").write_bytes(b"")
     items = report.figures_on_synthetic(tmp_path)
     assert items == ["- Fig 5.2 (nb, synthetic): PRBS input",
                      "- Fig 5.18 (nb, synthetic; **a consistency check**): data against model 1",

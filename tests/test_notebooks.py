@@ -218,6 +218,16 @@ def test_every_claim_cites_the_line_that_prints_its_number(executed):
     assert not astray, f"{len(astray)} claims cite a line without their number: {astray[:8]}"
 
 
+def _claims_of(executed, *stems):
+    """The built ledger's claims of these notebooks, by id; the test skipped if one of them failed (its own test
+    reports that)."""
+    out, results = executed
+    for stem in stems:
+        if results.get(f"{stem}.ipynb") is not None:
+            pytest.skip(f"{stem} failed; reported by its own test")
+    return {r["id"]: r for stem in stems for r in ledger.read(out / "ledger.d" / f"{stem}.csv")}
+
+
 @pytest.mark.notebook
 def test_table_6_on_the_printed_model_is_judged_by_the_corners_of_its_rounding_box(executed):
     """Independently of the ledger's first-order interval (``input_spread``): every corner of the box of models that
@@ -229,10 +239,7 @@ def test_table_6_on_the_printed_model_is_judged_by_the_corners_of_its_rounding_b
     import numpy as np
 
     from rgo import design
-    out, results = executed
-    if results.get("06_pole_placement.ipynb") is not None:
-        pytest.skip("06_pole_placement failed; reported by its own test")
-    rows = {r["id"]: r for r in ledger.read(out / "ledger.d" / "06_pole_placement.csv")}
+    rows = _claims_of(executed, "06_pole_placement")
     tab = data.thesis_table("tables_6_1_to_6_3")
     terms = [(r.controller, r.poly, int(r["index"])) for _, r in tab.iterrows()]
     T = design.poly_from_roots(data.closed_loop_roots())
@@ -292,12 +299,7 @@ def test_chapter_4s_fits_and_leg_model_are_judged_by_the_corners_of_their_roundi
     friction a through-origin least-squares slope, the leg's eq 4.46 by hand), at the corners of the box of inputs
     that print the same."""
     import numpy as np
-    out, results = executed
-    for nb in ("04a_motor_calibration.ipynb", "04c_leg_pendulum.ipynb"):
-        if results.get(nb) is not None:
-            pytest.skip(f"{nb} failed; reported by its own test")
-    rows = {r["id"]: r for f in ("04a_motor_calibration", "04c_leg_pendulum")
-            for r in ledger.read(out / "ledger.d" / f"{f}.csv")}
+    rows = _claims_of(executed, "04a_motor_calibration", "04c_leg_pendulum")
     q = data.inputs("chapter4_leg_inputs")
     leg = [q[k] for k in ("leg_mass_kg", "cog_distance_m", "leg_inertia_kg_m2", "gravity_m_s2")]
 
@@ -344,12 +346,7 @@ def test_dc_gains_chapter_3_and_section_6_7_are_judged_by_the_corners_of_their_r
     times over the rounding of the 2.4 V step, the 22 V supply and the 1.8 rad/s (the 340 degree travel exact); and
     Chapter 3's arithmetic: each recomputed here by hand."""
     import math
-    out, results = executed
-    for nb in ("05b_orthosis_identification.ipynb", "03_mechanics.ipynb"):
-        if results.get(nb) is not None:
-            pytest.skip(f"{nb} failed; reported by its own test")
-    rows = {r["id"]: r for f in ("05b_orthosis_identification", "03_mechanics")
-            for r in ledger.read(out / "ledger.d" / f"{f}.csv")}
+    rows = _claims_of(executed, "05b_orthosis_identification", "03_mechanics")
     cases = [(f"table-5.5-model{exp}-dc-gain", lambda x: sum(x[4:]) / (1 + sum(x[:4])),
               [data.cell("table_5_3", c, exp=exp) for c in ("a2", "a3", "a4", "a5", "b2", "b3", "b4", "b5")])
              for exp in range(1, 6)]
@@ -393,10 +390,7 @@ def test_table_6_through_the_reconstruction_is_judged_by_the_corners_of_its_fitt
     import numpy as np
 
     from rgo import design
-    out, results = executed
-    if results.get("06_pole_placement.ipynb") is not None:
-        pytest.skip("06_pole_placement failed; reported by its own test")
-    rows = {r["id"]: r for r in ledger.read(out / "ledger.d" / "06_pole_placement.csv")}
+    rows = _claims_of(executed, "06_pole_placement")
     A1, B1 = data.table_5_3_model(1)
     T = design.poly_from_roots(data.closed_loop_roots())
     nine = [data.cell("tables_6_1_to_6_3", "value", controller="min", poly=p_, index=k)
@@ -437,10 +431,7 @@ def test_tables_5_4_and_5_5_are_judged_by_the_corners_of_their_rounding_boxes(ex
     import itertools
 
     import numpy as np
-    out, results = executed
-    if results.get("05b_orthosis_identification.ipynb") is not None:
-        pytest.skip("05b failed; reported by its own test")
-    rows = {r["id"]: r for r in ledger.read(out / "ledger.d" / "05b_orthosis_identification.csv")}
+    rows = _claims_of(executed, "05b_orthosis_identification")
     t53 = data.thesis_table("table_5_3")
     wrong, checked = [], 0
     for exp in range(1, 6):

@@ -333,7 +333,7 @@ chain_spread = spread(lambda V, supply, w: np.r_[V / m.pot_gain(supply, p["pot_t
 for cid, v, w in zip(("6.7-step-angle", "6.7-step-time", "6.7-cycle-time", "6.7-gait-frequency"),
                      (step, t_step, t_cycle, f_gait), chain_spread):
     th = rgo.data.printed(cid)
-    off = abs(v - th) > th.half_ulp + w  # the 1.3 Hz, printed to two digits, cannot tell the gains apart
+    off = ledger.outside(v, th, w)  # the 1.3 Hz, printed to two digits, cannot tell the gains apart
     L.claim(cid, reproduced=v, spread=w, expect="discrepancy" if off else "reproduced", cause="arithmetic" if off
             else None, note=inherit if off else f"{v:.2f} Hz +- {w:.2f} from the rounding of the 2.4 V step, the "
             "22 V supply and the 1.8 rad/s: the printed 1.3 Hz is inside, though it too came from the 3.37 V/rad")

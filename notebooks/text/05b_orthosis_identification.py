@@ -199,7 +199,7 @@ for exp in range(1, 6):
                     ),
                 )
                 for k, th in enumerate(printed)
-                if abs(values[k] - th) > th.half_ulp + spread[k]
+                if ledger.outside(values[k], th, spread[k])
             },
         )
     rows.append(
@@ -219,7 +219,7 @@ for exp in range(1, 6):
     A, B = printed_model(exp)
     dc, rs, dc_spread = ident.dc_gain(A, B), rounding.iloc[exp - 1], spreads[exp][2]
     dc_th = rgo.data.cell("table_5_5", "dc_gain", exp=exp, index=0)
-    dc_off = abs(dc - dc_th) > dc_th.half_ulp + dc_spread
+    dc_off = ledger.outside(dc, dc_th, dc_spread)
     L.claim(
         f"table-5.5-model{exp}-dc-gain",
         thesis=dc_th,

@@ -366,7 +366,7 @@ for _, r in compared.iterrows():
         )
         continue
     w = refit_spread[(r.controller, r.poly, int(r["index"]))]
-    kind = ledger.misprint_kind(value, th) if abs(value - th) > th.half_ulp + w else None
+    kind = ledger.misprint_kind(value, th) if ledger.outside(value, th, w) else None
     note = {
         "sign slip": f"sign slip: the magnitude {abs(value):.4f} is right, the sign read from the OCR's trailing +/- "
                      "is not",
@@ -409,7 +409,7 @@ on_printed, spread = table_6(np.array(inputs, dtype=float)), ledger.input_spread
 printed_slips = []
 for (name, p_, k), value, w in zip(terms, on_printed, spread):
     th = rgo.data.cell("tables_6_1_to_6_3", "value", controller=name, poly=p_, index=k)
-    off = abs(value - th) > th.half_ulp + w
+    off = ledger.outside(value, th, w)
     slip = off and abs(abs(value) - abs(th)) <= th.half_ulp + w
     via = design.family_term(controllers, name, p_, k)
     note = "" if not off else (

@@ -390,7 +390,7 @@ class Ledger:
         exact_tol = thesis.half_ulp + w if isinstance(thesis, _data.Printed) else None
         exact_text = "" if exact_tol is None else f"{thesis.half_ulp:g} (printed precision)" + \
             (f" + {w:.2g} (rounding of the printed inputs)" if w else " (inputs exact)" if spread is not None else "")
-        exact = exact_tol is not None and err <= exact_tol * (1 + 1e-12)
+        exact = exact_tol is not None and not outside(value, thesis, w)
         wide = (rel_tol is not None and rel is not None and rel <= rel_tol) or \
                (abs_tol is not None and err <= abs_tol * (1 + 1e-12))
         within = exact or wide
@@ -687,6 +687,35 @@ def input_spread(fn, inputs, half_units=None):
     if not np.all(np.isfinite(total)):
         raise ValueError("fn gives a non-finite value inside the rounding box of its inputs")
     return float(total) if total.ndim == 0 else total
+
+
+def outside(value, printed, spread=0.0) -> bool:
+    """Whether ``value`` +- ``spread`` misses the interval ``printed`` stands for (its half unit): the test that
+    makes a claim a discrepancy, for a notebook that writes its expectation from the numbers.
+
+    Parameters
+    ----------
+    value : float
+        The recomputed value.
+    printed : rgo.data.Printed
+        The printed value.
+    spread : float
+        The recomputed value's spread (:func:`input_spread`).
+
+    Returns
+    -------
+    bool
+        True when the two intervals do not overlap.
+
+    Examples
+    --------
+    >>> from rgo.data import Printed
+    >>> outside(0.7912, Printed("0.7906", source="demo"), 0.0005), outside(0.7912, Printed("0.7906", source="demo"))
+    (True, True)
+    >>> outside(0.7912, Printed("0.7906", source="demo"), 0.001)
+    False
+    """
+    return abs(float(value) - float(printed)) > (printed.half_ulp + float(spread)) * (1 + 1e-12)
 
 
 def named_spread(fn, **inputs):

@@ -100,39 +100,35 @@ FINDINGS = [
 ]
 
 
-def figures_on_synthetic(figures_dir) -> list[str]:
+def figures_on_synthetic(build) -> list[str]:
     """The figures drawn from SYNTHETIC data or from a simulation, one Markdown list item each, in the thesis's
-    order: number, notebook, title and whether it is a consistency check (``fig_*.json`` from
-    :func:`rgo.workbook.figures.save_figure`).
+    order: number, notebook, title and whether it is a consistency check (the records
+    :func:`rgo.workbook.book.figures` reads).
 
     Parameters
     ----------
-    figures_dir : path-like
-        The build's ``figures/`` folder.
+    build : path-like
+        The build folder of ``make figures``.
 
     Returns
     -------
     list of str
-        The list items (none when the folder has no figure records).
+        The list items (none when the build has no figures).
 
     Examples
     --------
-    >>> figures_on_synthetic("no/such/folder")
+    >>> figures_on_synthetic("no/such/build")
     []
     """
-    import json
-    import re
+    from .book import figures
     items = []
-    for f in Path(figures_dir).glob("fig_*.json"):
-        info = json.loads(f.read_text(encoding="utf-8"))
+    for info in figures(build):
         if info.get("kind") in ("SYNTHETIC", "SIMULATION"):
             first = info["title"].partition("\n")[0]
             first = first.split(": ", 1)[1] if first.startswith("Fig ") and ": " in first else first
             check = "; **a consistency check**" if "consistency check" in info["title"] else ""
-            ch, extra, n, tail = re.fullmatch(r"(\d+)\.(x?)(\d+)(.*)", info["number"]).groups()
-            items.append(((int(ch), extra, int(n), tail), f"- Fig {info['number']} ({info['notebook']}, "
-                                                            f"{info['kind'].lower()}{check}): {first}"))
-    return [text for _, text in sorted(items)]
+            items.append(f"- Fig {info['number']} ({info['notebook']}, {info['kind'].lower()}{check}): {first}")
+    return items
 
 
 def findings(rows: list[dict]) -> list[str]:
@@ -324,7 +320,7 @@ def write(ledger_csv, out_md) -> Path:
     rows = ledger.read(ledger_csv)
     p = Path(out_md)
     p.parent.mkdir(parents=True, exist_ok=True)
-    p.write_text(render(rows, figures_on_synthetic(Path(ledger_csv).parent / "figures")), encoding="utf-8")
+    p.write_text(render(rows, figures_on_synthetic(Path(ledger_csv).parent)), encoding="utf-8")
     return p
 
 
