@@ -9,6 +9,8 @@ The thesis's methods, what a chapter, a teacher or a student calls:
 - :mod:`rgo.ident`: Chapter 5's ARX identification
 - :mod:`rgo.design`: Chapter 6's pole placement (Diophantine equation, Youla parameterisation)
 - :mod:`rgo.robust`: Chapter 7's margins, Bode and Nyquist
+- :mod:`rgo.rst`: the same methods in a course's terms: R, S, T controllers of python-control plants, their
+  closed loops, margins, sensitivity functions and export
 - :mod:`rgo.sim`: the closed loop in discrete time (Chapter 7's replays)
 - :mod:`rgo.sampling`: the sampling-time study of §5.1.2
 - :mod:`rgo.poly`, :mod:`rgo.checks`: what they share: polynomials in z^-1 and the checks on their arguments
@@ -26,8 +28,8 @@ Examples
 
 import importlib
 
-__all__ = ["data", "mechanics", "motor", "driver", "pendulum", "ident", "design", "robust", "sim", "sampling", "poly",
-           "checks"]
+__all__ = ["data", "mechanics", "motor", "driver", "pendulum", "ident", "design", "robust", "rst", "sim", "sampling",
+           "poly", "checks"]
 __version__ = "0.1.0"
 _ROOMS = ("workbook", "course")
 

@@ -17,7 +17,7 @@ import control
 import numpy as np
 import pytest
 
-from rgo import design, ident, poly, robust, sim
+from rgo import design, ident, poly, robust, rst, sim
 
 nan, inf = float("nan"), float("inf")
 
@@ -45,6 +45,11 @@ KINDS = {
     "controllers": [None, "abc", {"c": "FG"}, {"c": ([1.0],)}, [([1.0], [0.5])], {"c": ([2.0], [0.5])}],
     "model": [None, "abc", 3, ident.ResidualTest],
     "plant": [None, "abc", 3],
+    "anyplant": [None, "G", 3, ([1.0, -0.5],), ([2.0, -0.5], [0.0, 1.0]), ([1.0, nan], [0.0, 1.0]),
+                 ([1.0, -0.5], "B"), control.tf([1, 2, 3], [1, 1], 0.1), control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]])],
+    "prop_plant": [([1.0, -0.5], [1.0, 0.5])],                                 # a plant without delay: no design
+    "freqs": [[], [[1.0, 2.0]], [1.0, nan], [-1.0, 1.0], [1.0, 99.0], "abc", None, np.array([1.0, 0.5j])],
+    "names": [[], ["Q"], "abc", None],
     "tf": [1.0, "G", None, control.tf([1, 2, 3], [1, 1]), control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]),
            control.tf([[[1]], [[1]]], [[[1, 1]], [[1, 1]]])],                 # a SISO proper TransferFunction
     "family": [None, "abc", {}, {"min": "FGP"}, [([1.0], [0.5], [])]],           # a controller_family dict
@@ -62,6 +67,7 @@ Y = ident.simulate(A, B, U)
 MODEL = ident.arx(U, Y, 1, 1, 1)
 CL = design.closed_loop(Ai, B, F, G, 1.0, 0.1)["r->y"]
 FAMILY = design.controller_family(A, B, T, max_np=1)
+K = rst.place((A, B), [0.5, 0.3], Ts=0.1)
 
 #: function -> (positional arguments with their kinds, keyword arguments with their kinds); a kind None is not varied
 CALLS = {
@@ -116,6 +122,20 @@ CALLS = {
     design.mismatch_condition: ([("A_hat", A, "monic"), ("B_hat", B, "proper"), ("A", A, "monic"), ("B", B, "proper"),
                                  ("G", G, "poly"), ("T", T, "monic")], [("n", 16, "count")]),
     robust.controller: ([("order", 6, None)], []),
+    rst.as_plant: ([("plant", (A, B), "anyplant")], [("Ts", 0.1, "Ts")]),
+    rst.most_roots: ([("plant", (A, B), "anyplant")], [("Ts", 0.1, "Ts"), ("integral", True, "flag")]),
+    rst.place: ([("plant", (A, B), "anyplant"), ("roots", [0.5, 0.3], "roots")],
+                [("Ts", 0.1, "Ts"), ("n_p", 1, "order"), ("integral", True, "flag"), ("allow_unstable", False, "flag"),
+                 ("tol", 1e-12, "positive")]),
+    rst.frequency_grid: ([("Ts", 0.1, "Ts")], [("n", 10, "count")]),
+    rst.horizon: ([("roots", [0.5, 0.3], "roots"), ("Ts", 0.1, "Ts")], []),
+    rst.templates: ([("f_Hz", [0.1, 1.0], "freqs"), ("Ts", 0.1, "Ts")],
+                    [("modulus_margin", 0.5, "positive"), ("delay_margin_s", 0.1, "positive")]),
+    rst.thesis_controller: ([("order", 6, None)], []),
+    rst.sensitivity_figure: ([("controllers", K, None)], [("f_Hz", [0.1, 1.0], "freqs"), ("modulus_margin", 0.5, "positive"),
+                                                          ("delay_margin_s", 0.1, "positive"), ("names", ["S"], "names")]),
+    rst.Controller: ([("A", A, "monic"), ("B", B, "poly"), ("R", K.R, "monic"), ("S", K.S, "poly"), ("T", K.T, "poly"),
+                      ("Ts", 0.1, "Ts")], [("integral", True, "flag"), ("P", [], None)]),
     robust.loop: ([("Ai", Ai, "monic"), ("B", B, "poly"), ("F", F, "monic"), ("G", G, "poly")], [("Ts", 0.1, "Ts")]),
     robust.frequency_response: ([("L", L, "loop"), ("f_Hz", [0.1, 1.0], "signal")], []),
     robust.crossings: ([("L", L, "loop")], []),
@@ -162,6 +182,9 @@ CALLS = {
 #: values of a kind that are fine for a particular argument (it means more than its kind says)
 ALLOWED = {
     (design.sylvester, "nf", "None"), (design.sylvester, "ng", "None"),        # None: the minimal order
+    (rst.place, "n_p", "None"),                                                  # None: the minimal order
+    (rst.templates, "delay_margin_s", "None"), (rst.sensitivity_figure, "delay_margin_s", "None"),   # one sample
+    (rst.sensitivity_figure, "f_Hz", "None"),                                    # the default grid
 }
 
 
@@ -196,7 +219,7 @@ def _call(f, where=None, i=None, bad=None):
 def test_there_are_a_thousand_cases_and_every_public_method_has_a_valid_call():
     import inspect
     assert sum(len(_cases(f)) for f in CALLS) >= 1000
-    public = {f for mod in (poly, design, robust, ident, sim) for name, f in vars(mod).items()
+    public = {f for mod in (poly, design, robust, rst, ident, sim) for name, f in vars(mod).items()
               if not name.startswith("_") and (inspect.isfunction(f) or (inspect.isclass(f) and not issubclass(f, Warning)))
               and f.__module__ == mod.__name__ and "__mutmut" not in name}    # not a mutation tester's copies
     skipped = {robust.thesis_design, ident.select_structure, ident.ARXModel, ident.ResidualTest,

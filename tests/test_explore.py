@@ -6,6 +6,7 @@ closed every open figure (the other thread's too), and captured its output in an
 message at a time: under load a student saw margins and no plot. Here two threads move sliders at once, with a
 drawing slowed down so that they overlap, and the explorer must end on the sliders' last values.
 """
+import re
 import threading
 
 import matplotlib.pyplot as plt
@@ -222,3 +223,95 @@ def test_a_change_the_axes_cannot_hold_draws_the_frame_again_with_limits_that_fi
         x, y = line.get_xdata(), line.get_ydata()
         assert x0 <= x.min() and x.max() <= x1 and y0 <= y.min() and y.max() <= y1, key
     assert pic.axes["mag"].get_xlim()[1] == pytest.approx(0.5 / 0.1 * 0.999)
+
+
+# ------------------------------------------------------------------------------ a plant of any order (issue 33)
+SECOND = explore.Plant([1, -1.5, 0.7], [0, 1, 0.5], Ts=0.1, name="second order")     # na + nb - 1 = 4 with the integrator
+
+
+def test_a_second_order_plant_takes_the_roots_it_can_and_says_which_went_to_the_origin():
+    explorer = explore.widget(ROOTS, n_p=6, model=SECOND)
+    assert explorer.plot.value[:4] == b"\x89PNG", "no plot for a second-order plant"
+    line = explorer.line.value
+    assert "this plant places at most 4 roots" in line and "-0.5 left at the origin" in line, line
+    assert explorer.sliders["r3"].disabled and not explorer.sliders["r1"].disabled
+    assert not explorer.sliders["mag1"].disabled
+    # the design drawn: the four dominant roots placed, checked on the closed loop itself
+    metrics = explorer.picture.show(explorer.design()[0], 6, SECOND)
+    Ai, B, _, F, G = explore.design_for(metrics["roots"], 6, SECOND)
+    c = np.polyadd(np.convolve(Ai, F)[::-1], np.convolve(B, G)[::-1])[::-1]        # A F + B G, ascending in z^-1
+    placed = np.roots(np.where(np.abs(c) < 1e-10, 0.0, c))                          # its roots in z
+    nonzero = np.sort_complex(placed[np.abs(placed) > 1e-6])
+    assert np.allclose(nonzero, np.sort_complex(np.array([0.86, 0.77, 0.6 + 0.5j, 0.6 - 0.5j])), atol=1e-6)
+    explorer.sliders["model"].value = 1          # back to a model of the thesis: all five roots again
+    assert "left at the origin" not in explorer.line.value and not explorer.sliders["r3"].disabled
+
+
+def test_the_first_design_is_the_given_one_exactly_and_a_slider_moves_from_it():
+    given = [0.853, 0.77, 0.85 + 0.1j, 0.85 - 0.1j]              # between the sliders' steps
+    explorer = explore.widget(given, n_p=6, model=1)
+    roots = explorer.design()[0]
+    assert list(roots) == [complex(z) for z in given], roots
+    static = explore.draw(given, 6, 1)[1]
+    drawn = explorer.picture.show(roots, 6, 1)
+    assert drawn["margins"]["phase_margin_deg"] == static["margins"]["phase_margin_deg"]
+    assert np.array_equal(drawn["G"], static["G"])
+    explorer.sliders["r1"].value = 0.9                          # moved: the slider's value, the others as given
+    assert explorer.design()[0][:2] == (0.9 + 0j, 0.77 + 0j) and explorer.design()[0][2] == 0.85 + 0.1j
+
+
+def test_real_roots_reach_099_and_the_step_horizon_follows_the_slowest_root():
+    explorer = explore.widget(ROOTS, n_p=6, model=1)
+    assert explorer.sliders["r1"].max == 0.99 and explorer.sliders["mag1"].max == 0.99
+    pic = explore.Picture()
+    pic.show([0.97, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], 6, 1)
+    t, y = pic.lines["y"].get_data()
+    # settled on screen: the last tenth of the plot within 1 % of the reference (0.97^n falls to 1 % in 151 samples)
+    assert t[-1] > 151 * 0.04 and np.all(np.abs(y[int(0.9 * len(y)):] - 1) < 0.01), t[-1]
+    pic.show(ROOTS, 6, 1)
+    assert pic.lines["y"].get_data()[0][-1] < 10, "a fast design keeps a short horizon"
+
+
+def test_the_sensitivity_panel_is_the_controllers_own_and_its_templates():
+    from rgo import rst
+    pic = explore.Picture()
+    metrics = pic.show(ROOTS, 6, 1)
+    f, S_dB = pic.lines["sens_S"].get_data()
+    K = explore.controller_for(ROOTS, 6, 1)
+    assert np.allclose(S_dB, 20 * np.log10(K.sensitivity_response(f)["S"]))
+    assert np.allclose(pic.lines["sens_mm"].get_data()[1], 20 * np.log10(2.0))       # |S| <= 1 / 0.5
+    assert max(S_dB) == pytest.approx(metrics["peaks_dB"]["S"])
+    assert max(S_dB) <= -20 * np.log10(metrics["margins"]["modulus_margin"]) + 1e-9
+    assert np.allclose(pic.lines["sens_dm"].get_data()[1], 20 * np.log10(rst.templates(f, 0.04)["T_delay"]))
+
+
+@pytest.mark.parametrize("text, A, B, Ts", [
+    ("A=[1, -1.5, 0.7]; B=[0, 1, 0.5]; Ts=0.1", [1, -1.5, 0.7], [0, 1, 0.5], 0.1),
+    ("tf([0.5, 1], [1, -1.6, 0.64], 0.1)", [1, -1.6, 0.64], [0, 0.5, 1], 0.1),
+    ("tf([1], [1, 1]); Ts=0.1", [1, -np.exp(-0.1)], [0, 1 - np.exp(-0.1)], 0.1),       # 1/(s + 1), zero-order hold
+])
+def test_a_plant_typed_in_is_read_without_running_code(text, A, B, Ts):
+    p = explore.parse_plant(text)
+    assert np.allclose(p.A, A) and np.allclose(p.B, B) and p.Ts == Ts
+
+
+@pytest.mark.parametrize("text, message", [
+    ("A=[1, -0.5]; B=[0, 1]", "got no Ts"),
+    ("__import__('os').system('true')", "is not A="),
+    ("A=[1, -0.5]; B=os.getcwd(); Ts=0.1", "B = 'os.getcwd()' is not a number"),
+    ("tf([1, 2, 3], [1, 1]); Ts=0.1", "sys must be proper"),
+    ("A=[1, -0.5]; B=[1, 1]; Ts=0.1", "B must be strictly proper"),
+])
+def test_a_bad_plant_typed_in_is_named(text, message):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        explore.parse_plant(text)
+
+
+def test_typing_a_plant_offers_it_and_draws_it_or_says_why_not():
+    explorer = explore.widget(ROOTS, n_p=6, model=1)
+    explorer.own.value = "A=[1, -1.5, 0.7]; B=[0, 1, 0.5]; Ts=0.1"
+    assert isinstance(explorer.sliders["model"].value, explore.Plant)
+    assert explorer.line.value.startswith(explore._PRE + "margins: A=[1, -1.5, 0.7]; B=[0, 1, 0.5]; Ts=0.1, n_p = 6:")
+    assert explorer.drawn[2] == explorer.sliders["model"].value
+    explorer.own.value = "A=[1, -1.5, 0.7]; B=[1, 0.5]; Ts=0.1"
+    assert "your plant: B must be strictly proper" in explorer.line.value

@@ -92,7 +92,7 @@ def test_import_rgo_opens_onto_the_methods():
         rgo = importlib.import_module("rgo")
         assert rgo is not saved["rgo"] and _rgo_modules() == ["rgo"], "rgo's modules were not imported afresh"
         assert sorted(rgo.__all__) == sorted(["data", "mechanics", "motor", "driver", "pendulum", "ident", "design",
-                                              "robust", "sim", "sampling", "poly", "checks"])
+                                              "robust", "rst", "sim", "sampling", "poly", "checks"])
         g = rgo.design.diophantine([1, -0.5], [0, 1], [1, -0.2])[1]
         assert [round(float(x), 12) for x in g] == [0.3]     # (1 - 0.5 z^-1) 1 + z^-1 0.3 = 1 - 0.2 z^-1
         assert (rgo.workbook.ledger.__name__, rgo.course.grade.__name__) == ("rgo.workbook.ledger", "rgo.course.grade")

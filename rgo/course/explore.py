@@ -34,7 +34,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from matplotlib.ticker import FuncFormatter, NullFormatter
 
-from .. import data, design, poly, robust
+from .. import data, design, poly, robust, rst
 from ..workbook import figures
 
 
@@ -119,13 +119,78 @@ def plant_of(model):
     return A, B, robust.TS, f"model {model}"
 
 
+def most_roots(model) -> int:
+    """How many closed-loop roots the explorer can place for a plant: na + nb - 1 of A (1 - z^-1) and B (the
+    controller has an integrator; :func:`rgo.rst.most_roots`).
+
+    Parameters
+    ----------
+    model : int or Plant or dict
+        As :func:`plant_of`.
+
+    Returns
+    -------
+    int
+        The count.
+
+    Examples
+    --------
+    >>> most_roots(1), most_roots(Plant([1, -1.5, 0.7], [0, 1, 0.5], Ts=0.1))
+    (9, 4)
+    """
+    A, B, Ts, _ = plant_of(model)
+    return rst.most_roots((A, B), Ts)
+
+
+def fit_roots(roots, most) -> tuple:
+    """The closed-loop roots a plant can take, at most ``most`` of them: where there are more, the fastest (smallest
+    |z|) go to the origin first, a complex pair together, so the dominant roots, which set the speed, stay.
+
+    Parameters
+    ----------
+    roots : sequence of complex
+        The roots asked for (complex ones with their conjugates).
+    most : int
+        How many the plant allows (:func:`most_roots`).
+
+    Returns
+    -------
+    tuple
+        (kept, dropped), each a list of complex in the order given.
+
+    Examples
+    --------
+    >>> fit_roots([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], 4)
+    ([(0.86+0j), (0.77+0j), (0.6+0.5j), (0.6-0.5j)], [(-0.5+0j)])
+    >>> fit_roots([0.9, 0.5 + 0.5j, 0.5 - 0.5j], 2)           # a pair cannot be split: the real root stays
+    ([(0.9+0j)], [(0.5+0.5j), (0.5-0.5j)])
+    """
+    roots = [complex(r) for r in roots]
+    groups, used = [], set()
+    for i, z in enumerate(roots):
+        if i in used:
+            continue
+        used.add(i)
+        mate = next((j for j, w in enumerate(roots) if j not in used and abs(z.imag) > 1e-12
+                     and abs(w - z.conjugate()) < 1e-9), None)
+        if mate is not None:
+            used.add(mate)
+        groups.append([i] if mate is None else [i, mate])
+    keep, room = set(), most
+    for g in sorted(groups, key=lambda g: -abs(roots[g[0]])):        # the slowest first
+        if len(g) <= room:
+            keep.update(g)
+            room -= len(g)
+    return [z for i, z in enumerate(roots) if i in keep], [z for i, z in enumerate(roots) if i not in keep]
+
+
 def design_for(roots, n_p, model):
     """(Ai, B, T, F, G) for closed-loop ``roots``, Youla order ``n_p`` (-1: minimal) and plant ``model``.
 
     Parameters
     ----------
     roots : array_like
-        Closed-loop roots in z.
+        Closed-loop roots in z, at most :func:`most_roots` of them (:func:`fit_roots` chooses those that fit).
     n_p : int
         Youla order (-1: minimal).
     model : int or Plant
@@ -136,18 +201,38 @@ def design_for(roots, n_p, model):
     tuple of numpy.ndarray
         (Ai, B, T, F, G), Ai = A (1 - z^-1): the controller has an integrator.
     """
-    A, B, _, _ = plant_of(model)
-    if not isinstance(n_p, (int, np.integer)) or n_p < -1:
+    K = controller_for(roots, n_p, model)
+    return design.with_integrator(K.A), K.B, design.poly_from_roots(roots), K.F, K.G
+
+
+def controller_for(roots, n_p, model) -> rst.Controller:
+    """The explorer's design as an RST controller (:func:`rgo.rst.place`, with an integrator).
+
+    Parameters
+    ----------
+    roots : array_like
+        Closed-loop roots in z (at most :func:`most_roots`).
+    n_p : int
+        Youla order (-1: minimal).
+    model : int or Plant
+        Table 5.3 model (1-5), or a plant of one's own.
+
+    Returns
+    -------
+    rgo.rst.Controller
+        The design.
+    """
+    A, B, Ts, _ = plant_of(model)
+    return _controller(A, B, Ts, roots, n_p)
+
+
+def _controller(A, B, Ts, roots, n_p) -> rst.Controller:
+    if isinstance(n_p, bool) or not isinstance(n_p, (int, np.integer)) or n_p < -1:
         raise ValueError(f"n_p must be -1 (minimal order) or a non-negative integer, got {n_p!r}")
     roots = np.asarray([complex(r) for r in roots])
     if np.any(np.abs(roots) >= 1):
         raise ValueError("every closed-loop root must lie inside the unit circle")
-    Ai = design.with_integrator(A)
-    T = design.poly_from_roots(roots)
-    F, G = design.diophantine(Ai, B, T)
-    if n_p >= 0:
-        F, G, _ = design.youla(Ai, B, F, G, n_p)
-    return Ai, B, T, F, G
+    return rst.place((A, B), roots, Ts=Ts, n_p=None if n_p < 0 else int(n_p))
 
 
 def _order(n_p):
@@ -194,7 +279,16 @@ def margins_line(metrics, n_p, model) -> str:
     if P:
         text += (f" although the loop is open-loop unstable ({P} pole{'s' * (P != 1)} outside the unit circle, "
                  f"encircled {m['encirclements']} time{'s' * (m['encirclements'] != 1)} counter-clockwise)")
-    return where + text
+    return where + text + _dropped_text(metrics)
+
+
+def _dropped_text(metrics) -> str:
+    dropped = metrics.get("dropped") or []
+    if not dropped:
+        return ""
+    n = len(metrics.get("roots", []))
+    return (f"; this plant places at most {n} root{'s' * (n != 1)} (na + nb - 1 with the integrator): "
+            f"{design.roots_text(dropped)} left at the origin")
 
 
 def coefficients_text(F, G, H) -> str:
@@ -221,6 +315,13 @@ def coefficients_text(F, G, H) -> str:
     """
     fmt = lambda p: "[" + ", ".join(f"{c:.4g}" for c in np.asarray(p, dtype=float)) + "]"
     return f"F = {fmt(F)}\nG = {fmt(G)}\nH = {H:.4g}   (controller: F (1 - z^-1) u = H r - G y)"
+
+
+def _nice(seconds) -> float:
+    """The next of 1, 2, 5, 10, 20 ... s at or above ``seconds``: a step plot's horizon that a slider's small steps
+    leave as it is."""
+    k = math.floor(math.log10(seconds))
+    return float(next(m * 10.0 ** k for m in (1, 2, 5, 10) if m * 10.0 ** k >= seconds * (1 - 1e-12)))
 
 
 def _plain_log_ticks(ax):
@@ -272,8 +373,9 @@ class Picture:
     """The explorer's six plots as one figure whose lines are updated in place, design after design.
 
     A design's plots: the step response and the control effort, the pole-zero map with the unit circle, the loop's
-    Bode magnitude and phase with its crossings marked, and its Nyquist plot, fitted to the curve around -1, with
-    the modulus-margin circle. The figure, its axes and their text are made once. With ``sticky`` (the explorer's
+    Bode magnitude and phase with its crossings marked, its Nyquist plot, fitted to the curve around -1, with
+    the modulus-margin circle, and the sensitivity functions |S|, |T| and |K S| with the modulus-margin (0.5) and
+    delay-margin (one sample) templates (:mod:`rgo.rst`). The figure, its axes and their text are made once. With ``sticky`` (the explorer's
     sliders) an axis keeps its limits while the new design fits them well enough; then only the curves are drawn
     again over the frame already drawn (matplotlib's blitting), which is most of a slider's moves: drawing the
     frame's text is what makes a picture slow.
@@ -281,7 +383,7 @@ class Picture:
     Parameters
     ----------
     dpi : float
-        The picture's resolution (its size is 11 x 6.2 in).
+        The picture's resolution (its size is 11 x 8.6 in).
     sticky : bool
         Keep axis limits that still fit, and redraw only the curves (the explorer); otherwise every design gets
         the limits that fit it (:func:`draw`).
@@ -300,10 +402,12 @@ class Picture:
     def __init__(self, dpi=80, sticky=False):
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         self.sticky, self.redrawn, self._frame, self._stale = bool(sticky), True, None, True
-        self.fig = fig = Figure(figsize=(11, 6.2), dpi=dpi)       # not pyplot's: see the module's docstring
+        self.fig = fig = Figure(figsize=(11, 8.6), dpi=dpi)       # not pyplot's: see the module's docstring
         FigureCanvasAgg(fig)
-        ax = fig.subplots(2, 3)
-        self.axes = {"y": ax[0, 0], "u": ax[0, 1], "pz": ax[0, 2], "mag": ax[1, 0], "ph": ax[1, 1], "ny": ax[1, 2]}
+        grid = fig.add_gridspec(3, 3)
+        ax = np.array([[fig.add_subplot(grid[i, j]) for j in range(3)] for i in range(2)])
+        self.axes = {"y": ax[0, 0], "u": ax[0, 1], "pz": ax[0, 2], "mag": ax[1, 0], "ph": ax[1, 1], "ny": ax[1, 2],
+                     "sens": fig.add_subplot(grid[2, :])}
         a = self.axes
         line = lambda key, *args, **kw: a[key].plot([], [], *args, **kw)[0]
         self.lines = {"y": line("y", drawstyle="steps-post"), "u": line("u", drawstyle="steps-post")}
@@ -340,8 +444,16 @@ class Picture:
         self.circle = Circle((-1, 0), 0.5, fill=False, ls="--", color="C3", lw=0.8)
         a["ny"].add_patch(self.circle)
         a["ny"].set(aspect="equal", xlabel="Re L", ylabel="Im L")
+        a["sens"].set_xscale("log")
+        for key, label in (("S", "|S| = |A R / P|"), ("T", "|T| = |B S / P|"), ("KS", "|K S| = |A S / P| (input)")):
+            self.lines["sens_" + key] = line("sens", label=label)
+        self.lines["sens_mm"] = line("sens", "k--", lw=0.8, label="|S| template: modulus margin 0.5")
+        self.lines["sens_dm"] = line("sens", "k:", lw=0.8, label="|T| template: delay margin 1 sample")
+        a["sens"].set(title="sensitivity functions (P = A R + B S)", xlabel="frequency [Hz]", ylabel="[dB]")
+        a["sens"].legend(fontsize=6, loc="lower right", ncol=2)
+        _plain_log_ticks(a["sens"])
         # a fixed layout: tight_layout's measuring of every label took longer than designing and drawing together
-        fig.subplots_adjust(left=0.06, right=0.985, bottom=0.08, top=0.95, wspace=0.32, hspace=0.42)
+        fig.subplots_adjust(left=0.06, right=0.985, bottom=0.06, top=0.965, wspace=0.32, hspace=0.45)
         self._moving = [*self.lines.values(), self.circle, a["ny"].title]
         for artist in self._moving:
             artist.set_animated(self.sticky)
@@ -354,39 +466,41 @@ class Picture:
         for axis, lim in (("x", x), ("y", y)):
             if self.sticky and self._frame is not None and _keeps(getattr(ax, f"get_{axis}lim")(), lim):
                 continue
-            if self.sticky and not (axis == "x" and key in ("y", "u", "mag", "ph")):
+            if self.sticky and not (axis == "x" and key in ("y", "u", "mag", "ph", "sens")):
                 d = 0.15 * (lim[1] - lim[0])
                 lim = (lim[0] - d, lim[1] + d)
             getattr(ax, f"set_{axis}lim")(*lim)
             self._stale = True
 
-    def show(self, roots, n_p=6, model=1, seconds=4.0) -> dict:
+    def show(self, roots, n_p=6, model=1, seconds=None) -> dict:
         """Put one design's plots in the picture.
 
         Parameters
         ----------
         roots : array_like
-            Closed-loop roots in z.
+            Closed-loop roots in z; where the plant allows fewer, the fastest go to the origin (:func:`fit_roots`).
         n_p : int
             Youla order (-1: minimal).
         model : int or Plant
             Table 5.3 model (1-5), or a plant of one's own.
-        seconds : float
-            Length of the step response (s).
+        seconds : float, optional
+            Length of the step response (s); by default it follows the slowest root (:func:`rgo.rst.horizon`).
 
         Returns
         -------
         dict
-            The design's metrics: ``||G||_2``, ``margins`` (:func:`rgo.robust.margins`), ``F``, ``G``, ``H``.
+            The design's metrics: ``||G||_2``, ``margins`` (:func:`rgo.robust.margins`), ``F``, ``G``, ``H``,
+            ``roots`` (those placed) and ``dropped`` (those the plant could not take, left at the origin).
         """
-        A, _, Ts, _ = plant_of(model)
-        Ai, B, T, F, G = design_for(roots, n_p, model)
-        H = design.integrator_precompensator(G)
-        cl = design.closed_loop(Ai, B, F, G, H, Ts, integral=True)     # u itself: the controller holds the integrator
-        t = np.arange(0, seconds, Ts)
-        y = np.asarray(control.step_response(cl["r->y"], T=t).outputs).ravel()
-        u = np.asarray(control.step_response(cl["r->u"], T=t).outputs).ravel()
-        L = robust.loop(Ai, B, F, G, Ts)
+        A, B, Ts, _ = plant_of(model)
+        kept, dropped = fit_roots(roots, rst.most_roots((A, B), Ts))
+        K = _controller(A, B, Ts, kept, n_p)
+        F, G, H, B = K.F, K.G, K.H, K.B
+        T = design.poly_from_roots(kept)
+        seconds = _nice(rst.horizon(kept, Ts)) if seconds is None else seconds
+        step = K.step(seconds=seconds)                  # u itself: the controller holds the integrator
+        t, y, u = step["t"], step["y"], step["u"]
+        L = K.loop()
         m = robust.margins(L)
         nyq = 0.5 / Ts
         f = np.logspace(np.log10(nyq) - 3.5, np.log10(nyq * 0.999), 800)
@@ -394,10 +508,10 @@ class Picture:
         lines, set_ = self.lines, (lambda key, x, y: self.lines[key].set_data(x, y))
         set_("y", t, y)
         set_("u", t, u)
-        self._limit("y", (0, seconds), _span(y))
-        self._limit("u", (0, seconds), _span(u))
+        self._limit("y", (0, t[-1]), _span(y))
+        self._limit("u", (0, t[-1]), _span(u))
         roots_of = {"poles": design.roots_z(A), "zeros": design.roots_z(B),
-                    "controller": design.roots_z(np.convolve(F, [1, -1])), "roots": design.roots_z(T)}
+                    "controller": design.roots_z(K.R), "roots": design.roots_z(T)}
         for key, r in roots_of.items():
             set_(key, np.real(r), np.imag(r))
         every = np.r_[[complex(v) for r in roots_of.values() for v in np.ravel(r)], 1, -1, 1j, -1j]
@@ -425,7 +539,16 @@ class Picture:
         self.circle.set_radius(m["modulus_margin"])
         self.axes["ny"].set_title(f"Nyquist (circle: modulus margin {m['modulus_margin']:.2f})")
         self._limit("ny", *_nyquist_limits(f, resp, m))
-        return {"||G||_2": design.l2_norm(G), "margins": m, "F": F, "G": G, "H": H}
+        sens = K.sensitivity_response(f)
+        tpl = rst.templates(f, Ts)
+        db = lambda v: 20 * np.log10(np.maximum(v, 1e-12))
+        for key in ("S", "T", "KS"):
+            set_("sens_" + key, f, db(sens[key]))
+        set_("sens_mm", f, db(tpl["S_modulus"]))
+        set_("sens_dm", f, db(tpl["T_delay"]))
+        self._limit("sens", (f[0], f[-1]), _span(np.clip(db(np.r_[sens["S"], sens["T"], sens["KS"]]), -80, None), 6))
+        return {"||G||_2": design.l2_norm(G), "margins": m, "F": F, "G": G, "H": H, "roots": kept, "dropped": dropped,
+                "peaks_dB": {k: float(db(sens[k]).max()) for k in ("S", "T", "KS")}}
 
     def png(self) -> bytes:
         """The picture as PNG: with ``sticky``, the frame drawn again only where an axis changed its limits.
@@ -455,7 +578,7 @@ class Picture:
         return buf.getvalue()
 
 
-def draw(roots, n_p=6, model=1, seconds=4.0):
+def draw(roots, n_p=6, model=1, seconds=None):
     """Draw the six plots for one design; returns (figure, metrics).
 
     Parameters
@@ -466,8 +589,8 @@ def draw(roots, n_p=6, model=1, seconds=4.0):
         Youla order (-1: minimal).
     model : int or Plant
         Table 5.3 model (1-5), or a plant of one's own.
-    seconds : float
-        Length of the step response (s).
+    seconds : float, optional
+        Length of the step response (s); by default it follows the slowest root.
 
     Returns
     -------
@@ -529,10 +652,10 @@ class Explorer(W.VBox):
         roots = [complex(r) for r in roots]
         real = [r.real for r in roots if abs(r.imag) < 1e-12]
         pairs = [r for r in roots if r.imag > 1e-12]
-        sliders = {f"r{i + 1}": W.FloatSlider(value=v, min=-0.95, max=0.95, step=0.01, description=f"real root {i + 1}")
-                   for i, v in enumerate(real)}
+        sliders = {f"r{i + 1}": W.FloatSlider(value=v, min=-ROOT_MAX, max=ROOT_MAX, step=0.01,
+                                              description=f"real root {i + 1}") for i, v in enumerate(real)}
         for k, z in enumerate(pairs, start=1):
-            sliders[f"mag{k}"] = W.FloatSlider(value=abs(z), min=0.0, max=0.95, step=0.001, readout_format=".3f",
+            sliders[f"mag{k}"] = W.FloatSlider(value=abs(z), min=0.0, max=ROOT_MAX, step=0.001, readout_format=".3f",
                                                description=f"pair {k} |z|")
             sliders[f"ang{k}"] = W.FloatSlider(value=float(np.degrees(np.angle(z))), min=0, max=180, step=0.1,
                                                readout_format=".1f", description=f"pair {k} angle")
@@ -540,20 +663,44 @@ class Explorer(W.VBox):
         options = ([(plant.name, plant)] if plant is not None else []) + [(f"model {k}", k) for k in range(1, 6)]
         sliders["model"] = W.Dropdown(options=options, value=model, description="plant")
         self.sliders, self._pairs = sliders, len(pairs)
+        # the given design, exactly: a slider stands for its given value until it is moved off the step it was
+        # rounded to (the slider's own value is rounded to its step, in the browser too)
+        self._given = {**{f"r{i + 1}": complex(v) for i, v in enumerate(real)},
+                       **{f"pair{k}": z for k, z in enumerate(pairs, start=1)}}
+        self._at = {k: s.value for k, s in sliders.items()}
+        self.own = W.Text(value="", placeholder="A=[1, -1.5, 0.7]; B=[0, 1, 0.5]; Ts=0.1   or   tf([12], [0.25, 1, 0]); Ts=0.04",
+                          description="your plant", continuous_update=False, layout=W.Layout(width="95%"))
+        self.own.observe(self._own_plant, names="value")
         self.plot = W.Image(format="png")
         self.picture = Picture(sticky=True)
         self.line = W.HTML()
         self.coefficients = W.HTML()
         self.drawn = None
         self._lock = threading.Lock()
-        super().__init__([*sliders.values(), self.plot, self.line, self.coefficients])
+        super().__init__([*sliders.values(), self.own, self.plot, self.line, self.coefficients])
         self.add_class("rgo-explorer")
         for s in sliders.values():
             s.observe(self.redraw, names="value")
         self.redraw()
 
+    def _own_plant(self, change) -> None:
+        """The plant typed in: offered in the plant menu and chosen, or why it cannot be (in the margins line)."""
+        text = change["new"].strip()
+        if not text:
+            return
+        try:
+            plant = parse_plant(text)
+        except (ValueError, TypeError, SyntaxError) as exc:
+            self.line.value = f"{_PRE}your plant: {html.escape(str(exc))}</pre>"
+            return
+        menu = self.sliders["model"]
+        menu.options = [(plant.name, plant)] + [o for o in menu.options if not isinstance(o[1], Plant)
+                                                or o[1].name != plant.name]
+        menu.value = plant
+
     def design(self) -> tuple:
-        """The design the sliders show now.
+        """The design the sliders show now: a slider still on the step its given value was rounded to stands for
+        the given value itself (the first design is the given one exactly).
 
         Returns
         -------
@@ -561,10 +708,14 @@ class Explorer(W.VBox):
             (roots as a tuple of complex, n_p, model).
         """
         v = {k: s.value for k, s in self.sliders.items()}
-        roots = [complex(v[k]) for k in v if k.startswith("r")]
+        still = lambda k: v[k] == self._at[k]
+        roots = [self._given[k] if still(k) else complex(v[k]) for k in v if k.startswith("r")]
         for k in range(1, self._pairs + 1):
-            z = v[f"mag{k}"] * np.exp(1j * np.radians(v[f"ang{k}"]))
-            roots += [complex(z), complex(np.conj(z))]
+            if still(f"mag{k}") and still(f"ang{k}"):
+                z = self._given[f"pair{k}"]
+            else:
+                z = complex(v[f"mag{k}"] * np.exp(1j * np.radians(v[f"ang{k}"])))
+            roots += [z, z.conjugate()]
         return tuple(roots), int(v["n_p"]), v["model"]
 
     def redraw(self, change=None) -> None:
@@ -591,6 +742,7 @@ class Explorer(W.VBox):
                 self.line.value = f"{_PRE}no design for these roots: {html.escape(str(exc))}</pre>"
                 self.coefficients.value = ""
             else:
+                self._offer(metrics.get("dropped", []))
                 self.plot.value = self.picture.png()
                 self.line.value = (f"{_PRE}margins: {html.escape(margins_line(metrics, n_p, model))} "
                                    f"(roots {design.roots_text(roots)})</pre>")
@@ -598,6 +750,87 @@ class Explorer(W.VBox):
                     text = coefficients_text(metrics["F"], metrics["G"], metrics["H"])
                     self.coefficients.value = f"<pre class='rgo-coefficients'>{html.escape(text)}</pre>"
             self.drawn = now
+
+
+    def _offer(self, dropped) -> None:
+        """Grey out the sliders of the roots the plant cannot take (they are left at the origin)."""
+        out = {complex(z) for z in dropped}
+        for k, sl in self.sliders.items():
+            if k.startswith("r"):
+                sl.disabled = self._root_of(k) in out
+            elif k.startswith(("mag", "ang")):
+                z = self._root_of("pair" + k[3:])
+                sl.disabled = z in out or z.conjugate() in out
+
+    def _root_of(self, key) -> complex:
+        roots = self.design()[0]
+        reals = [k for k in self.sliders if k.startswith("r")]
+        if key in reals:
+            return roots[reals.index(key)]
+        return roots[len(reals) + 2 * (int(key[4:]) - 1)]
+
+
+#: the largest |z| the sliders reach
+ROOT_MAX = 0.99
+
+
+def parse_plant(text) -> Plant:
+    """A plant typed in: ``A=[...]; B=[...]; Ts=...`` (z^-1, B with its delay), or a python-control transfer
+    function ``tf(num, den)`` with ``Ts=...`` (continuous, sampled through a zero-order hold) or ``tf(num, den, Ts)``
+    (discrete). Only numbers and lists are read (no code is run).
+
+    Parameters
+    ----------
+    text : str
+        What was typed.
+
+    Returns
+    -------
+    Plant
+        The plant, named after what was typed.
+
+    Examples
+    --------
+    >>> parse_plant("A=[1, -1.5, 0.7]; B=[0, 1, 0.5]; Ts=0.1").A
+    (1.0, -1.5, 0.7)
+    >>> p = parse_plant("tf([12], [0.25, 1, 0]); Ts=0.04")
+    >>> [round(b, 5) for b in p.B], p.Ts
+    ([0.0, 0.03643, 0.03454], 0.04)
+    >>> parse_plant("A=[1, -0.5]; Ts=0.1")
+    Traceback (most recent call last):
+    ...
+    ValueError: your plant: give A=[...]; B=[...]; Ts=... or tf(num, den); Ts=... (got no B)
+    """
+    import ast
+    if not isinstance(text, str):
+        raise TypeError(f"text must be a string, got {type(text).__name__}")
+    fields, tf_args = {}, None
+    for part in [p.strip() for p in text.replace("\n", ";").split(";") if p.strip()]:
+        if part.startswith("tf(") and part.endswith(")"):
+            try:
+                tf_args = ast.literal_eval("(" + part[3:-1] + ",)")
+            except (ValueError, SyntaxError):
+                raise ValueError(f"your plant: {part!r} is not tf(num, den) or tf(num, den, Ts) with numbers") from None
+            continue
+        key, eq, value = part.partition("=")
+        key = key.strip()
+        if not eq or key not in ("A", "B", "Ts"):
+            raise ValueError(f"your plant: {part!r} is not A=[...], B=[...], Ts=... or tf(...)")
+        try:
+            fields[key] = ast.literal_eval(value.strip())
+        except (ValueError, SyntaxError):
+            raise ValueError(f"your plant: {key} = {value.strip()!r} is not a number or a list of numbers") from None
+    Ts = fields.get("Ts")
+    if tf_args is not None:
+        if not 2 <= len(tf_args) <= 3 or set(fields) - {"Ts"}:
+            raise ValueError("your plant: give tf(num, den); Ts=... or tf(num, den, Ts), without A or B")
+        sys = control.tf(*tf_args)
+        A, B, Ts = poly.from_tf(sys, Ts)
+        return Plant(tuple(A), tuple(B), Ts, name=text.strip())
+    missing = [k for k in ("A", "B", "Ts") if k not in fields]
+    if missing:
+        raise ValueError(f"your plant: give A=[...]; B=[...]; Ts=... or tf(num, den); Ts=... (got no {missing[0]})")
+    return Plant(fields["A"], fields["B"], fields["Ts"], name=text.strip())
 
 
 #: The explorer's controls, by the name the notebook calls (``explore.widget(roots, n_p, model)``).

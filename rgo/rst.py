@@ -1,0 +1,718 @@
+"""Pole placement in a course's own terms: R, S, T controllers of python-control plants, their loops, margins and
+sensitivity functions.
+
+A controller here is the two-degree-of-freedom law R(z^-1) u = T(z^-1) r - S(z^-1) y of an RST course (Landau &
+Zito's among them), designed by placing the roots of the closed-loop polynomial P = A R + B S. The thesis writes the
+same law F u = H r - G y with its integrator kept out of F (Chapter 6, eq 6.9; §6.8): a :class:`Controller` carries
+both, R, S, T and the thesis's F, G, H and Youla P as views of one design. The layer underneath is
+:mod:`rgo.design` (the Diophantine equation, Youla's parameterisation) and :mod:`rgo.robust` (the margins); the
+plant comes in as python-control's ``TransferFunction`` (discrete, or continuous with a ``Ts``, through a
+zero-order hold) or as the toolkit's arrays (A, B) in z^-1.
+
+The sensitivity functions, for the loop L = B S / (A R) with P = A R + B S:
+
+- ``S`` = A R / P, output sensitivity (an output disturbance to y); 1 / ||S||_inf is the modulus margin;
+- ``T`` = B S / P, complementary sensitivity (r -> y for T = S, and measurement noise to y, sign aside);
+- ``KS`` = A S / P, input sensitivity (an output disturbance or measurement noise to u, sign aside);
+- ``e->u`` = S / P, the ARX equation error e of A y = B u + e to u (the noise to input of §7.1).
+
+Templates (sufficient conditions, derived from the loop, not a reading): a modulus margin of at least ``dM`` is
+|S| <= 1 / dM everywhere; a delay margin of at least ``tau`` holds when |T(e^jw)| < 1 / |1 - e^(-j w tau)| at
+every frequency (1 + L e^(-j w tau) = (1 + L) - L (1 - e^(-j w tau)) cannot vanish), and since S = 1 - T that
+bounds |S| between 1 - 1 / |1 - e^(-j w tau)| and 1 + 1 / |1 - e^(-j w tau)|.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import control
+import numpy as np
+
+from . import checks, data, design, poly, robust
+
+SENSITIVITIES = ("S", "T", "KS", "e->u")
+"""The names of :meth:`Controller.sensitivity`'s functions, in the order the figure draws them."""
+
+
+def as_plant(plant, Ts=None):
+    """A plant as the toolkit's polynomials in z^-1, ``(A, B, Ts)``, from a python-control transfer function or
+    from arrays.
+
+    Parameters
+    ----------
+    plant : control.TransferFunction or tuple
+        A SISO transfer function (discrete, or continuous sampled at ``Ts`` through a zero-order hold:
+        :func:`rgo.poly.from_tf`), or ``(A, B)`` in z^-1 (A monic, B with its delay as leading zeros).
+    Ts : float, optional
+        The sampling time (s): required with arrays and with a continuous transfer function.
+
+    Returns
+    -------
+    tuple
+        (A, B, Ts), B padded with zeros to at least A's length.
+
+    Examples
+    --------
+    >>> import control
+    >>> A, B, Ts = as_plant(control.tf([0.5], [1, -0.5], 0.1))
+    >>> A.tolist(), B.tolist(), Ts
+    ([1.0, -0.5], [0.0, 0.5], 0.1)
+    >>> as_plant(([1, -0.5], [0, 0.5]))
+    Traceback (most recent call last):
+    ...
+    ValueError: Ts must be given with a plant given as arrays (A, B): the sampling time in s
+    """
+    if isinstance(plant, control.TransferFunction):
+        try:
+            A, B, Ts = poly.from_tf(plant, Ts)
+        except ValueError as exc:
+            if str(exc).startswith("Ts"):
+                raise
+            raise ValueError(f"plant: {exc}") from None
+    elif isinstance(plant, (tuple, list)) and len(plant) == 2:
+        try:
+            A = poly.check("A", plant[0], monic=True)
+            B = poly.check("B", plant[1])
+        except (ValueError, TypeError) as exc:
+            raise type(exc)(f"plant (A, B): {exc}") from None
+        if Ts is None:
+            raise ValueError("Ts must be given with a plant given as arrays (A, B): the sampling time in s")
+        Ts = checks.positive("Ts", Ts)
+    else:
+        raise TypeError(f"plant must be a control.TransferFunction or a pair (A, B) of arrays in z^-1, got "
+                        f"{type(plant).__name__}")
+    n = max(A.size, B.size)
+    return A, np.pad(B, (0, n - B.size)), float(Ts)
+
+
+def _readonly(p) -> np.ndarray:
+    a = np.array(p, dtype=float)
+    a.flags.writeable = False
+    return a
+
+
+class Controller:
+    """An RST controller R u = T r - S y for a plant B/A sampled at Ts: the result of :func:`place`.
+
+    Build it with :func:`place` (or :func:`thesis_controller`); the arrays are read-only, so that a controller handed
+    to several users stays the one designed.
+
+    Parameters
+    ----------
+    A, B : array_like
+        The plant's own polynomials in z^-1 (A monic, B with its delay), the controller's integrator not included.
+    R, S, T : array_like
+        The controller: R monic, S and T (here T is a constant, the reference gain).
+    Ts : float
+        The sampling time (s).
+    integral : bool
+        Whether R holds an integrator (1 - z^-1) (the thesis's designs).
+    P : array_like, optional
+        The thesis's Youla polynomial (the RST literature's Q) the design was raised by; empty for a minimal order.
+    F : array_like, optional
+        The thesis's F as designed (R = F (1 - z^-1) with ``integral``), kept as it is; by default R's quotient by
+        (1 - z^-1).
+
+    Attributes
+    ----------
+    R, S, T : numpy.ndarray
+        The RST polynomials.
+    F, G, H, P : numpy.ndarray, numpy.ndarray, float, numpy.ndarray
+        The thesis's names of the same design: F = R without its integrator (R itself for ``integral=False``),
+        G = S, H = T[0], P the Youla polynomial.
+    A, B : numpy.ndarray
+        The plant's polynomials.
+    Ts : float
+        The sampling time.
+    plant : control.TransferFunction
+        B / A, sampled at Ts.
+
+    Examples
+    --------
+    >>> import control
+    >>> K = place(control.tf([0.5], [1, -0.5], 1.0), [0.2, 0.3])
+    >>> K.R.tolist(), K.S.round(3).tolist(), K.T.round(3).tolist()
+    ([1.0, -1.0], [2.0, -0.88], [1.12])
+    >>> round(float(K.closed_loop()["r->y"].dcgain()), 12)
+    1.0
+    """
+
+    def __init__(self, A, B, R, S, T, Ts, integral=True, P=(), F=None):
+        self.A = _readonly(poly.check("A", A, monic=True))
+        self.B = _readonly(poly.check("B", B))
+        self.R = _readonly(poly.check("R", R, monic=True))
+        self.S = _readonly(poly.check("S", S))
+        self.T = _readonly(poly.check("T", T))
+        self.Ts = checks.positive("Ts", Ts)
+        self.integral = checks.flag("integral", integral)
+        self.P = _readonly(np.asarray(P, dtype=float).ravel())
+        if self.integral and not poly.vanishes_at_one(self.R):
+            raise ValueError(f"R must hold the integrator (R(1) = 0) with integral=True, got R(1) = {self.R.sum():.3g}")
+        if F is None:
+            F = np.cumsum(self.R)[:-1] if self.integral else self.R
+        F = poly.check("F", F, monic=True)
+        want = np.convolve(F, [1.0, -1.0]) if self.integral else F
+        if want.size != self.R.size or not np.allclose(want, self.R, rtol=0, atol=1e-9 * np.abs(self.R).max()):
+            raise ValueError("F must be R without its integrator (R = F (1 - z^-1) with integral=True, R = F without)")
+        self._F = _readonly(F)
+
+    # the thesis's views
+    @property
+    def F(self) -> np.ndarray:
+        """The thesis's F: R without its integrator (R itself when the controller has none)."""
+        return self._F
+
+    @property
+    def G(self) -> np.ndarray:
+        """The thesis's G, which is S."""
+        return self.S
+
+    @property
+    def H(self) -> float:
+        """The thesis's H, the constant T."""
+        return float(self.T[0])
+
+    @property
+    def plant(self) -> control.TransferFunction:
+        """The plant B / A as python-control's transfer function, sampled at Ts."""
+        return poly.to_tf(self.B, self.A, self.Ts)
+
+    def characteristic(self) -> np.ndarray:
+        """The closed-loop polynomial A R + B S in z^-1 (the RST literature's P, the thesis's T).
+
+        Returns
+        -------
+        numpy.ndarray
+            Its coefficients, ascending in z^-1.
+        """
+        return design.characteristic(self.A, self.B, self.R, self.S)
+
+    def poles(self) -> np.ndarray:
+        """The closed loop's roots in z (those at the origin left out): the roots of A R + B S.
+
+        Returns
+        -------
+        numpy.ndarray
+            The roots.
+        """
+        return design.characteristic_roots(self.A, self.B, self.R, self.S)
+
+    def controller(self) -> control.TransferFunction:
+        """The feedback part S / R as python-control's transfer function (the K of K S).
+
+        Returns
+        -------
+        control.TransferFunction
+            S / R.
+        """
+        return poly.to_tf(self.S, self.R, self.Ts)
+
+    def loop(self) -> control.TransferFunction:
+        """The loop gain L = B S / (A R) as python-control's transfer function.
+
+        Returns
+        -------
+        control.TransferFunction
+            L.
+        """
+        return poly.to_tf(np.convolve(self.B, self.S), np.convolve(self.A, self.R), self.Ts)
+
+    def closed_loop(self) -> dict:
+        """The closed loop's four transfer functions: r -> y = B T / P, e -> y = R / P, r -> u = A T / P (u itself)
+        and e -> u = -S / P, with e the equation error of A y = B u + e and P = A R + B S.
+
+        Returns
+        -------
+        dict
+            ``"r->y"``, ``"e->y"``, ``"r->u"``, ``"e->u"`` (python-control transfer functions).
+        """
+        return design.closed_loop(self.A, self.B, self.R, self.S, self.H, Ts=self.Ts, integral=False)
+
+    def margins(self) -> dict:
+        """The loop's margins and Nyquist verdict, :func:`rgo.robust.margins` of :meth:`loop`.
+
+        Returns
+        -------
+        dict
+            As :func:`rgo.robust.margins`.
+        """
+        return robust.margins(self.loop())
+
+    def sensitivity(self) -> dict:
+        """The sensitivity functions (see the module's text) as python-control transfer functions.
+
+        Returns
+        -------
+        dict
+            ``"S"`` = A R / P, ``"T"`` = B S / P, ``"KS"`` = A S / P, ``"e->u"`` = S / P.
+        """
+        Pc = self.characteristic()
+        mk = lambda num: poly.to_tf(num, Pc, self.Ts)
+        return {"S": mk(np.convolve(self.A, self.R)), "T": mk(np.convolve(self.B, self.S)),
+                "KS": mk(np.convolve(self.A, self.S)), "e->u": mk(self.S)}
+
+    def sensitivity_response(self, f_Hz=None) -> dict:
+        """The magnitudes of the sensitivity functions on a frequency grid.
+
+        Parameters
+        ----------
+        f_Hz : array_like, optional
+            Frequencies (Hz) up to the Nyquist frequency; default 1,000 log-spaced over three decades below it.
+
+        Returns
+        -------
+        dict
+            ``"f_Hz"`` and one array of magnitudes per name of :data:`SENSITIVITIES`.
+        """
+        f_Hz = frequency_grid(self.Ts) if f_Hz is None else _grid("f_Hz", f_Hz, self.Ts)
+        w = 2 * np.pi * f_Hz * self.Ts
+        ev = lambda q: poly.on_unit_circle(q, w)
+        Pc = ev(self.characteristic())
+        num = {"S": np.convolve(self.A, self.R), "T": np.convolve(self.B, self.S), "KS": np.convolve(self.A, self.S),
+               "e->u": self.S}
+        return {"f_Hz": f_Hz, **{k: np.abs(ev(v) / Pc) for k, v in num.items()}}
+
+    def peaks(self) -> dict:
+        """The peak of each sensitivity function over the unit circle, with its frequency.
+
+        ||S||_inf is 1 / the modulus margin of :func:`rgo.robust.margins` (found at every stationary point, not on
+        a grid); the others are taken on a dense grid and refined by a bounded search around its largest value.
+
+        Returns
+        -------
+        dict
+            name -> (peak, f_Hz) for every name of :data:`SENSITIVITIES`.
+        """
+        from scipy.optimize import minimize_scalar
+        m = self.margins()
+        out = {"S": (1.0 / m["modulus_margin"], float(m["modulus_margin_f_Hz"]))}
+        nyq = 0.5 / self.Ts
+        f = np.linspace(0.0, nyq, 4001)
+        resp = self.sensitivity_response(np.r_[f[1:]])
+        for name in SENSITIVITIES[1:]:
+            mags = np.r_[abs(_at_one(self, name)), resp[name]]
+            k = int(np.nanargmax(mags))
+            lo, hi = f[max(k - 1, 0)], f[min(k + 1, f.size - 1)]
+            res = minimize_scalar(lambda x, key=name: -float(self.sensitivity_response([max(x, 1e-12 * nyq)])[key][0]),
+                                  bounds=(lo, hi), method="bounded", options={"xatol": 1e-10})
+            best = (float(mags[k]), float(f[k]))
+            if -res.fun > best[0]:
+                best = (float(-res.fun), float(res.x))
+            out[name] = best
+        return out
+
+    def step(self, seconds=None, n=None) -> dict:
+        """The response to a unit reference step: y and u, computed from R u = T r - S y and A y = B u.
+
+        Parameters
+        ----------
+        seconds : float, optional
+            The horizon (s); default from the slowest closed-loop root (:func:`horizon`).
+        n : int, optional
+            The number of samples instead (at least 2).
+
+        Returns
+        -------
+        dict
+            ``"t"`` (s), ``"y"``, ``"u"``.
+        """
+        from scipy.signal import lfilter
+        if n is None:
+            seconds = horizon(self.poles(), self.Ts) if seconds is None else checks.positive("seconds", seconds)
+            n = max(int(round(seconds / self.Ts)) + 1, 2)
+        else:
+            n = checks.integer("n", n, minimum=2)
+        r = np.ones(n)
+        Pc = self.characteristic()
+        return {"t": np.arange(n) * self.Ts, "y": lfilter(self.H * self.B, Pc, r), "u": lfilter(self.H * self.A, Pc, r)}
+
+    def difference_equation(self) -> str:
+        """The law the controller implements, in words a program can follow.
+
+        Returns
+        -------
+        str
+            u[k] as a sum over past samples.
+        """
+        return ("R(z^-1) u = T(z^-1) r - S(z^-1) y, i.e. u[k] = (sum_i T[i] r[k-i] - sum_i S[i] y[k-i] "
+                f"- sum_{{i>=1}} R[i] u[k-i]) / R[0], one step every Ts = {self.Ts:g} s")
+
+    def to_dict(self, name="controller") -> dict:
+        """The controller as plain numbers (what :meth:`export` writes as JSON).
+
+        Parameters
+        ----------
+        name : str
+            Its name.
+
+        Returns
+        -------
+        dict
+            ``name``, ``Ts_s``, ``R``, ``S``, ``T``, ``integral``, ``equation``, the plant's ``A`` and ``B`` and the
+            thesis's ``F``, ``G``, ``H``.
+        """
+        fl = lambda p: [float(v) for v in p]
+        return {"name": name, "Ts_s": self.Ts, "R": fl(self.R), "S": fl(self.S), "T": fl(self.T),
+                "integral": self.integral, "equation": self.difference_equation(), "A": fl(self.A), "B": fl(self.B),
+                "F": fl(self.F), "G": fl(self.G), "H": self.H}
+
+    def export(self, path, name="controller") -> dict:
+        """Write the controller with its Ts and the difference equation it implements: JSON (``.json``) or a C
+        header (``.h``) with the coefficients, a state struct and a step function.
+
+        Parameters
+        ----------
+        path : path-like
+            The file to write; its suffix chooses the format.
+        name : str
+            The controller's name (a C identifier for a header).
+
+        Returns
+        -------
+        dict
+            What was written (:meth:`to_dict`).
+        """
+        p = Path(path)
+        if p.suffix not in (".json", ".h"):
+            raise ValueError(f"path must end in .json or .h (the format), got {p.name!r}")
+        if not isinstance(name, str) or not name.isidentifier():
+            raise ValueError(f"name must be an identifier (letters, digits, _), got {name!r}")
+        rec = self.to_dict(name)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        p.write_text(json.dumps(rec, indent=1) + "\n" if p.suffix == ".json" else _c_header(rec))
+        data.wrote(p)
+        return rec
+
+    def __repr__(self):
+        r = lambda p: "[" + ", ".join(f"{v:.6g}" for v in p) + "]"
+        return (f"Controller(R={r(self.R)}, S={r(self.S)}, T={r(self.T)}, Ts={self.Ts:g}"
+                f"{'' if self.integral else ', integral=False'})")
+
+
+def _at_one(K, name):
+    """A sensitivity function's value at z = 1 (0 Hz)."""
+    return complex(K.sensitivity()[name](1.0))
+
+
+def _c_header(rec) -> str:
+    n = rec["name"]
+    arr = lambda key: f"static const double {n}_{key}[{len(rec[key])}] = {{" + \
+        ", ".join(repr(v) for v in rec[key]) + "};"
+    NR, NS, NT = len(rec["R"]), len(rec["S"]), len(rec["T"])
+    return "\n".join([
+        f"/* {n}: an RST controller written by rgo.rst.Controller.export", f" * {rec['equation']}",
+        f" * plant A = {rec['A']}, B = {rec['B']} (ascending powers of z^-1) */",
+        f"#ifndef {n.upper()}_H", f"#define {n.upper()}_H", "",
+        f"#define {n.upper()}_TS_S {rec['Ts_s']!r}", arr("R"), arr("S"), arr("T"), "",
+        "/* past samples, newest first: zero-initialise before the first step */",
+        f"typedef struct {{ double r[{NT}]; double y[{NS}]; double u[{NR}]; }} {n}_state;", "",
+        "/* one sample: the new reference r and measurement y in, the control u out */",
+        f"static double {n}_step({n}_state *s, double r, double y)", "{", "    int i;", "    double acc = 0.0;",
+        f"    for (i = {NT} - 1; i > 0; i--) s->r[i] = s->r[i - 1];", "    s->r[0] = r;",
+        f"    for (i = {NS} - 1; i > 0; i--) s->y[i] = s->y[i - 1];", "    s->y[0] = y;",
+        f"    for (i = 0; i < {NT}; i++) acc += {n}_T[i] * s->r[i];",
+        f"    for (i = 0; i < {NS}; i++) acc -= {n}_S[i] * s->y[i];",
+        f"    for (i = 1; i < {NR}; i++) acc -= {n}_R[i] * s->u[i - 1];",
+        f"    for (i = {NR} - 1; i > 0; i--) s->u[i] = s->u[i - 1];",
+        f"    s->u[0] = acc / {n}_R[0];", "    return s->u[0];", "}", "", "#endif", ""])
+
+
+def frequency_grid(Ts, n=1000) -> np.ndarray:
+    """A log-spaced frequency grid (Hz) over the three decades below the Nyquist frequency 1 / (2 Ts).
+
+    Parameters
+    ----------
+    Ts : float
+        The sampling time (s).
+    n : int
+        The number of points.
+
+    Returns
+    -------
+    numpy.ndarray
+        The frequencies, the last the Nyquist frequency.
+
+    Examples
+    --------
+    >>> f = frequency_grid(0.04, 4)
+    >>> f.round(4).tolist()
+    [0.0125, 0.125, 1.25, 12.5]
+    """
+    Ts = checks.positive("Ts", Ts)
+    n = checks.integer("n", n, minimum=2)
+    nyq = 0.5 / Ts
+    return np.logspace(np.log10(nyq) - 3, np.log10(nyq), n)
+
+
+def _grid(name, f_Hz, Ts):
+    f = checks.array(name, f_Hz)
+    if np.any(f < 0) or np.any(f > 0.5 / Ts * (1 + 1e-12)):
+        raise ValueError(f"{name} must be frequencies from 0 up to the Nyquist frequency {0.5 / Ts:g} Hz")
+    return f
+
+
+def horizon(roots, Ts, settle=0.001, lo=20, hi=20000) -> float:
+    """A step plot's horizon (s) from the slowest closed-loop root: the time its mode takes to fall to ``settle``
+    of its start, twice over (a double root, a slow overshoot), between ``lo`` and ``hi`` samples.
+
+    Parameters
+    ----------
+    roots : array_like
+        The closed-loop roots in z.
+    Ts : float
+        The sampling time (s).
+    settle : float
+        The fraction a mode decays to.
+    lo, hi : int
+        The fewest and most samples.
+
+    Returns
+    -------
+    float
+        The horizon in s.
+
+    Examples
+    --------
+    >>> round(horizon([0.5], 0.04), 2)             # 20 samples at the least
+    0.8
+    >>> round(horizon([0.98, 0.5], 0.04), 2)       # 0.98^n = 0.001: n = 342, twice over
+    27.36
+    """
+    Ts = checks.positive("Ts", Ts)
+    roots = design.check_roots("roots", roots)
+    r = float(np.max(np.abs(roots))) if roots.size else 0.0
+    if not r < 1:
+        return hi * Ts
+    n = 2 * math.ceil(math.log(settle) / math.log(r)) if r > 0 else lo
+    return min(max(n, lo), hi) * Ts
+
+
+def place(plant, roots, *, Ts=None, n_p=None, integral=True, allow_unstable=False, tol=design.REFUSE_RCOND):
+    """An RST controller placing the closed-loop roots of a plant: the Diophantine equation, raised by Youla's
+    parameterisation to n_p when asked (:func:`rgo.design.diophantine`, :func:`rgo.design.youla`).
+
+    With ``integral`` (the thesis's, §6.8) R holds an integrator, so the loop has no steady-state error to a step
+    and to a constant load: the design plant is A (1 - z^-1). The reference gain T makes the DC gain r -> y one
+    (T = S(1) with the integrator, P(1) / B(1) without).
+
+    Parameters
+    ----------
+    plant : control.TransferFunction or tuple
+        As :func:`as_plant`: a SISO transfer function, or ``(A, B)`` with ``Ts``.
+    roots : array_like
+        The closed-loop roots in z (complex ones with their conjugates), at most na + nb - 1 + ``integral`` of
+        them for the minimal order; the rest of A R + B S's roots are at the origin.
+    Ts : float, optional
+        The sampling time (s), as :func:`as_plant` needs it.
+    n_p : int, optional
+        The Youla polynomial's degree (the thesis's P, minimising ||S||_2); ``None`` for the minimal order.
+    integral : bool
+        Put an integrator in R.
+    allow_unstable, tol
+        As :func:`rgo.design.diophantine`'s.
+
+    Returns
+    -------
+    Controller
+        The design.
+
+    Raises
+    ------
+    ValueError
+        A plant without delay (B[0] != 0), roots outside the unit circle (unless ``allow_unstable``), more roots
+        than the plant's order allows (the count it allows is named), a plant whose A and B share a root.
+
+    Examples
+    --------
+    >>> import control
+    >>> K = place(control.tf([12], [0.25, 1, 0]), [0.8, 0.7, 0.6], Ts=0.04)    # a DC motor, G(s) = 12 / (s (0.25 s + 1))
+    >>> np.round(np.sort(K.poles().real), 6).tolist()
+    [0.6, 0.7, 0.8]
+    >>> place(control.tf([12], [0.25, 1, 0]), [0.8, 0.7, 0.6, 0.5, 0.4], Ts=0.04)
+    Traceback (most recent call last):
+    ...
+    ValueError: roots: 5 given, but this plant (na = 2, nb = 2, with the integrator) allows at most 4 for the minimal order; give at most 4 (the rest are at the origin)
+    """
+    A, B, Ts = as_plant(plant, Ts)
+    integral = checks.flag("integral", integral)
+    roots = design.check_roots("roots", roots)
+    if B[0] != 0:
+        raise ValueError("plant must have at least one sample of delay (B[0] == 0; a continuous plant through a "
+                         "zero-order hold has it)")
+    Ad = design.with_integrator(A) if integral else A
+    na, nb = design.degree(Ad), design.degree(B)
+    most = max(na + nb - 1, nb)
+    if roots.size > most:
+        raise ValueError(f"roots: {roots.size} given, but this plant (na = {design.degree(A)}, nb = {nb}"
+                         f"{', with the integrator' if integral else ''}) allows at most {most} for the minimal "
+                         f"order; give at most {most} (the rest are at the origin)")
+    Tc = design.poly_from_roots(roots)
+    F, G = design.diophantine(Ad, B, Tc, tol=tol, allow_unstable=allow_unstable)
+    P = np.array([])
+    if n_p is not None:
+        F, G, P = design.youla(Ad, B, F, G, checks.integer("n_p", n_p))
+    R = np.convolve(F, [1.0, -1.0]) if integral else F
+    H = design.integrator_precompensator(G) if integral else design.precompensator(B, Tc)
+    return Controller(A, B, R, G, [H], Ts, integral=integral, P=P, F=F)
+
+
+def most_roots(plant, Ts=None, integral=True) -> int:
+    """How many closed-loop roots :func:`place` can place for a plant at the minimal order: na + nb - 1 of the
+    design plant (A (1 - z^-1) with ``integral``).
+
+    Parameters
+    ----------
+    plant : control.TransferFunction or tuple
+        As :func:`as_plant`.
+    Ts : float, optional
+        As :func:`as_plant`.
+    integral : bool
+        Whether R holds an integrator.
+
+    Returns
+    -------
+    int
+        The count.
+
+    Examples
+    --------
+    >>> most_roots(([1, -0.5], [0, 0.5]), Ts=1.0)
+    2
+    """
+    A, B, _ = as_plant(plant, Ts)
+    na = design.degree(A) + bool(checks.flag("integral", integral))
+    nb = design.degree(B)
+    return max(na + nb - 1, nb)
+
+
+def thesis_controller(order=6) -> Controller:
+    """A controller of Tables 6.1-6.3 (§6.8's design on the reconstructed model 1 of Table 5.3) as a
+    :class:`Controller`: ``"min"`` or n_p = 0..7 (the thesis's selected one is n_p = 6).
+
+    Parameters
+    ----------
+    order : str or int
+        As :func:`rgo.robust.controller`.
+
+    Returns
+    -------
+    Controller
+        R = F (1 - z^-1), S = G, T = G(1), at the thesis's Ts.
+
+    Examples
+    --------
+    >>> K = thesis_controller(6)
+    >>> len(K.S), K.Ts
+    (12, 0.04)
+    """
+    Ai, B, _, _ = robust.thesis_design()
+    F, G, P = robust.controller(order)
+    return Controller(design.without_integrator(Ai), B, np.convolve(F, [1.0, -1.0]), G, [G.sum()], data.TS, P=P, F=F)
+
+
+def sensitivity_figure(controllers, f_Hz=None, *, modulus_margin=0.5, delay_margin_s=None, names=SENSITIVITIES,
+                       axes=None):
+    """A teacher's standard plot: |S|, |T|, |K S| and |e -> u| in dB against frequency, with the modulus-margin and
+    delay-margin templates (see the module's text), one panel per function, one line per controller.
+
+    Parameters
+    ----------
+    controllers : Controller or dict
+        One controller, or name -> Controller (all at one Ts).
+    f_Hz : array_like, optional
+        The frequency grid (default :func:`frequency_grid`).
+    modulus_margin : float
+        The modulus margin the |S| template asks for (0.5, -6 dB, is a course's usual value).
+    delay_margin_s : float, optional
+        The delay margin the templates ask for (default one sample, Ts).
+    names : sequence of str
+        Which functions, from :data:`SENSITIVITIES`.
+    axes : sequence of matplotlib.axes.Axes, optional
+        One per name; default a new figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
+    import matplotlib.pyplot as plt
+    Ks = {"controller": controllers} if isinstance(controllers, Controller) else dict(controllers)
+    if not Ks or not all(isinstance(K, Controller) for K in Ks.values()):
+        raise TypeError("controllers must be a Controller or a non-empty dict name -> Controller")
+    Ts = next(iter(Ks.values())).Ts
+    if any(not math.isclose(K.Ts, Ts) for K in Ks.values()):
+        raise ValueError("controllers must share one sampling time Ts")
+    if isinstance(names, str) or not isinstance(names, (list, tuple)):
+        raise TypeError(f"names must be a list of some of {SENSITIVITIES}, got {names!r}")
+    bad = [n for n in names if n not in SENSITIVITIES]
+    if bad or not names:
+        raise ValueError(f"names must be some of {SENSITIVITIES}, got {list(names)!r}")
+    f = frequency_grid(Ts) if f_Hz is None else _grid("f_Hz", f_Hz, Ts)
+    tpl = templates(f, Ts, modulus_margin=modulus_margin, delay_margin_s=delay_margin_s)
+    if axes is None:
+        fig, axes = plt.subplots(len(names), 1, figsize=(7, 2.3 * len(names)), sharex=True, squeeze=False)
+        axes = axes[:, 0]
+    fig = axes[0].figure
+    db = lambda m: 20 * np.log10(np.maximum(m, 1e-300))
+    for name, K in Ks.items():
+        resp = K.sensitivity_response(f)
+        for ax, key in zip(axes, names):
+            ax.semilogx(f, db(resp[key]), label=name)
+    label = {"S": "|S| = |A R / P|", "T": "|T| = |B S / P|", "KS": "|K S| = |A S / P|", "e->u": "|e -> u| = |S / P|"}
+    for ax, key in zip(axes, names):
+        if key == "S":
+            ax.semilogx(f, db(tpl["S_modulus"]), "k--", lw=1, label=f"modulus margin {modulus_margin:g}")
+            ax.semilogx(f, db(tpl["S_delay_upper"]), "k:", lw=1, label=f"delay margin {tpl['delay_margin_s']:g} s")
+            lower = tpl["S_delay_lower"]
+            ax.semilogx(f[lower > 0], db(lower[lower > 0]), "k:", lw=1)
+        elif key == "T":
+            ax.semilogx(f, db(tpl["T_delay"]), "k:", lw=1, label=f"delay margin {tpl['delay_margin_s']:g} s")
+        ax.set_ylabel(f"{label[key]} [dB]", fontsize=8)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    axes[-1].set_xlabel("frequency [Hz]")
+    return fig
+
+
+def templates(f_Hz, Ts, *, modulus_margin=0.5, delay_margin_s=None) -> dict:
+    """The modulus-margin and delay-margin templates on a frequency grid (sufficient conditions; see the module's
+    text).
+
+    Parameters
+    ----------
+    f_Hz : array_like
+        Frequencies (Hz), up to the Nyquist frequency.
+    Ts : float
+        The sampling time (s).
+    modulus_margin : float
+        The modulus margin asked for, in (0, 1].
+    delay_margin_s : float, optional
+        The delay margin asked for (s); default one sample, Ts.
+
+    Returns
+    -------
+    dict
+        ``"f_Hz"``, ``"S_modulus"`` (1 / the modulus margin), ``"T_delay"`` (1 / |1 - e^(-j w tau)|),
+        ``"S_delay_upper"`` (1 + that), ``"S_delay_lower"`` (1 - that, where positive; 0 elsewhere),
+        ``"delay_margin_s"``.
+
+    Examples
+    --------
+    >>> t = templates([6.25, 12.5], 0.04)           # tau = Ts: |1 - e^(-j w Ts)| = 2 at the Nyquist frequency
+    >>> t["T_delay"].round(4).tolist(), t["S_delay_lower"].round(4).tolist()
+    ([0.7071, 0.5], [0.2929, 0.5])
+    """
+    Ts = checks.positive("Ts", Ts)
+    f = _grid("f_Hz", f_Hz, Ts)
+    mm = checks.positive("modulus_margin", modulus_margin)
+    if mm > 1:
+        raise ValueError(f"modulus_margin must be in (0, 1] (it is a distance to -1 no larger than 1 for a loop "
+                         f"gain that vanishes at high frequency), got {modulus_margin!r}")
+    tau = Ts if delay_margin_s is None else checks.positive("delay_margin_s", delay_margin_s)
+    with np.errstate(divide="ignore"):
+        tT = 1.0 / np.abs(1 - np.exp(-1j * 2 * np.pi * f * tau))
+    return {"f_Hz": f, "S_modulus": np.full(f.shape, 1.0 / mm), "T_delay": tT, "S_delay_upper": 1 + tT,
+            "S_delay_lower": np.maximum(1 - tT, 0.0), "delay_margin_s": tau}
