@@ -17,9 +17,9 @@ The sensitivity functions, for the loop L = B S / (A R) with P = A R + B S:
 - ``e->u`` = S / P, the ARX equation error e of A y = B u + e to u (the noise to input of §7.1).
 
 Templates (sufficient conditions, derived from the loop, not a reading): a modulus margin of at least ``dM`` is
-|S| <= 1 / dM everywhere; a delay margin of at least ``tau`` holds when |T(e^jw)| < 1 / |1 - e^(-j w tau)| at
-every frequency (1 + L e^(-j w tau) = (1 + L) - L (1 - e^(-j w tau)) cannot vanish), and since S = 1 - T that
-bounds |S| between 1 - 1 / |1 - e^(-j w tau)| and 1 + 1 / |1 - e^(-j w tau)|.
+``|S| <= 1 / dM`` everywhere; a delay margin of at least ``tau`` holds when ``|T(e^jw)| < 1 / |1 - e^(-j w tau)|``
+at every frequency (``1 + L e^(-j w tau) = (1 + L) - L (1 - e^(-j w tau))`` cannot vanish), and since S = 1 - T
+that bounds ``|S|`` between ``1 - 1 / |1 - e^(-j w tau)|`` and ``1 + 1 / |1 - e^(-j w tau)|``.
 """
 
 from __future__ import annotations
@@ -588,6 +588,39 @@ def most_roots(plant, Ts=None, integral=True) -> int:
     return max(na + nb - 1, nb)
 
 
+def from_fg(Ai, B, F, G, Ts, P=()) -> Controller:
+    """The thesis's controller F (1 - z^-1) u = H r - G y on its design plant Â = A (1 - z^-1) (Chapter 6,
+    §6.8) as a :class:`Controller`: R = F (1 - z^-1), S = G, T = H = G(1).
+
+    Parameters
+    ----------
+    Ai : array_like
+        Â(z^-1) = A (1 - z^-1), monic, with its root at z = 1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    F, G : array_like
+        The controller (F monic, without the integrator).
+    Ts : float
+        The sampling time (s).
+    P : array_like, optional
+        The Youla polynomial it was raised by.
+
+    Returns
+    -------
+    Controller
+        The same controller in R, S, T.
+
+    Examples
+    --------
+    >>> K = from_fg([1, -1.5, 0.5], [0, 1], [1], [0.25], 1.0)
+    >>> K.A.tolist(), K.R.tolist(), K.T.tolist()
+    ([1.0, -0.5], [1.0, -1.0], [0.25])
+    """
+    A = design.without_integrator(Ai)
+    F, G = poly.check("F", F, monic=True), poly.check("G", G)
+    return Controller(A, B, np.convolve(F, [1.0, -1.0]), G, [G.sum()], Ts, P=P, F=F)
+
+
 def thesis_controller(order=6) -> Controller:
     """A controller of Tables 6.1-6.3 (§6.8's design on the reconstructed model 1 of Table 5.3) as a
     :class:`Controller`: ``"min"`` or n_p = 0..7 (the thesis's selected one is n_p = 6).
@@ -610,12 +643,12 @@ def thesis_controller(order=6) -> Controller:
     """
     Ai, B, _, _ = robust.thesis_design()
     F, G, P = robust.controller(order)
-    return Controller(design.without_integrator(Ai), B, np.convolve(F, [1.0, -1.0]), G, [G.sum()], data.TS, P=P, F=F)
+    return from_fg(Ai, B, F, G, data.TS, P)
 
 
 def sensitivity_figure(controllers, f_Hz=None, *, modulus_margin=0.5, delay_margin_s=None, names=SENSITIVITIES,
                        axes=None):
-    """A teacher's standard plot: |S|, |T|, |K S| and |e -> u| in dB against frequency, with the modulus-margin and
+    """A teacher's standard plot: ``|S|``, ``|T|``, ``|K S|`` and ``|e -> u|`` in dB against frequency, with the modulus-margin and
     delay-margin templates (see the module's text), one panel per function, one line per controller.
 
     Parameters
@@ -625,7 +658,7 @@ def sensitivity_figure(controllers, f_Hz=None, *, modulus_margin=0.5, delay_marg
     f_Hz : array_like, optional
         The frequency grid (default :func:`frequency_grid`).
     modulus_margin : float
-        The modulus margin the |S| template asks for (0.5, -6 dB, is a course's usual value).
+        The modulus margin the ``|S|`` template asks for (0.5, -6 dB, is a course's usual value).
     delay_margin_s : float, optional
         The delay margin the templates ask for (default one sample, Ts).
     names : sequence of str
@@ -695,13 +728,13 @@ def templates(f_Hz, Ts, *, modulus_margin=0.5, delay_margin_s=None) -> dict:
     Returns
     -------
     dict
-        ``"f_Hz"``, ``"S_modulus"`` (1 / the modulus margin), ``"T_delay"`` (1 / |1 - e^(-j w tau)|),
+        ``"f_Hz"``, ``"S_modulus"`` (1 / the modulus margin), ``"T_delay"`` (``1 / |1 - e^(-j w tau)|``),
         ``"S_delay_upper"`` (1 + that), ``"S_delay_lower"`` (1 - that, where positive; 0 elsewhere),
         ``"delay_margin_s"``.
 
     Examples
     --------
-    >>> t = templates([6.25, 12.5], 0.04)           # tau = Ts: |1 - e^(-j w Ts)| = 2 at the Nyquist frequency
+    >>> t = templates([6.25, 12.5], 0.04)           # tau = Ts: 1 - e^(-j w Ts) = 2 at the Nyquist frequency
     >>> t["T_delay"].round(4).tolist(), t["S_delay_lower"].round(4).tolist()
     ([0.7071, 0.5], [0.2929, 0.5])
     """

@@ -29,7 +29,7 @@ import numpy as np
 import pytest
 from conftest import NOTEBOOK_DIR, ROOT
 
-from rgo.course import grade, release
+from rgo.course import explore, grade, release
 
 # one worker for every browser test (make test: --dist loadgroup), so that they share one Chromium (conftest's
 # ``chromium``, which skips them, saying why, where Chromium is missing) and this module one JupyterLab
@@ -40,7 +40,9 @@ RUN_TIMEOUT_MS = 120_000
 STUDENT = "06b_closed_loop_poles"      # the assignment whose students' version the third test works through
 STUDENT_ID = "s0001"                   # the student who works through it (their id typed in, their own variant)
 # an open-loop unstable plant of the teacher's own (a pole at z = 1.85), minimal order, four closed-loop roots
-OWN_PARAMETERS = 'model = "own"\nplant_A = [1, -2.5, 1.2]\nn_p = -1\npoles = [[0.7, 0], [0.6, 0], [0.4, 0.3], [0.4, -0.3]]'
+#: a teacher's own second-order, open-loop unstable plant, with the notebook's five roots of §6.8 left as they are: it
+#: takes four of them (issue 33)
+OWN_PARAMETERS = 'model = "own"\nplant_A = [1, -2.5, 1.2]\nn_p = -1'
 
 
 def _free_port():
@@ -120,7 +122,7 @@ def lab(tmp_path_factory):
     nb = nbformat.read(NOTEBOOK_DIR / "exercises" / "06d_explorer.ipynb", as_version=4)
     cell = next(c for c in nb.cells if "parameters" in c.metadata.get("tags", []))
     cell.source = "\n".join(line for line in cell.source.splitlines()
-                             if not line.startswith(("poles", "model", "plant_A", "n_p"))) + "\n" + OWN_PARAMETERS
+                             if not line.startswith(("model", "plant_A", "n_p"))) + "\n" + OWN_PARAMETERS
     nbformat.write(nb, work / "notebooks" / "exercises" / "06d_explorer_own.ipynb")
     # expose_app_in_browser: window.jupyterapp, through which the test sees when the notebook's kernel is connected
     for base in _make_lab("lab", [f"LAB_DIR={work / 'notebooks'}"], work, "--LabApp.expose_app_in_browser=True"):
@@ -381,12 +383,27 @@ def test_explorer_slider_redraws_plots_and_margins(lab_page):
     _explorer_redraws(page, panel, 0.86, "model 1, n_p = 6")
 
 
+def own_first_line():
+    """The margins line the explorer must start on for the teacher's own plant: the given design, computed here."""
+    plant = explore.Plant([1, -2.5, 1.2], [0, 1, 0.5], 0.1)
+    roots = [0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j]
+    return explore.margins_line(explore.draw(roots, -1, plant)[1], -1, plant)
+
+
 def test_explorer_with_a_plant_of_ones_own(lab_page):
-    """A teacher's own, open-loop unstable plant: plots at once after Run All, the Nyquist verdict in the line, and
-    a redraw on a slider move."""
+    """A teacher's own second-order, open-loop unstable plant with the notebook's five roots: plots at once after
+    Run All with the four roots it can place (the fifth said to be at the origin, its slider greyed), the Nyquist
+    verdict in the line, the given design exactly, and a redraw on a slider move."""
     page, panel = _open_and_run_all(lab_page, "exercises/06d_explorer_own.ipynb")
-    _explorer_redraws(page, panel, 0.7, "your plant, minimal order")
-    assert "open-loop unstable (1 pole outside the unit circle" in panel.locator(".rgo-explorer .widget-html").first.inner_text()
+    line = panel.locator(".rgo-explorer .widget-html").first
+    _poll(page, _explorer_js(PANEL)["line"], "margins:", what="the explorer's margins line")
+    assert own_first_line() in line.inner_text(), f"the first design is not the given one: {line.inner_text()!r}"
+    assert "-0.5 left at the origin" in line.inner_text()
+    greyed = page.evaluate(f"""() => [...{PANEL}.querySelectorAll('.rgo-explorer .widget-slider')]
+        .map(s => s.querySelector('[disabled]') !== null)""")
+    assert greyed[:4] == [False, False, True, False], f"the third real root's slider is not the one greyed: {greyed}"
+    _explorer_redraws(page, panel, 0.86, "your plant, minimal order")
+    assert "open-loop unstable (1 pole outside the unit circle" in line.inner_text()
 
 
 # the printed self-check of the check cell that follows the answer cell of part ``label``

@@ -27,7 +27,10 @@ from pathlib import Path
 
 import pytest
 from conftest import REQUIRED
-from test_browser import ALL_RUN, CHECK_TEXT, PANEL, STARTED, _explorer_redraws, _poll
+from test_browser import ALL_RUN, CHECK_TEXT, PANEL, STARTED, _explorer_js, _explorer_redraws, _poll
+
+from rgo import data
+from rgo.course import explore
 
 BUILD = Path(os.environ["RGO_BUILD"]) if os.environ.get("RGO_BUILD") else None
 LITE = BUILD / "html" / "lite" if BUILD else None
@@ -204,7 +207,8 @@ CONSOLE = "document.querySelector('.jp-CodeConsole')"
 
 def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live):
     """One click on the explorer's page opens the live explorer (the live book's console runs it as it opens): its
-    plots, margins line and coefficients come up, and a slider dragged by the mouse redraws the plot and the line."""
+    plots, margins line and coefficients come up on the given design exactly; a second-order plant typed in is drawn
+    with the roots it can place; and a slider dragged by the mouse redraws the plot and the line."""
     page, base = live
     page.goto(base + "exercises/06d_explorer.html")
     t0 = time.monotonic()
@@ -217,8 +221,23 @@ def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live
     assert not page.evaluate(f"() => {failed}"), "the live explorer failed: " + \
         page.locator(".jp-CodeConsole .jp-OutputArea").last.inner_text()[-1500:]
     ready = time.monotonic() - t0
-    redraw = _explorer_redraws(page, page.locator(".jp-CodeConsole"), 0.86, "model 1, n_p = 6", drag=True,
-                               root=CONSOLE)
+    console = page.locator(".jp-CodeConsole")
+    line = console.locator(".rgo-explorer .widget-html").first
+    _poll(page, _explorer_js(CONSOLE)["line"], "margins:", what="the live explorer's margins line")
+    given = explore.margins_line(explore.draw(data.closed_loop_roots(), 6, 1)[1], 6, 1)
+    assert given in line.inner_text(), f"the live explorer's first design is not the given one: {line.inner_text()!r}"
+    # a second-order plant of one's own, typed in: the explorer draws it with the four roots it can place, and
+    # redraws when a slider is dragged
+    before = console.locator(".rgo-explorer img").get_attribute("src")
+    box = console.locator(".rgo-explorer .widget-text input")
+    box.fill("A=[1, -2.5, 1.2]; B=[0, 1, 0.5]; Ts=0.1")
+    box.press("Enter")
+    _poll(page, _explorer_js(CONSOLE)["line"], "places at most 4 roots", timeout_ms=60_000,
+          what="the live explorer to draw the plant typed in")
+    assert "margins: A=[1, -2.5, 1.2]; B=[0, 1, 0.5]; Ts=0.1, n_p = 6:" in line.inner_text()
+    assert "-0.5 left at the origin" in line.inner_text()
+    assert console.locator(".rgo-explorer img").get_attribute("src") != before, "the plot stayed model 1's"
+    redraw = _explorer_redraws(page, console, 0.86, "A=[1, -2.5, 1.2]", drag=True, root=CONSOLE)
     _record("explorer", open_s=ready, slider_redraw_s=redraw)
 
 

@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 import rgo
-from rgo import design, ident, poly, robust
+from rgo import design, ident, poly, robust, rst
 from rgo.workbook import figures, ledger, notebook
 
 run = notebook.start("07a_robustness", globals())  # checks every parameter; a thesis run or a variant
@@ -259,6 +259,22 @@ pd.DataFrame(
         for name, v in noise.items()
     }
 ).T
+
+# %% [markdown]
+# ## The sensitivity functions (a course's view, not in the thesis)
+#
+# A pole-placement course (Landau & Zito's among them) judges the same loops on the sensitivity functions: |S| =
+# |A R / P| (1 / the modulus margin at its peak), |T| = |B S / P|, |K S| = |A S / P| (the input sensitivity), and
+# |e → u| = |S / P| (Fig 7.7's), with R = F(1 − z⁻¹), S = G and P = A R + B S (`rgo.rst`). Dashed: the |S|
+# template of a modulus margin of 0.5; dotted: the delay-margin templates of one sample (sufficient conditions).
+
+# %%
+K_rst = {name: rst.from_fg(Ai, B, F, G, robust.TS, P) for name, (F, G, P) in C.items() if name in ("min", "np6")}
+fig_s = rst.sensitivity_figure(K_rst, f_Hz)
+fig_s.suptitle("Fig 7.x3: sensitivity functions, minimal order and n_p = 6 (not in the thesis)", fontsize=10)
+figures.save_figure(fig_s, "7.x3", output_dir)
+plt.close(fig_s)
+pd.DataFrame({name: {f"peak {k} [dB]": 20 * np.log10(v[0]) for k, v in K.peaks().items()} for name, K in K_rst.items()}).T
 
 # %% [markdown]
 # §7.1–7.2 say in words what Figs 7.4–7.8 show: each statement, as a sign, against the curves above (the minimal

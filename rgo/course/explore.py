@@ -144,7 +144,7 @@ def most_roots(model) -> int:
 
 def fit_roots(roots, most) -> tuple:
     """The closed-loop roots a plant can take, at most ``most`` of them: where there are more, the fastest (smallest
-    |z|) go to the origin first, a complex pair together, so the dominant roots, which set the speed, stay.
+    ``|z|``) go to the origin first, a complex pair together, so the dominant roots, which set the speed, stay.
 
     Parameters
     ----------
@@ -374,7 +374,7 @@ class Picture:
 
     A design's plots: the step response and the control effort, the pole-zero map with the unit circle, the loop's
     Bode magnitude and phase with its crossings marked, its Nyquist plot, fitted to the curve around -1, with
-    the modulus-margin circle, and the sensitivity functions |S|, |T| and |K S| with the modulus-margin (0.5) and
+    the modulus-margin circle, and the sensitivity functions ``|S|``, ``|T|`` and ``|K S|`` with the modulus-margin (0.5) and
     delay-margin (one sample) templates (:mod:`rgo.rst`). The figure, its axes and their text are made once. With ``sticky`` (the explorer's
     sliders) an axis keeps its limits while the new design fits them well enough; then only the curves are drawn
     again over the frame already drawn (matplotlib's blitting), which is most of a slider's moves: drawing the
@@ -770,7 +770,7 @@ class Explorer(W.VBox):
         return roots[len(reals) + 2 * (int(key[4:]) - 1)]
 
 
-#: the largest |z| the sliders reach
+#: the largest ``|z|`` the sliders reach
 ROOT_MAX = 0.99
 
 
