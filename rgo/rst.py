@@ -621,6 +621,49 @@ def from_fg(Ai, B, F, G, Ts, P=()) -> Controller:
     return Controller(A, B, np.convolve(F, [1.0, -1.0]), G, [G.sum()], Ts, P=P, F=F)
 
 
+def fit_roots(roots, most) -> tuple:
+    """The closed-loop roots a plant can take, at most ``most`` of them: where there are more, the fastest (smallest
+    ``|z|``) go to the origin first, a complex pair together, so the dominant roots, which set the speed, stay.
+
+    Parameters
+    ----------
+    roots : sequence of complex
+        The roots asked for (complex ones with their conjugates).
+    most : int
+        How many the plant allows (:func:`most_roots`).
+
+    Returns
+    -------
+    tuple
+        (kept, dropped), each a list of complex in the order given.
+
+    Examples
+    --------
+    >>> fit_roots([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], 4)
+    ([(0.86+0j), (0.77+0j), (0.6+0.5j), (0.6-0.5j)], [(-0.5+0j)])
+    >>> fit_roots([0.9, 0.5 + 0.5j, 0.5 - 0.5j], 2)           # a pair cannot be split: the real root stays
+    ([(0.9+0j)], [(0.5+0.5j), (0.5-0.5j)])
+    """
+    roots = [complex(r) for r in design.check_roots("roots", roots)]
+    most = checks.integer("most", most)
+    groups, used = [], set()
+    for i, z in enumerate(roots):
+        if i in used:
+            continue
+        used.add(i)
+        mate = next((j for j, w in enumerate(roots) if j not in used and abs(z.imag) > 1e-12
+                     and abs(w - z.conjugate()) < 1e-9), None)
+        if mate is not None:
+            used.add(mate)
+        groups.append([i] if mate is None else [i, mate])
+    keep, room = set(), most
+    for g in sorted(groups, key=lambda g: -abs(roots[g[0]])):        # the slowest first
+        if len(g) <= room:
+            keep.update(g)
+            room -= len(g)
+    return [z for i, z in enumerate(roots) if i in keep], [z for i, z in enumerate(roots) if i not in keep]
+
+
 def thesis_controller(order=6) -> Controller:
     """A controller of Tables 6.1-6.3 (§6.8's design on the reconstructed model 1 of Table 5.3) as a
     :class:`Controller`: ``"min"`` or n_p = 0..7 (the thesis's selected one is n_p = 6).
@@ -685,7 +728,8 @@ def sensitivity_figure(controllers, f_Hz=None, *, modulus_margin=0.5, delay_marg
         raise ValueError(f"names must be some of {SENSITIVITIES}, got {list(names)!r}")
     f = frequency_grid(Ts) if f_Hz is None else _grid("f_Hz", f_Hz, Ts)
     tpl = templates(f, Ts, modulus_margin=modulus_margin, delay_margin_s=delay_margin_s)
-    if axes is None:
+    made = axes is None
+    if made:
         fig, axes = plt.subplots(len(names), 1, figsize=(7, 2.3 * len(names)), sharex=True, squeeze=False)
         axes = axes[:, 0]
     fig = axes[0].figure
@@ -707,6 +751,8 @@ def sensitivity_figure(controllers, f_Hz=None, *, modulus_margin=0.5, delay_marg
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7, loc="best")
     axes[-1].set_xlabel("frequency [Hz]")
+    if made:
+        fig.tight_layout(rect=(0, 0, 1, 0.97))          # room above for a title of the caller's
     return fig
 
 

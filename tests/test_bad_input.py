@@ -132,6 +132,8 @@ CALLS = {
     rst.templates: ([("f_Hz", [0.1, 1.0], "freqs"), ("Ts", 0.1, "Ts")],
                     [("modulus_margin", 0.5, "positive"), ("delay_margin_s", 0.1, "positive")]),
     rst.thesis_controller: ([("order", 6, None)], []),
+    rst.from_fg: ([("Ai", Ai, "monic"), ("B", B, "poly"), ("F", F, "monic"), ("G", G, "poly"), ("Ts", 0.1, "Ts")], []),
+    rst.fit_roots: ([("roots", [0.5, 0.3], "roots"), ("most", 1, "order")], []),
     rst.sensitivity_figure: ([("controllers", K, None)], [("f_Hz", [0.1, 1.0], "freqs"), ("modulus_margin", 0.5, "positive"),
                                                           ("delay_margin_s", 0.1, "positive"), ("names", ["S"], "names")]),
     rst.Controller: ([("A", A, "monic"), ("B", B, "poly"), ("R", K.R, "monic"), ("S", K.S, "poly"), ("T", K.T, "poly"),

@@ -26,8 +26,9 @@ pytestmark = pytest.mark.course
 
 ASSIGNMENTS = release.assignments(NOTEBOOK_DIR / "exercises")
 IDS = [p.stem for p in ASSIGNMENTS]
-#: the assignment that goes through nbgrader's whole round trip: five parts, numeric and multiple-choice
-ROUND_TRIP = "06c_youla_order"
+#: the assignment that goes through nbgrader's whole round trip with three students' own variants: numeric parts, a
+#: ranking and a multiple choice (the assignments that take a plant go through it with a teacher's plant)
+ROUND_TRIP = "07b_realtime_replay"
 # a typical wrong submission of each assignment: part -> what the student wrote in its answer cell (a part left
 # out stays unanswered), and the marks it must get, part by part
 WRONG = {
@@ -99,21 +100,70 @@ def test_every_assignment_has_a_typical_wrong_submission():
 
 @pytest.fixture(scope="module")
 def released(tmp_path_factory):
-    """A course with every assignment, released by one ``nbgrader generate_assignment "*"``."""
+    """A course with every assignment, released by one ``nbgrader generate_assignment "*"``: the four that take a
+    plant with a teacher's own in the setup cell (:data:`ROUND_TRIP_ORDERS`), the others as the workbook has them.
+    Returns the course, the released notebooks and the course's sources."""
     root = tmp_path_factory.mktemp("nbgrader") / "course"
     names = release.setup(root, NOTEBOOK_DIR / "exercises")
+    sources = {}
+    for name in names:
+        p = root / "source" / name / f"{name}.ipynb"
+        sources[name] = nbformat.read(p, as_version=4)
+        if name in ROUND_TRIP_ORDERS:
+            sources[name] = with_variant(sources[name], teacher_variant(name, ROUND_TRIP_ORDERS[name]))
+            nbformat.write(sources[name], p)
     out = release.generate_all(root)
     assert sorted(out) == sorted(names) == IDS
-    return root, {name: nbformat.read(path, as_version=4) for name, path in out.items()}
+    return root, {name: nbformat.read(path, as_version=4) for name, path in out.items()}, sources
 
 
 @pytest.mark.xdist_group("nbgrader")      # one course directory, on one worker
 def test_nbgrader_releases_every_assignment_as_make_exercises_does(released):
-    _, out = released
+    _, out, sources = released
     for path in ASSIGNMENTS:
-        ours = release.student_version(nbformat.read(path, as_version=4))
+        ours = release.student_version(sources[path.stem])
         assert [c.source for c in out[path.stem].cells] == [c.source for c in ours.cells], path.stem
         assert not any("BEGIN SOLUTION" in c.source or "HIDDEN TESTS" in c.source for c in out[path.stem].cells)
+
+
+#: the teacher's plant each assignment that takes one has in the round trip: first and second order
+ROUND_TRIP_ORDERS = {"06a_sylvester_by_hand": 1, "06c_youla_order": 1, "06b_closed_loop_poles": 2,
+                     "07a_model_mismatch": 2}
+#: a wrong submission of each of them on the teacher's plant (parts left out are the solution's)
+PLANT_WRONG = {"06a_sylvester_by_hand": {"a": "answer_a = np.eye(3)", "c": "answer_c = (9, 9)"},
+               "06b_closed_loop_poles": {"b": "answer_b = [0.5, 0.4]", "d": "answer_d = 'falls'"},
+               "06c_youla_order": {"b": "answer_b = [design.l2_norm(G0)] * (variant['max_np'] + 1)",
+                                   "c": "answer_c = 'rises'"},
+               "07a_model_mismatch": {"d": "answer_d = 'B'"}}
+
+
+@pytest.fixture(scope="module")
+def graded(released):
+    """One ``nbgrader autograde "*"`` of the course: three students of the class hand in :data:`ROUND_TRIP` (alice
+    the full solution for her own variant, carol alice's numbers copied, dave a typical wrong submission); erin the
+    full solution of each assignment on the teacher's plant, fred a wrong one. Returns what the tests read."""
+    root, out, sources = released
+    path = NOTEBOOK_DIR / "exercises" / f"{ROUND_TRIP}.ipynb"
+    copied = {k: f"answer_{k} = {_literal(v)}" for k, v in solution_answers(path, "alice").items()}
+    submissions = {"alice": answered(out[ROUND_TRIP], sources[ROUND_TRIP]),
+                   "carol": answered(out[ROUND_TRIP], sources[ROUND_TRIP], copied),
+                   "dave": answered(out[ROUND_TRIP], sources[ROUND_TRIP], WRONG[ROUND_TRIP][0])}
+    for student, nb in submissions.items():
+        submit(root, student, ROUND_TRIP, nb)
+    for name in ROUND_TRIP_ORDERS:
+        full = answered(out[name], sources[name])
+        submit(root, "erin", name, full)
+        submit(root, "fred", name, _with_wrong(out[name], sources[name], PLANT_WRONG[name]))
+    printed = release.nbgrader(root, "autograde", "*", "--force")
+    return root, sources, submissions, printed
+
+
+def _with_wrong(released_nb, source, wrong):
+    """A submission with the solution in every answer cell but the parts of ``wrong``, which hold its code."""
+    solutions = {c.metadata.nbgrader.grade_id[len("answer-"):]: c.source for c in source.cells
+                 if c.metadata.get("nbgrader", {}).get("solution") and
+                 c.metadata.nbgrader.grade_id.startswith("answer-")}
+    return answered(released_nb, source, {**solutions, **wrong})
 
 
 def _expected(name):
@@ -136,37 +186,47 @@ def _literal(v):
 
 
 @pytest.mark.xdist_group("nbgrader")
-def test_nbgrader_round_trip(released):
+def test_nbgrader_round_trip(graded):
     """Generate, submit, autograde, read the gradebook, with three students of the class: alice hands in the full
     solution, run for her own variant; carol hands in alice's numbers, copied; dave a typical wrong submission.
     nbgrader grades each submission against its own student's variant (it runs them in ``autograded/<student>/``,
     and the released notebooks take the student from there): alice gets full marks, carol loses every numeric part,
     dave some. :func:`rgo.course.release.score` agrees with nbgrader on all three."""
-    root, out = released
+    root, sources, submissions, printed = graded
     path = NOTEBOOK_DIR / "exercises" / f"{ROUND_TRIP}.ipynb"
-    source = nbformat.read(path, as_version=4)
     variants = {s: grade.variant(ROUND_TRIP, s) for s in ("alice", "carol", "dave")}
     assert len({repr(v) for v in variants.values()}) == 3, "each student must get a variant of their own"
-    copied = {k: f"answer_{k} = {_literal(v)}" for k, v in solution_answers(path, "alice").items()}
-    submissions = {"alice": answered(out[ROUND_TRIP], source),
-                   "carol": answered(out[ROUND_TRIP], source, copied),
-                   "dave": answered(out[ROUND_TRIP], source, WRONG[ROUND_TRIP][0])}
-    for student, nb in submissions.items():
-        submit(root, student, ROUND_TRIP, nb)
-    printed = release.autograde(root, ROUND_TRIP)
     assert "SAWarning" not in printed and "Autograding" in printed, "the terminal shows nbgrader's own lines only"
     full, _ = _expected(ROUND_TRIP)
     numeric = [f"test-{k}" for k, p in grade.ASSIGNMENTS[ROUND_TRIP].parts.items() if p.kind == "numeric"]
     assert scores(root, ROUND_TRIP, "alice") == pytest.approx(full), "a full solution gets full marks"
     carol = scores(root, ROUND_TRIP, "carol")
     assert all(carol[t] == 0 for t in numeric), f"alice's numbers, copied, must not pass carol's variant: {carol}"
-    assert release.score(submissions["carol"], source, path.parent, student="alice") == pytest.approx(full), \
-        "carol's copy is alice's right answers"
+    assert release.score(submissions["carol"], sources[ROUND_TRIP], path.parent, student="alice") == \
+        pytest.approx(full), "carol's copy is alice's right answers"
     dave = scores(root, ROUND_TRIP, "dave")
     assert 0 < sum(dave.values()) < sum(full.values())
     for student, nb in submissions.items():
-        assert release.score(nb, source, path.parent, student=student) == scores(root, ROUND_TRIP, student), \
-            f"rgo.course.release.score and nbgrader disagree on {student}'s submission"
+        assert release.score(nb, sources[ROUND_TRIP], path.parent, student=student) == \
+            scores(root, ROUND_TRIP, student), f"rgo.course.release.score and nbgrader disagree on {student}'s submission"
+
+
+@pytest.mark.xdist_group("nbgrader")
+@pytest.mark.parametrize("name", sorted(ROUND_TRIP_ORDERS))
+def test_nbgrader_grades_a_teachers_plant(graded, name):
+    """The assignments that take a plant, with the teacher's first- or second-order plant in the setup cell: the
+    full submission gets full marks with no cell raising, the wrong one loses the parts it got wrong."""
+    root = graded[0]
+    full = {f"test-{k}": p.points for k, p in grade.ASSIGNMENTS[name].parts.items()}
+    assert scores(root, name, "erin") == pytest.approx(full), f"{name}: the full solution loses marks"
+    fred = scores(root, name, "fred")
+    assert all(fred[f"test-{k}"] == 0 for k in PLANT_WRONG[name]), f"{name}: a wrong part scored: {fred}"
+    assert sum(fred.values()) < sum(full.values())
+    for student in ("erin", "fred"):
+        done = nbformat.read(root / "autograded" / student / name / f"{name}.ipynb", as_version=4)
+        errors = [o for c in done.cells if c.metadata.get("nbgrader", {}).get("grade") for o in c.get("outputs", [])
+                  if o.get("output_type") == "error" and o.get("ename") != "AssertionError"]
+        assert not errors, f"{name}: a check cell of {student}'s raised {errors[0]['ename']}: {errors[0]['evalue']}"
 
 
 #: the class whose variants the solutions must solve, assignment by assignment
@@ -251,3 +311,90 @@ def test_the_solution_follows_another_variant(path, kernel, tmp_path):
     assert checks and all(": correct" in "".join(o.get("text", "") for o in c.outputs) for c in checks)
     assert any(f"variant = {OTHER[path.stem]!r}" in c.source for c in out.cells)
     assert not (tmp_path / "ledger.d").exists(), "an assignment keeps no ledger"
+
+
+# ------------------------------------------------------------------ a teacher's plant of any order (issue 33)
+#: plants of a teacher's own, of first, second and third order: with the controller's integrator they take 2, 4
+#: and (of the thesis's five) 5 closed-loop roots
+TEACHER_PLANTS = {1: {"A": [1.0, -0.8], "B": [0.0, 0.5], "Ts": 0.1},
+                  2: {"A": [1.0, -1.5, 0.7], "B": [0.0, 1.0, 0.5], "Ts": 0.1},
+                  3: {"A": [1.0, -1.9, 1.18, -0.24], "B": [0.0, 0.0, 0.1, 0.05], "Ts": 0.05}}
+#: the assignments whose variant names a plant, and the setting that does
+WITH_PLANT = {"06a_sylvester_by_hand": "model", "06b_closed_loop_poles": "model", "06c_youla_order": "model",
+              "07a_model_mismatch": "design_model"}
+
+
+def _spec_on(plant):
+    """A 06b specification that roots of the solution's kind meet on ``plant``: the bandwidth, settling and
+    overshoot of its candidate r = 0.7 widened by 10 to 20 % (computed here by the loop's own step response)."""
+    import control
+
+    from rgo import design
+    roots = grade.placeable([0.7, 0.65, -0.5, 0.6 * np.exp(0.4j), 0.6 * np.exp(-0.4j)], plant)
+    A, B, Ts = np.array(plant["A"]), np.array(plant["B"]), plant["Ts"]
+    Ai, T = design.with_integrator(A), design.poly_from_roots(roots)
+    F, G = design.diophantine(Ai, B, T)
+    r_y = design.closed_loop(Ai, B, F, G, design.precompensator(B, T), Ts)["r->y"]
+    t, y = control.step_response(r_y, T=np.arange(400) * Ts)
+    y = np.ravel(y)
+    bw = design.bandwidth_Hz(r_y, Ts)
+    return {"bandwidth_Hz": (round(bw / 1.15, 3), round(bw * 1.15, 3)),
+            "settling_s": round(design.settling_time(t, y) * 1.2 + Ts, 3),
+            "overshoot_pct": float(np.ceil(max(0.0, 100 * (y.max() - 1)) + 1)), "factor": 0.85}
+
+
+def teacher_variant(name, order):
+    """The standard variant of an assignment with the teacher's plant of ``order`` in it."""
+    plant = TEACHER_PLANTS[order]
+    extra = _spec_on(plant) if name == "06b_closed_loop_poles" else {}
+    return {**grade.ASSIGNMENTS[name].variant, **extra, WITH_PLANT[name]: plant}
+
+
+def test_the_assignments_that_take_a_plant_are_those_whose_variant_names_one():
+    named = {n for n, a in grade.ASSIGNMENTS.items() if {"model", "design_model"} & set(a.variant)}
+    assert named == set(WITH_PLANT)
+
+
+@pytest.mark.parametrize("name, order", [(n, k) for n in sorted(WITH_PLANT) for k in sorted(TEACHER_PLANTS)
+                                         if ROUND_TRIP_ORDERS[n] != k])     # the round trip's pairs: nbgrader's
+def test_the_solution_follows_a_teachers_plant_of_any_order(name, order, kernel, tmp_path):
+    """The solution, with a teacher's plant of first, second or third order in the setup cell, runs to the end
+    (no cell raises) and every check says correct; the setup cell of 06b says how many roots the plant takes.
+    (Each assignment's pair that the nbgrader round trip grades is left to it.)"""
+    path = NOTEBOOK_DIR / "exercises" / f"{name}.ipynb"
+    variant = teacher_variant(name, order)
+    nb = with_variant(nbformat.read(path, as_version=4), variant)
+    try:
+        out = run_in_kernel(kernel, nb, {"output_dir": str(tmp_path)}, path.parent)
+    except CellExecutionError as exc:
+        pytest.fail(f"{name} with a plant of order {order}: {exc.ename}: {exc.evalue}", pytrace=False)
+    checks = [c for c in out.cells if c.metadata.get("nbgrader", {}).get("grade")]
+    said = ["".join(o.get("text", "") for o in c.outputs) for c in checks]
+    assert checks and all(": correct" in s for s in said), "\n".join(s for s in said if ": correct" not in s)
+    if name == "06b_closed_loop_poles":
+        takes = {1: 2, 2: 4, 3: 5}[order]
+        assert any(f"it takes {takes} closed-loop roots" in "".join(o.get("text", "") for o in c.outputs)
+                   for c in out.cells if c.cell_type == "code")
+
+
+#: answers of every kind a student may hand in, right shape or not
+ODD = [None, "abc", 3, [0.5], [[1.0, 2.0], [3.0]], {"x": 1}, (1.0, 2.0), [0.5, 1.5], [0.5 + 0.2j], float("nan")]
+
+
+@pytest.mark.parametrize("order", sorted(TEACHER_PLANTS))
+@pytest.mark.parametrize("name", sorted(WITH_PLANT))
+def test_no_check_raises_on_a_teachers_plant_whatever_the_answer(name, order):
+    variant = teacher_variant(name, order)
+    for k, part in grade.ASSIGNMENTS[name].parts.items():
+        for answer in ODD:
+            extra = {"roots": [0.5, 0.4]} if part.carries else {}
+            fb = grade.check(name, k, answer, **extra, **variant)      # raises nothing
+            assert not fb.ok or answer is not None, (k, answer)
+            assert str(fb).startswith(f"{name} ({k}): ")
+
+
+def test_a_variant_whose_plant_is_not_one_is_said_in_every_check():
+    fb = grade.check("06b_closed_loop_poles", "a", (0.5, 1.0), model={"A": [2.0, -0.5], "B": [0.0, 1.0], "Ts": 0.1})
+    assert not fb.ok and "this variant cannot be graded: variant setting model" in str(fb) and "monic" in str(fb)
+    fb = grade.check("06c_youla_order", "b", [1.0] * 5, model={"A": [1.0, -0.5], "B": [0.0, 1.0, -0.5], "Ts": 0.1})
+    assert not fb.ok and "cannot be graded on this variant" in str(fb) and "common root at z = 0.5" in str(fb)

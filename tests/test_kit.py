@@ -97,7 +97,7 @@ def test_the_parts_build_on_the_checks_not_on_printing():
     ([0.5, 0.4, 0.3, 0.2, 1.5], "z = 1.5 (|z| = 1.5), on or outside the unit circle"),
     ([0.5, 0.4, 0.3, 0.6 + 0.9j, 0.6 - 0.9j], "z = 0.6 + 0.9j (|z| = 1.08), on or outside the unit circle"),
     ([0.5, 0.4, 0.3, 0.2 + 0.1j, 0.5], "do not come in conjugate pairs"),
-    ([0.5, 0.4, 0.3, 0.2, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1], "cannot be designed for: T has degree 11"),
+    ([0.5, 0.4, 0.3, 0.2, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1], "gave 11 roots and this plant takes at most 9"),
 ])
 def test_part_c_says_why_part_bs_roots_cannot_be_designed_for_and_never_raises(roots, says):
     """Seen in the live book (issue 33): with part (b)'s roots invalid, part (c)'s check cell raised a ValueError whose
@@ -394,10 +394,11 @@ def test_no_part_is_answered_by_a_graders_helper(name):
 @pytest.mark.parametrize("path", EXERCISES, ids=[p.stem for p in EXERCISES])
 def test_solutions_and_tasks_use_no_grader_helper(path):
     """The solutions and the task texts use the chapters' tools; of rgo.course.grade only the check, the total, the
-    variant and the data (the recordings and the §6.8 roots) appear, so that nothing a student imports from the
-    grader answers a part. No hint points at a grader's helper either."""
+    variant and the data (the recordings and the §6.8 roots, and ``placeable``, which of those roots a teacher's
+    plant takes) appear, so that nothing a student imports from the grader answers a part. No hint points at a
+    grader's helper either."""
     import re
-    allowed = {"check", "total", "variant", "exercise_data", "THESIS_ROOTS", "TRENDS"}
+    allowed = {"check", "total", "variant", "exercise_data", "THESIS_ROOTS", "TRENDS", "placeable"}
     nb = nbformat.read(path, as_version=4)
     for c in nb.cells:
         used = set(re.findall(r"\bgrade\.(\w+)", c.source))

@@ -274,7 +274,8 @@ fig_s = rst.sensitivity_figure(K_rst, f_Hz)
 fig_s.suptitle("Fig 7.x3: sensitivity functions, minimal order and n_p = 6 (not in the thesis)", fontsize=10)
 figures.save_figure(fig_s, "7.x3", output_dir)
 plt.close(fig_s)
-pd.DataFrame({name: {f"peak {k} [dB]": 20 * np.log10(v[0]) for k, v in K.peaks().items()} for name, K in K_rst.items()}).T
+peaks = {name: {f"peak {k} [dB]": 20 * np.log10(v[0]) for k, v in K.peaks().items()} for name, K in K_rst.items()}
+pd.DataFrame(peaks).T
 
 # %% [markdown]
 # §7.1–7.2 say in words what Figs 7.4–7.8 show: each statement, as a sign, against the curves above (the minimal

@@ -142,46 +142,8 @@ def most_roots(model) -> int:
     return rst.most_roots((A, B), Ts)
 
 
-def fit_roots(roots, most) -> tuple:
-    """The closed-loop roots a plant can take, at most ``most`` of them: where there are more, the fastest (smallest
-    ``|z|``) go to the origin first, a complex pair together, so the dominant roots, which set the speed, stay.
-
-    Parameters
-    ----------
-    roots : sequence of complex
-        The roots asked for (complex ones with their conjugates).
-    most : int
-        How many the plant allows (:func:`most_roots`).
-
-    Returns
-    -------
-    tuple
-        (kept, dropped), each a list of complex in the order given.
-
-    Examples
-    --------
-    >>> fit_roots([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], 4)
-    ([(0.86+0j), (0.77+0j), (0.6+0.5j), (0.6-0.5j)], [(-0.5+0j)])
-    >>> fit_roots([0.9, 0.5 + 0.5j, 0.5 - 0.5j], 2)           # a pair cannot be split: the real root stays
-    ([(0.9+0j)], [(0.5+0.5j), (0.5-0.5j)])
-    """
-    roots = [complex(r) for r in roots]
-    groups, used = [], set()
-    for i, z in enumerate(roots):
-        if i in used:
-            continue
-        used.add(i)
-        mate = next((j for j, w in enumerate(roots) if j not in used and abs(z.imag) > 1e-12
-                     and abs(w - z.conjugate()) < 1e-9), None)
-        if mate is not None:
-            used.add(mate)
-        groups.append([i] if mate is None else [i, mate])
-    keep, room = set(), most
-    for g in sorted(groups, key=lambda g: -abs(roots[g[0]])):        # the slowest first
-        if len(g) <= room:
-            keep.update(g)
-            room -= len(g)
-    return [z for i, z in enumerate(roots) if i in keep], [z for i, z in enumerate(roots) if i not in keep]
+#: the roots a plant can take (the dominant ones): :func:`rgo.rst.fit_roots`
+fit_roots = rst.fit_roots
 
 
 def design_for(roots, n_p, model):

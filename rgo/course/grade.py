@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import design
 from .assignments import arx_structure as _arx
 from .assignments import closed_loop_poles as _poles
 from .assignments import drive_discretisation as _drive
@@ -41,6 +40,7 @@ from .grading import (  # noqa: F401
     as_roots,
     choice,
     numeric,
+    placeable,
     student_id,
     trend_choice,
 )
@@ -49,8 +49,8 @@ from .grading import seed as _seed
 
 #: what this module documents: the registry and what the notebooks call, and the graders a teacher's own notebook may
 #: call; the machinery it also hands on (Feedback, numeric, choice, as_roots, ...) is documented in rgo.course.grading
-__all__ = ["ASSIGNMENTS", "check", "total", "variant", "guide", "exercise_data", "arx_structure", "sylvester_matrix",
-           "pole_choice", "youla_norms"]
+__all__ = ["ASSIGNMENTS", "check", "total", "variant", "guide", "placeable", "exercise_data", "arx_structure",
+           "sylvester_matrix", "pole_choice", "youla_norms"]
 
 #: Every assignment, by name (its notebook's stem), in the course's order: each one's ``ASSIGNMENT``.
 ASSIGNMENTS = {m.ASSIGNMENT.name: m.ASSIGNMENT for m in (_drive, _arx, _sylvester, _poles, _youla, _mismatch,
@@ -96,15 +96,11 @@ def variant(assignment, student=None) -> Variant:
 
 
 def _check_plants(variant):
-    """A plant of the teacher's own in a variant must be a plant, and take the five closed-loop roots of §6.8."""
+    """A plant of the teacher's own in a variant must be a plant (any order: the roots it takes follow from it,
+    :func:`placeable`)."""
     for key in ("model", "design_model"):
         if key in variant and not isinstance(variant[key], int):
-            A, B, _ = _plant(variant[key], f"variant setting {key}")
-            room = design.degree(A) + 1 + design.degree(B) - 1
-            if room < 5:
-                raise ValueError(f"variant setting {key}: the assignment places five closed-loop roots, so the plant "
-                                 f"with its integrator needs deg A + 1 + deg B - 1 >= 5; this one allows {room} "
-                                 f"(deg A = {design.degree(A)}, deg B = {design.degree(B)})")
+            _plant(variant[key], f"variant setting {key}")
 
 
 def check(assignment, part, answer, **variant) -> Feedback:
@@ -131,10 +127,8 @@ def check(assignment, part, answer, **variant) -> Feedback:
     ------
     KeyError
         No such assignment or part (the message lists the known ones): the notebook's mistake, not the student's.
-    ValueError
-        A variant's plant of the teacher's own is not a plant, or too small for the assignment (the message names
-        the setting).
-        An answer of a shape that cannot be graded is never raised: the feedback says what the part expects.
+        Nothing else is raised: an answer of a shape that cannot be graded, and a variant whose plant is not one or
+        cannot be designed for (a teacher's setting), are said in the feedback, so that Run All goes on.
 
     Examples
     --------
@@ -157,8 +151,14 @@ def check(assignment, part, answer, **variant) -> Feedback:
     if unknown:
         raise KeyError(f"assignment {assignment!r} has no variant setting {', '.join(sorted(unknown))}; "
                        f"its settings: {', '.join(a.variant)}")
-    _check_plants({**a.variant, **variant})
     task = a.parts[part].task
+    try:
+        _check_plants({**a.variant, **variant})
+    except ValueError as exc:                     # the teacher's setting, not the student's answer: said, not raised
+        fb = Feedback(f"({part})", wrong=[f"this variant cannot be graded: {exc}"],
+                      hint="the variant's plant comes from the setup cell: ask your teacher")
+        fb.exercise = f"{assignment} ({part})"
+        return fb
     try:
         if variant.get("roots") is not None:      # an earlier part's answer, carried forward: any root format
             try:
@@ -171,6 +171,9 @@ def check(assignment, part, answer, **variant) -> Feedback:
         fb = a.parts[part].grader(answer, **{**a.variant, **variant})
     except AnswerError as exc:                     # an answer of the wrong shape: said, never raised (Run All goes on)
         fb = Feedback(f"({part})", wrong=[f"this answer cannot be graded: {exc}"], hint=f"the part asks for {task}")
+    except ValueError as exc:                      # the variant's plant refused by the design (a common root, say)
+        fb = Feedback(f"({part})", wrong=[f"this part cannot be graded on this variant: {exc}"],
+                      hint="the variant comes from the setup cell: ask your teacher")
     fb.exercise = f"{assignment} ({part})"
     return fb
 

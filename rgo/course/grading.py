@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import data, design, robust
+from .. import data, design, robust, rst
 
 
 class AnswerError(TypeError):
@@ -244,13 +244,42 @@ def design_plant(model=1):
     return design.with_integrator(A), B, Ts
 
 
+def placeable(roots, model=1) -> list:
+    """The closed-loop roots a plant takes for a design with an integrator: all of them where its order allows,
+    else the dominant ones (the fastest go to the origin, a complex pair together: :func:`rgo.rst.fit_roots`), so
+    that an assignment asks a first-order plant for fewer roots than the thesis's five.
+
+    Parameters
+    ----------
+    roots : sequence of complex
+        The roots asked for.
+    model : int, dict or tuple
+        The plant, as for :func:`plant`.
+
+    Returns
+    -------
+    list of complex
+        The roots placed, in the order given.
+
+    Examples
+    --------
+    >>> placeable(THESIS_ROOTS, {"A": [1, -0.5], "B": [0, 1], "Ts": 0.1})     # a first-order plant: two roots
+    [(0.86+0j), (0.77+0j)]
+    >>> len(placeable(THESIS_ROOTS, 1))
+    5
+    """
+    A, B, Ts = plant(model)
+    return rst.fit_roots(roots, rst.most_roots((A, B), Ts))[0]
+
+
 def family(roots=None, model=1, max_np=7):
     """The controllers of a design, from the minimal order up to ``max_np`` (:func:`rgo.design.controller_family`).
 
     Parameters
     ----------
     roots : list of complex, optional
-        The closed-loop roots (default: the §6.8 design, :func:`rgo.robust.thesis_design`).
+        The closed-loop roots (default: the §6.8 design, :func:`rgo.robust.thesis_design`); those the plant can
+        take (:func:`placeable`).
     model : int, dict or tuple
         The plant, as for :func:`plant` (with ``roots`` only).
     max_np : int
@@ -270,7 +299,7 @@ def family(roots=None, model=1, max_np=7):
     if roots is None:
         return robust.thesis_design()
     A, B, _ = plant(model)
-    Ai, T = design.with_integrator(A), design.poly_from_roots(roots)
+    Ai, T = design.with_integrator(A), design.poly_from_roots(placeable(roots, model))
     return Ai, B, T, design.controller_family(Ai, B, T, max_np=max_np)
 
 

@@ -43,7 +43,8 @@ MODULES = ("design", "robust", "ident", "poly", "sim")
 
 #: the fast layer's tests that call the method modules (the property tests are left out: see the module docstring)
 TESTS = ("tests/test_design.py", "tests/test_robust.py", "tests/test_ident.py", "tests/test_contracts.py",
-         "tests/test_bad_input.py", "tests/test_sim.py", "tests/test_margins.py", "tests/test_details.py")
+         "tests/test_bad_input.py", "tests/test_sim.py", "tests/test_margins.py", "tests/test_details.py",
+         "tests/test_rst.py")
 
 #: the reviewed list of equivalent mutants, relative to the repository
 EQUIVALENTS = Path("tests/mutation_equivalents.txt")

@@ -106,13 +106,13 @@ assert feedback.ok, str(feedback)
 # ## (d) the controller with rgo.design  
 # *2 points*
 #
-# Design the minimal-order controller for the variant's model (`Am`, `Bm`, with its integrator) and the thesis's closed-loop roots 0.86, 0.77, −0.5, 0.6 ± 0.5j (`grade.THESIS_ROOTS`) with `rgo.design`. Answer `(F, G)`; each coefficient is checked to 1e-4 % of its value. Check that the closed-loop roots are the ones you asked for.
+# Design the minimal-order controller for the variant's model (`Am`, `Bm`, with its integrator) and the thesis's closed-loop roots 0.86, 0.77, −0.5, 0.6 ± 0.5j (`grade.THESIS_ROOTS`) with `rgo.design`; a plant of your teacher's own that takes fewer roots takes the dominant ones (`grade.placeable(grade.THESIS_ROOTS, variant["model"])`, the rest at the origin). Answer `(F, G)`; each coefficient is checked to 1e-4 % of its value. Check that the closed-loop roots are the ones you asked for.
 
 # %% nbgrader={"grade": false, "grade_id": "answer-d", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (d) your answer
 answer_d = None   # (F, G)
 ### BEGIN SOLUTION
-answer_d = design.diophantine(Ai, Bm, design.poly_from_roots(grade.THESIS_ROOTS))
+answer_d = design.diophantine(Ai, Bm, design.poly_from_roots(grade.placeable(grade.THESIS_ROOTS, variant["model"])))
 print("closed-loop roots:", np.sort_complex(design.characteristic_roots(Ai, Bm, *answer_d)).round(4))
 ### END SOLUTION
 

@@ -33,13 +33,14 @@ variant = grade.variant("06b_closed_loop_poles", student_id)
 print(variant)   # the thesis: about 0.5 Hz, smooth, on model 1
 A_m, B, Ts, name = explore.plant_of(variant["model"])   # a Table 5.3 model, or a plant of your teacher's
 Ai = design.with_integrator(A_m)
-print(f"the design plant: {name} with an integrator, Ts = {Ts} s")
+thesis_roots = grade.placeable(grade.THESIS_ROOTS, variant["model"])   # the thesis's five, or those the plant takes
+print(f"the design plant: {name} with an integrator, Ts = {Ts} s; it takes {len(thesis_roots)} closed-loop roots")
 
 # %% [markdown] nbgrader={"grade": false, "grade_id": "task-a", "locked": true, "schema_version": 3, "solution": false, "task": false}
 # ## (a) the thesis's roots against the specification  
 # *1 point*
 #
-# Take the thesis's roots 0.86, 0.77, −0.5, 0.6 ± 0.5j (`grade.THESIS_ROOTS`) on the variant's plant. Design the minimal-order controller (`design.diophantine(Ai, B, T)` with T from `design.poly_from_roots`) and the precompensator H (`design.precompensator(B, T)`), and take the closed loop r → y from `design.closed_loop(Ai, B, F, G, H, Ts)["r->y"]`. Its step response over 400 samples (`control.step_response(r_y, T=np.arange(400) * Ts)`) gives the 2 % settling time (`design.settling_time(t, y)`), and its frequency response the bandwidth (`design.bandwidth_Hz(r_y, Ts)`). Answer `(bandwidth_Hz, settling_s)`: the bandwidth is checked to 1 % of its value, the settling time to one sample. Write it as a function of the roots: parts (b) and (d) need it again.
+# Take the thesis's roots 0.86, 0.77, −0.5, 0.6 ± 0.5j (`grade.THESIS_ROOTS`) on the variant's plant: `thesis_roots`, the dominant ones where a plant of your teacher's own takes fewer than five (the setup cell says how many). Design the minimal-order controller (`design.diophantine(Ai, B, T)` with T from `design.poly_from_roots`) and the precompensator H (`design.precompensator(B, T)`), and take the closed loop r → y from `design.closed_loop(Ai, B, F, G, H, Ts)["r->y"]`. Its step response over 400 samples (`control.step_response(r_y, T=np.arange(400) * Ts)`) gives the 2 % settling time (`design.settling_time(t, y)`), and its frequency response the bandwidth (`design.bandwidth_Hz(r_y, Ts)`). Answer `(bandwidth_Hz, settling_s)`: the bandwidth is checked to 1 % of its value, the settling time to one sample. Write it as a function of the roots: parts (b) and (d) need it again.
 #
 # *For discussion (not graded):* which requirement of the specification do the thesis's roots miss, and why did the thesis accept them?
 
@@ -57,7 +58,7 @@ def metrics(roots):
     return design.bandwidth_Hz(r_y, Ts), design.settling_time(t, y), max(0.0, 100 * (y.max() - 1))
 
 
-answer_a = metrics(grade.THESIS_ROOTS)[:2]
+answer_a = metrics(thesis_roots)[:2]
 answer_a
 ### END SOLUTION
 
@@ -72,13 +73,13 @@ assert feedback.ok, str(feedback)
 # ## (b) roots that meet the specification  
 # *3 points*
 #
-# Choose five roots (complex ones in conjugate pairs, all inside the unit circle) so that the bandwidth is in the variant's band, the closed loop settles within 2 % in the variant's time and overshoots by less than its overshoot. Answer them as a list: numbers, complex numbers or `[re, im]` pairs as the chapters write them.
+# Choose as many roots as the setup cell says the plant takes (five on the thesis's models; complex ones in conjugate pairs, all inside the unit circle) so that the bandwidth is in the variant's band, the closed loop settles within 2 % in the variant's time and overshoots by less than its overshoot. Answer them as a list: numbers, complex numbers or `[re, im]` pairs as the chapters write them.
 
 # %% nbgrader={"grade": false, "grade_id": "answer-b", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (b) your answer
-answer_b = None   # [r1, r2, r3, r4, r5]
+answer_b = None   # [r1, r2, r3, r4, r5], or as many as the plant takes
 ### BEGIN SOLUTION
-candidates = ([r, r - 0.05, -0.5, 0.6 * np.exp(1j * th), 0.6 * np.exp(-1j * th)]
+candidates = (grade.placeable([r, r - 0.05, -0.5, 0.6 * np.exp(1j * th), 0.6 * np.exp(-1j * th)], variant["model"])
               for r in np.arange(0.85, 0.4, -0.01) for th in (0.3, 0.4, 0.5))
 lo, hi = variant["bandwidth_Hz"]
 for roots in candidates:
@@ -124,7 +125,7 @@ assert feedback.ok, str(feedback)
 # ## (d) the dominant roots  
 # *1 point*
 #
-# Take the thesis's roots and move the two real dominant roots towards the origin by the variant's `factor` (0.86 → 0.86 × factor, 0.77 → 0.77 × factor). Compute the bandwidth before and after, as in part (a). What happens to it?
+# Take the thesis's roots on the plant (`thesis_roots`) and move the two real dominant roots towards the origin by the variant's `factor` (0.86 → 0.86 × factor, 0.77 → 0.77 × factor). Compute the bandwidth before and after, as in part (a). What happens to it?
 #
 # - `'falls'`: the bandwidth falls
 # - `'same'`: it changes by less than 1 %
@@ -136,8 +137,8 @@ assert feedback.ok, str(feedback)
 # (d) your answer
 answer_d = None   # one of the keys above, as a string
 ### BEGIN SOLUTION
-before = metrics(grade.THESIS_ROOTS)[0]
-after = metrics([variant["factor"] * r for r in grade.THESIS_ROOTS[:2]] + grade.THESIS_ROOTS[2:])[0]
+before = metrics(thesis_roots)[0]
+after = metrics([variant["factor"] * r if r in (0.86, 0.77) else r for r in thesis_roots])[0]
 change = after / before - 1
 answer_d = ("falls" if change < -0.01 else "same" if change <= 0.01 else "up-10" if change <= 0.1
             else "up-30" if change <= 0.3 else 'up-more')

@@ -33,7 +33,7 @@ print(variant)   # the thesis: 0.86, 0.77, -0.5, 0.6 +- 0.5j on model 1, n_p up 
 A_s, B_s = np.array([1, -1.065, 0.0833]), np.array([0, 1, -0.1])   # the §6.5 example plant
 F0_s, G0_s = design.diophantine(A_s, B_s, design.poly_from_roots(variant["small_roots"]))
 A_m, B_m, Ts, name = explore.plant_of(variant["model"])   # a Table 5.3 model, or a plant of your teacher's
-Ai, T = design.with_integrator(A_m), design.poly_from_roots(variant["roots"])
+Ai, T = design.with_integrator(A_m), design.poly_from_roots(grade.placeable(variant["roots"], variant["model"]))
 F0, G0 = design.diophantine(Ai, B_m, T)
 
 # %% [markdown] nbgrader={"grade": false, "grade_id": "task-a", "locked": true, "schema_version": 3, "solution": false, "task": false}

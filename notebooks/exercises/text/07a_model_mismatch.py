@@ -32,7 +32,7 @@ run = notebook.start("exercises/07a_model_mismatch", globals())   # checks every
 variant = grade.variant("07a_model_mismatch", student_id)
 print(variant)   # the thesis designed on model 1 with the roots 0.86, 0.77, -0.5, 0.6 +- 0.5j
 A_h, B_h, Ts, name = explore.plant_of(variant["design_model"])   # a Table 5.3 model, or a plant of your teacher's
-Ai, T = design.with_integrator(A_h), design.poly_from_roots(variant["roots"])
+Ai, T = design.with_integrator(A_h), design.poly_from_roots(grade.placeable(variant["roots"], variant["design_model"]))
 C = design.controller_family(Ai, B_h, T, max_np=int(variant["order"][2:]))
 print("controllers:", list(C), "designed on", name)
 

@@ -11,7 +11,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from ... import design
+from ... import design, rst
 from ..grading import (
     THESIS_ROOTS,
     AnswerError,
@@ -25,6 +25,7 @@ from ..grading import (
     no_answer,
     numeric,
     pick,
+    placeable,
     plant,
 )
 
@@ -50,14 +51,15 @@ def _step_metrics(roots, model=1):
 
 
 def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5.0, model=1) -> Feedback:
-    """Five closed-loop roots (complex in conjugate pairs) for a specification, on a model with an integrator.
+    """Closed-loop roots (complex in conjugate pairs) for a specification, on a model with an integrator: five, as
+    the thesis chose, or as many of them as the plant takes (:func:`rgo.course.grading.placeable`).
 
     The defaults are the thesis's own design (about 0.5 Hz, smooth); the assignment asks for a faster one.
 
     Parameters
     ----------
     answer : list
-        Five roots (complex in conjugate pairs).
+        The roots (complex in conjugate pairs): five, or as many as the plant takes.
     bandwidth_Hz : tuple of float
         Allowed bandwidth range (Hz).
     settling_s : float
@@ -77,8 +79,9 @@ def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5
         return no_answer(name)
     roots = as_roots(answer)
     fb = Feedback(name)
-    if roots.size != 5:
-        fb.wrong.append(f"{roots.size} roots given; deg T must be 5 here (na + nb - 1 allows up to 9, the thesis used 5)")
+    n = roots_asked(model)
+    if roots.size != n:
+        fb.wrong.append(f"{roots.size} roots given; deg T must be {n} here ({_why_count(model)})")
         return fb
     if np.any(np.abs(roots) >= 1):
         fb.wrong.append("a root lies on or outside the unit circle: the closed loop would be unstable")
@@ -105,6 +108,46 @@ def pole_choice(answer, bandwidth_Hz=(0.4, 0.6), settling_s=2.0, overshoot_pct=5
     return fb
 
 
+def roots_asked(model=1) -> int:
+    """How many closed-loop roots part (b) asks for on a plant: the thesis's five, or fewer where the plant with its
+    integrator takes fewer (na + nb - 1).
+
+    Parameters
+    ----------
+    model : int or dict
+        The plant.
+
+    Returns
+    -------
+    int
+        The count.
+
+    Examples
+    --------
+    >>> roots_asked(1), roots_asked({"A": [1, -0.5], "B": [0, 1], "Ts": 0.1})
+    (5, 2)
+    """
+    return len(placeable(THESIS_ROOTS, model))
+
+
+def _why_count(model):
+    A, B, _ = plant(model)
+    most = design.degree(A) + 1 + design.degree(B) - 1
+    return (f"this plant with its integrator takes {most}, na + nb - 1" if most < 5 else
+            f"na + nb - 1 allows up to {most}, the thesis used 5")
+
+
+def _thesis_roots_on(model):
+    """The thesis's roots that the plant takes (all five on the thesis's models)."""
+    return placeable(THESIS_ROOTS, model)
+
+
+def _moved(model, factor):
+    """The thesis's roots on the plant, its real dominant ones (0.86 and 0.77, where the plant takes them) moved
+    towards the origin by ``factor``."""
+    return [factor * r if any(r == t for t in THESIS_ROOTS[:2]) else r for r in _thesis_roots_on(model)]
+
+
 # ---------------------------------------------------------------- 06b: closed-loop roots for a specification
 BANDWIDTH = {"falls": "the bandwidth falls",
              "same": "it changes by less than 1 %",
@@ -119,7 +162,7 @@ def _06b_a(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
     pair = (isinstance(ans, (tuple, list)) and len(ans) == 2) or (isinstance(ans, np.ndarray) and ans.shape == (2,))
     if not pair:
         raise AnswerError("answer must be a pair (bandwidth_Hz, settling_s) of numbers")
-    m = _step_metrics(THESIS_ROOTS, model)
+    m = _step_metrics(_thesis_roots_on(model), model)
     Ts = plant(model)[2]
     how = "the closed loop r -> y of the minimal-order design (rgo.design.closed_loop) over 400 samples"
     bw = numeric(ans[0], m["bandwidth_Hz"], name="(a)", what="the bandwidth", rtol=0.01,
@@ -140,7 +183,7 @@ def _06b_c(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor, roots=No
         return Feedback("(c)", wrong=["answer part (b) first: this part is graded on its roots"],
                         hint="fill in answer_b")
     Ai, B, _ = design_plant(model)
-    why = _undesignable(roots)
+    why = _undesignable(roots, rst.most_roots(plant(model)[:2], plant(model)[2]))
     if why is None:
         try:
             G = design.diophantine(Ai, B, design.poly_from_roots(roots))[1]
@@ -152,9 +195,13 @@ def _06b_c(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor, roots=No
                    hint="solve the Diophantine equation for your T with rgo.design.diophantine")
 
 
-def _undesignable(roots):
-    """Why a pole-placement design cannot take these closed-loop roots (None if it can), in the student's terms."""
+def _undesignable(roots, most):
+    """Why a pole-placement design cannot take these closed-loop roots on a plant that takes at most ``most`` (None
+    if it can), in the student's terms."""
     r = np.asarray(roots, dtype=complex)
+    if r.size > most:
+        return (f"part (b) gave {r.size} roots and this plant takes at most {most}: no controller of the minimal "
+                "order places them")
     outside = r[np.abs(r) >= 1]
     if outside.size:
         z = outside[0]
@@ -167,8 +214,8 @@ def _undesignable(roots):
 
 
 def _06b_d(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
-    before = _step_metrics(THESIS_ROOTS, model)["bandwidth_Hz"]
-    after = _step_metrics([factor * r for r in THESIS_ROOTS[:2]] + THESIS_ROOTS[2:], model)["bandwidth_Hz"]
+    before = _step_metrics(_thesis_roots_on(model), model)["bandwidth_Hz"]
+    after = _step_metrics(_moved(model, factor), model)["bandwidth_Hz"]
     ratio = after / before - 1
     right = ("falls" if ratio < -0.01 else "same" if ratio <= 0.01 else "up-10" if ratio <= 0.1
              else "up-30" if ratio <= 0.3 else "up-more")

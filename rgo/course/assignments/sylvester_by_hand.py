@@ -9,7 +9,19 @@ from __future__ import annotations
 import numpy as np
 
 from ... import design
-from ..grading import THESIS_ROOTS, AnswerError, Assignment, Feedback, Part, flat, no_answer, numeric, pick, plant
+from ..grading import (
+    THESIS_ROOTS,
+    AnswerError,
+    Assignment,
+    Feedback,
+    Part,
+    flat,
+    no_answer,
+    numeric,
+    pick,
+    placeable,
+    plant,
+)
 
 
 # ---------------------------------------------------------------- the Sylvester matrix by hand (06a, part a)
@@ -79,7 +91,7 @@ def _06a_c(ans, A, B, roots, model):
 
 def _06a_d(ans, A, B, roots, model):
     Am, Bm, _ = plant(model)
-    F, G = design.diophantine(design.with_integrator(Am), Bm, design.poly_from_roots(THESIS_ROOTS))
+    F, G = design.diophantine(design.with_integrator(Am), Bm, design.poly_from_roots(placeable(THESIS_ROOTS, model)))
     return numeric(flat(ans, "answer"), np.r_[F, G], name="(d)", what="F and G", rtol=1e-6,
                    hint="the design plant has the integrator: rgo.design.with_integrator(A)")
 
