@@ -234,8 +234,10 @@ def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live
     box.press("Enter")
     _poll(page, _explorer_js(CONSOLE)["line"], "places at most 4 roots", timeout_ms=60_000,
           what="the live explorer to draw the plant typed in")
-    assert "margins: A=[1, -2.5, 1.2]; B=[0, 1, 0.5]; Ts=0.1, n_p = 6:" in line.inner_text()
-    assert "-0.5 left at the origin" in line.inner_text()
+    typed = explore.parse_plant("A=[1, -2.5, 1.2]; B=[0, 1, 0.5]; Ts=0.1")
+    first = explore.margins_line(explore.draw(data.closed_loop_roots(), 6, typed)[1], 6, typed)
+    assert f"margins: {first}" in line.inner_text(), f"not the given design on the typed plant: {line.inner_text()!r}"
+    assert "-0.5 left at the origin" in first
     assert console.locator(".rgo-explorer img").get_attribute("src") != before, "the plot stayed model 1's"
     redraw = _explorer_redraws(page, console, 0.86, "A=[1, -2.5, 1.2]", drag=True, root=CONSOLE)
     _record("explorer", open_s=ready, slider_redraw_s=redraw)
