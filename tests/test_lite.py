@@ -48,7 +48,12 @@ RUN_MS = 300_000
 #: the kernel is idle (the notebook's status bar says so)
 #: the assignment the live lab opens on (its live link), and whose part (c) the student answers there
 ASSIGNMENT = "exercises/06a_sylvester_by_hand.ipynb"
-IDLE = """() => [...document.querySelectorAll('.jp-StatusBar-Widget')].some(e => /Pyodide\\)? \\| Idle/.test(e.innerText))"""
+IDLE = """() => {
+    const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;
+    return !!w && !!w.sessionContext && w.sessionContext.kernelDisplayStatus === 'idle';
+}"""
+#: whether the notebook the live book shows has changes not yet saved (its document model's dirty flag)
+DIRTY = "() => window.jupyterapp.shell.currentWidget.context.model.dirty"
 
 
 @pytest.fixture(scope="module")
@@ -114,20 +119,22 @@ def _expose_app(route):
 
 @pytest.fixture(scope="module")
 def lab_kernel(chromium, served):
-    """One page of the live lab, opened on the assignment's live link, and its Pyodide kernel, shared by the lab's
-    checks (the module's docstring says why); ``used`` says whether a check has run code on it yet. A browser
+    """One page of the live book, opened on the assignment's live link (its Notebook interface), and its Pyodide
+    kernel, shared by the lab's checks (the module's docstring says why); ``used`` says whether a check has run code
+    on it yet, ``dirty_at_open`` whether the notebook was marked modified once its kernel was ready. A browser
     context of its own, every request to another host recorded: in the reader's, JupyterLite's service worker,
     registered by the explorer's page, answers the lab's settings before the test's page can see them."""
     ctx = _context(chromium, served)
     page = ctx.new_page()
     page.dialogs_seen = []
-    page.route("**/lite/lab/jupyter-lite.json", _expose_app)
+    page.route("**/jupyter-lite.json", _expose_app)
     t0 = time.monotonic()
-    page.goto(served + f"lite/lab/index.html?path={ASSIGNMENT}")
+    page.goto(served + f"lite/notebooks/index.html?path={ASSIGNMENT}")
     _poll(page, f"() => !!{PANEL}", timeout_ms=60_000, what=f"{ASSIGNMENT} to open in the live book")
+    assert page.evaluate("() => !!window.jupyterapp"), "the live book's page has no window.jupyterapp"
     _poll(page, IDLE, timeout_ms=90_000, what=f"the Pyodide kernel of {ASSIGNMENT} to be ready")
-    assert page.evaluate("() => !!window.jupyterapp"), "the live lab's page has no window.jupyterapp"
-    state = {"page": page, "ready_s": time.monotonic() - t0, "used": False, "context": ctx}
+    state = {"page": page, "ready_s": time.monotonic() - t0, "used": False, "context": ctx,
+             "dirty_at_open": page.evaluate(DIRTY)}
     yield state
     ctx.close()
 
@@ -197,7 +204,7 @@ def test_the_book_links_each_page_to_its_live_notebook():
     """Every chapter, assignment and the explorer: its page links its notebook in the live book, which has it."""
     for page in sorted((BUILD / "html" / "chapters").glob("*.html")) + sorted((BUILD / "html" / "exercises").glob("*.html")):
         folder = page.parent.name
-        link = f'href="../lite/lab/index.html?path={folder}/{page.stem}.ipynb"'
+        link = f'href="../lite/notebooks/index.html?path={folder}/{page.stem}.ipynb"'
         assert link in page.read_text(encoding="utf-8"), f"{page.name}: no live link"
         assert (LITE / "files" / folder / f"{page.stem}.ipynb").is_file(), f"the live book lacks {folder}/{page.stem}"
 
@@ -292,3 +299,39 @@ def test_a_live_chapter_gives_every_claim_the_builds_status(lab, stem):
                                       f"in the build but not live: {sorted(set(want) - set(got))[:5]}"
     differ = {k: (got[k], want[k]) for k in want if got[k] != want[k]}
     assert not differ, f"{len(differ)} claims have another status live: {dict(list(differ.items())[:5])}"
+
+
+def test_work_in_a_live_notebook_is_kept_across_a_reload_and_goes_home_by_download(lab, tmp_path):
+    """The notebook the book opened was unmodified when its kernel was ready; an edit is saved into the browser within
+    seconds (no "leave site?" on a reload), a reload comes back to the same notebook with the edit, and File ▸
+    Download hands over the notebook with the edit in it. (Last of the module: the reload leaves the kernel
+    starting again, which no later check waits for.)"""
+    page = lab["page"]
+    assert not lab["dirty_at_open"], "the live notebook was marked modified before anyone typed in it"
+    marker = f"# kept {time.monotonic_ns()}"
+    editor = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-CodeCell").first.locator(".cm-content")
+    editor.click()
+    page.keyboard.press("Control+End")
+    page.keyboard.type(f"\n{marker}")
+    _poll(page, DIRTY, timeout_ms=5_000, what="the edit to mark the notebook modified")
+    t0 = time.monotonic()
+    _poll(page, f"() => !({DIRTY})()", timeout_ms=15_000, what="the edit to be saved in the browser (autosave)")
+    saved_s = time.monotonic() - t0
+    url = page.url
+    assert f"path={ASSIGNMENT}" in url, f"the address lost the notebook's path: {url}"
+    asked = []
+    page.on("dialog", lambda d: (asked.append(d.type), d.accept()))
+    page.reload()
+    assert page.url == url, f"a reload left the notebook: {page.url}"
+    assert not asked, f"a reload asked {asked} (a leave-page question means unsaved work)"
+    _poll(page, f"() => !!{PANEL} && {PANEL}.innerText.includes({json.dumps(marker)})", timeout_ms=60_000,
+          what="the reloaded notebook to show the edit")
+    page.get_by_role("menuitem", name="File", exact=True).click()
+    with page.expect_download(timeout=30_000) as download:
+        page.get_by_role("menuitem", name="Download", exact=True).click()
+    path = tmp_path / download.value.suggested_filename
+    download.value.save_as(path)
+    assert path.name.endswith(Path(ASSIGNMENT).name), path.name          # the browser may prefix the folder
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    assert any(marker in "".join(c["source"]) for c in nb["cells"]), "the downloaded notebook lacks the edit"
+    _record("kept", saved_s=saved_s)

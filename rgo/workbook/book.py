@@ -277,7 +277,9 @@ def _page_of(executed, target):
 
 
 def live_link(folder, name) -> str:
-    """The link a page gives to its notebook in the live book (:mod:`rgo.workbook.lite`), relative to the page.
+    """The link a page gives to its notebook in the live book (:mod:`rgo.workbook.lite`), relative to the page: its
+    Notebook interface (one document, no file browser: it fits a phone), whose address keeps the notebook's path, so
+    that a reload or the browser's back and forward come back to it.
 
     Parameters
     ----------
@@ -294,9 +296,9 @@ def live_link(folder, name) -> str:
     Examples
     --------
     >>> live_link("chapters", "06_pole_placement.ipynb")
-    '../lite/lab/index.html?path=chapters/06_pole_placement.ipynb'
+    '../lite/notebooks/index.html?path=chapters/06_pole_placement.ipynb'
     """
-    return f"../lite/lab/index.html?path={folder}/{name}"
+    return f"../lite/notebooks/index.html?path={folder}/{name}"
 
 
 #: what the explorer's page runs in the live book's console to open the explorer with one click
@@ -324,8 +326,10 @@ def live_explorer_link() -> str:
 def _live_note(folder, name) -> str:
     what = "this chapter" if folder == "chapters" else "this notebook"
     return (f'<a class="rgo-live" href="{live_link(folder, name)}"><b>▶ Run {what} in your browser</b></a>: the '
-            "live book opens it in JupyterLab running in this page (Pyodide), with no install and no server; choose "
-            "Run ▸ Run All Cells. Nothing leaves your browser, and what it writes stays in the page's memory.")
+            "live book opens it in Jupyter running in this page (Pyodide), with no install and no server; choose "
+            "Run ▸ Run All Cells. Nothing leaves your browser: your edits are saved in this browser's storage for "
+            "this site within seconds, and a reload or the back button brings the notebook back as you left it; "
+            "File ▸ Download takes your copy home (clearing the site's data in the browser deletes it).")
 
 
 def _download_note(name) -> str:

@@ -404,8 +404,13 @@ def assemble(parts, repo, static, cache) -> dict:
 #: The kernel's settings: Pyodide from the site, never from PyPI, and everything a notebook needs loaded as it starts.
 SETTINGS = {"jupyter-lite-schema-version": 0, "jupyter-config-data": {
     "appName": "rgo workbook, live", "disabledExtensions": ["@jupyterlite/application-extension:logo"],
-    # every cell stays on the page (JupyterLab's windowing would drop those out of view): find-in-page works
-    "settingsOverrides": {"@jupyterlab/notebook-extension:tracker": {"windowingMode": "none"}},
+    # every cell stays on the page (JupyterLab's windowing would drop those out of view): find-in-page works; an edit
+    # is saved into the browser's storage within two seconds (autosave; JupyterLab's default is two minutes); and
+    # the File menu has Download, which takes the notebook home (only the file browser's context menu had it)
+    "settingsOverrides": {"@jupyterlab/notebook-extension:tracker": {"windowingMode": "none"},
+                          "@jupyterlab/docmanager-extension:plugin": {"autosave": True, "autosaveInterval": 2},
+                          "@jupyterlab/mainmenu-extension:plugin": {"menus": [
+                              {"id": "jp-mainmenu-file", "items": [{"command": "docmanager:download", "rank": 3}]}]}},
     "litePluginSettings": {"@jupyterlite/pyodide-kernel-extension:kernel": {
         "pyodideUrl": "./static/pyodide/pyodide.js", "disablePyPIFallback": True,
         "loadPyodideOptions": {"packages": PRELOAD}}}}}
@@ -435,11 +440,50 @@ def contents(repo, build, into) -> list[Path]:
     (into / "chapters").mkdir(parents=True)
     (into / "exercises").mkdir()
     out = []
-    for p in sorted((Path(repo) / "notebooks").glob("*.ipynb")):
-        out.append(Path(shutil.copy2(p, into / "chapters" / p.name)))
-    for p in sorted((Path(build) / "exercises").glob("*.ipynb")):
-        out.append(Path(shutil.copy2(p, into / "exercises" / p.name)))
+    for folder, src in (("chapters", Path(repo) / "notebooks"), ("exercises", Path(build) / "exercises")):
+        for p in sorted(src.glob("*.ipynb")):
+            out.append(live_notebook(p, into / folder / p.name))
     return out
+
+
+#: the kernel a live notebook names, and the language it reports: the Pyodide kernel's own spec and info (as
+#: jupyterlite-pyodide-kernel 0.6.1 sends them), so that opening a notebook changes nothing in it
+LIVE_KERNELSPEC = {"display_name": "Python (Pyodide)", "language": "python", "name": "python"}
+LIVE_LANGUAGE = {"codemirror_mode": {"name": "python", "version": 3}, "file_extension": ".py",
+                 "mimetype": "text/x-python", "name": "python", "nbconvert_exporter": "python",
+                 "pygments_lexer": "ipython3", "version": "3.8"}
+
+
+def live_notebook(src, dest) -> Path:
+    """Write a notebook as the live book serves it: in nbformat 4.5 with cell ids and the Pyodide kernel's spec,
+    what JupyterLite would otherwise write into it as it opens (which marked every notebook modified before a
+    student typed anything, so that a reload asked to leave the page).
+
+    Parameters
+    ----------
+    src : path-like
+        The notebook.
+    dest : path-like
+        Where the live copy goes.
+
+    Returns
+    -------
+    pathlib.Path
+        ``dest``.
+    """
+    import nbformat
+    nb = nbformat.read(src, as_version=4)
+    nb.nbformat_minor = max(nb.nbformat_minor, 5)
+    for i, cell in enumerate(nb.cells):            # ids of their own where the source has none, the same at every build
+        if "id" not in cell:
+            cell["id"] = hashlib.sha1(f"{Path(src).name}:{i}".encode()).hexdigest()[:12]
+    nb.metadata["kernelspec"] = dict(LIVE_KERNELSPEC)
+    nb.metadata["language_info"] = json.loads(json.dumps(LIVE_LANGUAGE))
+    nbformat.validate(nb)
+    dest = Path(dest)
+    nbformat.write(nb, dest)
+    shutil.copystat(src, dest)
+    return dest
 
 
 def _no_outside_fonts(site):
@@ -519,15 +563,18 @@ def placeholder(out, why) -> Path:
     Returns
     -------
     pathlib.Path
-        The page written (``lab/index.html``).
+        The page written (``notebooks/index.html``, the live links' target; the same page is written for the lab
+        and the explorer's console, ``lab/`` and ``repl/``).
     """
     import html
-    page = Path(out) / "lab" / "index.html"
-    page.parent.mkdir(parents=True, exist_ok=True)
-    page.write_text("<!doctype html><meta charset='utf-8'><title>The live book is missing</title>"
-                    f"<h1>The live book was not built here</h1><p>{html.escape(why)}</p><p>The static book is "
-                    "complete; <code>make html</code> builds the live one where npm's and PyPI's registries are "
-                    "reachable.</p>", encoding="utf-8")
+    text = ("<!doctype html><meta charset='utf-8'><title>The live book is missing</title>"
+            f"<h1>The live book was not built here</h1><p>{html.escape(why)}</p><p>The static book is "
+            "complete; <code>make html</code> builds the live one where npm's and PyPI's registries are "
+            "reachable.</p>")
+    for app in ("lab", "repl", "notebooks"):
+        page = Path(out) / app / "index.html"
+        page.parent.mkdir(parents=True, exist_ok=True)
+        page.write_text(text, encoding="utf-8")
     return page
 
 

@@ -16,8 +16,9 @@
 # often the Nyquist curve encircles −1. The step plot's length follows the slowest root, and the first design is the
 # given one exactly (the sliders move from it).
 #
-# Run in JupyterLab (`make lab`) for the sliders; under papermill the same plots are drawn for the parameter values
-# given (poles as [re, im] pairs). A batch run passes `-p live False`: it has no one to move the sliders, and
+# The sliders work wherever this notebook runs with a live kernel: in the live book (this page's "Open the live
+# explorer" opens them in your browser with one click) and in JupyterLab (`make lab`); under papermill the same
+# plots are drawn for the parameter values given (poles as [re, im] pairs). A batch run passes `-p live False`: it has no one to move the sliders, and
 # executing a cell that shows live widgets can hang nbclient (papermill's executor) once in a while.
 
 # %% tags=["parameters"]
