@@ -296,3 +296,38 @@ def test_a_gallery_thumbnail_opens_its_chapter_at_the_figure(site, page):
     assert page.evaluate("""() => { const p = document.getElementById('fig-4-26');
         const img = p.closest('.cell_output').querySelector('img'); return img && img.naturalWidth > 100; }""")
     assert not page.errors, page.errors
+
+
+@pytest.fixture
+def phone(chromium):
+    """A phone's page (390 x 844 CSS pixels, touch, the mobile viewport)."""
+    ctx = chromium.new_context(viewport={"width": 390, "height": 844}, is_mobile=True, has_touch=True)
+    pg = ctx.new_page()
+    yield pg
+    ctx.close()
+
+
+#: the key columns' headers, left to right, with their edges (the ones shown)
+SHOWN_HEADERS = """() => [...document.querySelectorAll('#ledger thead th')].filter(th => th.offsetParent !== null)
+    .map(th => { const r = th.getBoundingClientRect(); return [th.innerText.trim(), r.left, r.right]; })"""
+
+
+@needs_browser
+def test_a_phone_reads_a_chapter_and_the_ledgers_key_columns_without_sideways_scrolling(site, phone):
+    """At 390 px: a chapter page does not scroll sideways; the ledger shows each claim's id, the thesis's and the
+    reproduced value and the status inside the screen, and its button brings every other column."""
+    phone.goto(site + "chapters/06_pole_placement.html")
+    phone.wait_for_load_state("load")
+    assert phone.evaluate("() => document.documentElement.scrollWidth") <= 390, "the chapter page scrolls sideways"
+    phone.goto(site + "ledger.html")
+    phone.wait_for_selector("#ledger tbody tr")
+    assert phone.evaluate("() => document.documentElement.scrollWidth") <= 390, "the ledger page scrolls sideways"
+    shown = phone.evaluate(SHOWN_HEADERS)
+    assert [h[0] for h in shown] == ["claim", "thesis", "reproduced", "status"], shown
+    assert shown[0][1] >= 0 and shown[-1][2] <= 390, f"a key column lies off the screen: {shown}"
+    first = phone.locator("#ledger tbody tr").first
+    assert first.locator("td a").first.is_visible() and first.locator("td:visible").count() == 4
+    button = phone.get_by_role("button", name="All 13 columns")
+    button.click()
+    assert len(phone.evaluate(SHOWN_HEADERS)) == 13 and button.get_attribute("aria-pressed") == "true"
+    assert phone.evaluate("() => document.documentElement.scrollWidth") <= 390, "the full table pushes the page"

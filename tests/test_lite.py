@@ -301,6 +301,30 @@ def test_a_live_chapter_gives_every_claim_the_builds_status(lab, stem):
     assert not differ, f"{len(differ)} claims have another status live: {dict(list(differ.items())[:5])}"
 
 
+def test_a_live_notebook_is_readable_on_a_phone(chromium, served):
+    """At 390 x 844 the book's live link opens the Notebook interface: no file browser beside the notebook, the
+    page does not scroll sideways, and the cells take the screen's width (the kernel is not waited for)."""
+    ctx = chromium.new_context(viewport={"width": 390, "height": 844}, is_mobile=True, has_touch=True)
+    ctx.outside = []
+    ctx.on("request", lambda r: ctx.outside.append(r.url)
+           if not r.url.startswith((served, "data:", "blob:", "about:")) else None)
+    try:
+        page = ctx.new_page()
+        page.goto(served + "chapters/06_pole_placement.html")
+        page.get_by_role("link", name="▶ Run this chapter in your browser").click()
+        page.wait_for_url("**/lite/notebooks/index.html?path=chapters/06_pole_placement.ipynb")
+        _poll(page, f"() => !!{PANEL} && {PANEL}.querySelectorAll('.jp-Cell').length > 10", timeout_ms=60_000,
+              what="the live chapter's cells on a phone")
+        assert page.evaluate("() => document.documentElement.scrollWidth") <= 390, "the live notebook scrolls sideways"
+        assert page.locator(".jp-FileBrowser:visible").count() == 0, "a file browser takes the phone's width"
+        left, width = page.evaluate(f"""() => {{ const r = {PANEL}.querySelector('.jp-Cell .jp-InputArea')
+            .getBoundingClientRect(); return [r.left, r.width]; }}""")
+        assert left >= 0 and width >= 0.8 * 390 - 40, f"the cells are {width:.0f} px wide at {left:.0f} px"
+        assert not ctx.outside, f"the live book asked another host: {ctx.outside[:5]}"
+    finally:
+        ctx.close()
+
+
 def test_work_in_a_live_notebook_is_kept_across_a_reload_and_goes_home_by_download(lab, tmp_path):
     """The notebook the book opened was unmodified when its kernel was ready; an edit is saved into the browser within
     seconds (no "leave site?" on a reload), a reload comes back to the same notebook with the edit, and File ▸

@@ -228,9 +228,19 @@ def ledger_table(build, pages) -> str:
                 "bottomEnd": None},
         searchPanes={"columns": [columns.index("chapter"), columns.index("status")], "layout": "columns-2",
                      "cascadePanes": False, "initCollapsed": False, "threshold": 1},
-        columnDefs=[{"targets": [columns.index("note")], "className": "rgo-note"},
-                    {"targets": [columns.index(c) for c in ("reproduced", "error [%]")], "type": "num"}])
-    return generate_init_offline_itables_html(itables.options.dt_bundle) + "\n" + body
+        columnDefs=[{"targets": [columns.index("note")], "className": "rgo-note rgo-more"},
+                    {"targets": [columns.index(c) for c in ("reproduced", "error [%]")], "type": "num"},
+                    # on a phone the key columns only (rgo.css), the others on demand (the button above the table)
+                    {"targets": [columns.index(c) for c in columns if c not in KEY_COLUMNS + ("note",)],
+                     "className": "rgo-more"}])
+    toggle = ('<button type="button" class="rgo-columns" aria-pressed="false" onclick="this.setAttribute('
+              "'aria-pressed', document.body.classList.toggle('rgo-all-columns'))\">"
+              f"All {len(columns)} columns</button>")
+    return generate_init_offline_itables_html(itables.options.dt_bundle) + "\n" + toggle + "\n" + body
+
+
+#: the ledger's columns a phone shows without sideways scrolling (the rest behind the "All columns" button)
+KEY_COLUMNS = ("claim", "thesis", "reproduced", "status")
 
 
 def _ledger_page(build, pages) -> str:
@@ -247,7 +257,8 @@ def _ledger_page(build, pages) -> str:
         "thesis value. Each claim's source is the thesis's chapter, section, table, equation or figure (the OCR "
         "line after it is a secondary key); its id opens the cell of the chapter that records it. Pick chapters and "
         "statuses in the two panes above the table to filter by them, search, or click a column's header to sort "
-        "by it; a long note opens with a click. The same ledger as "
+        "by it; a long note opens with a click. On a narrow screen the table shows the claim, the thesis's and the "
+        "reproduced value and the status; the button above it brings the other columns. The same ledger as "
         "{download}`CSV <_extra/ledger.csv>` and {download}`Markdown <_extra/ledger.md>`.", "",
         "```{raw} html", ledger_table(build, pages), "```", ""])
 
