@@ -39,6 +39,9 @@ venv: $(STAMP)
 # (re)built when missing or when environment.txt or pyproject.toml changes. rfc3987-syntax (an optional format
 # checker of jsonschema, pulled in by jupyter-events' extras, which nothing here validates with) compiles a grammar
 # for 2.3 s at every import of nbformat, i.e. in every papermill, nbconvert and JupyterLab start: it is removed.
+# The live book's kernel extension (jupyterlite-pyodide-kernel, installed to build the live book, which takes it from
+# its wheel) is removed from the venv's JupyterLab, which would load it and log "Shared module @jupyterlite/server
+# doesn't exist in shared scope default".
 # The kernel logs errors only: its one warning here is ipykernel's notice that a local kernel talks TCP without
 # encryption (jupyter_client's default on one machine), which every papermill run would print to the terminal.
 define KERNEL_QUIET
@@ -57,6 +60,7 @@ $(STAMP): environment.txt pyproject.toml
 	$(PY) -m pip install --quiet --no-deps -e .
 	$(PY) -m pip uninstall --quiet --yes rfc3987-syntax lark
 	$(PY) -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (rgo workbook)" > /dev/null
+	rm -rf $(VENV)/share/jupyter/labextensions/@jupyterlite
 	$(PY) -c "$$KERNEL_QUIET"
 	touch $@
 

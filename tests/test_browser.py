@@ -139,6 +139,8 @@ def lab_session(chromium, lab):
     base, page.lab_dir = lab
     page.dialogs_seen = []
     page.kernel = None                  # the kernel the checks share, once the first has started it
+    page.console_errors = []
+    page.on("console", lambda m: page.console_errors.append(m.text) if m.type == "error" else None)
     page.add_locator_handler(page.locator(".jp-Dialog"), lambda dialog: _answer(page, dialog))
     # a fresh workspace, so that no tab of an earlier run is restored
     page.goto(f"{base}/lab/workspaces/rgo-test?reset&token={TOKEN}")
@@ -498,3 +500,14 @@ def test_the_students_lab_has_no_solutions_and_no_teacher_menus(chromium, studen
         assert page.locator(".nbgrader-CreateAssignmentWidget, [data-command='nbgrader:open-formgrader']").count() == 0
     finally:
         page.close()
+
+
+def test_jupyterlab_loads_without_the_live_books_extension(lab_session):
+    """``make lab``'s JupyterLab does not load the live book's kernel extension (installed in the venv to build the
+    live book; loaded, it logged "Shared module @jupyterlite/server doesn't exist in shared scope default")."""
+    _poll(lab_session, "() => !!window.jupyterapp && !!window.jupyterapp.shell", timeout_ms=60_000,
+          what="JupyterLab's shell")
+    assert not [e for e in lab_session.console_errors if "jupyterlite" in e.lower() or "Shared module" in e], \
+        lab_session.console_errors[:3]
+    plugins = lab_session.evaluate("() => window.jupyterapp.hasPlugin('@jupyterlite/pyodide-kernel-extension:kernel')")
+    assert plugins is False, "the live book's kernel extension is loaded in the desktop JupyterLab"

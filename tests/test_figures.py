@@ -60,3 +60,17 @@ def test_save_figure_records_what_the_gallery_says(tmp_path):
     assert info["number"] == "6.x9" and info["kind"] == "SIMULATION" and info["in_thesis"] is False
     assert info["title"] == "Fig 6.x9: a simulated step"
     plt.close("all")
+
+
+def test_a_variant_banner_wraps_and_keeps_every_change(tmp_path, monkeypatch):
+    """A variant run's banner names every change, however long: wrapped across lines, never cut at '...'."""
+    from rgo import data
+    note = "; ".join(f"setting_{k} = {k} instead of {k + 1}" for k in range(12)) + "; max_np = 3 instead of 7"
+    monkeypatch.setitem(data.RUN, "variant", note)
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1])
+    figures.save_figure(fig, "3.x9", tmp_path)
+    banner = next(t.get_text() for t in fig.texts if t.get_text().startswith("VARIANT run"))
+    assert "..." not in banner and banner.replace("\n", " ") == f"VARIANT run: {note}"
+    assert "max_np = 3 instead of 7" in banner and max(len(line) for line in banner.splitlines()) <= 110
+    plt.close(fig)

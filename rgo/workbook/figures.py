@@ -139,9 +139,9 @@ def _stamp_variant(fig):
     note = _data.RUN.get("variant")
     if not note or getattr(fig, "_rgo_variant", False):
         return
-    text = f"VARIANT run: {note}"
-    fig.text(0.995, 0.998, text if len(text) <= 110 else text[:107] + "...", ha="right", va="top", fontsize=7,
-             color="#b22222", fontweight="bold")
+    import textwrap
+    text = "\n".join(textwrap.wrap(f"VARIANT run: {note}", 110))       # wrapped, never cut: every change shows
+    fig.text(0.995, 0.998, text, ha="right", va="top", fontsize=7, color="#b22222", fontweight="bold")
     fig._rgo_variant = True
 
 

@@ -81,6 +81,38 @@ STATUS_WORDS = {"approximate": "approximate (within a wider tolerance, see its n
                 "agrees": "agrees with the printed value",
                 "agrees approximately": "agrees with the printed value within a wider tolerance",
                 "differs": "differs from the printed value", "input": "used as an input, not checked"}
+#: A variant run's statuses counted, as a verb that agrees with its number ("1 agrees", "3 agree")
+_COUNTED_VERBS = {"agrees": ("agrees", "agree"), "agrees approximately": ("agrees", "agree"), "differs": ("differs", "differ")}
+
+
+def counted(n, status) -> str:
+    """``n`` claims of a status in words, in plain grammar: "3 reproduced", "1 agrees with the printed value",
+    "3 agree with the printed value".
+
+    Parameters
+    ----------
+    n : int
+        How many.
+    status : str
+        Their status.
+
+    Returns
+    -------
+    str
+        The words.
+
+    Examples
+    --------
+    >>> counted(3, "agrees"), counted(1, "differs"), counted(2, "reproduced")
+    ('3 agree with the printed value', '1 differs from the printed value', '2 reproduced')
+    """
+    words = STATUS_WORDS.get(status, status)
+    if status in _COUNTED_VERBS:
+        one, many = _COUNTED_VERBS[status]
+        words = words.replace(one, one if n == 1 else many, 1)
+    return f"{n} {words}"
+
+
 #: What a claim's recomputation rests on: its ``basis`` starts with one of these words, then ``:`` and what
 #: exactly (``"reconstruction: model 1 refitted to Table 6.1's minimal-order F and G"``,
 #: ``"synthetic: data/synthetic/pendulum_release.csv"``); ``"printed"`` alone means the printed numbers as printed.
@@ -606,8 +638,7 @@ def claims_html(claims) -> str:
     import html as _html
     e = _html.escape
     counts = Counter(c.status for c in claims)
-    what = ", ".join(f"{counts[s]} {STATUS_WORDS.get(s, s)}" for s in (*STATUSES, *VARIANT_STATUSES[:2])
-                     if counts[s])
+    what = ", ".join(counted(counts[s], s) for s in dict.fromkeys((*STATUSES, *VARIANT_STATUSES)) if counts[s])
     rows = []
     for c in claims:
         rep = "" if c.reproduced_value is None else f"{c.reproduced_value:.6g}"
