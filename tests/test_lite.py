@@ -128,13 +128,17 @@ def lab_kernel(chromium, served):
     page = ctx.new_page()
     page.dialogs_seen = []
     page.route("**/jupyter-lite.json", _expose_app)
+    errors = []                          # the console's errors while the notebook opens and its kernel starts
+    record = lambda m: errors.append(m.text[:300]) if m.type == "error" else None     # noqa: E731
+    page.on("console", record)
     t0 = time.monotonic()
     page.goto(served + f"lite/notebooks/index.html?path={ASSIGNMENT}")
     _poll(page, f"() => !!{PANEL}", timeout_ms=60_000, what=f"{ASSIGNMENT} to open in the live book")
     assert page.evaluate("() => !!window.jupyterapp"), "the live book's page has no window.jupyterapp"
     _poll(page, IDLE, timeout_ms=90_000, what=f"the Pyodide kernel of {ASSIGNMENT} to be ready")
+    page.remove_listener("console", record)
     state = {"page": page, "ready_s": time.monotonic() - t0, "used": False, "context": ctx,
-             "dirty_at_open": page.evaluate(DIRTY)}
+             "dirty_at_open": page.evaluate(DIRTY), "open_errors": errors}
     yield state
     ctx.close()
 
@@ -332,6 +336,7 @@ def test_work_in_a_live_notebook_is_kept_across_a_reload_and_goes_home_by_downlo
     starting again, which no later check waits for.)"""
     page = lab["page"]
     assert not lab["dirty_at_open"], "the live notebook was marked modified before anyone typed in it"
+    assert not lab["open_errors"], f"the live notebook's open logged errors: {lab['open_errors'][:3]}"
     marker = f"# kept {time.monotonic_ns()}"
     editor = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-CodeCell").first.locator(".cm-content")
     editor.click()

@@ -448,6 +448,8 @@ def write(build, *, jobs: int = 1) -> Path:
     status = build_main(["-b", "html", "-q", "-W", "--keep-going", "-j", str(jobs), "-d", str(build / "book-doctrees"), str(src), str(out)])
     if status:
         raise RuntimeError(f"sphinx-build failed with status {status}")
+    # the site's own icon where a browser asks for one unasked (the live book's pages do): no 404 on a live open
+    shutil.copy2(Path(__file__).parent / "_static" / "favicon.png", out / "favicon.ico")
     return out / "index.html"
 
 
