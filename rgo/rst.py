@@ -250,9 +250,13 @@ class Controller:
             ``"S"`` = A R / P, ``"T"`` = B S / P, ``"KS"`` = A S / P, ``"e->u"`` = S / P.
         """
         Pc = self.characteristic()
-        mk = lambda num: poly.to_tf(num, Pc, self.Ts)
-        return {"S": mk(np.convolve(self.A, self.R)), "T": mk(np.convolve(self.B, self.S)),
-                "KS": mk(np.convolve(self.A, self.S)), "e->u": mk(self.S)}
+        return {k: poly.to_tf(num, Pc, self.Ts) for k, num in self._numerators().items()}
+
+    def _numerators(self) -> dict:
+        """The sensitivity functions' numerators over P = A R + B S (one home for :meth:`sensitivity` and
+        :meth:`sensitivity_response`)."""
+        return {"S": np.convolve(self.A, self.R), "T": np.convolve(self.B, self.S), "KS": np.convolve(self.A, self.S),
+                "e->u": self.S}
 
     def sensitivity_response(self, f_Hz=None) -> dict:
         """The magnitudes of the sensitivity functions on a frequency grid.
@@ -271,9 +275,7 @@ class Controller:
         w = 2 * np.pi * f_Hz * self.Ts
         ev = lambda q: poly.on_unit_circle(q, w)
         Pc = ev(self.characteristic())
-        num = {"S": np.convolve(self.A, self.R), "T": np.convolve(self.B, self.S), "KS": np.convolve(self.A, self.S),
-               "e->u": self.S}
-        return {"f_Hz": f_Hz, **{k: np.abs(ev(v) / Pc) for k, v in num.items()}}
+        return {"f_Hz": f_Hz, **{k: np.abs(ev(v) / Pc) for k, v in self._numerators().items()}}
 
     def peaks(self) -> dict:
         """The peak of each sensitivity function over the unit circle, with its frequency.

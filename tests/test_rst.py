@@ -96,6 +96,7 @@ def test_margins_and_sensitivity_peaks_equal_python_controls_feedback_on_a_dense
         assert 2 * np.pi * peaks[name][1] == pytest.approx(w[k], abs=3 * (w[1] - w[0])), name
         f = w[::50] / (2 * np.pi)
         assert np.allclose(K.sensitivity_response(f)[name], _mag(sys, w[::50]), rtol=1e-7), name
+        assert np.allclose(_mag(K.sensitivity()[name], w[::50]), _mag(sys, w[::50]), rtol=1e-7), name
     # the phase margin: where python-control's |L| crosses 1, refined here by brentq on its own response
     m = K.margins()
     lw = _mag(L, w)
