@@ -292,13 +292,13 @@ class Controller:
         m = self.margins()
         out = {"S": (1.0 / m["modulus_margin"], float(m["modulus_margin_f_Hz"]))}
         nyq = 0.5 / self.Ts
-        f = np.linspace(0.0, nyq, 4001)
-        resp = self.sensitivity_response(np.r_[f[1:]])
+        f = np.linspace(0.0, nyq, 4001)                  # from z = 1 to z = -1
+        resp = self.sensitivity_response(f)
         for name in SENSITIVITIES[1:]:
-            mags = np.r_[abs(_at_one(self, name)), resp[name]]
+            mags = resp[name]
             k = int(np.nanargmax(mags))
             lo, hi = f[max(k - 1, 0)], f[min(k + 1, f.size - 1)]
-            res = minimize_scalar(lambda x, key=name: -float(self.sensitivity_response([max(x, 1e-12 * nyq)])[key][0]),
+            res = minimize_scalar(lambda x, key=name: -float(self.sensitivity_response([x])[key][0]),
                                   bounds=(lo, hi), method="bounded", options={"xatol": 1e-10})
             best = (float(mags[k]), float(f[k]))
             if -res.fun > best[0]:
@@ -392,11 +392,6 @@ class Controller:
         r = lambda p: "[" + ", ".join(f"{v:.6g}" for v in p) + "]"
         return (f"Controller(R={r(self.R)}, S={r(self.S)}, T={r(self.T)}, Ts={self.Ts:g}"
                 f"{'' if self.integral else ', integral=False'})")
-
-
-def _at_one(K, name):
-    """A sensitivity function's value at z = 1 (0 Hz)."""
-    return complex(K.sensitivity()[name](1.0))
 
 
 def _c_header(rec) -> str:
@@ -545,10 +540,9 @@ def place(plant, roots, *, Ts=None, n_p=None, integral=True, allow_unstable=Fals
         raise ValueError("plant must have at least one sample of delay (B[0] == 0; a continuous plant through a "
                          "zero-order hold has it)")
     Ad = design.with_integrator(A) if integral else A
-    na, nb = design.degree(Ad), design.degree(B)
-    most = max(na + nb - 1, nb)
+    most = most_roots((A, B), Ts, integral)
     if roots.size > most:
-        raise ValueError(f"roots: {roots.size} given, but this plant (na = {design.degree(A)}, nb = {nb}"
+        raise ValueError(f"roots: {roots.size} given, but this plant (na = {design.degree(A)}, nb = {design.degree(B)}"
                          f"{', with the integrator' if integral else ''}) allows at most {most} for the minimal "
                          f"order; give at most {most} (the rest are at the origin)")
     Tc = design.poly_from_roots(roots)

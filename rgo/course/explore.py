@@ -119,29 +119,6 @@ def plant_of(model):
     return A, B, robust.TS, f"model {model}"
 
 
-def most_roots(model) -> int:
-    """How many closed-loop roots the explorer can place for a plant: na + nb - 1 of A (1 - z^-1) and B (the
-    controller has an integrator; :func:`rgo.rst.most_roots`).
-
-    Parameters
-    ----------
-    model : int or Plant or dict
-        As :func:`plant_of`.
-
-    Returns
-    -------
-    int
-        The count.
-
-    Examples
-    --------
-    >>> most_roots(1), most_roots(Plant([1, -1.5, 0.7], [0, 1, 0.5], Ts=0.1))
-    (9, 4)
-    """
-    A, B, Ts, _ = plant_of(model)
-    return rst.most_roots((A, B), Ts)
-
-
 #: the roots a plant can take (the dominant ones): :func:`rgo.rst.fit_roots`
 fit_roots = rst.fit_roots
 
@@ -152,7 +129,7 @@ def design_for(roots, n_p, model):
     Parameters
     ----------
     roots : array_like
-        Closed-loop roots in z, at most :func:`most_roots` of them (:func:`fit_roots` chooses those that fit).
+        Closed-loop roots in z, at most :func:`rgo.rst.most_roots` of them (:func:`fit_roots` chooses those that fit).
     n_p : int
         Youla order (-1: minimal).
     model : int or Plant
@@ -173,7 +150,7 @@ def controller_for(roots, n_p, model) -> rst.Controller:
     Parameters
     ----------
     roots : array_like
-        Closed-loop roots in z (at most :func:`most_roots`).
+        Closed-loop roots in z (at most :func:`rgo.rst.most_roots`).
     n_p : int
         Youla order (-1: minimal).
     model : int or Plant
@@ -717,19 +694,13 @@ class Explorer(W.VBox):
     def _offer(self, dropped) -> None:
         """Grey out the sliders of the roots the plant cannot take (they are left at the origin)."""
         out = {complex(z) for z in dropped}
-        for k, sl in self.sliders.items():
-            if k.startswith("r"):
-                sl.disabled = self._root_of(k) in out
-            elif k.startswith(("mag", "ang")):
-                z = self._root_of("pair" + k[3:])
-                sl.disabled = z in out or z.conjugate() in out
-
-    def _root_of(self, key) -> complex:
-        roots = self.design()[0]
+        roots = self.design()[0]                     # the real roots in slider order, then each pair, z and conj(z)
         reals = [k for k in self.sliders if k.startswith("r")]
-        if key in reals:
-            return roots[reals.index(key)]
-        return roots[len(reals) + 2 * (int(key[4:]) - 1)]
+        for k, sl in self.sliders.items():
+            if k in reals:
+                sl.disabled = roots[reals.index(k)] in out
+            elif k.startswith(("mag", "ang")):
+                sl.disabled = roots[len(reals) + 2 * (int(k[3:]) - 1)] in out
 
 
 #: the largest ``|z|`` the sliders reach

@@ -131,10 +131,15 @@ def roots_asked(model=1) -> int:
 
 
 def _why_count(model):
-    A, B, _ = plant(model)
-    most = design.degree(A) + 1 + design.degree(B) - 1
+    most = _most_roots(model)
     return (f"this plant with its integrator takes {most}, na + nb - 1" if most < 5 else
             f"na + nb - 1 allows up to {most}, the thesis used 5")
+
+
+def _most_roots(model):
+    """How many closed-loop roots the plant takes with its integrator (:func:`rgo.rst.most_roots`)."""
+    A, B, Ts = plant(model)
+    return rst.most_roots((A, B), Ts)
 
 
 def _thesis_roots_on(model):
@@ -183,7 +188,7 @@ def _06b_c(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor, roots=No
         return Feedback("(c)", wrong=["answer part (b) first: this part is graded on its roots"],
                         hint="fill in answer_b")
     Ai, B, _ = design_plant(model)
-    why = _undesignable(roots, rst.most_roots(plant(model)[:2], plant(model)[2]))
+    why = _undesignable(roots, _most_roots(model))
     if why is None:
         try:
             G = design.diophantine(Ai, B, design.poly_from_roots(roots))[1]
