@@ -213,6 +213,31 @@ def test_the_book_links_each_page_to_its_live_notebook():
         assert (LITE / "files" / folder / f"{page.stem}.ipynb").is_file(), f"the live book lacks {folder}/{page.stem}"
 
 
+def test_the_live_kernel_starts_on_the_sites_own_start_and_matplotlib_has_its_font_list():
+    """Every settings file of the live book points the kernel at the site's start of Pyodide (rgo-boot.js), which
+    the site serves; and matplotlib's wheel holds a font list of the version its own ``FontManager`` reads (read
+    from the wheel's ``font_manager.py``), so that no kernel builds it before its first figure."""
+    import zipfile
+    plugin = "@jupyterlite/pyodide-kernel-extension:kernel"
+    settings = [json.loads(p.read_text(encoding="utf-8")) for p in LITE.rglob("jupyter-lite.json")]
+    urls = {s["jupyter-config-data"]["litePluginSettings"][plugin]["pyodideUrl"] for s in settings
+            if plugin in s.get("jupyter-config-data", {}).get("litePluginSettings", {})}
+    assert urls == {"./static/pyodide/rgo-boot.js"}, urls
+    boot = (LITE / "static" / "pyodide" / "rgo-boot.js").read_text(encoding="utf-8")
+    assert "importScripts(options.indexURL + \"pyodide.js\")" in boot
+    lock = json.loads((LITE / "static" / "pyodide" / "pyodide-lock.json").read_text(encoding="utf-8"))
+    wheel = LITE / "static" / "pyodide" / lock["packages"]["matplotlib"]["file_name"]
+    with zipfile.ZipFile(wheel) as z:
+        version = int(re.search(r"^    __version__ = (\d+)$", z.read("matplotlib/font_manager.py").decode(), re.M).group(1))
+        fonts = json.loads(z.read("matplotlib/fontlist.json"))
+        record = z.read(next(n for n in z.namelist() if n.endswith(".dist-info/RECORD"))).decode()
+    assert fonts["_version"] == version, (fonts["_version"], version)
+    assert all((n := f"matplotlib/mpl-data/{f['fname']}") in record for f in fonts["ttflist"]), n
+    assert record.count("matplotlib/fontlist.json,") == 1
+    import hashlib
+    assert hashlib.sha256(wheel.read_bytes()).hexdigest() == lock["packages"]["matplotlib"]["sha256"]
+
+
 CONSOLE = "document.querySelector('.jp-CodeConsole')"
 
 
@@ -283,7 +308,8 @@ CLAIM_ROW = re.compile(r'<tr id="claim-([^"]+)"[^>]*>\s*<td>.*?</td>\s*<td>([^<]
 @pytest.mark.parametrize("stem", ["06_pole_placement", "04c_leg_pendulum"])
 def test_a_live_chapter_gives_every_claim_the_builds_status(lab, stem):
     """Run to the end on Pyodide with the thesis's values, a chapter is a thesis run there too: it enforces every
-    claim, and each claim's status equals the desktop build's (``build/ledger.csv``)."""
+    claim, and each claim's status equals the desktop build's (``build/ledger.csv``); and its figures come without
+    matplotlib building its font list (the live book's matplotlib carries one)."""
     t0 = time.monotonic()
     cells, done = _run_on_lab_kernel(lab, f"chapters/{stem}.ipynb")
     _record(stem, run_all_s=time.monotonic() - t0)
@@ -293,6 +319,7 @@ def test_a_live_chapter_gives_every_claim_the_builds_status(lab, stem):
     errors = [_text(o) for r in done for o in r["outputs"] if o["type"] == "stream" and o["content"]["name"] == "stderr"]
     failed = [e for e in errors if "Error" in e or "Traceback" in e]
     assert not failed, f"{stem} wrote an error live:\n{failed[0][-1500:]}"
+    assert not [e for e in errors if "font cache" in e], f"{stem}: matplotlib built its font list live"
     start = next(i for i, c in enumerate(cells) if "notebook.start(" in c)
     assert "thesis run" in "".join(_text(o) for o in done[start]["outputs"])
     with open(BUILD / "ledger.d" / f"{stem}.csv", newline="", encoding="utf-8") as fh:

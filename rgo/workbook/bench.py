@@ -185,8 +185,9 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
     T0 is the trivial notebook (:func:`trivial_notebook`) under papermill, timed first in the same run, so that
     numbers from different machines can be compared. Then each notebook under papermill beside the same code as
     a plain script; with ``make_targets``, ``make -j2 figures`` from an empty build folder, ``make html`` and
-    ``make test`` after it (the reviewer's two commands, the venv present) and ``make check`` (the fast layer);
-    and the timings registered in :data:`TIMINGS`.
+    ``make test`` after it (the reviewer's two commands, the venv present), the live book's start times in Chromium
+    (:func:`live_rows`, on the book ``make html`` built) and ``make check`` (the fast layer); and the timings
+    registered in :data:`TIMINGS`.
 
     Parameters
     ----------
@@ -244,6 +245,7 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
             rows.append(_row("make html, after make figures", t_html, t0,
                              note="the book: make exercises, then Sphinx on the executed notebooks (not run again)"))
             print(f"make html: {t_html:.1f} s = {t_html / t0:.2f} T0")
+            rows += live_rows(build / "html", t0)
             t_test = _timed(["make", "-s", "test", f"BUILD={build}"], repo, env)
             rows.append(_row("make test, after make figures and make html, venv present", t_test, t0,
                              target=f"{45 * t0:.3f}",
@@ -263,6 +265,11 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
     for r in scores:
         print(r["what"])
     rows += scores
+    _write(rows, out_csv)
+    return rows
+
+
+def _write(rows, out_csv):
     out_csv = Path(out_csv)
     out_csv.parent.mkdir(parents=True, exist_ok=True)
     with out_csv.open("w", newline="") as fh:
@@ -271,6 +278,150 @@ def run(notebooks, out_csv, *, make_targets=True) -> list[dict]:
         w.writeheader()
         w.writerows(rows)
     print(f"-> {out_csv}")
+
+
+#: the live book's three start times (issue 34): what is clicked, what is waited for, the target on a quiet machine
+#: (the notebook's execution indicator says idle before a kernel exists: the kernel is ready when it says idle
+#: after it has said anything else, the kernel's start)
+KERNEL_IDLE = """(() => {
+    const s = (document.querySelector('.jp-Notebook-ExecutionIndicator') || {getAttribute: () => null})
+        .getAttribute('data-status');
+    if (s && s !== 'idle') window.rgoKernelStarting = true;
+    return s === 'idle' && window.rgoKernelStarting === true;
+})()"""
+LIVE = {
+    "kernel": ("chapters/06_pole_placement.html", KERNEL_IDLE, 10.0),
+    "explorer": ("exercises/06d_explorer.html", "document.querySelector('.jp-CodeConsole .rgo-explorer img')", 12.0),
+}
+LIVE_WARM_TARGET_S = 6.0
+
+
+def _live_click(context, base, page_path, ready_js, limit_s=300.0) -> float:
+    """Seconds from the click on the page's live link to ``ready_js`` holding, in a new page of ``context``."""
+    page = context.new_page()
+    try:
+        page.goto(base + page_path)
+        link = page.locator("a.rgo-live").first
+        t0 = time.perf_counter()
+        link.click()
+        page.wait_for_function(f"() => !!{ready_js}", timeout=limit_s * 1000, polling=50)
+        return time.perf_counter() - t0
+    finally:
+        page.close()
+
+
+def live_times(html, runs=3) -> dict:
+    """The live book's start times in Debian's Chromium (Playwright), the book served from 127.0.0.1.
+
+    Each run starts a browser profile of its own (an empty cache): the click on Chapter 6's live link to its kernel
+    idle (``kernel``), then the same click again in the same profile (``warm``: a second visit, the cache warm),
+    then, in another fresh profile, the click on the explorer's page to the live explorer's first picture
+    (``explorer``).
+
+    Parameters
+    ----------
+    html : path-like
+        The built book (``build/html``, with ``lite/``).
+    runs : int
+        Runs of each.
+
+    Returns
+    -------
+    dict
+        ``kernel``, ``warm``, ``explorer``: lists of seconds.
+
+    Raises
+    ------
+    RuntimeError
+        Playwright or Chromium is missing, or the live book is not built (the message says which).
+    """
+    import functools
+    import http.server
+    import shutil
+    import threading
+    html = Path(html)
+    if not (html / "lite" / "static" / "pyodide" / "pyodide-lock.json").is_file():
+        raise RuntimeError(f"no live book in {html}/lite (make html builds it)")
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if chromium is None:
+        raise RuntimeError("Chromium is not installed (apt-get install chromium)")
+    from playwright.sync_api import sync_playwright
+
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    class Server(http.server.ThreadingHTTPServer):
+        def handle_error(self, request, client_address):       # a page closed while it loaded: nothing to say
+            pass
+
+    server = Server(("127.0.0.1", 0), functools.partial(Quiet, directory=str(html)))
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    base = f"http://127.0.0.1:{server.server_address[1]}/"
+    times = {"kernel": [], "warm": [], "explorer": []}
+    try:
+        with sync_playwright() as p, tempfile.TemporaryDirectory() as tmp:
+            def profile(name):
+                return p.chromium.launch_persistent_context(Path(tmp, name), executable_path=chromium,
+                                                            args=["--no-sandbox"], viewport={"width": 1300, "height": 900})
+            for i in range(runs):
+                ctx = profile(f"kernel{i}")
+                page_path, ready, _ = LIVE["kernel"]
+                times["kernel"].append(_live_click(ctx, base, page_path, ready))
+                times["warm"].append(_live_click(ctx, base, page_path, ready))
+                ctx.close()
+                ctx = profile(f"explorer{i}")
+                page_path, ready, _ = LIVE["explorer"]
+                times["explorer"].append(_live_click(ctx, base, page_path, ready))
+                ctx.close()
+    finally:
+        server.shutdown()
+    return times
+
+
+def live_rows(html, t0, runs=3) -> list[dict]:
+    """The live book's start times (:func:`live_times`) on a quiet machine and with the other core busy (a second
+    process spinning), as rows of bench.csv: the median of ``runs`` with every run in the note, and the target
+    (issue 34: kernel ready 10 s, the explorer's first picture 12 s, a warm second visit 6 s; twice that busy).
+
+    Parameters
+    ----------
+    html : path-like
+        The built book.
+    t0 : float
+        T0 (s).
+    runs : int
+        Runs of each.
+
+    Returns
+    -------
+    list of dict
+        Rows of bench.csv; one row saying why where the live book cannot be measured.
+    """
+    import statistics
+    names = {"kernel": "live: kernel ready, from the click on Chapter 6's live link",
+             "warm": "live: kernel ready, a second visit (the browser's cache warm)",
+             "explorer": "live: the explorer's first picture, from the click on its page"}
+    targets = {"kernel": LIVE["kernel"][2], "warm": LIVE_WARM_TARGET_S, "explorer": LIVE["explorer"][2]}
+    rows = []
+    for busy in (False, True):
+        spinner = subprocess.Popen([sys.executable, "-c", "while True: pass"]) if busy else None
+        try:
+            times = live_times(html, runs)
+        except Exception as exc:                  # a benchmark: one row says why, the others stand
+            return rows + [_row("live book start times", 0.0, t0, note=f"not measured: {exc}")]
+        finally:
+            if spinner is not None:
+                spinner.kill()
+                spinner.wait()
+        for key, name in names.items():
+            median = statistics.median(times[key])
+            target = targets[key] * (2 if busy else 1)
+            runs_text = ", ".join(f"{x:.1f}" for x in times[key])
+            rows.append(_row(f"{name}, {'the other core busy' if busy else 'quiet'}", median, t0,
+                             target=f"{target:g}", note=f"median of {len(times[key])} runs ({runs_text} s) in "
+                             f"Chromium; target {target:g} s (issue 34)"))
+            print(f"{rows[-1]['what']}: {median:.1f} s = {median / t0:.2f} T0 (runs {runs_text} s; target {target:g} s)")
     return rows
 
 
@@ -321,7 +472,17 @@ def main(argv=None, prog="python -m rgo bench") -> int:
     p.add_argument("notebooks", nargs="*")
     p.add_argument("--out", default="build/bench.csv")
     p.add_argument("--no-make", action="store_true", help="skip timing make -j2 figures, html, test and check")
+    p.add_argument("--live-only", metavar="HTML", help="time T0 and the live book's start times on the book built "
+                                                      "in HTML (build/html) only")
     a = p.parse_args(argv)
+    if a.live_only:
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = min(_time_notebook(trivial_notebook(Path(tmp, "t0.ipynb")), Path(tmp), dict(os.environ))[0]
+                     for _ in range(3))
+        print(f"T0 = {t0:.2f} s under papermill")
+        rows = [_row("T0: trivial notebook", t0, t0, note="papermill, best of 3; the unit")] + live_rows(a.live_only, t0)
+        _write(rows, a.out)
+        return 0
     run(a.notebooks, a.out, make_targets=not a.no_make)
     return 0
 

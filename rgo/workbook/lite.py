@@ -14,7 +14,7 @@ nothing):
 
 The pure wheels, the kernel's own (from its extension) and ``rgo`` are entered in the site's ``pyodide-lock.json``,
 so that a plain ``import rgo`` in a live notebook loads it and everything it needs; the kernel loads all of it as
-Pyodide starts (:data:`PRELOAD`), and every wheel is byte-compiled for the site's Pyodide (:func:`byte_compile`). The site is built by ``jupyter lite build`` (jupyterlite-core with
+Pyodide starts (:data:`PRELOAD`) and rgo's stack while its kernel starts (:data:`BACKGROUND`), and every wheel is byte-compiled for the site's Pyodide (:func:`byte_compile`). The site is built by ``jupyter lite build`` (jupyterlite-core with
 the Pyodide kernel), its kernel told never to fall back to PyPI, and its one request outside the site (JupyterLite's
 stylesheet asks a fonts service for its logo's font) removed: the live book asks nothing of any host but its own.
 """
@@ -55,10 +55,48 @@ KERNEL_NEEDS = ["micropip", "packaging", "ssl", "sqlite3", "comm", "jedi", "ipyt
 KERNEL_WHEELS = {"piplite": ("piplite", ["micropip"]), "ipykernel": ("ipykernel", []),
                  "pyodide_kernel": ("pyodide-kernel", [])}
 #: What the kernel loads as Pyodide starts, in one batch (``loadPyodideOptions.packages``: fetched in parallel, and
-#: the kernel's one-by-one installs of these skipped): the kernel's own needs under the names its worker checks, and
-#: rgo with everything it imports, so that a notebook's first ``import rgo`` finds them loaded.
+#: the kernel's one-by-one installs of these skipped): the kernel's own needs, under the names its worker checks.
 PRELOAD = ["micropip", "piplite", "ssl", "sqlite3", "ipykernel", "comm", "pyodide_kernel", "jedi", "ipython",
-           "matplotlib-inline", "matplotlib-pyodide", "rgo"]
+           "matplotlib-inline", "matplotlib-pyodide"]
+#: What the kernel loads next, once it is ready, while the student reads (:data:`BOOT_SCRIPT`): rgo and everything
+#: it imports (numpy, scipy, pandas, matplotlib, python-control, ipywidgets). A cell that imports one of them before
+#: the load is done waits for it (Pyodide's package loader takes one load at a time), as it would have waited for
+#: its own load.
+BACKGROUND = ["rgo"]
+#: The site's start of Pyodide (``static/pyodide/rgo-boot.js``, the kernel's ``pyodideUrl``): the kernel's worker
+#: runs it in place of ``pyodide.js``. Its ``loadPyodide`` loads Pyodide's own script beside it and starts Pyodide
+#: with the kernel's packages (:data:`PRELOAD`); once the kernel has imported itself (its ``import pyodide_kernel``
+#: has run: the kernel is about to say it is idle), it starts loading :data:`BACKGROUND` (``backgroundPackages``)
+#: without waiting for it, and the console says when that load is done. Started together with the kernel's own start
+#: instead, the load delayed both (measured: kernel ready 15 s -> 19-22 s, the explorer 24 s -> 27-30 s), the two
+#: sharing the worker's thread and the two cores.
+BOOT_SCRIPT = r"""// rgo.workbook.lite: Pyodide for the live book's kernel, rgo's packages loaded once the kernel is ready
+(function () {
+  self.loadPyodide = async function (options) {
+    importScripts(options.indexURL + "pyodide.js");     // Pyodide's own loadPyodide, in place of this one
+    const { backgroundPackages = [], ...rest } = options;
+    const pyodide = await self.loadPyodide(rest);
+    if (!backgroundPackages.length) return pyodide;
+    const run = pyodide.runPythonAsync.bind(pyodide);
+    let started = false;
+    pyodide.runPythonAsync = async function (code, ...more) {
+      const result = await run(code, ...more);
+      if (!started && /^import pyodide_kernel$/m.test(code)) {
+        started = true;
+        setTimeout(() => {
+          const t0 = performance.now();
+          pyodide.loadPackage(backgroundPackages, { messageCallback: () => {} }).then(
+            () => console.info(`rgo: ${backgroundPackages.join(", ")} and what they import loaded in ` +
+                               `${((performance.now() - t0) / 1000).toFixed(1)} s, after the kernel's start`),
+            (e) => console.warn(`rgo: loading ${backgroundPackages.join(", ")} failed (an import will say why): ${e}`));
+        }, 0);
+      }
+      return result;
+    };
+    return pyodide;
+  };
+})();
+"""
 #: Byte-compiles the site's wheels in Pyodide's own Python (run by Node): every module gets its ``__pycache__`` entry
 #: (PEP 552, unchecked hash, named as installed), so that an import in the browser unmarshals instead of compiling;
 #: the sources stay, for tracebacks. Run as ``node <script> <pyodide dir> <its lock> <in dir> <out dir> <wheel>...``.
@@ -96,6 +134,25 @@ for name in wheels:
         for m in [x for x in members if x != record] + pycs + [record]:
             z.writestr(zipfile.ZipInfo(m, (1980, 1, 1, 0, 0, 0)), (tmp / m).read_bytes(), zipfile.ZIP_DEFLATED)
 `);
+"""
+#: Writes matplotlib's font list as the site's Pyodide builds it (run by Node, as :data:`PYC_SCRIPT` is):
+#: ``node <script> <pyodide dir> <lock> <out file>``. Pyodide's matplotlib keeps its font list in its own folder
+#: (``matplotlib/fontlist.json``); the 3.8.4 wheel carries one of another matplotlib's version (390, where its
+#: ``FontManager`` is 330), so every kernel built the list afresh, about 2 s before its first figure.
+FONT_SCRIPT = r"""
+import { pathToFileURL } from "node:url";
+import { writeFileSync } from "node:fs";
+const [core, lock, out] = process.argv.slice(2);
+const { loadPyodide } = await import(pathToFileURL(core + "/pyodide.mjs").href);
+const py = await loadPyodide({ indexURL: core + "/", lockFileURL: lock, stdout: () => {},
+                               stderr: (s) => console.error(s) });
+await py.loadPackage(["matplotlib"], { messageCallback: () => {} });
+writeFileSync(out, py.runPython(`
+import json, pathlib, matplotlib.font_manager as fm
+fm.json_dump(fm.FontManager(), "/tmp/fontlist.json")
+assert json.loads(pathlib.Path("/tmp/fontlist.json").read_text())["_version"] == fm.FontManager.__version__
+pathlib.Path("/tmp/fontlist.json").read_text()
+`));
 """
 #: The core files of Pyodide the site serves.
 CORE = ("pyodide.js", "pyodide.mjs", "pyodide.asm.js", "pyodide.asm.wasm", "python_stdlib.zip")
@@ -325,6 +382,70 @@ def byte_compile(static, files, cache, lock) -> dict:
     return {f: _sha256(static / f) for f in files}
 
 
+def _replace_member(wheel, member, data):
+    """Rewrite ``wheel`` with ``member`` holding ``data`` (added, or in place of the one there) and its RECORD line."""
+    import base64
+    wheel = Path(wheel)
+    with zipfile.ZipFile(wheel) as z:
+        members = [(i.filename, z.read(i)) for i in z.infolist() if not i.is_dir()]
+    record = next(n for n, _ in members if n.endswith(".dist-info/RECORD"))
+    digest = base64.urlsafe_b64encode(hashlib.sha256(data).digest()).rstrip(b"=").decode()
+    kept = dict(members)
+    lines = [x for x in kept[record].decode().splitlines() if x and not x.startswith(f"{member},")]
+    kept[member] = data
+    kept[record] = ("\n".join(lines + [f"{member},sha256={digest},{len(data)}"]) + "\n").encode()
+    order = [n for n, _ in members if n not in (member, record)] + [member, record]
+    tmp = wheel.with_suffix(".tmp")
+    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+        for n in order:
+            z.writestr(zipfile.ZipInfo(n, (1980, 1, 1, 0, 0, 0)), kept[n], zipfile.ZIP_DEFLATED)
+    tmp.replace(wheel)
+
+
+def font_list(static, wheel, cache, lock) -> str:
+    """Put into matplotlib's wheel the font list the site's Pyodide makes of it (:data:`FONT_SCRIPT`), kept in
+    ``cache`` under the wheel's sha256, so that a kernel's first figure does not build it.
+
+    Parameters
+    ----------
+    static : path-like
+        The site's ``static/pyodide`` folder.
+    wheel : str
+        matplotlib's wheel there (its file name).
+    cache : path-like
+        The download cache (its ``fonts/``).
+    lock : dict
+        The site's lock as far as it is made (matplotlib and what it needs, their sha256 as in ``static``).
+
+    Returns
+    -------
+    str
+        The rewritten wheel's sha256.
+
+    Raises
+    ------
+    LiteError
+        Node is missing or the font list could not be made.
+    """
+    static = Path(static)
+    key = hashlib.sha256(FONT_SCRIPT.encode() + _sha256(static / wheel).encode()).hexdigest()[:16]
+    kept = Path(cache) / "fonts" / key / "fontlist.json"
+    if not kept.is_file():
+        node = shutil.which("node")
+        if node is None:
+            raise LiteError("node (Node.js) is needed to make the live book's matplotlib font list, and is not on PATH")
+        kept.parent.mkdir(parents=True, exist_ok=True)
+        script, lockfile = kept.parent / "fonts.mjs", kept.parent / "pyodide-lock.json"
+        script.write_text(FONT_SCRIPT, encoding="utf-8")
+        lockfile.write_text(json.dumps(lock), encoding="utf-8")
+        fresh = kept.with_suffix(".fresh")
+        _run([node, str(script), str(static.resolve()), str(lockfile.resolve()), str(fresh.resolve())],
+             "making matplotlib's font list in Pyodide")
+        fresh.replace(kept)
+    _replace_member(static / wheel, "matplotlib/fontlist.json", kept.read_bytes())
+    return _sha256(static / wheel)
+
+
 def _entry(wheel, name, version, imports, depends) -> dict:
     return {"name": name, "version": version, "file_name": Path(wheel).name, "install_dir": "site",
             "sha256": _sha256(wheel), "package_type": "package", "imports": imports, "depends": depends,
@@ -332,8 +453,8 @@ def _entry(wheel, name, version, imports, depends) -> dict:
 
 
 def assemble(parts, repo, static, cache) -> dict:
-    """Lay out the site's ``static/pyodide/``: Pyodide's core, the verified wheels, the pure ones and rgo's, and the
-    lock that names them.
+    """Lay out the site's ``static/pyodide/``: Pyodide's core, the verified wheels, the pure ones and rgo's (matplotlib's
+    with its font list, :func:`font_list`), the lock that names them and the kernel's start (:data:`BOOT_SCRIPT`).
 
     Parameters
     ----------
@@ -381,7 +502,7 @@ def assemble(parts, repo, static, cache) -> dict:
     packages["rgo"] = _entry(wheel, "rgo", wheel.name.split("-")[1], ["rgo"], RGO_DEPENDS)
     # only what rgo and the kernel need, and all of it: the carrier's other packages stay out of the site
     by_name = {_canon(k): k for k in packages}
-    need, todo = set(), ["rgo", *KERNEL_NEEDS, *PRELOAD]
+    need, todo = set(), ["rgo", *KERNEL_NEEDS, *PRELOAD, *BACKGROUND]
     while todo:
         name = _canon(todo.pop())
         if name in need:
@@ -396,8 +517,11 @@ def assemble(parts, repo, static, cache) -> dict:
     wheels = {v["file_name"]: k for k, v in packages.items() if v["file_name"].endswith(".whl")}
     for f, digest in byte_compile(static, sorted(wheels), cache, lock).items():
         packages[wheels[f]] = {**packages[wheels[f]], "sha256": digest}
+    mpl = packages["matplotlib"]
+    packages["matplotlib"] = {**mpl, "sha256": font_list(static, mpl["file_name"], cache, {**lock, "packages": packages})}
     site_lock = {**lock, "packages": packages}
     (static / "pyodide-lock.json").write_text(json.dumps(site_lock, indent=1, sort_keys=True), encoding="utf-8")
+    (static / "rgo-boot.js").write_text(BOOT_SCRIPT, encoding="utf-8")
     return site_lock
 
 
@@ -412,8 +536,8 @@ SETTINGS = {"jupyter-lite-schema-version": 0, "jupyter-config-data": {
                           "@jupyterlab/mainmenu-extension:plugin": {"menus": [
                               {"id": "jp-mainmenu-file", "items": [{"command": "docmanager:download", "rank": 3}]}]}},
     "litePluginSettings": {"@jupyterlite/pyodide-kernel-extension:kernel": {
-        "pyodideUrl": "./static/pyodide/pyodide.js", "disablePyPIFallback": True,
-        "loadPyodideOptions": {"packages": PRELOAD}}}}}
+        "pyodideUrl": "./static/pyodide/rgo-boot.js", "disablePyPIFallback": True,
+        "loadPyodideOptions": {"packages": PRELOAD, "backgroundPackages": BACKGROUND}}}}}
 
 
 def contents(repo, build, into) -> list[Path]:
@@ -500,6 +624,18 @@ def _no_outside_fonts(site):
                          errors="surrogateescape")
 
 
+def _boot_from_the_site(out):
+    """Point the kernel at the site's start of Pyodide (:data:`BOOT_SCRIPT`) in every settings file of the built site:
+    ``jupyter lite build`` names Pyodide's own ``pyodide.js`` there when it finds Pyodide in ``static/``."""
+    plugin = "@jupyterlite/pyodide-kernel-extension:kernel"
+    for p in Path(out).rglob("jupyter-lite.json"):
+        config = json.loads(p.read_text(encoding="utf-8"))
+        kernel = config.get("jupyter-config-data", {}).get("litePluginSettings", {}).get(plugin)
+        if kernel is not None and kernel.get("pyodideUrl") != "./static/pyodide/rgo-boot.js":
+            kernel["pyodideUrl"] = "./static/pyodide/rgo-boot.js"
+            p.write_text(json.dumps(config, indent=1), encoding="utf-8")
+
+
 def build(repo, build_dir, out, cache) -> Path:
     """Build the live book into ``out`` (``build/html/lite``).
 
@@ -547,6 +683,7 @@ def build(repo, build_dir, out, cache) -> Path:
         tail = (r.stderr or r.stdout).strip().splitlines()[-3:]
         raise LiteError("jupyter lite build failed: " + " | ".join(tail))
     _no_outside_fonts(out)
+    _boot_from_the_site(out)
     return out
 
 
