@@ -17,12 +17,14 @@ are skipped with that reason, and ``RGO_REQUIRE_BROWSER=1`` (``.ci/run``) makes 
 """
 import csv
 import functools
+import hashlib
 import http.server
 import json
 import os
 import re
 import threading
 import time
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -217,7 +219,6 @@ def test_the_live_kernel_starts_on_the_sites_own_start_and_matplotlib_has_its_fo
     """Every settings file of the live book points the kernel at the site's start of Pyodide (rgo-boot.js), which
     the site serves; and matplotlib's wheel holds a font list of the version its own ``FontManager`` reads (read
     from the wheel's ``font_manager.py``), so that no kernel builds it before its first figure."""
-    import zipfile
     plugin = "@jupyterlite/pyodide-kernel-extension:kernel"
     settings = [json.loads(p.read_text(encoding="utf-8")) for p in LITE.rglob("jupyter-lite.json")]
     urls = {s["jupyter-config-data"]["litePluginSettings"][plugin]["pyodideUrl"] for s in settings
@@ -234,7 +235,8 @@ def test_the_live_kernel_starts_on_the_sites_own_start_and_matplotlib_has_its_fo
     assert fonts["_version"] == version, (fonts["_version"], version)
     assert all((n := f"matplotlib/mpl-data/{f['fname']}") in record for f in fonts["ttflist"]), n
     assert record.count("matplotlib/fontlist.json,") == 1
-    import hashlib
+    for kind in ("ttflist", "afmlist"):                       # the same list at every build
+        assert [f["fname"] for f in fonts[kind]] == sorted(f["fname"] for f in fonts[kind]), kind
     assert hashlib.sha256(wheel.read_bytes()).hexdigest() == lock["packages"]["matplotlib"]["sha256"]
 
 

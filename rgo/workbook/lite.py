@@ -13,9 +13,10 @@ nothing):
   itself, as a wheel built from this working tree with a copy of ``data/`` inside (``rgo/_data/``).
 
 The pure wheels, the kernel's own (from its extension) and ``rgo`` are entered in the site's ``pyodide-lock.json``,
-so that a plain ``import rgo`` in a live notebook loads it and everything it needs; the kernel loads all of it as
-Pyodide starts (:data:`PRELOAD`) and rgo's stack while its kernel starts (:data:`BACKGROUND`), and every wheel is byte-compiled for the site's Pyodide (:func:`byte_compile`). The site is built by ``jupyter lite build`` (jupyterlite-core with
-the Pyodide kernel), its kernel told never to fall back to PyPI, and its one request outside the site (JupyterLite's
+so that a plain ``import rgo`` in a live notebook loads it and everything it needs; the kernel's own packages load
+as Pyodide starts (:data:`PRELOAD`), rgo's once the kernel is ready (:data:`BACKGROUND`), and every wheel is
+byte-compiled for the site's Pyodide (:func:`byte_compile`). The site is built by ``jupyter lite build``
+(jupyterlite-core with the Pyodide kernel), its kernel told never to fall back to PyPI, and its one request outside the site (JupyterLite's
 stylesheet asks a fonts service for its logo's font) removed: the live book asks nothing of any host but its own.
 """
 
@@ -70,6 +71,9 @@ BACKGROUND = ["rgo"]
 #: without waiting for it, and the console says when that load is done. Started together with the kernel's own start
 #: instead, the load delayed both (measured: kernel ready 15 s -> 19-22 s, the explorer 24 s -> 27-30 s), the two
 #: sharing the worker's thread and the two cores.
+#: where the site's settings send the kernel for Pyodide (:data:`BOOT_SCRIPT`), and the kernel's plugin they set it in
+BOOT_URL = "./static/pyodide/rgo-boot.js"
+KERNEL_PLUGIN = "@jupyterlite/pyodide-kernel-extension:kernel"
 BOOT_SCRIPT = r"""// rgo.workbook.lite: Pyodide for the live book's kernel, rgo's packages loaded once the kernel is ready
 (function () {
   self.loadPyodide = async function (options) {
@@ -138,7 +142,8 @@ for name in wheels:
 #: Writes matplotlib's font list as the site's Pyodide builds it (run by Node, as :data:`PYC_SCRIPT` is):
 #: ``node <script> <pyodide dir> <lock> <out file>``. Pyodide's matplotlib keeps its font list in its own folder
 #: (``matplotlib/fontlist.json``); the 3.8.4 wheel carries one of another matplotlib's version (390, where its
-#: ``FontManager`` is 330), so every kernel built the list afresh, about 2 s before its first figure.
+#: ``FontManager`` is 330), so every kernel built the list afresh, about 2 s before its first figure. The fonts are
+#: listed in the order of their files (matplotlib finds them as a set, in an order that changes from run to run).
 FONT_SCRIPT = r"""
 import { pathToFileURL } from "node:url";
 import { writeFileSync } from "node:fs";
@@ -149,7 +154,10 @@ const py = await loadPyodide({ indexURL: core + "/", lockFileURL: lock, stdout: 
 await py.loadPackage(["matplotlib"], { messageCallback: () => {} });
 writeFileSync(out, py.runPython(`
 import json, pathlib, matplotlib.font_manager as fm
-fm.json_dump(fm.FontManager(), "/tmp/fontlist.json")
+made = fm.FontManager()
+for fonts in (made.ttflist, made.afmlist):     # in the order of their files: the same list at every build
+    fonts.sort(key=lambda f: f.fname)
+fm.json_dump(made, "/tmp/fontlist.json")
 assert json.loads(pathlib.Path("/tmp/fontlist.json").read_text())["_version"] == fm.FontManager.__version__
 pathlib.Path("/tmp/fontlist.json").read_text()
 `));
@@ -177,6 +185,27 @@ def _run(cmd, what):
         tail = [x for x in lines if "Error" in x][-1:] or lines[-1:] or [""]
         raise LiteError(f"{what} failed ({' '.join(map(str, cmd[:3]))} ...): {tail[0]}")
     return r.stdout
+
+
+def _record_line(name, data) -> str:
+    """A wheel RECORD's line for the member ``name`` holding ``data`` (its urlsafe-base64 sha256 and size)."""
+    import base64
+    digest = base64.urlsafe_b64encode(hashlib.sha256(data).digest()).rstrip(b"=").decode()
+    return f"{name},sha256={digest},{len(data)}"
+
+
+def _run_node(script, folder, lock, args, what):
+    """Run a Node script of Pyodide's (``script``'s text, written into ``folder`` with ``lock`` beside it) as
+    ``node <script> <args[0]> <the lock> <args[1:]>...``; ``what`` names it in the error."""
+    node = shutil.which("node")
+    if node is None:
+        raise LiteError(f"node (Node.js) is needed for {what}, and is not on PATH")
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    path, lockfile = folder / "script.mjs", folder / "pyodide-lock.json"
+    path.write_text(script, encoding="utf-8")
+    lockfile.write_text(json.dumps(lock), encoding="utf-8")
+    _run([node, str(path), str(args[0]), str(lockfile.resolve()), *map(str, args[1:])], what)
 
 
 def fetch(cache) -> dict:
@@ -299,7 +328,6 @@ def rgo_wheel(repo, into) -> Path:
     pathlib.Path
         The wheel.
     """
-    import base64
     repo, into = Path(repo), Path(into)
     version = re.search(r'^version = "([^"]+)"', (repo / "pyproject.toml").read_text(encoding="utf-8"), re.M).group(1)
     files = [(p, "rgo/" + p.relative_to(repo / "rgo").as_posix()) for p in sorted((repo / "rgo").rglob("*"))
@@ -315,8 +343,7 @@ def rgo_wheel(repo, into) -> Path:
     with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as z:
         def add(name, data):
             z.writestr(zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0)), data)
-            digest = base64.urlsafe_b64encode(hashlib.sha256(data).digest()).rstrip(b"=").decode()
-            record.append(f"{name},sha256={digest},{len(data)}")
+            record.append(_record_line(name, data))
         for path, name in files:
             add(name, path.read_bytes())
         for name, text in meta.items():
@@ -362,17 +389,11 @@ def byte_compile(static, files, cache, lock) -> dict:
     kept = {f: cache / _sha256(static / f) / f for f in files}
     todo = [f for f in files if not kept[f].is_file()]
     if todo:
-        node = shutil.which("node")
-        if node is None:
-            raise LiteError("node (Node.js) is needed to byte-compile the live book's wheels, and is not on PATH")
         fresh = cache / "fresh"
         shutil.rmtree(fresh, ignore_errors=True)
         fresh.mkdir(parents=True)
-        script, lockfile = cache / "compile.mjs", cache / "pyodide-lock.json"
-        script.write_text(PYC_SCRIPT, encoding="utf-8")
-        lockfile.write_text(json.dumps(lock), encoding="utf-8")
-        _run([node, str(script), str(static.resolve()), str(lockfile.resolve()), str(static.resolve()),
-              str(fresh.resolve()), *todo], "byte-compiling the wheels in Pyodide")
+        _run_node(PYC_SCRIPT, cache, lock, [static.resolve(), static.resolve(), fresh.resolve(), *todo],
+                  "byte-compiling the live book's wheels in Pyodide")
         for f in todo:
             kept[f].parent.mkdir(parents=True, exist_ok=True)
             shutil.move(str(fresh / f), kept[f])
@@ -384,16 +405,14 @@ def byte_compile(static, files, cache, lock) -> dict:
 
 def _replace_member(wheel, member, data):
     """Rewrite ``wheel`` with ``member`` holding ``data`` (added, or in place of the one there) and its RECORD line."""
-    import base64
     wheel = Path(wheel)
     with zipfile.ZipFile(wheel) as z:
         members = [(i.filename, z.read(i)) for i in z.infolist() if not i.is_dir()]
     record = next(n for n, _ in members if n.endswith(".dist-info/RECORD"))
-    digest = base64.urlsafe_b64encode(hashlib.sha256(data).digest()).rstrip(b"=").decode()
     kept = dict(members)
     lines = [x for x in kept[record].decode().splitlines() if x and not x.startswith(f"{member},")]
     kept[member] = data
-    kept[record] = ("\n".join(lines + [f"{member},sha256={digest},{len(data)}"]) + "\n").encode()
+    kept[record] = ("\n".join(lines + [_record_line(member, data)]) + "\n").encode()
     order = [n for n, _ in members if n not in (member, record)] + [member, record]
     tmp = wheel.with_suffix(".tmp")
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
@@ -431,16 +450,9 @@ def font_list(static, wheel, cache, lock) -> str:
     key = hashlib.sha256(FONT_SCRIPT.encode() + _sha256(static / wheel).encode()).hexdigest()[:16]
     kept = Path(cache) / "fonts" / key / "fontlist.json"
     if not kept.is_file():
-        node = shutil.which("node")
-        if node is None:
-            raise LiteError("node (Node.js) is needed to make the live book's matplotlib font list, and is not on PATH")
-        kept.parent.mkdir(parents=True, exist_ok=True)
-        script, lockfile = kept.parent / "fonts.mjs", kept.parent / "pyodide-lock.json"
-        script.write_text(FONT_SCRIPT, encoding="utf-8")
-        lockfile.write_text(json.dumps(lock), encoding="utf-8")
         fresh = kept.with_suffix(".fresh")
-        _run([node, str(script), str(static.resolve()), str(lockfile.resolve()), str(fresh.resolve())],
-             "making matplotlib's font list in Pyodide")
+        _run_node(FONT_SCRIPT, kept.parent, lock, [static.resolve(), fresh.resolve()],
+                  "making the live book's matplotlib font list in Pyodide")
         fresh.replace(kept)
     _replace_member(static / wheel, "matplotlib/fontlist.json", kept.read_bytes())
     return _sha256(static / wheel)
@@ -535,8 +547,8 @@ SETTINGS = {"jupyter-lite-schema-version": 0, "jupyter-config-data": {
                           "@jupyterlab/docmanager-extension:plugin": {"autosave": True, "autosaveInterval": 2},
                           "@jupyterlab/mainmenu-extension:plugin": {"menus": [
                               {"id": "jp-mainmenu-file", "items": [{"command": "docmanager:download", "rank": 3}]}]}},
-    "litePluginSettings": {"@jupyterlite/pyodide-kernel-extension:kernel": {
-        "pyodideUrl": "./static/pyodide/rgo-boot.js", "disablePyPIFallback": True,
+    "litePluginSettings": {KERNEL_PLUGIN: {
+        "pyodideUrl": BOOT_URL, "disablePyPIFallback": True,
         "loadPyodideOptions": {"packages": PRELOAD, "backgroundPackages": BACKGROUND}}}}}
 
 
@@ -627,12 +639,11 @@ def _no_outside_fonts(site):
 def _boot_from_the_site(out):
     """Point the kernel at the site's start of Pyodide (:data:`BOOT_SCRIPT`) in every settings file of the built site:
     ``jupyter lite build`` names Pyodide's own ``pyodide.js`` there when it finds Pyodide in ``static/``."""
-    plugin = "@jupyterlite/pyodide-kernel-extension:kernel"
     for p in Path(out).rglob("jupyter-lite.json"):
         config = json.loads(p.read_text(encoding="utf-8"))
-        kernel = config.get("jupyter-config-data", {}).get("litePluginSettings", {}).get(plugin)
-        if kernel is not None and kernel.get("pyodideUrl") != "./static/pyodide/rgo-boot.js":
-            kernel["pyodideUrl"] = "./static/pyodide/rgo-boot.js"
+        kernel = config.get("jupyter-config-data", {}).get("litePluginSettings", {}).get(KERNEL_PLUGIN)
+        if kernel is not None and kernel.get("pyodideUrl") != BOOT_URL:
+            kernel["pyodideUrl"] = BOOT_URL
             p.write_text(json.dumps(config, indent=1), encoding="utf-8")
 
 
