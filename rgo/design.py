@@ -11,6 +11,7 @@ controller has deg F = nb - 1, deg G = na - 1 (eq 6.13).
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import control
@@ -91,6 +92,10 @@ def check_roots(name, roots, *, pairs=True) -> np.ndarray:
     Traceback (most recent call last):
     ...
     ValueError: roots must come in complex-conjugate pairs: 0.3+0.2j has no conjugate
+    >>> check_roots("roots", [0.3 - 0.2j])                   # below the real axis too
+    Traceback (most recent call last):
+    ...
+    ValueError: roots must come in complex-conjugate pairs: 0.3-0.2j has no conjugate
     """
     if isinstance(roots, (str, bytes, dict)) or roots is None:
         raise TypeError(f"{name} must be a sequence of numbers (roots in z), got {roots!r}")
@@ -101,9 +106,13 @@ def check_roots(name, roots, *, pairs=True) -> np.ndarray:
     if r.ndim != 1 or not np.all(np.isfinite(r)):
         raise ValueError(f"{name} must be a 1-D sequence of finite numbers (roots in z), got {roots!r}")
     if pairs:
-        for z in r[r.imag > 1e-12]:
-            if not np.any(np.abs(r - np.conj(z)) <= 1e-9 * max(1.0, abs(z))):
-                raise ValueError(f"{name} must come in complex-conjugate pairs: {z:.4g} has no conjugate")
+        free = [i for i in range(r.size) if abs(r[i].imag) > 1e-12]        # every non-real root, above or below
+        while free:
+            i = free.pop(0)
+            mate = next((j for j in free if abs(r[j] - np.conj(r[i])) <= 1e-9 * max(1.0, abs(r[i]))), None)
+            if mate is None:
+                raise ValueError(f"{name} must come in complex-conjugate pairs: {r[i]:.4g} has no conjugate")
+            free.remove(mate)
     return r
 
 
@@ -806,7 +815,7 @@ def without_integrator(Ai) -> np.ndarray:
     return np.cumsum(Ai)[:-1]
 
 
-def loop_polynomials(A, B, F, G, integral=True) -> dict:
+def loop_polynomials(A, B, F, G, *, integral) -> dict:
     """The polynomials of a loop in both of the workbook's words: the plant's own denominator, the controller's
     R (S = G) and the characteristic polynomial A R + B S.
 
@@ -830,14 +839,21 @@ def loop_polynomials(A, B, F, G, integral=True) -> dict:
     Returns
     -------
     dict
-        ``A`` (the plant's own denominator), ``R`` (the whole controller denominator), ``S`` (= G) and ``T``
-        (A F + B G as passed, normalised to T[0] = 1).
+        ``A`` (the plant's own denominator), ``R`` (the whole controller denominator), ``S`` (= G), ``T``
+        (A F + B G as passed, normalised to T[0] = 1) and ``T0``, its first coefficient before that: 1 for a plant
+        with delay (B[0] = 0), 1 + B[0] G[0] for one without, by which every closed-loop numerator is divided too.
+
+    Raises
+    ------
+    ValueError
+        A plant without delay whose loop has 1 + B[0] G[0] = 0: u[k] would be needed to compute u[k] (an
+        algebraic loop with no solution).
 
     Examples
     --------
-    >>> p = loop_polynomials([1, -1.5, 0.5], [0, 1], [1], [0.25])        # Â = (1 - 0.5 z^-1)(1 - z^-1)
-    >>> p["A"].tolist(), p["R"].tolist(), p["T"].tolist()
-    ([1.0, -0.5], [1.0, -1.0], [1.0, -1.25, 0.5])
+    >>> p = loop_polynomials([1, -1.5, 0.5], [0, 1], [1], [0.25], integral=True)   # Â = (1 - 0.5 z^-1)(1 - z^-1)
+    >>> p["A"].tolist(), p["R"].tolist(), p["T"].tolist(), p["T0"]
+    ([1.0, -0.5], [1.0, -1.0], [1.0, -1.25, 0.5], 1.0)
     """
     A, B = poly.check("A", A, monic=True), poly.check("B", B)
     F, G = poly.check("F", F, monic=True), poly.check("G", G)
@@ -851,17 +867,21 @@ def loop_polynomials(A, B, F, G, integral=True) -> dict:
         R = np.convolve(F, [1.0, -1.0])
     else:
         plant, R = A, F
-    return {"A": plant, "R": R, "S": G, "T": Tc / Tc[0]}
+    if Tc[0] == 0:
+        raise ValueError(f"B[0] G[0] = {B[0] * G[0]:.6g} cancels A[0] F[0] = 1: a plant without delay in this loop "
+                         "would need u[k] to compute u[k] (no causal closed loop); give B at least one sample of delay")
+    return {"A": plant, "R": R, "S": G, "T": Tc / Tc[0], "T0": float(Tc[0])}
 
 
-def closed_loop(A, B, F, G, H, Ts=data.TS, integral=True) -> dict:
+def closed_loop(A, B, F, G, H, Ts, *, integral) -> dict:
     """The four closed-loop transfer functions of eq 6.10-6.11 (python-control, in z).
 
     The loop follows :func:`loop_polynomials`'s convention: by default (``integral``, the thesis's) ``A`` is the
     design plant Â = A (1 - z^-1) and ``F`` excludes the integrator, the controller being F (1 - z^-1) u = H r - G y;
     with ``integral=False``, ``A`` is the plant's own and the controller F u = H r - G y. With R the whole controller
     denominator and e the equation error of A y = B u + e: r -> y = B H / T, e -> y = R / T, r -> u = A H / T
-    (the control signal u itself, not its increment) and e -> u = -G / T, where T = A R + B G.
+    (the control signal u itself, not its increment) and e -> u = -G / T, where T = A R + B G. A plant without
+    delay (B[0] != 0) is handled exactly: T's first coefficient 1 + B[0] G[0] divides T and every numerator.
 
     Parameters
     ----------
@@ -876,9 +896,9 @@ def closed_loop(A, B, F, G, H, Ts=data.TS, integral=True) -> dict:
     H : float
         The precompensator.
     Ts : float
-        Sampling time (s); default the thesis's 0.04 s (:data:`rgo.data.TS`).
+        Sampling time (s); the thesis's notebooks pass :data:`rgo.data.TS`.
     integral : bool
-        Whether the controller holds the integrator that ``A`` carries.
+        Whether the controller holds the integrator that ``A`` carries (the thesis's loops do).
 
     Returns
     -------
@@ -887,17 +907,17 @@ def closed_loop(A, B, F, G, H, Ts=data.TS, integral=True) -> dict:
 
     Examples
     --------
-    >>> cl = closed_loop([1, -1.5, 0.5], [0, 1], [1], [0.25], 0.25, Ts=1.0)
+    >>> cl = closed_loop([1, -1.5, 0.5], [0, 1], [1], [0.25], 0.25, Ts=1.0, integral=True)
     >>> round(float(cl["r->y"].dcgain()), 6), round(float(cl["r->u"].dcgain()), 6)     # u settles at A(1)/B(1)
     (1.0, 0.5)
     """
     Ts = checks.positive("Ts", Ts)
     H = checks.real("H", H)
-    p = loop_polynomials(A, B, F, G, integral)
+    p = loop_polynomials(A, B, F, G, integral=integral)
     Tc = p["T"]
 
     def mk(num):
-        return poly.to_tf(num, Tc, Ts)
+        return poly.to_tf(np.asarray(num) / p["T0"], Tc, Ts)
     return {"r->y": mk(H * poly.check("B", B)), "e->y": mk(p["R"]), "r->u": mk(H * p["A"]), "e->u": mk(-p["S"])}
 
 
@@ -938,7 +958,7 @@ def settling_time(t, y, band=0.02, final=1.0) -> float:
     return float(t[outside[-1] + 1])
 
 
-def bandwidth_Hz(G, Ts=data.TS, f_Hz=None) -> float:
+def bandwidth_Hz(G, Ts=None, f_Hz=None) -> float:
     """The -3 dB frequency of a discrete transfer function: the first frequency where ``|G|`` falls below its DC gain
     ``|G(1)|`` over sqrt(2), found on a grid and refined by root finding (``brentq``).
 
@@ -946,8 +966,9 @@ def bandwidth_Hz(G, Ts=data.TS, f_Hz=None) -> float:
     ----------
     G : control.TransferFunction or callable
         Evaluated at ``exp(j 2 pi f Ts)`` (and at z = 1 for the DC gain).
-    Ts : float
-        Sampling time [s]; default the thesis's 0.04 s (:data:`rgo.data.TS`).
+    Ts : float, optional
+        Sampling time [s]: a transfer function's own ``G.dt`` when left out (a different one is refused); required
+        with a callable.
     f_Hz : array_like, optional
         The frequency grid that brackets the crossing (default: 2000 points, log-spaced from 0.01 Hz to Nyquist);
         increasing, positive, up to the Nyquist frequency.
@@ -969,13 +990,22 @@ def bandwidth_Hz(G, Ts=data.TS, f_Hz=None) -> float:
     0.892
     >>> round(bandwidth_Hz(control.tf([0.1], [1, -0.8], 0.04)), 3)     # DC gain 0.5: the same -3 dB point
     0.892
+    >>> round(bandwidth_Hz(control.tf([0.2], [1, -0.8], 0.1)), 3)      # its own Ts, 0.1 s
+    0.357
     """
     from scipy.optimize import brentq
-    Ts = checks.positive("Ts", Ts)
     if not callable(G):
         raise TypeError(f"G must be a python-control transfer function or a callable of z, got {type(G).__name__}")
-    if isinstance(G, control.TransferFunction) and not (G.isdtime(strict=True) and G.dt is not True):
-        raise ValueError("G must be a discrete-time transfer function with a numeric sampling time (G.dt in s)")
+    if isinstance(G, control.TransferFunction):
+        if not (G.isdtime(strict=True) and G.dt is not True):
+            raise ValueError("G must be a discrete-time transfer function with a numeric sampling time (G.dt in s)")
+        if Ts is None:
+            Ts = G.dt
+        elif not math.isclose(checks.positive("Ts", Ts), G.dt, rel_tol=1e-12):
+            raise ValueError(f"Ts = {Ts!r} s disagrees with G's own sampling time G.dt = {G.dt!r} s: leave Ts out")
+    elif Ts is None:
+        raise ValueError("Ts must be given with a callable G: the sampling time in s at which z = exp(j 2 pi f Ts)")
+    Ts = checks.positive("Ts", Ts)
     nyq = 0.5 / Ts
     if f_Hz is None:
         f_Hz = np.logspace(-2, np.log10(nyq), 2000) if nyq > 0.01 else np.linspace(nyq / 2000, nyq, 2000)

@@ -15,7 +15,7 @@ import control
 import numpy as np
 from scipy import optimize, signal
 
-from . import checks
+from . import checks, ident
 
 
 @dataclass(frozen=True)
@@ -326,7 +326,7 @@ def fit_gains(t, vref, tacho_V, p: MotorParameters, *, start=(10.0, 15000.0)) ->
         raise ValueError(f"the gain fit did not converge: {sol.message}")
     dof = y.size - 2
     s2 = sol.fun @ sol.fun / dof
-    cov = s2 * np.linalg.inv(sol.jac.T @ sol.jac)
+    cov = s2 * ident.inverse_gram(sol.jac)          # from the Jacobian's SVD, not by inverting J^T J
     se = np.sqrt(np.diag(cov)) * scale
     Kp, Ki = sol.x * scale
     return GainFit(float(Kp), float(Ki), float(se[0]), float(se[1]), float(np.sqrt(s2)), int(sol.nfev))

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import integrate, optimize
 
-from . import checks
+from . import checks, ident
 
 G = 9.81
 
@@ -249,5 +249,5 @@ def fit_swing(t, angle, *, linear=True, with_coulomb=False, start=(14.0, 0.5, 0.
     if not sol.success:
         raise ValueError(f"the swing fit did not converge: {sol.message}")
     s2 = sol.fun @ sol.fun / (y.size - len(x0))
-    se = np.sqrt(np.diag(s2 * np.linalg.pinv(sol.jac.T @ sol.jac)))
+    se = np.sqrt(np.diag(s2 * ident.inverse_gram(sol.jac)))     # from the Jacobian's SVD, not J^T J
     return SwingFit(names, sol.x, se, float(np.sqrt(s2)))

@@ -40,7 +40,7 @@ def check(name, p, *, monic=False, strictly_proper=False):
     >>> check("A", [2, 1], monic=True)
     Traceback (most recent call last):
     ...
-    ValueError: A must be monic (A[0] == 1), got A[0] = 2
+    ValueError: A must be monic (A[0] == 1), got A[0] = 2.0
     """
     try:
         p = checks.array(name, p)
@@ -49,7 +49,7 @@ def check(name, p, *, monic=False, strictly_proper=False):
             raise
         raise ValueError(f"{name} must be a non-empty 1-D array of coefficients (ascending powers of z^-1)") from None
     if monic and p[0] != 1:
-        raise ValueError(f"{name} must be monic ({name}[0] == 1), got {name}[0] = {p[0]:g}")
+        raise ValueError(f"{name} must be monic ({name}[0] == 1), got {name}[0] = {float(p[0])!r}")
     if strictly_proper and p[0] != 0:
         raise ValueError(f"{name} must be strictly proper ({name}[0] == 0: at least one sample of delay)")
     return p

@@ -84,7 +84,7 @@ def controller(order):
     raise ValueError(f"no controller of order n_p = {order}: Tables 6.1-6.3 have the minimal order ('min') and n_p = 0..7")
 
 
-def loop(Ai, B, F, G, Ts=TS) -> control.TransferFunction:
+def loop(Ai, B, F, G, Ts) -> control.TransferFunction:
     """The loop gain B G / (Â F) as a python-control transfer function.
 
     Parameters
@@ -98,7 +98,7 @@ def loop(Ai, B, F, G, Ts=TS) -> control.TransferFunction:
     G : array_like
         The controller's G(z^-1).
     Ts : float
-        Sampling time (s); default the thesis's 0.04 s (:data:`rgo.data.TS`).
+        Sampling time (s); the thesis's notebooks pass :data:`rgo.data.TS`.
 
     Returns
     -------
@@ -433,8 +433,11 @@ def margins(L) -> dict:
 
     The crossings are :func:`crossings`'s (all of them, each checked on L).  As MATLAB's and Octave's ``margin``
     do, the summary margins are the smallest over the crossings: the gain margin nearest 0 dB (a negative one is a
-    gain *reduction* that destabilises) and the phase margin nearest 0 deg.  The delay margin is the smallest delay
-    that rotates a gain crossing onto -1, (pm mod 360 deg) / w_c over the gain crossings.  The modulus margin
+    gain *reduction* that destabilises) and the phase margin nearest 0 deg; ``gain_increase_dB`` and
+    ``gain_reduction_dB`` give the nearest on each side.  The delay margin is the smallest delay that destabilises the
+    loop: (pm mod 360 deg) / w_c over the gain crossings, or less where ``|L(-1)| > 1`` (a delay flips L(-1): see
+    :func:`_delay_margin`, said in ``note``), every whole-sample delay below it checked on the closed loop's roots
+    (up to 256 samples).  The modulus margin
     ``min |1 + L| = 1 / ||S||_inf`` is taken over every stationary point of ``|1 + L|``, not a grid.  An open-loop unstable
     loop is judged by :func:`nyquist_count`: its margins are kept when the closed loop is stable (they are then the
     changes that destabilise it) and marked in ``note``; for an unstable closed loop the classical margins are NaN.
@@ -449,7 +452,9 @@ def margins(L) -> dict:
     dict
         ``gm_dB``, ``gm_f_Hz`` (every phase crossing, in frequency order) and ``pm_deg``, ``pm_f_Hz`` (every gain
         crossing); ``gain_margin_dB``, ``gain_margin_f_Hz``, ``phase_margin_deg``, ``phase_margin_f_Hz`` (the
-        smallest; inf and NaN where there is no crossing); ``modulus_margin``, ``modulus_margin_f_Hz``;
+        smallest; inf and NaN where there is no crossing); ``gain_increase_dB`` (the smallest positive gain margin,
+        inf if none) and ``gain_reduction_dB`` (the negative one nearest 0 dB, -inf if none);
+        ``modulus_margin``, ``modulus_margin_f_Hz``;
         ``delay_margin_s``, ``delay_margin_samples``; the keys of :func:`nyquist_count`; ``note`` (plain words, empty
         for an open-loop stable loop with a stable closed loop).
 
@@ -473,29 +478,79 @@ def margins(L) -> dict:
     out = {"gm_dB": [g for g, _ in gm], "gm_f_Hz": [f for _, f in gm],
            "pm_deg": [p for p, _ in pm], "pm_f_Hz": [f for _, f in pm],
            "gain_margin_dB": float("inf"), "gain_margin_f_Hz": float("nan"),
+           "gain_increase_dB": min((g for g, _ in gm if g > 0), default=float("inf")),
+           "gain_reduction_dB": max((g for g, _ in gm if g < 0), default=float("-inf")),
            "phase_margin_deg": float("inf"), "phase_margin_f_Hz": float("nan"),
            "modulus_margin": mm, "modulus_margin_f_Hz": th_mm / (2 * np.pi * Ts),
            "delay_margin_s": float(min(delays)) if delays else float("inf"), **ny, "note": ""}
-    out["delay_margin_samples"] = out["delay_margin_s"] / Ts
+    notes = []
     if gm:
         out["gain_margin_dB"], out["gain_margin_f_Hz"] = min(gm, key=lambda g: abs(g[0]))
     if pm:
         out["phase_margin_deg"], out["phase_margin_f_Hz"] = min(pm, key=lambda p: abs(p[0]))
     P, Z = ny["open_loop_unstable_poles"], ny["closed_loop_unstable_poles"]
+    if not Z:
+        samples, why = _delay_margin(n, d, out["delay_margin_s"] / Ts)
+        out["delay_margin_s"] = samples * Ts
+        if why:
+            notes.append(why)
+    out["delay_margin_samples"] = out["delay_margin_s"] / Ts
     if Z:
-        for k in ("gain_margin_dB", "gain_margin_f_Hz", "phase_margin_deg", "phase_margin_f_Hz", "delay_margin_s",
-                  "delay_margin_samples"):
+        for k in ("gain_margin_dB", "gain_margin_f_Hz", "gain_increase_dB", "gain_reduction_dB", "phase_margin_deg",
+                  "phase_margin_f_Hz", "delay_margin_s", "delay_margin_samples"):
             out[k] = float("nan")
-        out["note"] = (f"the closed loop is unstable ({Z} root{'s' * (Z != 1)} outside the unit circle, by the Nyquist "
-                       f"count): gain, phase and delay margins mean nothing here")
+        notes.append(f"the closed loop is unstable ({Z} root{'s' * (Z != 1)} outside the unit circle, by the Nyquist "
+                     f"count): gain, phase and delay margins mean nothing here")
     elif P:
-        out["note"] = (f"open-loop unstable ({P} pole{'s' * (P != 1)} outside the unit circle), closed loop stable: the "
-                       f"Nyquist curve encircles -1 {P} time{'s' * (P != 1)} counter-clockwise; each margin is the "
-                       f"change that destabilises it (a negative gain margin: a gain reduction)")
+        notes.append(f"open-loop unstable ({P} pole{'s' * (P != 1)} outside the unit circle), closed loop stable: the "
+                     f"Nyquist curve encircles -1 {P} time{'s' * (P != 1)} counter-clockwise; each margin is the "
+                     f"change that destabilises it (gain_increase_dB and gain_reduction_dB: a larger and a smaller "
+                     f"gain)")
+    out["note"] = "; ".join(notes)
     return out
 
 
-def margin_summary(Ai, B, controllers, Ts=TS) -> pd.DataFrame:
+def _delay_margin(n, d, classical):
+    """(the delay margin in samples, why, where not the classical one) of a loop n / d (descending in z) whose closed
+    loop is stable.
+
+    The classical margin (pm mod 360 deg) / w_c turns a gain crossing onto -1 by the phase lag e^(-j w tau).  At the
+    Nyquist frequency a delay acts otherwise: there L(-1) is real, a whole sample of delay flips its sign, and a
+    fraction phi of a sample through a zero-order hold, (1 - phi) + phi z^-1, scales it by 1 - 2 phi.  Where
+    |L(-1)| > 1, L(-1) (1 - 2 phi) reaches -1 at phi = (1 + 1 / L(-1)) / 2 (L(-1) > 0) or (1 - 1 / |L(-1)|) / 2
+    (L(-1) < 0), within the first sample.  The margin is the smaller of the two; each whole-sample delay below it is
+    then checked on the closed loop's characteristic polynomial d z^k + n (Schur-Cohn), and the first that
+    destabilises, if any, is the margin.
+    """
+    margin, why = classical, ""
+    dm1, nm1 = float(np.polyval(d, -1.0)), float(np.polyval(n, -1.0))
+    if nm1 != 0:
+        Lm1 = nm1 / dm1 if dm1 != 0 else float("inf")          # a pole at z = -1: half a sample cancels it
+        if abs(Lm1) > 1:
+            phi = (1 + 1 / Lm1) / 2 if Lm1 > 0 else (1 - 1 / abs(Lm1)) / 2
+            if phi < margin:
+                margin = phi
+                why = (f"the delay margin is set at the Nyquist frequency, where |L(-1)| = {abs(Lm1):.3g} > 1: a delay of "
+                       f"{phi:.3g} samples through a zero-order hold, (1 - phi) + phi z^-1, takes L(-1) to -1 (a whole "
+                       f"sample flips its sign)")
+    if not np.isfinite(margin):          # no gain crossing and |L| < 1 throughout: no delay destabilises (small gain)
+        return float(margin), why
+    ks = np.arange(1, int(min(np.ceil(margin * (1 - 1e-9)) - 1, _WHOLE_DELAYS)) + 1)     # k below the margin
+    if ks.size:
+        rows = np.zeros((ks.size, d.size + ks[-1]))
+        for i, k in enumerate(ks):
+            rows[i, : d.size + k] = np.polyadd(np.r_[d, np.zeros(k)], n)     # d z^k + n, descending in z
+        bad = np.flatnonzero(~schur_cohn_stable(rows))
+        if bad.size:
+            k = int(ks[bad[0]])
+            return float(k), f"{k} whole sample{'s' * (k != 1)} of delay destabilise the closed loop (its roots)"
+    return float(margin), why
+
+
+_WHOLE_DELAYS = 256    # whole-sample delays checked on the closed loop's roots below a delay margin
+
+
+def margin_summary(Ai, B, controllers, Ts) -> pd.DataFrame:
     """The smallest gain and phase margins, the modulus and delay margins and the Nyquist verdict of each
     controller's loop B G / (Â F), one row each (:func:`margins`).
 
@@ -511,7 +566,7 @@ def margin_summary(Ai, B, controllers, Ts=TS) -> pd.DataFrame:
     controllers : dict
         name -> (F, G, P), as :func:`rgo.design.controller_family` returns ((F, G) is enough).
     Ts : float
-        The sampling time (s); default the thesis's 0.04 s (:data:`rgo.data.TS`).
+        The sampling time (s); the thesis's notebooks pass :data:`rgo.data.TS`.
 
     Returns
     -------
@@ -523,7 +578,7 @@ def margin_summary(Ai, B, controllers, Ts=TS) -> pd.DataFrame:
     Examples
     --------
     >>> Ai, B, T, C = thesis_design()
-    >>> row = margin_summary(Ai, B, {"min": C["min"]}).iloc[0]
+    >>> row = margin_summary(Ai, B, {"min": C["min"]}, TS).iloc[0]
     >>> round(float(row["gain margin [dB]"]), 1), round(float(row["phase margin [deg]"]), 1), row["closed loop [-]"]
     (11.7, 47.7, 'stable')
     """
@@ -538,7 +593,7 @@ def margin_summary(Ai, B, controllers, Ts=TS) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def noise_responses(Ai, B, F, G, f_Hz, Ts=TS, integral=True) -> dict:
+def noise_responses(Ai, B, F, G, f_Hz, Ts, *, integral) -> dict:
     """``|e -> u| = |G / T|`` and ``|e -> y| = |R / T|`` with T = Â F + B G, on a frequency grid (Hz).
 
     Here e is the ARX equation error of A y = B u + e. The loop follows :func:`rgo.design.loop_polynomials`'s
@@ -559,9 +614,9 @@ def noise_responses(Ai, B, F, G, f_Hz, Ts=TS, integral=True) -> dict:
     f_Hz : array_like
         Frequencies (Hz).
     Ts : float
-        Sampling time (s); default the thesis's 0.04 s (:data:`rgo.data.TS`).
+        Sampling time (s); the thesis's notebooks pass :data:`rgo.data.TS`.
     integral : bool
-        Whether the controller holds the integrator that ``Ai`` carries.
+        Whether the controller holds the integrator that ``Ai`` carries (the thesis's loops do).
 
     Returns
     -------
@@ -569,10 +624,10 @@ def noise_responses(Ai, B, F, G, f_Hz, Ts=TS, integral=True) -> dict:
         ``{"e->u": magnitudes, "e->y": magnitudes}``.
     """
     Ts = checks.positive("Ts", Ts)
-    p = design.loop_polynomials(poly.check("Ai", Ai, monic=True), B, F, G, integral)
+    p = design.loop_polynomials(poly.check("Ai", Ai, monic=True), B, F, G, integral=integral)
     w = 2 * np.pi * checks.array("f_Hz", f_Hz) * Ts
     ev = lambda q: poly.on_unit_circle(q, w)
-    Tc = ev(p["T"])
+    Tc = ev(p["T"]) * p["T0"]                 # A F + B G itself: T0 = 1 + B[0] G[0] for a plant without delay
     return {"e->u": np.abs(ev(p["S"]) / Tc), "e->y": np.abs(ev(p["R"]) / Tc)}
 
 

@@ -65,9 +65,9 @@ L = robust.loop(Ai, B, F, G, 0.1)
 U = ident.prbs(60, seed=1)
 Y = ident.simulate(A, B, U)
 MODEL = ident.arx(U, Y, 1, 1, 1)
-CL = design.closed_loop(Ai, B, F, G, 1.0, 0.1)["r->y"]
+CL = design.closed_loop(Ai, B, F, G, 1.0, 0.1, integral=True)["r->y"]
 FAMILY = design.controller_family(A, B, T, max_np=1)
-K = rst.place((A, B), [0.5, 0.3], Ts=0.1)
+K = rst.rst_design((A, B), [0.5, 0.3], Ts=0.1, integral=True)
 
 #: function -> (positional arguments with their kinds, keyword arguments with their kinds); a kind None is not varied
 CALLS = {
@@ -124,9 +124,9 @@ CALLS = {
     robust.controller: ([("order", 6, None)], []),
     rst.as_plant: ([("plant", (A, B), "anyplant")], [("Ts", 0.1, "Ts")]),
     rst.most_roots: ([("plant", (A, B), "anyplant")], [("Ts", 0.1, "Ts"), ("integral", True, "flag")]),
-    rst.place: ([("plant", (A, B), "anyplant"), ("roots", [0.5, 0.3], "roots")],
+    rst.rst_design: ([("plant", (A, B), "anyplant"), ("roots", [0.5, 0.3], "roots")],
                 [("Ts", 0.1, "Ts"), ("n_p", 1, "order"), ("integral", True, "flag"), ("allow_unstable", False, "flag"),
-                 ("tol", 1e-12, "positive")]),
+                 ("tol", 1e-12, "positive"), ("reference", "gain", "name")]),
     rst.frequency_grid: ([("Ts", 0.1, "Ts")], [("n", 10, "count")]),
     rst.horizon: ([("roots", [0.5, 0.3], "roots"), ("Ts", 0.1, "Ts")], []),
     rst.templates: ([("f_Hz", [0.1, 1.0], "freqs"), ("Ts", 0.1, "Ts")],
@@ -135,7 +135,7 @@ CALLS = {
     rst.from_fg: ([("Ai", Ai, "monic"), ("B", B, "poly"), ("F", F, "monic"), ("G", G, "poly"), ("Ts", 0.1, "Ts")], []),
     rst.fit_roots: ([("roots", [0.5, 0.3], "roots"), ("most", 1, "order")], []),
     rst.sensitivity_figure: ([("controllers", K, None)], [("f_Hz", [0.1, 1.0], "freqs"), ("modulus_margin", 0.5, "positive"),
-                                                          ("delay_margin_s", 0.1, "positive"), ("names", ["S"], "names")]),
+                                                          ("delay_margin_s", 0.1, "positive"), ("names", ["d->y"], "names")]),
     rst.Controller: ([("A", A, "monic"), ("B", B, "poly"), ("R", K.R, "monic"), ("S", K.S, "poly"), ("T", K.T, "poly"),
                       ("Ts", 0.1, "Ts")], [("integral", True, "flag"), ("P", [], None)]),
     robust.loop: ([("Ai", Ai, "monic"), ("B", B, "poly"), ("F", F, "monic"), ("G", G, "poly")], [("Ts", 0.1, "Ts")]),
@@ -184,7 +184,8 @@ CALLS = {
 #: values of a kind that are fine for a particular argument (it means more than its kind says)
 ALLOWED = {
     (design.sylvester, "nf", "None"), (design.sylvester, "ng", "None"),        # None: the minimal order
-    (rst.place, "n_p", "None"),                                                  # None: the minimal order
+    (design.bandwidth_Hz, "Ts", "None"),                                         # None: G's own Ts
+    (rst.rst_design, "n_p", "None"),                                             # None: the minimal order
     (rst.templates, "delay_margin_s", "None"), (rst.sensitivity_figure, "delay_margin_s", "None"),   # one sample
     (rst.sensitivity_figure, "f_Hz", "None"),                                    # the default grid
 }

@@ -51,7 +51,7 @@ def test_closed_loop_has_one_convention_for_an_integral_design():
     Ai, F, G = integral_design(A2, B2, ROOTS2)
     H = design.integrator_precompensator(G)
     R = np.convolve(F, [1.0, -1.0])
-    thesis = design.closed_loop(Ai, B2, F, G, H, 0.04)                       # (Â, F): the default, integral
+    thesis = design.closed_loop(Ai, B2, F, G, H, 0.04, integral=True)                     # (Â, F): the default, integral
     general = design.closed_loop(A2, B2, R, G, H, 0.04, integral=False)      # (A, R): the general form
     f = np.linspace(0.01, 12.4, 50)
     for key in ("r->y", "e->y", "r->u", "e->u"):
@@ -59,14 +59,14 @@ def test_closed_loop_has_one_convention_for_an_integral_design():
     y, u = stepped_loop(A2, B2, R, G, H, 200)
     t = np.arange(200) * 0.04
     assert np.allclose(np.ravel(control.step_response(thesis["r->u"], T=t).outputs), u, atol=1e-9)
-    noise = robust.noise_responses(Ai, B2, F, G, f, 0.04)
+    noise = robust.noise_responses(Ai, B2, F, G, f, 0.04, integral=True)
     assert np.allclose(noise["e->y"], np.abs(robust.frequency_response(general["e->y"], f)))
     assert np.allclose(noise["e->u"], np.abs(robust.frequency_response(general["e->u"], f)))
 
 
 def test_an_integral_design_needs_a_plant_with_the_integrator():
     with pytest.raises(ValueError, match="with integral=True, A must be a design plant with the controller's integrator"):
-        design.closed_loop(A2, B2, [1, 0.5], [1.0, 0.2], 1.0, 0.04)
+        design.closed_loop(A2, B2, [1, 0.5], [1.0, 0.2], 1.0, 0.04, integral=True)
 
 
 # ---------------------------------------------------------------------------------------- the cached design
@@ -203,7 +203,7 @@ def test_monte_carlo_takes_what_margin_summary_takes():
     Ai, F, G = integral_design([1, -0.7], [0, 1.0, 0.5], [0.5, 0.3])
     pairs = robust.monte_carlo([-0.7, 1.0, 0.5], np.zeros((3, 3)), {"c": (F, G)}, n=20, na=1, nk=1)
     assert pairs.stable_fraction.iloc[0] == 1.0
-    assert robust.margin_summary(Ai, [0, 1.0, 0.5], {"c": (F, G)})["closed loop [-]"].iloc[0] == "stable"
+    assert robust.margin_summary(Ai, [0, 1.0, 0.5], {"c": (F, G)}, 0.04)["closed loop [-]"].iloc[0] == "stable"
 
 
 def test_typo_candidates_names_its_coefficients_as_asked():

@@ -55,7 +55,7 @@ WRONG = {
         {"a": 0, "b": 0, "c": 0, "d": 2}),
     "06b_closed_loop_poles": (
         {"a": "T = design.poly_from_roots(grade.THESIS_ROOTS)\nF, G = design.diophantine(Ai, B, T)\n"
-              "r_y = design.closed_loop(Ai, B, F, G, design.precompensator(B, T), Ts)['r->y']\n"
+              "r_y = design.closed_loop(Ai, B, F, G, design.precompensator(B, T), Ts, integral=True)['r->y']\n"
               "t, y = control.step_response(r_y, T=np.arange(400) * Ts)\n"
               "answer_a = (design.bandwidth_Hz(r_y, Ts), design.settling_time(t, np.ravel(y)))",
          "b": "answer_b = grade.THESIS_ROOTS                      # copied from the chapter",
@@ -334,7 +334,7 @@ def _spec_on(plant):
     A, B, Ts = np.array(plant["A"]), np.array(plant["B"]), plant["Ts"]
     Ai, T = design.with_integrator(A), design.poly_from_roots(roots)
     F, G = design.diophantine(Ai, B, T)
-    r_y = design.closed_loop(Ai, B, F, G, design.precompensator(B, T), Ts)["r->y"]
+    r_y = design.closed_loop(Ai, B, F, G, design.precompensator(B, T), Ts, integral=True)["r->y"]
     t, y = control.step_response(r_y, T=np.arange(400) * Ts)
     y = np.ravel(y)
     bw = design.bandwidth_Hz(r_y, Ts)

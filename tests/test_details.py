@@ -85,8 +85,8 @@ def test_bandwidth_on_grids_of_ones_own_and_callables():
     # a grid whose first point is already past the crossing: refined from 0
     assert design.bandwidth_Hz(G, 0.04, [5.0, 6.25, 12.5]) == pytest.approx(want, abs=1e-9)
     assert design.bandwidth_Hz(G, 0.04, [0.5, 1.0, 12.5]) == pytest.approx(want, abs=1e-9)
-    # the default grid and sampling time are the thesis's 0.04 s
-    assert design.bandwidth_Hz(G) == pytest.approx(want, abs=1e-9)
+    # the default grid, and G's own sampling time
+    assert design.bandwidth_Hz(G) == pytest.approx(want, abs=1e-9)          # G's own Ts
     # another Ts, a callable, and a loop that stays above -3 dB to the last frequency
     G2 = control.tf([0.5], [1, -0.5], 0.01)
     assert design.bandwidth_Hz(G2, 0.01) == pytest.approx(_first_order_bw(0.5, 0.01), abs=1e-9)
@@ -445,21 +445,22 @@ def test_youla_family_against_least_squares_by_hand():
 def test_loop_polynomials_and_closed_loop_in_both_conventions():
     A, B, F, G = [1.0, -0.5], [0.0, 0.25], [1.0, 0.2], [0.8, -0.3]
     Ai = np.convolve(A, [1, -1])
-    p = design.loop_polynomials(Ai, B, F, G)
+    p = design.loop_polynomials(Ai, B, F, G, integral=True)
     assert np.allclose(p["A"], A) and np.allclose(p["R"], [1.0, -0.8, -0.2]) and np.allclose(p["S"], G)
     Tc = np.convolve(Ai, F) + np.pad(np.convolve(B, G), (0, 1))
     assert np.allclose(p["T"], Tc)
     q = design.loop_polynomials(A, B, F, G, integral=False)
     assert np.allclose(q["A"], A) and np.allclose(q["R"], F)
     with pytest.raises(ValueError, match=r"^with integral=True, A must be a design plant"):
-        design.loop_polynomials(A, B, F, G)
-    cl = design.closed_loop(Ai, B, F, G, 2.0, 0.1)
+        design.loop_polynomials(A, B, F, G, integral=True)
+    cl = design.closed_loop(Ai, B, F, G, 2.0, 0.1, integral=True)
     for k, num in (("r->y", 2.0 * np.array(B)), ("e->y", p["R"]), ("r->u", 2.0 * np.array(A)), ("e->u", -np.array(G))):
         w = np.array([0.3, 1.1])
         got = np.array([complex(cl[k](np.exp(1j * x))) for x in w])
         assert np.allclose(got, _zinv(num, w) / _zinv(Tc, w)), k
         assert cl[k].dt == 0.1
-    assert design.closed_loop(Ai, B, F, G, 1.0)["r->y"].dt == 0.04
+    with pytest.raises(TypeError, match="Ts"):
+        design.closed_loop(Ai, B, F, G, 1.0, integral=True)          # no thesis sampling time taken unasked
 
 
 def test_without_integrator_and_with_integrator_are_inverse():
@@ -481,7 +482,7 @@ def test_precompensator_message():
 
 def test_messages_name_the_argument_as_it_is_spelt():
     for call, word in ((lambda: design.characteristic_roots([1.0], [0.0, 1.0], [1.0], [0.5], tol=0), "tol"),
-                       (lambda: design.closed_loop([1.0, -1.0], [0.0, 1.0], [1.0], [0.5], "h"), "H"),
+                       (lambda: design.closed_loop([1.0, -1.0], [0.0, 1.0], [1.0], [0.5], "h", 1.0, integral=True), "H"),
                        (lambda: design.controller_family([1.0, -0.5], [0.0, 1.0], [1.0, -0.2], max_np=-1), "max_np")):
         with pytest.raises((ValueError, TypeError)) as exc:
             call()
@@ -619,7 +620,7 @@ def test_margin_summary_columns_hold_each_margin():
                                   m["open_loop_unstable_poles"]]
         assert row[8] == "stable" and row[9] == m["note"]
     # an unstable closed loop says so: the minimal design on a gain 20 times too high
-    bad = robust.margin_summary(Ai, 20 * np.asarray(B), {"min": C["min"]})
+    bad = robust.margin_summary(Ai, 20 * np.asarray(B), {"min": C["min"]}, 0.04)
     assert bad["closed loop [-]"].tolist() == ["unstable"]
 
 
@@ -1019,8 +1020,8 @@ def test_the_note_of_an_open_loop_unstable_loop_counts_its_poles():
     from rgo import robust
     m = robust.margins(control.tf([1.0], [1.0, -1.5], 1.0))
     assert m["note"] == ("open-loop unstable (1 pole outside the unit circle), closed loop stable: the Nyquist curve "
-                         "encircles -1 1 time counter-clockwise; each margin is the change that destabilises it (a "
-                         "negative gain margin: a gain reduction)")
+                         "encircles -1 1 time counter-clockwise; each margin is the change that destabilises it "
+                         "(gain_increase_dB and gain_reduction_dB: a larger and a smaller gain)")
     # two unstable poles, stabilised: 2 poles, 2 times
     L = control.tf(np.r_[0.0, 2.9, -1.2], np.real(np.poly([1.2, 1.1])), 1.0)
     m = robust.margins(L)
@@ -1096,13 +1097,13 @@ def test_monte_carlo_accepts_a_covariance_negative_by_rounding_only():
 
 
 def test_a_non_monic_design_plant_is_refused_even_with_a_root_at_one():
-    with pytest.raises(ValueError, match=r"^Ai must be monic \(Ai\[0\] == 1\), got Ai\[0\] = 2$"):
+    with pytest.raises(ValueError, match=r"^Ai must be monic \(Ai\[0\] == 1\), got Ai\[0\] = 2.0$"):
         design.without_integrator([2.0, -2.0])
-    with pytest.raises(ValueError, match=r"^A must be monic \(A\[0\] == 1\), got A\[0\] = 2$"):
-        design.loop_polynomials([2.0, -2.0], [0.0, 1.0], [1.0], [0.5])
+    with pytest.raises(ValueError, match=r"^A must be monic \(A\[0\] == 1\), got A\[0\] = 2.0$"):
+        design.loop_polynomials([2.0, -2.0], [0.0, 1.0], [1.0], [0.5], integral=True)
     with pytest.raises(ValueError, match=r"^A must be monic"):
         design.diophantine([2.0, -1.0], [0.0, 1.0], [1.0, -0.5])
-    with pytest.raises(ValueError, match=r"^F must be monic \(F\[0\] == 1\), got F\[0\] = 2$"):
+    with pytest.raises(ValueError, match=r"^F must be monic \(F\[0\] == 1\), got F\[0\] = 2.0$"):
         design.export_controller([2.0, 0.5], [1.0], Path(tempfile.gettempdir()) / "rgo-details" / "c.json")
 
 

@@ -135,7 +135,9 @@ def test_a_plant_of_ones_own_is_offered_beside_the_models_and_judged_by_the_nyqu
     explorer = explore.widget(PLANT_ROOTS, n_p=-1, model=PLANT)
     assert [label for label, _ in explorer.sliders["model"].options] == ["your plant"] + [f"model {k}" for k in range(1, 6)]
     line = explorer.line.value
-    assert line.startswith(explore._PRE + "margins: your plant, minimal order: gain margin -3.8 dB")
+    # open-loop unstable: both gain changes that destabilise, the increase and the reduction
+    assert line.startswith(explore._PRE + "margins: your plant, minimal order: gain margins +")
+    assert "dB (an increase) and -3.8 dB (a reduction) destabilise" in line
     assert "open-loop unstable (1 pole outside the unit circle, encircled 1 time counter-clockwise)" in line
     explorer.sliders["model"].value = 1          # a Table 5.3 model, the same four roots
     assert explorer.line.value.startswith(explore._PRE + "margins: model 1, minimal order:")
@@ -165,14 +167,40 @@ def test_the_nyquist_axes_fit_the_curve_and_show_the_modulus_circle():
 
 
 @pytest.mark.parametrize("args, message", [
-    (([1, -1.5], [1, 0.5]), "B must be strictly proper"),
-    (([2, -1.5], [0, 1]), "A must be monic"),
-    (([1, -1.5], [0, 0]), "B must have a non-zero coefficient"),
+    (([1, -1.5], [1, 0.5], 0.1), "B must be strictly proper"),
+    (([2, -1.5], [0, 1], 0.1), "A must be monic"),
+    (([1, -1.5], [0, 0], 0.1), "B must have a non-zero coefficient"),
     (([1, -1.5], [0, 1], -0.1), "Ts must be a positive number"),
 ])
 def test_a_bad_plant_is_refused_by_name(args, message):
     with pytest.raises(ValueError, match=message):
         explore.Plant(*args)
+
+
+def test_a_plant_of_ones_own_takes_no_sampling_time_from_the_thesis():
+    with pytest.raises(TypeError, match="Ts"):
+        explore.Plant([1, -1.5], [0, 1])
+    with pytest.raises(ValueError, match="'Ts'"):
+        explore.plant_of({"A": [1, -0.5], "B": [0, 1]})
+
+
+def test_the_youla_order_is_the_one_asked_for_and_the_thesis_s_only_for_its_models():
+    own = explore.Plant([1, -1.5, 0.7], [0, 1, 0.5], Ts=0.1)
+    roots = [0.7, 0.6, 0.5]
+    norm = lambda K: float(np.sqrt(np.sum(np.asarray(K.S) ** 2)))     # ||G||_2 of the design, summed here
+    _, m_none = explore.draw(roots, None, own)
+    _, m_min = explore.draw(roots, -1, own)
+    _, m_zero = explore.draw(roots, 0, own)
+    assert m_none["||G||_2"] == pytest.approx(m_min["||G||_2"], rel=1e-12)      # a plant of one's own: minimal
+    assert m_zero["||G||_2"] == pytest.approx(norm(explore.rst.rst_design((own.A, own.B), roots, Ts=0.1,
+                                                                          integral=True, n_p=0)), rel=1e-12)
+    assert abs(m_zero["||G||_2"] - m_min["||G||_2"]) > 1e-3                    # n_p = 0 is not the minimal order
+    _, m_thesis = explore.draw(ROOTS, None, 1)
+    _, m_six = explore.draw(ROOTS, 6, 1)
+    assert m_thesis["||G||_2"] == pytest.approx(m_six["||G||_2"], rel=1e-12)   # a Table 5.3 model: the thesis's 6
+    _, m0 = explore.draw(ROOTS, 0, 1)
+    _, mm = explore.draw(ROOTS, -1, 1)
+    assert m0["||G||_2"] != pytest.approx(mm["||G||_2"], rel=1e-3)
 
 
 def test_a_bad_model_is_refused_by_name():
@@ -276,13 +304,21 @@ def test_the_sensitivity_panel_is_the_controllers_own_and_its_templates():
     from rgo import rst
     pic = explore.Picture()
     metrics = pic.show(ROOTS, 6, 1)
-    f, S_dB = pic.lines["sens_S"].get_data()
+    f, S_dB = pic.lines["sens_d->y"].get_data()
     K = explore.controller_for(ROOTS, 6, 1)
-    assert np.allclose(S_dB, 20 * np.log10(K.sensitivity_response(f)["S"]))
-    assert np.allclose(pic.lines["sens_mm"].get_data()[1], 20 * np.log10(2.0))       # |S| <= 1 / 0.5
-    assert max(S_dB) == pytest.approx(metrics["peaks_dB"]["S"])
+    # |A R / P| from the controller's polynomials, evaluated here at z^-1 = e^(-j w Ts)
+    z1 = np.exp(-1j * 2 * np.pi * f * 0.04)
+    ev = lambda p: np.polyval(np.asarray(p, float)[::-1], z1)
+    AR, BS = ev(np.convolve(K.A, K.R)), ev(np.convolve(K.B, K.S))
+    assert np.allclose(S_dB, 20 * np.log10(np.abs(AR / (AR + BS))))
+    assert np.allclose(pic.lines["sens_n->y"].get_data()[1], 20 * np.log10(np.abs(BS / (AR + BS))))
+    assert np.allclose(pic.lines["sens_mm"].get_data()[1], 20 * np.log10(2.0))       # |d->y| <= 1 / 0.5
+    assert max(S_dB) == pytest.approx(metrics["peaks_dB"]["d->y"])
     assert max(S_dB) <= -20 * np.log10(metrics["margins"]["modulus_margin"]) + 1e-9
-    assert np.allclose(pic.lines["sens_dm"].get_data()[1], 20 * np.log10(rst.templates(f, 0.04)["T_delay"]))
+    x = np.minimum(2 * np.pi * f * 0.04, np.pi)                  # one sample's delay template, in closed form
+    assert np.allclose(pic.lines["sens_dm"].get_data()[1], 20 * np.log10(1 / (2 * np.sin(x / 2))))
+    assert "output sensitivity" in pic.lines["sens_d->y"].get_label()
+    del rst
 
 
 @pytest.mark.parametrize("text, A, B, Ts", [

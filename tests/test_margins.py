@@ -186,8 +186,19 @@ def check_against_reference(L, skip_marginal=assume):
             assert m["gain_margin_dB"] == np.inf
         if pm:
             assert abs(m["phase_margin_deg"]) == pytest.approx(min(abs(p) for p in pm), abs=1e-6)
-        delays = [np.radians(p % 360) / (2 * np.pi * f) for p, (f, _) in zip(pm, gain) if f > 0]
-        assert m["delay_margin_s"] == pytest.approx(min(delays) if delays else np.inf, rel=1e-6)
+        delays = [np.radians(p % 360) / (2 * np.pi * f) / L.dt for p, (f, _) in zip(pm, gain) if f > 0]
+        # and at the Nyquist frequency: the fraction phi of a sample, through a zero-order hold ((1 - phi) + phi
+        # z^-1, z = -1 there: 1 - 2 phi), that puts a closed-loop root at z = -1, found on the characteristic
+        # polynomial d + n (1 - 2 phi) evaluated at -1 by brentq, where it changes sign in (0, 1)
+        at = lambda phi: np.polyval(d, -1.0) + np.polyval(n, -1.0) * (1 - 2 * phi)
+        if np.sign(at(0.0)) != np.sign(at(1.0)) and abs(np.polyval(n, -1.0)) > abs(np.polyval(d, -1.0)):
+            delays.append(brentq(at, 0.0, 1.0, xtol=1e-14))
+        want = min(delays) if delays else np.inf
+        assert m["delay_margin_samples"] == pytest.approx(want, rel=1e-6)
+        # and no whole-sample delay below it destabilises: the closed loop's roots with k samples more
+        for k in range(1, int(min(np.ceil(want), 30))):
+            if k < want * (1 - 1e-9):
+                assert np.max(np.abs(np.roots(np.polyadd(np.r_[d, np.zeros(k)], np.pad(n, (d.size - n.size, 0)))))) < 1
     return m
 
 
@@ -206,7 +217,7 @@ def explorer_loops(draw):
             Ai, B, T, F, G = explore.design_for(roots, draw(st.integers(-1, 7)), draw(st.integers(1, 5)))
     except ValueError as exc:
         refused(exc)
-    return robust.loop(Ai, B, F, G)
+    return robust.loop(Ai, B, F, G, 0.04)
 
 
 #: the refusals of the design functions that a random draw may meet, and only those
@@ -319,11 +330,11 @@ def test_the_smallest_gain_margin_is_taken_over_every_real_crossing():
 def test_thesis_loops_have_one_gain_crossing_each_and_table_7_1s_first_crossings():
     Ai, B, T, C = robust.thesis_design()
     for name, (F, G, _) in C.items():
-        m = check(robust.loop(Ai, B, F, G))
+        m = check(robust.loop(Ai, B, F, G, 0.04))
         assert len(m["pm_f_Hz"]) == 1, f"{name}: gain crossings at {m['pm_f_Hz']} Hz"
         assert m["gain_margin_dB"] == m["gm_dB"][0] and m["phase_margin_deg"] == m["pm_deg"][0], name
         assert m["closed_loop_stable"] and m["encirclements"] == 0 and m["note"] == "", name
-    m = robust.margins(robust.loop(Ai, B, *C["np6"][:2]))
+    m = robust.margins(robust.loop(Ai, B, *C["np6"][:2], 0.04))
     assert m["gm_dB"][0] == pytest.approx(6.59, abs=0.05) and m["pm_deg"][0] == pytest.approx(39.73, abs=0.05)
 
 

@@ -38,13 +38,14 @@ def _zinv(num, den, dt):
 
 
 def _stepped(A, B, R, S, T, r):
-    """R u = T r - S y around A y = B u, one sample at a time (R monic, T a constant)."""
+    """R u = T r - S y around A y = B u, one sample at a time (R monic, T a polynomial, B with its delay)."""
     n = len(r)
     y, u = np.zeros(n), np.zeros(n)
     for k in range(n):
         y[k] = -sum(A[i] * y[k - i] for i in range(1, len(A)) if k >= i) + \
             sum(B[i] * u[k - i] for i in range(len(B)) if k >= i and i > 0)
-        u[k] = T[0] * r[k] - sum(S[i] * y[k - i] for i in range(len(S)) if k >= i) - \
+        u[k] = sum(T[i] * r[k - i] for i in range(len(T)) if k >= i) - \
+            sum(S[i] * y[k - i] for i in range(len(S)) if k >= i) - \
             sum(R[i] * u[k - i] for i in range(1, len(R)) if k >= i)
     return y, u
 
@@ -57,7 +58,7 @@ def _stepped(A, B, R, S, T, r):
     (NONMIN, None, [0.7, 0.6, 0.5, 0.4], True),
 ])
 def test_place_solves_the_closed_loop_python_control_builds(plant, Ts, roots, integral):
-    K = rst.place(plant, roots, Ts=Ts, integral=integral)
+    K = rst.rst_design(plant, roots, Ts=Ts, integral=integral)
     Pc = design.poly_from_roots(roots)
     # the defining equation, multiplied out here: A R + B S = P (the rest of its roots at the origin)
     a, b = np.convolve(K.A, K.R), np.convolve(K.B, K.S)
@@ -80,13 +81,13 @@ def test_place_solves_the_closed_loop_python_control_builds(plant, Ts, roots, in
 @pytest.mark.parametrize("plant, Ts, roots", [(MOTOR, 0.04, [0.8, 0.7, 0.6]), (DISCRETE2, None, [0.6, 0.5, 0.4]),
                                               (UNSTABLE, None, [0.7, 0.6, 0.5])])
 def test_margins_and_sensitivity_peaks_equal_python_controls_feedback_on_a_dense_grid(plant, Ts, roots):
-    K = rst.place(plant, roots, Ts=Ts, n_p=2)
+    K = rst.rst_design(plant, roots, Ts=Ts, n_p=2, integral=True)
     Gz, Kz = K.plant, K.controller()
     L = Gz * Kz
     w = _grid(K.Ts)
     Aplant = _zinv(K.A, [1.0], K.Ts)                                            # A(z^-1)
-    ours = {"S": control.feedback(1, L), "T": control.feedback(L, 1), "KS": control.feedback(Kz, Gz),
-            "e->u": control.feedback(Kz, Gz) / Aplant}
+    ours = {"d->y": control.feedback(1, L), "n->y": -control.feedback(L, 1), "d->u": -control.feedback(Kz, Gz),
+            "v->y": control.feedback(Gz, Kz), "e->u": -control.feedback(Kz, Gz) / Aplant}
     peaks = K.peaks()
     for name, sys in ours.items():
         mag = _mag(sys, w)
@@ -96,7 +97,10 @@ def test_margins_and_sensitivity_peaks_equal_python_controls_feedback_on_a_dense
         assert 2 * np.pi * peaks[name][1] == pytest.approx(w[k], abs=3 * (w[1] - w[0])), name
         f = w[::50] / (2 * np.pi)
         assert np.allclose(K.sensitivity_response(f)[name], _mag(sys, w[::50]), rtol=1e-7), name
-        assert np.allclose(_mag(K.sensitivity()[name], w[::50]), _mag(sys, w[::50]), rtol=1e-7), name
+        # the transfer functions themselves, with their signs: the complex responses agree
+        ours_c = control.frequency_response(K.sensitivity()[name], w[::50]).complex.ravel()
+        ref = control.frequency_response(sys, w[::50]).complex.ravel()
+        assert np.allclose(ours_c, ref, rtol=1e-7, atol=1e-6 * np.abs(ref).max()), name
     # the phase margin: where python-control's |L| crosses 1, refined here by brentq on its own response
     m = K.margins()
     lw = _mag(L, w)
@@ -108,14 +112,19 @@ def test_margins_and_sensitivity_peaks_equal_python_controls_feedback_on_a_dense
         pm = pm - 360 if pm > 180 else pm
         assert m["pm_deg"][j] == pytest.approx(pm, abs=1e-6)
         assert m["pm_f_Hz"][j] == pytest.approx(wc / (2 * np.pi), rel=1e-6)
-    assert m["modulus_margin"] == pytest.approx(1 / _mag(ours["S"], w).max(), rel=1e-5)
+    assert m["modulus_margin"] == pytest.approx(1 / _mag(ours["d->y"], w).max(), rel=1e-5)
+    # Landau & Zito's names are the same functions with the same signs
+    landau = K.sensitivity(letters="landau")
+    for ours_name, their in rst.LANDAU.items():
+        got = control.frequency_response(landau[their], w[::200]).complex.ravel()
+        assert np.allclose(got, control.frequency_response(ours[ours_name], w[::200]).complex.ravel(), rtol=1e-7)
 
 
 def test_a_continuous_and_a_discrete_plant_give_one_design_when_they_are_one_plant():
-    Kc = rst.place(MOTOR, [0.8, 0.7, 0.6], Ts=0.04)
-    Kd = rst.place(control.sample_system(MOTOR, 0.04, "zoh"), [0.8, 0.7, 0.6])
+    Kc = rst.rst_design(MOTOR, [0.8, 0.7, 0.6], Ts=0.04, integral=True)
+    Kd = rst.rst_design(control.sample_system(MOTOR, 0.04, "zoh"), [0.8, 0.7, 0.6], integral=True)
     A, B, Ts = rst.as_plant(MOTOR, 0.04)
-    Ka = rst.place((A, B), [0.8, 0.7, 0.6], Ts=Ts)
+    Ka = rst.place((A, B), [0.8, 0.7, 0.6], Ts=Ts, integral=True)                 # the old name, kept
     for K in (Kd, Ka):
         assert np.allclose(K.R, Kc.R) and np.allclose(K.S, Kc.S) and np.allclose(K.T, Kc.T) and K.Ts == Kc.Ts
 
@@ -129,32 +138,36 @@ def test_the_thesis_views_are_the_tables_controllers_and_cannot_be_changed():
     assert np.allclose(np.convolve(K.A, [1, -1]), Ai)
     with pytest.raises(ValueError):
         K.S[0] = 0.0                                      # read-only: the design stays the one made
+    for name, value in (("Ts", -5), ("S", [9.0]), ("T", [1.0]), ("integral", False)):
+        with pytest.raises(AttributeError, match=f"read-only.*{name}"):
+            setattr(K, name, value)                       # nor can an attribute be rebound
+    assert K.Ts == 0.04 and np.array_equal(K.S, G)
     # the loop's margins are Chapter 7's for the same controller
-    assert K.margins()["phase_margin_deg"] == pytest.approx(robust.margins(robust.loop(Ai, B, F, G))["phase_margin_deg"],
+    assert K.margins()["phase_margin_deg"] == pytest.approx(robust.margins(robust.loop(Ai, B, F, G, 0.04))["phase_margin_deg"],
                                                             abs=1e-9)
 
 
 def test_youla_raises_the_order_without_moving_the_roots():
-    K0 = rst.place(DISCRETE2, [0.6, 0.5, 0.4])
+    K0 = rst.rst_design(DISCRETE2, [0.6, 0.5, 0.4], integral=True)
     for n_p in (0, 1, 3):
-        K = rst.place(DISCRETE2, [0.6, 0.5, 0.4], n_p=n_p)
+        K = rst.rst_design(DISCRETE2, [0.6, 0.5, 0.4], n_p=n_p, integral=True)
         assert len(K.P) == n_p + 1 and len(K.S) > len(K0.S) - 1
         assert np.allclose(np.sort(np.abs(K.poles())), [0.4, 0.5, 0.6], atol=1e-7)
 
 
 def test_the_step_is_the_loop_stepped_by_hand_and_u_settles_at_A1_over_B1():
-    K = rst.place(NONMIN, [0.7, 0.6, 0.5, 0.4])
+    K = rst.rst_design(NONMIN, [0.7, 0.6, 0.5, 0.4], integral=True)
     s = K.step()
     y, u = _stepped(K.A, K.B, K.R, K.S, K.T, np.ones(len(s["t"])))
     assert np.allclose(s["y"], y, atol=1e-10) and np.allclose(s["u"], u, atol=1e-10)
     assert u[-1] == pytest.approx(K.A.sum() / K.B.sum(), rel=1e-4) and y[-1] == pytest.approx(1, rel=1e-4)
     assert s["t"][1] == pytest.approx(0.04)
-    slow = rst.place(NONMIN, [0.98, 0.6, 0.5, 0.4]).step()           # the horizon follows the slowest root
+    slow = rst.rst_design(NONMIN, [0.98, 0.6, 0.5, 0.4], integral=True).step()           # the horizon follows the slowest root
     assert abs(slow["y"][-1] - 1) < 0.01 and slow["t"][-1] > 10 * s["t"][-1]
 
 
 def test_the_json_export_carries_Ts_and_the_equation(tmp_path):
-    K = rst.place(DISCRETE2, [0.6, 0.5, 0.4], n_p=1)
+    K = rst.rst_design(DISCRETE2, [0.6, 0.5, 0.4], n_p=1, integral=True)
     rec = json.loads((lambda p: (K.export(p, "k1"), p.read_text())[1])(tmp_path / "k.json"))
     assert rec["Ts_s"] == 0.1 and rec["R"] == K.R.tolist() and rec["S"] == K.S.tolist() and rec["T"] == K.T.tolist()
     assert "R(z^-1) u = T(z^-1) r - S(z^-1) y" in rec["equation"] and "Ts = 0.1 s" in rec["equation"]
@@ -162,58 +175,299 @@ def test_the_json_export_carries_Ts_and_the_equation(tmp_path):
         K.export(tmp_path / "k.txt")
     with pytest.raises(ValueError, match="name"):
         K.export(tmp_path / "k.h", name="not a name")
+    with pytest.raises(ValueError, match="ASCII"):
+        K.export(tmp_path / "k.h", name="régulateur")          # a C identifier, and its guard, in ASCII
+
+
+def _c_run(tmp_path, K, r, y, *, std="c99", init=None, extra_unit=True):
+    """Compile the exported header into a program (two translation units: one calls nothing) and run it on r, y."""
+    K.export(tmp_path / "ctl.h", "ctl")
+    n = len(r)
+    start = "ctl_init(&s, r[0], y[0], %r);" % init if init is not None else "memset(&s, 0, sizeof s);"
+    main = ['#include <stdio.h>', '#include <string.h>', '#include "ctl.h"', "int other(void);", "int main(void) {",
+            "  ctl_state s; int k;",
+            f"  double r[{n}] = {{{', '.join(repr(float(v)) for v in r)}}}, y[{n}] = {{{', '.join(repr(float(v)) for v in y)}}};",
+            "  " + start, f'  for (k = 0; k < {n}; k++) printf("%.17g\\n", ctl_step(&s, r[k], y[k]));',
+            '  printf("%.17g\\n", CTL_TS_S);', "  return other(); }"]
+    (tmp_path / "main.c").write_text("\n".join(main) + "\n")
+    (tmp_path / "other.c").write_text('#include "ctl.h"\nint other(void) { return 0; }\n')
+    units = [str(tmp_path / "main.c")] + ([str(tmp_path / "other.c")] if extra_unit else [])
+    subprocess.run(["cc", f"-std={std}", "-pedantic", "-Wall", "-Wextra", "-Werror", "-o", str(tmp_path / "main"),
+                    *units], check=True, cwd=tmp_path)
+    out = subprocess.run([str(tmp_path / "main")], capture_output=True, text=True, check=True).stdout.split()
+    return np.array(out, dtype=float)
+
+
+def _law(K, r, y, u0=None):
+    """R u = T r - S y with the measured y given, stepped here; past samples zero, or (u0) r[0], y[0] and u0."""
+    n = len(r)
+    pad = 0 if u0 is None else 1
+    before = max(len(K.T), len(K.S), len(K.R))
+    rr = np.r_[np.full(before, r[0] * pad), r]
+    yy = np.r_[np.full(before, y[0] * pad), y]
+    uu = np.r_[np.full(before, (u0 or 0.0) * pad), np.zeros(n)]
+    for k in range(before, before + n):
+        uu[k] = sum(K.T[i] * rr[k - i] for i in range(len(K.T))) - sum(K.S[i] * yy[k - i] for i in range(len(K.S))) - \
+            sum(K.R[i] * uu[k - i] for i in range(1, len(K.R)))
+    return uu[before:]
 
 
 @pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler on this machine")
-def test_the_c_header_compiles_and_runs_the_difference_equation(tmp_path):
-    K = rst.place(UNSTABLE, [0.7, 0.6, 0.5], n_p=2)
-    K.export(tmp_path / "ctl.h", "ctl")
+@pytest.mark.parametrize("std", ["c89", "c99", "c11"])
+def test_the_c_header_compiles_in_two_units_and_runs_the_difference_equation(tmp_path, std):
+    K = rst.rst_design(UNSTABLE, [0.7, 0.6, 0.5], n_p=2, integral=True)
     rng = np.random.default_rng(3)
     r, y = rng.normal(size=40), rng.normal(size=40)
-    main = ['#include <stdio.h>', '#include "ctl.h"', "int main(void) {", "  ctl_state s = {{0}};",
-            f"  double r[40] = {{{', '.join(repr(float(v)) for v in r)}}}, y[40] = {{{', '.join(repr(float(v)) for v in y)}}};",
-            '  for (int k = 0; k < 40; k++) printf("%.17g\\n", ctl_step(&s, r[k], y[k]));',
-            '  printf("%.17g\\n", CTL_TS_S);', "  return 0; }"]
-    (tmp_path / "main.c").write_text("\n".join(main))
-    subprocess.run(["cc", "-std=c99", "-Wall", "-Werror", "-o", str(tmp_path / "main"), str(tmp_path / "main.c")],
-                   check=True, cwd=tmp_path)
-    out = np.array(subprocess.run([str(tmp_path / "main")], capture_output=True, text=True, check=True).stdout.split(),
-                   dtype=float)
-    u = np.zeros(40)                          # R u = T r - S y with the measured y given, stepped here
-    for k in range(40):
-        u[k] = K.T[0] * r[k] - sum(K.S[i] * y[k - i] for i in range(len(K.S)) if k >= i) - \
-            sum(K.R[i] * u[k - i] for i in range(1, len(K.R)) if k >= i)
-    assert np.allclose(out[:40], u, rtol=1e-12, atol=1e-12) and out[40] == 0.05
+    out = _c_run(tmp_path, K, r, y, std=std)
+    assert np.allclose(out[:40], _law(K, r, y), rtol=1e-12, atol=1e-12) and out[40] == 0.05
+
+
+@pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler on this machine")
+def test_the_c_header_starts_bumpless_from_the_first_reading(tmp_path):
+    K = rst.thesis_controller("min")
+    r = y = np.ones(5)                              # at rest at 1 V, the command in force 0 V
+    zeroed = _law(K, r, y)
+    assert abs(zeroed[0]) > 1                       # a zeroed state kicks: about -2 V for this controller
+    out = _c_run(tmp_path, K, r, y, init=0.0)
+    assert np.allclose(out[:5], _law(K, r, y, u0=0.0), atol=1e-12) and np.allclose(out[:5], 0.0, atol=1e-9)
+    out = _c_run(tmp_path, K, r, y, init=0.7)       # with the integrator, whatever command is in force stays
+    assert np.allclose(out[:5], 0.7, atol=1e-9)
+
+
+POLY_T = ([1, -0.5], [0, 0.5], [1, -1], [1.2, -0.5], [0.4, 0.3], 1.0)
+
+
+def test_a_polynomial_T_is_honoured_by_the_closed_loop_the_step_and_python_controls_feedback():
+    K = rst.Controller(*POLY_T)
+    A, B, R, S, T, Ts = (np.asarray(v, float) if not np.isscalar(v) else v for v in POLY_T)
+    G = _zinv(B, A, Ts)
+    cl_pc = _zinv(T, [1.0], Ts) * control.feedback(G * _zinv([1.0], R, Ts), _zinv(S, [1.0], Ts))
+    w = _grid(Ts, 300)
+    got = control.frequency_response(K.closed_loop()["r->y"], w).complex.ravel()
+    assert np.allclose(got, control.frequency_response(cl_pc, w).complex.ravel(), rtol=1e-9)
+    assert float(K.closed_loop()["r->y"].dcgain()) == pytest.approx(B.sum() * T.sum() / 0.35, rel=1e-12)   # 1.0
+    s = K.step(n=60)
+    y, u = _stepped(A, B, R, S, T, np.ones(60))
+    assert np.allclose(s["y"], y, atol=1e-12) and np.allclose(s["u"], u, atol=1e-12)
+    with pytest.raises(ValueError, match="polynomial"):
+        _ = K.H                                      # the thesis's constant H does not exist for it
+    assert K.to_dict()["H"] is None and K.to_dict()["T"] == [0.4, 0.3]
+
+
+@pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler on this machine")
+def test_a_polynomial_T_gives_the_same_loop_in_the_compiled_header(tmp_path):
+    K = rst.Controller(*POLY_T)
+    n = 60
+    r = np.ones(n)
+    # the plant stepped here, the controller in C: feed the C controller the plant's y one sample at a time by
+    # computing y first from the same law (R u = T r - S y is causal: y[k] needs u up to k - 1 only)
+    y, u = _stepped(K.A, K.B, K.R, K.S, K.T, r)
+    out = _c_run(tmp_path, K, r, y)
+    assert np.allclose(out[:n], u, atol=1e-12)
+    assert y[-1] == pytest.approx(float(K.closed_loop()["r->y"].dcgain()), abs=1e-6)
+
+
+def test_the_design_gives_landaus_and_astroms_reference_polynomials():
+    roots = [0.8, 0.7, 0.6]
+    Kl = rst.rst_design(MOTOR, roots, Ts=0.04, integral=True, reference="landau")
+    B = Kl.B
+    # Landau & Zito: r -> y = B / B(1), the closed loop's roots cancelled
+    w = _grid(0.04, 200)
+    want = _zinv(B / B.sum(), [1.0], 0.04)
+    assert np.allclose(control.frequency_response(Kl.closed_loop()["r->y"], w).complex.ravel(),
+                       control.frequency_response(want, w).complex.ravel(), rtol=1e-7)
+    Ka = rst.rst_design(MOTOR, roots, Ts=0.04, integral=True, reference="astrom", observer=[0.6])
+    Ac = np.convolve([1, -0.8], [1, -0.7])
+    want = _zinv(B * Ac.sum() / B.sum(), Ac, 0.04)                  # t0 B / A_c, t0 = A_c(1) / B(1)
+    assert np.allclose(control.frequency_response(Ka.closed_loop()["r->y"], w).complex.ravel(),
+                       control.frequency_response(want, w).complex.ravel(), rtol=1e-7)
+    Kg = rst.rst_design(MOTOR, roots, Ts=0.04, integral=True)
+    assert np.allclose(Ka.R, Kg.R) and np.allclose(Ka.S, Kg.S)     # T alone differs: the same feedback
+    with pytest.raises(ValueError, match="observer"):
+        rst.rst_design(MOTOR, roots, Ts=0.04, integral=True, reference="astrom", observer=[0.5])
+    with pytest.raises(ValueError, match="observer"):
+        rst.rst_design(MOTOR, roots, Ts=0.04, integral=True, observer=[0.6])
+    with pytest.raises(ValueError, match="reference"):
+        rst.rst_design(MOTOR, roots, Ts=0.04, integral=True, reference="model")
+
+
+def test_a_plant_without_delay_gives_the_closed_loop_python_control_gives():
+    A, B, F, G = [1, -0.5], [0.5, 0.2], [1.0], [0.3]
+    cl = design.closed_loop(A, B, F, G, 1.0, Ts=1, integral=False)
+    Gz, Kz = _zinv(B, A, 1), _zinv(G, F, 1)
+    fb = control.feedback(Gz, Kz)                          # r -> y with H = 1
+    w = _grid(1, 100)
+    assert float(np.real(cl["r->y"].dcgain())) == pytest.approx(float(np.real(fb.dcgain())), rel=1e-12)   # 0.986
+    for key, want in (("r->y", fb), ("e->u", -control.feedback(Kz, Gz) / _zinv(A, [1.0], 1))):
+        assert np.allclose(control.frequency_response(cl[key], w).complex.ravel(),
+                           control.frequency_response(want, w).complex.ravel(), rtol=1e-9), key
+    nr = robust.noise_responses(A, B, F, G, w / (2 * np.pi), 1, integral=False)
+    assert np.allclose(nr["e->u"], _mag(control.feedback(Kz, Gz) / _zinv(A, [1.0], 1), w), rtol=1e-9)
+    K = rst.Controller(A, B, F, G, [1.0], 1.0, integral=False)
+    assert np.allclose(control.frequency_response(K.closed_loop()["r->y"], w).complex.ravel(),
+                       control.frequency_response(fb, w).complex.ravel(), rtol=1e-9)
+    with pytest.raises(ValueError, match="causal"):
+        design.closed_loop([1, -0.5], [0.5, 0.2], [1.0], [-2.0], 1.0, Ts=1, integral=False)   # 1 + 0.5 (-2) = 0
+    with pytest.raises(ValueError, match="causal"):
+        rst.Controller([1, -0.5], [0.5, 0.2], [1.0], [-2.0], [1.0], 1.0, integral=False)
+    with pytest.raises(ValueError, match="delay"):
+        rst.rst_design(control.tf([1.0, 0.5], [1.0, -0.5], 0.1), [0.5], integral=True)
+
+
+def test_the_bandwidth_takes_the_transfer_functions_own_sample_time():
+    G = control.tf([0.2], [1, -0.8], 0.1)
+    # |0.2 / (e^jw - 0.8)| = 1 / sqrt 2: 1.64 - 1.6 cos w = 0.08
+    want = np.arccos((1.64 - 0.08) / 1.6) / (2 * np.pi * 0.1)
+    assert design.bandwidth_Hz(G) == pytest.approx(want, rel=1e-9)          # 0.357 Hz
+    assert design.bandwidth_Hz(G, 0.1) == pytest.approx(want, rel=1e-9)
+    with pytest.raises(ValueError, match="disagrees"):
+        design.bandwidth_Hz(G, 0.04)
+    with pytest.raises(ValueError, match="Ts must be given"):
+        design.bandwidth_Hz(lambda z: 1 / z)
+
+
+def test_a_lone_complex_root_is_refused_above_or_below_the_axis():
+    for z in (0.3 + 0.2j, 0.3 - 0.2j):
+        with pytest.raises(ValueError, match="conjugate"):
+            design.check_roots("roots", [z])
+    with pytest.raises(ValueError, match="conjugate"):
+        design.check_roots("roots", [0.3 + 0.2j, 0.3 + 0.2j, 0.3 - 0.2j])     # one of the two has none
+    with pytest.raises(ValueError, match="conjugate"):
+        rst.fit_roots([0.3 - 0.2j, 0.5], 2)
+    assert design.check_roots("roots", [0.3 - 0.2j, 0.3 + 0.2j]).size == 2
+
+
+DELAY_LOOP = control.tf([0, -0.214], [1, 0.966], 1.0)      # A = 1 + 0.966 z^-1, B = -0.214 z^-1, R = S = T = 1
+
+
+def _max_root_with_delay(L, k, phi=0.0):
+    """The largest closed-loop root with k whole samples and a zero-order hold's fraction phi of one more."""
+    n, d = np.asarray(L.num[0][0], float), np.asarray(L.den[0][0], float)
+    m = max(n.size, d.size)
+    n, d = np.pad(n, (m - n.size, 0)), np.pad(d, (m - d.size, 0))
+    # 1 + L z^-k ((1 - phi) + phi z^-1) = 0  <=>  d z^(k+1) + n ((1 - phi) z + phi) = 0
+    c = np.polyadd(np.r_[d, np.zeros(k + 1)], np.convolve(n, [1 - phi, phi]))
+    return float(np.max(np.abs(np.roots(c))))
+
+
+def test_the_delay_margin_of_a_loop_whose_nyquist_point_lies_beyond_one_is_below_a_sample():
+    m = robust.margins(DELAY_LOOP)
+    assert _max_root_with_delay(DELAY_LOOP, 0) < 1 and _max_root_with_delay(DELAY_LOOP, 1) > 1.15   # one sample: 1.152
+    assert m["delay_margin_samples"] < 1 and "Nyquist frequency" in m["note"]
+    # the margin is where the fractional delay first destabilises: stable just below it, unstable just above
+    phi = m["delay_margin_samples"]
+    assert _max_root_with_delay(DELAY_LOOP, 0, phi * (1 - 1e-6)) < 1 < _max_root_with_delay(DELAY_LOOP, 0, phi * (1 + 1e-6))
+    # the classical (pm mod 360) / w_c of the same loop, which misses it
+    assert m["pm_deg"] and min(np.radians(p % 360) / (2 * np.pi * f) for p, f in zip(m["pm_deg"], m["pm_f_Hz"])) > 1.5
+
+
+def _random_loop(rng):
+    na = int(rng.integers(1, 4))
+    A = np.r_[1.0, rng.uniform(-1.2, 1.2, na)]
+    nk = int(rng.integers(1, 3))
+    B = np.r_[np.zeros(nk), rng.uniform(-1, 1, int(rng.integers(1, 3)))]
+    integral = bool(rng.integers(0, 2))
+    most = rst.most_roots((A, B), 1.0, integral=integral)
+    roots = list(rng.uniform(-0.9, 0.9, int(rng.integers(1, most + 1))))
+    K = rst.rst_design((A, B), roots, Ts=1.0, integral=integral)
+    return K
+
+
+def test_every_whole_sample_delay_below_the_margin_keeps_300_random_loops_stable():
+    import warnings
+    rng = np.random.default_rng(43)
+    seen, nyquist = 0, 0
+    while seen < 300:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            try:
+                K = _random_loop(rng)
+            except (ValueError, UserWarning):
+                continue                            # a common root, a zero at z = 1: another draw
+        L = K.loop()
+        m = robust.margins(L)
+        assert m["closed_loop_stable"]
+        dm = m["delay_margin_samples"]
+        for k in range(1, int(min(np.ceil(dm), 40))):
+            assert _max_root_with_delay(L, k - 1, 1.0) < 1, (K, k, dm)      # k whole samples
+        if np.isfinite(dm) and dm < 40:              # and the margin is a delay that does destabilise
+            k = int(np.floor(dm))
+            just = [_max_root_with_delay(L, k, dm - k + 1e-6)] if dm - k + 1e-6 < 1 else []
+            classical = min((np.radians(p % 360) / (2 * np.pi * f) for p, f in zip(m["pm_deg"], m["pm_f_Hz"]) if f > 0),
+                            default=np.inf)
+            assert (just and just[0] > 1 - 1e-6) or dm == pytest.approx(classical, rel=1e-9) or dm == int(dm)
+        nyquist += "Nyquist frequency" in m["note"]
+        seen += 1
+    assert nyquist > 0                               # the case the classical margin misses was met
+
+
+def test_an_open_loop_unstable_loop_reports_the_gain_increase_and_the_reduction_that_destabilise():
+    K = rst.rst_design(UNSTABLE, [0.7, 0.6, 0.5], integral=True)
+    L = K.loop()
+    m = robust.margins(L)
+    n, d = np.asarray(L.num[0][0], float), np.asarray(L.den[0][0], float)
+    n = np.pad(n, (d.size - n.size, 0))
+    worst = lambda g: float(np.max(np.abs(np.roots(d + 10 ** (g / 20) * n)))) - 1
+    g = np.linspace(-40, 40, 8001)
+    sign = np.sign([worst(x) for x in g])
+    edges = [brentq(worst, g[i], g[i + 1], xtol=1e-12) for i in np.flatnonzero(np.diff(sign))]
+    up, down = min(e for e in edges if e > 0), max(e for e in edges if e < 0)
+    assert m["gain_increase_dB"] == pytest.approx(up, abs=1e-6)
+    assert m["gain_reduction_dB"] == pytest.approx(down, abs=1e-6)
+    from rgo.course import explore
+    line = explore.margins_line({"margins": m, "||G||_2": 1.0}, -1, explore.Plant(K.A, K.B, K.Ts))
+    assert f"+{up:.3g} dB" in line and f"{down:.3g} dB" in line
 
 
 def test_the_templates_are_their_closed_forms_and_the_delay_one_is_sufficient():
     f = np.linspace(0.01, 12.5, 500)
     t = rst.templates(f, 0.04, modulus_margin=0.5, delay_margin_s=0.08)
-    closed = 1 / (2 * np.abs(np.sin(np.pi * f * 0.08)))          # |1 - e^(-j x)| = 2 |sin(x / 2)|
-    assert np.allclose(t["T_delay"], closed) and np.allclose(t["S_modulus"], 2.0)
-    assert np.allclose(t["S_delay_upper"], 1 + closed) and np.allclose(t["S_delay_lower"], np.clip(1 - closed, 0, None))
-    K = rst.thesis_controller(6)
-    # the largest whole-sample delay the |T| template guarantees, and the loop with that delay added: stable
-    fine = np.linspace(1e-4, 12.5, 20001)
-    Tmag = K.sensitivity_response(fine)["T"]
-    ks = [k for k in range(1, 60) if np.all(Tmag < rst.templates(fine, 0.04, delay_margin_s=k * 0.04)["T_delay"])]
-    assert ks, "the template guarantees no delay at all for the thesis's loop"
-    k = max(ks)
-    delayed = design.characteristic(K.A, np.r_[np.zeros(k), K.B], K.R, K.S)
-    assert np.max(np.abs(np.roots(delayed))) < 1
-    assert k * 0.04 <= K.margins()["delay_margin_s"] + 1e-9     # a sufficient condition: never beyond the true margin
+    x = 2 * np.pi * f * 0.08
+    closed = np.where(x < np.pi, 1 / (2 * np.sin(np.minimum(x, np.pi) / 2)), 0.5)   # max over delays up to tau
+    assert np.allclose(t["n->y_delay"], closed) and np.allclose(t["d->y_modulus"], 2.0)
+    assert np.all(np.isfinite(rst.templates(np.linspace(0.01, 12.5, 2001), 0.04, delay_margin_s=1.0)["n->y_delay"]))
+    assert np.allclose(t["d->y_delay_upper"], 1 + closed) and np.allclose(t["d->y_delay_lower"], np.clip(1 - closed, 0, None))
+    for K in (rst.thesis_controller(6), rst.rst_design(DELAY_LOOP, [0.5], integral=False, allow_unstable=False)):
+        Tmag = K.sensitivity_response(np.linspace(1e-4, 0.5 / K.Ts, 20001))["n->y"]
+        grid = np.linspace(1e-4, 0.5 / K.Ts, 20001)
+        ks = [k for k in range(1, 40) if np.all(Tmag < rst.templates(grid, K.Ts, delay_margin_s=k * K.Ts)["n->y_delay"])]
+        for k in ks:                                  # every delay up to the one guaranteed: stable
+            for j in range(1, k + 1):
+                assert _max_root_with_delay(K.loop(), j - 1, 1.0) < 1
+        assert not ks or max(ks) * K.Ts <= K.margins()["delay_margin_s"] + 1e-9
 
 
 def test_too_many_roots_are_refused_with_the_count_the_plant_allows():
-    assert rst.most_roots(MOTOR, 0.04) == 4 and rst.most_roots(MOTOR, 0.04, integral=False) == 3
+    assert rst.most_roots(MOTOR, 0.04, integral=True) == 4 and rst.most_roots(MOTOR, 0.04, integral=False) == 3
     with pytest.raises(ValueError, match="allows at most 4"):
-        rst.place(MOTOR, [0.5] * 5, Ts=0.04)
-    with pytest.raises(ValueError, match="delay"):
-        rst.place(control.tf([1.0, 0.5], [1.0, -0.5], 0.1), [0.5])
+        rst.rst_design(MOTOR, [0.5] * 5, Ts=0.04, integral=True)
     with pytest.raises(TypeError, match="plant"):
-        rst.place("G", [0.5], Ts=0.1)
+        rst.rst_design("G", [0.5], Ts=0.1, integral=True)
     with pytest.raises(ValueError, match="unit circle"):
-        rst.place(DISCRETE2, [1.2])
+        rst.rst_design(DISCRETE2, [1.2], integral=True)
+    with pytest.raises(TypeError, match="integral"):
+        rst.rst_design(DISCRETE2, [0.5])                     # the integrator is always said, never assumed
+
+
+def test_the_rst_layer_names_causes_in_its_own_letters():
+    with pytest.raises(ValueError, match=r"^B has a zero at z = 1 .*cancels R's integrator"):
+        rst.rst_design(([1, -0.5], [0, 1, -1]), [0.5], Ts=1.0, integral=True)
+    with pytest.raises(ValueError, match=r"A and B have a common root at z = 0.5.*A R \+ B S = P"):
+        rst.rst_design(([1, -1.5, 0.5], [0, 1, -0.5]), [0.5], Ts=1.0, integral=False)
+    with pytest.raises(ValueError, match=r"got A\[0\] = 1.000000000000001"):
+        rst.rst_design(([1 + 1e-15, -0.5], [0, 1]), [0.5], Ts=1.0, integral=True)
+    with pytest.warns(UserWarning, match=r"^roots: z = 1.1"):
+        rst.rst_design(([1, -0.5], [0, 1]), [1.1], Ts=1.0, integral=False, allow_unstable=True)
+
+
+def test_the_landau_view_swaps_R_and_S_and_keeps_T_and_P():
+    K = rst.rst_design(DISCRETE2, [0.6, 0.5, 0.4], integral=True, n_p=1)
+    L = K.landau()
+    assert np.array_equal(L["S"], K.R) and np.array_equal(L["R"], K.S) and np.array_equal(L["T"], K.T)
+    a, b = np.convolve(K.A, L["S"]), np.convolve(K.B, L["R"])         # their P = A S + B R
+    n = max(a.size, b.size)
+    assert np.allclose(np.pad(a, (0, n - a.size)) + np.pad(b, (0, n - b.size)), np.pad(L["P"], (0, n - L["P"].size)))
+    assert L["S"].sum() == pytest.approx(0, abs=1e-12)                  # their S holds the integrator
 
 
 def test_the_sensitivity_figure_draws_each_function_and_its_templates():
@@ -222,12 +476,23 @@ def test_the_sensitivity_figure_draws_each_function_and_its_templates():
     K = {"min": rst.thesis_controller("min"), "n_p = 6": rst.thesis_controller(6)}
     fig = rst.sensitivity_figure(K)
     axes = fig.axes
-    assert [a.get_ylabel().split(" =")[0] for a in axes] == ["|S|", "|T|", "|K S|", "|e -> u|"]
+    assert [a.get_ylabel().split("\n")[0] for a in axes] == ["output sensitivity", "complementary sensitivity",
+                                                             "input sensitivity", "equation error to input"]
     f, dB = axes[0].lines[1].get_data()
-    assert np.allclose(dB, 20 * np.log10(K["n_p = 6"].sensitivity_response(f)["S"]))
+    # |A R / P| for the thesis's n_p = 6 controller, evaluated here from its polynomials
+    Kc = K["n_p = 6"]
+    z1 = np.exp(-1j * 2 * np.pi * f * Kc.Ts)
+    ev = lambda p: np.polyval(np.asarray(p)[::-1], z1)
+    P = ev(np.convolve(Kc.A, Kc.R)) + np.pad(ev(np.convolve(Kc.B, Kc.S)), 0)
+    assert np.allclose(dB, 20 * np.log10(np.abs(ev(np.convolve(Kc.A, Kc.R)) / P)))
     assert any("modulus margin 0.5" in (ln.get_label()) for ln in axes[0].lines)
-    assert any("delay margin" in ln.get_label() for ln in axes[1].lines)
+    assert any("delay margin" in ln.get_label() and "sufficient" in ln.get_label() for ln in axes[1].lines)
+    lin = rst.sensitivity_figure(K, xscale="linear")
+    f, _ = lin.axes[0].lines[0].get_data()
+    assert lin.axes[0].get_xscale() == "linear" and f[0] == 0 and f[-1] == pytest.approx(12.5)
     with pytest.raises(ValueError, match="names"):
         rst.sensitivity_figure(K, names=["Q"])
+    with pytest.raises(ValueError, match="xscale"):
+        rst.sensitivity_figure(K, xscale="dB")
     import matplotlib.pyplot as plt
     plt.close("all")

@@ -498,7 +498,7 @@ table[
 # margins mean.
 
 # %%
-margin_table = robust.margin_summary(Ai, B_r, controllers)
+margin_table = robust.margin_summary(Ai, B_r, controllers, Ts)
 figures.save_table(margin_table, "6.x1", output_dir);
 
 # %% [markdown]
@@ -512,7 +512,7 @@ figures.save_table(margin_table, "6.x1", output_dir);
 # value; the bandwidth is the −3 dB frequency of B̂H/T.
 
 # %%
-cl = design.closed_loop(Ai, B_r, F0, G0, design.integrator_precompensator(G0), Ts)["r->y"]
+cl = design.closed_loop(Ai, B_r, F0, G0, design.integrator_precompensator(G0), Ts, integral=True)["r->y"]
 t = np.arange(0, 4, Ts)
 resp = control.step_response(cl, T=t)
 y = np.asarray(resp.outputs).ravel()

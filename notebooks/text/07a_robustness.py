@@ -35,7 +35,7 @@ L = run.ledger(chapter=7)
 L.basis = ledger.BASIS_MODEL_1_REFIT  # the loops are those of the controllers designed on it (Chapter 6)
 Ai, B, T, C = robust.thesis_design()
 above = {"min": 0, **{f"np{k}": k + 1 for k in range(8)}}  # orders above the minimum
-loops = {name: robust.loop(Ai, B, F, G) for name, (F, G, P) in C.items()}
+loops = {name: robust.loop(Ai, B, F, G, robust.TS) for name, (F, G, P) in C.items()}
 f_Hz = np.logspace(-2, np.log10(12.49), 1500)
 
 # %%
@@ -226,7 +226,7 @@ fig7, ax7 = plt.subplots()
 fig8, ax8 = plt.subplots()
 noise = {}
 for name, (F, G, _P) in C.items():
-    nr = robust.noise_responses(Ai, B, F, G, f_Hz)
+    nr = robust.noise_responses(Ai, B, F, G, f_Hz, robust.TS, integral=True)
     noise[name] = nr
     ax7.semilogx(f_Hz, 20 * np.log10(nr["e->u"]), lw=0.9, label=name)
     ax8.semilogx(f_Hz, 20 * np.log10(nr["e->y"]), lw=0.9, label=name)
@@ -263,10 +263,13 @@ pd.DataFrame(
 # %% [markdown]
 # ## The sensitivity functions (a course's view, not in the thesis)
 #
-# A pole-placement course (Landau & Zito's among them) judges the same loops on the sensitivity functions: |S| =
-# |A R / P| (1 / the modulus margin at its peak), |T| = |B S / P|, |K S| = |A S / P| (the input sensitivity), and
-# |e → u| = |S / P| (Fig 7.7's), with R = F(1 − z⁻¹), S = G and P = A R + B S (`rgo.rst`). Dashed: the |S|
-# template of a modulus margin of 0.5; dotted: the delay-margin templates of one sample (sufficient conditions).
+# A pole-placement course judges the same loops on the sensitivity functions, written here in Åström &
+# Wittenmark's letters R u = T r − S y, with R = F(1 − z⁻¹), S = G and P = A R + B S (`rgo.rst`; Landau & Zito
+# swap R and S): the output sensitivity |d → y| = |A R / P| (1 / the modulus margin at its peak; Landau's S_yp),
+# the complementary sensitivity |n → y| = |B S / P| (S_yb), the input sensitivity |d → u| = |A S / P| (S_up) and
+# the equation error to the input |e → u| = |S / P| (Fig 7.7's). Dashed: the template of a modulus margin of 0.5;
+# dotted: the delay-margin templates of one sample, on |n → y| a sufficient condition, on |d → y| the band it
+# implies (necessary, not sufficient).
 
 # %%
 K_rst = {name: rst.from_fg(Ai, B, F, G, robust.TS, P) for name, (F, G, P) in C.items() if name in ("min", "np6")}

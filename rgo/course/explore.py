@@ -57,7 +57,7 @@ class Plant:
     --------
     >>> Plant([1, -1.5, 0.7], [0, 1, 0.5], Ts=0.1).Ts
     0.1
-    >>> Plant([1, -1.5, 0.7], [1, 0.5])
+    >>> Plant([1, -1.5, 0.7], [1, 0.5], Ts=0.1)
     Traceback (most recent call last):
     ...
     ValueError: B must be strictly proper (B[0] == 0: at least one sample of delay)
@@ -65,7 +65,7 @@ class Plant:
 
     A: tuple
     B: tuple
-    Ts: float = robust.TS
+    Ts: float
     name: str = "your plant"
 
     def __post_init__(self):
@@ -107,7 +107,7 @@ def plant_of(model):
     """
     if isinstance(model, dict):
         fields = {"A", "B", "Ts", "name"}
-        if not {"A", "B"} <= set(model) or set(model) - fields:
+        if not {"A", "B", "Ts"} <= set(model) or set(model) - fields:
             raise ValueError(f"model: a plant of your own is a dict with keys 'A', 'B' and 'Ts' (and 'name'), "
                              f"got keys {sorted(model)}")
         model = Plant(**model)
@@ -118,6 +118,9 @@ def plant_of(model):
     A, B = data.orthosis_model(model)
     return A, B, robust.TS, f"model {model}"
 
+
+#: the sensitivity functions the explorer draws (:data:`rgo.rst.SENSITIVITIES`)
+_SENS = ("d->y", "n->y", "d->u")
 
 #: the roots a plant can take (the dominant ones): :func:`rgo.rst.fit_roots`
 fit_roots = rst.fit_roots
@@ -145,7 +148,7 @@ def design_for(roots, n_p, model):
 
 
 def controller_for(roots, n_p, model) -> rst.Controller:
-    """The explorer's design as an RST controller (:func:`rgo.rst.place`, with an integrator).
+    """The explorer's design as an RST controller (:func:`rgo.rst.rst_design`, with an integrator).
 
     Parameters
     ----------
@@ -165,13 +168,43 @@ def controller_for(roots, n_p, model) -> rst.Controller:
     return _controller(A, B, Ts, roots, n_p)
 
 
+def youla_order(n_p, model) -> int:
+    """The Youla order the explorer designs at: ``n_p`` as given, or when it is None the thesis's 6 for a model of
+    Table 5.3 and the minimal order (-1) for a plant of one's own.
+
+    Parameters
+    ----------
+    n_p : int or None
+        Youla order (-1: minimal), or None.
+    model : int or Plant
+        The plant.
+
+    Returns
+    -------
+    int
+        The order.
+
+    Examples
+    --------
+    >>> youla_order(None, 1), youla_order(None, Plant([1, -0.5], [0, 0.5], Ts=0.1)), youla_order(0, 1)
+    (6, -1, 0)
+    """
+    if n_p is not None:
+        return n_p
+    return -1 if isinstance(model, (Plant, dict)) else THESIS_NP
+
+
+#: the thesis's selected Youla order (§6.8, Tables 6.1-6.3), the explorer's for a model of Table 5.3
+THESIS_NP = 6
+
+
 def _controller(A, B, Ts, roots, n_p) -> rst.Controller:
     if isinstance(n_p, bool) or not isinstance(n_p, (int, np.integer)) or n_p < -1:
         raise ValueError(f"n_p must be -1 (minimal order) or a non-negative integer, got {n_p!r}")
     roots = np.asarray([complex(r) for r in roots])
     if np.any(np.abs(roots) >= 1):
         raise ValueError("every closed-loop root must lie inside the unit circle")
-    return rst.place((A, B), roots, Ts=Ts, n_p=None if n_p < 0 else int(n_p))
+    return rst.rst_design((A, B), roots, Ts=Ts, integral=True, n_p=None if n_p < 0 else int(n_p))
 
 
 def _order(n_p):
@@ -210,10 +243,14 @@ def margins_line(metrics, n_p, model) -> str:
         return where + f"||G||_2 {metrics['||G||_2']:.3g}; {m['note']}"
     gm = ("no phase crossing: the gain margin is infinite" if not np.isfinite(m["gain_margin_dB"]) else
           f"gain margin {m['gain_margin_dB']:.3g} dB{at(m['gain_margin_f_Hz'])}")
+    if np.isfinite(m["gain_increase_dB"]) and np.isfinite(m["gain_reduction_dB"]):
+        gm = (f"gain margins +{m['gain_increase_dB']:.3g} dB (an increase) and {m['gain_reduction_dB']:.3g} dB "
+              f"(a reduction) destabilise")
     pm = ("no gain crossing: the phase margin is infinite" if not np.isfinite(m["phase_margin_deg"]) else
           f"phase margin {m['phase_margin_deg']:.3g} deg{at(m['phase_margin_f_Hz'])}")
+    nyquist = " (set at the Nyquist frequency, |L(-1)| > 1)" if "Nyquist frequency" in m["note"] else ""
     text = (f"{gm}, {pm}, modulus margin {m['modulus_margin']:.3g}, delay margin {m['delay_margin_samples']:.3g} "
-            f"samples; ||G||_2 {metrics['||G||_2']:.3g}; closed loop stable")
+            f"samples{nyquist}; ||G||_2 {metrics['||G||_2']:.3g}; closed loop stable")
     P = m["open_loop_unstable_poles"]
     if P:
         text += (f" although the loop is open-loop unstable ({P} pole{'s' * (P != 1)} outside the unit circle, "
@@ -313,7 +350,7 @@ class Picture:
 
     A design's plots: the step response and the control effort, the pole-zero map with the unit circle, the loop's
     Bode magnitude and phase with its crossings marked, its Nyquist plot, fitted to the curve around -1, with
-    the modulus-margin circle, and the sensitivity functions ``|S|``, ``|T|`` and ``|K S|`` with the modulus-margin (0.5) and
+    the modulus-margin circle, and the output, complementary and input sensitivities (``|d->y|``, ``|n->y|``, ``|d->u|``) with the modulus-margin (0.5) and
     delay-margin (one sample) templates (:mod:`rgo.rst`). The figure, its axes and their text are made once. With ``sticky`` (the explorer's
     sliders) an axis keeps its limits while the new design fits them well enough; then only the curves are drawn
     again over the frame already drawn (matplotlib's blitting), which is most of a slider's moves: drawing the
@@ -384,11 +421,12 @@ class Picture:
         a["ny"].add_patch(self.circle)
         a["ny"].set(aspect="equal", xlabel="Re L", ylabel="Im L")
         a["sens"].set_xscale("log")
-        for key, label in (("S", "|S| = |A R / P|"), ("T", "|T| = |B S / P|"), ("KS", "|K S| = |A S / P| (input)")):
-            self.lines["sens_" + key] = line("sens", label=label)
-        self.lines["sens_mm"] = line("sens", "k--", lw=0.8, label="|S| template: modulus margin 0.5")
-        self.lines["sens_dm"] = line("sens", "k:", lw=0.8, label="|T| template: delay margin 1 sample")
-        a["sens"].set(title="sensitivity functions (P = A R + B S)", xlabel="frequency [Hz]", ylabel="[dB]")
+        for key in _SENS:
+            self.lines["sens_" + key] = line("sens", label=f"{rst.WORDS[key]} |{key}|")
+        self.lines["sens_mm"] = line("sens", "k--", lw=0.8, label="output sensitivity's template: modulus margin 0.5")
+        self.lines["sens_dm"] = line("sens", "k:", lw=0.8, label="complementary's template: delay margin 1 sample")
+        a["sens"].set(title="sensitivity functions (d: at the output, n: on the measurement)", xlabel="frequency [Hz]",
+                      ylabel="[dB]")
         a["sens"].legend(fontsize=6, loc="lower right", ncol=2)
         _plain_log_ticks(a["sens"])
         # a fixed layout: tight_layout's measuring of every label took longer than designing and drawing together
@@ -411,15 +449,16 @@ class Picture:
             getattr(ax, f"set_{axis}lim")(*lim)
             self._stale = True
 
-    def show(self, roots, n_p=6, model=1, seconds=None) -> dict:
+    def show(self, roots, n_p=None, model=1, seconds=None) -> dict:
         """Put one design's plots in the picture.
 
         Parameters
         ----------
         roots : array_like
             Closed-loop roots in z; where the plant allows fewer, the fastest go to the origin (:func:`fit_roots`).
-        n_p : int
-            Youla order (-1: minimal).
+        n_p : int, optional
+            Youla order (-1: minimal); by default :func:`youla_order`'s (the thesis's 6 for its models, the minimal
+            order for a plant of one's own).
         model : int or Plant
             Table 5.3 model (1-5), or a plant of one's own.
         seconds : float, optional
@@ -432,7 +471,8 @@ class Picture:
             ``roots`` (those placed) and ``dropped`` (those the plant could not take, left at the origin).
         """
         A, B, Ts, _ = plant_of(model)
-        kept, dropped = fit_roots(roots, rst.most_roots((A, B), Ts))
+        n_p = youla_order(n_p, model)
+        kept, dropped = fit_roots(roots, rst.most_roots((A, B), Ts, integral=True))
         K = _controller(A, B, Ts, kept, n_p)
         F, G, H, B = K.F, K.G, K.H, K.B
         T = design.poly_from_roots(kept)
@@ -481,13 +521,13 @@ class Picture:
         sens = K.sensitivity_response(f)
         tpl = rst.templates(f, Ts)
         db = lambda v: 20 * np.log10(np.maximum(v, 1e-12))
-        for key in ("S", "T", "KS"):
+        for key in _SENS:
             set_("sens_" + key, f, db(sens[key]))
-        set_("sens_mm", f, db(tpl["S_modulus"]))
-        set_("sens_dm", f, db(tpl["T_delay"]))
-        self._limit("sens", (f[0], f[-1]), _span(np.clip(db(np.r_[sens["S"], sens["T"], sens["KS"]]), -80, None), 6))
+        set_("sens_mm", f, db(tpl["d->y_modulus"]))
+        set_("sens_dm", f, db(tpl["n->y_delay"]))
+        self._limit("sens", (f[0], f[-1]), _span(np.clip(db(np.r_[tuple(sens[k] for k in _SENS)]), -80, None), 6))
         return {"||G||_2": design.l2_norm(G), "margins": m, "F": F, "G": G, "H": H, "roots": kept, "dropped": dropped,
-                "peaks_dB": {k: float(db(sens[k]).max()) for k in ("S", "T", "KS")}}
+                "peaks_dB": {k: float(db(sens[k]).max()) for k in _SENS}}
 
     def png(self) -> bytes:
         """The picture as PNG: with ``sticky``, the frame drawn again only where an axis changed its limits.
@@ -517,15 +557,15 @@ class Picture:
         return buf.getvalue()
 
 
-def draw(roots, n_p=6, model=1, seconds=None):
+def draw(roots, n_p=None, model=1, seconds=None):
     """Draw the six plots for one design; returns (figure, metrics).
 
     Parameters
     ----------
     roots : array_like
         Closed-loop roots in z.
-    n_p : int
-        Youla order (-1: minimal).
+    n_p : int, optional
+        Youla order (-1: minimal); by default :func:`youla_order`'s.
     model : int or Plant
         Table 5.3 model (1-5), or a plant of one's own.
     seconds : float, optional
@@ -559,8 +599,8 @@ class Explorer(W.VBox):
     ----------
     roots : sequence of complex, optional
         The starting closed-loop roots (complex ones in conjugate pairs); by default those of §6.8.
-    n_p : int
-        The starting Youla order (-1: minimal).
+    n_p : int, optional
+        The starting Youla order (-1: minimal); by default :func:`youla_order`'s.
     model : int or Plant
         The starting plant: a model of Table 5.3 (1-5) or a plant of one's own.
     plant : Plant, optional
@@ -582,8 +622,9 @@ class Explorer(W.VBox):
         The design (roots, n_p, model) the plot and the line show.
     """
 
-    def __init__(self, roots=None, n_p=6, model=1, plant=None):
+    def __init__(self, roots=None, n_p=None, model=1, plant=None):
         roots = data.closed_loop_roots() if roots is None else roots
+        n_p = youla_order(n_p, model)
         plant = model if isinstance(model, Plant) else plant
         if plant is not None and not isinstance(plant, Plant):
             raise ValueError(f"plant must be an explore.Plant (A, B, Ts), got {type(plant).__name__}")

@@ -269,7 +269,7 @@ def placeable(roots, model=1) -> list:
     5
     """
     A, B, Ts = plant(model)
-    return rst.fit_roots(roots, rst.most_roots((A, B), Ts))[0]
+    return rst.fit_roots(roots, rst.most_roots((A, B), Ts, integral=True))[0]
 
 
 def family(roots=None, model=1, max_np=7):

@@ -40,7 +40,7 @@ print(f"the design plant: {name} with an integrator, Ts = {Ts} s; it takes {len(
 # ## (a) the thesis's roots against the specification  
 # *1 point*
 #
-# Take the thesis's roots 0.86, 0.77, −0.5, 0.6 ± 0.5j (`grade.THESIS_ROOTS`) on the variant's plant: `thesis_roots`, the dominant ones where a plant of your teacher's own takes fewer than five (the setup cell says how many). Design the minimal-order controller (`design.diophantine(Ai, B, T)` with T from `design.poly_from_roots`) and the precompensator H (`design.precompensator(B, T)`), and take the closed loop r → y from `design.closed_loop(Ai, B, F, G, H, Ts)["r->y"]`. Its step response over 400 samples (`control.step_response(r_y, T=np.arange(400) * Ts)`) gives the 2 % settling time (`design.settling_time(t, y)`), and its frequency response the bandwidth (`design.bandwidth_Hz(r_y, Ts)`). Answer `(bandwidth_Hz, settling_s)`: the bandwidth is checked to 1 % of its value, the settling time to one sample. Write it as a function of the roots: parts (b) and (d) need it again.
+# Take the thesis's roots 0.86, 0.77, −0.5, 0.6 ± 0.5j (`grade.THESIS_ROOTS`) on the variant's plant: `thesis_roots`, the dominant ones where a plant of your teacher's own takes fewer than five (the setup cell says how many). Design the minimal-order controller (`design.diophantine(Ai, B, T)` with T from `design.poly_from_roots`) and the precompensator H (`design.precompensator(B, T)`), and take the closed loop r → y from `design.closed_loop(Ai, B, F, G, H, Ts, integral=True)["r->y"]` (the loop holds the integrator Ai carries). Its step response over 400 samples (`control.step_response(r_y, T=np.arange(400) * Ts)`) gives the 2 % settling time (`design.settling_time(t, y)`), and its frequency response the bandwidth (`design.bandwidth_Hz(r_y, Ts)`). Answer `(bandwidth_Hz, settling_s)`: the bandwidth is checked to 1 % of its value, the settling time to one sample. Write it as a function of the roots: parts (b) and (d) need it again.
 #
 # *For discussion (not graded):* which requirement of the specification do the thesis's roots miss, and why did the thesis accept them?
 
@@ -52,7 +52,7 @@ def metrics(roots):
     """Bandwidth (Hz), 2 % settling time (s) and overshoot (%) of r -> y for closed-loop roots on the plant."""
     T = design.poly_from_roots(roots)
     F, G = design.diophantine(Ai, B, T)
-    r_y = design.closed_loop(Ai, B, F, G, design.precompensator(B, T), Ts)["r->y"]
+    r_y = design.closed_loop(Ai, B, F, G, design.precompensator(B, T), Ts, integral=True)["r->y"]
     t, y = control.step_response(r_y, T=np.arange(400) * Ts)
     y = np.ravel(y)
     return design.bandwidth_Hz(r_y, Ts), design.settling_time(t, y), max(0.0, 100 * (y.max() - 1))

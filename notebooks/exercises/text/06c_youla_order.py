@@ -160,7 +160,7 @@ assert feedback.ok, str(feedback)
 # ## (e) the trend of the noise gain  
 # *1 point*
 #
-# For each order take the peak of the noise gain |e → u| (`robust.noise_responses(Ai, B_m, F, G, f, Ts)['e->u']`) over the upper band, 2–12.5 Hz at T_s = 0.04 s (`f = np.linspace(2.0, 12.49, 400) * 0.04 / Ts`, the same share of the Nyquist band for a plant of another T_s). How does it move as n_p goes up?
+# For each order take the peak of the noise gain |e → u| (`robust.noise_responses(Ai, B_m, F, G, f, Ts, integral=True)['e->u']`) over the upper band, 2–12.5 Hz at T_s = 0.04 s (`f = np.linspace(2.0, 12.49, 400) * 0.04 / Ts`, the same share of the Nyquist band for a plant of another T_s). How does it move as n_p goes up?
 #
 # *For discussion (not graded):* does a smaller ‖G‖₂ always mean less noise in u?
 #
@@ -176,7 +176,7 @@ assert feedback.ok, str(feedback)
 answer_e = None   # one of the keys above, as a string
 ### BEGIN SOLUTION
 f = np.linspace(2.0, 12.49, 400) * 0.04 / Ts
-peak = [np.max(robust.noise_responses(Ai, B_m, F, G, f, Ts)["e->u"]) for F, G, P in orders]
+peak = [np.max(robust.noise_responses(Ai, B_m, F, G, f, Ts, integral=True)["e->u"]) for F, G, P in orders]
 print("peak |e -> u| over 2-12.5 Hz:", np.round(peak, 3))
 answer_e = trend(peak)
 ### END SOLUTION

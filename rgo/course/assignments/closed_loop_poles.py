@@ -39,7 +39,7 @@ def _metrics(roots, model=1):
     Ai, B, Ts = design_plant(model)
     T = design.poly_from_roots(list(roots))
     F, G = design.diophantine(Ai, B, T)
-    r_y = design.closed_loop(Ai, B, F, G, design.precompensator(B, T), Ts)["r->y"]
+    r_y = design.closed_loop(Ai, B, F, G, design.precompensator(B, T), Ts, integral=True)["r->y"]
     t, y = control.step_response(r_y, T=np.arange(400) * Ts)
     y = np.ravel(y)
     return {"bandwidth_Hz": design.bandwidth_Hz(r_y, Ts), "settling_s": design.settling_time(t, y),
@@ -139,7 +139,7 @@ def _why_count(model):
 def _most_roots(model):
     """How many closed-loop roots the plant takes with its integrator (:func:`rgo.rst.most_roots`)."""
     A, B, Ts = plant(model)
-    return rst.most_roots((A, B), Ts)
+    return rst.most_roots((A, B), Ts, integral=True)
 
 
 def _thesis_roots_on(model):

@@ -92,7 +92,7 @@ def _orders06c(roots, model, max_np):
     for k in range(max_np + 1):
         F, G, _ = C[f"np{k}"]
         m = robust.margins(robust.loop(Ai, B, F, G, Ts))
-        rows.append((design.l2_norm(G), float(np.max(robust.noise_responses(Ai, B, F, G, f, Ts)["e->u"])),
+        rows.append((design.l2_norm(G), float(np.max(robust.noise_responses(Ai, B, F, G, f, Ts, integral=True)["e->u"])),
                      m["gain_margin_dB"], m["phase_margin_deg"], m["modulus_margin"]))
     return np.array(rows)
 
@@ -117,7 +117,7 @@ def _06c_d(ans, small_roots, roots, model, max_np):
     if not isinstance(ans, dict) or set(ans) != set(MARGINS):
         raise AnswerError(f"answer must be a dict with keys {list(MARGINS)}, each one of {list(TRENDS)}")
     rows = _orders06c(hashable(roots), hashable(model), max_np)
-    fb = Feedback("(d)", hint="robust.margins(robust.loop(Ai, B, F, G)): 'gain_margin_dB', 'phase_margin_deg' and "
+    fb = Feedback("(d)", hint="robust.margins(robust.loop(Ai, B, F, G, Ts)): 'gain_margin_dB', 'phase_margin_deg' and "
                               "'modulus_margin', order by order")
     for k, column in zip(MARGINS, (2, 3, 4)):
         one = trend_choice(ans[k], rows[:, column], name="(d)")
