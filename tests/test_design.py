@@ -37,6 +37,19 @@ def plants(draw):
     return A, B, T, gap
 
 
+def _AF_BG(A, B, F, G):
+    """A F + B G multiplied out here, coefficient by coefficient (not design.characteristic, which is under test)."""
+    n = max(len(A) + len(F), len(B) + len(G)) - 1
+    out = np.zeros(n)
+    for i, a in enumerate(A):
+        for j, f in enumerate(F):
+            out[i + j] += a * f
+    for i, b in enumerate(B):
+        for j, g in enumerate(G):
+            out[i + j] += b * g
+    return out
+
+
 @SOLVER
 @pytest.mark.filterwarnings("ignore::rgo.design.NearCommonRootWarning")   # a close pole and zero: designed, and said
 @given(plants())
@@ -44,7 +57,7 @@ def test_diophantine_solves_the_equation(p):
     A, B, T, gap = p
     assume(gap >= 0.05)
     F, G = design.diophantine(A, B, T)
-    lhs = design.characteristic(A, B, F, G)
+    lhs = _AF_BG(A, B, F, G)
     T_pad = np.pad(T, (0, lhs.size - T.size))
     assert F[0] == 1 and design.degree(F) <= design.degree(B) - 1 and design.degree(G) <= max(design.degree(A) - 1, 0)
     assert np.allclose(lhs, T_pad, rtol=1e-9, atol=1e-9 * np.abs(T).max())
@@ -56,12 +69,12 @@ def test_every_youla_controller_gives_the_same_closed_loop_and_the_norm_never_gr
     A, B, T, gap = p
     assume(gap >= 0.05)
     F0, G0 = design.diophantine(A, B, T)
-    norms = [design.l2_norm(G0)]
+    norms = [float(np.sqrt(np.sum(np.square(G0))))]           # ||G||_2, summed here
     for n_p in range(max_np + 1):
         F, G, P = design.youla(A, B, F0, G0, n_p)
-        lhs = design.characteristic(A, B, F, G)
+        lhs = _AF_BG(A, B, F, G)
         assert np.allclose(lhs, np.pad(T, (0, lhs.size - T.size)), rtol=1e-9, atol=1e-8 * max(1.0, np.abs(F).max()))
-        norms.append(design.l2_norm(G))
+        norms.append(float(np.sqrt(np.sum(np.square(G)))))
     assert all(a >= b - 1e-9 * max(1.0, a) for a, b in zip(norms, norms[1:]))
 
 
@@ -136,7 +149,7 @@ def test_a_closed_loop_root_outside_the_unit_circle_is_refused_unless_asked():
         design.controller_family(A, B, design.poly_from_roots([1.0, 0.5, 0.2]), max_np=1)
     with pytest.warns(UserWarning, match="would be unstable"):
         F, G = design.diophantine(A, B, T, allow_unstable=True)
-    assert np.allclose(design.characteristic(A, B, F, G)[: T.size], T)
+    assert np.allclose(_AF_BG(A, B, F, G)[: T.size], T)
 
 
 @pytest.mark.parametrize("args, message", [

@@ -240,7 +240,7 @@ def test_book_index_lists_everything_in_order():
 
 def test_book_api_page_documents_what_users_call_and_not_the_build_tools():
     """Every method module and every course module is documented; of the machinery, only what a notebook calls."""
-    from conftest import ROOT
+    from rgo.workbook import REPO as ROOT        # the repository's own files (not a mutation run's copy)
     users = {f"rgo.{p.stem}" for p in (ROOT / "rgo").glob("*.py") if not p.stem.startswith("_")}
     users |= {f"rgo.course.{p.stem}" for p in (ROOT / "rgo" / "course").glob("*.py") if not p.stem.startswith("_")}
     users |= {"rgo.workbook.notebook", "rgo.workbook.figures", "rgo.workbook.ledger"}
@@ -252,7 +252,7 @@ def test_book_api_page_documents_what_users_call_and_not_the_build_tools():
 
 
 def test_the_readme_carries_the_guides_table_and_how_to():
-    from conftest import ROOT
+    from rgo.workbook import REPO as ROOT
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     for row in release.guide_rows() + release.guide_goals():
         assert row in readme, f"README.md's teacher's guide lacks the line {row!r} (rgo.course.release.guide_rows/_goals)"
@@ -334,14 +334,15 @@ def _harvest(name, variant, given):
     pool = [*variant.values(), *values, *given]
     found = []
     for attr, f in [(a, getattr(m, a)) for m in (grade, grading) for a in dir(m)]:
-        if attr.startswith("_") or not callable(f) or inspect.isclass(f) or attr in ("check", "total"):
+        if attr.startswith("_") or not callable(f) or inspect.isclass(f) or attr in ("check", "total") \
+                or not getattr(f, "__module__", "").startswith("rgo."):        # not a name imported from elsewhere
             continue
         calls = [(), *[(v,) for v in pool], *[(name, v) for v in pool]]
         for args in calls:
             for kwargs in ({}, variant):
                 try:
                     value = f(*args, **kwargs)
-                except Exception:           # noqa: BLE001 -- a call that makes no sense gives nothing
+                except (ValueError, TypeError, KeyError):   # refused by name (an unknown name: KeyError): nothing
                     continue
                 if isinstance(value, (grade.Feedback, type(None))) or any(_echo(value, g) for g in args):
                     continue
@@ -471,3 +472,34 @@ def test_the_course_command_says_what_it_did_to_release(tmp_path, monkeypatch, c
     assert out[:3] == ["rewrote release/b from source/b (it differed: an edit made in release/ is replaced)",
                        "released release/c from source/c", "release/ unchanged for a"], out
     assert out[3].startswith("3 assignments -> ")
+
+
+def test_06b_a_checks_the_bandwidth_to_one_percent_and_the_settling_time_to_one_sample():
+    """The loop of part (a) built here with python-control's feedback, its -3 dB point and 2 % settling time found
+    here: an answer 0.5 % off is right, 3 % off is wrong (a tolerance widened to 10 % would let it through)."""
+    import control
+    from scipy.optimize import brentq
+
+    from rgo import data, design
+    A, B = data.orthosis_model(1)
+    Ts = 0.04
+    T = np.real(np.poly(grade.THESIS_ROOTS))
+    Ai = np.convolve(A, [1, -1])
+    F, G = design.diophantine(Ai, B, T)
+    zinv = lambda num, den: control.tf(*(np.pad(np.asarray(p, float), (0, max(len(num), len(den)) - len(p)))
+                                         for p in (num, den)), Ts)
+    cl = (sum(T) / sum(B)) * control.feedback(zinv(B, A) * zinv([1.0], np.convolve(F, [1, -1])), zinv(G, [1.0]))
+    mag = lambda w: float(np.abs(control.frequency_response(cl, [w]).complex.ravel()[0]))
+    dc = mag(1e-9)
+    w = np.linspace(1e-6, np.pi / Ts, 4000)
+    k = next(i for i, x in enumerate(w) if mag(x) < dc / np.sqrt(2))
+    bw = brentq(lambda x: mag(x) - dc / np.sqrt(2), w[k - 1], w[k], xtol=1e-12) / (2 * np.pi)
+    t, y = control.step_response(cl, T=np.arange(400) * Ts)
+    y = np.ravel(y)
+    out = np.flatnonzero(np.abs(y - 1) > 0.02)
+    settle = t[out[-1] + 1]
+    assert grade.check("06b_closed_loop_poles", "a", (bw * 1.005, settle)).ok
+    assert not grade.check("06b_closed_loop_poles", "a", (bw * 1.03, settle)).ok
+    assert not grade.check("06b_closed_loop_poles", "a", (bw * 0.97, settle)).ok
+    assert grade.check("06b_closed_loop_poles", "a", (bw, settle + 0.9 * Ts)).ok
+    assert not grade.check("06b_closed_loop_poles", "a", (bw, settle + 1.5 * Ts)).ok

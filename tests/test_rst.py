@@ -496,3 +496,20 @@ def test_the_sensitivity_figure_draws_each_function_and_its_templates():
         rst.sensitivity_figure(K, xscale="dB")
     import matplotlib.pyplot as plt
     plt.close("all")
+
+
+def test_integer_coefficients_give_what_their_float_twins_give():
+    """python-control keeps integer coefficients as int64 (the equivalents list's reasons for the dtype=float
+    mutants of _dc_gain, _coefficients and _proper rest on this test)."""
+    Gi, Gf = control.tf([1, 2], [4, -1, 0], 1.0), control.tf([1.0, 2.0], [4.0, -1.0, 0.0], 1.0)
+    assert Gi.num[0][0].dtype.kind == "i"                              # the premise: int64 is kept
+    Ai, Bi, _ = rst.as_plant(Gi)
+    Af, Bf, _ = rst.as_plant(Gf)
+    assert Ai.dtype == Af.dtype == np.float64 and np.array_equal(Ai, Af) and np.array_equal(Bi, Bf)
+    Li, Lf = control.tf([3, 1], [10, -5, 1], 1.0), control.tf([3.0, 1.0], [10.0, -5.0, 1.0], 1.0)
+    mi, mf = robust.margins(Li), robust.margins(Lf)
+    for k in ("gain_margin_dB", "phase_margin_deg", "modulus_margin", "delay_margin_samples", "closed_loop_unstable_poles"):
+        assert mi[k] == mf[k] or (np.isnan(mi[k]) and np.isnan(mf[k])), k
+    Ci, Cf = control.tf([1], [2, -1], 1.0), control.tf([1.0], [2.0, -1.0], 1.0)
+    assert design.bandwidth_Hz(Ci) == design.bandwidth_Hz(Cf)
+    assert design._dc_gain(control.tf([1, -1], [1, 3], 1.0)) == 0 and design._dc_gain(control.tf([1], [1, -1], 1.0)) == np.inf

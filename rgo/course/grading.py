@@ -740,8 +740,17 @@ def pick(rng, values):
     >>> pick(np.random.default_rng(0), [0.1, 0.2, 0.3]) in (0.1, 0.2, 0.3)
     True
     """
+    _generator(rng)
     v = values[int(rng.integers(len(values)))]
     return v.item() if isinstance(v, np.generic) else v
+
+
+def _generator(rng):
+    """rng, refused by name unless it is numpy's random Generator."""
+    if not isinstance(rng, np.random.Generator):
+        raise TypeError(f"rng must be a numpy.random.Generator (numpy.random.default_rng(seed)), got "
+                        f"{type(rng).__name__}")
+    return rng
 
 
 def stable_roots(rng):
@@ -763,6 +772,7 @@ def stable_roots(rng):
     >>> len(r), max(abs(complex(z)) for z in r) < 1
     (5, True)
     """
+    _generator(rng)
     r1 = pick(rng, [0.75, 0.8, 0.85, 0.9])
     re, im = pick(rng, [0.5, 0.6, 0.7]), pick(rng, [0.2, 0.3, 0.4, 0.5])
     return [r1, round(r1 - pick(rng, [0.05, 0.1]), 2), pick(rng, [-0.6, -0.5, -0.4, -0.3]),

@@ -39,18 +39,22 @@ from pathlib import Path
 from . import REPO
 
 #: the method modules mutated, in the order of the CSV's rows
-MODULES = ("design", "robust", "ident", "poly", "sim")
+MODULES = ("design", "robust", "ident", "poly", "sim", "rst", "course/grading", "course/explore",
+           "course/assignments/closed_loop_poles", "course/assignments/youla_order",
+           "course/assignments/sylvester_by_hand", "course/assignments/arx_structure",
+           "course/assignments/drive_discretisation", "course/assignments/model_mismatch",
+           "course/assignments/realtime_replay")
 
 #: the fast layer's tests that call the method modules (the property tests are left out: see the module docstring)
 TESTS = ("tests/test_design.py", "tests/test_robust.py", "tests/test_ident.py", "tests/test_contracts.py",
          "tests/test_bad_input.py", "tests/test_sim.py", "tests/test_margins.py", "tests/test_details.py",
-         "tests/test_rst.py")
+         "tests/test_rst.py", "tests/test_explore.py", "tests/test_kit.py", "tests/mutation_doctests.py")
 
 #: the reviewed list of equivalent mutants, relative to the repository
 EQUIVALENTS = Path("tests/mutation_equivalents.txt")
 
 #: what the repository's copy needs besides the sources (read by the tests)
-_COPY = ("rgo", "tests", "data", "pyproject.toml")
+_COPY = ("rgo", "tests", "data", "notebooks", "pyproject.toml")
 
 #: mutmut's exit codes (mutmut.stats.status_by_exit_code) as the CSV counts them
 _KILLED = {1, 3, 24, -24, 36, 152, 255, 37}
@@ -58,10 +62,12 @@ _KILLED = {1, 3, 24, -24, 36, 152, 255, 37}
 
 def _config(modules, tests) -> str:
     src = ", ".join(f'"rgo/{m}.py"' for m in modules)
+    # the mutated modules' own doctests run on every mutant too (tests/mutation_doctests.py)
     sel = ", ".join(f'"{t}"' for t in tests)
     return ("\n[tool.mutmut]\n"
             f"source_paths = [{src}]\n"
             f"pytest_add_cli_args_test_selection = [{sel}]\n"
+            'also_copy = ["data", "notebooks"]\n'
             '\npytest_add_cli_args = ["-p", "no:cacheprovider", "-m", "not property", "-q", "-x"]\n')
 
 

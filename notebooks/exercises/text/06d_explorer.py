@@ -5,8 +5,9 @@
 # Youla order n_p (−1 for the minimal order) and the plant, and watch the design respond: the step response and the
 # control effort, the pole-zero map (plant, controller and closed-loop roots against the unit circle), the loop's Bode
 # magnitude and phase with its crossings marked, its Nyquist plot with the modulus-margin circle around −1, and the
-# sensitivity functions |S|, |T| and |K S| (the input sensitivity) against the modulus-margin (0.5) and
-# delay-margin (one sample) templates. Under the plots: the margins in words and the controller's coefficients.
+# sensitivity functions, each named in words: the output sensitivity |d → y| (d a disturbance at the output), the
+# complementary sensitivity |n → y| (n a noise on the measurement) and the input sensitivity |d → u|, against the
+# modulus-margin (0.5) and delay-margin (one sample) templates. Under the plots: the margins in words and the controller's coefficients.
 #
 # The plant is one of the orthosis models of Table 5.3 (1–5), or a plant of your own: set `model = "own"` and give
 # `plant_A`, `plant_B` (coefficients in ascending powers of z⁻¹, B with its delay as a leading 0) and `plant_Ts` (s).

@@ -28,6 +28,8 @@ def exercise_data(exp=1):
     tuple of numpy.ndarray
         (u, y).
     """
+    if isinstance(exp, bool) or exp not in (1, 2, 3, 4, 5):
+        raise ValueError(f"exp must be one of the five experiments 1-5, got {exp!r:.60}")
     d = data.read_csv(data.path("synthetic", f"synthetic_orthosis_exp{exp}.csv"))
     return d.u_V.to_numpy(), d.y_V.to_numpy()
 
