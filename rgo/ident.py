@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 from scipy import signal, stats
 
-from . import checks, data, poly
+from . import checks, poly
 
 #: feedback taps of maximum-length linear feedback shift registers, by register length
 _LFSR_TAPS = {2: (2, 1), 3: (3, 2), 4: (4, 3), 5: (5, 3), 6: (6, 5), 7: (7, 6), 8: (8, 6, 5, 4), 9: (9, 5),
@@ -154,7 +154,10 @@ class ARXModel:
     n : int
         Samples used.
     residuals : numpy.ndarray, optional
-        The equation errors.
+        The equation errors (the output errors for ``method="oe"``).
+    method : str
+        ``"arx"`` (least squares, :func:`arx`) or ``"oe"`` (output error, :func:`oe`: A is then the output-error
+        model's F).
 
     Attributes
     ----------
@@ -181,6 +184,7 @@ class ARXModel:
     loss: float
     n: int
     residuals: np.ndarray = field(repr=False, default=None)
+    method: str = "arx"
 
     @property
     def theta(self) -> np.ndarray:
@@ -224,7 +228,7 @@ class ARXModel:
         return simulate(self.A, self.B, u)
 
 
-def arx(u, y, na, nb, nk, Ts=data.TS) -> ARXModel:
+def arx(u, y, na, nb, nk, Ts) -> ARXModel:
     """Least-squares ARX fit of A(q^-1) y = B(q^-1) u + e.
 
     Parameters
@@ -238,12 +242,12 @@ def arx(u, y, na, nb, nk, Ts=data.TS) -> ARXModel:
     nk : int
         Input delay in samples (>= 1: the workbook's models are strictly proper).
     Ts : float
-        Sampling time (s); default the thesis's 0.04 s for the orthosis (:data:`rgo.data.TS`).
+        Sampling time (s): a recording's own (the thesis's notebooks pass :data:`rgo.data.TS`).
 
     Returns
     -------
     ARXModel
-        The identified model with its covariance and loss.
+        The identified model with its covariance and loss, both from one QR factorisation of the regression.
 
     Raises
     ------
@@ -255,10 +259,10 @@ def arx(u, y, na, nb, nk, Ts=data.TS) -> ARXModel:
     --------
     >>> A, B = np.array([1, -0.5]), np.array([0, 1.0, 0.3])
     >>> u = prbs(200, seed=3)
-    >>> m = arx(u, simulate(A, B, u), na=1, nb=2, nk=1)
+    >>> m = arx(u, simulate(A, B, u), na=1, nb=2, nk=1, Ts=0.1)
     >>> np.allclose(m.A, A) and np.allclose(m.B, B) and len(m.B) == m.nk + m.nb
     True
-    >>> arx(np.ones(50), np.ones(50), 1, 2, 1)
+    >>> arx(np.ones(50), np.ones(50), 1, 2, 1, 0.1)
     Traceback (most recent call last):
     ...
     ValueError: u is constant: it cannot excite the system
@@ -276,18 +280,92 @@ def arx(u, y, na, nb, nk, Ts=data.TS) -> ARXModel:
     if np.ptp(u) == 0:
         raise ValueError("u is constant: it cannot excite the system")
     Phi, Y = regressors(u, y, na, nb, nk)
-    theta, _, rank, sv = np.linalg.lstsq(Phi, Y, rcond=None)
-    if rank < d or sv[-1] < 1e-10 * sv[0]:
+    # one factorisation for the estimate and its covariance: Phi = Q R, theta = R^-1 Q^T Y, (Phi^T Phi)^-1 =
+    # R^-1 R^-T; R's singular values are Phi's, which judge the rank (the normal equations are never formed)
+    Q, R = np.linalg.qr(Phi)
+    sv = np.linalg.svd(R, compute_uv=False)
+    if not sv[-1] >= 1e-10 * sv[0]:
+        rank = int(np.sum(sv >= 1e-10 * sv[0]))
         raise ValueError(f"the regression is singular (rank {rank} of {d}): the input does not excite the system "
                          "enough for this structure")
+    from scipy.linalg import solve_triangular
+    theta = solve_triangular(R, Q.T @ Y)
+    Rinv = solve_triangular(R, np.eye(d))
     resid = Y - Phi @ theta
     N = Y.size
     loss = float(resid @ resid / N)
     s2 = resid @ resid / (N - d)
-    cov = s2 * inverse_gram(Phi)
+    cov = s2 * (Rinv @ Rinv.T)
     A = np.concatenate([[1.0], theta[:na]])
     B = np.concatenate([np.zeros(nk), theta[na:]])
     return ARXModel(A, B, float(Ts), na, nb, nk, cov, loss, N, resid)
+
+
+def oe(u, y, nb, nf, nk, Ts) -> ARXModel:
+    """Output-error fit of y = B(q^-1) / F(q^-1) u + e (MATLAB's ``oe(data, [nb nf nk])``): consistent when the noise
+    is on the output, where least-squares ARX is biased.
+
+    The parameters minimise the simulation error ||y - B/F u||^2 (scipy's ``least_squares``, Levenberg-Marquardt
+    from the ARX estimate of the same orders), with the Jacobian of the simulated output computed by filtering; the
+    covariance is s^2 (J^T J)^-1 from the Jacobian's SVD, right for white output noise.
+
+    Parameters
+    ----------
+    u, y : array_like
+        Input and output.
+    nb : int
+        Number of B coefficients (>= 1).
+    nf : int
+        Number of F coefficients after the leading 1 (>= 1).
+    nk : int
+        Input delay in samples (>= 1).
+    Ts : float
+        Sampling time (s).
+
+    Returns
+    -------
+    ARXModel
+        With ``method="oe"``: ``A`` is F, ``na`` is nf, ``loss`` the mean squared output error.
+
+    Examples
+    --------
+    >>> F, B = np.array([1, -0.7]), np.array([0, 0.5])
+    >>> u = prbs(400, seed=2)
+    >>> m = oe(u, simulate(F, B, u), 1, 1, 1, Ts=1.0)
+    >>> np.round(m.A, 6).tolist(), np.round(m.B, 6).tolist(), m.method
+    ([1.0, -0.7], [0.0, 0.5], 'oe')
+    """
+    from scipy import optimize
+    nb, nf, nk = _order("nb", nb, 1), _order("nf", nf, 1), _order("nk", nk, 1)
+    start_model = arx(u, y, nf, nb, nk, Ts)
+    u, y = _check_data(u, y)
+    start = max(nf, nk + nb - 1)
+    d = nf + nb
+
+    def split(theta):
+        return np.r_[1.0, theta[:nf]], np.r_[np.zeros(nk), theta[nf:]]
+
+    def resid(theta):
+        F, B = split(theta)
+        return (y - signal.lfilter(B, F, u))[start:]
+
+    def jac(theta):
+        F, B = split(theta)
+        yhat = signal.lfilter(B, F, u)
+        cols = [signal.lfilter(np.r_[np.zeros(i + 1), 1.0], F, yhat) for i in range(nf)]    # -d yhat / d f_i
+        cols += [-signal.lfilter(np.r_[np.zeros(nk + j), 1.0], F, u) for j in range(nb)]    # -d yhat / d b_j
+        return np.column_stack(cols)[start:]
+
+    sol = optimize.least_squares(resid, start_model.theta, jac=jac, method="lm", xtol=1e-12, ftol=1e-12)
+    F, B = split(sol.x)
+    if np.any(np.abs(np.roots(F)) >= 1):
+        raise ValueError("the output-error fit found an unstable F: its simulated output has no meaning (try other "
+                         "orders or the ARX model)")
+    e = resid(sol.x)
+    N = e.size
+    s2 = e @ e / (N - d)
+    cov = s2 * inverse_gram(jac(sol.x))
+    return ARXModel(F, B, float(Ts), nf, nb, nk, cov, float(e @ e / N), N, e, "oe")
 
 
 def inverse_gram(Phi) -> np.ndarray:
@@ -435,7 +513,7 @@ def gain_crossing(A, B, Ts, f_Hz):
     return mag, float(f_Hz[below[0]]) if below.size else float("nan")
 
 
-def order_scan(u_est, y_est, u_val, y_val, na_range=range(1, 7), nb_range=range(1, 7), nk_range=range(1, 4), Ts=data.TS):
+def order_scan(u_est, y_est, u_val, y_val, na_range, nb_range, nk_range, Ts):
     """Loss on estimation and validation data over a grid of (na, nb, nk), like ``arxstruc``.
 
     The validation loss is the mean squared one-step prediction error of the
@@ -448,14 +526,15 @@ def order_scan(u_est, y_est, u_val, y_val, na_range=range(1, 7), nb_range=range(
     u_val, y_val : array_like
         Validation data.
     na_range, nb_range, nk_range : iterable of int
-        The structures tried.
+        The structures tried (the thesis's scan: 1-6, 1-6, 1-3); nk the delay, estimated with the rest.
     Ts : float
-        Sampling time (s); default the thesis's 0.04 s (:data:`rgo.data.TS`).
+        Sampling time (s): the recording's own (the thesis's notebooks pass :data:`rgo.data.TS`).
 
     Returns
     -------
     pandas.DataFrame
-        Columns na, nb, nk, n_params, loss_est, loss_val, sorted by loss_val.
+        Columns na, nb, nk, n_params, loss_est, loss_val, fpe, aic (FPE and AIC of the estimation fit, beside the
+        validation loss), sorted by loss_val.
     """
     u_est, y_est = _check_data(u_est, y_est, ("u_est", "y_est"))
     u_val, y_val = _check_data(u_val, y_val, ("u_val", "y_val"))
@@ -465,8 +544,8 @@ def order_scan(u_est, y_est, u_val, y_val, na_range=range(1, 7), nb_range=range(
         m = arx(u_est, y_est, na, nb, nk, Ts)
         Phi, Y = regressors(u_val, y_val, na, nb, nk)
         e = Y - Phi @ m.theta
-        rows.append((na, nb, nk, na + nb, m.loss, float(e @ e / e.size)))
-    return pd.DataFrame(rows, columns=["na", "nb", "nk", "n_params", "loss_est", "loss_val"]).sort_values(
+        rows.append((na, nb, nk, na + nb, m.loss, float(e @ e / e.size), m.fpe, m.aic))
+    return pd.DataFrame(rows, columns=["na", "nb", "nk", "n_params", "loss_est", "loss_val", "fpe", "aic"]).sort_values(
         ["loss_val", "n_params"], ignore_index=True)
 
 
@@ -493,7 +572,17 @@ def select_structure(scan: pd.DataFrame, tolerance: float = 0.05):
 
 @dataclass(frozen=True)
 class ResidualTest:
-    """Residual autocorrelation and input cross-correlation with a confidence band.
+    """Residual autocorrelation and input cross-correlation with a confidence band, and the portmanteau tests of
+    both.
+
+    The band (``+- z / sqrt(N)``, MATLAB ``resid``'s) is for the plot: *every* one of 25 lags inside a 95 % band is
+    a far stricter test than 95 % (a true model passes it about 0.95^25 = 28 % of the time), so the verdicts
+    :attr:`white` and :attr:`independent` come from the portmanteau statistics, which accept a true model at their
+    stated level: Ljung-Box's Q = N (N + 2) sum_k r_k^2 / (N - k) over lags 1..m (chi-squared with m - na degrees
+    of freedom for an ARX model's equation errors, m for an output-error model's), and for the input the
+    cross-correlations r_eu(k), k = 0..m - 1, weighed by the input's own correlation (S = N r^T R_u^-1 r,
+    chi-squared with m - nb degrees of freedom: the fit makes nb of them vanish), so that a coloured input (a sweep)
+    is judged fairly.
 
     Parameters
     ----------
@@ -505,6 +594,10 @@ class ResidualTest:
         Half-width of the confidence band.
     level : float
         Its confidence level.
+    whiteness_stat, whiteness_dof, whiteness_p : float, int, float
+        Ljung-Box's Q, its degrees of freedom and its p-value.
+    independence_stat, independence_dof, independence_p : float, int, float
+        The cross-correlation statistic S, its degrees of freedom and its p-value.
     """
 
     lags: np.ndarray
@@ -513,15 +606,32 @@ class ResidualTest:
     crosscorr: np.ndarray
     band: float
     level: float
+    whiteness_stat: float = float("nan")
+    whiteness_dof: int = 0
+    whiteness_p: float = float("nan")
+    independence_stat: float = float("nan")
+    independence_dof: int = 0
+    independence_p: float = float("nan")
 
     @property
     def autocorr_ok(self) -> bool:
-        """True when every residual autocorrelation at lags >= 1 lies inside the band."""
+        """True when every residual autocorrelation at lags >= 1 lies inside the band (strict: see the class)."""
         return bool(np.all(np.abs(self.autocorr[1:]) <= self.band))
 
     @property
     def crosscorr_ok(self) -> bool:
+        """True when every cross-correlation lies inside the band (strict: see the class)."""
         return bool(np.all(np.abs(self.crosscorr) <= self.band))
+
+    @property
+    def white(self) -> bool:
+        """The residuals pass Ljung-Box's test at the level: p >= 1 - level."""
+        return bool(self.whiteness_p >= 1 - self.level)
+
+    @property
+    def independent(self) -> bool:
+        """The residuals pass the cross-correlation test at the level: p >= 1 - level."""
+        return bool(self.independence_p >= 1 - self.level)
 
 
 def residual_test(model: ARXModel, u, y, max_lag=25, level=0.95) -> ResidualTest:
@@ -552,8 +662,12 @@ def residual_test(model: ARXModel, u, y, max_lag=25, level=0.95) -> ResidualTest
     u, y = _check_data(u, y)
     if max_lag >= u.size - max(model.na, model.nk + model.nb - 1):
         raise ValueError(f"max_lag must be below the number of residuals, got {max_lag}")
-    Phi, Y = regressors(u, y, model.na, model.nb, model.nk)
-    e = Y - Phi @ model.theta
+    if getattr(model, "method", "arx") == "oe":
+        start = max(model.na, model.nk + model.nb - 1)
+        e = (y - simulate(model.A, model.B, u))[start:]
+    else:
+        Phi, Y = regressors(u, y, model.na, model.nb, model.nk)
+        e = Y - Phi @ model.theta
     uu = u[len(u) - len(e):]
     e0, u0 = e - e.mean(), uu - uu.mean()
     N = e.size
@@ -563,7 +677,18 @@ def residual_test(model: ARXModel, u, y, max_lag=25, level=0.95) -> ResidualTest
     norm = np.sqrt((e0 @ e0) * (u0 @ u0))
     rue = np.array([(e0[k:] @ u0[:N - k]) if k >= 0 else (e0[:N + k] @ u0[-k:]) for k in cl]) / norm
     band = stats.norm.ppf(0.5 + level / 2) / np.sqrt(N)
-    return ResidualTest(lags, re, cl, rue, float(band), level)
+    # Ljung-Box over lags 1..m
+    m = max_lag
+    Q = float(N * (N + 2) * np.sum(re[1:] ** 2 / (N - lags[1:])))
+    dof_w = max(m - (model.na if getattr(model, "method", "arx") == "arx" else 0), 1)
+    # the cross-correlations e(t) u(t - k), k = 0..m - 1, weighed by the input's autocorrelation
+    ru = np.array([u0[k:] @ u0[:N - k] for k in range(m)]) / (u0 @ u0)
+    Ru = ru[np.abs(np.subtract.outer(np.arange(m), np.arange(m)))]
+    r = rue[max_lag: max_lag + m]                                 # lags 0..m - 1 of cl
+    S = float(N * r @ np.linalg.solve(Ru, r))
+    dof_i = max(m - sum(1 for j in range(model.nb) if 0 <= model.nk + j < m), 1)
+    return ResidualTest(lags, re, cl, rue, float(band), level, Q, int(dof_w), float(stats.chi2.sf(Q, dof_w)),
+                        S, int(dof_i), float(stats.chi2.sf(S, dof_i)))
 
 
 def rounding_study(A, B, half_ulp=5e-5, n=20000, seed=0) -> pd.DataFrame:

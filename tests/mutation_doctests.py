@@ -10,7 +10,7 @@ import doctest
 import importlib
 
 import pytest
-from _pytest.doctest import _get_checker      # pytest's checker, which reads its NUMBER flag (pinned pytest)
+from _pytest.doctest import _get_checker  # pytest's checker, which reads its NUMBER flag (pinned pytest)
 
 from rgo.workbook.mutation import MODULES
 

@@ -64,7 +64,8 @@ F, G = design.diophantine(Ai, B, [1.0, -0.6, 0.08])
 L = robust.loop(Ai, B, F, G, 0.1)
 U = ident.prbs(60, seed=1)
 Y = ident.simulate(A, B, U)
-MODEL = ident.arx(U, Y, 1, 1, 1)
+MODEL = ident.arx(U, Y, 1, 1, 1, 0.04)
+OE_Y = ident.simulate([1.0, -0.5], [0.0, 1.0], U)
 CL = design.closed_loop(Ai, B, F, G, 1.0, 0.1, integral=True)["r->y"]
 FAMILY = design.controller_family(A, B, T, max_np=1)
 K = rst.rst_design((A, B), [0.5, 0.3], Ts=0.1, integral=True)
@@ -158,6 +159,8 @@ CALLS = {
     ident.regressors: ([("u", U, "signal"), ("y", Y, "signal"), ("na", 1, "order"), ("nb", 1, "count"), ("nk", 1, "count")], []),
     ident.arx: ([("u", U, "signal"), ("y", Y, "signal"), ("na", 1, "order"), ("nb", 1, "count"), ("nk", 1, "count")],
                 [("Ts", 0.04, "Ts")]),
+    ident.oe: ([("u", U, "signal"), ("y", OE_Y, "signal"), ("nb", 1, "count"), ("nf", 1, "count"), ("nk", 1, "count")],
+               [("Ts", 0.04, "Ts")]),
     ident.inverse_gram: ([("Phi", [[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]], "matrix")], []),
     ident.simulate: ([("A", A, "monic"), ("B", B, "poly"), ("u", U, "signal")], []),
     ident.dc_gain: ([("A", A, "monic"), ("B", B, "poly")], []),

@@ -178,7 +178,7 @@ def test_arx_standard_errors_are_right_for_an_ill_conditioned_regressor():
     rng = np.random.default_rng(4)
     u = 1 + 3e-9 * ident.prbs(1000, seed=2)
     y = ident.simulate([1, -0.5], [0, 1.0, 0.5], u) + rng.normal(0, 0.01, u.size)
-    m = ident.arx(u, y, 1, 2, 1)
+    m = ident.arx(u, y, 1, 2, 1, 0.04)
     Phi, Y = ident.regressors(u, y, 1, 2, 1)
     assert np.linalg.cond(Phi) > 1e9
     resid = Y - Phi @ m.theta
@@ -221,7 +221,7 @@ def test_one_to_tf_in_one_order_and_one_meaning_per_name():
     assert not hasattr(ident, "to_tf"), "ident.to_tf(A, B) took the plant's polynomials in the other order"
     assert not hasattr(design, "closed_loop_roots"), "design.closed_loop_roots was a computation beside data's constant"
     u = ident.prbs(200, seed=1)
-    assert ident.arx(u, ident.simulate([1, -0.5], [0, 2.0], u), 1, 1, 1).tf().poles() == pytest.approx([0.5])
+    assert ident.arx(u, ident.simulate([1, -0.5], [0, 2.0], u), 1, 1, 1, 0.04).tf().poles() == pytest.approx([0.5])
 
 
 # ---------------------------------------------------------------------- a plant of one's own from python-control

@@ -40,7 +40,7 @@ WRONG = {
         {"a": 2, "b": 0, "c": 0, "d": 0}),
     "05_arx_structure": (
         {"a": "answer_a = (4, 4, 2)",
-         "b": "model = ident.arx(u[:n], y[:n], *answer_a)\nanswer_b = (model.A, model.B)",
+         "b": "model = ident.arx(u[:n], y[:n], *answer_a, Ts)\nanswer_b = (model.A, model.B)",
          "c": "answer_c = {e: float(np.mean((grade.exercise_data(e)[1] - ident.simulate(*answer_b, "
               "grade.exercise_data(e)[0])) ** 2)) for e in variant['others']}   # the loss, not the fit",
          "d": "answer_d = 4"},

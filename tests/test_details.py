@@ -578,7 +578,7 @@ def test_residual_test_against_correlations_by_hand():
     rng = np.random.default_rng(5)
     u = ident.prbs(300, seed=2)
     y = ident.simulate([1.0, -0.7], [0.0, 0.5, 0.2], u) + 0.3 * rng.normal(size=300) + 0.4
-    m = ident.arx(u, y, 1, 2, 1)
+    m = ident.arx(u, y, 1, 2, 1, 0.04)
     for max_lag, level in ((25, 0.95), (7, 0.99)):
         r = ident.residual_test(m, u, y, max_lag=max_lag, level=level) if (max_lag, level) != (25, 0.95) \
             else ident.residual_test(m, u, y)
@@ -806,17 +806,19 @@ def test_order_scan_and_selection():
     u = ident.prbs(400, seed=3)
     y = ident.simulate([1.0, -0.6], [0.0, 0.0, 0.8], u) + 0.01 * rng.normal(size=400)
     ue, ye, uv, yv = u[:200], y[:200], u[200:], y[200:]
-    scan = ident.order_scan(ue, ye, uv, yv, na_range=range(1, 3), nb_range=range(1, 3), nk_range=range(1, 3))
-    assert list(scan.columns) == ["na", "nb", "nk", "n_params", "loss_est", "loss_val"]
+    scan = ident.order_scan(ue, ye, uv, yv, na_range=range(1, 3), nb_range=range(1, 3), nk_range=range(1, 3), Ts=0.04)
+    assert list(scan.columns) == ["na", "nb", "nk", "n_params", "loss_est", "loss_val", "fpe", "aic"]
     assert len(scan) == 8 and list(scan.index) == list(range(8))
     assert list(scan["n_params"]) == list(scan["na"] + scan["nb"])
     order = sorted(zip(scan["loss_val"], scan["n_params"]))
     assert list(zip(scan["loss_val"], scan["n_params"])) == order
     for r in scan.itertuples():
-        m = ident.arx(ue, ye, r.na, r.nb, r.nk)
+        m = ident.arx(ue, ye, r.na, r.nb, r.nk, 0.04)
         Phi, Y = ident.regressors(uv, yv, r.na, r.nb, r.nk)
         e = Y - Phi @ m.theta
         assert r.loss_est == pytest.approx(m.loss) and r.loss_val == pytest.approx(np.mean(e ** 2))
+        d, N = r.na + r.nb, m.n                        # FPE and AIC of the estimation fit, Akaike's formulas here
+        assert r.fpe == pytest.approx(m.loss * (N + d) / (N - d)) and r.aic == pytest.approx(N * np.log(m.loss) + 2 * d)
     # the tolerance: within 5 % of the best by default, inclusive; the fewest parameters win, then the lower loss
     import pandas as pd
     s = pd.DataFrame({"na": [2, 1, 1], "nb": [2, 1, 2], "nk": [1, 1, 1], "n_params": [4, 2, 3],
@@ -1127,7 +1129,7 @@ def test_more_boundaries_of_ident():
     # max_lag 1 is the least; a longer shortest structure
     u = ident.prbs(100, seed=1)
     y = ident.simulate([1.0, -0.5], [0.0, 1.0], u) + 0.01 * np.random.default_rng(2).normal(size=100)
-    assert ident.residual_test(ident.arx(u, y, 1, 1, 1), u, y, max_lag=1).lags.tolist() == [0, 1]
+    assert ident.residual_test(ident.arx(u, y, 1, 1, 1, 0.04), u, y, max_lag=1).lags.tolist() == [0, 1]
 
 
 def test_more_of_rounding_study_and_the_selection():

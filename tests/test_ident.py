@@ -22,7 +22,7 @@ def test_prbs_is_binary_zero_mean_and_clocked():
 
 def test_noise_free_arx_gives_coefficients_back():
     u = ident.prbs(600, clock=2, seed=5)
-    m = ident.arx(u, ident.simulate(A1, B1, u), 4, 4, 2)
+    m = ident.arx(u, ident.simulate(A1, B1, u), 4, 4, 2, 0.04)
     assert np.allclose(m.A, A1, atol=1e-9) and np.allclose(m.B, B1, atol=1e-9)
     assert len(m.B) == m.nk + m.nb and m.B[:2].tolist() == [0, 0] and m.A[0] == 1
     assert m.loss < 1e-20
@@ -52,7 +52,7 @@ def test_arx_recovers_random_stable_systems_exactly_from_noise_free_data(system)
     assume(gap >= 0.1)              # a near-common root of A and B makes the structure all but unidentifiable
     u = np.random.default_rng(seed).normal(size=300)
     na, nb = A.size - 1, B.size - nk
-    m = ident.arx(u, ident.simulate(A, B, u), na, nb, nk)
+    m = ident.arx(u, ident.simulate(A, B, u), na, nb, nk, 0.04)
     assert np.allclose(m.A, A, atol=1e-7) and np.allclose(m.B, B, atol=1e-7 * max(1.0, np.abs(B).max()))
     assert m.B[:nk].tolist() == [0.0] * nk and m.loss < 1e-12
 
@@ -66,7 +66,7 @@ def _noisy_fits(seeds, n=1000):
     for seed in seeds:
         rng = np.random.default_rng(seed)
         y = ident.simulate(A1, B1, u) + ident.simulate(A1, [1.0], rng.normal(0, 0.05, n))
-        m = ident.arx(u, y, 4, 4, 2)
+        m = ident.arx(u, y, 4, 4, 2, 0.04)
         est.append(m.theta - theta_true)
         se.append(m.se)
         models.append(m)
@@ -111,7 +111,7 @@ def test_compare_fit_and_residual_test():
     rng = np.random.default_rng(3)
     u = ident.prbs(2000, clock=3, seed=1)
     y = ident.simulate([1, -0.8], [0, 0.5], u) + ident.simulate([1, -0.8], [1.0], rng.normal(0, 0.05, u.size))
-    m = ident.arx(u, y, 1, 1, 1)
+    m = ident.arx(u, y, 1, 1, 1, 0.04)
     assert ident.fit_percent(y, m.simulate(u)) > 80
     r = ident.residual_test(m, u, y, level=0.95)
     assert r.band == pytest.approx(1.959964 / np.sqrt(r.lags.size and m.n), rel=1e-3)
@@ -119,7 +119,7 @@ def test_compare_fit_and_residual_test():
     assert np.mean(np.abs(r.autocorr[1:]) <= r.band) > 0.85
     assert ident.residual_test(m, u, y, level=0.99).band > r.band
     # a model of the wrong order leaves coloured residuals
-    wrong = ident.arx(u, ident.simulate([1, -1.5, 0.7], [0, 1.0], u) + rng.normal(0, 0.05, u.size), 1, 1, 1)
+    wrong = ident.arx(u, ident.simulate([1, -1.5, 0.7], [0, 1.0], u) + rng.normal(0, 0.05, u.size), 1, 1, 1, 0.04)
     assert not ident.residual_test(wrong, u, ident.simulate([1, -1.5, 0.7], [0, 1.0], u), level=0.95).autocorr_ok
 
 
@@ -127,7 +127,7 @@ def test_order_scan_finds_the_generating_structure():
     rng = np.random.default_rng(8)
     u = ident.prbs(2000, amplitude=3.0, clock=3, seed=4)
     y = ident.simulate(A1, B1, u) + ident.simulate(A1, [1.0], rng.normal(0, 0.01, u.size))
-    scan = ident.order_scan(u[:1000], y[:1000], u[1000:], y[1000:], range(1, 7), range(1, 7), range(1, 4))
+    scan = ident.order_scan(u[:1000], y[:1000], u[1000:], y[1000:], range(1, 7), range(1, 7), range(1, 4), 0.04)
     assert len(scan) == 108
     na, nb, nk = ident.select_structure(scan, tolerance=0.02)
     assert (na, nk) == (4, 2) and nb >= 3
@@ -143,18 +143,18 @@ def test_rounding_study_and_typo_search():
 
 
 @pytest.mark.parametrize("call, message", [
-    (lambda u: ident.arx(u, u[:-1], 1, 1, 1), "same length"),
-    (lambda u: ident.arx(np.r_[u[:-1], np.nan], u, 1, 1, 1), "u holds NaN or inf at sample 99"),
-    (lambda u: ident.arx(u, np.r_[u[:-1], np.inf], 1, 1, 1), "y holds NaN or inf"),
-    (lambda u: ident.arx(u[:5], u[:5], 2, 2, 1), "too few samples"),
-    (lambda u: ident.arx(u, u, -1, 1, 1), "na must be >= 0"),
-    (lambda u: ident.arx(u, u, 1, 0, 1), "nb must be >= 1"),
-    (lambda u: ident.arx(u, u, 1, 1, 0), "nk must be >= 1"),
-    (lambda u: ident.arx(u, u, 1.5, 1, 1), "na must be an integer"),
-    (lambda u: ident.arx(np.ones(100), u, 1, 1, 1), "u is constant"),
+    (lambda u: ident.arx(u, u[:-1], 1, 1, 1, 0.04), "same length"),
+    (lambda u: ident.arx(np.r_[u[:-1], np.nan], u, 1, 1, 1, 0.04), "u holds NaN or inf at sample 99"),
+    (lambda u: ident.arx(u, np.r_[u[:-1], np.inf], 1, 1, 1, 0.04), "y holds NaN or inf"),
+    (lambda u: ident.arx(u[:5], u[:5], 2, 2, 1, 0.04), "too few samples"),
+    (lambda u: ident.arx(u, u, -1, 1, 1, 0.04), "na must be >= 0"),
+    (lambda u: ident.arx(u, u, 1, 0, 1, 0.04), "nb must be >= 1"),
+    (lambda u: ident.arx(u, u, 1, 1, 0, 0.04), "nk must be >= 1"),
+    (lambda u: ident.arx(u, u, 1.5, 1, 1, 0.04), "na must be an integer"),
+    (lambda u: ident.arx(np.ones(100), u, 1, 1, 1, 0.04), "u is constant"),
     (lambda u: ident.arx(u, u, 1, 1, 1, Ts=0), "Ts must be"),
     (lambda u: ident.prbs(10, amplitude=-1), "amplitude"),
-    (lambda u: ident.residual_test(ident.arx(u, ident.simulate([1, -0.5], [0, 1], u), 1, 1, 1), u, u, level=95), "level"),
+    (lambda u: ident.residual_test(ident.arx(u, ident.simulate([1, -0.5], [0, 1], u), 1, 1, 1, 0.04), u, u, level=95), "level"),
     (lambda u: ident.fit_percent(u, u[:-1]), "same length"),
     (lambda u: ident.dc_gain([1, -1], [0, 1]), "pole at z = 1"),
 ])

@@ -240,7 +240,7 @@ def test_book_index_lists_everything_in_order():
 
 def test_book_api_page_documents_what_users_call_and_not_the_build_tools():
     """Every method module and every course module is documented; of the machinery, only what a notebook calls."""
-    from rgo.workbook import REPO as ROOT        # the repository's own files (not a mutation run's copy)
+    from rgo.workbook import REPO as ROOT  # the repository's own files (not a mutation run's copy)
     users = {f"rgo.{p.stem}" for p in (ROOT / "rgo").glob("*.py") if not p.stem.startswith("_")}
     users |= {f"rgo.course.{p.stem}" for p in (ROOT / "rgo" / "course").glob("*.py") if not p.stem.startswith("_")}
     users |= {"rgo.workbook.notebook", "rgo.workbook.figures", "rgo.workbook.ledger"}

@@ -78,7 +78,8 @@ def test_the_csv_has_the_issues_columns_and_bench_reports_it(tmp_path):
 def test_the_reviewed_equivalents_are_well_formed_and_name_the_mutated_modules():
     eq = mutation.read_equivalents(REPO / mutation.EQUIVALENTS)
     for name, (change, reason) in eq.items():
-        assert name.split(".")[1] in mutation.MODULES and "__mutmut_" in name, name
+        module = name.split(".x")[0].removeprefix("rgo.").replace(".", "/")
+        assert module in mutation.MODULES and "__mutmut_" in name, name
         assert " -> " in change and len(reason) > 10, name
 
 

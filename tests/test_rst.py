@@ -485,6 +485,22 @@ def test_the_sensitivity_figure_draws_each_function_and_its_templates():
     ev = lambda p: np.polyval(np.asarray(p)[::-1], z1)
     P = ev(np.convolve(Kc.A, Kc.R)) + np.pad(ev(np.convolve(Kc.B, Kc.S)), 0)
     assert np.allclose(dB, 20 * np.log10(np.abs(ev(np.convolve(Kc.A, Kc.R)) / P)))
+    # every panel: one line per controller, |num / P| of its own function computed here, in the order drawn
+    nums = {"d->y": lambda K: np.convolve(K.A, K.R), "n->y": lambda K: np.convolve(K.B, K.S),
+            "d->u": lambda K: np.convolve(K.A, K.S), "e->u": lambda K: K.S}
+    for ax, key in zip(axes, ["d->y", "n->y", "d->u", "e->u"]):
+        for line, (label, Kc) in zip(ax.lines, K.items()):
+            f, dB = line.get_data()
+            P = np.convolve(Kc.A, Kc.R) + np.convolve(Kc.B, Kc.S)[: len(np.convolve(Kc.A, Kc.R))]
+            assert line.get_label() == label
+            assert np.allclose(dB, 20 * np.log10(np.abs(_response(nums[key](Kc), P, f, Kc.Ts))), atol=1e-9), key
+        assert ax.get_xscale() == "log" and f[-1] == pytest.approx(12.5) and f.size == 1000
+    x = np.minimum(2 * np.pi * axes[1].lines[2].get_data()[0] * 0.04, np.pi)
+    assert np.allclose(axes[1].lines[2].get_data()[1], 20 * np.log10(1 / (2 * np.sin(x / 2))))   # the delay template
+    assert np.allclose(axes[0].lines[2].get_data()[1], 20 * np.log10(2.0))                       # 1 / 0.5
+    assert len(axes[2].lines) == 2 and len(axes[3].lines) == 2                                   # no template there
+    assert [a.get_ylabel() for a in rst.sensitivity_figure(K, names=["e->u"], delay_margin_s=0.08).axes] == \
+        ["equation error to input\n|e->u| = |S / P| [dB]"]
     assert any("modulus margin 0.5" in (ln.get_label()) for ln in axes[0].lines)
     assert any("delay margin" in ln.get_label() and "sufficient" in ln.get_label() for ln in axes[1].lines)
     lin = rst.sensitivity_figure(K, xscale="linear")
@@ -513,3 +529,97 @@ def test_integer_coefficients_give_what_their_float_twins_give():
     Ci, Cf = control.tf([1], [2, -1], 1.0), control.tf([1.0], [2.0, -1.0], 1.0)
     assert design.bandwidth_Hz(Ci) == design.bandwidth_Hz(Cf)
     assert design._dc_gain(control.tf([1, -1], [1, 3], 1.0)) == 0 and design._dc_gain(control.tf([1], [1, -1], 1.0)) == np.inf
+
+
+def _response(num, den, f, Ts):
+    """num(z^-1) / den(z^-1) at z = e^(j 2 pi f Ts), evaluated here."""
+    z1 = np.exp(-1j * 2 * np.pi * np.asarray(f) * Ts)
+    ev = lambda p: np.polyval(np.asarray(p, float)[::-1], z1)
+    return ev(num) / ev(den)
+
+
+def test_the_closed_loop_has_four_named_functions_each_with_its_sign():
+    K = rst.Controller(*POLY_T)
+    cl = K.closed_loop()
+    assert set(cl) == {"r->y", "e->y", "r->u", "e->u"}
+    P = np.convolve(K.A, K.R) + np.pad(np.convolve(K.B, K.S), (0, 0))
+    f = np.array([0.01, 0.1, 0.3, 0.49])
+    w = 2 * np.pi * f
+    for key, num in (("r->y", np.convolve(K.B, K.T)), ("e->y", K.R), ("r->u", np.convolve(K.A, K.T)), ("e->u", -K.S)):
+        got = control.frequency_response(cl[key], w).complex.ravel()
+        assert np.allclose(got, _response(num, P, f, 1.0), rtol=1e-12), key
+
+
+def test_the_controller_as_plain_numbers_and_its_files(tmp_path):
+    K = rst.rst_design(DISCRETE2, [0.6, 0.5, 0.4], n_p=1, integral=True)
+    rec = K.to_dict()
+    assert rec == {"name": "controller", "Ts_s": 0.1, "R": K.R.tolist(), "S": K.S.tolist(), "T": K.T.tolist(),
+                   "integral": True, "equation": K.difference_equation(), "A": K.A.tolist(), "B": K.B.tolist(),
+                   "F": K.F.tolist(), "G": K.S.tolist(), "H": float(K.T[0]),
+                   "convention": "Astrom & Wittenmark: R u = T r - S y (Landau & Zito swap R and S)"}
+    assert K.difference_equation().startswith("R(z^-1) u = T(z^-1) r - S(z^-1) y, i.e. u[k] = (sum_i T[i] r[k-i]")
+    nested = tmp_path / "a" / "b" / "k.json"                     # folders made as needed
+    assert K.export(nested) == rec
+    assert nested.read_text() == json.dumps(rec, indent=1) + "\n"
+    assert json.loads(nested.read_text())["name"] == "controller"
+    h = tmp_path / "c" / "d" / "k.h"
+    K.export(h)
+    text = h.read_text()
+    assert "#ifndef CONTROLLER_H" in text and "controller_step(controller_state *s" in text
+    assert "#if defined(__STDC_VERSION__) && __STDC_VERSION__ >= 199901L" in text
+    assert "/* past samples, newest first */" in text
+
+
+@pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler on this machine")
+@pytest.mark.parametrize("std, inline", [("c99", "static inline"), ("c11", "static inline"), ("gnu89", "static __inline__")])
+def test_the_header_picks_inline_by_the_language_standard(tmp_path, std, inline):
+    K = rst.rst_design(DISCRETE2, [0.6, 0.5, 0.4], integral=True)
+    K.export(tmp_path / "k.h", "k")
+    (tmp_path / "m.c").write_text('#include "k.h"\n')
+    out = subprocess.run(["cc", f"-std={std}", "-E", "-P", str(tmp_path / "m.c")], capture_output=True, text=True,
+                         check=True, cwd=tmp_path).stdout
+    assert f"{inline} double k_step(k_state *s" in out and f"{inline} void k_init(k_state *s" in out
+
+
+def test_the_step_takes_seconds_or_samples_and_refuses_them_by_name():
+    K = rst.rst_design(DISCRETE2, [0.6, 0.5, 0.4], integral=True)
+    assert len(K.step(seconds=1.0)["t"]) == 11 and len(K.step(seconds=0.01)["t"]) == 2
+    assert len(K.step(n=2)["t"]) == 2
+    with pytest.raises(ValueError, match=r"^seconds"):
+        K.step(seconds=-1.0)
+    with pytest.raises(ValueError, match=r"^n must be"):
+        K.step(n=1)
+    with pytest.raises(ValueError, match=r"^letters must be 'signals' or 'landau', got 'x'"):
+        K.sensitivity(letters="x")
+
+
+def test_the_horizon_and_the_grid_keep_their_stated_bounds():
+    assert rst.horizon([], 0.5) == 10.0 and rst.horizon([0.0], 0.5) == 10.0          # 20 samples at the least
+    assert rst.horizon([0.999999], 1.0) == 20000.0 and rst.horizon([1.0], 0.5) == 10000.0   # at most 20,000
+    assert rst.horizon([0.9], 1.0) == 2 * np.ceil(np.log(0.001) / np.log(0.9))     # 0.9^n = 0.001, twice over
+    assert rst.horizon([0.7], 1.0, settle=0.01, lo=3, hi=50) == 2 * np.ceil(np.log(0.01) / np.log(0.7))
+    f = rst.frequency_grid(0.04)
+    assert f.size == 1000 and f[-1] == pytest.approx(12.5) and f[0] == pytest.approx(0.0125)
+    assert rst.frequency_grid(0.04, 2).tolist() == pytest.approx([0.0125, 12.5])
+    assert rst.thesis_controller().S.tolist() == rst.thesis_controller(6).S.tolist()
+
+
+def test_the_peaks_and_their_frequencies_to_the_refinement_asked_for():
+    K = rst.thesis_controller("min")
+    from scipy.optimize import minimize_scalar
+    peaks = K.peaks()
+    for name in ("n->y", "d->u", "v->y", "e->u"):
+        mag = lambda f, name=name: abs(_response(K._numerators()[name], K.characteristic(), [f], K.Ts)[0])
+        grid = np.linspace(0, 12.5, 20001)
+        k = int(np.argmax([mag(x) for x in grid]))
+        res = minimize_scalar(lambda x, mag=mag: -mag(x), bounds=(grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]),
+                              method="bounded", options={"xatol": 1e-12})
+        want = (-res.fun, res.x) if -res.fun > mag(grid[k]) else (mag(grid[k]), grid[k])
+        assert peaks[name][0] == pytest.approx(want[0], rel=1e-12), name
+        assert peaks[name][1] == pytest.approx(want[1], abs=1e-7), name
+
+
+def test_messages_with_the_integrator_name_the_design_plant():
+    with pytest.raises(ValueError, match=r"^A \(1 - z\^-1\) \(the plant with R's integrator\) and B have a common root at "
+                                         r"z = 0\.5 .*A R \+ B S = P has no solution"):
+        rst.rst_design(([1, -1.5, 0.5], [0, 1, -0.5]), [0.5], Ts=1.0, integral=True)

@@ -376,7 +376,7 @@ roots_table.round(4)
 
 # %%
 d = rgo.data.read_csv(rgo.data.path("synthetic", "synthetic_orthosis_exp1.csv"))
-m1 = ident.arx(d.u_V, d.y_V, 4, 4, 2)
+m1 = ident.arx(d.u_V, d.y_V, 4, 4, 2, robust.TS)
 theta = np.r_[m1.A[1:], m1.B[2:]]
 studies = []
 for scale in covariance_scales:

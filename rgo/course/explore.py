@@ -293,6 +293,10 @@ def coefficients_text(F, G, H) -> str:
     return f"F = {fmt(F)}\nG = {fmt(G)}\nH = {H:.4g}   (controller: F (1 - z^-1) u = H r - G y)"
 
 
+# The drawing and the widgets, from here to parse_plant, are left out of make mutation (rgo.workbook.mutation
+# mutates the explorer's design path: the plant, the design, the line and the coefficients; the browser and widget
+# tests judge what is drawn).
+# pragma: no mutate start
 def _nice(seconds) -> float:
     """The next of 1, 2, 5, 10, 20 ... s at or above ``seconds``: a step plot's horizon that a slider's small steps
     leave as it is."""
@@ -746,6 +750,7 @@ class Explorer(W.VBox):
 
 #: the largest ``|z|`` the sliders reach
 ROOT_MAX = 0.99
+# pragma: no mutate end
 
 
 def parse_plant(text) -> Plant:

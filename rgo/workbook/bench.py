@@ -58,19 +58,19 @@ def _arx_data(n, seed=1):
 
 @timing("arx, 100000 samples, na = nb = 4, nk = 2", 0.05, "issue: rgo.ident.arx under 50 ms")
 def _bench_arx():
-    from .. import ident
+    from .. import data, ident
     if not hasattr(_bench_arx, "data"):
         _bench_arx.data = _arx_data(100_000)
-    ident.arx(*_bench_arx.data, 4, 4, 2)
+    ident.arx(*_bench_arx.data, 4, 4, 2, data.TS)
 
 
 @timing("order scan, 2000 samples, na, nb 1-6, nk 1-3", 2.0, "issue: rgo.ident.order_scan under 2 s")
 def _bench_scan():
-    from .. import ident
+    from .. import data, ident
     if not hasattr(_bench_scan, "data"):
         _bench_scan.data = _arx_data(2000)
     u, y = _bench_scan.data
-    ident.order_scan(u[:1000], y[:1000], u[1000:], y[1000:], range(1, 7), range(1, 7), range(1, 4))
+    ident.order_scan(u[:1000], y[:1000], u[1000:], y[1000:], range(1, 7), range(1, 7), range(1, 4), data.TS)
 
 
 def notebook_script(nb_path, output_dir) -> str:

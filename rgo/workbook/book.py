@@ -32,7 +32,7 @@ REFERENCE = ("*Design and implementation of a control system for a powered recip
 #: The API reference: what users call. The thesis's methods, the course (grading, the explorer, the students'
 #: versions), and of the machinery only what a notebook calls (its start, its figures and its claims); the build
 #: tools (runner, report, book, lite, bench, synthetic) are documented in their modules, not in the book.
-API_MODULES = ("rgo.data", "rgo.poly", "rgo.checks", "rgo.mechanics", "rgo.motor", "rgo.driver", "rgo.pendulum", "rgo.ident", "rgo.design",
+API_MODULES = ("rgo.data", "rgo.poly", "rgo.checks", "rgo.mechanics", "rgo.motor", "rgo.driver", "rgo.pendulum", "rgo.recording", "rgo.ident", "rgo.design",
                "rgo.robust", "rgo.rst", "rgo.sim", "rgo.sampling", "rgo.course.grade", "rgo.course.grading", "rgo.course.explore",
                "rgo.course.release", "rgo.workbook.notebook", "rgo.workbook.figures", "rgo.workbook.ledger")
 

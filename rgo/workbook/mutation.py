@@ -38,17 +38,26 @@ from pathlib import Path
 
 from . import REPO
 
-#: the method modules mutated, in the order of the CSV's rows
-MODULES = ("design", "robust", "ident", "poly", "sim", "rst", "course/grading", "course/explore",
-           "course/assignments/closed_loop_poles", "course/assignments/youla_order",
-           "course/assignments/sylvester_by_hand", "course/assignments/arx_structure",
-           "course/assignments/drive_discretisation", "course/assignments/model_mismatch",
-           "course/assignments/realtime_replay")
-
 #: the fast layer's tests that call the method modules (the property tests are left out: see the module docstring)
 TESTS = ("tests/test_design.py", "tests/test_robust.py", "tests/test_ident.py", "tests/test_contracts.py",
          "tests/test_bad_input.py", "tests/test_sim.py", "tests/test_margins.py", "tests/test_details.py",
-         "tests/test_rst.py", "tests/test_explore.py", "tests/test_kit.py", "tests/mutation_doctests.py")
+         "tests/test_rst.py", "tests/test_recording.py", "tests/mutation_doctests.py")
+
+#: the modules mutated together, each group with the tests that judge it (mutmut runs once per group, in a folder
+#: of its own): the thesis's methods with the fast layer's tests of them, the RST layer with its own, the course
+#: (its grading helpers, every assignment's grader and the explorer's design path) with the kit's and the explorer's
+GROUPS = {
+    "methods": (("design", "robust", "ident", "poly", "sim"), TESTS),
+    "rst": (("rst",), ("tests/test_rst.py", "tests/test_bad_input.py", "tests/mutation_doctests.py")),
+    "course": (("course/grading", "course/explore", "course/assignments/closed_loop_poles",
+                "course/assignments/youla_order", "course/assignments/sylvester_by_hand",
+                "course/assignments/arx_structure", "course/assignments/drive_discretisation",
+                "course/assignments/model_mismatch", "course/assignments/realtime_replay"),
+               ("tests/test_kit.py", "tests/test_explore.py", "tests/mutation_doctests.py")),
+}
+
+#: the modules mutated, in the order of the CSV's rows
+MODULES = tuple(m for modules, _ in GROUPS.values() for m in modules)
 
 #: the reviewed list of equivalent mutants, relative to the repository
 EQUIVALENTS = Path("tests/mutation_equivalents.txt")
@@ -71,7 +80,7 @@ def _config(modules, tests) -> str:
             '\npytest_add_cli_args = ["-p", "no:cacheprovider", "-m", "not property", "-q", "-x"]\n')
 
 
-def prepare(work, modules=MODULES, tests=TESTS) -> Path:
+def prepare(work, modules=GROUPS["methods"][0], tests=TESTS) -> Path:
     """Copy the repository's sources and tests into ``work`` with a mutmut configuration for ``modules``.
 
     Parameters
@@ -281,13 +290,29 @@ def write(rows, survivors, out_csv, out_md) -> None:
     out_md.write_text("\n".join(lines) + "\n")
 
 
+def _groups(modules):
+    """(group name, its modules asked for, its tests) for every group holding one of ``modules``."""
+    return [(g, [m for m in ms if m in modules], tests) for g, (ms, tests) in GROUPS.items()
+            if any(m in modules for m in ms)]
+
+
+def _tally_all(work, modules):
+    rows, survivors = [], []
+    for g, ms, _ in _groups(modules):
+        r, s = tally(Path(work) / g, ms, read_equivalents(REPO / EQUIVALENTS))
+        rows += r
+        survivors += s
+    return rows, survivors
+
+
 def run(work, out_csv, out_md, *, modules=MODULES, max_children=2) -> list[dict]:
-    """Prepare ``work``, run mutmut there, and write the scores and the survivors.
+    """Prepare a folder of ``work`` per group of :data:`GROUPS`, run mutmut there on the group's modules with its
+    tests, and write the scores and the survivors of all.
 
     Parameters
     ----------
     work : path-like
-        The scratch folder.
+        The scratch folder (a subfolder per group).
     out_csv, out_md : path-like
         Where :func:`write` writes.
     modules : sequence of str
@@ -300,15 +325,19 @@ def run(work, out_csv, out_md, *, modules=MODULES, max_children=2) -> list[dict]
     list of dict
         The rows written to ``out_csv``.
     """
-    work = prepare(work, modules)
+    unknown = [m for m in modules if m not in MODULES]
+    if unknown:
+        raise ValueError(f"modules: {unknown} are not among the mutated method modules {list(MODULES)}")
     mutmut = Path(sys.executable).with_name("mutmut")
     env = dict(os.environ, MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1", RGO_HYPOTHESIS="mutation")
     env.pop("RGO_BUILD", None)
-    cmd = [str(mutmut), "run", "--max-children", str(max_children)]
-    done = subprocess.run(cmd, cwd=work, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        raise RuntimeError(f"mutmut failed ({done.returncode}): {done.stderr[-2000:]}")
-    rows, survivors = tally(work, modules, read_equivalents(REPO / EQUIVALENTS))
+    for g, ms, tests in _groups(modules):
+        w = prepare(Path(work) / g, ms, tests)
+        cmd = [str(mutmut), "run", "--max-children", str(max_children)]
+        done = subprocess.run(cmd, cwd=w, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        if done.returncode != 0:
+            raise RuntimeError(f"mutmut failed on {g} ({done.returncode}): {done.stderr[-2000:]}")
+    rows, survivors = _tally_all(work, modules)
     write(rows, survivors, out_csv, out_md)
     return rows
 
@@ -338,12 +367,12 @@ def main(argv=None, prog="python -m rgo mutation") -> int:
     build = Path(a.build)
     work, out_csv, out_md = build / "mutation" / "work", build / "mutation.csv", build / "mutation-survivors.md"
     if a.tally:
-        rows, survivors = tally(work, a.modules, read_equivalents(REPO / EQUIVALENTS))
+        rows, survivors = _tally_all(work, a.modules)
         write(rows, survivors, out_csv, out_md)
     else:
         rows = run(work, out_csv, out_md, modules=a.modules, max_children=a.jobs)
     for r in rows:
-        print(f"{r['module']:8s} {r['mutants']:5d} mutants, {r['killed']:5d} killed, {r['survived']:4d} survived "
+        print(f"{r['module']:38s} {r['mutants']:5d} mutants, {r['killed']:5d} killed, {r['survived']:4d} survived "
               f"({r['equivalent']} equivalent): {r['score']} %")
     print(f"-> {out_csv}, {out_md}")
     return 0 if all(float(r["score"]) >= a.target for r in rows) else 1

@@ -30,7 +30,8 @@ from rgo.workbook import notebook
 run = notebook.start("exercises/05_arx_structure", globals())   # checks every parameter
 variant = grade.variant("05_arx_structure", student_id)
 print(variant)   # the thesis designed on experiment 1
-u, y = grade.exercise_data(variant["exp"])   # SYNTHETIC PRBS recording, Ts = 0.04 s
+u, y = grade.exercise_data(variant["exp"])   # SYNTHETIC PRBS recording
+Ts = 0.04   # its sampling time (s), the thesis's
 n = int(variant["split"] * len(u))   # the models are estimated on u[:n], y[:n] and judged on the rest
 print(f"{len(u)} samples of experiment {variant['exp']}, u from {np.min(u):g} to {np.max(u):g} V; the first {n} to "
       "estimate")
@@ -39,13 +40,13 @@ print(f"{len(u)} samples of experiment {variant['exp']}, u from {np.min(u):g} to
 # ## (a) choose the structure  
 # *2 points*
 #
-# Estimate ARX models on the first `n` samples of the recording (the variant's `split` of it) and judge them by their loss on the rest, over na, nb in 1…6 and nk in 1…3 (`rgo.ident.order_scan`). Give the smallest structure whose validation loss is within 2 % of the best as a tuple `(na, nb, nk)`. It is checked against the scan: its loss within 2 % of the best, at most one parameter more than the smallest such structure, and the delay the data show.
+# Estimate ARX models on the first `n` samples of the recording (the variant's `split` of it) and judge them by their loss on the rest, over na, nb in 1…6 and nk in 1…3 (`rgo.ident.order_scan(u_est, y_est, u_val, y_val, range(1, 7), range(1, 7), range(1, 4), Ts)`, with the recording's sampling time `Ts`). Give the smallest structure whose validation loss is within 2 % of the best as a tuple `(na, nb, nk)`. It is checked against the scan: its loss within 2 % of the best, at most one parameter more than the smallest such structure, and the delay the data show.
 
 # %% nbgrader={"grade": false, "grade_id": "answer-a", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (a) your answer
 answer_a = None   # (na, nb, nk)
 ### BEGIN SOLUTION
-scan = ident.order_scan(u[:n], y[:n], u[n:], y[n:])
+scan = ident.order_scan(u[:n], y[:n], u[n:], y[n:], range(1, 7), range(1, 7), range(1, 4), Ts)
 answer_a = ident.select_structure(scan, tolerance=0.02)
 scan.sort_values("loss_val").head()
 ### END SOLUTION
@@ -61,13 +62,13 @@ assert feedback.ok, str(feedback)
 # ## (b) estimate the model  
 # *2 points*
 #
-# Estimate that structure by least squares on the first `n` samples (`rgo.ident.arx`, or the normal equations of §5.1.3 yourself). Answer `(A, B)`: A with its leading 1, B with its delay as leading zeros. Each coefficient is checked to 0.1 % of its value (or 1e-6).
+# Estimate that structure by least squares on the first `n` samples (`rgo.ident.arx(u, y, na, nb, nk, Ts)`, or the normal equations of §5.1.3 yourself). Answer `(A, B)`: A with its leading 1, B with its delay as leading zeros. Each coefficient is checked to 0.1 % of its value (or 1e-6).
 
 # %% nbgrader={"grade": false, "grade_id": "answer-b", "locked": false, "schema_version": 3, "solution": true, "task": false}
 # (b) your answer
 answer_b = None   # (A, B) as arrays in powers of z^-1
 ### BEGIN SOLUTION
-model = ident.arx(u[:n], y[:n], *answer_a)
+model = ident.arx(u[:n], y[:n], *answer_a, Ts)
 answer_b = (model.A, model.B)
 model.A.round(4), model.B.round(5)
 ### END SOLUTION

@@ -97,14 +97,14 @@ def arx_structure(answer, exp=1, tolerance=0.02, split=0.5) -> Feedback:
 def _scan05(exp, split):
     u, y = exercise_data(exp)
     h = int(split * len(u))
-    return ident.order_scan(u[:h], y[:h], u[h:], y[h:], range(1, 7), range(1, 7), range(1, 4))
+    return ident.order_scan(u[:h], y[:h], u[h:], y[h:], range(1, 7), range(1, 7), range(1, 4), data.TS)
 
 
 @lru_cache(maxsize=16)
 def _arx05(exp, split):
     u, y = exercise_data(exp)
     h = int(split * len(u))
-    return ident.arx(u[:h], y[:h], *ident.select_structure(_scan05(exp, split), 0.02))
+    return ident.arx(u[:h], y[:h], *ident.select_structure(_scan05(exp, split), 0.02), data.TS)
 
 
 @lru_cache(maxsize=16)

@@ -1,0 +1,297 @@
+"""A recording of one's own rig, read and checked: the way into Chapter 5's identification from a CSV file.
+
+The thesis identified its models from PRBS tests on the orthosis (Chapter 5); its recordings are lost, and the
+chapters use synthetic ones. This module reads a real one: a CSV file (pandas) with an input column and an output
+column and either a time column or a given sampling time, each fault refused by name with the row or column it is
+in. Offsets (or linear trends) are removed, as MATLAB's ``detrend`` does, and kept with the recording so that a model,
+a design and an exported controller can undo them; :meth:`Recording.split` gives the estimation and validation parts
+(the last part for validation, as MATLAB's examples take it).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import checks
+
+__all__ = ["Recording", "RecordingError", "read", "from_arrays", "JITTER"]
+
+#: the relative spread of the time steps still taken as uniform sampling (a logger's rounding of its clock)
+JITTER = 0.01
+
+#: the fewest samples a recording must have (an ARX structure needs more: :meth:`Recording.check_structure`)
+MIN_SAMPLES = 20
+
+
+class RecordingError(ValueError):
+    """A recording that cannot be used as it is: the message names the file, the row or column and the problem."""
+
+
+@dataclass(frozen=True)
+class Recording:
+    """Input and output samples of one experiment, uniformly sampled, with what was removed from them.
+
+    Parameters
+    ----------
+    u, y : numpy.ndarray
+        The input and the output, offsets (or trends) removed.
+    Ts : float
+        The sampling time (s).
+    t : numpy.ndarray
+        The sample times (s), from 0.
+    offsets : dict
+        ``{"u": ..., "y": ...}``: the means removed (the trends' values at t = 0 with ``detrend="linear"``), what a
+        controller adds back (an operating point).
+    slopes : dict
+        ``{"u": ..., "y": ...}``: the trends removed (per second), 0 unless ``detrend="linear"``.
+    detrend : str
+        ``"mean"``, ``"linear"`` or ``"none"``.
+    source : str
+        Where the samples came from (a file's name).
+    columns : dict
+        ``{"u": name, "y": name, "t": name or None}``: the file's columns.
+    """
+
+    u: np.ndarray
+    y: np.ndarray
+    Ts: float
+    t: np.ndarray
+    offsets: dict = field(default_factory=dict)
+    slopes: dict = field(default_factory=dict)
+    detrend: str = "mean"
+    source: str = ""
+    columns: dict = field(default_factory=dict)
+
+    @property
+    def n(self) -> int:
+        """The number of samples."""
+        return int(self.u.size)
+
+    def split(self, validation):
+        """The estimation part (the first samples) and the validation part (the last ``validation`` of them).
+
+        Parameters
+        ----------
+        validation : float
+            The fraction kept for validation, in (0, 1).
+
+        Returns
+        -------
+        tuple of Recording
+            (estimation, validation), each with this recording's Ts, offsets and columns.
+
+        Examples
+        --------
+        >>> r = from_arrays(np.arange(30.0), np.arange(30.0) ** 2, Ts=0.5)
+        >>> est, val = r.split(0.3)
+        >>> est.n, val.n, float(val.t[0])
+        (21, 9, 10.5)
+        """
+        v = checks.real("validation", validation)
+        if not 0 < v < 1:
+            raise ValueError(f"validation must be a fraction in (0, 1) of the samples, got {validation!r}")
+        k = self.n - int(round(v * self.n))
+        if k < 2 or k > self.n - 2:
+            raise ValueError(f"validation = {v:g} of {self.n} samples leaves {k} for estimation and {self.n - k} for "
+                             "validation: each part needs at least 2")
+        part = lambda s: Recording(self.u[s], self.y[s], self.Ts, self.t[s], dict(self.offsets), dict(self.slopes),
+                                   self.detrend, self.source, dict(self.columns))
+        return part(slice(0, k)), part(slice(k, None))
+
+    def check_structure(self, na, nb, nk):
+        """Refuse a structure the recording has too few samples for (more parameters than equations).
+
+        Parameters
+        ----------
+        na, nb, nk : int
+            The ARX structure.
+
+        Returns
+        -------
+        int
+            The number of equations the structure gives.
+        """
+        start = max(na, nk + nb - 1)
+        eqs = self.n - start
+        if eqs <= 2 * (na + nb):
+            raise RecordingError(f"{self.source or 'the recording'}: {self.n} samples are too few for ARX({na}, {nb}, "
+                                 f"{nk}): {eqs} equations for {na + nb} parameters (at least twice as many needed)")
+        return eqs
+
+
+def _fail(source, what):
+    raise RecordingError(f"{source}: {what}")
+
+
+def read(path, *, u, y, t=None, Ts=None, detrend="mean", jitter=JITTER) -> Recording:
+    """Read a recording from a CSV file: one header line, comma-separated numbers.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+    u, y : str
+        The names of the input and the output columns.
+    t : str, optional
+        The name of the time column (s): the sampling time is its step, which must be uniform within ``jitter``.
+    Ts : float, optional
+        The sampling time (s), where the file has no time column; exactly one of ``t`` and ``Ts``.
+    detrend : str
+        ``"mean"`` (remove each column's mean; the default), ``"linear"`` (a straight line fitted by least squares,
+        as MATLAB's ``detrend``) or ``"none"``.
+    jitter : float
+        The relative spread of the time steps still taken as uniform.
+
+    Returns
+    -------
+    Recording
+        The samples, their offsets removed.
+
+    Raises
+    ------
+    RecordingError
+        The file is empty, not comma-separated, of uneven width, or has a missing or non-numeric value (its row and
+        column named), an unknown column (those there are listed), a time column that does not increase or is not
+        uniform, a constant input, or too few samples.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     p = Path(tmp) / "rig.csv"
+    ...     _ = p.write_text("time,v,w\\n0.0,1,2\\n0.1,-1,2.5\\n" + "".join(f"{0.1 * k:.1f},{(-1) ** k},{k}\\n"
+    ...                                                            for k in range(2, 30)))
+    ...     r = read(p, u="v", y="w", t="time")
+    ...     print(r.Ts, r.n, round(r.offsets["y"], 3))
+    ...     read(p, u="v", y="speed", t="time")
+    Traceback (most recent call last):
+    ...
+    rgo.recording.RecordingError: rig.csv: no column 'speed' (y); the file's columns are 'time', 'v', 'w'
+    """
+    p = Path(path)
+    src = p.name
+    if not isinstance(u, str) or not isinstance(y, str) or (t is not None and not isinstance(t, str)):
+        raise TypeError("u, y (and t) must be the names of the file's columns, as strings")
+    if (t is None) == (Ts is None):
+        raise ValueError("give exactly one of t (the name of the time column) and Ts (the sampling time in s)")
+    if not p.is_file():
+        _fail(src, f"no such file ({p})")
+    text = p.read_text(encoding="utf-8", errors="replace")
+    if not text.strip():
+        _fail(src, "the file is empty (a header line and rows of numbers were expected)")
+    header = text.splitlines()[0]
+    if "," not in header and ";" in header:
+        _fail(src, f"the header line {header!r} is separated by ';': a comma-separated file was expected "
+                   "(save it as CSV with ',' between values and '.' as the decimal point)")
+    try:
+        frame = pd.read_csv(p, skipinitialspace=True)
+    except pd.errors.ParserError as exc:
+        line = str(exc).split("line", 1)[-1].strip() if "line" in str(exc) else str(exc)
+        _fail(src, f"a row of the wrong width: {('line ' + line) if line else exc} (every row needs as many values as "
+                   "the header has names)")
+    except pd.errors.EmptyDataError:
+        _fail(src, "the file is empty (a header line and rows of numbers were expected)")
+    names = [str(c) for c in frame.columns]
+    listed = ", ".join(repr(c) for c in names)
+    wanted = {"u": u, "y": y, **({"t": t} if t is not None else {})}
+    for role, col in wanted.items():
+        if col not in names:
+            _fail(src, f"no column {col!r} ({role}); the file's columns are {listed}")
+    if len(set(wanted.values())) < len(wanted):
+        raise ValueError(f"u, y and t must name different columns, got {wanted}")
+    if frame.shape[0] == 0:
+        _fail(src, "the file has a header but no rows of numbers")
+    values = {}
+    for role, col in wanted.items():
+        raw = frame[col]
+        num = pd.to_numeric(raw, errors="coerce")
+        bad = np.flatnonzero(num.isna().to_numpy() | ~np.isfinite(num.to_numpy(dtype=float, na_value=np.nan)))
+        if bad.size:
+            row = int(bad[0])
+            what = raw.iloc[row]
+            kind = "missing" if (isinstance(what, float) and math.isnan(what)) or str(what).strip() == "" \
+                else f"not a number ({str(what)!r})"
+            _fail(src, f"row {row + 2} (the header is row 1), column {col!r}: the value is {kind}"
+                       f"{f'; {bad.size} such rows in all' if bad.size > 1 else ''}")
+        values[role] = num.to_numpy(dtype=float)
+    if t is not None:
+        tt = values["t"]
+        if tt.size >= 2:
+            step = np.diff(tt)
+            back = np.flatnonzero(step <= 0)
+            if back.size:
+                k = int(back[0])
+                _fail(src, f"column {t!r} does not increase: row {k + 3} has t = {tt[k + 1]:g} after t = {tt[k]:g} in "
+                           f"row {k + 2}")
+            Ts_ = float(np.median(step))
+            off = np.flatnonzero(np.abs(step - Ts_) > checks.positive("jitter", jitter) * Ts_)
+            if off.size:
+                k = int(off[0])
+                _fail(src, f"column {t!r} is not uniformly sampled: the step from row {k + 2} to row {k + 3} is "
+                           f"{step[k]:g} s where the median step is {Ts_:g} s (more than {100 * jitter:g} % apart); "
+                           "resample the recording first")
+            Ts = Ts_
+        else:
+            Ts = None
+    return _finish(values["u"], values["y"], Ts, detrend, src, {"u": u, "y": y, "t": t})
+
+
+def from_arrays(u, y, *, Ts, detrend="mean", source="arrays") -> Recording:
+    """A recording from arrays already in memory (the same checks as :func:`read`).
+
+    Parameters
+    ----------
+    u, y : array_like
+        Input and output samples.
+    Ts : float
+        The sampling time (s).
+    detrend : str
+        As :func:`read`.
+    source : str
+        How messages name it.
+
+    Returns
+    -------
+    Recording
+        The samples, their offsets removed.
+
+    Examples
+    --------
+    >>> r = from_arrays([1.0, 2.0, 1.0, 2.0] * 6, [5.0, 6.0, 5.5, 6.5] * 6, Ts=0.1)
+    >>> r.offsets["u"], r.offsets["y"], float(r.u.mean())
+    (1.5, 5.75, 0.0)
+    """
+    u = checks.array("u", u)
+    y = checks.array("y", y)
+    if u.shape != y.shape:
+        raise ValueError(f"u and y must have the same length, got {u.size} and {y.size}")
+    return _finish(u, y, checks.positive("Ts", Ts), detrend, source, {"u": "u", "y": "y", "t": None})
+
+
+def _finish(u, y, Ts, detrend, src, columns) -> Recording:
+    if detrend not in ("mean", "linear", "none"):
+        raise ValueError(f"detrend must be 'mean', 'linear' or 'none', got {detrend!r}")
+    n = u.size
+    if n < MIN_SAMPLES:
+        _fail(src, f"{n} samples are too few: a recording needs at least {MIN_SAMPLES} (and more than twice as many as "
+                   "the model has parameters)")
+    Ts = checks.positive("Ts", Ts)
+    if np.ptp(u) == 0:
+        _fail(src, f"the input column {columns['u']!r} is constant ({u[0]:g} throughout): it cannot excite the plant")
+    t = np.arange(n) * Ts
+    offsets, slopes, out = {}, {}, {}
+    for key, x in (("u", u), ("y", y)):
+        if detrend == "mean":
+            offsets[key], slopes[key] = float(x.mean()), 0.0
+        elif detrend == "linear":
+            slope, intercept = np.polyfit(t, x, 1)
+            offsets[key], slopes[key] = float(intercept), float(slope)
+        else:
+            offsets[key], slopes[key] = 0.0, 0.0
+        out[key] = x - offsets[key] - slopes[key] * t
+    return Recording(out["u"], out["y"], float(Ts), t, offsets, slopes, detrend, src, columns)
