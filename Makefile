@@ -130,12 +130,13 @@ test-deep: $(STAMP)
 	@$(BATCH) RGO_HYPOTHESIS=deep $(PY) -m pytest -n $(TEST_JOBS) -q -p no:cacheprovider -m "not (notebook or course or book or browser)" \
 		tests/test_design.py tests/test_ident.py tests/test_robust.py tests/test_sim.py tests/test_margins.py
 
-# mutation testing of the methods (rgo.workbook.mutation): mutmut (pinned in environment.txt) changes rgo/design.py,
-# robust.py, ident.py, poly.py and sim.py one fault at a time in a copy under $(BUILD)/mutation/work and runs the fast
-# layer's tests of them on each; the score per module goes to $(BUILD)/mutation.csv, the survivors with their changes
-# to $(BUILD)/mutation-survivors.md; the equivalent mutants are listed, with a reason each, in
-# tests/mutation_equivalents.txt. Not part of make test (about half an hour on two cores); it fails when a module
-# scores below 85 %.
+# mutation testing (rgo.workbook.mutation): mutmut (pinned in environment.txt) changes the methods (rgo/design.py,
+# robust.py, ident.py, poly.py, sim.py), the RST layer (rgo/rst.py) and the course (its grading helpers, every
+# assignment's grader, the explorer's design path) one fault at a time, a copy per group under
+# $(BUILD)/mutation/work, and runs each group's tests (the mutated modules' doctests among them) on each; the score per
+# module goes to $(BUILD)/mutation.csv, the survivors with their changes to $(BUILD)/mutation-survivors.md; the
+# equivalent mutants are listed, with a reason each, in tests/mutation_equivalents.txt. Not part of make test (about
+# an hour on two cores); it fails when a module scores below 85 %.
 mutation: $(STAMP)
 	@$(BATCH) $(PY) -m rgo mutation --build $(BUILD) --jobs $(TEST_JOBS)
 

@@ -784,7 +784,7 @@ def stacked_stable(A_stack, B_stack, F, G) -> np.ndarray:
     return schur_cohn_stable(_stacked_characteristic(A_stack, B_stack, F, G))
 
 
-def monte_carlo(theta, cov, controllers, n=10000, seed=0, na=4, nk=2, max_roots=False) -> pd.DataFrame:
+def monte_carlo(theta, cov, controllers, n=10000, seed=0, *, na, nk, max_roots=False) -> pd.DataFrame:
     """Fraction of plants drawn from N(theta, cov) (ARX parameters [a.., b..]) that each controller keeps stable.
 
     Stability is decided by the Schur-Cohn test on the whole stack at once (:func:`stacked_stable`); the roots
@@ -803,7 +803,7 @@ def monte_carlo(theta, cov, controllers, n=10000, seed=0, na=4, nk=2, max_roots=
     seed : int
         The random seed.
     na, nk : int
-        Degree of A and delay of B.
+        Degree of A and delay of B: the identified model's own (the thesis's notebooks pass its 4 and 2).
     max_roots : bool
         Also report the median of the largest closed-loop root (companion matrices and ``eigvals``; slower).
 

@@ -909,7 +909,7 @@ def test_monte_carlo_against_draws_judged_by_their_roots():
     cov = np.diag([4e-3, 3e-3, 1e-3, 1e-3, 2e-3, 2e-3])
     Ai = np.convolve(np.r_[1.0, theta[:4]], [1.0, -1.0])
     F, G = design.diophantine(Ai, np.r_[0.0, 0.0, theta[4:]], design.poly_from_roots([0.8, 0.7, 0.6, 0.5, 0.3, 0.2]))
-    t = robust.monte_carlo(theta, cov, {"c": (F, G)})
+    t = robust.monte_carlo(theta, cov, {"c": (F, G)}, na=4, nk=2)
     assert list(t.columns) == ["controller", "stable_fraction"] and t["controller"].tolist() == ["c"]
     draws = np.random.default_rng(0).multivariate_normal(theta, cov, size=10000, method="eigh")
     frac, med = _stable_by_roots(draws, 4, 2, F, G)
@@ -919,13 +919,13 @@ def test_monte_carlo_against_draws_judged_by_their_roots():
     frac, med = _stable_by_roots(draws, 3, 1, F, G)
     assert list(t.columns) == ["controller", "stable_fraction", "median_max_root"]
     assert t["stable_fraction"][0] == pytest.approx(frac) and t["median_max_root"][0] == pytest.approx(med)
-    assert robust.monte_carlo(theta, cov, {"c": (F, G)}, n=1)["stable_fraction"][0] in (0.0, 1.0)
+    assert robust.monte_carlo(theta, cov, {"c": (F, G)}, n=1, na=4, nk=2)["stable_fraction"][0] in (0.0, 1.0)
     assert robust.monte_carlo(theta, cov, {"c": (F, G)}, n=5, na=0, nk=1)["stable_fraction"].size == 1
     with pytest.raises(ValueError, match=r"^na = 6 leaves no b parameter in theta \(of 6\)$"):
-        robust.monte_carlo(theta, cov, {"c": (F, G)}, na=6)
+        robust.monte_carlo(theta, cov, {"c": (F, G)}, na=6, nk=2)
     for bad in (np.diag([1.0, 1, 1, 1, 1, -1e-3]), np.triu(np.ones((6, 6)))):
         with pytest.raises(ValueError, match=r"^cov must be a symmetric positive semi-definite covariance matrix$"):
-            robust.monte_carlo(theta, bad, {"c": (F, G)})
+            robust.monte_carlo(theta, bad, {"c": (F, G)}, na=4, nk=2)
     robust.monte_carlo(theta, np.diag([1.0, 1, 1, 1, 1, -1e-13]), {"c": (F, G)}, n=2)      # rounding: accepted
 
 

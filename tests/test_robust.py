@@ -49,7 +49,7 @@ def test_monte_carlo_fraction_is_one_without_uncertainty():
 
 
 @pytest.mark.parametrize("call, message", [
-    (lambda: robust.monte_carlo([1, 2], np.eye(3), {}, n=10), "cov must be 2 x 2"),
+    (lambda: robust.monte_carlo([1, 2], np.eye(3), {}, n=10, na=1, nk=1), "cov must be 2 x 2"),
     (lambda: robust.stacked_max_roots(np.ones((2, 2)), np.ones((3, 2)), [1], [1]), "same number of rows"),
     (lambda: robust.loop([2, 1], [0, 1], [1], [1], 0.04), "Ai must be monic"),
 ])

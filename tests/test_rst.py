@@ -623,3 +623,99 @@ def test_messages_with_the_integrator_name_the_design_plant():
     with pytest.raises(ValueError, match=r"^A \(1 - z\^-1\) \(the plant with R's integrator\) and B have a common root at "
                                          r"z = 0\.5 .*A R \+ B S = P has no solution"):
         rst.rst_design(([1, -1.5, 0.5], [0, 1, -0.5]), [0.5], Ts=1.0, integral=True)
+
+
+def test_every_refusal_of_the_design_says_its_cause_in_full():
+    import re
+    cases = [
+        (dict(plant=control.tf([1.0, 0.5], [1.0, -0.5], 0.1), roots=[0.5], integral=True),
+         "plant must have at least one sample of delay (B[0] == 0; a continuous plant through a zero-order hold has it)"),
+        (dict(plant=MOTOR, roots=[0.5], Ts=0.04, integral=True, observer=[0.5]),
+         "observer (the roots of A_o) goes with reference='astrom', and only with it"),
+        (dict(plant=MOTOR, roots=[0.5], Ts=0.04, integral=False, reference="astrom"),
+         "observer (the roots of A_o) goes with reference='astrom', and only with it"),
+        (dict(plant=DISCRETE2, roots=[1.0], integral=True),
+         "roots: z = 1+0j (|z| = 1) is on or outside the unit circle: the closed loop would be unstable; pass "
+         "allow_unstable=True to design it anyway"),
+        (dict(plant=([1, -0.5], [0, 1, -1]), roots=[0.5], Ts=1.0, integral=True),
+         "B has a zero at z = 1 (B(1) = 0), which cancels R's integrator 1 - z^-1: no controller with integral action "
+         "places these roots (pass integral=False)"),
+        (dict(plant=([1, -0.5], [0, 1, -1]), roots=[0.5], Ts=1.0, integral=False, reference="landau"),
+         "B has a zero at z = 1 (B(1) = 0): no reference polynomial gives r -> y a DC gain of one"),
+        (dict(plant=MOTOR, roots=[0.5, 0.4], Ts=0.04, integral=True, reference="astrom", observer=[0.3]),
+         "observer: z = 0.3+0j is not one of the roots of P (roots)"),
+        (dict(plant=DISCRETE2, roots=[0.5] * 4, integral=False),
+         "roots: 4 given, but this plant (n_A = 2, n_B = 2) allows at most 3 for the minimal order; give at most 3 (the "
+         "rest are at the origin)"),
+    ]
+    for kwargs, message in cases:
+        with pytest.raises(ValueError, match="^" + re.escape(message) + "$"):
+            rst.rst_design(**kwargs)
+    with pytest.raises(TypeError, match="^observer must be a sequence"):
+        rst.rst_design(MOTOR, [0.5], Ts=0.04, integral=True, reference="astrom", observer="z")
+    with pytest.raises(ValueError, match=r"^Ts must be given"):
+        rst.as_plant(MOTOR)                                # a continuous plant's message, as from_tf says it
+    with pytest.warns(UserWarning, match=r"^roots: z = 1.1\+0j is on or outside the unit circle: the closed loop is "
+                                         r"unstable$") as seen:
+        rst.rst_design(([1, -0.5], [0, 1]), [1.1], Ts=1.0, integral=False, allow_unstable=True)
+    assert [w.category for w in seen] == [UserWarning] and seen[0].filename == __file__      # the caller's line
+
+
+def test_a_near_common_root_is_warned_in_the_layers_letters_and_the_tolerance_is_the_callers():
+    plant = ([1, -1.5, 0.5], [0, 1, -0.50001])             # A's root 0.5 and B's 0.50001
+    with pytest.warns(design.NearCommonRootWarning, match="A and B nearly share a root") as seen:
+        K = rst.rst_design(plant, [0.3], Ts=1.0, integral=False)
+    assert seen[0].filename == __file__ and K.R[0] == 1
+    with pytest.raises(ValueError, match="A and B have a common root"):
+        rst.rst_design(plant, [0.3], Ts=1.0, integral=False, tol=1e-3)     # the caller's tolerance refuses it
+
+
+def test_the_design_keeps_what_it_computed():
+    K = rst.rst_design(DISCRETE2, [0.6, 0.5, 0.4], integral=True, n_p=2)
+    A, B, _ = rst.as_plant(DISCRETE2)
+    Ad = design.with_integrator(A)
+    F0, G0 = design.diophantine(Ad, B, design.poly_from_roots([0.6, 0.5, 0.4]))
+    F, G, P = design.youla(Ad, B, F0, G0, 2)
+    assert np.array_equal(K.F, F) and np.array_equal(K.S, G) and np.array_equal(K.P, P)   # as designed, exactly
+    K0 = rst.rst_design(DISCRETE2, [0.6, 0.5, 0.4], integral=True)
+    assert isinstance(K0.P, np.ndarray) and K0.P.size == 0                 # the minimal order has no Youla P
+    assert repr(K0) == ("Controller(R=[" + ", ".join(f"{v:.6g}" for v in K0.R) + "], S=[" +
+                        ", ".join(f"{v:.6g}" for v in K0.S) + "], T=[" + f"{K0.T[0]:.6g}" + "], Ts=0.1)")
+    K1 = rst.rst_design(DISCRETE2, [0.5, 0.4], integral=False)
+    assert repr(K1).endswith(", Ts=0.1, integral=False)")
+    with pytest.raises(AttributeError, match="^a Controller is read-only: S cannot be deleted$"):
+        del K1.S
+
+
+def test_fit_roots_pairs_each_root_with_its_own_conjugate():
+    kept, dropped = rst.fit_roots([0.5 + 0.5j, 0.5 + 0.3j, 0.5 - 0.3j, 0.5 - 0.5j], 2)
+    assert kept == [0.5 + 0.5j, 0.5 - 0.5j] and dropped == [0.5 + 0.3j, 0.5 - 0.3j]
+    kept, dropped = rst.fit_roots([0.5 + 0.5j, 0.5 - 0.5j, 0.9], 3)      # a root after a pair is not lost
+    assert kept == [0.5 + 0.5j, 0.5 - 0.5j, 0.9] and dropped == []
+
+
+def test_the_figure_and_the_templates_refuse_by_name_and_name_what_they_draw():
+    import warnings
+
+    import matplotlib
+    matplotlib.use("Agg")
+    K = rst.thesis_controller("min")
+    with pytest.raises(TypeError, match=r"^controllers must be a Controller or a non-empty dict name -> Controller$"):
+        rst.sensitivity_figure({"a": K, "b": 1})
+    with pytest.raises(TypeError, match=r"^controllers must be a Controller or a non-empty dict name -> Controller$"):
+        rst.sensitivity_figure({})
+    other = rst.rst_design(DISCRETE2, [0.5, 0.4, 0.3], integral=True)
+    with pytest.raises(ValueError, match=r"^controllers must share one sampling time Ts$"):
+        rst.sensitivity_figure({"a": K, "b": other})
+    fig = rst.sensitivity_figure(K, xscale="linear")
+    assert fig.axes[0].lines[0].get_label() == "controller" and fig.axes[0].lines[0].get_xdata().size == 1000
+    t = rst.templates([0.0, 1.0], 0.04, modulus_margin=1.0)
+    assert t["f_Hz"].tolist() == [0.0, 1.0] and t["d->y_modulus"].tolist() == [1.0, 1.0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                    # 0 Hz: no bound, and no warning either
+        assert rst.templates([0.0, 2.0], 0.04)["n->y_delay"][0] == np.inf
+    with pytest.raises(ValueError, match=r"^modulus_margin must be in \(0, 1\] \(it is a distance to -1 no larger than 1 "
+                                         r"for a loop gain that vanishes at high frequency\), got 1.5$"):
+        rst.templates([1.0], 0.04, modulus_margin=1.5)
+    import matplotlib.pyplot as plt
+    plt.close("all")

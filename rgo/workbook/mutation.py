@@ -1,11 +1,11 @@
 """``make mutation``: how many deliberate faults in the methods the fast layer's tests catch.
 
-mutmut (pinned in ``environment.txt``) copies the workbook into a scratch folder
-(``build/mutation/work``), makes many small changes ("mutants") to the
-functions of :data:`MODULES` (an operator swapped, a number moved by one, an
-argument dropped, a string altered), and runs the tests of :data:`TESTS` on
-each: a mutant that makes a test fail is *killed*, one that passes them all
-*survived*.  The score per module, written to ``build/mutation.csv``, is::
+mutmut (pinned in ``environment.txt``) copies the workbook into a scratch folder per group of :data:`GROUPS`
+(``build/mutation/work/<group>``), makes many small changes ("mutants") to the
+functions of the group's modules (an operator swapped, a number moved by one, an
+argument dropped, a string altered), and runs the group's tests on each (the
+mutated modules' doctests among them, ``tests/mutation_doctests.py``): a mutant
+that makes a test fail is *killed*, one that passes them all *survived*.  The score per module, written to ``build/mutation.csv``, is::
 
     score = killed / (mutants - equivalent)      (in %)
 
