@@ -926,7 +926,7 @@ def test_monte_carlo_against_draws_judged_by_their_roots():
     for bad in (np.diag([1.0, 1, 1, 1, 1, -1e-3]), np.triu(np.ones((6, 6)))):
         with pytest.raises(ValueError, match=r"^cov must be a symmetric positive semi-definite covariance matrix$"):
             robust.monte_carlo(theta, bad, {"c": (F, G)}, na=4, nk=2)
-    robust.monte_carlo(theta, np.diag([1.0, 1, 1, 1, 1, -1e-13]), {"c": (F, G)}, n=2)      # rounding: accepted
+    robust.monte_carlo(theta, np.diag([1.0, 1, 1, 1, 1, -1e-13]), {"c": (F, G)}, n=2, na=4, nk=2)   # rounding: accepted
 
 
 def test_controller_by_order():

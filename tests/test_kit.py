@@ -335,7 +335,8 @@ def _harvest(name, variant, given):
     found = []
     for attr, f in [(a, getattr(m, a)) for m in (grade, grading) for a in dir(m)]:
         if attr.startswith("_") or not callable(f) or inspect.isclass(f) or attr in ("check", "total") \
-                or not getattr(f, "__module__", "").startswith("rgo."):        # not a name imported from elsewhere
+                or not getattr(f, "__module__", "").startswith("rgo.") \
+                or "__mutmut_" in attr:        # not a name imported from elsewhere, nor make mutation's copies
             continue
         calls = [(), *[(v,) for v in pool], *[(name, v) for v in pool]]
         for args in calls:

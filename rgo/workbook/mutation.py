@@ -69,14 +69,30 @@ _COPY = ("rgo", "tests", "data", "notebooks", "pyproject.toml")
 _KILLED = {1, 3, 24, -24, 36, 152, 255, 37}
 
 
+def _siblings(modules) -> list:
+    """The unmutated modules of the subpackages a mutated module lives in (rgo/course/grade.py beside a mutated
+    rgo/course/grading.py): mutmut copies only the mutated files, and a subpackage needs the rest of itself."""
+    out = []
+    for m in modules:
+        parts = m.split("/")[:-1]
+        for k in range(1, len(parts) + 1):
+            pkg = Path("rgo", *parts[:k])
+            for f in sorted((REPO / pkg).glob("*.py")):
+                rel = str(f.relative_to(REPO))
+                if rel not in out and rel[len("rgo/"):-3] not in modules:
+                    out.append(rel)
+    return out
+
+
 def _config(modules, tests) -> str:
     src = ", ".join(f'"rgo/{m}.py"' for m in modules)
     # the mutated modules' own doctests run on every mutant too (tests/mutation_doctests.py)
     sel = ", ".join(f'"{t}"' for t in tests)
+    copy = ", ".join(f'"{p}"' for p in ["data", "notebooks", *_siblings(modules)])
     return ("\n[tool.mutmut]\n"
             f"source_paths = [{src}]\n"
             f"pytest_add_cli_args_test_selection = [{sel}]\n"
-            'also_copy = ["data", "notebooks"]\n'
+            f"also_copy = [{copy}]\n"
             '\npytest_add_cli_args = ["-p", "no:cacheprovider", "-m", "not property", "-q", "-x"]\n')
 
 
