@@ -280,16 +280,18 @@ def arx(u, y, na, nb, nk, Ts) -> ARXModel:
     if np.ptp(u) == 0:
         raise ValueError("u is constant: it cannot excite the system")
     Phi, Y = regressors(u, y, na, nb, nk)
-    # one factorisation for the estimate and its covariance: Phi = Q R, theta = R^-1 Q^T Y, (Phi^T Phi)^-1 =
-    # R^-1 R^-T; R's singular values are Phi's, which judge the rank (the normal equations are never formed)
-    Q, R = np.linalg.qr(Phi)
+    # one factorisation for the estimate and its covariance: [Phi Y] = Q [R z; 0 rho] (Q never formed), theta =
+    # R^-1 z, (Phi^T Phi)^-1 = R^-1 R^-T; R's singular values are Phi's, which judge the rank (the normal equations
+    # are never formed)
+    Raug = _r_factor(np.column_stack([Phi, Y]))
+    R, z = Raug[:d, :d], Raug[:d, d]
     sv = np.linalg.svd(R, compute_uv=False)
     if not sv[-1] >= 1e-10 * sv[0]:
         rank = int(np.sum(sv >= 1e-10 * sv[0]))
         raise ValueError(f"the regression is singular (rank {rank} of {d}): the input does not excite the system "
                          "enough for this structure")
     from scipy.linalg import solve_triangular
-    theta = solve_triangular(R, Q.T @ Y)
+    theta = solve_triangular(R, z)
     Rinv = solve_triangular(R, np.eye(d))
     resid = Y - Phi @ theta
     N = Y.size
@@ -299,6 +301,18 @@ def arx(u, y, na, nb, nk, Ts) -> ARXModel:
     A = np.concatenate([[1.0], theta[:na]])
     B = np.concatenate([np.zeros(nk), theta[na:]])
     return ARXModel(A, B, float(Ts), na, nb, nk, cov, loss, N, resid)
+
+
+def _r_factor(M, block=2048):
+    """The R of M's QR factorisation (rows' signs aside), Q never formed: the blocks of ``block`` rows each
+    factorised at once (numpy's batched QR), then their stacked R's once more (a tall-skinny QR, as stable as one
+    QR of M and several times faster for M of 10^5 rows)."""
+    n, d = M.shape
+    k = n // block if n >= 2 * block else 0
+    if not k:
+        return np.linalg.qr(M, mode="r")
+    Rs = np.linalg.qr(M[: k * block].reshape(k, block, d), mode="r")
+    return np.linalg.qr(np.concatenate([Rs.reshape(-1, d), M[k * block:]]), mode="r")
 
 
 def oe(u, y, nb, nf, nk, Ts) -> ARXModel:
