@@ -719,3 +719,22 @@ def test_the_figure_and_the_templates_refuse_by_name_and_name_what_they_draw():
         rst.templates([1.0], 0.04, modulus_margin=1.5)
     import matplotlib.pyplot as plt
     plt.close("all")
+
+
+def test_the_sensitivity_response_takes_its_grid_or_the_default_and_refuses_by_name():
+    K = rst.rst_design(DISCRETE2, [0.6, 0.5, 0.4], integral=True)
+    r = K.sensitivity_response()
+    assert r["f_Hz"].size == 1000 and r["f_Hz"][-1] == pytest.approx(5.0) and r["f_Hz"][0] == pytest.approx(0.005)
+    assert rst.SENSITIVITIES == tuple(k for k in r if k != "f_Hz")
+    assert K.sensitivity_response([5.0])["f_Hz"].tolist() == [5.0]              # the Nyquist frequency itself
+    with pytest.raises(ValueError, match=r"^f_Hz must be frequencies from 0 up to the Nyquist frequency 5 Hz$"):
+        K.sensitivity_response([5.001])
+    with pytest.raises(ValueError, match=r"^f_Hz must be"):
+        K.sensitivity_response([-0.1])
+    with pytest.raises(ValueError, match=r"^plant \(A, B\): B holds NaN or inf"):
+        rst.as_plant(([1, -0.5], [np.nan, 1.0]), Ts=1.0)
+    with pytest.raises(TypeError, match=r"got str$"):
+        rst.as_plant("G")
+    with pytest.warns(UserWarning) as seen:
+        rst.rst_design(([1, -0.5], [0, 1]), [1.1], Ts=1.0, integral=False, allow_unstable=True)
+    assert seen[0].category is UserWarning
