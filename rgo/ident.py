@@ -16,6 +16,7 @@ import control
 import numpy as np
 import pandas as pd
 from scipy import signal, stats
+from scipy.linalg import solve_triangular
 
 from . import checks, poly
 
@@ -290,7 +291,6 @@ def arx(u, y, na, nb, nk, Ts) -> ARXModel:
         rank = int(np.sum(sv >= 1e-10 * sv[0]))
         raise ValueError(f"the regression is singular (rank {rank} of {d}): the input does not excite the system "
                          "enough for this structure")
-    from scipy.linalg import solve_triangular
     theta = solve_triangular(R, z)
     Rinv = solve_triangular(R, np.eye(d))
     resid = Y - Phi @ theta

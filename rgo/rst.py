@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from pathlib import Path
 
 import control
@@ -667,7 +668,6 @@ def rst_design(plant, roots, *, integral, Ts=None, n_p=None, reference="gain", o
                          "integral action places these roots (pass integral=False)")
     Ad = design.with_integrator(A) if integral else A
     Pc = design.poly_from_roots(roots)
-    import warnings
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
@@ -684,23 +684,26 @@ def rst_design(plant, roots, *, integral, Ts=None, n_p=None, reference="gain", o
     if n_p is not None:
         F, G, P = design.youla(Ad, B, F, G, checks.integer("n_p", n_p))
     R = np.convolve(F, [1.0, -1.0]) if integral else F
-    if reference == "gain":
-        T = [design.integrator_precompensator(G) if integral else design.precompensator(B, Pc)]
-    elif poly.vanishes_at_one(B):
-        raise ValueError("B has a zero at z = 1 (B(1) = 0): no reference polynomial gives r -> y a DC gain of one")
-    elif reference == "landau":
-        T = Pc / B.sum()
-    else:
-        obs = design.check_roots("observer", observer)
-        left = list(roots)
-        for z in obs:
-            k = next((i for i, w in enumerate(left) if abs(w - z) <= 1e-9 * max(1.0, abs(z))), None)
-            if k is None:
-                raise ValueError(f"observer: z = {complex(z):.4g} is not one of the roots of P (roots)")
-            left.pop(k)
-        Ao = design.poly_from_roots(obs)
-        T = Ao * (design.poly_from_roots(left).sum() / B.sum())
+    T = _reference(reference, observer, roots, B, G, Pc, integral)
     return Controller(A, B, R, G, T, Ts, integral=integral, P=P, F=F)
+
+
+def _reference(reference, observer, roots, B, S, Pc, integral):
+    """The reference polynomial T of :func:`rst_design`'s ``reference`` (r -> y with a DC gain of one)."""
+    if reference == "gain":
+        return [design.integrator_precompensator(S) if integral else design.precompensator(B, Pc)]
+    if poly.vanishes_at_one(B):
+        raise ValueError("B has a zero at z = 1 (B(1) = 0): no reference polynomial gives r -> y a DC gain of one")
+    if reference == "landau":
+        return Pc / B.sum()
+    obs = design.check_roots("observer", observer)
+    left = list(roots)                                  # P = A_c A_o: A_c's roots are those left over
+    for z in obs:
+        k = next((i for i, w in enumerate(left) if abs(w - z) <= 1e-9 * max(1.0, abs(z))), None)
+        if k is None:
+            raise ValueError(f"observer: z = {complex(z):.4g} is not one of the roots of P (roots)")
+        left.pop(k)
+    return design.poly_from_roots(obs) * (design.poly_from_roots(left).sum() / B.sum())
 
 
 def _rst_letters(message, integral) -> str:

@@ -96,6 +96,12 @@ def _config(modules, tests) -> str:
             '\npytest_add_cli_args = ["-p", "no:cacheprovider", "-m", "not property", "-q", "-x"]\n')
 
 
+def _check_modules(modules):
+    unknown = [m for m in modules if m not in MODULES]
+    if unknown:
+        raise ValueError(f"modules: {unknown} are not among the mutated method modules {list(MODULES)}")
+
+
 def prepare(work, modules=GROUPS["methods"][0], tests=TESTS) -> Path:
     """Copy the repository's sources and tests into ``work`` with a mutmut configuration for ``modules``.
 
@@ -121,9 +127,7 @@ def prepare(work, modules=GROUPS["methods"][0], tests=TESTS) -> Path:
     ...     print((w / "pyproject.toml").read_text().split("[tool.mutmut]")[1].splitlines()[1])
     source_paths = ["rgo/poly.py"]
     """
-    unknown = [m for m in modules if m not in MODULES]
-    if unknown:
-        raise ValueError(f"modules: {unknown} are not among the mutated method modules {list(MODULES)}")
+    _check_modules(modules)
     work = Path(work)
     if work.exists():
         shutil.rmtree(work)
@@ -341,9 +345,7 @@ def run(work, out_csv, out_md, *, modules=MODULES, max_children=2) -> list[dict]
     list of dict
         The rows written to ``out_csv``.
     """
-    unknown = [m for m in modules if m not in MODULES]
-    if unknown:
-        raise ValueError(f"modules: {unknown} are not among the mutated method modules {list(MODULES)}")
+    _check_modules(modules)
     mutmut = Path(sys.executable).with_name("mutmut")
     env = dict(os.environ, MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1", RGO_HYPOTHESIS="mutation")
     env.pop("RGO_BUILD", None)
