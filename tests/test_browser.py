@@ -225,6 +225,16 @@ ALL_RUN = f"""() => {{
     return prompts.length > 0 && prompts.every(t => /\\[\\d+\\]/.test(t));
 }}"""
 
+# the figures (image/png outputs) in the notebook's model, and whether the page shows as many, each loaded
+FIGURES_IN_MODEL = """() => window.jupyterapp.shell.currentWidget.content.widgets
+    .filter(c => c.model.type === 'code')
+    .map(c => c.model.outputs.toJSON().filter(o => o.data && o.data['image/png']).length)
+    .reduce((a, b) => a + b, 0)"""
+FIGURES_DRAWN = f"""() => {{
+    const p = {PANEL};
+    const shown = p ? [...p.querySelectorAll('.jp-OutputArea-output img')].filter(i => i.complete) : [];
+    return shown.length > 0 && shown.length === ({FIGURES_IN_MODEL})();
+}}"""
 
 OPEN = """async path => {
     await window.jupyterapp.started;
@@ -284,9 +294,14 @@ def test_chapter_notebook_shows_its_figures(lab_page):
     errors = panel.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']")
     tracebacks = [t for t in errors.all_inner_texts() if "Traceback" in t or "Error" in t]
     assert not tracebacks, f"the notebook failed in JupyterLab:\n{tracebacks[0][-2000:]}"
+    # a cell's prompt is numbered once its reply is in, its outputs in the notebook's model by then; the page draws
+    # them after (seen under load: one of two figures on the page when the last prompt was numbered)
+    _poll(page, FIGURES_DRAWN, what="the page to draw every figure in 03_mechanics.ipynb's outputs")
     images = panel.locator(".jp-OutputArea-output img")
+    figures_in_model = page.evaluate(FIGURES_IN_MODEL)
     # Chapter 3 draws Fig 3.7 and Fig 3.x1; with MPLBACKEND=Agg inherited by the kernel, none would appear
-    assert images.count() >= 2, f"{images.count()} figures shown in 03_mechanics.ipynb, expected Figs 3.7 and 3.x1"
+    assert figures_in_model >= 2, f"{figures_in_model} figures in 03_mechanics.ipynb's outputs, expected Figs 3.7 and 3.x1"
+    assert images.count() == figures_in_model, f"{images.count()} of {figures_in_model} figures shown"
     for i in range(images.count()):
         assert images.nth(i).get_attribute("src").startswith("data:image/png;base64,")
 
