@@ -56,6 +56,9 @@ IDLE = """() => {
 }"""
 #: whether the notebook the live book shows has changes not yet saved (its document model's dirty flag)
 DIRTY = "() => window.jupyterapp.shell.currentWidget.context.model.dirty"
+# the notebook's model holds ``marker`` in its first code cell
+EDITED = """marker => window.jupyterapp.shell.currentWidget.content.widgets
+    .some(c => c.model.type === 'code' && c.model.sharedModel.getSource().includes(marker))"""
 
 
 @pytest.fixture(scope="module")
@@ -371,7 +374,9 @@ def test_work_in_a_live_notebook_is_kept_across_a_reload_and_goes_home_by_downlo
     editor.click()
     page.keyboard.press("Control+End")
     page.keyboard.type(f"\n{marker}")
-    _poll(page, DIRTY, timeout_ms=5_000, what="the edit to mark the notebook modified")
+    # the edit is in the notebook's model (a state that lasts: "modified" lasts only until the next autosave, two
+    # seconds at most, which a poll on a loaded machine can miss), then saved: the model no longer modified
+    _poll(page, EDITED, marker, what="the edit to reach the notebook's model")
     t0 = time.monotonic()
     _poll(page, f"() => !({DIRTY})()", timeout_ms=15_000, what="the edit to be saved in the browser (autosave)")
     saved_s = time.monotonic() - t0
