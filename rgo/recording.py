@@ -17,9 +17,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import checks
+from . import checks, ident
 
-__all__ = ["Recording", "RecordingError", "read", "from_arrays", "JITTER"]
+__all__ = ["Recording", "RecordingError", "read", "from_arrays", "identify", "Identification", "JITTER",
+           "FIT_MIN_PERCENT", "LEVEL"]
+
+#: the least fit (MATLAB ``compare``'s, on the validation part, simulated from rest) a validated model reaches
+FIT_MIN_PERCENT = 70.0
+
+#: the confidence level of the residual tests a validated model passes (each p-value at least 1 - LEVEL)
+LEVEL = 0.95
 
 #: the relative spread of the time steps still taken as uniform sampling (a logger's rounding of its clock)
 JITTER = 0.01
@@ -295,3 +302,151 @@ def _finish(u, y, Ts, detrend, src, columns) -> Recording:
             offsets[key], slopes[key] = 0.0, 0.0
         out[key] = x - offsets[key] - slopes[key] * t
     return Recording(out["u"], out["y"], float(Ts), t, offsets, slopes, detrend, src, columns)
+
+
+@dataclass(frozen=True)
+class Identification:
+    """A model identified from a recording and judged on its validation part.
+
+    Parameters
+    ----------
+    model : rgo.ident.ARXModel
+        The model, fitted to the estimation part.
+    estimation, validation : Recording
+        The two parts.
+    scan : pandas.DataFrame or None
+        :func:`rgo.ident.order_scan`'s table where the structure was chosen by a scan, else None.
+    fit_percent : float
+        MATLAB ``compare``'s fit 100 (1 - |y - y_sim| / |y - mean y|) on the validation part, the model simulated
+        from rest.
+    simulated : numpy.ndarray
+        That simulation.
+    residuals : rgo.ident.ResidualTest
+        The residual tests on the validation part.
+    fit_min_percent, level : float
+        The thresholds the verdict used.
+    """
+
+    model: ident.ARXModel
+    estimation: Recording
+    validation: Recording
+    scan: object
+    fit_percent: float
+    simulated: np.ndarray
+    residuals: ident.ResidualTest
+    fit_min_percent: float
+    level: float
+
+    @property
+    def validated(self) -> bool:
+        """True when the fit reaches :attr:`fit_min_percent` and the residuals pass both portmanteau tests (whiteness
+        and independence of the input) at :attr:`level`."""
+        return bool(self.fit_percent >= self.fit_min_percent and self.residuals.white and self.residuals.independent)
+
+    def verdict(self) -> str:
+        """One sentence: validated or not, and which test failed."""
+        r, fails = self.residuals, []
+        if self.fit_percent < self.fit_min_percent:
+            fails.append(f"its fit {self.fit_percent:.1f} % is below {self.fit_min_percent:g} %")
+        if not r.white:
+            fails.append(f"its residuals are not white (Ljung-Box p = {r.whiteness_p:.2g} < {1 - r.level:.2g})")
+        if not r.independent:
+            fails.append(f"its residuals depend on the input (p = {r.independence_p:.2g} < {1 - r.level:.2g})")
+        m = self.model
+        name = f"{m.method.upper()}({m.na}, {m.nb}, {m.nk})"
+        if not fails:
+            return (f"{name} is validated: fit {self.fit_percent:.1f} % >= {self.fit_min_percent:g} %, whiteness p = "
+                    f"{r.whiteness_p:.2g}, independence p = {r.independence_p:.2g} (both >= {1 - r.level:.2g})")
+        return f"{name} is NOT validated: " + "; ".join(fails)
+
+    def record(self) -> dict:
+        """The model as plain numbers: what ``model.json`` holds.
+
+        Returns
+        -------
+        dict
+            ``A``, ``B``, ``Ts``, ``na``, ``nb``, ``nk``, ``method``, ``detrend``, ``offsets`` and ``slopes`` (``u``,
+            ``y``), ``cov``, ``fit_percent``, ``validation_fraction``, ``residuals`` (``whiteness_p``,
+            ``independence_p``, ``white``, ``independent``, ``level``), ``fit_min_percent``, ``validated``,
+            ``verdict``, ``source`` and ``columns``.
+        """
+        m, r, est, val = self.model, self.residuals, self.estimation, self.validation
+        fl = lambda v: [float(x) for x in np.ravel(v)]
+        return {"A": fl(m.A), "B": fl(m.B), "Ts": float(m.Ts), "na": m.na, "nb": m.nb, "nk": m.nk,
+                "method": m.method, "detrend": est.detrend, "offsets": dict(est.offsets), "slopes": dict(est.slopes),
+                "cov": [fl(row) for row in np.atleast_2d(m.cov)], "fit_percent": float(self.fit_percent),
+                "validation_fraction": val.n / (est.n + val.n), "estimation_samples": est.n,
+                "validation_samples": val.n,
+                "residuals": {"whiteness_p": float(r.whiteness_p), "independence_p": float(r.independence_p),
+                              "white": r.white, "independent": r.independent, "level": float(r.level)},
+                "fit_min_percent": float(self.fit_min_percent), "validated": self.validated,
+                "verdict": self.verdict(), "source": est.source, "columns": dict(est.columns)}
+
+
+def identify(rec, *, validation, orders=None, na_range=None, nb_range=None, nk_range=None, method="arx",
+             fit_min_percent=FIT_MIN_PERCENT, level=LEVEL, max_lag=25) -> Identification:
+    """Identify a model from a recording and judge it on its validation part: Chapter 5's chain on one's own data.
+
+    The structure is the one given (``orders``), or chosen by a scan of ARX structures on the validation part's
+    one-step loss (:func:`rgo.ident.order_scan`, :func:`rgo.ident.select_structure`, FPE and AIC beside it); the
+    model is fitted to the estimation part by least squares (``"arx"``) or as an output-error model (``"oe"``,
+    consistent under output noise); the validation part gives the fit in simulation and the residual tests.
+
+    Parameters
+    ----------
+    rec : Recording
+        The recording (:func:`read`).
+    validation : float
+        The fraction of the samples, at the end, kept for validation.
+    orders : tuple of int, optional
+        ``(na, nb, nk)``; without it, the ranges are scanned.
+    na_range, nb_range, nk_range : iterable of int, optional
+        The scan's structures (all three needed without ``orders``).
+    method : str
+        ``"arx"`` or ``"oe"`` (its F in the model's A, ``na`` its degree).
+    fit_min_percent, level : float
+        The verdict's thresholds (:data:`FIT_MIN_PERCENT`, :data:`LEVEL`).
+    max_lag : int
+        Lags of the residual tests.
+
+    Returns
+    -------
+    Identification
+        The model, the parts, the scan, the fit, the residual tests and the verdict.
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(0)
+    >>> u = rng.choice([-1.0, 1.0], 600)
+    >>> A, B = [1, -0.7], [0, 0, 0.5]                   # A y = B u + e: an ARX plant with one sample of extra delay
+    >>> y = ident.simulate(A, B, u) + ident.simulate(A, [1], 0.05 * rng.standard_normal(600))
+    >>> res = identify(from_arrays(u, y, Ts=0.1), validation=0.3, na_range=range(1, 3), nb_range=range(1, 3),
+    ...                nk_range=range(1, 4))
+    >>> (res.model.na, res.model.nb, res.model.nk), round(res.fit_percent), res.validated
+    ((1, 1, 2), 85, True)
+    """
+    if not isinstance(rec, Recording):
+        raise TypeError(f"rec must be a Recording (rgo.recording.read or from_arrays), got {type(rec).__name__}")
+    if method not in ("arx", "oe"):
+        raise ValueError(f"method must be 'arx' (least squares) or 'oe' (output error), got {method!r}")
+    fit_min = checks.real("fit_min_percent", fit_min_percent)
+    est, val = rec.split(validation)
+    scan = None
+    if orders is None:
+        if na_range is None or nb_range is None or nk_range is None:
+            raise ValueError("orders must be (na, nb, nk), or na_range, nb_range and nk_range all given for a scan")
+        ranges = [list(r) for r in (na_range, nb_range, nk_range)]
+        if not all(ranges):
+            raise ValueError("na_range, nb_range and nk_range must each hold at least one order")
+        est.check_structure(*(max(r) for r in ranges))                 # the largest structure scanned
+        scan = ident.order_scan(est.u, est.y, val.u, val.y, *ranges, rec.Ts)
+        orders = ident.select_structure(scan)
+    if not isinstance(orders, (tuple, list)) or len(orders) != 3:
+        raise ValueError(f"orders must be (na, nb, nk), got {orders!r}")
+    na, nb, nk = (checks.integer(k, v, lo) for k, v, lo in zip(("na", "nb", "nk"), orders, (0, 1, 1)))
+    est.check_structure(na, nb, nk)
+    model = ident.arx(est.u, est.y, na, nb, nk, rec.Ts) if method == "arx" else \
+        ident.oe(est.u, est.y, nb, na, nk, rec.Ts)
+    sim = ident.simulate(model.A, model.B, val.u)
+    return Identification(model, est, val, scan, ident.fit_percent(val.y, sim), sim,
+                          ident.residual_test(model, val.u, val.y, max_lag=max_lag, level=level), fit_min, level)

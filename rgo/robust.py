@@ -683,15 +683,16 @@ def _stack_conv(P, q):
     return out
 
 
-def _stacked_characteristic(A_stack, B_stack, F, G):
-    """Rows of (A_i (1 - z^-1)) F + B_i G, normalised to a leading 1, with all-zero trailing columns dropped."""
+def _stacked_characteristic(A_stack, B_stack, F, G, integrator=True):
+    """Rows of (A_i (1 - z^-1)) F + B_i G (A_i F + B_i G without the integrator), normalised to a leading 1, with
+    all-zero trailing columns dropped."""
     A_stack, B_stack = (np.atleast_2d(checks.array(n, v, ndim=(1, 2))) for n, v in (("A_stack", A_stack), ("B_stack", B_stack)))
     F, G = poly.check("F", F, monic=True), poly.check("G", G)
     if A_stack.shape[0] != B_stack.shape[0]:
         raise ValueError(f"A_stack and B_stack must have the same number of rows, got {A_stack.shape[0]} and {B_stack.shape[0]}")
     if not np.allclose(A_stack[:, 0], 1):
         raise ValueError("every A in A_stack must be monic")
-    Ai = _stack_conv(A_stack, np.array([1.0, -1.0]))
+    Ai = _stack_conv(A_stack, np.array([1.0, -1.0])) if integrator else A_stack
     c1 = _stack_conv(Ai, F)
     c2 = _stack_conv(B_stack, G)
     m = max(c1.shape[1], c2.shape[1])
@@ -721,7 +722,11 @@ def stacked_max_roots(A_stack, B_stack, F, G) -> np.ndarray:
     numpy.ndarray of shape (n,)
         The largest root magnitude per plant.
     """
-    c = _stacked_characteristic(A_stack, B_stack, F, G)
+    return _companion_max_roots(_stacked_characteristic(A_stack, B_stack, F, G))
+
+
+def _companion_max_roots(c):
+    """The largest root magnitude of each row of monic characteristic polynomials, by companion matrices."""
     k = c.shape[1] - 1
     comp = np.zeros((c.shape[0], k, k))
     comp[:, 0, :] = -c[:, 1:]
@@ -784,7 +789,7 @@ def stacked_stable(A_stack, B_stack, F, G) -> np.ndarray:
     return schur_cohn_stable(_stacked_characteristic(A_stack, B_stack, F, G))
 
 
-def monte_carlo(theta, cov, controllers, n=10000, seed=0, *, na, nk, max_roots=False) -> pd.DataFrame:
+def monte_carlo(theta, cov, controllers, n=10000, seed=0, *, na, nk, integral=None, max_roots=False) -> pd.DataFrame:
     """Fraction of plants drawn from N(theta, cov) (ARX parameters [a.., b..]) that each controller keeps stable.
 
     Stability is decided by the Schur-Cohn test on the whole stack at once (:func:`stacked_stable`); the roots
@@ -797,13 +802,17 @@ def monte_carlo(theta, cov, controllers, n=10000, seed=0, *, na, nk, max_roots=F
     cov : array_like
         Their covariance.
     controllers : dict
-        name -> (F, G, P), as :func:`rgo.design.controller_family` returns ((F, G) is enough).
+        name -> an :class:`rgo.rst.Controller` (its R and S, as designed, integral or not), or the thesis's
+        (F, G, P) as :func:`rgo.design.controller_family` returns them ((F, G) is enough), with ``integral`` said.
     n : int
         Plants drawn.
     seed : int
         The random seed.
     na, nk : int
         Degree of A and delay of B: the identified model's own (the thesis's notebooks pass its 4 and 2).
+    integral : bool, optional
+        For (F, G) entries, whether the loop puts the integrator 1 - z^-1 in front of F (the thesis's loop:
+        R = (1 - z^-1) F, S = G) or not (R = F, S = G); required where an entry is a tuple, unused for a Controller.
     max_roots : bool
         Also report the median of the largest closed-loop root (companion matrices and ``eigvals``; slower).
 
@@ -811,6 +820,18 @@ def monte_carlo(theta, cov, controllers, n=10000, seed=0, *, na, nk, max_roots=F
     -------
     pandas.DataFrame
         One row per controller: ``controller``, ``stable_fraction`` (and ``median_max_root``).
+
+    Examples
+    --------
+    >>> from rgo import rst
+    >>> K = rst.rst_design(([1, -0.5], [0, 1.0]), [0.3], integral=False, Ts=0.1)
+    >>> t = monte_carlo([-0.5, 1.0], np.diag([1e-4, 1e-4]), {"K": K}, n=200, na=1, nk=1)
+    >>> float(t.stable_fraction[0])
+    1.0
+    >>> monte_carlo([-0.5, 1.0], np.diag([1e-4, 1e-4]), {"K": (K.R, K.S)}, n=200, na=1, nk=1)
+    Traceback (most recent call last):
+    ...
+    ValueError: integral must be True or False where a controller is given as (F, G): whether the loop adds 1 - z^-1 in front of F (the thesis's loop) or not (F, G are then R, S); got None
     """
     theta = checks.array("theta", theta)
     cov = checks.array("cov", cov, ndim=2)
@@ -822,15 +843,33 @@ def monte_carlo(theta, cov, controllers, n=10000, seed=0, *, na, nk, max_roots=F
     na, nk = checks.integer("na", na), checks.integer("nk", nk, 1)
     if na >= theta.size:
         raise ValueError(f"na = {na} leaves no b parameter in theta (of {theta.size})")
-    controllers = _controllers(controllers)
+    loops = _rs_controllers(controllers, integral)
     rng = np.random.default_rng(seed)
     draws = rng.multivariate_normal(theta, cov, size=n, method="eigh")
     A_stack = np.column_stack([np.ones(n), draws[:, :na]])
     B_stack = np.column_stack([np.zeros((n, nk)), draws[:, na:]])
     rows = []
-    for name, (F, G) in controllers.items():
-        row = {"controller": name, "stable_fraction": float(np.mean(stacked_stable(A_stack, B_stack, F, G)))}
+    for name, (R, S, integrator) in loops.items():
+        c = _stacked_characteristic(A_stack, B_stack, R, S, integrator=integrator)
+        row = {"controller": name, "stable_fraction": float(np.mean(schur_cohn_stable(c)))}
         if max_roots:
-            row["median_max_root"] = float(np.median(stacked_max_roots(A_stack, B_stack, F, G)))
+            row["median_max_root"] = float(np.median(_companion_max_roots(c)))
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _rs_controllers(controllers, integral) -> dict:
+    """name -> (R or F, S or G, whether the loop adds 1 - z^-1): a Controller's own R and S, or (F, G) with
+    ``integral`` said."""
+    from .rst import Controller
+    if not isinstance(controllers, dict):
+        raise TypeError(f"controllers must be a dict name -> rgo.rst.Controller or (F, G), got "
+                        f"{type(controllers).__name__}")
+    designed = {k: c for k, c in controllers.items() if isinstance(c, Controller)}
+    tuples = _controllers({k: c for k, c in controllers.items() if k not in designed})
+    if tuples and not isinstance(integral, bool):
+        raise ValueError("integral must be True or False where a controller is given as (F, G): whether the loop "
+                         "adds 1 - z^-1 in front of F (the thesis's loop) or not (F, G are then R, S); got "
+                         f"{integral!r}")
+    return {k: (designed[k].R, designed[k].S, False) if k in designed else (*tuples[k], integral)
+            for k in controllers}

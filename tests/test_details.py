@@ -909,24 +909,26 @@ def test_monte_carlo_against_draws_judged_by_their_roots():
     cov = np.diag([4e-3, 3e-3, 1e-3, 1e-3, 2e-3, 2e-3])
     Ai = np.convolve(np.r_[1.0, theta[:4]], [1.0, -1.0])
     F, G = design.diophantine(Ai, np.r_[0.0, 0.0, theta[4:]], design.poly_from_roots([0.8, 0.7, 0.6, 0.5, 0.3, 0.2]))
-    t = robust.monte_carlo(theta, cov, {"c": (F, G)}, na=4, nk=2)
+    t = robust.monte_carlo(theta, cov, {"c": (F, G)}, na=4, nk=2, integral=True)
     assert list(t.columns) == ["controller", "stable_fraction"] and t["controller"].tolist() == ["c"]
     draws = np.random.default_rng(0).multivariate_normal(theta, cov, size=10000, method="eigh")
     frac, med = _stable_by_roots(draws, 4, 2, F, G)
     assert 0.05 < frac < 0.95 and t["stable_fraction"][0] == pytest.approx(frac)
-    t = robust.monte_carlo(theta[1:], cov[1:, 1:], {"c": (F, G, None)}, n=300, seed=5, na=3, nk=1, max_roots=True)
+    t = robust.monte_carlo(theta[1:], cov[1:, 1:], {"c": (F, G, None)}, n=300, seed=5, na=3, nk=1, integral=True,
+                           max_roots=True)
     draws = np.random.default_rng(5).multivariate_normal(theta[1:], cov[1:, 1:], size=300, method="eigh")
     frac, med = _stable_by_roots(draws, 3, 1, F, G)
     assert list(t.columns) == ["controller", "stable_fraction", "median_max_root"]
     assert t["stable_fraction"][0] == pytest.approx(frac) and t["median_max_root"][0] == pytest.approx(med)
-    assert robust.monte_carlo(theta, cov, {"c": (F, G)}, n=1, na=4, nk=2)["stable_fraction"][0] in (0.0, 1.0)
-    assert robust.monte_carlo(theta, cov, {"c": (F, G)}, n=5, na=0, nk=1)["stable_fraction"].size == 1
+    assert robust.monte_carlo(theta, cov, {"c": (F, G)}, n=1, na=4, nk=2, integral=True)["stable_fraction"][0] in (0.0, 1.0)
+    assert robust.monte_carlo(theta, cov, {"c": (F, G)}, n=5, na=0, nk=1, integral=True)["stable_fraction"].size == 1
     with pytest.raises(ValueError, match=r"^na = 6 leaves no b parameter in theta \(of 6\)$"):
-        robust.monte_carlo(theta, cov, {"c": (F, G)}, na=6, nk=2)
+        robust.monte_carlo(theta, cov, {"c": (F, G)}, na=6, nk=2, integral=True)
     for bad in (np.diag([1.0, 1, 1, 1, 1, -1e-3]), np.triu(np.ones((6, 6)))):
         with pytest.raises(ValueError, match=r"^cov must be a symmetric positive semi-definite covariance matrix$"):
-            robust.monte_carlo(theta, bad, {"c": (F, G)}, na=4, nk=2)
-    robust.monte_carlo(theta, np.diag([1.0, 1, 1, 1, 1, -1e-13]), {"c": (F, G)}, n=2, na=4, nk=2)   # rounding: accepted
+            robust.monte_carlo(theta, bad, {"c": (F, G)}, na=4, nk=2, integral=True)
+    robust.monte_carlo(theta, np.diag([1.0, 1, 1, 1, 1, -1e-13]), {"c": (F, G)}, n=2, na=4, nk=2,
+                       integral=True)   # rounding: accepted
 
 
 def test_controller_by_order():
@@ -1094,7 +1096,7 @@ def test_monte_carlo_accepts_a_covariance_negative_by_rounding_only():
     from rgo import robust
     theta = np.array([-0.5, 1.0])
     F, G = design.diophantine([1.0, -1.5, 0.5], [0.0, 1.0], [1.0, -0.6, 0.08])
-    ok = robust.monte_carlo(theta, np.diag([1e-4, -4e-13]), {"c": (F, G)}, n=3, na=1, nk=1)
+    ok = robust.monte_carlo(theta, np.diag([1e-4, -4e-13]), {"c": (F, G)}, n=3, na=1, nk=1, integral=True)
     assert ok["stable_fraction"].tolist() == [1.0]
 
 
@@ -1187,3 +1189,34 @@ def test_a_friction_leg_that_sticks_again_after_moving():
         got = [leg.step(u) for u in us]
         want, held = _friction_reference(A, B, us, 0.15, 0.4, rest, 10.0)
         assert held[3:].count(True) > 0 and np.allclose(got, want, atol=1e-15) and leg.held == held, rest
+
+
+def test_monte_carlo_takes_controllers_as_designed_integral_or_not():
+    """Issue 44: an integral=False design, a design with the integrator, and (F, G) tuples with ``integral`` said,
+    each judged on the same draws by the roots of A R + B S computed here plant by plant with numpy.roots."""
+    from rgo import robust, rst
+    theta, cov = np.array([-1.5, 0.7, 0.5, 0.3]), np.diag([0.04] * 4)                  # ARX(2, 2, 1)
+    A, B = np.r_[1.0, theta[:2]], np.r_[0.0, theta[2:]]
+    roots = [0.5, 0.4, 0.3, 0.2]
+    K0 = rst.rst_design((A, B), roots[:3], integral=False, Ts=0.1)
+    K1 = rst.rst_design((A, B), roots, integral=True, Ts=0.1)
+    draws = np.random.default_rng(3).multivariate_normal(theta, cov, size=400, method="eigh")
+
+    def by_roots(R, S):
+        # A R + B S in ascending powers of z^-1: its coefficients are the z-polynomial's, highest power first
+        c = [np.polyadd(np.convolve(np.r_[1.0, d[:2]], R)[::-1], np.convolve(np.r_[0.0, d[2:]], S)[::-1])[::-1]
+             for d in draws]
+        return np.mean([np.abs(np.roots(p)).max() < 1 for p in c])
+    t = robust.monte_carlo(theta, cov, {"P": K0, "PI": K1}, n=400, seed=3, na=2, nk=1)
+    assert t.stable_fraction.tolist() == pytest.approx([by_roots(K0.R, K0.S), by_roots(K1.R, K1.S)])
+    assert 0.5 < t.stable_fraction[0] < 1 and 0.5 < t.stable_fraction[1] < 1     # the draws reach instability
+    as_tuples = robust.monte_carlo(theta, cov, {"P": (K0.R, K0.S), "PI": (K1.F, K1.G)}, n=400, seed=3, na=2, nk=1,
+                                   integral=False)
+    assert as_tuples.stable_fraction[0] == t.stable_fraction[0]
+    assert as_tuples.stable_fraction[1] == pytest.approx(by_roots(K1.F, K1.G))
+    with_integrator = robust.monte_carlo(theta, cov, {"PI": (K1.F, K1.G)}, n=400, seed=3, na=2, nk=1, integral=True)
+    assert with_integrator.stable_fraction[0] == t.stable_fraction[1]
+    with pytest.raises(ValueError, match="^integral must be True or False where a controller is given as"):
+        robust.monte_carlo(theta, cov, {"PI": (K1.F, K1.G)}, n=4, na=2, nk=1)
+    with pytest.raises(TypeError, match="^controllers must be a dict"):
+        robust.monte_carlo(theta, cov, [K1], n=4, na=2, nk=1)

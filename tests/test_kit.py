@@ -1,6 +1,7 @@
 """The course kit: assignments of several graded parts in nbgrader's format, graders that reject typical wrong
 answers, student versions without solutions, the book index."""
 import ast
+import re
 
 import nbformat
 import numpy as np
@@ -504,3 +505,116 @@ def test_06b_a_checks_the_bandwidth_to_one_percent_and_the_settling_time_to_one_
     assert not grade.check("06b_closed_loop_poles", "a", (bw * 0.97, settle)).ok
     assert grade.check("06b_closed_loop_poles", "a", (bw, settle + 0.9 * Ts)).ok
     assert not grade.check("06b_closed_loop_poles", "a", (bw, settle + 1.5 * Ts)).ok
+
+
+# ---------------------------------------------------------------- each part holds to what its task says
+#: a task's stated relative tolerance ("each checked to 0.1 % of its value")
+_STATED = re.compile(r"checked to ([0-9.e-]+) % of its value")
+
+
+def _task_text(path, part):
+    nb = nbformat.read(path, as_version=4)
+    return " ".join(next(c.source for c in nb.cells if _nbg(c).get("grade_id") == f"task-{part}").split())
+
+
+def _scaled(v, factor):
+    """Every number of an answer times ``factor`` (booleans, strings and dict keys as they are)."""
+    if isinstance(v, (bool, np.bool_, str)) or v is None:
+        return v
+    if isinstance(v, dict):
+        return {k: _scaled(x, factor) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return type(v)(_scaled(x, factor) for x in v)
+    return (np.asarray(v) * factor).tolist() if isinstance(v, np.ndarray) else v * factor
+
+
+def _changed(v):
+    """An exact answer changed in every entry: each boolean negated, each count one more."""
+    if isinstance(v, dict):
+        return {k: _changed(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return type(v)(_changed(x) for x in v)
+    if isinstance(v, (bool, np.bool_)):
+        return not v
+    return v + 1 if isinstance(v, int) else v
+
+
+@pytest.mark.parametrize("name", list(grade.ASSIGNMENTS))
+def test_each_students_solution_scores_and_each_part_holds_to_the_tolerance_its_task_states(name):
+    """For the standard variant and two students' own: the solution, run as the autograder runs it, scores every
+    point (``solution_answers`` asserts it), and each part graded alone takes it. A part whose task states a
+    relative tolerance takes the answer moved by half of it and refuses it moved by three times it; a part checked
+    exactly refuses the answer with every entry changed (verdicts turned round, counts one more); a choice refuses
+    every other option."""
+    path, a = NOTEBOOK_DIR / "exercises" / f"{name}.ipynb", grade.ASSIGNMENTS[name]
+    tasks = {k: _task_text(path, k) for k in a.parts}
+    for student in (None, *SOME_STUDENTS[:2]):
+        answers = {k: _plain(v) for k, v in solution_answers(path, student).items()}
+        variant = grade.variant(name, student)
+        for k, part in a.parts.items():
+            extra = {"roots": answers[part.carries]} if part.carries else {}
+
+            def verdict(answer):
+                return grade.check(name, k, answer, **extra, **variant)
+            right = verdict(answers[k])
+            assert right.ok, f"{name} ({k}) for {student}: the solution's answer is refused: {right}"
+            stated = _STATED.search(tasks[k])
+            if stated:
+                rtol = float(stated.group(1)) / 100
+                near, far = verdict(_scaled(answers[k], 1 + rtol / 2)), verdict(_scaled(answers[k], 1 + 3 * rtol))
+                assert near.ok, f"{name} ({k}) for {student}: refused within half its stated {stated.group(1)} %"
+                assert not far.ok and far.hint, f"{name} ({k}) for {student}: took three times its stated tolerance"
+            elif "checked exactly" in tasks[k]:
+                wrong = verdict(_changed(answers[k]))
+                assert not wrong.ok and "entr" in str(wrong), f"{name} ({k}): took every entry changed"
+            elif part.kind == "choice" and part.options:        # one option, or one for each of several things
+                given = answers[k] if isinstance(answers[k], dict) else {None: answers[k]}
+                for thing, right_option in given.items():
+                    for o in set(part.options) - {right_option}:
+                        other = o if thing is None else {**given, thing: o}
+                        assert not verdict(other).ok, f"{name} ({k}) for {student}: took {other!r} too"
+
+
+#: the Table 5.3 models a variant may design on, and the ids whose variants are drawn below
+_MODELS = set(range(1, 6))
+_MANY = [f"s{i:04d}" for i in range(300)]
+
+
+@pytest.mark.parametrize("name", list(grade.ASSIGNMENTS))
+def test_the_variants_drawn_for_many_students_vary_and_keep_their_shape(name):
+    """300 students' variants: each has the standard variant's settings and their types, a model is one of Table
+    5.3's five and every one of them is drawn, the models compared against are the other four, roots are inside
+    the unit circle in conjugate pairs, and every setting takes at least two values over the class."""
+    a = grade.ASSIGNMENTS[name]
+    drawn = [grade.variant(name, s) for s in _MANY]
+    assert grade.variant(name, _MANY[0]) == drawn[0], "the same id must draw the same variant"
+    for v in drawn:
+        assert set(v) == set(a.variant), f"{name}: a variant with settings {sorted(v)}"
+        for key, value in v.items():
+            assert type(value) is type(a.variant[key]) or {type(value), type(a.variant[key])} <= {int, float}, key
+            if "roots" in key:
+                z = np.array(value, dtype=complex)
+                assert np.all(np.abs(z) < 1), f"{name}: {key} {value} not inside the unit circle"
+                assert np.allclose(np.sort_complex(z), np.sort_complex(z.conj())), f"{name}: {key} not in pairs"
+        model = next((v[k] for k in ("model", "design_model", "exp") if k in v), None)
+        if "others" in v:
+            assert set(v["others"]) == _MODELS - {model} and list(v["others"]) == sorted(v["others"])
+    for key in a.variant:
+        values = {repr(grading.hashable(v[key])) for v in drawn}
+        assert len(values) >= 2, f"{name}: every student gets {key} = {values}"
+    for key in ("model", "design_model"):
+        if key in a.variant:
+            assert {v[key] for v in drawn} == _MODELS, f"{name}: the models drawn are {sorted({v[key] for v in drawn})}"
+
+
+@pytest.mark.parametrize("values, trend", [
+    ([1, 2, 3], "rises"), ([3, 2, 1], "falls"), ([1, 3, 2], "rises-then-falls"), ([3, 1, 2], "falls-then-rises"),
+    ([1, 3, 2, 4], "other"), ([2, 2, 2], "flat"), ([1, 2, 2, 3], "other"), ([1, 1 + 1e-9, 1 - 1e-9], "flat"),
+    ([1, 1 + 1e-5, 1 + 2e-5], "rises"), ([-3, -2, -1], "rises"), ([5, 1, 1.5, 2, 2.5], "falls-then-rises"),
+])
+def test_a_trend_is_read_from_the_signs_of_its_steps(values, trend):
+    """Sequences read by eye: a step below a millionth of the largest magnitude is no move."""
+    assert grading.trend_choice(trend, values, name="(t)").ok
+    for other in set(grading.TRENDS) - {trend}:
+        fb = grading.trend_choice(other, values, name="(t)")
+        assert not fb.ok and fb.hint, (values, other)

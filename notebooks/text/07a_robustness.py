@@ -380,7 +380,8 @@ m1 = ident.arx(d.u_V, d.y_V, 4, 4, 2, robust.TS)
 theta = np.r_[m1.A[1:], m1.B[2:]]
 studies = []
 for scale in covariance_scales:
-    mc = robust.monte_carlo(theta, m1.cov * scale**2, C, n=monte_carlo_plants, seed=seed, na=m1.na, nk=m1.nk)
+    mc = robust.monte_carlo(theta, m1.cov * scale**2, C, n=monte_carlo_plants, seed=seed, na=m1.na, nk=m1.nk,
+                            integral=True)
     studies.append(mc.assign(**{"standard errors x": scale}))
 mc = pd.concat(studies, ignore_index=True)
 stable = mc.pivot(index="controller", columns="standard errors x", values="stable_fraction").loc[list(C)]

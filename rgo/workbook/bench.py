@@ -518,5 +518,5 @@ def _bench_monte_carlo():
     Ai, B, T, C = robust.thesis_design()
     A1, B1 = data.table_5_3_model(1)
     theta = np.r_[A1[1:], B1[2:]]
-    robust.monte_carlo(theta, np.diag((theta * 0.01) ** 2), C, n=10000, seed=0, na=4, nk=2)
+    robust.monte_carlo(theta, np.diag((theta * 0.01) ** 2), C, n=10000, seed=0, na=4, nk=2, integral=True)
 
