@@ -28,7 +28,8 @@ TEST_JOBS   ?= 2
 NOTEBOOKS   := $(sort $(wildcard notebooks/[0-9][0-9]*.ipynb))
 NAMES       := $(patsubst notebooks/%.ipynb,%,$(NOTEBOOKS))
 EXECUTED    := $(patsubst %,$(BUILD)/notebooks/%.ipynb,$(NAMES))
-PARTS       := $(patsubst %,$(BUILD)/ledger.d/%.csv,$(NAMES))
+# a chapter on a recording of another rig (rgo.workbook.notebook.OWN_DATA) records no thesis claim: no ledger part
+PARTS       := $(patsubst %,$(BUILD)/ledger.d/%.csv,$(filter-out 08_your_recording,$(NAMES)))
 RGO_SRC     := $(wildcard rgo/*.py rgo/*/*.py rgo/*/*/*.py) pyproject.toml
 DATA_FILES  := $(shell find data -type f -not -name '*.md' 2>/dev/null)
 

@@ -450,3 +450,175 @@ def identify(rec, *, validation, orders=None, na_range=None, nb_range=None, nk_r
     sim = ident.simulate(model.A, model.B, val.u)
     return Identification(model, est, val, scan, ident.fit_percent(val.y, sim), sim,
                           ident.residual_test(model, val.u, val.y, max_lag=max_lag, level=level), fit_min, level)
+
+
+def identification_figure(res):
+    """The identification at a glance: the recording with its two parts, the validation part against the model's
+    simulation (MATLAB ``compare``), and the residual correlations with their band (MATLAB ``resid``).
+
+    Parameters
+    ----------
+    res : Identification
+        :func:`identify`'s result.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Four axes: input, output, comparison, correlations.
+    """
+    import matplotlib.pyplot as plt
+
+    if not isinstance(res, Identification):
+        raise TypeError(f"res must be an Identification (rgo.recording.identify), got {type(res).__name__}")
+    est, val, m, r = res.estimation, res.validation, res.model, res.residuals
+    fig, ax = plt.subplots(4, 1, figsize=(8, 9), constrained_layout=True)  # pragma: no mutate
+    for a, key, label in ((ax[0], "u", "input"), (ax[1], "y", "output")):
+        a.plot(est.t, getattr(est, key), lw=0.8, label=f"estimation ({est.n} samples)")
+        a.plot(val.t, getattr(val, key), lw=0.8, label=f"validation ({val.n} samples)")
+        a.set(ylabel=f"{label} {est.columns.get(key, key)} (offset removed)")  # pragma: no mutate
+    ax[0].legend(loc="upper right", fontsize=8)  # pragma: no mutate
+    ax[0].set_title(f"{est.source}: the recording, Ts = {est.Ts:g} s")  # pragma: no mutate
+    ax[2].plot(val.t, val.y, "k", lw=0.8, label="measured (validation part)")
+    ax[2].plot(val.t, res.simulated, "C3--", lw=0.8,
+               label=f"{m.method.upper()}({m.na}, {m.nb}, {m.nk}) simulated from rest: fit {res.fit_percent:.1f} %")
+    ax[2].set(xlabel="t [s]", ylabel="output")  # pragma: no mutate
+    ax[2].legend(loc="upper right", fontsize=8)  # pragma: no mutate
+    ax[3].stem(r.lags, r.autocorr, linefmt="C0-", markerfmt="C0.", basefmt=" ",
+               label=f"residual autocorrelation (Ljung-Box p = {r.whiteness_p:.2g})")
+    ax[3].stem(r.cross_lags + 0.3, r.crosscorr, linefmt="C1-", markerfmt="C1.", basefmt=" ",
+               label=f"residual-input cross-correlation (p = {r.independence_p:.2g})")
+    ax[3].axhspan(-r.band, r.band, color="0.85", label=f"{100 * r.level:g} % band")
+    ax[3].set(xlabel="lag [samples]", ylabel="correlation")  # pragma: no mutate
+    ax[3].legend(loc="upper right", fontsize=8)  # pragma: no mutate
+    return fig
+
+
+def to_json(record) -> str:
+    """A record (:meth:`Identification.record`) as the text of ``model.json``: indented JSON and a final newline.
+
+    Parameters
+    ----------
+    record : dict
+        Plain numbers, strings, lists and dicts (no NaN).
+
+    Returns
+    -------
+    str
+        The JSON text.
+    """
+    import json
+    return json.dumps(record, indent=1, allow_nan=False) + "\n"
+
+
+def replay(K, ref, u_limit=None) -> dict:
+    """The loop of a controller on its own design plant, through the port of Appendix A's loop, beside the
+    controller's closed loop B T / P computed from its polynomials.
+
+    Parameters
+    ----------
+    K : rgo.rst.Controller
+        A design with integral action and a constant T (Appendix A's loop adds the integrator and multiplies the
+        reference by h = G(1)).
+    ref : array_like
+        The reference, per sample.
+    u_limit : float, optional
+        The loop's clamp on u (none by default: a linear replay).
+
+    Returns
+    -------
+    dict
+        ``t``, ``r``, ``y``, ``u`` of the replay, ``linear`` (B T / P applied to r) and ``difference``, the largest
+        gap between the replay's output and it.
+
+    Examples
+    --------
+    >>> from rgo import rst
+    >>> K = rst.rst_design(([1, -0.9], [0, 0.5]), [0.5, 0.4], integral=True, Ts=0.1)
+    >>> bool(replay(K, np.ones(30))["difference"] < 1e-12)
+    True
+    """
+    from scipy.signal import lfilter
+
+    from . import rst, sim
+    if not isinstance(K, rst.Controller):
+        raise TypeError(f"K must be an rgo.rst.Controller, got {type(K).__name__}")
+    if not K.integral or np.any(K.T[1:]) or not np.isclose(K.T[0], np.sum(K.G)):
+        raise ValueError("K must hold an integrator and T = S(1) (reference='gain'): Appendix A's loop is that loop")
+    ref = checks.array("ref", ref, min_size=2)
+    limit = np.finfo(float).max if u_limit is None else checks.positive("u_limit", u_limit)
+    r = sim.realtime_loop(sim.ARXPlant(K.A, K.B), K.F, K.G, ref, u_limit=limit, adc_bits=None, dac_bits=None,
+                          Ts=K.Ts)
+    linear = lfilter(np.convolve(K.B, K.T), K.characteristic(), ref)
+    return {"t": r.t, "r": ref, "y": r.y, "u": r.u, "linear": linear,
+            "difference": float(np.max(np.abs(r.y - linear)))}
+
+
+def main(argv=None, prog="python -m rgo recording") -> int:
+    """``python -m rgo recording FILE --u COL --y COL (--t COL | --Ts SECONDS) ...``: run Chapter 8 on a recording.
+
+    The recording is read and checked first (a fault: one line naming the file, the row or column and the problem,
+    exit status 2); then ``notebooks/08_your_recording.ipynb`` runs through papermill with the options as its
+    parameters, and writes into ``--out``: the executed notebook, its figures (``figures/``), ``model.json``,
+    ``controller.json`` and ``controller.h``.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line after ``recording`` (default: ``sys.argv[1:]``).
+    prog : str
+        The command's name, for its messages.
+
+    Returns
+    -------
+    int
+        0 when the chapter ran; 2 for a recording or an option refused; 1 when the chapter stopped (its one line).
+    """
+    import argparse
+    import sys
+
+    p = argparse.ArgumentParser(prog=prog, description="the thesis's chain (Chapters 5-7) on a recording of yours")
+    p.add_argument("file", help="a CSV file: one header line, comma-separated numbers")
+    p.add_argument("--u", required=True, help="the input column")
+    p.add_argument("--y", required=True, help="the output column")
+    when = p.add_mutually_exclusive_group(required=True)
+    when.add_argument("--t", help="the time column (s)")
+    when.add_argument("--Ts", type=float, help="the sampling time (s), where the file has no time column")
+    p.add_argument("--orders", type=int, nargs=3, metavar=("NA", "NB", "NK"), help="the ARX structure (default: "
+                   "a scan of na, nb in 2..6 and nk in 1..2, chosen on the validation part)")
+    p.add_argument("--validation", type=float, default=0.5, help="the fraction kept for validation (default 0.5)")
+    p.add_argument("--roots", type=float, nargs="+", help="real closed-loop roots added to the model's own poles "
+                   "(default 0.8 0.7)")
+    p.add_argument("--method", choices=("arx", "oe"), default="arx")
+    p.add_argument("--detrend", choices=("mean", "linear", "none"), default="mean")
+    p.add_argument("--no-integral", action="store_true", help="design without integral action")
+    p.add_argument("--out", default="recording-out", help="the folder written (default recording-out)")
+    a = p.parse_args(argv)
+    try:
+        read(a.file, u=a.u, y=a.y, t=a.t, Ts=a.Ts, detrend=a.detrend)
+    except (RecordingError, ValueError, TypeError, OSError) as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
+        return 2
+    import papermill
+
+    notebooks = Path(__file__).resolve().parent.parent / "notebooks"
+    out = Path(a.out).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    params = {"output_dir": str(out), "recording": str(Path(a.file).resolve()), "columns": [a.u, a.y],
+              "t_column": a.t or "", "Ts": a.Ts or 1.0, "detrend": a.detrend,
+              "validation": a.validation, "orders": list(a.orders or []), "method": a.method,
+              "integral": not a.no_integral}
+    if a.roots:
+        params["roots"] = list(a.roots)
+    try:
+        papermill.execute_notebook(str(notebooks / "08_your_recording.ipynb"), str(out / "08_your_recording.ipynb"),
+                                   parameters=params, cwd=str(notebooks), kernel_name="python3", progress_bar=False)
+    except papermill.PapermillExecutionError as exc:
+        print(f"{prog}: {a.file}: {exc.ename}: {str(exc.evalue).splitlines()[0] if exc.evalue else ''}",
+              file=sys.stderr)
+        return 1
+    for f in ("model.json", "controller.json", "controller.h"):     # the chapter's exports, into the folder itself
+        (out / "recording" / f).replace(out / f)
+    (out / "recording").rmdir()
+    print(f"{prog}: {a.file}: the chapter ran; {', '.join(sorted(f.name for f in out.iterdir() if f.is_file()))} "
+          f"in {out}")
+    return 0

@@ -154,7 +154,7 @@ CALLS = {
     robust.stacked_stable: ([("A_stack", [A, A], "stack"), ("B_stack", [B, B], "stack"), ("F", F, "monic"), ("G", G, "poly")], []),
     robust.monte_carlo: ([("theta", [-0.5, 1.0], "signal"), ("cov", np.eye(2) * 1e-4, "matrix"),
                           ("controllers", {"c": (F, G)}, "controllers")],
-                         [("n", 10, "count"), ("na", 1, "order"), ("nk", 1, "count")]),
+                         [("n", 10, "count"), ("na", 1, "order"), ("nk", 1, "count"), ("integral", True, "flag")]),
     ident.prbs: ([("n", 20, "count")], [("amplitude", 1.0, "positive"), ("clock", 1, "count")]),
     ident.regressors: ([("u", U, "signal"), ("y", Y, "signal"), ("na", 1, "order"), ("nb", 1, "count"), ("nk", 1, "count")], []),
     ident.arx: ([("u", U, "signal"), ("y", Y, "signal"), ("na", 1, "order"), ("nb", 1, "count"), ("nk", 1, "count")],

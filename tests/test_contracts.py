@@ -201,7 +201,7 @@ def test_line_fit_standard_errors_are_the_textbook_ones_far_from_the_origin():
 # ---------------------------------------------------------------------------------------- small contracts
 def test_monte_carlo_takes_what_margin_summary_takes():
     Ai, F, G = integral_design([1, -0.7], [0, 1.0, 0.5], [0.5, 0.3])
-    pairs = robust.monte_carlo([-0.7, 1.0, 0.5], np.zeros((3, 3)), {"c": (F, G)}, n=20, na=1, nk=1)
+    pairs = robust.monte_carlo([-0.7, 1.0, 0.5], np.zeros((3, 3)), {"c": (F, G)}, n=20, na=1, nk=1, integral=True)
     assert pairs.stable_fraction.iloc[0] == 1.0
     assert robust.margin_summary(Ai, [0, 1.0, 0.5], {"c": (F, G)}, 0.04)["closed loop [-]"].iloc[0] == "stable"
 

@@ -554,7 +554,7 @@ def test_each_students_solution_scores_and_each_part_holds_to_the_tolerance_its_
         for k, part in a.parts.items():
             extra = {"roots": answers[part.carries]} if part.carries else {}
 
-            def verdict(answer):
+            def verdict(answer, k=k, extra=extra, variant=variant):
                 return grade.check(name, k, answer, **extra, **variant)
             right = verdict(answers[k])
             assert right.ok, f"{name} ({k}) for {student}: the solution's answer is refused: {right}"

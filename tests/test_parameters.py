@@ -43,6 +43,10 @@ VARIANTS = {
     "07a_robustness": {"seed": 8, "monte_carlo_plants": 20, "covariance_scales": [1, 40], "quantisation_noise_V": 0.01},
     "07b_closed_loop_replay": {"seed": 4, "duration_s": 5.0, "sine_amplitude_V": 1.5, "square_amplitude_V": 3.0,
                                "coulomb_V": 0.1, "stiction_V": 0.3, "noise_V": 0.003, "frequencies_Hz": [0.5]},
+    "08_your_recording": {"recording": "../data/recordings/../recordings/robot-arm.csv", "columns": ["u", "y"], "t_column": "",
+                          "Ts": 0.01, "detrend": "linear", "validation": 0.4, "orders": [4, 4, 1],
+                          "scan": [[1, 2], [1, 2], [1, 1]], "method": "oe", "roots": [[0.5, 0]],
+                          "keep_plant_poles": False, "integral": False, "monte_carlo_plants": 10, "seed": 5},
     # the assignments have no parameter but output_dir (their variant is in their locked setup cell); they run in
     # tests/test_course.py, with another variant (and every hidden test)
     "exercises/04_drive_discretisation": {},
@@ -79,6 +83,18 @@ INVALID = {
                           ("closed_loop_roots", [[0.5, 0, 0]], "[re, im] pair")],
     "max_np": [("max_np", 11, "from 0 to 10"), ("max_np", -1, "from 0 to 10")],
     "monte_carlo_plants": [("monte_carlo_plants", 0, "from 1 to")],
+    "recording": [("recording", "", "non-empty string")],
+    "columns": [("columns", ["u"], "2"), ("columns", ["u", ""], "non-empty string")],
+    "t_column": [("t_column", 3, "string")],
+    "Ts": [("Ts", 0.0, "above 0")],
+    "detrend": [("detrend", "quadratic", "one of")],
+    "validation": [("validation", 1.0, "strictly between 0 and 1")],
+    "orders": [("orders", [1, 2, 3, 4], "0 to 3 items")],
+    "scan": [("scan", [[1, 2]], "3")],
+    "method": [("method", "iv", "one of")],
+    "roots": [("roots", [[1.2, 0]], "unit circle")],
+    "keep_plant_poles": [("keep_plant_poles", "yes", "True or False")],
+    "integral": [("integral", 1, "True or False")],
     "covariance_scales": [("covariance_scales", "[1, 10]", "pass lists with -y"), ("covariance_scales", [1, 0], "above 0")],
     "quantisation_noise_V": [("quantisation_noise_V", 0, "above 0 V")],
     "duration_s": [("duration_s", 0, "at least 5 s")],
@@ -330,7 +346,9 @@ def test_variant_runs_to_the_end_in_its_own_folder(key, kernel, tmp_path):
     assert not (folder / "variants").exists(), "a run given its own output_dir must write there, not to variants/"
     stem = key.split("/")[-1]
     run_json = folder / "ledger.d" / f"{stem}.run.json"
-    changed = {k: v for k, v in VARIANTS[key].items() if notebook.spec(key)[k].results}
+    # what the run records is what differs from the default (08's columns are the only ones its shipped file has)
+    changed = {k: v for k, v in VARIANTS[key].items()
+               if notebook.spec(key)[k].results and v != notebook.spec(key)[k].default}
     if changed:
         info = json.loads(run_json.read_text())
         assert set(info["changed"]) == set(changed), f"{run_json.name} records {sorted(info['changed'])}"
@@ -341,6 +359,10 @@ def test_variant_runs_to_the_end_in_its_own_folder(key, kernel, tmp_path):
         assert not run_json.exists(), "a run with the thesis's values is a thesis run"
     if key.startswith("exercises/"):
         return              # the explorer keeps no ledger and saves no figure
+    if key in notebook.OWN_DATA:        # a recording of another rig: no thesis claim, its exports in its own folder
+        assert not (folder / "ledger.d" / f"{stem}.csv").exists() and (folder / "recording" / "model.json").is_file()
+        assert sorted(f.name for f in (folder / "figures").glob("fig_*.png")) == ["fig_8_x1.png", "fig_8_x2.png"]
+        return
     rows = ledger.read(folder / "ledger.d" / f"{stem}.csv")
     assert rows
     figures = sorted((folder / "figures").glob("fig_*.json"))

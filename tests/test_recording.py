@@ -3,6 +3,13 @@
 Expected values come from the test's own arithmetic: numpy's least squares, a straight line fitted here, the
 chi-squared levels of the tests counted over seeds of a model whose truth is known.
 """
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy import signal
@@ -122,3 +129,88 @@ def test_over_200_seeds_the_residual_tests_accept_a_true_model_at_their_level_an
     assert 0.91 <= white / n <= 0.99 and 0.91 <= independent / n <= 0.99, (white / n, independent / n)
     assert 0.91 <= cover_oe / n <= 0.99, cover_oe / n
     assert not 0.91 <= cover_arx / n <= 0.99, cover_arx / n      # ARX is biased under output noise
+
+
+# ---------------------------------------------------------------- the command on the shipped recording (issue 44)
+ARM = Path(__file__).resolve().parent.parent / "data" / "recordings" / "robot-arm.csv"
+
+
+@pytest.fixture(scope="module")
+def arm_run(tmp_path_factory):
+    """``python -m rgo recording`` on the shipped robot-arm file, as a user runs it: its folder and exit status."""
+    out = tmp_path_factory.mktemp("arm")
+    done = subprocess.run([sys.executable, "-m", "rgo", "recording", str(ARM), "--u", "u", "--y", "y", "--Ts", "1",
+                           "--out", str(out)], capture_output=True, text=True, env={**os.environ, "MPLBACKEND": "Agg"})
+    return out, done
+
+
+@pytest.mark.notebook
+def test_the_command_on_the_robot_arm_gives_the_model_an_independent_fit_gives(arm_run):
+    """model.json's A and B are the least squares of the estimation part solved here (numpy's lstsq on a regression
+    built here), its fit is MATLAB's formula computed here with scipy's lfilter, and its verdict follows from its
+    own thresholds; the executed notebook and its figures are in the folder."""
+    out, done = arm_run
+    assert done.returncode == 0, done.stderr[-2000:]
+    m = json.loads((out / "model.json").read_text())
+    data = np.loadtxt(ARM, delimiter=",", skiprows=1)
+    u, y = data[:, 0] - data[:, 0].mean(), data[:, 1] - data[:, 1].mean()
+    n_val = int(round(m["validation_fraction"] * u.size))
+    k = u.size - n_val
+    na, nb, nk = m["na"], m["nb"], m["nk"]
+    start = max(na, nk + nb - 1)
+    rows = range(start, k)
+    Phi = np.array([[-y[t - i] for i in range(1, na + 1)] + [u[t - nk - j] for j in range(nb)] for t in rows])
+    theta = np.linalg.lstsq(Phi, y[start:k], rcond=None)[0]
+    assert np.allclose(m["A"], np.r_[1.0, theta[:na]], rtol=1e-9, atol=1e-12)
+    assert np.allclose(m["B"], np.r_[np.zeros(nk), theta[na:]], rtol=1e-9, atol=1e-12)
+    sim = signal.lfilter(m["B"], m["A"], u[k:])
+    fit = 100 * (1 - np.linalg.norm(y[k:] - sim) / np.linalg.norm(y[k:] - y[k:].mean()))
+    assert m["fit_percent"] == pytest.approx(fit, rel=1e-9)
+    r = m["residuals"]
+    assert m["validated"] == (fit >= m["fit_min_percent"] and r["whiteness_p"] >= 0.05 and r["independence_p"] >= 0.05)
+    assert {"A", "B", "Ts", "na", "nb", "nk", "method", "detrend", "offsets", "cov", "fit_percent",
+            "validation_fraction", "residuals", "validated"} <= set(m) and m["Ts"] == 1.0
+    assert (out / "08_your_recording.ipynb").is_file() and len(list((out / "figures").glob("fig_8_*.png"))) == 3
+
+
+@pytest.mark.notebook
+@pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler on this machine")
+def test_the_exported_header_compiles_in_two_units_and_replays_the_identified_loop(arm_run, tmp_path):
+    """controller.h in a C program of two translation units (-Wall -Werror) closing the loop around the model of
+    model.json, stepped in C: its output is B T / P of the reference (scipy's lfilter) to 1e-9."""
+    out, done = arm_run
+    assert done.returncode == 0, done.stderr[-2000:]
+    m, c = (json.loads((out / f).read_text()) for f in ("model.json", "controller.json"))
+    A, B, n = m["A"], m["B"], 300
+    ref = np.repeat([1.0, -1.0, 0.5], 100)
+    arr = lambda v: ", ".join(repr(float(x)) for x in v)
+    main = ['#include <stdio.h>', '#include "controller.h"', "int other(void);", "int main(void) {",
+            f"  double A[{len(A)}] = {{{arr(A)}}}, B[{len(B)}] = {{{arr(B)}}}, r[{n}] = {{{arr(ref)}}};",
+            f"  double y[{n}] = {{0}}, u[{n}] = {{0}}; int k, i; controller_state s;",
+            "  controller_init(&s, 0.0, 0.0, 0.0);",
+            f"  for (k = 0; k < {n}; k++) {{",
+            "    double acc = 0.0;",
+            f"    for (i = 1; i < {len(A)}; i++) if (k - i >= 0) acc -= A[i] * y[k - i];",
+            f"    for (i = 0; i < {len(B)}; i++) if (k - i >= 0) acc += B[i] * u[k - i];",
+            "    y[k] = acc; u[k] = controller_step(&s, r[k], y[k]);",
+            '    printf("%.17g\\n", y[k]); }', "  return other(); }"]
+    (tmp_path / "main.c").write_text("\n".join(main) + "\n")
+    (tmp_path / "other.c").write_text('#include "controller.h"\nint other(void) { return 0; }\n')
+    shutil.copy(out / "controller.h", tmp_path / "controller.h")
+    subprocess.run(["cc", "-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-o", "loop", "main.c", "other.c"],
+                   check=True, cwd=tmp_path)
+    y = np.array(subprocess.run(["./loop"], cwd=tmp_path, capture_output=True, text=True, check=True).stdout.split(),
+                 dtype=float)
+    P = np.polyadd(np.convolve(A, c["R"])[::-1], np.convolve(B, c["S"])[::-1])[::-1]
+    assert np.max(np.abs(y - signal.lfilter(np.convolve(B, c["T"]), P, ref))) < 1e-9
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--u", "torque", "--y", "y", "--Ts", "1"], "no column 'torque' (u); the file's columns are 'u', 'y'"),
+    (["--u", "u", "--y", "y", "--Ts", "-1"], "Ts"),
+])
+def test_the_command_refuses_a_bad_recording_in_one_line(args, says, tmp_path):
+    done = subprocess.run([sys.executable, "-m", "rgo", "recording", str(ARM), *args, "--out", str(tmp_path)],
+                          capture_output=True, text=True)
+    assert done.returncode == 2 and says in done.stderr and len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert "Traceback" not in done.stderr and not any(tmp_path.iterdir())

@@ -44,7 +44,7 @@ def test_schur_cohn_agrees_with_numpy_roots(c):
 
 def test_monte_carlo_fraction_is_one_without_uncertainty():
     F, G = design.diophantine(design.with_integrator([1, -0.7]), [0, 1.0, 0.5], [1, -0.5, 0.06])
-    df = robust.monte_carlo([-0.7, 1.0, 0.5], np.zeros((3, 3)), {"c": (F, G, None)}, n=50, na=1, nk=1)
+    df = robust.monte_carlo([-0.7, 1.0, 0.5], np.zeros((3, 3)), {"c": (F, G, None)}, n=50, na=1, nk=1, integral=True)
     assert df.stable_fraction.iloc[0] == 1.0
 
 
@@ -76,5 +76,5 @@ def test_stacked_stability_and_monte_carlo_agree_with_numpy_roots_plant_by_plant
     want = np.array([_roots_stable(a, b, F, G) for a, b in zip(A, B)])
     assert 0.2 < want.mean() < 0.8
     assert np.array_equal(robust.stacked_stable(A, B, F, G), want)
-    df = robust.monte_carlo(theta, cov, {"c": (F, G, None)}, n=400, seed=3, na=1, nk=1)
+    df = robust.monte_carlo(theta, cov, {"c": (F, G, None)}, n=400, seed=3, na=1, nk=1, integral=True)
     assert df.stable_fraction.iloc[0] == pytest.approx(want.mean())

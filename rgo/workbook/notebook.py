@@ -496,6 +496,12 @@ class Run:
             diffs = "; ".join(f"{k} = {_fmt(g)} (default {_fmt(d)}: {spec(self.name)[k].source})"
                               for k, (d, g) in self.changed.items())
             return f"{self.name}: parameters checked; your values: {diffs}"
+        if self.name in OWN_DATA:                   # a recording of another rig: nothing of the thesis to compare
+            if self.thesis:
+                return (f"{self.name}: the shipped recording, every parameter at its default (this chapter's, not "
+                        f"the thesis's); it records no thesis claim; outputs to {self.output_dir}")
+            diffs = "; ".join(f"{k} = {_fmt(g)} (default {_fmt(d)})" for k, (d, g) in self.changed.items())
+            return f"{self.name}: your run ({diffs}); it records no thesis claim; outputs to {self.output_dir}"
         if self.thesis:
             return (f"{self.name}: thesis run (every parameter at its default, the thesis's value); every claim "
                     f"and check is enforced; outputs to {self.output_dir}")
@@ -521,6 +527,11 @@ class Run:
         """The notebook's :class:`rgo.workbook.ledger.Ledger`, enforcing its claims only in a thesis run."""
         from .ledger import Ledger
         return Ledger(self.name.split("/")[-1], chapter=chapter, output_dir=self.output_dir, variant=self.variant())
+
+
+#: the chapter notebooks that run on a recording of another rig, not on the thesis's numbers: their defaults are
+#: their own and they record no claim in the thesis's ledger
+OWN_DATA = ("08_your_recording",)
 
 
 def _default(name, key):

@@ -88,16 +88,17 @@ class Text(Check):
     """
 
     what: str = "a folder"
+    empty: bool = False
 
     def check(self, name, value):
         """Return the string, or raise :class:`ParameterError`."""
-        if not isinstance(value, (str, Path)) or not str(value).strip():
-            _fail(name, value, f"must be a non-empty string ({self.what})")
+        if not isinstance(value, (str, Path)) or not (self.empty or str(value).strip()):
+            _fail(name, value, f"must be a {'' if self.empty else 'non-empty '}string ({self.what})")
         return str(value)
 
     def describe(self):
         """What the check allows."""
-        return f"a non-empty string ({self.what})"
+        return f"a {'' if self.empty else 'non-empty '}string ({self.what})"
 
 
 @dataclass(frozen=True)
@@ -552,6 +553,24 @@ RULES = {
         "frequencies_Hz": Rule(Sequence(Real(0, 12.5, "a reference frequency below Nyquist", open_low=True,
                                              open_high=True, unit="Hz"), 1, 4,
                                         "reference frequencies, one figure each of Figs 7.11-7.18")),
+    },
+    "08_your_recording": {
+        "recording": Rule(Text("a CSV file: one header line, comma-separated numbers")),
+        "columns": Rule(Sequence(Text("a column's name"), 2, 2, "[input column, output column]")),
+        "t_column": Rule(Text("the time column's name, or '' where Ts is given", empty=True)),
+        "Ts": Rule(Real(0, None, "the sampling time, used where t_column is ''", open_low=True, unit="s")),
+        "detrend": Rule(OneOf(("mean", "linear", "none"), "what is removed from u and y")),
+        "validation": Rule(Real(0, 1, "the fraction kept for validation, at the end", open_low=True,
+                                open_high=True)),
+        "orders": Rule(Sequence(Integer(0, 50, "an order"), 0, 3, "[na, nb, nk], or [] for the scan")),
+        "scan": Rule(Sequence(Pair(Integer(0, 50, "the least order"), Integer(0, 50, "the largest order"),
+                                   "[least, largest]"), 3, 3, "the na, nb and nk ranges scanned")),
+        "method": Rule(OneOf(("arx", "oe"), "least-squares ARX or output error")),
+        "roots": Rule(Roots(1, None, "the closed-loop roots placed, at most what the identified plant takes")),
+        "keep_plant_poles": Rule(Flag()),
+        "integral": Rule(Flag()),
+        "monte_carlo_plants": Rule(Integer(1, 10 ** 6, "plants drawn from the model's covariance")),
+        "seed": _SEED,
     },
     "exercises/06d_explorer": {
         "poles": Rule(Roots(1, _MAX_ROOTS, f"deg T <= {_MAX_ROOTS} for the Table 5.3 models with an integrator")),
