@@ -317,8 +317,8 @@ class Identification:
     scan : pandas.DataFrame or None
         :func:`rgo.ident.order_scan`'s table where the structure was chosen by a scan, else None.
     fit_percent : float
-        MATLAB ``compare``'s fit 100 (1 - |y - y_sim| / |y - mean y|) on the validation part, the model simulated
-        from rest.
+        MATLAB ``compare``'s fit ``100 (1 - ||y - y_sim|| / ||y - mean(y)||)`` on the validation part, the model
+        simulated from rest.
     simulated : numpy.ndarray
         That simulation.
     residuals : rgo.ident.ResidualTest

@@ -157,7 +157,10 @@ def run(notebook, target, build, *, timeout=900) -> int:
     repo = _repo()
     name = notebook.stem
     part = build / "ledger.d" / f"{name}.csv"
-    for stale in (target, part, build / "ledger.csv", build / "ledger.md"):
+    from .notebook import OWN_DATA
+    # a chapter on another rig's recording has no part in the thesis's ledger: the gathered ledger stays
+    ledger_files = () if name in OWN_DATA else (build / "ledger.csv", build / "ledger.md")
+    for stale in (target, part, *ledger_files):
         stale.unlink(missing_ok=True)
     target.parent.mkdir(parents=True, exist_ok=True)
     nb = nbformat.read(notebook, as_version=4)
