@@ -19,7 +19,7 @@ import pandas as pd
 
 from . import checks, ident
 
-__all__ = ["Recording", "RecordingError", "read", "from_arrays", "identify", "Identification", "JITTER",
+__all__ = ["Recording", "RecordingError", "read", "from_arrays", "locate", "identify", "Identification", "JITTER",
            "FIT_MIN_PERCENT", "LEVEL"]
 
 #: the least fit (MATLAB ``compare``'s, on the validation part, simulated from rest) a validated model reaches
@@ -129,6 +129,41 @@ class Recording:
             raise RecordingError(f"{self.source or 'the recording'}: {self.n} samples are too few for ARX({na}, {nb}, "
                                  f"{nk}): {eqs} equations for {na + nb} parameters (at least twice as many needed)")
         return eqs
+
+
+def locate(name) -> Path:
+    """A recording's file: ``name`` as given where it exists (a file of one's own, an upload in the live book), else
+    the workbook's copy under ``data/`` (``"recordings/robot-arm.csv"``), which the live book ships inside ``rgo``.
+
+    Parameters
+    ----------
+    name : str or path-like
+        The file.
+
+    Returns
+    -------
+    pathlib.Path
+        Its path.
+
+    Raises
+    ------
+    RecordingError
+        Neither exists.
+
+    Examples
+    --------
+    >>> locate("recordings/robot-arm.csv").name
+    'robot-arm.csv'
+    """
+    from . import data
+    p = Path(name)
+    if p.is_file():
+        return p
+    try:
+        return data.path(*p.parts)
+    except data.DataFileError:
+        raise RecordingError(f"{name}: no such file (neither here, {Path.cwd()}, nor under the workbook's data/)") \
+            from None
 
 
 def _fail(source, what):

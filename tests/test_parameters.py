@@ -43,7 +43,7 @@ VARIANTS = {
     "07a_robustness": {"seed": 8, "monte_carlo_plants": 20, "covariance_scales": [1, 40], "quantisation_noise_V": 0.01},
     "07b_closed_loop_replay": {"seed": 4, "duration_s": 5.0, "sine_amplitude_V": 1.5, "square_amplitude_V": 3.0,
                                "coulomb_V": 0.1, "stiction_V": 0.3, "noise_V": 0.003, "frequencies_Hz": [0.5]},
-    "08_your_recording": {"recording": "../data/recordings/../recordings/robot-arm.csv", "columns": ["u", "y"], "t_column": "",
+    "08_your_recording": {"recording": "../data/recordings/robot-arm.csv", "columns": ["u", "y"], "t_column": "",
                           "Ts": 0.01, "detrend": "linear", "validation": 0.4, "orders": [4, 4, 1],
                           "scan": [[1, 2], [1, 2], [1, 1]], "method": "oe", "roots": [[0.5, 0]],
                           "keep_plant_poles": False, "integral": False, "monte_carlo_plants": 10, "seed": 5},

@@ -28,7 +28,7 @@
 
 # %% tags=["parameters"]
 output_dir = "../build"  # the build folder
-recording = "../data/recordings/robot-arm.csv"  # DaISy 96-009, the flexible robot arm
+recording = "recordings/robot-arm.csv"  # DaISy 96-009 (data/recordings)
 columns = ["u", "y"]  # the input and output columns
 t_column = ""  # no time column in this file: Ts below
 Ts = 1.0  # not given by DaISy: 1 sample
@@ -56,8 +56,8 @@ from rgo.workbook import figures, notebook
 
 run = notebook.start("08_your_recording", globals())  # checks every parameter; the shipped recording or yours
 output_dir = run.output_dir
-rec = rec_mod.read(recording, u=columns[0], y=columns[1], t=t_column or None, Ts=None if t_column else Ts,
-                   detrend=detrend)
+rec = rec_mod.read(rec_mod.locate(recording), u=columns[0], y=columns[1], t=t_column or None,
+                   Ts=None if t_column else Ts, detrend=detrend)
 pd.DataFrame({"value": [rec.source, rec.n, rec.Ts, rec.detrend, f"{rec.offsets['u']:.4g}", f"{rec.offsets['y']:.4g}"]},
              index=["file", "samples", "Ts [s]", "detrend", "offset removed from u", "offset removed from y"])
 

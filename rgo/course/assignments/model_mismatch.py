@@ -5,7 +5,7 @@ The notebook is ``notebooks/exercises/07a_model_mismatch.ipynb``; :data:`ASSIGNM
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import lru_cache, partial
 
 import numpy as np
 
@@ -36,14 +36,17 @@ def _mismatch07a(design_model, order, roots, others):
     return out
 
 
+def _07a_column(ans, design_model, order, roots, others, *, column, raised, label, what, hint, rtol):
+    """Grade one column (eq 6.23 holds, stable, root magnitude) for the minimal or the raised order."""
+    res = _mismatch07a(hashable(design_model), order if raised else "min", hashable(roots), tuple(others))
+    truth = [(res[e][0], res[e][1] < 1, res[e][1])[column] for e in sorted(others)]
+    return numeric(dict_answer(ans, others), truth, name=f"({label})", what=what, rtol=rtol,
+                   atol=0 if column < 2 else 1e-9, hint=hint)
+
+
 def _07a(column, raised, label, what, hint, rtol=0.0):
-    """A grader of one column (eq 6.23 holds, stable, root magnitude) for the minimal or the raised order."""
-    def grader(ans, design_model, order, roots, others):
-        res = _mismatch07a(hashable(design_model), order if raised else "min", hashable(roots), tuple(others))
-        truth = [(res[e][0], res[e][1] < 1, res[e][1])[column] for e in sorted(others)]
-        return numeric(dict_answer(ans, others), truth, name=f"({label})", what=what, rtol=rtol,
-                       atol=0 if column < 2 else 1e-9, hint=hint)
-    return grader
+    """A grader of one column: :func:`_07a_column` with its settings bound (run when called, not when built)."""
+    return partial(_07a_column, column=column, raised=raised, label=label, what=what, hint=hint, rtol=rtol)
 
 
 def _07a_d(ans, design_model, order, roots, others):

@@ -6,7 +6,7 @@ The notebook is ``notebooks/exercises/07b_realtime_replay.ipynb``; :data:`ASSIGN
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import lru_cache, partial
 
 import numpy as np
 
@@ -40,11 +40,15 @@ def _run07b(order, replay):
     return _replay_run(order, dict(replay))
 
 
+def _07b_graded(ans, replay, orders, *, attr, label, what, hint):
+    """Grade one measure of the replays, controller by controller."""
+    truth = [getattr(_run07b(k, hashable(replay)), attr) for k in sorted(orders)]
+    return numeric(dict_answer(ans, orders), truth, name=f"({label})", what=what, rtol=0.01, hint=hint)
+
+
 def _07b_measure(attr, label, what, hint):
-    def grader(ans, replay, orders):
-        truth = [getattr(_run07b(k, hashable(replay)), attr) for k in sorted(orders)]
-        return numeric(dict_answer(ans, orders), truth, name=f"({label})", what=what, rtol=0.01, hint=hint)
-    return grader
+    """A grader of one measure: :func:`_07b_graded` with its settings bound (run when called, not when built)."""
+    return partial(_07b_graded, attr=attr, label=label, what=what, hint=hint)
 
 
 def _07b_b(ans, replay, orders):

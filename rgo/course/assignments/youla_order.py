@@ -7,7 +7,7 @@ The notebook is ``notebooks/exercises/06c_youla_order.ipynb``; :data:`ASSIGNMENT
 from __future__ import annotations
 
 import math
-from functools import lru_cache
+from functools import lru_cache, partial
 
 import numpy as np
 
@@ -125,11 +125,15 @@ def _06c_d(ans, small_roots, roots, model, max_np):
     return fb
 
 
+def _06c_trend_of(ans, small_roots, roots, model, max_np, *, column, label, hint):
+    """Grade the trend of one column of the orders' table."""
+    return trend_choice(ans, _orders06c(hashable(roots), hashable(model), max_np)[:, column], name=f"({label})",
+                        hint=hint)
+
+
 def _06c_trend(column, label, hint=""):
-    def grader(ans, small_roots, roots, model, max_np):
-        return trend_choice(ans, _orders06c(hashable(roots), hashable(model), max_np)[:, column], name=f"({label})",
-                            hint=hint)
-    return grader
+    """A trend grader: :func:`_06c_trend_of` with its settings bound (run when called, not when built)."""
+    return partial(_06c_trend_of, column=column, label=label, hint=hint)
 
 
 def _draw06c(rng):
