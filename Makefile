@@ -65,8 +65,15 @@ $(STAMP): environment.txt pyproject.toml
 	$(PY) -c "$$KERNEL_QUIET"
 	touch $@
 
-figures: $(EXECUTED) $(BUILD)/ledger.csv $(BUILD)/REPRODUCING.md
+SECOND_RUNS := $(BUILD)/notebooks/08_your_recording-exchanger.ipynb
+figures: $(EXECUTED) $(SECOND_RUNS) $(BUILD)/ledger.csv $(BUILD)/REPRODUCING.md
 	@$(PY) -m rgo runner summary $(BUILD)
+
+# Chapter 8 a second time, on the heat exchanger (DaISy 97-002), for the book: a linear model that does not validate.
+# Its outputs go to $(BUILD)/exchanger/ (the robot arm's figures keep their names); the book shows it as a page of its own.
+$(BUILD)/notebooks/08_your_recording-exchanger.ipynb: notebooks/08_your_recording.ipynb data/recordings/exchanger.csv $(RGO_SRC) $(STAMP)
+	@$(BATCH) $(PY) -m rgo runner run $< $@ --build $(BUILD)/exchanger --set 'recording="recordings/exchanger.csv"' \
+		--set 'columns=["q", "th"]' --set 't_column="ts"'
 
 # executed notebooks are results, not intermediates to delete
 .SECONDARY: $(EXECUTED)

@@ -273,17 +273,38 @@ def _api_page() -> str:
     return "\n".join(lines)
 
 
-def _page_of(executed, target):
+#: a chapter run a second time on other data (``make figures``' SECOND_RUNS): its page's title and what it shows
+SECOND_RUNS = {
+    "08_your_recording-exchanger": (
+        "Chapter 8, run again — the heat exchanger",
+        "This page is Chapter 8 run a second time, on another real recording: DaISy 97-002, a liquid-saturated steam "
+        "heat exchanger (contributed by S. Bittanti and L. Piroddi, Politecnico di Milano; input the liquid flow "
+        "rate `q`, output the outlet temperature `th` in deg C, 1 s sampling, 4,000 samples). The plant is "
+        "nonlinear and drifts, and **the linear model identified here does not validate**: the verdict below says "
+        "which tests it fails. The controller designed on it is a design on an unvalidated model, shown for the "
+        "method, not as a controller for this plant."),
+}
+
+
+def _page_of(executed, target, second=None):
     """A chapter's page: its executed notebook, less papermill's injected parameters cell (a second parameters cell
     on the page; the run's values are in the parameters cell and the start cell's line), tagged for MyST-NB to
-    remove."""
+    remove. A second run (``second``: its title and note from :data:`SECOND_RUNS`) gets its own title and says what
+    it is; its live link opens the chapter itself."""
     import nbformat
     nb = nbformat.read(executed, as_version=4)
     for cell in nb.cells:
         tags = cell.metadata.get("tags", [])
         if "injected-parameters" in tags and "remove-cell" not in tags:
             cell.metadata["tags"] = [*tags, "remove-cell"]
-    nb.cells.insert(1, nbformat.v4.new_markdown_cell(_live_note("chapters", Path(executed).name)))
+    name = Path(executed).name
+    if second is not None:
+        title, note = second
+        lines = nb.cells[0].source.splitlines()
+        nb.cells[0].source = "\n".join([f"# {title}", *lines[1:]])
+        nb.cells.insert(1, nbformat.v4.new_markdown_cell(note))
+        name = name.split("-")[0] + ".ipynb"
+    nb.cells.insert(1, nbformat.v4.new_markdown_cell(_live_note("chapters", name)))
     nbformat.write(nb, target)
 
 
@@ -385,6 +406,8 @@ def source_tree(build) -> Path:
         if not nb.is_file():
             raise FileNotFoundError(f"{nb} is missing: run make figures first")
         _page_of(nb, src / "chapters" / nb.name)
+        for again in sorted((build / "notebooks").glob(f"{c['stem']}-*.ipynb")):    # the chapter on other data
+            _page_of(again, src / "chapters" / again.name, second=SECOND_RUNS.get(again.stem))
     (src / "_extra" / "students").mkdir()
     for c in kit:
         nb = build / "exercises" / f"{c['stem']}.ipynb"

@@ -132,7 +132,7 @@ def reproducible(nb):
     return nb
 
 
-def run(notebook, target, build, *, timeout=900) -> int:
+def run(notebook, target, build, *, timeout=900, parameters=None) -> int:
     """Execute one notebook for ``make``; returns the exit status (0 on success).
 
     Parameters
@@ -145,6 +145,8 @@ def run(notebook, target, build, *, timeout=900) -> int:
         The build folder (the notebook's ``output_dir``).
     timeout : int
         Seconds a cell may take.
+    parameters : dict, optional
+        Parameters besides ``output_dir`` (a second run of a chapter on other data: the book's heat exchanger).
 
     Returns
     -------
@@ -155,11 +157,11 @@ def run(notebook, target, build, *, timeout=900) -> int:
     import papermill as pm
     notebook, target, build = Path(notebook).resolve(), Path(target).resolve(), Path(build).resolve()
     repo = _repo()
-    name = notebook.stem
-    part = build / "ledger.d" / f"{name}.csv"
+    name = target.stem if parameters else notebook.stem     # a second run is named by its target
+    part = build / "ledger.d" / f"{notebook.stem}.csv"
     from .notebook import OWN_DATA
     # a chapter on another rig's recording has no part in the thesis's ledger: the gathered ledger stays
-    ledger_files = () if name in OWN_DATA else (build / "ledger.csv", build / "ledger.md")
+    ledger_files = () if notebook.stem in OWN_DATA else (build / "ledger.csv", build / "ledger.md")
     for stale in (target, part, *ledger_files):
         stale.unlink(missing_ok=True)
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -173,7 +175,8 @@ def run(notebook, target, build, *, timeout=900) -> int:
         saved = os.dup(2)
         os.dup2(err.fileno(), 2)           # the kernel inherits this stderr
         try:
-            pm.execute_notebook(nb, str(tmp), parameters={"output_dir": output_dir}, kernel_name="python3",
+            pm.execute_notebook(nb, str(tmp), parameters={"output_dir": output_dir, **(parameters or {})},
+                                kernel_name="python3",
                                 cwd=str(notebook.parent), execution_timeout=timeout, progress_bar=False,
                                 log_output=False, request_save_on_cell_execute=False)
         except pm.PapermillExecutionError as exc:
@@ -260,11 +263,18 @@ def main(argv=None, prog="python -m rgo runner") -> int:
     r.add_argument("target")
     r.add_argument("--build", required=True)
     r.add_argument("--timeout", type=int, default=900)
+    r.add_argument("--set", action="append", default=[], metavar="NAME=JSON",
+                   help="a parameter besides output_dir, its value in JSON (repeatable)")
     s = sub.add_parser("summary", help="totals over the runs recorded in BUILD/runs")
     s.add_argument("build")
     a = p.parse_args(argv)
     if a.cmd == "run":
-        return run(a.notebook, a.target, a.build, timeout=a.timeout)
+        try:
+            given = {k: json.loads(v) for k, _, v in (item.partition("=") for item in a.set)}
+        except json.JSONDecodeError as exc:
+            print(f"{prog}: --set takes NAME=JSON: {exc}", file=sys.stderr)
+            return 2
+        return run(a.notebook, a.target, a.build, timeout=a.timeout, parameters=given or None)
     print(summary(a.build))
     return 0
 
