@@ -21,7 +21,9 @@
 # W. Favoreel, "DAISY: A database for identification of systems", Journal A 38(3), 1997): input the reaction torque
 # of the structure on the ground, output the arm's acceleration, a periodic sine sweep. The database gives no sampling
 # time, so the chapter counts time in samples (Ts = 1) and says so. Nothing of the thesis is assumed: every setting
-# below is this chapter's parameter, and `python -m rgo recording FILE ...` runs it on a file of your own.
+# below is this chapter's parameter, and `python -m rgo recording FILE ...` runs it on a file of your own. In the live
+# book, upload your CSV beside this notebook (the file browser's Upload button: File ▸ Open…), set `recording` to its
+# name and `columns`, `t_column` or `Ts` to its own, and run all cells.
 #
 # A model is called **validated** only when its fit reaches the stated threshold *and* both residual tests pass; a
 # model that fails says which test failed, and its controller is then a design on an unvalidated model.
