@@ -13,6 +13,7 @@ import html.parser
 import http.server
 import json
 import os
+import re
 import threading
 from pathlib import Path
 from urllib.parse import unquote, urlparse
@@ -331,3 +332,15 @@ def test_a_phone_reads_a_chapter_and_the_ledgers_key_columns_without_sideways_sc
     button.click()
     assert len(phone.evaluate(SHOWN_HEADERS)) == 13 and button.get_attribute("aria-pressed") == "true"
     assert phone.evaluate("() => document.documentElement.scrollWidth") <= 390, "the full table pushes the page"
+
+
+def test_chapter_8_on_the_heat_exchanger_has_a_page_that_says_its_model_does_not_validate():
+    """The book's second run of Chapter 8 (issue 44): a page of its own, titled as such, on the heat exchanger, saying
+    plainly that its linear model is not validated and which tests fail; its live link opens the chapter itself."""
+    page = BOOK / "chapters" / "08_your_recording-exchanger.html"
+    text = re.sub(r"<[^>]+>", " ", page.read_text(encoding="utf-8"))
+    assert "Chapter 8, run again" in text and "heat exchanger" in text and "exchanger.csv" in text
+    assert "does not validate" in text and "is NOT validated" in text and "below 70 %" in text
+    assert "lite/notebooks/index.html?path=chapters/08_your_recording.ipynb" in page.read_text(encoding="utf-8")
+    arm = re.sub(r"<[^>]+>", " ", (BOOK / "chapters" / "08_your_recording.html").read_text(encoding="utf-8"))
+    assert "robot-arm.csv" in arm and "exchanger.csv" not in arm

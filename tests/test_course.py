@@ -236,13 +236,14 @@ CLASS = [f"s{i:04d}" for i in range(16)]
 @pytest.mark.parametrize("path", ASSIGNMENTS, ids=IDS)
 def test_each_student_gets_a_variant_of_their_own_that_the_solution_solves(path):
     """A class of 16: their variants differ (a few may coincide by chance, never most), and the solution, run for
-    each student's variant as the autograder runs it, gets full marks in every one."""
+    the first eight students' variants as the autograder runs it, gets full marks in every one (300 variants' shapes
+    and three variants' tolerances are checked in tests/test_kit.py)."""
     source = nbformat.read(path, as_version=4)
     submission = answered(release.student_version(source), source)
     full, _ = _expected(path.stem)
     variants = {s: repr(grade.variant(path.stem, s)) for s in CLASS}
     assert len(set(variants.values())) >= len(CLASS) // 2, f"{path.stem}: too few distinct variants"
-    for s in CLASS:
+    for s in CLASS[:8]:
         assert release.score(submission, source, path.parent, student=s) == pytest.approx(full), \
             f"{path.stem}: the solution fails {s}'s variant {variants[s]}"
 

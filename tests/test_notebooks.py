@@ -12,7 +12,7 @@ import pytest
 from conftest import NOTEBOOK_DIR, ROOT, chapter_notebooks
 
 from rgo import data
-from rgo.workbook import ledger
+from rgo.workbook import ledger, notebook
 
 NOTEBOOKS = chapter_notebooks()
 IDS = [str(p.relative_to(NOTEBOOK_DIR)) for p in NOTEBOOKS]
@@ -138,6 +138,9 @@ def test_notebook_executes_and_writes_its_ledger(executed, path):
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
     assert not errors, f"{path.name}: the executed notebook holds an error: {errors[0].ename}"
     assert not (out / "ledger.d" / f"{path.stem}.run.json").exists(), "the build holds a variant run"
+    if path.stem in notebook.OWN_DATA:      # another rig's recording: no thesis claim, and no ledger part
+        assert not (out / "ledger.d" / f"{path.stem}.csv").exists(), f"{path.stem} wrote a part of the thesis's ledger"
+        return
     rows = ledger.read(out / "ledger.d" / f"{path.stem}.csv")
     assert rows, "no claims recorded"
     for r in rows:

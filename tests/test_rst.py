@@ -611,7 +611,7 @@ def test_the_peaks_and_their_frequencies_to_the_refinement_asked_for():
     for name in ("n->y", "d->u", "v->y", "e->u"):
         mag = lambda f, name=name: abs(_response(K._numerators()[name], K.characteristic(), [f], K.Ts)[0])
         grid = np.linspace(0, 12.5, 20001)
-        k = int(np.argmax([mag(x) for x in grid]))
+        k = int(np.argmax(np.abs(_response(K._numerators()[name], K.characteristic(), grid, K.Ts))))
         res = minimize_scalar(lambda x, mag=mag: -mag(x), bounds=(grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]),
                               method="bounded", options={"xatol": 1e-12})
         want = (-res.fun, res.x) if -res.fun > mag(grid[k]) else (mag(grid[k]), grid[k])
