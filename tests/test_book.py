@@ -102,7 +102,8 @@ def test_every_saved_table_is_shown_on_its_page_and_no_injected_cell():
     pages = {p.stem: p.read_text(encoding="utf-8") for p in (BOOK / "chapters").glob("*.html")}
     for stem, page in pages.items():
         assert "tag_injected-parameters" not in page, f"{stem}: papermill's injected cell is shown"
-        source = (NOTEBOOK_DIR / f"{stem}.ipynb").read_text(encoding="utf-8")
+        # a chapter's second run on other data (08_your_recording-exchanger) is its chapter's notebook
+        source = (NOTEBOOK_DIR / f"{stem.split('-')[0]}.ipynb").read_text(encoding="utf-8")
         for number in re.findall(r'save_table\([^"]*"(\d\.[\dx]+)"', source):
             anchor = "table-" + number.replace(".", "-")
             assert f'id="{anchor}"' in page, f"{stem}: Table {number} is not shown"

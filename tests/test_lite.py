@@ -210,12 +210,13 @@ def _run_on_lab_kernel(lab, notebook):
 
 
 def test_the_book_links_each_page_to_its_live_notebook():
-    """Every chapter, assignment and the explorer: its page links its notebook in the live book, which has it."""
+    """Every chapter, assignment and the explorer: its page links its notebook in the live book, which has it (a
+    chapter's second run on other data, 08_your_recording-exchanger, links its chapter)."""
     for page in sorted((BUILD / "html" / "chapters").glob("*.html")) + sorted((BUILD / "html" / "exercises").glob("*.html")):
-        folder = page.parent.name
-        link = f'href="../lite/notebooks/index.html?path={folder}/{page.stem}.ipynb"'
+        folder, stem = page.parent.name, page.stem.split("-")[0]
+        link = f'href="../lite/notebooks/index.html?path={folder}/{stem}.ipynb"'
         assert link in page.read_text(encoding="utf-8"), f"{page.name}: no live link"
-        assert (LITE / "files" / folder / f"{page.stem}.ipynb").is_file(), f"the live book lacks {folder}/{page.stem}"
+        assert (LITE / "files" / folder / f"{stem}.ipynb").is_file(), f"the live book lacks {folder}/{stem}"
 
 
 def test_the_live_kernel_starts_on_the_sites_own_start_and_matplotlib_has_its_font_list():
