@@ -12,7 +12,10 @@ BUILD       ?= build
 export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 # the Agg backend is for batch runs only (papermill, pytest); `make lab` must not hand it to its kernels.
 # SVG=1 also writes every figure as SVG (rgo.workbook.figures.formats); by default only the PNG is rendered.
-BATCH       := MPLBACKEND=Agg RGO_SVG=$(SVG)
+# one BLAS thread per process: make -j2 and pytest's two workers already fill both cores, and numpy's small matrices
+# lose more to threads fighting over them than they gain (05b: 42.8 s beside another notebook with OpenBLAS's threads,
+# 9.6 s with one; the ledger byte-identical either way)
+BATCH       := MPLBACKEND=Agg RGO_SVG=$(SVG) OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 # JupyterLab: on notebooks/ by default; LAB_ARGS adds options (the browser test passes --no-browser, a port, a token)
 LAB_DIR     ?= notebooks
 LAB_ARGS    ?=
