@@ -64,6 +64,17 @@ def _bench_arx():
     ident.arx(*_bench_arx.data, 4, 4, 2, data.TS)
 
 
+@timing("numpy.linalg.lstsq of the same ARX regression, 100000 samples", 0.05,
+        "issue 44: the arx row at most 2x this one (the regression built outside the timing)")
+def _bench_lstsq():
+    import numpy as np
+
+    from .. import ident
+    if not hasattr(_bench_lstsq, "data"):
+        _bench_lstsq.data = ident.regressors(*_arx_data(100_000), 4, 4, 2)
+    np.linalg.lstsq(*_bench_lstsq.data, rcond=None)
+
+
 @timing("order scan, 2000 samples, na, nb 1-6, nk 1-3", 2.0, "issue: rgo.ident.order_scan under 2 s")
 def _bench_scan():
     from .. import data, ident
