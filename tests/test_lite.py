@@ -272,6 +272,11 @@ def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live
     # redraws when a slider is dragged
     before = console.locator(".rgo-explorer img").get_attribute("src")
     box = console.locator(".rgo-explorer .widget-text input")
+    # the box takes typing once it is laid out and enabled: waited for in the test's budget, not Playwright's 30 s
+    # (seen under heavy load: the explorer drawn, its box not yet editable within 30 s)
+    _poll(page, f"""() => {{ const i = {CONSOLE}.querySelector('.rgo-explorer .widget-text input');
+        return !!i && !i.disabled && !i.readOnly && i.getBoundingClientRect().height > 0; }}""",
+          timeout_ms=RUN_MS, what="the live explorer's plant box to take typing")
     box.fill("A=[1, -2.5, 1.2]; B=[0, 1, 0.5]; Ts=0.1")
     box.press("Enter")
     _poll(page, _explorer_js(CONSOLE)["line"], "places at most 4 roots", timeout_ms=60_000,
