@@ -394,6 +394,32 @@ class Identification:
                     f"{r.whiteness_p:.2g}, independence p = {r.independence_p:.2g} (both >= {1 - r.level:.2g})")
         return f"{name} is NOT validated: " + "; ".join(fails)
 
+    def export(self, path) -> dict:
+        """Write :meth:`record` as ``model.json`` (indented JSON), as :meth:`rgo.rst.Controller.export` writes a
+        controller, and register the file among the run's outputs.
+
+        Parameters
+        ----------
+        path : path-like
+            The file (``.json``).
+
+        Returns
+        -------
+        dict
+            What was written.
+        """
+        import json
+
+        from . import data
+        p = Path(path)
+        if p.suffix != ".json":
+            raise ValueError(f"path must end in .json, got {p.name!r}")
+        rec = self.record()
+        p.parent.mkdir(parents=True, exist_ok=True)
+        p.write_text(json.dumps(rec, indent=1, allow_nan=False) + "\n")
+        data.wrote(p)
+        return rec
+
     def record(self) -> dict:
         """The model as plain numbers: what ``model.json`` holds.
 
@@ -526,23 +552,6 @@ def identification_figure(res):
     ax[3].set(xlabel="lag [samples]", ylabel="correlation")  # pragma: no mutate
     ax[3].legend(loc="upper right", fontsize=8)  # pragma: no mutate
     return fig
-
-
-def to_json(record) -> str:
-    """A record (:meth:`Identification.record`) as the text of ``model.json``: indented JSON and a final newline.
-
-    Parameters
-    ----------
-    record : dict
-        Plain numbers, strings, lists and dicts (no NaN).
-
-    Returns
-    -------
-    str
-        The JSON text.
-    """
-    import json
-    return json.dumps(record, indent=1, allow_nan=False) + "\n"
 
 
 def replay(K, ref, u_limit=None) -> dict:

@@ -128,7 +128,7 @@ mc
 # %%
 out = Path(output_dir) / "recording"
 out.mkdir(parents=True, exist_ok=True)
-(out / "model.json").write_text(rec_mod.to_json(res.record()))
+res.export(out / "model.json")
 K.export(out / "controller.json", "controller")
 K.export(out / "controller.h", "controller")
 ref = np.repeat([1.0, -1.0, 1.0, -1.0], 100) * float(np.std(rec.y))
