@@ -437,6 +437,56 @@ def simulate(A, B, u):
     return signal.lfilter(B, A, checks.array("u", u))
 
 
+def compare(A, B, u, y, initial="estimate"):
+    """The model's output beside a measured one and its fit, as MATLAB's ``compare`` gives them.
+
+    The model B/A is simulated over the input (no measured output enters the simulation) and judged by
+    :func:`fit_percent`. With ``initial="estimate"`` (``compare``'s default) its initial state is the one that
+    fits the measured output best in least squares: the model's free responses from each of its ``max(len(A),
+    len(B)) - 1`` initial states (scipy's ``lfilter`` from a unit initial condition) are fitted to what the
+    simulation from rest leaves over. A lightly damped model needs it: from rest, its first hundreds of samples
+    are its own transient, not the recording's. ``initial="zero"`` simulates from rest.
+
+    Parameters
+    ----------
+    A : array_like
+        A(z^-1), monic, coefficients in ascending powers of z^-1.
+    B : array_like
+        B(z^-1), its delay as leading zeros.
+    u, y : array_like
+        The input and the measured output, 1-D, the same length (at least 2 samples).
+    initial : str
+        ``"estimate"`` or ``"zero"``.
+
+    Returns
+    -------
+    yhat : numpy.ndarray
+        The model's output.
+    fit : float
+        Its fit (%).
+
+    Examples
+    --------
+    >>> u = [1.0, 0, 0, 0, 0]
+    >>> y = simulate([1, -0.5], [0, 1], u) + 2.0 * 0.5 ** np.arange(1, 6)    # started from y[-1] = 2
+    >>> float(round(compare([1, -0.5], [0, 1], u, y)[1], 9))
+    100.0
+    >>> round(compare([1, -0.5], [0, 1], u, y, initial="zero")[1], 1)
+    -11.0
+    """
+    A, B = poly.check("A", A, monic=True), poly.check("B", B)
+    u, y = _check_data(u, y)
+    if initial not in ("estimate", "zero"):
+        raise ValueError(f"initial must be 'estimate' (the initial state fitted) or 'zero' (from rest), got {initial!r}")
+    yhat = signal.lfilter(B, A, u)
+    n = max(A.size, B.size) - 1
+    if initial == "estimate" and n:
+        zero = np.zeros(u.size)
+        free = np.column_stack([signal.lfilter(B, A, zero, zi=np.eye(n)[i])[0] for i in range(n)])
+        yhat = yhat + free @ np.linalg.lstsq(free, y - yhat, rcond=None)[0]
+    return yhat, fit_percent(y, yhat)
+
+
 def dc_gain(A, B) -> float:
     """B(1)/A(1), the steady-state gain of B/A.
 

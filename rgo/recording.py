@@ -22,7 +22,7 @@ from . import checks, ident
 __all__ = ["Recording", "RecordingError", "read", "from_arrays", "locate", "identify", "Identification", "JITTER",
            "FIT_MIN_PERCENT", "LEVEL"]
 
-#: the least fit (MATLAB ``compare``'s, on the validation part, simulated from rest) a validated model reaches
+#: the least fit (MATLAB ``compare``'s, on the validation part, its initial state estimated as compare does) a validated model reaches
 FIT_MIN_PERCENT = 70.0
 
 #: the confidence level of the residual tests a validated model passes (each p-value at least 1 - LEVEL)
@@ -353,7 +353,7 @@ class Identification:
         :func:`rgo.ident.order_scan`'s table where the structure was chosen by a scan, else None.
     fit_percent : float
         MATLAB ``compare``'s fit ``100 (1 - ||y - y_sim|| / ||y - mean(y)||)`` on the validation part, the model
-        simulated from rest.
+        simulated with its initial state estimated, as ``compare`` does by default (:func:`rgo.ident.compare`).
     simulated : numpy.ndarray
         That simulation.
     residuals : rgo.ident.ResidualTest
@@ -508,8 +508,8 @@ def identify(rec, *, validation, orders=None, na_range=None, nb_range=None, nk_r
     est.check_structure(na, nb, nk)
     model = ident.arx(est.u, est.y, na, nb, nk, rec.Ts) if method == "arx" else \
         ident.oe(est.u, est.y, nb, na, nk, rec.Ts)
-    sim = ident.simulate(model.A, model.B, val.u)
-    return Identification(model, est, val, scan, ident.fit_percent(val.y, sim), sim,
+    sim, fit = ident.compare(model.A, model.B, val.u, val.y, initial="estimate")
+    return Identification(model, est, val, scan, fit, sim,
                           ident.residual_test(model, val.u, val.y, max_lag=max_lag, level=level), fit_min, level)
 
 
@@ -541,7 +541,7 @@ def identification_figure(res):
     ax[0].set_title(f"{est.source}: the recording, Ts = {est.Ts:g} s")  # pragma: no mutate
     ax[2].plot(val.t, val.y, "k", lw=0.8, label="measured (validation part)")
     ax[2].plot(val.t, res.simulated, "C3--", lw=0.8,
-               label=f"{m.method.upper()}({m.na}, {m.nb}, {m.nk}) simulated from rest: fit {res.fit_percent:.1f} %")
+               label=f"{m.method.upper()}({m.na}, {m.nb}, {m.nk}) simulated (initial state estimated): fit {res.fit_percent:.1f} %")
     ax[2].set(xlabel="t [s]", ylabel="output")  # pragma: no mutate
     ax[2].legend(loc="upper right", fontsize=8)  # pragma: no mutate
     ax[3].stem(r.lags, r.autocorr, linefmt="C0-", markerfmt="C0.", basefmt=" ",

@@ -27,6 +27,27 @@ def _import_every_rgo_module():
         importlib.import_module(m.name)
 
 
+def _clear_rgo_caches():
+    """Every ``functools`` cache of the loaded rgo modules emptied."""
+    for name, mod in list(sys.modules.items()):
+        if name == "rgo" or name.startswith("rgo."):
+            for obj in list(vars(mod).values()):
+                if callable(getattr(obj, "cache_clear", None)) and hasattr(obj, "cache_info"):
+                    obj.cache_clear()
+
+
+@pytest.fixture(autouse=True)
+def _fresh_caches_under_mutmut():
+    """Under ``make mutation`` (mutmut sets ``MUTANT_UNDER_TEST`` in its runs) each test starts with rgo's caches
+    empty. mutmut forks every mutant's run from the process that ran the clean tests, so a cached result (a
+    grader's truth, the thesis's design) computed there by the unmutated code would be handed to the mutant's run
+    unrecomputed, and mutmut would record only the first test that computed it as reaching the function: a mutant
+    of a cached function would survive unexercised. Outside mutmut the caches stay (make test is not slowed)."""
+    if "MUTANT_UNDER_TEST" in os.environ:
+        _clear_rgo_caches()
+    yield
+
+
 @pytest.hookimpl(wrapper=True)
 def pytest_runtest_makereport(item, call):
     """Each phase's report kept on the test (``item.rep_setup``, ``item.rep_call``), for fixtures that tidy up
@@ -82,6 +103,22 @@ def variant_line(nb):
     cell = next(c for c in nb.cells if c.metadata.get("nbgrader", {}).get("grade_id") == "setup")
     node = next(n for n in ast.parse(cell.source).body if isinstance(n, ast.Assign) and n.targets[0].id == "variant")
     return cell, node
+
+
+def compare_by_state_space(A, B, u, y):
+    """MATLAB compare's estimated initial state, computed another way: python-control's state-space realisation of
+    B/A, its free response C A^k x0 stacked into an observability matrix, x0 by numpy's least squares, the forced
+    response by control.forced_response."""
+    import control
+    import numpy as np
+    n = max(len(A), len(B)) - 1
+    num, den = np.r_[B, np.zeros(n + 1 - len(B))], np.r_[A, np.zeros(n + 1 - len(A))]
+    plant = control.ss(control.tf(num, den, 1.0))
+    forced = control.forced_response(plant, T=np.arange(u.size), U=u).outputs
+    obs = np.vstack([plant.C @ np.linalg.matrix_power(plant.A, k) for k in range(u.size)])
+    x0 = np.linalg.lstsq(obs, y - forced, rcond=None)[0]
+    yhat = forced + obs @ x0
+    return yhat, 100 * (1 - np.linalg.norm(y - yhat) / np.linalg.norm(y - y.mean()))
 
 
 def chapter_notebooks():

@@ -1,9 +1,10 @@
 """ARX identification: exact on noise-free data, honest standard errors on noisy data, clear refusals."""
 import numpy as np
 import pytest
-from conftest import examples
+from conftest import compare_by_state_space, examples
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from scipy import signal
 
 from rgo import design, ident, poly
 
@@ -142,6 +143,23 @@ def test_rounding_study_and_typo_search():
     assert cand.loc[1, "coefficient"] == "A[1]" and cand.loc[1, "edited"] == pytest.approx(-1.0143, abs=2e-4)
 
 
+@pytest.mark.parametrize("A, B", [([1, -1.6, 0.9], [0, 0.5, 0.2]), ([1, -0.7], [0, 0, 0.3, 0.1, 0.05]),
+                                  ([1, -1.9, 0.995], [0, 0.02]), ([1, -0.8], [0, 0.4])])
+def test_compare_estimates_the_initial_state_as_a_state_space_fit_does(A, B):
+    """ident.compare's initial state (free responses from lfilter's initial conditions) gives the output and the fit
+    a state-space least squares gives (python-control), to 1e-9: for a model started away from rest, with noise,
+    where nb exceeds na, and for a lightly damped one; from rest ("zero") it is lfilter's output."""
+    rng = np.random.default_rng(3)
+    u = rng.standard_normal(300)
+    y = ident.simulate(A, B, np.r_[rng.standard_normal(50), u])[50:] + 0.05 * rng.standard_normal(300)
+    yhat, fit = ident.compare(A, B, u, y)
+    ref, ref_fit = compare_by_state_space(np.array(A, float), np.array(B, float), u, y)
+    assert np.allclose(yhat, ref, rtol=1e-9, atol=1e-9) and fit == pytest.approx(ref_fit, rel=1e-9)
+    zero, zero_fit = ident.compare(A, B, u, y, initial="zero")
+    assert np.allclose(zero, signal.lfilter(B, A, u), rtol=1e-12, atol=1e-12)
+    assert zero_fit < fit < 100
+
+
 @pytest.mark.parametrize("call, message", [
     (lambda u: ident.arx(u, u[:-1], 1, 1, 1, 0.04), "same length"),
     (lambda u: ident.arx(np.r_[u[:-1], np.nan], u, 1, 1, 1, 0.04), "u holds NaN or inf at sample 99"),
@@ -156,6 +174,8 @@ def test_rounding_study_and_typo_search():
     (lambda u: ident.prbs(10, amplitude=-1), "amplitude"),
     (lambda u: ident.residual_test(ident.arx(u, ident.simulate([1, -0.5], [0, 1], u), 1, 1, 1, 0.04), u, u, level=95), "level"),
     (lambda u: ident.fit_percent(u, u[:-1]), "same length"),
+    (lambda u: ident.compare([1, -0.5], [0, 1], u, u[:-1]), "same length"),
+    (lambda u: ident.compare([1, -0.5], [0, 1], u, u, initial="rest"), "initial must be 'estimate'"),
     (lambda u: ident.dc_gain([1, -1], [0, 1]), "pole at z = 1"),
 ])
 def test_bad_input_is_refused_clearly(call, message):

@@ -115,3 +115,19 @@ def test_a_default_argument_mutant_is_shown_by_its_signature_for_functions_and_m
          "xǁCǁm__mutmut_2": "def xǁCǁm__mutmut_2(self, k=1):\n    return k"}
     assert mutation.change(f, "rgo.design.x_f__mutmut_1") == "def (a, n=800): -> def (a, n=801):"
     assert mutation.change(f, "rgo.sim.xǁCǁm__mutmut_2") == "def (self, k=0): -> def (self, k=1):"
+
+
+def test_caches_emptied_for_each_test_under_mutmut():
+    """The harness's fixture empties every rgo cache (a cached grader's truth computed by the clean run would
+    otherwise reach a mutant's run unrecomputed): filled here, emptied by the helper the fixture calls."""
+    from conftest import _clear_rgo_caches
+
+    from rgo import robust
+    from rgo.course.assignments import realtime_replay
+    robust.thesis_design()
+    realtime_replay._run07b("min", (("seconds", 1.0),))
+    assert robust._thesis_design.cache_info().currsize == 1
+    assert realtime_replay._run07b.cache_info().currsize >= 1
+    _clear_rgo_caches()
+    assert robust._thesis_design.cache_info().currsize == 0
+    assert realtime_replay._run07b.cache_info().currsize == 0

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import compare_by_state_space
 from scipy import signal
 
 from rgo import ident, recording
@@ -147,7 +148,8 @@ def arm_run(tmp_path_factory):
 @pytest.mark.notebook
 def test_the_command_on_the_robot_arm_gives_the_model_an_independent_fit_gives(arm_run):
     """model.json's A and B are the least squares of the estimation part solved here (numpy's lstsq on a regression
-    built here), its fit is MATLAB's formula computed here with scipy's lfilter, and its verdict follows from its
+    built here), its fit is MATLAB's formula on compare's default simulation (its initial state estimated) computed
+    by a state-space least squares (python-control, conftest.compare_by_state_space), and its verdict follows from its
     own thresholds; the executed notebook and its figures are in the folder."""
     out, done = arm_run
     assert done.returncode == 0, done.stderr[-2000:]
@@ -163,8 +165,7 @@ def test_the_command_on_the_robot_arm_gives_the_model_an_independent_fit_gives(a
     theta = np.linalg.lstsq(Phi, y[start:k], rcond=None)[0]
     assert np.allclose(m["A"], np.r_[1.0, theta[:na]], rtol=1e-9, atol=1e-12)
     assert np.allclose(m["B"], np.r_[np.zeros(nk), theta[na:]], rtol=1e-9, atol=1e-12)
-    sim = signal.lfilter(m["B"], m["A"], u[k:])
-    fit = 100 * (1 - np.linalg.norm(y[k:] - sim) / np.linalg.norm(y[k:] - y[k:].mean()))
+    _, fit = compare_by_state_space(np.array(m["A"]), np.array(m["B"]), u[k:], y[k:])
     assert m["fit_percent"] == pytest.approx(fit, rel=1e-9)
     r = m["residuals"]
     assert m["validated"] == (fit >= m["fit_min_percent"] and r["whiteness_p"] >= 0.05 and r["independence_p"] >= 0.05)

@@ -68,7 +68,8 @@ pd.DataFrame({"value": [rec.source, rec.n, rec.Ts, rec.detrend, f"{rec.offsets['
 #
 # Without `orders`, every ARX structure of the scan's ranges is fitted to the estimation part and scored by its
 # one-step prediction loss on the validation part; the smallest structure within 5 % of the best is taken
-# (`rgo.ident.select_structure`). The fit is `compare`'s, the model simulated from rest over the validation part.
+# (`rgo.ident.select_structure`). The fit is `compare`'s: the model simulated over the validation part, its initial
+# state estimated as `compare` does by default (from rest, a lightly damped model's own transient would be scored).
 
 # %%
 res = rec_mod.identify(
