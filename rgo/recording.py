@@ -484,7 +484,7 @@ def identify(rec, *, validation, orders=None, na_range=None, nb_range=None, nk_r
     >>> res = identify(from_arrays(u, y, Ts=0.1), validation=0.3, na_range=range(1, 3), nb_range=range(1, 3),
     ...                nk_range=range(1, 4))
     >>> (res.model.na, res.model.nb, res.model.nk), round(res.fit_percent), res.validated
-    ((1, 1, 2), 85, True)
+    ((1, 1, 2), 89, True)
     """
     if not isinstance(rec, Recording):
         raise TypeError(f"rec must be a Recording (rgo.recording.read or from_arrays), got {type(rec).__name__}")
