@@ -163,13 +163,14 @@ def seed(assignment, student):
     return int.from_bytes(hashlib.sha256(f"{assignment}/{student}".encode()).digest()[:8], "little")
 
 
-def no_answer(name):
+def no_answer(name=""):
     """The feedback on a part not answered yet.
 
     Parameters
     ----------
-    name : str
-        The part, as the feedback names it (``"(a)"``).
+    name : str, optional
+        The part, as the feedback names it (``"(a)"``; :func:`rgo.course.grade.check` names it by assignment and
+        part).
 
     Returns
     -------
@@ -369,7 +370,7 @@ def _as_array(answer, what):
     return a
 
 
-def numeric(answer, expected, *, name, what="the value", rtol=1e-3, atol=1e-9, unordered=False, hint="") -> Feedback:
+def numeric(answer, expected, *, name="", what="the value", rtol=1e-3, atol=1e-9, unordered=False, hint="") -> Feedback:
     """Grade a number or an array of numbers against the value the toolkit computes.
 
     Parameters
@@ -378,8 +379,8 @@ def numeric(answer, expected, *, name, what="the value", rtol=1e-3, atol=1e-9, u
         The student's value (``None``: not answered yet).
     expected : number or array_like
         The right value.
-    name : str
-        The part, as the feedback names it.
+    name : str, optional
+        The part, as the feedback names it (:func:`rgo.course.grade.check` names it by assignment and part).
     what : str
         What the value is, as the feedback names it.
     rtol, atol : float
@@ -441,7 +442,7 @@ def numeric(answer, expected, *, name, what="the value", rtol=1e-3, atol=1e-9, u
     return fb
 
 
-def choice(answer, options, expected, *, name, hint="", hints=None) -> Feedback:
+def choice(answer, options, expected, *, name="", hint="", hints=None) -> Feedback:
     """Grade a multiple-choice answer; a wrong choice gets a hint (its own, if ``hints`` has one).
 
     Parameters
@@ -452,8 +453,8 @@ def choice(answer, options, expected, *, name, hint="", hints=None) -> Feedback:
         Key -> the option's text.
     expected : str
         The right key.
-    name : str
-        The part, as the feedback names it.
+    name : str, optional
+        The part, as the feedback names it (:func:`rgo.course.grade.check` names it by assignment and part).
     hint : str
         The hint given when the choice is wrong (what to compute to decide).
     hints : dict, optional
@@ -525,7 +526,7 @@ def _trend(values, rtol=1e-6) -> str:
     return "other"
 
 
-def trend_choice(answer, values, *, name, hint="") -> Feedback:
+def trend_choice(answer, values, *, name="", hint="") -> Feedback:
     """Grade a "trend" part: which of :data:`TRENDS` describes ``values``.
 
     Parameters
@@ -534,8 +535,8 @@ def trend_choice(answer, values, *, name, hint="") -> Feedback:
         A key of :data:`TRENDS`.
     values : array_like
         The sequence, in order.
-    name : str
-        The part.
+    name : str, optional
+        The part (:func:`rgo.course.grade.check` names it by assignment and part).
     hint : str
         What to compute to decide.
 

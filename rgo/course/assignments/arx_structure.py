@@ -123,20 +123,20 @@ def _05b(ans, exp, others, split):
     if ans is not None and (not isinstance(ans, (tuple, list)) or len(ans) != 2):
         raise AnswerError("answer must be a pair (A, B) of coefficient arrays")
     coeffs = None if ans is None else np.r_[np.ravel(ans[0])[1:], np.trim_zeros(np.ravel(ans[1]), "f")]
-    return numeric(coeffs, np.r_[m.A[1:], np.trim_zeros(m.B, "f")], name="(b)", what="the coefficients",
+    return numeric(coeffs, np.r_[m.A[1:], np.trim_zeros(m.B, "f")], what="the coefficients",
                    atol=1e-6, hint="rgo.ident.arx on the estimation part, with the structure of part (a)")
 
 
 def _05c(ans, exp, others, split):
     fits = _fits05(exp, tuple(others), split)
-    return numeric(dict_answer(ans, others), [fits[e] for e in sorted(others)], name="(c)", what="the fits",
+    return numeric(dict_answer(ans, others), [fits[e] for e in sorted(others)], what="the fits",
                    rtol=0, atol=0.5, hint="simulate the model (rgo.ident.simulate) on each recording's u and "
                                           "compare with its y (rgo.ident.fit_percent)")
 
 
 def _05d(ans, exp, others, split):
     fits = _fits05(exp, tuple(others), split)
-    return choice(ans, {e: f"experiment {e}" for e in others}, max(fits, key=fits.get), name="(d)",
+    return choice(ans, {e: f"experiment {e}" for e in others}, max(fits, key=fits.get),
                   hint="the experiment whose fit of part (c) is the largest")
 
 

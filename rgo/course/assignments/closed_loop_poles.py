@@ -163,18 +163,18 @@ BANDWIDTH = {"falls": "the bandwidth falls",
 
 def _06b_a(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
     if ans is None:
-        return no_answer("(a)")
+        return no_answer()
     pair = (isinstance(ans, (tuple, list)) and len(ans) == 2) or (isinstance(ans, np.ndarray) and ans.shape == (2,))
     if not pair:
         raise AnswerError("answer must be a pair (bandwidth_Hz, settling_s) of numbers")
     m = _step_metrics(_thesis_roots_on(model), model)
     Ts = plant(model)[2]
     how = "the closed loop r -> y of the minimal-order design (rgo.design.closed_loop) over 400 samples"
-    bw = numeric(ans[0], m["bandwidth_Hz"], name="(a)", what="the bandwidth", rtol=0.01,
+    bw = numeric(ans[0], m["bandwidth_Hz"], what="the bandwidth", rtol=0.01,
                  hint=f"rgo.design.bandwidth_Hz of {how}")
-    st = numeric(ans[1], m["settling_s"], name="(a)", what="the settling time", rtol=0, atol=Ts * 1.01,
+    st = numeric(ans[1], m["settling_s"], what="the settling time", rtol=0, atol=Ts * 1.01,
                  hint=f"rgo.design.settling_time of the step response of {how}: a time, in seconds")
-    return Feedback("(a)", right=bw.right + st.right, wrong=bw.wrong + st.wrong,
+    return Feedback("", right=bw.right + st.right, wrong=bw.wrong + st.wrong,
                     hint="; ".join(h for h, f in ((bw.hint, bw), (st.hint, st)) if not f.ok))
 
 
@@ -185,7 +185,7 @@ def _06b_b(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
 
 def _06b_c(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor, roots=None):
     if roots is None:
-        return Feedback("(c)", wrong=["answer part (b) first: this part is graded on its roots"],
+        return Feedback("", wrong=["answer part (b) first: this part is graded on its roots"],
                         hint="fill in answer_b")
     Ai, B, _ = design_plant(model)
     why = _undesignable(roots, _most_roots(model))
@@ -195,8 +195,8 @@ def _06b_c(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor, roots=No
         except ValueError as exc:             # said, never raised: Run All goes on to (d) and the total
             why = f"part (b)'s roots cannot be designed for: {exc}"
     if why is not None:
-        return Feedback("(c)", wrong=[why], hint="correct part (b) first: this part is graded on its roots")
-    return numeric(ans, design.l2_norm(G), name="(c)", what="||G||_2 for your roots of part (b)",
+        return Feedback("", wrong=[why], hint="correct part (b) first: this part is graded on its roots")
+    return numeric(ans, design.l2_norm(G), what="||G||_2 for your roots of part (b)",
                    hint="solve the Diophantine equation for your T with rgo.design.diophantine")
 
 
@@ -224,7 +224,7 @@ def _06b_d(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
     ratio = after / before - 1
     right = ("falls" if ratio < -0.01 else "same" if ratio <= 0.01 else "up-10" if ratio <= 0.1
              else "up-30" if ratio <= 0.3 else "up-more")
-    return choice(ans, BANDWIDTH, right, name="(d)",
+    return choice(ans, BANDWIDTH, right,
                   hint="compute both bandwidths as in part (a) and their ratio; do not guess from the roots alone")
 
 

@@ -33,18 +33,18 @@ def _drive(Kp, Ki, Ts):
 
 def _04a(ans, Kp, Ki, Ts):
     A, B, *_ = _drive(Kp, Ki, Ts)
-    return numeric(flat(ans, "answer"), np.r_[A.ravel(), B.ravel()], name="(a)", what="A and B",
+    return numeric(flat(ans, "answer"), np.r_[A.ravel(), B.ravel()], what="A and B",
                    hint="states (I, W, Z); Vt = Kp (Vref - H3 W) + Ki Z; the gearbox's J_eq and B_eq")
 
 
 def _04b(ans, Kp, Ki, Ts):
     _, _, Ad, Bd, _ = _drive(Kp, Ki, Ts)
-    return numeric(flat(ans, "answer"), np.r_[Ad.ravel(), Bd.ravel()], name="(b)", what="A_d and B_d", rtol=1e-4,
+    return numeric(flat(ans, "answer"), np.r_[Ad.ravel(), Bd.ravel()], what="A_d and B_d", rtol=1e-4,
                    atol=1e-8, hint="expm of the block matrix [[A, B], [0, 0]] Ts gives A_d and B_d")
 
 
 def _04c(ans, Kp, Ki, Ts):
-    return numeric(ans, np.linalg.eigvals(_drive(Kp, Ki, Ts)[2]), name="(c)", what="the poles", rtol=1e-4,
+    return numeric(ans, np.linalg.eigvals(_drive(Kp, Ki, Ts)[2]), what="the poles", rtol=1e-4,
                    atol=1e-8, unordered=True, hint="the poles of A_d are exp(lambda Ts), lambda those of A")
 
 
@@ -52,7 +52,7 @@ def _04d(ans, Kp, Ki, Ts):
     _, _, Ad, _, As = _drive(Kp, Ki, Ts)
     err = np.max(np.abs(As - Ad)) / np.max(np.abs(Ad))
     right = "D" if err < 1e-12 else "A" if err <= 0.01 else "B" if err <= 10 else "C"
-    return choice(ans, SERIES, right, name="(d)", hints=_SERIES_HINTS,
+    return choice(ans, SERIES, right, hints=_SERIES_HINTS,
                   hint="compare rgo.driver.series_discretise(A, B, Ts) with A_d: max |difference| / max |A_d|")
 
 

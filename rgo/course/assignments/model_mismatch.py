@@ -36,17 +36,17 @@ def _mismatch07a(design_model, order, roots, others):
     return out
 
 
-def _07a_column(ans, design_model, order, roots, others, *, column, raised, label, what, hint, rtol):
+def _07a_column(ans, design_model, order, roots, others, *, column, raised, what, hint, rtol):
     """Grade one column (eq 6.23 holds, stable, root magnitude) for the minimal or the raised order."""
     res = _mismatch07a(hashable(design_model), order if raised else "min", hashable(roots), tuple(others))
     truth = [(res[e][0], res[e][1] < 1, res[e][1])[column] for e in sorted(others)]
-    return numeric(dict_answer(ans, others), truth, name=f"({label})", what=what, rtol=rtol,
+    return numeric(dict_answer(ans, others), truth, what=what, rtol=rtol,
                    atol=0 if column < 2 else 1e-9, hint=hint)
 
 
-def _07a(column, raised, label, what, hint, rtol=0.0):
+def _07a(column, raised, what, hint, rtol=0.0):
     """A grader of one column: :func:`_07a_column` with its settings bound (run when called, not when built)."""
-    return partial(_07a_column, column=column, raised=raised, label=label, what=what, hint=hint, rtol=rtol)
+    return partial(_07a_column, column=column, raised=raised, what=what, hint=hint, rtol=rtol)
 
 
 def _07a_d(ans, design_model, order, roots, others):
@@ -58,7 +58,7 @@ def _07a_d(ans, design_model, order, roots, others):
         right = "D"
     else:
         right = "A" if all(c for c, _ in hi.values()) else "B"
-    return choice(ans, MISMATCH, right, name="(d)", hints=_MISMATCH_HINTS,
+    return choice(ans, MISMATCH, right, hints=_MISMATCH_HINTS,
                   hint="decide from your answers to (a)-(c) and eq 6.23 for the raised order")
 
 
@@ -75,13 +75,13 @@ ASSIGNMENT = Assignment(
      "see what raising the order does to robustness"),
     {"design_model": 4, "order": "np3", "roots": THESIS_ROOTS, "others": (1, 2, 3, 5)},
     {"a": Part("eq 6.23's verdict for the minimal-order controller, model by model", 2, "numeric", _07a(
-         0, False, "a", "the verdicts",
+         0, False, "the verdicts",
          "rgo.design.mismatch_condition; holds = lhs < rhs at every frequency")),
      "b": Part("whether each closed loop is in fact stable (minimal order)", 2, "numeric", _07a(
-         1, False, "b", "the verdicts",
+         1, False, "the verdicts",
          "eq 6.23 is only sufficient; the roots of A (1 - z^-1) F + B G with the true A and B decide")),
      "c": Part("the largest closed-loop root magnitude with the raised order, model by model", 2, "numeric",
-               _07a(2, True, "c", "the root magnitudes",
+               _07a(2, True, "the root magnitudes",
                     "rgo.robust.max_root_magnitude(A, B, F, G)", rtol=1e-3)),
      "d": Part("what raising the order did (multiple choice)", 1, "choice", _07a_d, MISMATCH)},
     _draw07a)

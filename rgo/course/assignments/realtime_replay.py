@@ -40,26 +40,26 @@ def _run07b(order, replay):
     return _replay_run(order, dict(replay))
 
 
-def _07b_graded(ans, replay, orders, *, attr, label, what, hint):
+def _07b_graded(ans, replay, orders, *, attr, what, hint):
     """Grade one measure of the replays, controller by controller."""
     truth = [getattr(_run07b(k, hashable(replay)), attr) for k in sorted(orders)]
-    return numeric(dict_answer(ans, orders), truth, name=f"({label})", what=what, rtol=0.01, hint=hint)
+    return numeric(dict_answer(ans, orders), truth, what=what, rtol=0.01, hint=hint)
 
 
-def _07b_measure(attr, label, what, hint):
+def _07b_measure(attr, what, hint):
     """A grader of one measure: :func:`_07b_graded` with its settings bound (run when called, not when built)."""
-    return partial(_07b_graded, attr=attr, label=label, what=what, hint=hint)
+    return partial(_07b_graded, attr=attr, what=what, hint=hint)
 
 
 def _07b_b(ans, replay, orders):
     if ans is None:
-        return no_answer("(b)")
+        return no_answer()
     if (not isinstance(ans, (list, tuple)) or not all(isinstance(k, str) for k in ans)
             or sorted(k.strip() for k in ans) != sorted(orders)):
         raise AnswerError(f"answer must be a list of the controllers {list(orders)}, each once, smoothest first")
     tv = {k: _run07b(k, hashable(replay)).effort_total_variation for k in orders}
     right = sorted(orders, key=tv.get)
-    fb = Feedback("(b)", hint="the total variations of part (a): the smallest is the smoothest")
+    fb = Feedback("", hint="the total variations of part (a): the smallest is the smoothest")
     for i, (k, r) in enumerate(zip((k.strip() for k in ans), right)):
         (fb.right if k == r else fb.wrong).append(f"place {i + 1} ({k}) is {'right' if k == r else 'wrong'}")
     return fb
@@ -74,7 +74,7 @@ def _07b_d(ans, replay, orders):
     change = run.tracking_rms / linear - 1
     right = ("worse-more" if change > 0.1 else "worse" if change > 0.01 else "same" if change >= -0.01
              else "better" if change >= -0.1 else "better-more")
-    return choice(ans, FRICTION, right, name="(d)",
+    return choice(ans, FRICTION, right,
                   hint="rgo.sim.linear_response gives the linear loop's y: compare the two RMS errors' ratio")
 
 
@@ -92,10 +92,10 @@ ASSIGNMENT = Assignment(
     {"replay": {"kind": "square", "f_Hz": 0.2, "amplitude": 3.0, "seconds": 40.0},
      "orders": ("min", "np3", "np6")},
     {"a": Part("the total variation of u for each controller", 2, "numeric", _07b_measure(
-         "effort_total_variation", "a", "the total variations",
+         "effort_total_variation", "the total variations",
          "sum |u(k) - u(k-1)| over the run (rgo.sim.Replay.effort_total_variation)")),
      "b": Part("the controllers ranked by the smoothness of their effort", 1, "ranking", _07b_b),
      "c": Part("the RMS tracking error for each controller", 2, "numeric", _07b_measure(
-         "tracking_rms", "c", "the RMS errors", "sqrt(mean((y - ref)^2)) over the run (rgo.sim.Replay.tracking_rms)")),
+         "tracking_rms", "the RMS errors", "sqrt(mean((y - ref)^2)) over the run (rgo.sim.Replay.tracking_rms)")),
      "d": Part("friction leg against the linear loop (multiple choice)", 1, "choice", _07b_d, FRICTION)},
     _draw07b)

@@ -78,13 +78,13 @@ def _06a_a(ans, A, B, roots, model):
 
 def _06a_b(ans, A, B, roots, model):
     F, G = design.diophantine(A, B, design.poly_from_roots(roots))
-    return numeric(ans, np.r_[F[1:], G], name="(b)", what="(f1, g0, g1)",
+    return numeric(ans, np.r_[F[1:], G], what="(f1, g0, g1)",
                    hint="solve M x = t - a: t holds T's coefficients, a A's, past the leading 1")
 
 
 def _06a_c(ans, A, B, roots, model):
     Am, Bm, _ = plant(model)
-    return numeric(ans, design.sylvester(design.with_integrator(Am), Bm).shape, name="(c)",
+    return numeric(ans, design.sylvester(design.with_integrator(Am), Bm).shape,
                    what="(equations, unknowns)", rtol=0, atol=0,
                    hint="deg F = deg B - 1, deg G = deg(A (1 - z^-1)) - 1; count the powers of A F + B G")
 
@@ -92,7 +92,7 @@ def _06a_c(ans, A, B, roots, model):
 def _06a_d(ans, A, B, roots, model):
     Am, Bm, _ = plant(model)
     F, G = design.diophantine(design.with_integrator(Am), Bm, design.poly_from_roots(placeable(THESIS_ROOTS, model)))
-    return numeric(flat(ans, "answer"), np.r_[F, G], name="(d)", what="F and G", rtol=1e-6,
+    return numeric(flat(ans, "answer"), np.r_[F, G], what="F and G", rtol=1e-6,
                    hint="the design plant has the integrator: rgo.design.with_integrator(A)")
 
 

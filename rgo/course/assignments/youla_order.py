@@ -100,7 +100,7 @@ def _orders06c(roots, model, max_np):
 def _06c_a(ans, small_roots, roots, model, max_np):
     A, B = np.array([1, -1.065, 0.0833]), np.array([0, 1, -0.1])
     F0, G0 = design.diophantine(A, B, design.poly_from_roots(small_roots))
-    return numeric(ans, design.youla(A, B, F0, G0, 1)[2], name="(a)", what="(p0, p1)", rtol=1e-4,
+    return numeric(ans, design.youla(A, B, F0, G0, 1)[2], what="(p0, p1)", rtol=1e-4,
                    hint="G = G0 - Â P: set the derivatives of the sum of G's squared coefficients to zero")
 
 
@@ -113,27 +113,27 @@ MARGINS = ("gain", "phase", "modulus")
 
 def _06c_d(ans, small_roots, roots, model, max_np):
     if ans is None:
-        return no_answer("(d)")
+        return no_answer()
     if not isinstance(ans, dict) or set(ans) != set(MARGINS):
         raise AnswerError(f"answer must be a dict with keys {list(MARGINS)}, each one of {list(TRENDS)}")
     rows = _orders06c(hashable(roots), hashable(model), max_np)
-    fb = Feedback("(d)", hint="robust.margins(robust.loop(Ai, B, F, G, Ts)): 'gain_margin_dB', 'phase_margin_deg' and "
+    fb = Feedback("", hint="robust.margins(robust.loop(Ai, B, F, G, Ts)): 'gain_margin_dB', 'phase_margin_deg' and "
                               "'modulus_margin', order by order")
     for k, column in zip(MARGINS, (2, 3, 4)):
-        one = trend_choice(ans[k], rows[:, column], name="(d)")
+        one = trend_choice(ans[k], rows[:, column])
         (fb.right if one.ok else fb.wrong).append(f"the {k} margin: " + (one.right or one.wrong)[0])
     return fb
 
 
-def _06c_trend_of(ans, small_roots, roots, model, max_np, *, column, label, hint):
+def _06c_trend_of(ans, small_roots, roots, model, max_np, *, column, hint):
     """Grade the trend of one column of the orders' table."""
-    return trend_choice(ans, _orders06c(hashable(roots), hashable(model), max_np)[:, column], name=f"({label})",
+    return trend_choice(ans, _orders06c(hashable(roots), hashable(model), max_np)[:, column],
                         hint=hint)
 
 
-def _06c_trend(column, label, hint=""):
+def _06c_trend(column, hint=""):
     """A trend grader: :func:`_06c_trend_of` with its settings bound (run when called, not when built)."""
-    return partial(_06c_trend_of, column=column, label=label, hint=hint)
+    return partial(_06c_trend_of, column=column, hint=hint)
 
 
 def _draw06c(rng):
@@ -153,10 +153,10 @@ ASSIGNMENT = Assignment(
      "model": 1, "max_np": 4},
     {"a": Part("P = (p0, p1) for n_p = 1 on the §6.5 plant, by the normal equations", 2, "numeric", _06c_a),
      "b": Part("||G||_2 for n_p = 0..max_np on the orthosis design", 2, "numeric", _06c_b),
-     "c": Part("the trend of ||G||_2 with n_p (multiple choice)", 1, "choice", _06c_trend(0, "c"), TRENDS),
+     "c": Part("the trend of ||G||_2 with n_p (multiple choice)", 1, "choice", _06c_trend(0), TRENDS),
      "d": Part("the trends of the gain, phase and modulus margins (multiple choice, one per margin)", 2,
                "choice", _06c_d, TRENDS),
      "e": Part("the trend of the peak noise gain |e -> u| over 2–12.5 Hz (multiple choice)", 1, "choice",
-               _06c_trend(1, "e", "the largest of robust.noise_responses(...)['e->u'] on the band, order by "
+               _06c_trend(1, "the largest of robust.noise_responses(...)['e->u'] on the band, order by "
                                   "order"), TRENDS)},
     _draw06c)
