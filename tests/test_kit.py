@@ -618,3 +618,103 @@ def test_a_trend_is_read_from_the_signs_of_its_steps(values, trend):
     for other in set(grading.TRENDS) - {trend}:
         fb = grading.trend_choice(other, values, name="(t)")
         assert not fb.ok and fb.hint, (values, other)
+
+
+# ---------------------------------------------------------------- what the feedback says, in the task's words
+def _words(text):
+    """A text's words, case kept, a plural's s dropped, the joining words (and, the, of, for) left out."""
+    return {w[:-1] if w.endswith("s") and len(w) > 2 else w for w in re.findall(r"[A-Za-z][A-Za-z_']*", text)} - {
+        "and", "the", "of", "for"}
+
+
+#: a numeric part's line on a right answer: "A and B: all 12 entries are right", "the bandwidth is right"
+_SUBJECT = re.compile(r"^(.+?): all \d+ entries are right$|^(the [\w ]+) is right$")
+
+
+@pytest.mark.parametrize("name", list(grade.ASSIGNMENTS))
+def test_the_feedback_names_what_it_checked_in_the_words_of_the_task(name):
+    """Each numeric part's feedback on the solution's answer names what it checked ("A and B", "the poles") in
+    words the student's task cell uses, so a student can tell which of their numbers a line is about."""
+    path, a = NOTEBOOK_DIR / "exercises" / f"{name}.ipynb", grade.ASSIGNMENTS[name]
+    answers = {k: _plain(v) for k, v in solution_answers(path).items()}
+    seen = 0
+    for k, part in a.parts.items():
+        extra = {"roots": answers[part.carries]} if part.carries else {}
+        task = _words(_task_text(path, k))
+        for line in grade.check(name, k, answers[k], **extra).right:
+            m = _SUBJECT.match(line)
+            if m:
+                subject = m.group(1) or m.group(2)
+                assert _words(subject) <= task, f"{name} ({k}): '{subject}' is not in the task's words"
+                seen += 1
+    assert seen or not any(p.kind == "numeric" for p in a.parts.values()), f"{name}: no line named what it checked"
+
+
+_RGO_NAME = re.compile(r"(?<![\w.])rgo(?:\.\w+)+")
+
+
+def _resolves(dotted):
+    import importlib
+    parts = dotted.split(".")
+    for i in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:i]))
+        except ImportError:
+            continue
+        for attr in parts[i:]:
+            obj = getattr(obj, attr)
+        return obj
+
+
+@pytest.mark.parametrize("name", list(grade.ASSIGNMENTS))
+def test_a_wrong_answer_gets_a_hint_and_every_function_a_hint_names_exists(name):
+    """A numeric part's answer moved by half of itself is refused with a hint; every ``rgo.…`` name in a hint
+    (and in a choice's hints) is a function or attribute the package has, spelled as the package spells it."""
+    path, a = NOTEBOOK_DIR / "exercises" / f"{name}.ipynb", grade.ASSIGNMENTS[name]
+    answers = {k: _plain(v) for k, v in solution_answers(path).items()}
+    for k, part in a.parts.items():
+        extra = {"roots": answers[part.carries]} if part.carries else {}
+        hints = []
+        if part.kind == "numeric" and not isinstance(answers[k], (bool, np.bool_)):
+            wrong = grade.check(name, k, _scaled(answers[k], 1.5), **extra)
+            if not wrong.ok:
+                assert wrong.hint, f"{name} ({k}): refused without a hint"
+                hints.append(wrong.hint)
+        if part.kind == "choice" and part.options and not isinstance(answers[k], dict):
+            for o in set(part.options) - {answers[k]}:
+                hints.append(grade.check(name, k, o, **extra).hint)
+        for hint in hints:
+            for dotted in _RGO_NAME.findall(hint):
+                assert _resolves(dotted) is not None, f"{name} ({k}): the hint names {dotted}, which rgo lacks"
+
+
+@pytest.mark.parametrize("Ts, verdict", [(1e-9, "D"), (1e-4, "A"), (2e-4, "A"), (3e-4, "B"), (1e-3, "B"),
+                                         (2e-3, "B"), (5e-3, "C"), (2e-2, "C")])
+def test_04d_reads_the_four_term_series_error_as_computed_here(Ts, verdict):
+    """Part (d)'s verdict on eq 4.36's four terms, across T_s: the relative error of I + M + M²/2 + M³/6
+    (M = A T_s) against scipy's expm, computed here, falls in the option the grader takes, and only there
+    (below 1e-12 the exact hold, to 1 % agreement, to a factor of 10 off, beyond that orders of magnitude)."""
+    from scipy.linalg import expm
+
+    from rgo import driver
+    Kp, Ki = 10.0, 15000.0
+    A, _ = driver.closed_loop_matrices(Kp, Ki, driver.MotorParameters.thesis(gearbox=True), with_filter=False)
+    M = A * Ts
+    series, exact = np.eye(3) + M + M @ M / 2 + M @ M @ M / 6, expm(M)
+    err = np.max(np.abs(series - exact)) / np.max(np.abs(exact))
+    assert verdict == ("D" if err < 1e-12 else "A" if err <= 0.01 else "B" if err <= 10 else "C")
+    for option in "ABCD":
+        assert grade.check("04_drive_discretisation", "d", option, Kp=Kp, Ki=Ki, Ts=Ts).ok == (option == verdict)
+
+
+@pytest.mark.parametrize("name", list(grade.ASSIGNMENTS))
+def test_a_students_variant_stays_the_one_recorded_at_release(name):
+    """A student keeps their variant for the term: an update of the workbook draws, for 40 students' ids, the very
+    variants recorded in ``tests/recorded_variants.json`` when the assignments were released (a changed list of
+    settings, or a changed draw, would grade a student's handed-in answers against another plant). A deliberate
+    change of the variants is a new release: record them again (the file's own ids, ``repr(grading.hashable(
+    grade.variant(name, id)))``) and say so in the release's notes."""
+    import json
+    recorded = json.loads((NOTEBOOK_DIR.parent / "tests" / "recorded_variants.json").read_text())[name]
+    drawn = {s: repr(grading.hashable(grade.variant(name, s))) for s in recorded}
+    assert drawn == recorded
