@@ -709,7 +709,7 @@ def test_04d_reads_the_four_term_series_error_as_computed_here(Ts, verdict):
 
 @pytest.mark.parametrize("name", list(grade.ASSIGNMENTS))
 def test_a_students_variant_stays_the_one_recorded_at_release(name):
-    """A student keeps their variant for the term: an update of the workbook draws, for 40 students' ids, the very
+    """A student keeps their variant for the term: an update of the workbook draws, for 80 students' ids, the very
     variants recorded in ``tests/recorded_variants.json`` when the assignments were released (a changed list of
     settings, or a changed draw, would grade a student's handed-in answers against another plant). A deliberate
     change of the variants is a new release: record them again (the file's own ids, ``repr(grading.hashable(
