@@ -718,3 +718,18 @@ def test_a_students_variant_stays_the_one_recorded_at_release(name):
     recorded = json.loads((NOTEBOOK_DIR.parent / "tests" / "recorded_variants.json").read_text())[name]
     drawn = {s: repr(grading.hashable(grade.variant(name, s))) for s in recorded}
     assert drawn == recorded
+
+
+def test_a_ranking_says_place_by_place_which_are_right_and_which_are_not():
+    """07b (b) on the solution's ranking with its first two swapped: places 1 and 2 are said to be wrong, each with
+    the controller the student put there, the rest right, and the hint points back to part (a); an answer that is
+    not the controllers, each once, says what the part asks for."""
+    path = NOTEBOOK_DIR / "exercises" / "07b_realtime_replay.ipynb"
+    ranking = list(solution_answers(path)["b"])
+    swapped = [ranking[1], ranking[0], *ranking[2:]]
+    fb = grade.check("07b_realtime_replay", "b", swapped)
+    assert fb.wrong == [f"place 1 ({ranking[1]}) is wrong", f"place 2 ({ranking[0]}) is wrong"]
+    assert fb.right == [f"place {i + 1} ({k}) is right" for i, k in enumerate(ranking) if i >= 2]
+    assert "part (a)" in fb.hint and not fb.ok
+    refused = grade.check("07b_realtime_replay", "b", ranking[:-1])
+    assert "each once, smoothest first" in str(refused) and not refused.ok
