@@ -404,3 +404,43 @@ def test_work_in_a_live_notebook_is_kept_across_a_reload_and_goes_home_by_downlo
     nb = json.loads(path.read_text(encoding="utf-8"))
     assert any(marker in "".join(c["source"]) for c in nb["cells"]), "the downloaded notebook lacks the edit"
     _record("kept", saved_s=saved_s)
+
+
+#: what the live book's Upload button does with a student's file: JupyterLite's contents service saves it on the
+#: browser's drive, in the folder the file browser shows
+UPLOAD = """async ([path, text]) => {
+    await window.jupyterapp.serviceManager.contents.save(path, {type: 'file', format: 'text', content: text});
+    return (await window.jupyterapp.serviceManager.contents.get(path, {content: false})).size;
+}"""
+
+
+def test_the_live_chapter_8_runs_on_a_recording_a_student_uploads(lab):
+    """Chapter 8 in the live book, on a CSV a student uploads beside it (t, u, y of a plant of their own, made
+    here: an ARX(2, 2, 1) plant under a ±1 input, with noise) and names in its parameters cell: every cell runs on
+    Pyodide, the chapter reads the upload (its sample count and Ts, from the time column, in the recording's table),
+    identifies the plant's structure and says its verdict, and writes no error."""
+    import numpy as np
+    from scipy import signal
+    rng = np.random.default_rng(5)
+    u = rng.choice([-1.0, 1.0], 400)
+    y = signal.lfilter([0, 0.4, 0.2], [1, -1.2, 0.5], u) + signal.lfilter([1], [1, -1.2, 0.5], 0.02 * rng.standard_normal(400))
+    text = "t,u,y\n" + "".join(f"{0.05 * k:.2f},{a:g},{b:.6f}\n" for k, (a, b) in enumerate(zip(u, y)))
+    assert lab["page"].evaluate(UPLOAD, ["chapters/my_rig.csv", text]) > 0
+    nb = json.loads((LITE / "files" / "chapters" / "08_your_recording.ipynb").read_text(encoding="utf-8"))
+    cells = ["".join(c["source"]) if isinstance(c["source"], list) else c["source"]
+             for c in nb["cells"] if c["cell_type"] == "code"]
+    ours = {"recording": '"my_rig.csv"', "t_column": '"t"', "scan": "[[1, 3], [1, 3], [1, 2]]",
+            "monte_carlo_plants": "200"}
+    k = next(i for i, c in enumerate(cells) if c.lstrip().startswith("output_dir"))
+    cells[k] += "\n" + "\n".join(f"{name} = {value}" for name, value in ours.items())
+    t0 = time.monotonic()
+    done = lab["page"].evaluate(RUN_CELLS, [cells, _folder("chapters/08_your_recording.ipynb")])
+    _record("08_your_recording upload", run_all_s=time.monotonic() - t0)
+    failed = [r for r in done if r["status"] != "ok"]
+    assert not failed and len(done) == len(cells), f"Chapter 8 failed live at cell {len(done)} of {len(cells)}:\n" + \
+        "\n".join(_text(o) for o in (failed or done[-1:])[0]["outputs"])[-1500:]
+    shown = "\n".join(_text(o) for r in done for o in r["outputs"])
+    assert "my_rig.csv" in shown and ">400<" in shown.replace(" ", "") and ">0.05<" in shown.replace(" ", "")
+    assert "ARX(2, 2, 1) is validated" in shown or "ARX(2, 2, 1) is NOT validated" in shown, shown[-2000:]
+    errors = [_text(o) for r in done for o in r["outputs"] if o["type"] == "stream" and o["content"]["name"] == "stderr"]
+    assert not [e for e in errors if "Error" in e or "Traceback" in e], errors[:1]
