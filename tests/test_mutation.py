@@ -131,3 +131,17 @@ def test_caches_emptied_for_each_test_under_mutmut():
     _clear_rgo_caches()
     assert robust._thesis_design.cache_info().currsize == 0
     assert realtime_replay._run07b.cache_info().currsize == 0
+
+
+def test_a_module_of_a_subpackage_is_tallied_from_its_own_folder(tmp_path):
+    """The course's modules live in subpackages (``course/assignments/drive_discretisation``): their results are
+    read beside their copy, ``mutants/rgo/course/assignments/drive_discretisation.py.meta``."""
+    d = tmp_path / "mutants" / "rgo" / "course" / "assignments"
+    d.mkdir(parents=True)
+    (d / "poly.py").write_text(SOURCE)
+    (d / "poly.py.meta").write_text(json.dumps({"exit_code_by_key": {
+        f"rgo.course.assignments.poly.x_f__mutmut_{k}": c for k, c in {1: 1, 2: 0, 3: 1, 4: 1, 5: 1}.items()}}))
+    rows, survivors = mutation.tally(tmp_path, ["course/assignments/poly"])
+    assert rows == [{"module": "course/assignments/poly", "mutants": 5, "killed": 4, "survived": 1, "equivalent": 0,
+                     "score": "80.0"}]
+    assert [s["mutant"] for s in survivors] == ["rgo.course.assignments.poly.x_f__mutmut_2"]

@@ -260,7 +260,7 @@ def tally(work, modules=MODULES, equivalents=None) -> tuple[list[dict], list[dic
     rows, survivors = [], []
     for m in modules:
         src = Path(work) / "mutants" / "rgo" / f"{m}.py"
-        meta = json.loads(src.with_name(f"{m}.py.meta").read_text())["exit_code_by_key"]
+        meta = json.loads(src.with_name(src.name + ".meta").read_text())["exit_code_by_key"]
         functions = _functions(src)
         killed = survived = equivalent = 0
         for key, code in sorted(meta.items()):
