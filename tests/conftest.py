@@ -28,9 +28,9 @@ def _import_every_rgo_module():
 
 
 def _clear_rgo_caches():
-    """Every ``functools`` cache of the loaded rgo modules emptied."""
+    """Every ``functools`` cache of the loaded rgo modules, and of the test modules, emptied."""
     for name, mod in list(sys.modules.items()):
-        if name == "rgo" or name.startswith("rgo."):
+        if name == "rgo" or name.startswith(("rgo.", "test_")):
             for obj in list(vars(mod).values()):
                 if callable(getattr(obj, "cache_clear", None)) and hasattr(obj, "cache_info"):
                     obj.cache_clear()
@@ -38,8 +38,8 @@ def _clear_rgo_caches():
 
 @pytest.fixture(autouse=True)
 def _fresh_caches_under_mutmut():
-    """Under ``make mutation`` (mutmut sets ``MUTANT_UNDER_TEST`` in its runs) each test starts with rgo's caches
-    empty. mutmut forks every mutant's run from the process that ran the clean tests, so a cached result (a
+    """Under ``make mutation`` (mutmut sets ``MUTANT_UNDER_TEST`` in its runs) each test starts with rgo's caches,
+    and the tests' own (test_kit's solutions), empty. mutmut forks every mutant's run from the process that ran the clean tests, so a cached result (a
     grader's truth, the thesis's design) computed there by the unmutated code would be handed to the mutant's run
     unrecomputed, and mutmut would record only the first test that computed it as reaching the function: a mutant
     of a cached function would survive unexercised. Outside mutmut the caches stay (make test is not slowed)."""

@@ -1,6 +1,8 @@
 """The course kit: assignments of several graded parts in nbgrader's format, graders that reject typical wrong
 answers, student versions without solutions, the book index."""
 import ast
+import copy
+import functools
 import re
 
 import nbformat
@@ -517,6 +519,17 @@ def _task_text(path, part):
     return " ".join(next(c.source for c in nb.cells if _nbg(c).get("grade_id") == f"task-{part}").split())
 
 
+@functools.lru_cache(maxsize=None)
+def _answers(path, student):
+    return {k: _plain(v) for k, v in solution_answers(path, student).items()}
+
+
+def _solution(path, student=None):
+    """The solution's answers as plain Python (``conftest.solution_answers``, which asserts full marks), run once
+    per notebook and student in this process; a deep copy each time, so a test cannot change another's."""
+    return copy.deepcopy(_answers(path, student))
+
+
 def _scaled(v, factor):
     """Every number of an answer times ``factor`` (booleans, strings and dict keys as they are)."""
     if isinstance(v, (bool, np.bool_, str)) or v is None:
@@ -549,7 +562,7 @@ def test_each_students_solution_scores_and_each_part_holds_to_the_tolerance_its_
     path, a = NOTEBOOK_DIR / "exercises" / f"{name}.ipynb", grade.ASSIGNMENTS[name]
     tasks = {k: _task_text(path, k) for k in a.parts}
     for student in (None, *SOME_STUDENTS[:2]):
-        answers = {k: _plain(v) for k, v in solution_answers(path, student).items()}
+        answers = _solution(path, student)
         variant = grade.variant(name, student)
         for k, part in a.parts.items():
             extra = {"roots": answers[part.carries]} if part.carries else {}
@@ -636,7 +649,7 @@ def test_the_feedback_names_what_it_checked_in_the_words_of_the_task(name):
     """Each numeric part's feedback on the solution's answer names what it checked ("A and B", "the poles") in
     words the student's task cell uses, so a student can tell which of their numbers a line is about."""
     path, a = NOTEBOOK_DIR / "exercises" / f"{name}.ipynb", grade.ASSIGNMENTS[name]
-    answers = {k: _plain(v) for k, v in solution_answers(path).items()}
+    answers = _solution(path)
     seen = 0
     for k, part in a.parts.items():
         extra = {"roots": answers[part.carries]} if part.carries else {}
@@ -671,7 +684,7 @@ def test_a_wrong_answer_gets_a_hint_and_every_function_a_hint_names_exists(name)
     """A numeric part's answer moved by half of itself is refused with a hint; every ``rgo.…`` name in a hint
     (and in a choice's hints) is a function or attribute the package has, spelled as the package spells it."""
     path, a = NOTEBOOK_DIR / "exercises" / f"{name}.ipynb", grade.ASSIGNMENTS[name]
-    answers = {k: _plain(v) for k, v in solution_answers(path).items()}
+    answers = _solution(path)
     for k, part in a.parts.items():
         extra = {"roots": answers[part.carries]} if part.carries else {}
         hints = []
@@ -725,7 +738,7 @@ def test_a_ranking_says_place_by_place_which_are_right_and_which_are_not():
     the controller the student put there, the rest right, and the hint points back to part (a); an answer that is
     not the controllers, each once, says what the part asks for."""
     path = NOTEBOOK_DIR / "exercises" / "07b_realtime_replay.ipynb"
-    ranking = list(solution_answers(path)["b"])
+    ranking = list(_solution(path)["b"])
     swapped = [ranking[1], ranking[0], *ranking[2:]]
     fb = grade.check("07b_realtime_replay", "b", swapped)
     assert fb.wrong == [f"place 1 ({ranking[1]}) is wrong", f"place 2 ({ranking[0]}) is wrong"]
@@ -733,3 +746,46 @@ def test_a_ranking_says_place_by_place_which_are_right_and_which_are_not():
     assert "part (a)" in fb.hint and not fb.ok
     refused = grade.check("07b_realtime_replay", "b", ranking[:-1])
     assert "each once, smoothest first" in str(refused) and not refused.ok
+
+
+# ---------------------------------------------------------------- the feedback a student reads, as reviewed
+RECORDED_FEEDBACK = NOTEBOOK_DIR.parent / "tests" / "recorded_feedback.txt"
+
+
+def feedback_text(name):
+    """What a student of the standard variant reads from each part of assignment ``name``: on no answer, on the
+    solution's answer, on it moved by half of itself (a numeric part), on each other option (a choice) and on the
+    first two places swapped (a ranking)."""
+    path, a = NOTEBOOK_DIR / "exercises" / f"{name}.ipynb", grade.ASSIGNMENTS[name]
+    answers = _solution(path)
+    out = []
+    for k, part in a.parts.items():
+        extra = {"roots": answers[part.carries]} if part.carries else {}
+        cases = [("no answer", None), ("the solution", answers[k])]
+        if part.kind == "numeric" and not isinstance(answers[k], (bool, np.bool_)):
+            cases.append(("the solution x 1.5", _scaled(answers[k], 1.5)))
+        if part.kind == "choice" and part.options and not isinstance(answers[k], dict):
+            cases += [(f"option {o}", o) for o in sorted(set(part.options) - {answers[k]})]
+        if part.kind == "ranking":
+            cases.append(("first two swapped", [answers[k][1], answers[k][0], *answers[k][2:]]))
+        out += [f"### {name} ({k}), {case}\n{grade.check(name, k, ans, **extra)}\n" for case, ans in cases]
+    return "".join(out)
+
+
+def record_feedback():
+    """Write :data:`RECORDED_FEEDBACK` again, after a reviewed change of the feedback (a maintainer's step:
+    ``.venv/bin/python -c 'import sys; sys.path.insert(0, "tests"); import test_kit; test_kit.record_feedback()'``)."""
+    RECORDED_FEEDBACK.write_text("".join(feedback_text(n) for n in grade.ASSIGNMENTS), encoding="utf-8")
+
+
+@pytest.mark.parametrize("name", list(grade.ASSIGNMENTS))
+def test_the_feedback_a_student_reads_is_the_reviewed_text(name):
+    """Every line a student reads from a part (verdict, the lines naming what is right and wrong, the hint) for
+    typical answers, exactly as reviewed in ``tests/recorded_feedback.txt``: a hint dropped, a label misspelt or a
+    verdict turned round is a change of the course, reviewed and recorded again (``record_feedback``), never a
+    silent one."""
+    import difflib
+    recorded = RECORDED_FEEDBACK.read_text(encoding="utf-8")
+    want = "".join(block for block in re.split(r"(?m)^(?=### )", recorded) if block.startswith(f"### {name} ("))
+    got = feedback_text(name)
+    assert got == want, "".join(difflib.unified_diff(want.splitlines(True), got.splitlines(True), "recorded", "now"))[:3000]

@@ -5,7 +5,7 @@ The notebook is ``notebooks/exercises/07a_model_mismatch.ipynb``; :data:`ASSIGNM
 
 from __future__ import annotations
 
-from functools import lru_cache, partial
+from functools import lru_cache
 
 import numpy as np
 
@@ -44,9 +44,20 @@ def _07a_column(ans, design_model, order, roots, others, *, column, raised, what
                    atol=0 if column < 2 else 1e-9, hint=hint)
 
 
-def _07a(column, raised, what, hint, rtol=0.0):
-    """A grader of one column: :func:`_07a_column` with its settings bound (run when called, not when built)."""
-    return partial(_07a_column, column=column, raised=raised, what=what, hint=hint, rtol=rtol)
+def _07a_a(ans, design_model, order, roots, others):
+    return _07a_column(ans, design_model, order, roots, others, column=0, raised=False, what="the verdicts",
+                       hint="rgo.design.mismatch_condition; holds = lhs < rhs at every frequency", rtol=0.0)
+
+
+def _07a_b(ans, design_model, order, roots, others):
+    return _07a_column(ans, design_model, order, roots, others, column=1, raised=False, what="the verdicts",
+                       hint="eq 6.23 is only sufficient; the roots of A (1 - z^-1) F + B G with the true A and B decide",
+                       rtol=0.0)
+
+
+def _07a_c(ans, design_model, order, roots, others):
+    return _07a_column(ans, design_model, order, roots, others, column=2, raised=True, what="the root magnitudes",
+                       hint="rgo.robust.max_root_magnitude(A, B, F, G)", rtol=1e-3)
 
 
 def _07a_d(ans, design_model, order, roots, others):
@@ -74,14 +85,8 @@ ASSIGNMENT = Assignment(
      "decide stability exactly from the closed-loop roots",
      "see what raising the order does to robustness"),
     {"design_model": 4, "order": "np3", "roots": THESIS_ROOTS, "others": (1, 2, 3, 5)},
-    {"a": Part("eq 6.23's verdict for the minimal-order controller, model by model", 2, "numeric", _07a(
-         0, False, "the verdicts",
-         "rgo.design.mismatch_condition; holds = lhs < rhs at every frequency")),
-     "b": Part("whether each closed loop is in fact stable (minimal order)", 2, "numeric", _07a(
-         1, False, "the verdicts",
-         "eq 6.23 is only sufficient; the roots of A (1 - z^-1) F + B G with the true A and B decide")),
-     "c": Part("the largest closed-loop root magnitude with the raised order, model by model", 2, "numeric",
-               _07a(2, True, "the root magnitudes",
-                    "rgo.robust.max_root_magnitude(A, B, F, G)", rtol=1e-3)),
+    {"a": Part("eq 6.23's verdict for the minimal-order controller, model by model", 2, "numeric", _07a_a),
+     "b": Part("whether each closed loop is in fact stable (minimal order)", 2, "numeric", _07a_b),
+     "c": Part("the largest closed-loop root magnitude with the raised order, model by model", 2, "numeric", _07a_c),
      "d": Part("what raising the order did (multiple choice)", 1, "choice", _07a_d, MISMATCH)},
     _draw07a)

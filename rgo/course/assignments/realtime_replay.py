@@ -6,7 +6,7 @@ The notebook is ``notebooks/exercises/07b_realtime_replay.ipynb``; :data:`ASSIGN
 
 from __future__ import annotations
 
-from functools import lru_cache, partial
+from functools import lru_cache
 
 import numpy as np
 
@@ -46,9 +46,14 @@ def _07b_graded(ans, replay, orders, *, attr, what, hint):
     return numeric(dict_answer(ans, orders), truth, what=what, rtol=0.01, hint=hint)
 
 
-def _07b_measure(attr, what, hint):
-    """A grader of one measure: :func:`_07b_graded` with its settings bound (run when called, not when built)."""
-    return partial(_07b_graded, attr=attr, what=what, hint=hint)
+def _07b_a(ans, replay, orders):
+    return _07b_graded(ans, replay, orders, attr="effort_total_variation", what="the total variations",
+                       hint="sum |u(k) - u(k-1)| over the run (rgo.sim.Replay.effort_total_variation)")
+
+
+def _07b_c(ans, replay, orders):
+    return _07b_graded(ans, replay, orders, attr="tracking_rms", what="the RMS errors",
+                       hint="sqrt(mean((y - ref)^2)) over the run (rgo.sim.Replay.tracking_rms)")
 
 
 def _07b_b(ans, replay, orders):
@@ -91,11 +96,8 @@ ASSIGNMENT = Assignment(
      "measure tracking and control effort", "compare with the linear loop of Chapter 6"),
     {"replay": {"kind": "square", "f_Hz": 0.2, "amplitude": 3.0, "seconds": 40.0},
      "orders": ("min", "np3", "np6")},
-    {"a": Part("the total variation of u for each controller", 2, "numeric", _07b_measure(
-         "effort_total_variation", "the total variations",
-         "sum |u(k) - u(k-1)| over the run (rgo.sim.Replay.effort_total_variation)")),
+    {"a": Part("the total variation of u for each controller", 2, "numeric", _07b_a),
      "b": Part("the controllers ranked by the smoothness of their effort", 1, "ranking", _07b_b),
-     "c": Part("the RMS tracking error for each controller", 2, "numeric", _07b_measure(
-         "tracking_rms", "the RMS errors", "sqrt(mean((y - ref)^2)) over the run (rgo.sim.Replay.tracking_rms)")),
+     "c": Part("the RMS tracking error for each controller", 2, "numeric", _07b_c),
      "d": Part("friction leg against the linear loop (multiple choice)", 1, "choice", _07b_d, FRICTION)},
     _draw07b)

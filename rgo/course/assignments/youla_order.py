@@ -7,7 +7,7 @@ The notebook is ``notebooks/exercises/06c_youla_order.ipynb``; :data:`ASSIGNMENT
 from __future__ import annotations
 
 import math
-from functools import lru_cache, partial
+from functools import lru_cache
 
 import numpy as np
 
@@ -131,9 +131,13 @@ def _06c_trend_of(ans, small_roots, roots, model, max_np, *, column, hint):
                         hint=hint)
 
 
-def _06c_trend(column, hint=""):
-    """A trend grader: :func:`_06c_trend_of` with its settings bound (run when called, not when built)."""
-    return partial(_06c_trend_of, column=column, hint=hint)
+def _06c_c(ans, small_roots, roots, model, max_np):
+    return _06c_trend_of(ans, small_roots, roots, model, max_np, column=0, hint="")
+
+
+def _06c_e(ans, small_roots, roots, model, max_np):
+    return _06c_trend_of(ans, small_roots, roots, model, max_np, column=1,
+                         hint="the largest of robust.noise_responses(...)['e->u'] on the band, order by order")
 
 
 def _draw06c(rng):
@@ -153,10 +157,9 @@ ASSIGNMENT = Assignment(
      "model": 1, "max_np": 4},
     {"a": Part("P = (p0, p1) for n_p = 1 on the §6.5 plant, by the normal equations", 2, "numeric", _06c_a),
      "b": Part("||G||_2 for n_p = 0..max_np on the orthosis design", 2, "numeric", _06c_b),
-     "c": Part("the trend of ||G||_2 with n_p (multiple choice)", 1, "choice", _06c_trend(0), TRENDS),
+     "c": Part("the trend of ||G||_2 with n_p (multiple choice)", 1, "choice", _06c_c, TRENDS),
      "d": Part("the trends of the gain, phase and modulus margins (multiple choice, one per margin)", 2,
                "choice", _06c_d, TRENDS),
      "e": Part("the trend of the peak noise gain |e -> u| over 2–12.5 Hz (multiple choice)", 1, "choice",
-               _06c_trend(1, "the largest of robust.noise_responses(...)['e->u'] on the band, order by "
-                                  "order"), TRENDS)},
+               _06c_e, TRENDS)},
     _draw06c)
