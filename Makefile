@@ -69,7 +69,12 @@ $(STAMP): environment.txt pyproject.toml
 	touch $@
 
 SECOND_RUNS := $(BUILD)/notebooks/08_your_recording-exchanger.ipynb
-figures: $(EXECUTED) $(SECOND_RUNS) $(BUILD)/ledger.csv $(BUILD)/REPRODUCING.md
+# make -j starts prerequisites in the order listed: the longest runs first (make bench: 05b, 07b, 07a, 06 and 04b
+# take 7-10 s, the others 3-5 s), so that two cores do not wait at the end for one long notebook started last
+LONGEST     := 05b_orthosis_identification 07b_closed_loop_replay 07a_robustness 06_pole_placement 04b_pi_gains
+SCHEDULE    := $(foreach n,$(LONGEST),$(filter $(BUILD)/notebooks/$(n).ipynb,$(EXECUTED))) \
+               $(filter-out $(patsubst %,$(BUILD)/notebooks/%.ipynb,$(LONGEST)),$(EXECUTED))
+figures: $(SCHEDULE) $(BUILD)/ledger.csv $(BUILD)/REPRODUCING.md $(SECOND_RUNS)
 	@$(PY) -m rgo runner summary $(BUILD)
 
 # Chapter 8 a second time, on the heat exchanger (DaISy 97-002), for the book: a linear model that does not validate.
@@ -97,7 +102,9 @@ $(BUILD)/ledger.d/%.csv: $(BUILD)/notebooks/%.ipynb
 	@test -f $@ || { echo "$< ran but wrote no ledger part $@ (does it end with L.save()?)"; exit 1; }
 	@touch $@
 
-$(BUILD)/ledger.csv: $(PARTS)
+# the parts listed longest run first, as $(SCHEDULE): a missing executed notebook (.SECONDARY) is made when a part
+# asks for it, so this list, not the one of `figures`, sets the order in which make -j starts the runs
+$(BUILD)/ledger.csv: $(patsubst $(BUILD)/notebooks/%.ipynb,$(BUILD)/ledger.d/%.csv,$(filter-out %/08_your_recording.ipynb,$(SCHEDULE)))
 	@$(PY) -m rgo ledger gather $(PARTS) --csv $@ --md $(BUILD)/ledger.md --quiet
 
 # the report is written from the ledger and the figures' records (fig_*.json), by rgo/workbook/report.py

@@ -209,3 +209,19 @@ def test_the_workbook_says_how_to_cite_it_and_the_thesis():
     thesis = [r for r in cff["references"] if r["type"] == "thesis"]
     assert len(thesis) == 1 and thesis[0]["year"] == 1997 and thesis[0]["institution"]["name"] == "University of Salford"
     assert thesis[0]["title"].lower().startswith("design and implementation of a control system for a powered")
+
+
+def test_make_figures_starts_the_longest_runs_first_on_an_empty_build(tmp_path):
+    """On a fresh clone's empty build, ``make figures`` runs the notebooks that take longest first (the Makefile's
+    LONGEST, as make bench measured them), so that make -j2 does not end with one core waiting on a long run started
+    last; the second run of Chapter 8 comes last. A dry run (``make -n``) on an empty build folder says the order."""
+    out = subprocess.run(["make", "-n", "figures", f"BUILD={tmp_path / 'build'}"], cwd=ROOT, capture_output=True,
+                         text=True, check=True).stdout
+    runs = [line.split(" runner run ")[1].split()[1] for line in out.splitlines() if " runner run " in line]
+    names = [Path(r).stem for r in runs]
+    longest = ["05b_orthosis_identification", "07b_closed_loop_replay", "07a_robustness", "06_pole_placement",
+               "04b_pi_gains"]
+    chapters = sorted(p.stem for p in (ROOT / "notebooks").glob("[0-9][0-9]*.ipynb"))
+    assert names[:5] == longest and names[-1] == "08_your_recording-exchanger"
+    assert sorted(names[:-1]) == chapters, "every chapter runs once, the second run of Chapter 8 besides"
+    assert not (tmp_path / "build").exists(), "a dry run built nothing"
