@@ -789,3 +789,34 @@ def test_the_feedback_a_student_reads_is_the_reviewed_text(name):
     want = "".join(block for block in re.split(r"(?m)^(?=### )", recorded) if block.startswith(f"### {name} ("))
     got = feedback_text(name)
     assert got == want, "".join(difflib.unified_diff(want.splitlines(True), got.splitlines(True), "recorded", "now"))[:3000]
+
+
+@pytest.mark.parametrize("change, option", [(0.2, "worse-more"), (0.1 + 1e-12, "worse-more"), (0.1, "worse"),
+                                            (0.05, "worse"), (0.01 + 1e-12, "worse"), (0.01, "same"), (0.0, "same"),
+                                            (-0.01, "same"), (-0.01 - 1e-12, "better"), (-0.1, "better"),
+                                            (-0.1 - 1e-12, "better-more"), (-0.5, "better-more")])
+def test_07b_d_reads_the_rms_ratio_as_its_options_say(change, option):
+    """07b (d)'s options in words: more than 10 % worse, 1 % to 10 % worse (10 % itself among them), within 1 %
+    (1 % itself), and the same the other way; the ratio minus one of the two RMS errors, given here."""
+    from rgo.course.assignments import realtime_replay
+    assert realtime_replay._friction_option(change) == option
+
+
+def _loops(*rows):
+    return {e: row for e, row in enumerate(rows, start=1)}
+
+
+@pytest.mark.parametrize("lo, hi, option", [
+    (_loops((False, 1.2), (True, 0.9)), _loops((True, 0.95), (True, 0.8)), "A"),      # all stable and eq 6.23 holds
+    (_loops((False, 1.2), (True, 0.9)), _loops((False, 0.95), (True, 0.8)), "B"),     # stable, eq 6.23 fails once
+    (_loops((False, 1.2), (True, 0.9)), _loops((True, 1.0), (True, 0.8)), "C"),       # a root on the unit circle
+    (_loops((False, 1.2), (True, 0.9)), _loops((True, 1.5), (True, 0.8)), "C"),
+    (_loops((False, 0.9), (True, 0.9)), _loops((True, 0.95), (True, 0.8)), "D"),      # the same loops stable
+    (_loops((False, 1.0), (True, 0.9)), _loops((True, 0.95), (True, 0.8)), "A"),      # 1.0 was unstable before
+])
+def test_07a_d_reads_the_loops_as_its_options_say(lo, hi, option):
+    """07a (d) from the two controllers' loops (eq 6.23's verdict, the largest root magnitude per model), made up
+    here: some loop still unstable (a root of magnitude 1 or more) is C; the same loops stable as before is D;
+    otherwise A where eq 6.23 holds for every model, else B."""
+    from rgo.course.assignments import model_mismatch
+    assert model_mismatch._mismatch_option(lo, hi) == option

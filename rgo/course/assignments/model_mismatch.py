@@ -60,16 +60,20 @@ def _07a_c(ans, design_model, order, roots, others):
                        hint="rgo.robust.max_root_magnitude(A, B, F, G)", rtol=1e-3)
 
 
+def _mismatch_option(lo, hi):
+    """The option of :data:`MISMATCH` that the loops say: ``lo`` and ``hi`` map each model to (eq 6.23 holds,
+    largest closed-loop root magnitude) with the minimal-order and the raised-order controller."""
+    if any(r >= 1 for _, r in hi.values()):
+        return "C"
+    if all((hi[e][1] < 1) == (lo[e][1] < 1) for e in hi):
+        return "D"
+    return "A" if all(c for c, _ in hi.values()) else "B"
+
+
 def _07a_d(ans, design_model, order, roots, others):
     lo = _mismatch07a(hashable(design_model), "min", hashable(roots), tuple(others))
     hi = _mismatch07a(hashable(design_model), order, hashable(roots), tuple(others))
-    if any(r >= 1 for _, r in hi.values()):
-        right = "C"
-    elif all((hi[e][1] < 1) == (lo[e][1] < 1) for e in others):
-        right = "D"
-    else:
-        right = "A" if all(c for c, _ in hi.values()) else "B"
-    return choice(ans, MISMATCH, right, hints=_MISMATCH_HINTS,
+    return choice(ans, MISMATCH, _mismatch_option(lo, hi), hints=_MISMATCH_HINTS,
                   hint="decide from your answers to (a)-(c) and eq 6.23 for the raised order")
 
 

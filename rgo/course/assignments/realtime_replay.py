@@ -70,16 +70,20 @@ def _07b_b(ans, replay, orders):
     return fb
 
 
+def _friction_option(change):
+    """The option of :data:`FRICTION` for the friction leg's RMS tracking error relative to the linear loop's minus
+    one (``change``): beyond 10 % more, 1 % to 10 % more, within 1 %, 1 % to 10 % less, beyond 10 % less."""
+    return ("worse-more" if change > 0.1 else "worse" if change > 0.01 else "same" if change >= -0.01
+            else "better" if change >= -0.1 else "better-more")
+
+
 def _07b_d(ans, replay, orders):
     order = orders[-1]
     run = _run07b(order, hashable(replay))
     Ai, B, T, C = robust.thesis_design()
     A1, B1 = data.orthosis_model(1)
     linear = float(np.sqrt(np.mean((sim.linear_response(A1, B1, *C[order][:2], run.ref) - run.ref) ** 2)))
-    change = run.tracking_rms / linear - 1
-    right = ("worse-more" if change > 0.1 else "worse" if change > 0.01 else "same" if change >= -0.01
-             else "better" if change >= -0.1 else "better-more")
-    return choice(ans, FRICTION, right,
+    return choice(ans, FRICTION, _friction_option(run.tracking_rms / linear - 1),
                   hint="rgo.sim.linear_response gives the linear loop's y: compare the two RMS errors' ratio")
 
 
