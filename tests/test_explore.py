@@ -325,10 +325,14 @@ def test_the_sensitivity_panel_is_the_controllers_own_and_its_templates():
     ("A=[1, -1.5, 0.7]; B=[0, 1, 0.5]; Ts=0.1", [1, -1.5, 0.7], [0, 1, 0.5], 0.1),
     ("tf([0.5, 1], [1, -1.6, 0.64], 0.1)", [1, -1.6, 0.64], [0, 0.5, 1], 0.1),
     ("tf([1], [1, 1]); Ts=0.1", [1, -np.exp(-0.1)], [0, 1 - np.exp(-0.1)], 0.1),       # 1/(s + 1), zero-order hold
+    ("  A=[1, -0.5]\nB=[0, 2]\n  Ts=0.2 ;", [1, -0.5], [0, 2], 0.2),                    # a line each, spaces around
+    ("Ts=0.1; tf([1], [1, -0.5], 0.1)", [1, -0.5], [0, 1], 0.1),                       # Ts given twice, alike
 ])
 def test_a_plant_typed_in_is_read_without_running_code(text, A, B, Ts):
+    """Typed as the explorer's box takes it (one setting per line or separated by ';'), the plant is read and named
+    after what was typed, without the spaces around it."""
     p = explore.parse_plant(text)
-    assert np.allclose(p.A, A) and np.allclose(p.B, B) and p.Ts == Ts
+    assert np.allclose(p.A, A) and np.allclose(p.B, B) and p.Ts == Ts and p.name == text.strip()
 
 
 @pytest.mark.parametrize("text, message", [
@@ -337,10 +341,23 @@ def test_a_plant_typed_in_is_read_without_running_code(text, A, B, Ts):
     ("A=[1, -0.5]; B=os.getcwd(); Ts=0.1", "B = 'os.getcwd()' is not a number"),
     ("tf([1, 2, 3], [1, 1]); Ts=0.1", "sys must be proper"),
     ("A=[1, -0.5]; B=[1, 1]; Ts=0.1", "B must be strictly proper"),
+    ("tf([1], [1, 1)", "your plant: 'tf([1], [1, 1)' is not tf(num, den) or tf(num, den, Ts) with numbers"),
+    ("a=[1, -0.5]; B=[0, 1]; Ts=0.1", "your plant: 'a=[1, -0.5]' is not A=[...], B=[...], Ts=... or tf(...)"),
+    ("A [1, -0.5]; B=[0, 1]; Ts=0.1", "your plant: 'A [1, -0.5]' is not A=[...], B=[...], Ts=... or tf(...)"),
+    ("Ts=0.1=0.2; A=[1]; B=[0, 1]", "your plant: Ts = '0.1=0.2' is not a number or a list of numbers"),
+    ("tf([1], [1, 1]); A=[1, -0.5]; Ts=0.1", "your plant: give tf(num, den); Ts=... or tf(num, den, Ts), without A or B"),
+    ("tf([1], [1, 1], 0.1, 2)", "your plant: give tf(num, den); Ts=... or tf(num, den, Ts), without A or B"),
+    ("tf([1])", "your plant: give tf(num, den); Ts=... or tf(num, den, Ts), without A or B"),
 ])
 def test_a_bad_plant_typed_in_is_named(text, message):
+    """Each refusal says, in the words the student reads under the box, what was typed and what is taken."""
     with pytest.raises(ValueError, match=re.escape(message)):
         explore.parse_plant(text)
+
+
+def test_a_plant_that_is_not_text_is_refused_by_its_type():
+    with pytest.raises(TypeError, match=re.escape("text must be a string, got list")):
+        explore.parse_plant(["A=[1, -0.5]"])
 
 
 def test_typing_a_plant_offers_it_and_draws_it_or_says_why_not():
