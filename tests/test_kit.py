@@ -769,7 +769,20 @@ def feedback_text(name):
         if part.kind == "ranking":
             cases.append(("first two swapped", [answers[k][1], answers[k][0], *answers[k][2:]]))
         out += [f"### {name} ({k}), {case}\n{grade.check(name, k, ans, **extra)}\n" for case, ans in cases]
+        out += [f"### {name} ({k}), {case}\n{grade.check(name, k, answers[k], **carried)}\n"
+                for case, carried in _CARRIED.get((name, k), ())]
     return "".join(out)
+
+
+#: a part graded on an earlier part's answer, on earlier answers it cannot be graded on
+_CARRIED = {("06b_closed_loop_poles", "c"): [
+    ("part (b) not answered", {"roots": None}),
+    ("a root of part (b) on the unit circle", {"roots": [0.5, 0.4, 0.3, 0.2, 1.0]}),
+    ("a complex root of part (b) outside it, below the axis first", {"roots": [0.5, 0.4, 0.3, 0.6 - 0.9j, 0.6 + 0.9j]}),
+    ("part (b)'s roots not in conjugate pairs", {"roots": [0.5, 0.4, 0.3, 0.2 + 0.1j, 0.5]}),
+    ("part (b)'s roots one more than the plant takes", {"roots": [0.5, 0.4, 0.3, 0.2, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]}),
+    ("part (b)'s roots as many as the plant takes", {"roots": [0.5, 0.4, 0.3, 0.2, 0.1, 0.1, 0.1, 0.1, 0.1]}),
+]}
 
 
 def record_feedback():
