@@ -833,3 +833,14 @@ def test_07a_d_reads_the_loops_as_its_options_say(lo, hi, option):
     otherwise A where eq 6.23 holds for every model, else B."""
     from rgo.course.assignments import model_mismatch
     assert model_mismatch._mismatch_option(lo, hi) == option
+
+
+def test_feedback_shows_in_a_notebook_as_its_verdict_in_bold_and_a_paragraph_per_line():
+    """What a check cell shows (Jupyter renders ``_repr_markdown_``): the verdict line in bold, then each line of
+    the feedback as a paragraph of its own, in code type so that a formula shows as typed."""
+    fb = grading.Feedback("06b (c)", right=["the bandwidth is right"], wrong=["the settling time: it is too large"],
+                          hint="step the loop")
+    assert fb._repr_markdown_() == ("**06b (c): not yet**\n\n`+ the bandwidth is right`\n\n"
+                                    "`- the settling time: it is too large`\n\n`hint: step the loop`")
+    assert grading.Feedback("(a)", right=["F and G: all 10 entries are right"])._repr_markdown_() == \
+        "**(a): correct**\n\n`+ F and G: all 10 entries are right`"
