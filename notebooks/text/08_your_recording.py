@@ -56,6 +56,7 @@ from rgo import recording as rec_mod
 from rgo import robust, rst
 from rgo.workbook import figures, notebook
 
+pd.set_option("display.float_format", "{:.4g}".format)  # tables on screen to 4 digits; the exported files keep all
 run = notebook.start("08_your_recording", globals())  # checks every parameter; the shipped recording or yours
 output_dir = run.output_dir
 rec = rec_mod.read(rec_mod.locate(recording), u=columns[0], y=columns[1], t=t_column or None,
