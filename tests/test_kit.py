@@ -771,7 +771,22 @@ def feedback_text(name):
         out += [f"### {name} ({k}), {case}\n{grade.check(name, k, ans, **extra)}\n" for case, ans in cases]
         out += [f"### {name} ({k}), {case}\n{grade.check(name, k, answers[k], **carried)}\n"
                 for case, carried in _CARRIED.get((name, k), ())]
+        out += [f"### {name} ({k}), {case}\n{grade.check(name, k, ans, **extra, **setting)}\n"
+                for case, ans, setting in _ANSWERS.get((name, k), ())]
     return "".join(out)
+
+
+#: answers of the kinds a student gives that a part must say something particular about
+_ANSWERS = {
+    ("06b_closed_loop_poles", "a"): [("a single number", 1.0, {}), ("a triple", [1.0, 2.0, 3.0], {}),
+                                     ("a numpy triple", np.array([1.0, 2.0, 3.0]), {})],
+    ("06b_closed_loop_poles", "b"): [
+        ("four roots", [0.5, 0.4, 0.3, 0.2], {}),
+        ("a root outside the unit circle", [0.5, 0.4, 0.3, 0.2, 1.1], {}),
+        ("complex roots not in pairs", [0.5, 0.4, 0.3, 0.2 + 0.1j, 0.3], {}),
+        ("three roots on a plant of one's own that takes two", [0.5, 0.4, 0.3],
+         {"model": {"A": [1, -0.5], "B": [0, 1], "Ts": 0.1}})],
+}
 
 
 #: a part graded on an earlier part's answer, on earlier answers it cannot be graded on
@@ -844,3 +859,29 @@ def test_feedback_shows_in_a_notebook_as_its_verdict_in_bold_and_a_paragraph_per
                                     "`- the settling time: it is too large`\n\n`hint: step the loop`")
     assert grading.Feedback("(a)", right=["F and G: all 10 entries are right"])._repr_markdown_() == \
         "**(a): correct**\n\n`+ F and G: all 10 entries are right`"
+
+
+@pytest.mark.parametrize("ratio, option", [(-0.5, "falls"), (-0.01 - 1e-12, "falls"), (-0.01, "same"), (0.0, "same"),
+                                           (0.01, "same"), (0.01 + 1e-12, "up-10"), (0.1, "up-10"),
+                                           (0.1 + 1e-12, "up-30"), (0.3, "up-30"), (0.3 + 1e-12, "up-more"),
+                                           (2.0, "up-more")])
+def test_06b_d_reads_the_bandwidth_ratio_as_its_options_say(ratio, option):
+    """06b (d)'s options in words: falls (by more than 1 %), changes by less than 1 %, rises by 1 % to 10 %, 10 % to
+    30 %, more than 30 %, each boundary in the band below it; the ratio minus one of the two bandwidths, given here."""
+    from rgo.course.assignments import closed_loop_poles
+    assert closed_loop_poles._bandwidth_option(ratio) == option
+
+
+
+@pytest.mark.parametrize("model", [1, {"A": [1, -0.5], "B": [0, 1], "Ts": 0.1}])
+def test_06b_d_moves_only_the_two_real_dominant_roots(model):
+    """06b (d)'s move: of the thesis's closed-loop roots (rgo.data, §6.8) that the plant takes, the two real
+    dominant ones, 0.86 and 0.77, are scaled by the factor and no other root moves."""
+    from rgo.course.assignments import closed_loop_poles as c
+    thesis = list(data.closed_loop_roots())
+    taken = c._thesis_roots_on(model)
+    moved = c._moved(model, 0.5)
+    assert len(moved) == len(taken) and set(taken) <= set(thesis)
+    for before, after in zip(taken, moved):
+        assert after == (0.5 * before if before in (0.86, 0.77) else before)
+    assert sum(a != b for a, b in zip(taken, moved)) == sum(r in (0.86, 0.77) for r in taken)

@@ -218,13 +218,16 @@ def _undesignable(roots, most):
     return None
 
 
+def _bandwidth_option(ratio):
+    """The option of :data:`BANDWIDTH` for the bandwidth after the move over the bandwidth before, minus one."""
+    return ("falls" if ratio < -0.01 else "same" if ratio <= 0.01 else "up-10" if ratio <= 0.1
+            else "up-30" if ratio <= 0.3 else "up-more")
+
+
 def _06b_d(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
     before = _step_metrics(_thesis_roots_on(model), model)["bandwidth_Hz"]
     after = _step_metrics(_moved(model, factor), model)["bandwidth_Hz"]
-    ratio = after / before - 1
-    right = ("falls" if ratio < -0.01 else "same" if ratio <= 0.01 else "up-10" if ratio <= 0.1
-             else "up-30" if ratio <= 0.3 else "up-more")
-    return choice(ans, BANDWIDTH, right,
+    return choice(ans, BANDWIDTH, _bandwidth_option(after / before - 1),
                   hint="compute both bandwidths as in part (a) and their ratio; do not guess from the roots alone")
 
 
