@@ -624,6 +624,8 @@ def test_the_variants_drawn_for_many_students_vary_and_keep_their_shape(name):
     ([1, 2, 3], "rises"), ([3, 2, 1], "falls"), ([1, 3, 2], "rises-then-falls"), ([3, 1, 2], "falls-then-rises"),
     ([1, 3, 2, 4], "other"), ([2, 2, 2], "flat"), ([1, 2, 2, 3], "other"), ([1, 1 + 1e-9, 1 - 1e-9], "flat"),
     ([1, 1 + 1e-5, 1 + 2e-5], "rises"), ([-3, -2, -1], "rises"), ([5, 1, 1.5, 2, 2.5], "falls-then-rises"),
+    ([1, 1, 2], "other"), ([2, 1, 1], "other"), ([3, 2, 1, 2, 1], "other"), ([1, 2, 1, 2], "other"),
+    ([100, 100 + 1e-4, 100 + 2e-4], "flat"), ([100, 100 + 2e-4, 100 + 4e-4], "rises"),
 ])
 def test_a_trend_is_read_from_the_signs_of_its_steps(values, trend):
     """Sequences read by eye: a step below a millionth of the largest magnitude is no move."""
@@ -885,3 +887,14 @@ def test_06b_d_moves_only_the_two_real_dominant_roots(model):
     for before, after in zip(taken, moved):
         assert after == (0.5 * before if before in (0.86, 0.77) else before)
     assert sum(a != b for a, b in zip(taken, moved)) == sum(r in (0.86, 0.77) for r in taken)
+
+
+def test_require_passes_a_right_answer_and_raises_the_feedback_itself_on_a_wrong_one():
+    """``Feedback.require`` (a teacher's own checks): a right answer's feedback comes back as it is; a wrong one
+    raises an AssertionError whose message is the feedback the student would read."""
+    right = grading.numeric(2.0, 2.0, what="the gain")
+    assert right.require() is right
+    wrong = grading.numeric(3.0, 2.0, what="the gain", hint="recompute it")
+    with pytest.raises(AssertionError) as raised:
+        wrong.require()
+    assert str(raised.value) == str(wrong) and "the gain: it is too large" in str(raised.value)

@@ -513,17 +513,15 @@ def _trend(values, rtol=1e-6) -> str:
     move)."""
     v = np.asarray(values, dtype=float)
     d = np.diff(v)
-    s = np.where(np.abs(d) <= rtol * np.max(np.abs(v)), 0, np.sign(d)).astype(int)
+    s = np.where(np.abs(d) <= rtol * np.max(np.abs(v)), 0, np.sign(d))    # each step's sign, 0 for no move
     if np.all(s == 0):
         return "flat"
     if np.any(s == 0):
         return "other"
-    turns = np.flatnonzero(np.diff(s))
-    if turns.size == 0:
-        return "falls" if s[0] < 0 else "rises"
-    if turns.size == 1:
-        return "falls-then-rises" if s[0] < 0 else "rises-then-falls"
-    return "other"
+    turns = np.count_nonzero(np.diff(s))
+    first = {-1: "falls", 1: "rises"}[s[0]]
+    return first if turns == 0 else {"falls": "falls-then-rises", "rises": "rises-then-falls"}[first] \
+        if turns == 1 else "other"
 
 
 def trend_choice(answer, values, *, name="", hint="") -> Feedback:
