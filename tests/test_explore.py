@@ -12,8 +12,10 @@ import threading
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from conftest import ROOT
 from matplotlib.figure import Figure
 
+from rgo import data
 from rgo.course import explore
 from rgo.workbook import figures
 
@@ -169,12 +171,23 @@ def test_the_nyquist_axes_fit_the_curve_and_show_the_modulus_circle():
 @pytest.mark.parametrize("args, message", [
     (([1, -1.5], [1, 0.5], 0.1), "B must be strictly proper"),
     (([2, -1.5], [0, 1], 0.1), "A must be monic"),
-    (([1, -1.5], [0, 0], 0.1), "B must have a non-zero coefficient"),
-    (([1, -1.5], [0, 1], -0.1), "Ts must be a positive number"),
+    (([1, -1.5], [0, 0], 0.1), "^B must have a non-zero coefficient$"),
+    (([1, -1.5], [0, 1], -0.1), "^Ts must be a positive number of seconds, got -0.1$"),
+    (([1, -1.5], [0, 1], 0), "^Ts must be a positive number of seconds, got 0$"),
+    (([1, -1.5], [0, 1], True), "^Ts must be a positive number of seconds, got True$"),
+    (([1, -1.5], [0, 1], "0.1"), "^Ts must be a positive number of seconds, got '0.1'$"),
+    (([1, -1.5], [0, 1], float("inf")), "^Ts must be a positive number of seconds, got inf$"),
+    (([1, -1.5], [0, 1], float("nan")), "^Ts must be a positive number of seconds, got nan$"),
 ])
 def test_a_bad_plant_is_refused_by_name(args, message):
     with pytest.raises(ValueError, match=message):
         explore.Plant(*args)
+
+
+def test_a_plant_keeps_its_numbers_as_floats_under_their_own_names():
+    p = explore.Plant([1, -1.5], [0, 2], 1)
+    assert (p.A, p.B, p.Ts) == ((1.0, -1.5), (0.0, 2.0), 1.0) and type(p.Ts) is float
+    assert all(type(x) is float for x in p.A + p.B)
 
 
 def test_a_plant_of_ones_own_takes_no_sampling_time_from_the_thesis():
@@ -368,3 +381,44 @@ def test_typing_a_plant_offers_it_and_draws_it_or_says_why_not():
     assert explorer.drawn[2] == explorer.sliders["model"].value
     explorer.own.value = "A=[1, -1.5, 0.7]; B=[1, 0.5]; Ts=0.1"
     assert "your plant: B must be strictly proper" in explorer.line.value
+
+
+# ---------------------------------------------------------------- the margins line a student reads, as reviewed
+RECORDED_LINES = ROOT / "tests" / "recorded_explorer_lines.txt"
+
+
+def _line_cases():
+    """Designs whose margins lines between them say every kind of thing the line says: the thesis's, a plant of
+    one's own with one and two gain margins, open-loop unstable with one and two poles outside, the delay margin
+    set at the Nyquist frequency, roots the plant cannot place; loops given directly with both margins infinite
+    and an unstable closed loop; metrics without margins."""
+    import control
+
+    from rgo import robust
+    own = explore.Plant((1, -0.5), (0, 1), 0.1)
+    designs = [(data.closed_loop_roots(), 6, 1), (data.closed_loop_roots(), -1, 1), ([0.5, 0.4], -1, own),
+               ([0.7, 0.6, 0.5], -1, explore.Plant((1, -1.5), (0, 1, -1.2), 0.1)),
+               ([0.3, 0.2, 0.1], -1, explore.Plant((1, 0.966), (0, -0.214), 1.0)),
+               ([0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3], -1, own),
+               ([0.95, 0.9], -1, explore.Plant((1, -2.5, 1.2), (0, 1, 0.5), 0.1))]
+    out = [explore.margins_line(explore.draw(r, n_p, plant)[1], n_p, plant) for r, n_p, plant in designs]
+    for L in (control.tf([0.3, 0], [1, -0.5], 1), control.tf([3], [1, -0.5], 1)):
+        out.append(explore.margins_line({"margins": robust.margins(L), "||G||_2": 1.0}, 2, explore.Plant(
+            (1, -0.5), (0, 1), 1.0)))
+    out.append(explore.margins_line({"||G||_2": 4.5171, "peak": 2.0}, 0, 1))
+    return "\n".join(out) + "\n"
+
+
+def record_lines():
+    """Write :data:`RECORDED_LINES` again after a reviewed change of the line (a maintainer's step, as
+    ``test_kit.record_feedback``)."""
+    RECORDED_LINES.write_text(_line_cases(), encoding="utf-8")
+
+
+def test_the_margins_line_a_student_reads_is_the_reviewed_text():
+    """The explorer's line under its plots, for designs that between them make it say every kind of thing it says,
+    exactly as reviewed in ``tests/recorded_explorer_lines.txt`` (its numbers are python-control's margins, checked
+    against an independent computation in test_margins and test_rst; here, its words)."""
+    import difflib
+    want, got = RECORDED_LINES.read_text(encoding="utf-8"), _line_cases()
+    assert got == want, "".join(difflib.unified_diff(want.splitlines(True), got.splitlines(True), "recorded", "now"))
