@@ -802,10 +802,61 @@ _CARRIED = {("06b_closed_loop_poles", "c"): [
 ]}
 
 
+def _direct_calls():
+    """The graders a teacher's notebook may call on their own (``rgo.course.grade.__all__``), each on the answers
+    whose feedback differs: (label, call)."""
+    M = design.sylvester(A_EX, B_EX)
+    changed = M.copy()
+    changed[0, 1] += 1
+    return [
+        ("sylvester_matrix(None)", lambda: grade.sylvester_matrix(None, A_EX, B_EX)),
+        ("sylvester_matrix(the matrix)", lambda: grade.sylvester_matrix(M, A_EX, B_EX)),
+        ("sylvester_matrix(a row short)", lambda: grade.sylvester_matrix(M[:-1], A_EX, B_EX)),
+        ("sylvester_matrix(a vector)", lambda: grade.sylvester_matrix(M[0], A_EX, B_EX)),
+        ("sylvester_matrix(one entry off)", lambda: grade.sylvester_matrix(changed, A_EX, B_EX)),
+        ("sylvester_matrix(within 1e-10)", lambda: grade.sylvester_matrix(M + 1e-10, A_EX, B_EX)),
+        ("sylvester_matrix(its zeros 5e-9 off)", lambda: grade.sylvester_matrix(M + 5e-9 * (M == 0), A_EX, B_EX)),
+        ("sylvester_matrix(text)", lambda: grade.sylvester_matrix([["a", "b"]], A_EX, B_EX)),
+        ("youla_norms(None)", lambda: grade.youla_norms(None, max_np=3, roots=None, model=1)),
+        ("youla_norms(two values)", lambda: grade.youla_norms([1.0, 2.0], max_np=3, roots=None, model=1)),
+        ("youla_norms(four values)", lambda: grade.youla_norms([4.0, 3.0, 2.0, 1.0], max_np=3, roots=None, model=1)),
+        ("youla_norms(complex values)", lambda: grade.youla_norms([1j, 2, 3, 4], max_np=3, roots=None, model=1)),
+        ("pole_choice(None)", lambda: grade.pole_choice(None, (0.4, 0.6), 2.0, 5.0, model=1)),
+        ("pole_choice(the thesis's roots)", lambda: grade.pole_choice(list(data.closed_loop_roots()), (0.4, 0.6), 2.0,
+                                                                      5.0, model=1)),
+        ("arx_structure(None)", lambda: grade.arx_structure(None, exp=1, tolerance=0.02, split=0.5)),
+        ("arx_structure((1, 1, 1))", lambda: grade.arx_structure((1, 1, 1), exp=1, tolerance=0.02, split=0.5)),
+    ]
+
+
+def direct_text():
+    """What each of :func:`_direct_calls` gives: its feedback, or the error it raises (an answer of a shape it
+    cannot grade: grade.check says it instead)."""
+    out = []
+    for label, call in _direct_calls():
+        try:
+            got = str(call())
+        except grading.AnswerError as exc:
+            got = f"raises AnswerError: {exc}"
+        out.append(f"### direct: {label}\n{got}\n")
+    return "".join(out)
+
+
 def record_feedback():
     """Write :data:`RECORDED_FEEDBACK` again, after a reviewed change of the feedback (a maintainer's step:
     ``.venv/bin/python -c 'import sys; sys.path.insert(0, "tests"); import test_kit; test_kit.record_feedback()'``)."""
-    RECORDED_FEEDBACK.write_text("".join(feedback_text(n) for n in grade.ASSIGNMENTS), encoding="utf-8")
+    RECORDED_FEEDBACK.write_text("".join(feedback_text(n) for n in grade.ASSIGNMENTS) + direct_text(),
+                                 encoding="utf-8")
+
+
+def test_the_graders_called_on_their_own_say_the_reviewed_text():
+    """A teacher's notebook calling a grader of ``rgo.course.grade`` itself reads the feedback named by the grader
+    (not by an assignment's part), or the error an ungradable answer raises, as reviewed."""
+    import difflib
+    recorded = RECORDED_FEEDBACK.read_text(encoding="utf-8")
+    want = "".join(block for block in re.split(r"(?m)^(?=### )", recorded) if block.startswith("### direct: "))
+    got = direct_text()
+    assert got == want, "".join(difflib.unified_diff(want.splitlines(True), got.splitlines(True), "recorded", "now"))
 
 
 @pytest.mark.parametrize("name", list(grade.ASSIGNMENTS))
