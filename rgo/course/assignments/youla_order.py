@@ -52,13 +52,15 @@ def youla_norms(answer, max_np=3, roots=None, model=1) -> Feedback:
     name = "Youla's parameterisation"
     if answer is None:
         return no_answer(name)
+    refused = AnswerError(f"answer must be a list of {max_np + 1} real numbers, ||G||_2 for n_p = 0..{max_np}")
     try:
         vals = np.asarray(answer).ravel()
-        if np.iscomplexobj(vals):
-            raise TypeError("complex")
-        vals = vals.astype(float)
+        real = not np.iscomplexobj(vals)
+        vals = vals.astype(float) if real else vals
     except (TypeError, ValueError):
-        raise AnswerError(f"answer must be a list of {max_np + 1} real numbers, ||G||_2 for n_p = 0..{max_np}") from None
+        raise refused from None
+    if not real:
+        raise refused
     fb = Feedback(name)
     if vals.size != max_np + 1:
         fb.wrong.append(f"{vals.size} values given, {max_np + 1} expected (n_p = 0..{max_np})")
@@ -125,19 +127,13 @@ def _06c_d(ans, small_roots, roots, model, max_np):
     return fb
 
 
-def _06c_trend_of(ans, small_roots, roots, model, max_np, *, column, hint):
-    """Grade the trend of one column of the orders' table."""
-    return trend_choice(ans, _orders06c(hashable(roots), hashable(model), max_np)[:, column],
-                        hint=hint)
-
-
 def _06c_c(ans, small_roots, roots, model, max_np):
-    return _06c_trend_of(ans, small_roots, roots, model, max_np, column=0, hint="")
+    return trend_choice(ans, _orders06c(hashable(roots), hashable(model), max_np)[:, 0])
 
 
 def _06c_e(ans, small_roots, roots, model, max_np):
-    return _06c_trend_of(ans, small_roots, roots, model, max_np, column=1,
-                         hint="the largest of robust.noise_responses(...)['e->u'] on the band, order by order")
+    return trend_choice(ans, _orders06c(hashable(roots), hashable(model), max_np)[:, 1],
+                        hint="the largest of robust.noise_responses(...)['e->u'] on the band, order by order")
 
 
 def _draw06c(rng):
