@@ -780,6 +780,9 @@ def feedback_text(name):
 
 #: answers of the kinds a student gives that a part must say something particular about
 _ANSWERS = {
+    ("05_arx_structure", "a"): [("outside the grid", (7, 1, 1), {}), ("text", "na=2", {}),
+                                ("complex orders", (2 + 0j, 2, 1), {})],
+    ("05_arx_structure", "b"): [("a single array", [1.0, 2.0], {})],
     ("06b_closed_loop_poles", "a"): [("a single number", 1.0, {}), ("a triple", [1.0, 2.0, 3.0], {}),
                                      ("a numpy triple", np.array([1.0, 2.0, 3.0]), {})],
     ("06b_closed_loop_poles", "b"): [
