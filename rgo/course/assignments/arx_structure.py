@@ -60,14 +60,13 @@ def arx_structure(answer, exp=1, tolerance=0.02, split=0.5) -> Feedback:
     name = "ARX structure"
     if answer is None:
         return no_answer(name)
-    refused = AnswerError("answer must be a tuple (na, nb, nk) of integers")
     try:
-        complex_given = any(isinstance(v, (complex, np.complexfloating)) for v in answer)
-        na, nb, nk = (int(v.real) if complex_given else int(v) for v in answer)
+        values = list(answer)
+        if any(isinstance(v, (complex, np.complexfloating)) for v in values):
+            values = None                                     # refused below, as any other answer of no integers
+        na, nb, nk = (int(v) for v in values)
     except (TypeError, ValueError):
-        raise refused from None
-    if complex_given:
-        raise refused
+        raise AnswerError("answer must be a tuple (na, nb, nk) of integers") from None
     scan = _scan05(exp, split)
     best = scan.loss_val.min()
     smallest = ident.select_structure(scan, tolerance)
