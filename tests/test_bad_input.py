@@ -165,6 +165,8 @@ CALLS = {
     ident.simulate: ([("A", A, "monic"), ("B", B, "poly"), ("u", U, "signal")], []),
     ident.dc_gain: ([("A", A, "monic"), ("B", B, "poly")], []),
     ident.fit_percent: ([("y", Y, "signal"), ("yhat", Y * 0.9, "signal")], []),
+    ident.compare: ([("A", A, "monic"), ("B", B, "poly"), ("u", U, "signal"), ("y", Y, "signal")],
+                    [("initial", "estimate", "name")]),
     ident.gain_crossing: ([("A", A, "monic"), ("B", B, "poly"), ("Ts", 0.04, "Ts"), ("f_Hz", [0.1, 1.0, 5.0], "signal")], []),
     ident.order_scan: ([("u_est", U[:30], "signal"), ("y_est", Y[:30], "signal"), ("u_val", U[30:], "signal"),
                         ("y_val", Y[30:], "signal")],

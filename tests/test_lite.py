@@ -367,45 +367,6 @@ def test_a_live_notebook_is_readable_on_a_phone(chromium, served):
         ctx.close()
 
 
-def test_work_in_a_live_notebook_is_kept_across_a_reload_and_goes_home_by_download(lab, tmp_path):
-    """The notebook the book opened was unmodified when its kernel was ready; an edit is saved into the browser within
-    seconds (no "leave site?" on a reload), a reload comes back to the same notebook with the edit, and File ▸
-    Download hands over the notebook with the edit in it. (Last of the module: the reload leaves the kernel
-    starting again, which no later check waits for.)"""
-    page = lab["page"]
-    assert not lab["dirty_at_open"], "the live notebook was marked modified before anyone typed in it"
-    assert not lab["open_errors"], f"the live notebook's open logged errors: {lab['open_errors'][:3]}"
-    marker = f"# kept {time.monotonic_ns()}"
-    editor = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-CodeCell").first.locator(".cm-content")
-    editor.click()
-    page.keyboard.press("Control+End")
-    page.keyboard.type(f"\n{marker}")
-    # the edit is in the notebook's model (a state that lasts: "modified" lasts only until the next autosave, two
-    # seconds at most, which a poll on a loaded machine can miss), then saved: the model no longer modified
-    _poll(page, EDITED, marker, what="the edit to reach the notebook's model")
-    t0 = time.monotonic()
-    _poll(page, f"() => !({DIRTY})()", timeout_ms=15_000, what="the edit to be saved in the browser (autosave)")
-    saved_s = time.monotonic() - t0
-    url = page.url
-    assert f"path={ASSIGNMENT}" in url, f"the address lost the notebook's path: {url}"
-    asked = []
-    page.on("dialog", lambda d: (asked.append(d.type), d.accept()))
-    page.reload()
-    assert page.url == url, f"a reload left the notebook: {page.url}"
-    assert not asked, f"a reload asked {asked} (a leave-page question means unsaved work)"
-    _poll(page, f"() => !!{PANEL} && {PANEL}.innerText.includes({json.dumps(marker)})", timeout_ms=60_000,
-          what="the reloaded notebook to show the edit")
-    page.get_by_role("menuitem", name="File", exact=True).click()
-    with page.expect_download(timeout=30_000) as download:
-        page.get_by_role("menuitem", name="Download", exact=True).click()
-    path = tmp_path / download.value.suggested_filename
-    download.value.save_as(path)
-    assert path.name.endswith(Path(ASSIGNMENT).name), path.name          # the browser may prefix the folder
-    nb = json.loads(path.read_text(encoding="utf-8"))
-    assert any(marker in "".join(c["source"]) for c in nb["cells"]), "the downloaded notebook lacks the edit"
-    _record("kept", saved_s=saved_s)
-
-
 #: what the live book's Upload button does with a student's file: JupyterLite's contents service saves it on the
 #: browser's drive, in the folder the file browser shows
 UPLOAD = """async ([path, text]) => {
@@ -444,3 +405,43 @@ def test_the_live_chapter_8_runs_on_a_recording_a_student_uploads(lab):
     assert "ARX(2, 2, 1) is validated" in shown or "ARX(2, 2, 1) is NOT validated" in shown, shown[-2000:]
     errors = [_text(o) for r in done for o in r["outputs"] if o["type"] == "stream" and o["content"]["name"] == "stderr"]
     assert not [e for e in errors if "Error" in e or "Traceback" in e], errors[:1]
+
+
+def test_work_in_a_live_notebook_is_kept_across_a_reload_and_goes_home_by_download(lab, tmp_path):
+    """The notebook the book opened was unmodified when its kernel was ready; an edit is saved into the browser within
+    seconds (no "leave site?" on a reload), a reload comes back to the same notebook with the edit, and File ▸
+    Download hands over the notebook with the edit in it. (Last of the module: the reload leaves the kernel
+    starting again, which no later check waits for.)"""
+    page = lab["page"]
+    assert not lab["dirty_at_open"], "the live notebook was marked modified before anyone typed in it"
+    assert not lab["open_errors"], f"the live notebook's open logged errors: {lab['open_errors'][:3]}"
+    marker = f"# kept {time.monotonic_ns()}"
+    editor = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-CodeCell").first.locator(".cm-content")
+    editor.click()
+    page.keyboard.press("Control+End")
+    page.keyboard.type(f"\n{marker}")
+    # the edit is in the notebook's model (a state that lasts: "modified" lasts only until the next autosave, two
+    # seconds at most, which a poll on a loaded machine can miss), then saved: the model no longer modified
+    _poll(page, EDITED, marker, what="the edit to reach the notebook's model")
+    t0 = time.monotonic()
+    _poll(page, f"() => !({DIRTY})()", timeout_ms=15_000, what="the edit to be saved in the browser (autosave)")
+    saved_s = time.monotonic() - t0
+    url = page.url
+    assert f"path={ASSIGNMENT}" in url, f"the address lost the notebook's path: {url}"
+    asked = []
+    page.on("dialog", lambda d: (asked.append(d.type), d.accept()))
+    page.reload()
+    assert page.url == url, f"a reload left the notebook: {page.url}"
+    assert not asked, f"a reload asked {asked} (a leave-page question means unsaved work)"
+    _poll(page, f"() => !!{PANEL} && {PANEL}.innerText.includes({json.dumps(marker)})", timeout_ms=60_000,
+          what="the reloaded notebook to show the edit")
+    page.get_by_role("menuitem", name="File", exact=True).click()
+    with page.expect_download(timeout=30_000) as download:
+        page.get_by_role("menuitem", name="Download", exact=True).click()
+    path = tmp_path / download.value.suggested_filename
+    download.value.save_as(path)
+    assert path.name.endswith(Path(ASSIGNMENT).name), path.name          # the browser may prefix the folder
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    assert any(marker in "".join(c["source"]) for c in nb["cells"]), "the downloaded notebook lacks the edit"
+    _record("kept", saved_s=saved_s)
+
