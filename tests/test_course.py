@@ -140,8 +140,12 @@ PLANT_WRONG = {"06a_sylvester_by_hand": {"a": "answer_a = np.eye(3)", "c": "answ
 @pytest.fixture(scope="module")
 def graded(released):
     """One ``nbgrader autograde "*"`` of the course: three students of the class hand in :data:`ROUND_TRIP` (alice
-    the full solution for her own variant, carol alice's numbers copied, dave a typical wrong submission); erin the
-    full solution of each assignment on the teacher's plant, fred a wrong one. Returns what the tests read."""
+    the full solution for her own variant, carol alice's numbers copied, dave a typical wrong submission); fred, on
+    the teacher's plant of each assignment that takes one, the solution in every part but those of
+    :data:`PLANT_WRONG`, which are wrong (one notebook per assignment shows both what a right part and what a wrong
+    part gets; the solution of every part on a teacher's plant is scored in
+    ``test_the_solution_follows_a_teachers_plant_of_any_order``, by :func:`rgo.course.release.score`, which the round
+    trip shows agrees with nbgrader). Returns what the tests read."""
     root, out, sources = released
     path = NOTEBOOK_DIR / "exercises" / f"{ROUND_TRIP}.ipynb"
     copied = {k: f"answer_{k} = {_literal(v)}" for k, v in solution_answers(path, "alice").items()}
@@ -151,8 +155,6 @@ def graded(released):
     for student, nb in submissions.items():
         submit(root, student, ROUND_TRIP, nb)
     for name in ROUND_TRIP_ORDERS:
-        full = answered(out[name], sources[name])
-        submit(root, "erin", name, full)
         submit(root, "fred", name, _with_wrong(out[name], sources[name], PLANT_WRONG[name]))
     printed = release.nbgrader(root, "autograde", "*", "--force")
     return root, sources, submissions, printed
@@ -215,18 +217,23 @@ def test_nbgrader_round_trip(graded):
 @pytest.mark.parametrize("name", sorted(ROUND_TRIP_ORDERS))
 def test_nbgrader_grades_a_teachers_plant(graded, name):
     """The assignments that take a plant, with the teacher's first- or second-order plant in the setup cell: the
-    full submission gets full marks with no cell raising, the wrong one loses the parts it got wrong."""
-    root = graded[0]
-    full = {f"test-{k}": p.points for k, p in grade.ASSIGNMENTS[name].parts.items()}
-    assert scores(root, name, "erin") == pytest.approx(full), f"{name}: the full solution loses marks"
+    submission wrong in the parts of :data:`PLANT_WRONG` loses them (and the parts built on them), nbgrader's score of each
+    part is :func:`rgo.course.release.score`'s (which gives the solution on such a plant full marks:
+    ``test_the_solution_follows_a_teachers_plant_of_any_order``), and no check cell raises (a wrong answer fails its
+    assertion)."""
+    root, sources, _, _ = graded
     fred = scores(root, name, "fred")
+    full = {f"test-{k}": p.points for k, p in grade.ASSIGNMENTS[name].parts.items()}
+    assert set(fred) == set(full), f"{name}: nbgrader graded other cells: {sorted(fred)}"
     assert all(fred[f"test-{k}"] == 0 for k in PLANT_WRONG[name]), f"{name}: a wrong part scored: {fred}"
-    assert sum(fred.values()) < sum(full.values())
-    for student in ("erin", "fred"):
-        done = nbformat.read(root / "autograded" / student / name / f"{name}.ipynb", as_version=4)
-        errors = [o for c in done.cells if c.metadata.get("nbgrader", {}).get("grade") for o in c.get("outputs", [])
-                  if o.get("output_type") == "error" and o.get("ename") != "AssertionError"]
-        assert not errors, f"{name}: a check cell of {student}'s raised {errors[0]['ename']}: {errors[0]['evalue']}"
+    assert sum(fred.values()) < sum(full.values()), f"{name}: {fred}"
+    submitted = nbformat.read(root / "submitted" / "fred" / name / f"{name}.ipynb", as_version=4)
+    assert release.score(submitted, sources[name], NOTEBOOK_DIR / "exercises", student="fred") == fred, \
+        f"{name}: rgo.course.release.score and nbgrader disagree on the teacher's plant"
+    done = nbformat.read(root / "autograded" / "fred" / name / f"{name}.ipynb", as_version=4)
+    errors = [o for c in done.cells if c.metadata.get("nbgrader", {}).get("grade") for o in c.get("outputs", [])
+              if o.get("output_type") == "error" and o.get("ename") != "AssertionError"]
+    assert not errors, f"{name}: a check cell raised {errors[0]['ename']}: {errors[0]['evalue']}"
 
 
 #: the class whose variants the solutions must solve, assignment by assignment
@@ -356,12 +363,11 @@ def test_the_assignments_that_take_a_plant_are_those_whose_variant_names_one():
     assert named == set(WITH_PLANT)
 
 
-@pytest.mark.parametrize("name, order", [(n, k) for n in sorted(WITH_PLANT) for k in sorted(TEACHER_PLANTS)
-                                         if ROUND_TRIP_ORDERS[n] != k])     # the round trip's pairs: nbgrader's
+@pytest.mark.parametrize("name, order", [(n, k) for n in sorted(WITH_PLANT) for k in sorted(TEACHER_PLANTS)])
 def test_the_solution_follows_a_teachers_plant_of_any_order(name, order, kernel, tmp_path):
     """The solution, with a teacher's plant of first, second or third order in the setup cell, runs to the end
     (no cell raises) and every check says correct; the setup cell of 06b says how many roots the plant takes.
-    (Each assignment's pair that the nbgrader round trip grades is left to it.)"""
+    (The nbgrader round trip grades, on its pair of each, a submission wrong in some parts.)"""
     path = NOTEBOOK_DIR / "exercises" / f"{name}.ipynb"
     variant = teacher_variant(name, order)
     nb = with_variant(nbformat.read(path, as_version=4), variant)
