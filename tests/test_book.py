@@ -329,9 +329,9 @@ def test_a_phone_reads_a_chapter_and_the_ledgers_key_columns_without_sideways_sc
     assert shown[0][1] >= 0 and shown[-1][2] <= 390, f"a key column lies off the screen: {shown}"
     first = phone.locator("#ledger tbody tr").first
     assert first.locator("td a").first.is_visible() and first.locator("td:visible").count() == 4
-    button = phone.get_by_role("button", name="All 13 columns")
+    button = phone.get_by_role("button", name="All 14 columns")
     button.click()
-    assert len(phone.evaluate(SHOWN_HEADERS)) == 13 and button.get_attribute("aria-pressed") == "true"
+    assert len(phone.evaluate(SHOWN_HEADERS)) == 14 and button.get_attribute("aria-pressed") == "true"
     assert phone.evaluate("() => document.documentElement.scrollWidth") <= 390, "the full table pushes the page"
 
 

@@ -241,7 +241,7 @@ def test_the_report_lists_the_figures_on_synthetic_data_or_simulations_in_the_th
     row = {"id": "x", "chapter": "6", "source": "§6.7 (OCR line 1)", "unit": "-", "thesis_value": "3.37",
            "reproduced_value": "3.707", "tolerance": "0.005 (printed precision)", "status": "discrepancy",
            "basis": "printed", "cause": "arithmetic", "note": "n"}
-    rows = [dict(row, id=c) for c in {c for _, cs in report.FINDINGS for c in cs}]
+    rows = [dict(row, id=c, finding=c) for c in {c for _, cs in report.FINDINGS for c in cs}]
     text = report.render(rows, items)
     assert "## Figures drawn from synthetic data or simulations" in text and items[1] in text
     assert "## Figures drawn" not in report.render(rows)
@@ -265,3 +265,24 @@ def test_a_finding_cannot_outlive_its_evidence_and_chapters_come_from_the_source
                                 dict(row, source="a data sheet")])
     assert table[2].startswith("| 3 | 0 | 0 | 1 | 0 | 0 | 1 |") and table[3].startswith("| 4 | 0 | 0 | 0 | 0 | 1 | 1 |")
     assert table[4].startswith("| other |")
+
+
+def test_a_discrepancy_names_its_finding_and_nothing_else_does(tmp_path):
+    """A discrepancy's finding is its own id unless it names the claim where its error starts; a claim that is not
+    expected to differ cannot name one; gathering refuses a finding that names no discrepancy starting one."""
+    L = ledger.Ledger("demo", chapter=3, output_dir=tmp_path)
+    a = L.claim("3.13-screw-speed-limit", reproduced=5000.0, expect="discrepancy", cause="unknown", note="n")
+    b = L.claim("3.13-mechanical-ratio", reproduced=300.0, expect="discrepancy", cause="unknown", note="n",
+                finding="3.13-screw-speed-limit")
+    assert (a.finding, b.finding) == ("3.13-screw-speed-limit", "3.13-screw-speed-limit")
+    assert a.row()["finding"] == "3.13-screw-speed-limit" and ledger.COLUMNS[-1] == "finding"
+    with pytest.raises(ledger.ClaimError, match="only a discrepancy belongs to a finding"):
+        L.claim("3.13-nut-stroke", reproduced=43.0, finding="3.13-screw-speed-limit")
+    with pytest.raises(ledger.ClaimError, match="finding must be the id"):
+        L.claim("3.13-nut-stroke", reproduced=40.0, expect="discrepancy", cause="unknown", note="n", finding="a b")
+    part = L.save()
+    ledger.gather([part], tmp_path / "l.csv", tmp_path / "l.md")
+    rows = ledger.read(part)
+    rows[0]["finding"] = "3.13-mechanical-ratio"          # a points at b, which points back at a
+    with pytest.raises(ledger.ClaimError, match="is not a discrepancy that starts a finding"):
+        ledger.check_findings(rows)

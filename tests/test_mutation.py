@@ -145,3 +145,18 @@ def test_a_module_of_a_subpackage_is_tallied_from_its_own_folder(tmp_path):
     assert rows == [{"module": "course/assignments/poly", "mutants": 5, "killed": 4, "survived": 1, "equivalent": 0,
                      "score": "80.0"}]
     assert [s["mutant"] for s in survivors] == ["rgo.course.assignments.poly.x_f__mutmut_2"]
+
+
+def test_a_module_of_a_subpackage_is_run_beside_the_whole_rest_of_its_package():
+    """mutmut copies only the mutated files: a run on rgo/course/grading.py alone needs every other module of
+    rgo/course, its assignments subpackage among them (grade.py imports it), and none of the mutated one; a folder
+    with no mutated module is copied whole, one with some file by file."""
+    copied = mutation._siblings(["course/grading"])
+    assert "rgo/course/assignments" in copied and "rgo/course/grade.py" in copied
+    assert "rgo/course/grading.py" not in copied
+    on_disk = {str(p.relative_to(REPO)) for p in (REPO / "rgo" / "course").glob("*.py")}
+    assert {c for c in copied if c.endswith(".py")} == on_disk - {"rgo/course/grading.py"}
+    both = mutation._siblings(["course/grading", "course/assignments/youla"])
+    assert "rgo/course/assignments" not in both and "rgo/course/assignments/youla.py" not in both
+    assert "rgo/course/assignments/arx_structure.py" in both
+    assert mutation._siblings(["design", "poly"]) == []

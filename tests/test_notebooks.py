@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import nbformat
+import numpy as np
 import pytest
 from conftest import NOTEBOOK_DIR, ROOT, chapter_notebooks
 
@@ -325,10 +326,11 @@ def test_chapter_4s_fits_and_leg_model_are_judged_by_the_corners_of_their_roundi
               ("4.9-A22", lambda x: -slope(x[:n5], x[n5:2 * n5], x[2 * n5]) / (x[-2] + x[-1] / (0.5 * 50 ** 2)),
                i5 + w5 + [K, J, JL])]
     Kt = p4["tacho_constant_V_per_rad_s"]
+    # Tables 4.7-4.9: the printed tacho voltage (50 x the reading as read) over K_t, K_t the step's only rounded input
     for name in ("table_4_7", "table_4_8", "table_4_9"):
         t = data.thesis_table(name)
-        for tq, r in zip(t.torque_Nm, data.column(name, "tacho_reading_V")):
-            cases.append((f"table-{name[6:].replace('_', '.')}-W-{tq:g}Nm", lambda x: 50 * x[0] / x[1], [r, Kt]))
+        for tq, V in zip(t.torque_Nm, t.tacho_V):
+            cases.append((f"table-{name[6:].replace('_', '.')}-W-{tq:g}Nm", lambda x, V=V: V / x[0], [Kt]))
     # eq 4.48-4.49 backwards: M = P/14.5, J1 = M - m a1^2, C1 = 0.7 M, b_m = 1/M (a_m printed as -14.5 and -0.7)
     back = leg[:2] + [q["gravity_m_s2"], data.printed("4.11-am21-identified"), data.printed("4.11-am22-identified")]
 
@@ -345,21 +347,19 @@ def test_chapter_4s_fits_and_leg_model_are_judged_by_the_corners_of_their_roundi
 
 @pytest.mark.notebook
 def test_dc_gains_chapter_3_and_section_6_7_are_judged_by_the_corners_of_their_rounding_boxes(executed):
-    """B(1)/A(1) of each printed model over its eight coefficients' rounding; §6.7's gait frequency, step and cycle
-    times over the rounding of the 2.4 V step, the 22 V supply and the 1.8 rad/s (the 340 degree travel exact); and
-    Chapter 3's arithmetic: each recomputed here by hand."""
+    """B(1)/A(1) of each printed model over its eight coefficients' rounding; §6.7's step and cycle times and gait
+    frequency, each over the rounding of the printed numbers of its own step (the printed step angle and 1.8 rad/s,
+    the printed step time, the printed cycle time); and Chapter 3's arithmetic, each step on its printed inputs (Table
+    3.2 on the printed 574.5 N, the hip velocity on the printed 0.47 s): each recomputed here by hand."""
     import math
     rows = _claims_of(executed, "05b_orthosis_identification", "03_mechanics")
     cases = [(f"table-5.5-model{exp}-dc-gain", lambda x: sum(x[4:]) / (1 + sum(x[:4])),
               [data.cell("table_5_3", c, exp=exp) for c in ("a2", "a3", "a4", "a5", "b2", "b3", "b4", "b5")])
              for exp in range(1, 6)]
     p = data.inputs("chapter3_inputs")
-    chain = [p["step_pot_V"], p["pot_supply_V"], p["hip_speed_high_rad_s"]]
-
-    def step_time(x):
-        return x[0] / (x[1] / math.radians(340)) / x[2]
-    cases += [("6.7-step-time", step_time, chain), ("6.7-cycle-time", lambda x: 2 * step_time(x), chain),
-              ("6.7-gait-frequency", lambda x: 1 / (2 * step_time(x)), chain)]
+    cases += [("6.7-step-time", lambda x: x[0] / x[1], [data.printed("6.7-step-angle"), p["hip_speed_high_rad_s"]]),
+              ("6.7-cycle-time", lambda x: 2 * x[0], [data.printed("6.7-step-time")]),
+              ("6.7-gait-frequency", lambda x: 1 / x[0], [data.printed("6.7-cycle-time")])]
     # Chapter 3 by the thesis's formulas (eq 3.1: F = 2000 pi Tm E rho / S, rho = 1/(1 + K Dn/S); eq 3.2: 34000 b
     # do^4 / L^2; a stroke of x mm at S mm per turn and n rpm takes 60 x / (S n) s), the 2 mm lead, 10 mm diameter,
     # lever radii, 150 mm, b = 1 and the hip's 35 degrees exact
@@ -368,18 +368,18 @@ def test_dc_gains_chapter_3_and_section_6_7_are_judged_by_the_corners_of_their_r
     def force(x):
         return 2000 * math.pi * x[2] * x[0] / (1 + x[1] * 10 / 2) / 2
     for R in (50, 60, 70, 80, 100):
-        cases.append((f"table-3.2-R{R}", lambda x, R=R: force(x) * R / 1000, screw))
+        cases.append((f"table-3.2-R{R}", lambda x, R=R: x[0] * R / 1000, [data.printed("3.13-axial-force")]))
     cases += [("3.13-buckling-safety-factor", lambda x: 34000 * x[3] ** 4 / 150 ** 2 / force(x),
                screw + [p["screw_root_diameter_mm"]]),
               ("3.13-stroke-time", lambda x: 60 * x[0] / (2 * x[1]), [data.printed("3.13-nut-stroke"),
                                                                      p["motor_no_load_speed_rpm"]]),
-              ("3.13-hip-velocity", lambda x: math.radians(35) / (60 * x[0] / (2 * x[1])),
-               [data.printed("3.13-nut-stroke"), p["motor_no_load_speed_rpm"]]),
+              ("3.13-hip-velocity", lambda x: math.radians(35) / x[0], [data.printed("3.13-stroke-time")]),
               ("3.11-hip-speed-low", lambda x: x[0] * 2 * math.pi / 60, [p["hip_speed_low_rpm"]])]
     wrong = _judged_by_corners(rows, cases)
     assert not wrong, f"{len(wrong)} verdicts the corners contradict: {wrong[:4]}"
     assert [rows[c]["status"] for c in ("table-5.5-model4-dc-gain", "6.7-gait-frequency", "6.7-cycle-time")] == \
-        ["reproduced", "reproduced", "discrepancy"]
+        ["reproduced", "reproduced", "reproduced"]
+    assert [rows[c]["status"] for c in ("table-3.2-R70", "3.13-stroke-time")] == ["discrepancy", "discrepancy"]
 
 
 @pytest.mark.notebook
@@ -423,7 +423,7 @@ def test_table_6_through_the_reconstruction_is_judged_by_the_corners_of_its_fitt
             wrong.append(f"{row['id']}: {row['status']}, corners {ends[0]:.5f}..{ends[1]:.5f}, printed {th.text}, "
                          f"spread {spread:g}")
     assert not wrong, f"{len(wrong)} verdicts the corners contradict: {wrong[:4]}"
-    assert sum(d[2]["status"] == "discrepancy" for d in decided) == 7, "the seven OCR sign slips"
+    assert sum(d[2]["status"] == "discrepancy" for d in decided) == 7, "the seven sign slips"
 
 
 @pytest.mark.notebook
@@ -555,14 +555,23 @@ def test_report_lists_every_discrepancy(executed, tmp_path):
     assert "## Environment" in text and "numpy" in text and "SYNTHETIC" in text
     # it leads with the findings, then the counts per thesis chapter, which add up to the ledger
     heads = [line for line in text.splitlines() if line.startswith("## ")]
-    assert heads[:4] == ["## Key findings", "## Claims per thesis chapter", "## Discrepancies by cause",
+    assert heads[:4] == ["## Key findings", "## Claims per thesis chapter", "## Findings by cause",
                          "## Environment"], heads[:4]
     assert text.count("\n1. **") == 1 and len(report.FINDINGS) >= 5
-    table = text.split("## Claims per thesis chapter")[1].split("## Discrepancies by cause")[0]
-    causes = text.split("## Discrepancies by cause")[1].split("## Environment")[0]
+    table = text.split("## Claims per thesis chapter")[1].split("## Findings by cause")[0]
+    causes = text.split("## Findings by cause")[1].split("## Environment")[0]
+    # the cause table counts findings: the discrepancies that start one, each counted by the test from the rows
+    origins = {r["finding"] for r in rows if r["status"] == "discrepancy"}
     assert sum(int(line.rsplit("|", 2)[1]) for line in causes.splitlines()
-               if line.startswith("| ") and line.split("|")[1].strip() in ledger.CAUSES) == \
-        sum(r["status"] == "discrepancy" for r in rows)
+               if line.startswith("| ") and line.split("|")[1].strip() in ledger.CAUSES) == len(origins)
+    # the headline: distinct printed numbers (a reconstruction twin is the same printed line and value as its
+    # finding, judged on another basis) and findings
+    by_id = {r["id"]: r for r in rows}
+    twin = [r for r in rows if r["status"] == "discrepancy" and r["finding"] != r["id"] and
+            by_id[r["finding"]]["basis"] != r["basis"] and
+            (by_id[r["finding"]]["source"], by_id[r["finding"]]["thesis_value"]) == (r["source"], r["thesis_value"])]
+    misses = sum(r["status"] == "discrepancy" for r in rows) - len(twin)
+    assert f"{misses} distinct printed numbers miss, in {len(origins)} findings" in text.split("## Key findings")[0]
     totals = [int(line.rsplit("|", 2)[1]) for line in table.splitlines() if re.match(r"^\| \d+ \|", line)]
     assert sum(totals) == len(rows) and len(totals) == 5, totals
     for cid in {c for _, ids in report.FINDINGS for c in ids}:
@@ -643,3 +652,132 @@ def test_figures_appear_in_the_thesiss_order(executed):
                  for m in re.findall(r"<b>Figure ([\d.]+[a-z]?)</b>", "".join(o.get("data", {}).get("text/html", "")))]
         late = [(a, b) for a, b in zip(shown, shown[1:]) if key(b) < key(a)]
         assert not late, f"{p.name}: figures out of the thesis's order: {late}"
+
+
+# ------------------------------------------------------------------------------ each claim on its own step's inputs
+def _first_order_spread(f, values, halves):
+    """The test's own first-order bound: each printed input moved half a unit down and up, one at a time, the largest
+    move of each output summed over the inputs."""
+    base = np.atleast_1d(np.asarray(f(np.array(values, dtype=float)), dtype=float))
+    total = np.zeros_like(base)
+    for i, h in enumerate(halves):
+        if h == 0:
+            continue
+        moves = []
+        for s in (-1, 1):
+            v = np.array(values, dtype=float)
+            v[i] += s * h
+            moves.append(np.abs(np.atleast_1d(np.asarray(f(v), dtype=float)) - base))
+        total += np.maximum(*moves)
+    return base, total
+
+
+def _half(p):
+    return float(p.half_ulp)
+
+
+def _recomputed_from_their_steps() -> dict:
+    """Claims recomputed here from the numbers the thesis printed for their own step, each with the spread of that
+    step's rounded inputs: {claim id: (value, spread)}. The arithmetic is the test's own (numpy on the printed
+    values of rgo.data), not the notebooks'."""
+    out = {}
+    p4 = data.inputs("chapter4_inputs")
+    Kt = p4["tacho_constant_V_per_rad_s"]
+    # Tables 4.7-4.9: each speed is the printed tacho voltage over K_t (K_t the step's only rounded input)
+    for name in ("table_4_7", "table_4_8", "table_4_9"):
+        t = data.thesis_table(name)
+        for tq, V in zip(t.torque_Nm, t.tacho_V):
+            out[f"table-{name[6:].replace('_', '.')}-W-{tq:g}Nm"] = (V / float(Kt), V * _half(Kt) / float(Kt) ** 2)
+    # §4.6: H3 = 1/printed gradient; the K_P term 2000 x printed H3
+    g, h3 = data.printed("4.6-gradient"), data.printed("4.6-H3")
+    out["4.6-H3"] = (1 / float(g), _half(g) / float(g) ** 2)
+    out["4.6-Kp-term"] = (2000 * float(h3), 2000 * _half(h3))
+    # Table 3.2: T = F R with the printed 574.5 N; the text's 43.7 N m read off its 70 mm row
+    F = data.printed("3.13-axial-force")
+    for R in data.thesis_table("table_3_2").lever_radius_mm:
+        out[f"table-3.2-R{R:g}"] = (float(F) * R / 1000, _half(F) * R / 1000)
+    out["3.13-hip-torque-chosen"] = (float(data.cell("table_3_2", "hip_torque_Nm", lever_radius_mm=70)), 0.0)
+    # §3.13 e: 35 degrees in the printed stroke time
+    t_s = data.printed("3.13-stroke-time")
+    out["3.13-hip-velocity"] = (np.deg2rad(35) / float(t_s), np.deg2rad(35) * _half(t_s) / float(t_s) ** 2)
+    # §6.7's chain, each link from the printed number before it
+    p3 = data.inputs("chapter3_inputs")
+    V, k, w = p3["step_pot_V"], data.printed("6.7-pot-gain-used"), p3["hip_speed_high_rad_s"]
+    out["6.7-step-angle"] = _first_order_spread(lambda x: x[0] / x[1], [float(V), float(k)], [_half(V), _half(k)])
+    a = data.printed("6.7-step-angle")
+    out["6.7-step-time"] = _first_order_spread(lambda x: x[0] / x[1], [float(a), float(w)], [_half(a), _half(w)])
+    ts, tc = data.printed("6.7-step-time"), data.printed("6.7-cycle-time")
+    out["6.7-cycle-time"] = (2 * float(ts), 2 * _half(ts))
+    out["6.7-gait-frequency"] = (1 / float(tc), _half(tc) / float(tc) ** 2)
+    # §6.5: ||G0 - A P||^2 with the printed G0 (g0 = -222.577) and A: G = G0 - A P is linear in (P0, P1)
+    A = np.array([1, -1.065, 0.0833])
+    G0 = np.array([float(data.printed("6.5-G0-g0")), float(data.printed("6.5-G0-g1")), 0, 0])
+    M = np.zeros((4, 2))
+    M[:3, 0], M[1:, 1] = A, A                         # the coefficients of P0 and P1 in A P
+    Q = M.T @ M
+    cost = {"constant": G0 @ G0, "P0": -2 * G0 @ M[:, 0], "P1": -2 * G0 @ M[:, 1], "P0P0": Q[0, 0],
+            "P1P1": Q[1, 1], "P0P1": 2 * Q[0, 1]}
+    g0, g1 = data.printed("6.5-G0-g0"), data.printed("6.5-G0-g1")
+    # the terms in g: constant g.g, P0 -2 (g0 - 1.065 g1), P1 -2 g1, the quadratic ones free of g
+    _, w = _first_order_spread(lambda x: np.array([x[0] ** 2 + x[1] ** 2, -2 * (x[0] - 1.065 * x[1]), -2 * x[1]]),
+                               [float(g0), float(g1)], [_half(g0), _half(g1)])
+    spreads = dict(zip(("constant", "P0", "P1"), w))
+    out.update({f"6.5-cost-{key}": (v, spreads.get(key, 0.0)) for key, v in cost.items()})
+    # Tables 5.4 and 5.5: poles, zeros and DC gain of each printed model of Table 5.3 (the delay's poles at the
+    # origin left out); Table 5.1: B(1)/A(1) of each printed model
+    for exp in range(1, 6):
+        a_p = [data.cell("table_5_3", c, exp=exp) for c in ("a2", "a3", "a4", "a5")]
+        b_p = [data.cell("table_5_3", c, exp=exp) for c in ("b2", "b3", "b4", "b5")]
+        poles = _first_order_spread(lambda x: np.sort(np.abs(np.roots(np.r_[1, x])))[::-1],
+                                    [float(x) for x in a_p], [_half(x) for x in a_p])
+        zeros = _first_order_spread(lambda x: np.sort(np.abs(np.roots(x)))[::-1],
+                                    [float(x) for x in b_p], [_half(x) for x in b_p])
+        dc = _first_order_spread(lambda x: x[4:].sum() / (1 + x[:4].sum()),
+                                 [float(x) for x in a_p + b_p], [_half(x) for x in a_p + b_p])
+        for j in range(4):
+            out[f"table-5.5-model{exp}-pole{j}"] = (poles[0][j], poles[1][j])
+        for j in range(3):
+            out[f"table-5.4-model{exp}-zero{j}"] = (zeros[0][j], zeros[1][j])
+        out[f"table-5.5-model{exp}-dc-gain"] = (dc[0][0], dc[1][0])
+    for test in (1, 2, 3):
+        A_ = [data.cell("table_5_1", "value", test=test, poly="A", index=1)]
+        B_ = [data.cell("table_5_1", "value", test=test, poly="B", index=i) for i in (1, 2)]
+        dc = _first_order_spread(lambda x: (x[1] + x[2]) / (1 + x[0]), [float(x) for x in A_ + B_],
+                                 [_half(x) for x in A_ + B_])
+        out[f"table-5.1-test{test}-dc-gain"] = (dc[0][0], dc[1][0])
+    return out
+
+
+def _ledger_spread(tolerance: str) -> float:
+    m = re.search(r"\+ ([0-9.e+-]+) \(rounding of the printed inputs\)", tolerance)
+    return float(m.group(1)) if m else 0.0
+
+
+@pytest.mark.notebook
+def test_a_sample_of_claims_is_judged_on_the_printed_inputs_of_its_own_step(executed):
+    """Forty claims drawn (seeded) from those the test recomputes itself from the numbers the thesis printed for
+    their own step (:func:`_recomputed_from_their_steps`): each one's value is the ledger's, its spread (from that
+    step's rounded inputs only) the ledger's to the two digits it prints, and its status what the printed digits
+    and that spread give: reproduced within them, a discrepancy outside."""
+    out, _ = executed
+    rows = {r["id"]: r for p in sorted((out / "ledger.d").glob("*.csv")) for r in ledger.read(p)}
+    pool = _recomputed_from_their_steps()
+    assert len(pool) >= 75 and set(pool) <= set(rows), sorted(set(pool) - set(rows))
+    ids = sorted(np.random.default_rng(45).choice(sorted(pool), size=40, replace=False))
+    wrong = []
+    for cid in ids:
+        value, spread = (float(x) for x in pool[cid])
+        r = rows[cid]
+        thesis = data.printed(cid) if cid in data.printed_ids() else None
+        half = float(thesis.half_ulp) if thesis is not None else None
+        if half is None:                                   # a table's cell: its digits as transcribed
+            text = r["thesis_value"]
+            half = 0.5 * 10.0 ** -len(text.split(".")[1]) if "." in text else 0.5
+        status = "reproduced" if abs(value - float(r["thesis_value"])) <= half + spread else "discrepancy"
+        if not np.isclose(float(r["reproduced_value"]), value, rtol=1e-8, atol=1e-12):
+            wrong.append(f"{cid}: the ledger has {r['reproduced_value']}, its step's printed inputs give {value:.10g}")
+        if not np.isclose(_ledger_spread(r["tolerance"]), spread, rtol=0.06, atol=1e-12 + 0.06 * spread):
+            wrong.append(f"{cid}: the ledger's spread is {r['tolerance']!r}, its step's inputs give {spread:.3g}")
+        if r["status"] != status:
+            wrong.append(f"{cid}: {r['status']} in the ledger, {status} on its step's printed inputs")
+    assert not wrong, "\n".join(wrong)

@@ -57,10 +57,11 @@ why = (
     f"Table 3.1 gives the speed range twice, in rpm and rad/s, and they disagree: 11-16 rpm = {low:.2f}-{high:.2f} "
     "rad/s, "
     f"1.3-1.8 rad/s = {inverse[0]:.1f}-{inverse[1]:.1f} rpm; no rounding of either gives the other, and which "
-    "one the design used is not said: cause unknown"
+    "one the design used is not said"
 )
 for k, v in (("low", low), ("high", high)):
-    L.claim(f"3.11-hip-speed-{k}", reproduced=v, expect="discrepancy", cause="unknown", note=why,
+    L.claim(f"3.11-hip-speed-{k}", reproduced=v, expect="discrepancy", cause="misprint, which of the two unknown",
+            note=why, finding="3.11-hip-speed-low",  # one range printed twice: one finding
             spread=spread(lambda rpm: float(m.rpm_to_rad_s(rpm)), rpm=p[f"hip_speed_{k}_rpm"]))
 
 # %% [markdown]
@@ -78,11 +79,12 @@ L.claim(
     "3.13-no-load-speed",
     reproduced=n0_table,
     spread=0.0,  # two printed numbers compared as they stand
-    expect="discrepancy", cause="arithmetic",
+    expect="discrepancy", cause="misprint, which of the two unknown",
     note=f"§3.13 takes 4450 rpm, but Table 4.3 (OCR line 784) and §4.2.6 give n0 = {n0_table:g} rpm for the same "
          "motor; "
     f"with {n0_table:g} rpm the ratio would be {m.mechanical_ratio(n0_table, p['hip_speed_high_rpm']):.1f}, not 278. "
-    "Likely a different line of the data sheet (a speed under load) or a slip",
+    "A different line of the data sheet (a speed under load) or a slip: which of the two is meant, nothing printed "
+    "shows",
 )
 N_max = m.screw_speed_limit(p["screw_speed_product_rpm_mm"], p["screw_diameter_mm"])
 L.claim("3.13-screw-speed-limit", reproduced=N_max)
@@ -108,7 +110,7 @@ L.claim(
     reproduced=100 * rho_P,
     spread=spread(lambda E, K: 100 * E * m.screw_theoretical_efficiency(K, Dn, S), **screw_in),
     rel_tol=0.01,
-    expect="discrepancy", cause="arithmetic",
+    expect="discrepancy", cause="digit slip",
     note=f"E x rho = {p['screw_efficiency_E']:g} x {rho:.4f} = {rho_P:.4f}, i.e. {100 * rho_P:.1f} %; the printed "
          "'0.975 %' "
     "swaps two digits of 0.795 (which eq 3.1 then uses) and keeps a stray '%'",
@@ -187,23 +189,26 @@ table = pd.DataFrame(
         f"hip torque from E = {round(E_implied, 2):g} [N m]": m.hip_torque(F_E, t32.lever_radius_mm),
     }
 )
-for R, T in zip(t32.lever_radius_mm, m.hip_torque(F, t32.lever_radius_mm)):
+# each row judged on the step's own input, the printed 574.5 N (its rounding alone in the spread); the text's
+# 43.7 N m is the table's 70 mm row, read off it
+F_printed = rgo.data.printed("3.13-axial-force")
+for R in t32.lever_radius_mm:
     L.claim(
         f"table-3.2-R{R:g}",
         thesis=rgo.data.cell("table_3_2", "hip_torque_Nm", lever_radius_mm=R),
-        reproduced=T,
-        spread=spread(lambda R=R, **f: m.hip_torque(force(**f), R), **force_in),
+        reproduced=m.hip_torque(float(F_printed), R),
+        spread=m.hip_torque(F_printed.half_ulp, R),
         expect="discrepancy",
         cause="arithmetic",
         note=why,
+        finding="table-3.2-R50",  # one force behind every row: one finding
     )
 L.claim(
     "3.13-hip-torque-chosen",
-    reproduced=m.hip_torque(F, p["lever_radius_mm"]),
-    spread=spread(lambda **f: m.hip_torque(force(**f), p["lever_radius_mm"]), **force_in),
-    expect="discrepancy",
-    cause="arithmetic",
-    note=why,
+    reproduced=rgo.data.cell("table_3_2", "hip_torque_Nm", lever_radius_mm=p["lever_radius_mm"]),
+    spread=0.0,  # the printed row, read as it stands
+    note=f"the 70 mm row of Table 3.2 as printed; from the printed 574.5 N it would be "
+    f"{m.hip_torque(float(F_printed), p['lever_radius_mm']):.1f} N m (the miss is Table 3.2's)",
 )
 figures.save_table(table, "3.2", output_dir);
 
@@ -228,7 +233,8 @@ figures.save_figure(fig, "3.x1", output_dir);
 # With a 70 mm lever the nut travels 43 mm for 35° of hip ("determined by geometry": the arc R·θ is 42.8 mm, the chord
 # 42.1 mm). The thesis then writes "Time = 70·60/2·4450 = 0.47": it puts the **lever radius** (70 mm) where the
 # **stroke** (43 mm) belongs. 43 mm at 2 mm per turn is 21.5 turns, 0.29 s at 4450 rpm, and the hip's speed is then
-# 2.1 rad/s, not 1.3 rad/s (which does follow from the wrong 0.47 s). Both are mean speeds over the stroke, not maxima.
+# 2.1 rad/s; the printed 1.3 rad/s follows from the printed 0.47 s, so the miss is the stroke time's alone. Both are
+# mean speeds over the stroke, not maxima.
 # Fig 3.7 is redrawn as the geometry of this calculation.
 
 # %%
@@ -248,13 +254,14 @@ L.claim(
     f"of the 43 mm stroke: 70*60/(2*4450) = {t_slip:.3f} s",
 )
 omega = math.radians(theta) / t_stroke
+t_printed = rgo.data.printed("3.13-stroke-time")  # the step's input as the thesis printed it
 L.claim(
     "3.13-hip-velocity",
-    reproduced=omega,
-    spread=spread(lambda **t: math.radians(theta) / m.stroke_time(lead_mm=S, **t), **time_in),
-    expect="discrepancy", cause="arithmetic",
-    note=f"35 deg in {t_stroke:.3f} s is {omega:.2f} rad/s; the printed 1.3 rad/s follows from the wrong 0.47 s "
-    f"(35*2pi/(0.47*360) = {math.radians(theta) / 0.47:.2f}); it is a mean, not a maximum, speed",
+    reproduced=math.radians(theta) / float(t_printed),
+    spread=math.radians(theta) / float(t_printed) ** 2 * t_printed.half_ulp,
+    note=f"from the printed stroke time: 35 deg in 0.47 s is {math.radians(theta) / float(t_printed):.2f} rad/s; "
+    f"with the stroke time its inputs give ({t_stroke:.3f} s) it would be {omega:.2f} rad/s (the miss is "
+    "3.13-stroke-time's); either is a mean, not a maximum, speed",
 )
 print(
     f"stroke {stroke:.2f} mm (chord {2 * p['lever_radius_mm'] * math.sin(math.radians(theta) / 2):.2f} mm), "
@@ -302,10 +309,9 @@ print(f"Vs = {Vs:.3f} V, filter cut-off {fc:.2f} Hz")
 # ## §6.7 — potentiometer gain, step angle and gait frequency
 #
 # The pot gain is computed as 22/(340·π/180) = 3.71 V/rad, but the step of 2.4 V is then converted with **3.37**
-# V/rad (no rearrangement of 3.71's digits; how it arose is unknown) to 0.71 rad, and everything after inherits the
-# slip: 0.394 s per step, 0.788 s per cycle, 1.3 Hz. With the gain the thesis itself computed, the step is 0.65 rad
-# and the gait frequency 1.39 Hz; the 1.3 Hz, printed to two digits, lies within what the rounding of the 2.4 V, the
-# 22 V and the 1.8 rad/s allows of either. The chosen 0.5 Hz bandwidth, "about a third of normal walking speed", is a
+# V/rad (no rearrangement of 3.71's digits; how it arose is unknown) to 0.71 rad, and the chain goes on from it as
+# printed: 0.394 s per step, 0.788 s per cycle, 1.3 Hz, each right for the number before it. The slip is one finding,
+# at 3.37; with the gain the thesis itself computed, the step would be 0.65 rad and the gait frequency 1.39 Hz. The chosen 0.5 Hz bandwidth, "about a third of normal walking speed", is a
 # third of either, rounded.
 
 # %%
@@ -315,28 +321,30 @@ L.claim(
     "6.7-pot-gain-used",
     reproduced=k_pot,
     spread=spread(lambda supply: m.pot_gain(supply, p["pot_travel_deg"]), supply=p["pot_supply_V"]),
-    expect="discrepancy", cause="arithmetic",
+    expect="discrepancy", cause="unknown",
     note=f"the gain computed two lines earlier is {k_pot:.3f} V/rad, and the chain below uses 3.37; 3.37 is no "
-    "rearrangement of its digits, and how it arose is unknown",
+    "rearrangement of 3.707's digits (ruled out: a swap, a lost or an added digit), and how it arose is unknown",
 )
 step = p["step_pot_V"] / k_pot
 t_step, t_cycle, f_gait = m.gait_frequency_Hz(step, p["hip_speed_high_rad_s"])
-chain = m.gait_frequency_Hz(p["step_pot_V"] / rgo.data.printed("6.7-pot-gain-used"), p["hip_speed_high_rad_s"])
-inherit = (
-    f"inherits the 3.37 V/rad slip: with 3.37 the chain gives {p['step_pot_V'] / 3.37:.3f} rad, {chain[0]:.3f} s, "
-    f"{chain[1]:.3f} s, {chain[2]:.2f} Hz as printed; with the computed {k_pot:.3f} V/rad it gives the reproduced value"
-)
-pot_in = dict(V=p["step_pot_V"], supply=p["pot_supply_V"], w=p["hip_speed_high_rad_s"])  # the 340 deg travel exact
-chain_spread = spread(lambda V, supply, w: np.r_[V / m.pot_gain(supply, p["pot_travel_deg"]),
-                                                 m.gait_frequency_Hz(V / m.pot_gain(supply, p["pot_travel_deg"]), w)],
-                      **pot_in)
-for cid, v, w in zip(("6.7-step-angle", "6.7-step-time", "6.7-cycle-time", "6.7-gait-frequency"),
-                     (step, t_step, t_cycle, f_gait), chain_spread):
-    th = rgo.data.printed(cid)
-    off = ledger.outside(v, th, w)  # the 1.3 Hz, printed to two digits, cannot tell the gains apart
-    L.claim(cid, reproduced=v, spread=w, expect="discrepancy" if off else "reproduced", cause="arithmetic" if off
-            else None, note=inherit if off else f"{v:.2f} Hz +- {w:.2f} from the rounding of the 2.4 V step, the "
-            "22 V supply and the 1.8 rad/s: the printed 1.3 Hz is inside, though it too came from the 3.37 V/rad")
+# each step of the chain judged on the numbers printed for it: the step from 2.4 V and the printed 3.37 V/rad, the
+# step time from the printed 0.71 rad at 1.8 rad/s, the cycle from the printed step time, the frequency from the
+# printed cycle
+printed = {cid: rgo.data.printed(cid) for cid in ("6.7-pot-gain-used", "6.7-step-angle", "6.7-step-time",
+                                                  "6.7-cycle-time")}
+steps = {
+    "6.7-step-angle": (lambda V, k: V / k, dict(V=p["step_pot_V"], k=printed["6.7-pot-gain-used"])),
+    "6.7-step-time": (lambda a, w: m.gait_frequency_Hz(a, w)[0],
+                      dict(a=printed["6.7-step-angle"], w=p["hip_speed_high_rad_s"])),
+    "6.7-cycle-time": (lambda t: 2 * t, dict(t=printed["6.7-step-time"])),
+    "6.7-gait-frequency": (lambda T: 1 / T, dict(T=printed["6.7-cycle-time"])),
+}
+corrected = dict(zip(steps, (step, t_step, t_cycle, f_gait)))
+chain = m.gait_frequency_Hz(p["step_pot_V"] / printed["6.7-pot-gain-used"], p["hip_speed_high_rad_s"])
+for cid, (f, inputs) in steps.items():
+    L.claim(cid, reproduced=f(**{k: float(v) for k, v in inputs.items()}), spread=spread(f, **inputs),
+            note=f"from the printed inputs of this step; with the computed {k_pot:.3f} V/rad the chain would give "
+            f"{corrected[cid]:.3g} (the miss is 6.7-pot-gain-used's)")
 L.claim(
     "6.7-bandwidth",
     reproduced=f_gait / 3,

@@ -69,8 +69,8 @@ print(
 # The thesis reads the gradient of this line as 72.99 rad/s per volt and takes H3 = 1/72.99 = 0.0137 V/(rad/s)
 # (eq 4.18, where the units are printed inverted). Least squares over the twenty points of Tables 4.1–4.2 gives a
 # gradient of 72.2 (72.3 from the printed, rounded speeds), and the printed 72.99 is not the gradient of either table
-# alone. H3 = 1/72.2 = 0.0138 then differs from the printed 0.0137 in the last digit, which also moves the 27.4 K_P of
-# eq 4.19 (2000 H3) to 27.7.
+# alone. From the printed gradient, H3 = 1/72.99 = 0.0137 and the 27.4 of eq 4.19 (2000 H3) follow as printed: the
+# miss is the gradient's alone (the fitted 72.2 would give H3 = 0.0138 and 27.7).
 
 # %% [markdown]
 # How far the rounding of the printed tacho voltages (one decimal) and of K_t (41.1 mV) can move these numbers is
@@ -97,18 +97,21 @@ note = (
     "it: cause unknown"
 )
 L.claim("4.6-gradient", reproduced=line.slope, expect="discrepancy", cause="unknown", note=note, spread=spreads[0])
+# each step judged on the numbers the thesis printed for it: H3 from the printed gradient, the K_P term from the
+# printed H3 (the corrected chain, from the fitted gradient, in the notes)
+g_printed, H3_printed = rgo.data.printed("4.6-gradient"), rgo.data.printed("4.6-H3")
 H3 = 1 / line.slope
 L.claim(
     "4.6-H3",
-    reproduced=H3,
-    expect="discrepancy", cause="arithmetic", spread=spreads[1],
-    note=f"1/{line.slope:.2f} = {H3:.5f}; the printed 0.0137 = 1/72.99 follows from the printed gradient",
+    reproduced=1 / float(g_printed), spread=g_printed.half_ulp / float(g_printed) ** 2,
+    note=f"from the printed gradient: 1/72.99 = {1 / float(g_printed):.5f}; the fitted gradient would give "
+    f"1/{line.slope:.2f} = {H3:.5f} (the miss is 4.6-gradient's)",
 )
 L.claim(
     "4.6-Kp-term",
-    reproduced=2000 * H3,
-    expect="discrepancy", cause="arithmetic", spread=2000 * spreads[1],
-    note=f"2000 H3 = {2000 * H3:.2f}; the printed 27.4 = 2000 x 0.0137 inherits the gradient",
+    reproduced=2000 * float(H3_printed), spread=2000 * H3_printed.half_ulp,
+    note=f"from the printed H3: 2000 x 0.0137 = {2000 * float(H3_printed):.2f}; the fitted gradient would give "
+    f"2000 H3 = {2000 * H3:.2f} (the miss is 4.6-gradient's)",
 )
 fig, ax = plt.subplots()
 ax.plot(cal.V, cal.W, "ko", label="Tables 4.1-4.2 (V_tacho / K_t)")
@@ -191,7 +194,7 @@ columns = dict(
 )
 volts = t46["reference voltage [V]"]
 at_8V = float(t46.loc[volts == 8, "loaded viscous torque [N m]"].iloc[0])
-slip = {"table-4.6-loaded_viscous_torque-8V": ("unknown", f"the row gives {at_8V:.4f}; 0.380 drops the zero after "
+slip = {"table-4.6-loaded_viscous_torque-8V": ("digit slip", f"the row gives {at_8V:.4f}; 0.380 drops the zero after "
                                                  "the point, in printing or in the OCR (the scan cannot tell)")}
 # each cell's spread, over the rounding of the table's currents and speeds and of K that it (and the fitted B) is
 # computed from
@@ -220,9 +223,9 @@ L.claim(
     "4.12-low-speed-torque-ratio",
     reproduced=ratio,
     spread=ledger.named_spread(lambda **v: torque(**v)[0] / viscous(**v)[0], **unloaded),
-    expect="discrepancy", cause="arithmetic",
+    expect="discrepancy", cause="unknown",
     note=f"at 1 V the unloaded K I / (Bf W) = {ratio:.2f} (loaded {t46.iloc[0, 1] / t46.iloc[0, 2]:.2f}): 'three "
-         "times' understates it",
+         "times' understates it, and no printed row gives three",
 );
 
 # %% [markdown]
@@ -254,7 +257,7 @@ L.claim(
     reproduced=A[1, 1],
     spread=ledger.named_spread(lambda J, **f: -friction(**f) / J,
                                J=rgo.data.cell("table_4_3", "value", name="rotor_inertia"), **unloaded),
-    expect="discrepancy", cause="unknown",
+    expect="discrepancy", cause="sign slip",
     note=f"-Bf/J = {A[1, 1]:.3f}: the magnitude is right, the printed + sign is not (eq 4.3 has -Bf W/J; §4.9 prints "
          "-7.811)",
 )
@@ -289,8 +292,9 @@ print(
 # ## §4.12 — Tables 4.7–4.9 under the PI driver (Figs 4.29–4.34)
 #
 # Through the 50:1 gearbox into a dynamometer, the PI driver holds the speed while the current rises with the load
-# torque. The speeds recompute from the tacho readings, each to within what its two-decimal reading (0.30 × 50 V)
-# and K_t allow, about ±6.5 rad/s (the 5 V table prints 364.9 where 15.0/K_t = 364.96 rounds to 365.0). The thesis
+# torque. The speeds recompute from the tacho voltages as printed (50 × the reading), each to within what the rounding
+# of K_t, the step's only rounded input, allows: about ±0.9 rad/s at 29.5 V (the 5 V table prints 364.9 where
+# 15.0/K_t = 364.96 rounds to 365.0, inside K_t's ±0.44). The thesis
 # notes that the first (no-load) currents, 0.85, 0.6 and 0.38 A, are well above the unloaded currents of Table 4.4 at
 # the same voltages and above the "theoretical" 150 mA, which it attributes to the friction the gearbox and coupling
 # add. The 150 mA is not derivable from the printed tables (it is a data-sheet value; Appendix D is not transcribed).
@@ -300,9 +304,11 @@ fig_no = {10: ("4.29", "4.30"), 5: ("4.32", "4.31"), 2: ("4.33", "4.34")}
 for name in ("table_4_7", "table_4_8", "table_4_9"):
     t = rgo.data.thesis_table(name)
     V, W, label = float(t.input_V[0]), motor.tacho_speed(t.tacho_V, Kt), name[6:].replace("_", ".")
-    # each speed from the reading as printed (0.30 per 50, so 15.0 V to +- 0.25 V) and K_t to +- 0.05 mV
-    spreads = [ledger.named_spread(lambda r, Kt: 50 * r / Kt, r=r, Kt=p4["tacho_constant_V_per_rad_s"])
-               for r in rgo.data.column(name, "tacho_reading_V")]
+    # the step the thesis took: the tacho voltage it printed (50 x the reading as read: exact) over K_t, whose
+    # rounding (41.1 mV, +- 0.05 mV) is the step's only rounded input; the reading's own resolution is the
+    # measurement's, not this step's
+    spreads = [ledger.named_spread(lambda Kt, V=float(V): V / Kt, Kt=p4["tacho_constant_V_per_rad_s"])
+               for V in t.tacho_V]
     L.claim_table(
         name,
         "speed_rad_s",

@@ -268,8 +268,9 @@ L.claim(
     "4.11-bm-identified",
     reproduced=1 / M_from_a,
     spread=back["bm"],
-    expect="discrepancy", cause="arithmetic",
-    note=f"if P/M = 14.5 with P = {leg.P:.2f}, then 1/M = {1 / M_from_a:.3f}, not 0.12: eq 4.47 is inconsistent with P",
+    expect="discrepancy", cause="unknown",
+    note=f"if P/M = 14.5 with P = {leg.P:.2f}, then 1/M = {1 / M_from_a:.3f}, not 0.12: eq 4.47 is inconsistent with "
+    "P, and which of its numbers is wrong nothing printed shows",
 )
 cands
 

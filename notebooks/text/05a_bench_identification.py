@@ -66,6 +66,7 @@ for test in (1, 2, 3):
                                    [rgo.data.cell("table_5_1", "value", test=test, poly="A", index=1)] + b_in),
         expect="discrepancy",
         cause="arithmetic",
+        finding="table-5.1-test1-dc-gain",  # the same reciprocal in the three tests: one finding
         note=f"B(1)/A(1) = {dc:.3f}; the printed value is its reciprocal A(1)/B(1) = {1 / dc:.3f}",
     )
     rows.append(

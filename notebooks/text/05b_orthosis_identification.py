@@ -144,7 +144,9 @@ pd.concat(
 #   magnitude below carries that spread (`rgo.workbook.ledger.input_spread`), and they reproduce.
 
 # %%
-known_cause = {3: "unknown", 5: "arithmetic"}  # model 3: no typo reconciles it; model 5: a2's digits swapped
+known_cause = {3: "unknown", 5: "digit slip"}  # model 3: no typo reconciles it; model 5: a2's digits swapped
+# models 3 and 5: one finding each, at its first pole (every pole, zero and DC gain of the model misses for one reason)
+known_finding = {3: "table-5.5-model3-pole0", 5: "table-5.5-model5-pole0"}
 known = {
     3: "the printed poles, zeros and DC gain of model 3 are not those of its Table 5.3 row; no single-digit typo "
        "reconciles them",
@@ -197,6 +199,7 @@ for exp in range(1, 6):
                         f"|{what}| = {values[k]:.5f} +- {spread[k]:.2g} from the printed coefficients and their "
                         f"rounding: the printed {th.text} lies outside (cause unknown)",
                     ),
+                    known_finding.get(exp, f"table-{table[6:].replace('_', '.')}-model{exp}-{what}{k}"),
                 )
                 for k, th in enumerate(printed)
                 if ledger.outside(values[k], th, spread[k])
@@ -227,6 +230,7 @@ for exp in range(1, 6):
         spread=dc_spread,
         expect="discrepancy" if dc_off else "reproduced",
         cause=known_cause.get(exp, "unknown") if dc_off else None,
+        finding=known_finding.get(exp) if dc_off else None,
         note=known.get(
             exp,
             f"B(1)/A(1) = {dc:.2f} +- {dc_spread:.2f} with A(1) = {A.sum():.4f}, from the rounding of the eight "
@@ -247,6 +251,7 @@ L.claim(
     spread=spreads[1][2],
     expect="discrepancy",
     cause="unknown",
+    finding="table-5.5-model1-dc-gain",  # the same printed number, printed again: Table 5.5's finding
     note=f"the same number as Table 5.5: B(1)/A(1) of the printed model 1 is 23.99 +- {spreads[1][2]:.2f}",
 )
 t_5_5 = pd.DataFrame(rows)

@@ -92,9 +92,9 @@ L.claim(
     thesis=rgo.data.cell("sylvester_6_2", "c7", row=6),
     **syl,
     quantity="b4 in the matrix (row 6, column g3)",
-    cause="unknown",
-    note="1.77e-3 in the matrix for the model's 1.177e-3 (§6.2): a digit lost, in printing or in the OCR (the scan "
-    "cannot tell)",
+    cause="digit slip",
+    note="1.77e-3 in the matrix for the model's 1.177e-3 (§6.2): a digit lost, in the typing or in the OCR (only the "
+    "scan would tell)",
 )
 L.claim(
     "6.2-sylvester-a4",
@@ -102,9 +102,9 @@ L.claim(
     thesis=rgo.data.cell("sylvester_6_2", "c0", row=5),
     **syl,
     quantity="a4 in the matrix (row 5, column f1)",
-    cause="arithmetic",
-    note="0.2448 in the matrix and the expansion, 0.2446 in the model: the thesis prints the coefficient two ways "
-    "(which is the misprint is unknown)",
+    cause="misprint, which of the two unknown",
+    note="0.2448 in the matrix and the expansion, 0.2446 in the model: the thesis prints the coefficient two ways, "
+    "and nothing printed shows which is the misprint",
 )
 L.claim(
     "6.2-sylvester-a3",
@@ -141,7 +141,8 @@ T5 = design.poly_from_roots([0.8, 0.6 + 0.4j, 0.6 - 0.4j])
 F0, G0 = design.diophantine(Ah, Bh, T5)
 L.claim("6.5-F0-f1", reproduced=F0[1])
 L.claim("6.5-G0-g1", reproduced=G0[1])
-typo = np.array([rgo.data.printed("6.5-G0-g0"), G0[1]])
+G0_printed = {k: rgo.data.printed(f"6.5-G0-{k}") for k in ("g0", "g1")}  # eq 6.31 as printed
+typo = np.array([float(G0_printed["g0"]), float(G0_printed["g1"])])
 L.claim(
     "6.5-G0-g0",
     reproduced=G0[0],
@@ -156,8 +157,8 @@ L.claim(
     "6.6-T-t2-z",
     reproduced=T5[2],
     spread=0.0,  # T's roots are the example's choice: exact
-    expect="discrepancy", cause="arithmetic",
-    note="0.8 x 1.2 + 0.52 = 1.48 exactly; 1.482 is a slip (eq 6.34 itself prints 1.48 a line above)",
+    expect="discrepancy", cause="digit slip",
+    note="0.8 x 1.2 + 0.52 = 1.48 exactly; 1.482 adds a digit (eq 6.34 itself prints 1.48 a line above)",
 );
 
 
@@ -198,7 +199,11 @@ def thesis_expansion(g):
 
 
 # %% [markdown]
-# Each printed term against the exact one with the right g0, the exact one with the printed g0, and the printed expansion with the printed g0, which is where the typo and the expansion's own slips show:
+# Each printed term against the exact one with the right g0, the exact one with the printed g0, and the printed
+# expansion with the printed g0. Each term is judged on the numbers printed for this step, the printed G0 (its
+# g0 = -222.577 among them) and Â: the constant and the P0 term follow from them exactly, so their miss is g0's alone;
+# the other four miss at this step, and the printed expansion (which drops A's z^-3 term and turns −P1 into
+# +2.065 P1) comes near two of them without giving their digits.
 
 # %%
 right, with_typo, theirs = cost_terms(G0), cost_terms(typo), thesis_expansion(typo)
@@ -211,15 +216,23 @@ costs = pd.DataFrame(
         "printed expansion, printed g0 [-]": list(theirs.values()),
     }
 )
-for k in right:
+# the spread of each term from the rounding of the printed g0 and g1 (the example's plant is its own definition)
+cost_spread = ledger.named_spread(lambda g0, g1: np.array(list(cost_terms(np.array([g0, g1])).values())),
+                                  **G0_printed)
+for (k, value), w in zip(with_typo.items(), cost_spread):
+    th = rgo.data.printed(f"6.5-cost-{k}")
+    follows = not ledger.outside(value, th, w)
     L.claim(
         f"6.5-cost-{k}",
-        reproduced=right[k],
-        spread=0.0,  # the example's plant, exact
-        expect="discrepancy",
-        cause="arithmetic",
-        note=f"exact with the right g0: {right[k]:.4g}; exact with the printed g0 = -222.577: {with_typo[k]:.4g}; "
-        f"the printed (faulty) expansion with the printed g0: {theirs[k]:.4g}",
+        reproduced=value,
+        spread=w,
+        expect="reproduced" if follows else "discrepancy",
+        cause=None if follows else "unknown",
+        finding=None if follows or k == "P1" else "6.5-cost-P1",  # one expansion: one finding
+        note=f"from the printed G0 (g0 = -222.577, g1 = 22.1881): {value:.4g}; with the right g0: {right[k]:.4g}"
+        + (" (the miss is 6.5-G0-g0's)" if follows else
+           f"; the printed (faulty) expansion with the printed g0 gives {theirs[k]:.4g}, not the printed digits "
+           "either: how the printed term arose is unknown"),
     )
 costs
 
@@ -236,10 +249,12 @@ for k, cid in ((1, "6.6-F2-f1"), (2, "6.6-F2-f2"), (3, "6.6-F2-f3")):
         reproduced=F2[k],
         spread=0.0,  # the example's plant, exact
         expect="discrepancy",
-        cause="arithmetic",
+        cause="unknown",
+        finding=None if k == 1 else "6.6-F2-f1",  # one P behind the three: one finding
         note=f"the L2-optimal P = {P2[0]:.3f} {P2[1]:+.3f} z^-1 gives F2 = {np.round(F2, 3).tolist()}; the printed F2 "
              "is that of "
-        f"P = {P_printed[0]:.2f} {P_printed[1]:+.2f} z^-1 (its f2 = {F2p[2]:.3f} checks), close to but not the optimum",
+        f"P = {P_printed[0]:.2f} {P_printed[1]:+.2f} z^-1 (its f2 = {F2p[2]:.3f} checks), close to but not the "
+        "optimum; how that P was found is not printed (the thesis prints no P), so the cause is unknown",
     )
 
 # %% [markdown]
@@ -368,13 +383,15 @@ for _, r in compared.iterrows():
     w = refit_spread[(r.controller, r.poly, int(r["index"]))]
     kind = ledger.misprint_kind(value, th) if ledger.outside(value, th, w) else None
     note = {
-        "sign slip": f"sign slip: the magnitude {abs(value):.4f} is right, the sign read from the OCR's trailing +/- "
-                     "is not",
+        "sign slip": f"sign slip: the magnitude {abs(value):.4f} is right, the sign is not (in the typing or in the "
+                     "OCR's reading of a trailing +/-: only the scan would tell); the same printed number on the "
+                     "printed model is its finding",
         "last digit": f"{value:.5f} +- {w:.2g}: one unit off in the last printed digit, outside the rounding of the "
         "nine numbers the reconstruction is fitted to",
     }.get(kind, "")
     L.claim(cid, thesis=th, reproduced=value, expect="discrepancy" if kind else "reproduced", note=note, spread=w,
-            basis=ledger.BASIS_MODEL_1_REFIT, cause={"sign slip": "OCR", "last digit": "reconstruction"}.get(kind))
+            basis=ledger.BASIS_MODEL_1_REFIT, cause={"last digit": "reconstruction"}.get(kind, kind),
+            finding=cid.replace("table-6-", "table-6-printed-", 1) if kind == "sign slip" else None)
     if kind:
         slips.append(
             {
@@ -413,13 +430,14 @@ for (name, p_, k), value, w in zip(terms, on_printed, spread):
     slip = off and abs(abs(value) - abs(th)) <= th.half_ulp + w
     via = design.family_term(controllers, name, p_, k)
     note = "" if not off else (
-        f"sign slip: the magnitude {abs(value):.4f} is right within the rounding, the sign read from the OCR is not"
+        f"sign slip: the magnitude {abs(value):.4f} is right within the rounding, the sign is not (in the typing or "
+        "in the OCR's reading: only the scan would tell)"
         if slip else f"outside the printed model's rounding interval ({value:.5f} +- {w:.2g}); the reconstruction, "
         f"which prints as Table 5.3, gives {via:.5f}"
     )
     L.claim(f"table-6-printed-{name}-{p_}{k}", thesis=th, reproduced=value, spread=w,
             expect="discrepancy" if off else "reproduced", note=note,
-            cause=("OCR" if slip else "unknown") if off else None,
+            cause=("sign slip" if slip else "unknown") if off else None,
             basis="printed: Table 5.3 model 1 as printed (its eight coefficients to four decimals)")
     if off:
         printed_slips.append((name, f"{p_}{k}", "sign slip" if slip else "outside"))

@@ -216,6 +216,7 @@ def ledger_table(build, pages) -> str:
         "reproduced": df.reproduced_value.map(lambda t: num(t, 6)),
         "error [%]": df.rel_error.map(lambda t: "" if t == "" else f"{100 * float(t):.3g}"),
         "tolerance": df.tolerance.map(e), "status": df.status.map(e), "basis": df.basis.map(e), "cause": df.cause.map(e),
+        "finding": df.finding.map(e),
         "note": df.note.map(_folded)})
     columns = list(table.columns)
     body = itables.to_html_datatable(

@@ -119,18 +119,22 @@ def counted(n, status) -> str:
 BASES = ("printed", "reconstruction", "synthetic", "simulation")
 #: What a notebook may expect a claim to give (an ``approximate`` agreement meets "reproduced", :meth:`Ledger.claim`)
 EXPECTS = ("reproduced", "discrepancy", "unverifiable", "input")
-#: What a discrepancy comes from, one word each (the note shows the computation, or says what was ruled out):
-#: ``arithmetic``, the thesis's own slip (a wrong input, a digit swapped, a reciprocal, a number carried from an
-#: earlier slip); ``OCR``, the scan's reading (a sign from a cell's trailing +/-, a lost digit); ``input rounding``,
+#: What a discrepancy comes from (the note shows the computation, or says what was ruled out). A category is given
+#: only where the note's computation establishes it: ``arithmetic``, the thesis's own slip at that step (a wrong
+#: input, a reciprocal, a wrong term), shown by the computation that gives the printed number; ``sign slip`` and
+#: ``digit slip``, the printed number right but for its sign, or for a digit swapped, lost or added, as the note's
+#: computation shows (in the typing or in the OCR's reading: only the scan would tell which); ``misprint, which of the
+#: two unknown``, one number printed twice with two values where nothing shows which is right; ``input rounding``,
 #: rounded inputs beyond what their printing allows; ``method``, computed or read another way (off a plot, another
 #: criterion); ``reconstruction``, the workbook's reconstruction, not the thesis; ``unknown``, nothing computed
-#: explains it.
-CAUSES = ("arithmetic", "OCR", "input rounding", "method", "reconstruction", "unknown")
+#: explains it (the note says what was ruled out).
+CAUSES = ("arithmetic", "sign slip", "digit slip", "misprint, which of the two unknown", "input rounding", "method",
+          "reconstruction", "unknown")
 #: The basis of every number computed from model 1 as Chapter 6 reconstructs it (its refit, one name for it everywhere)
 BASIS_MODEL_1_REFIT = ("reconstruction: model 1 of Table 5.3 refitted within its printed digits "
                        "(rgo.design.reconstruct_plant) so that its minimal-order design gives Table 6.1's nine F and G")
 COLUMNS = ["id", "chapter", "source", "quantity", "unit", "thesis_value", "reproduced_value",
-           "rel_error", "tolerance", "status", "basis", "cause", "note"]
+           "rel_error", "tolerance", "status", "basis", "cause", "note", "finding"]
 _ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9.\-_]*$")
 
 
@@ -186,6 +190,10 @@ class Claim:
         What the recomputation rests on (:data:`BASES`).
     cause : str
         A discrepancy's cause category (:data:`CAUSES`); empty for the other statuses.
+    finding : str
+        A discrepancy's finding: the id of the claim where the error it shows originates (its own id when it does;
+        another's for a printed number that misses for the same reason, or for the same printed number judged again
+        on another basis); empty for the other statuses.
     """
 
     id: str
@@ -201,6 +209,7 @@ class Claim:
     note: str = ""
     basis: str = "printed"
     cause: str = ""
+    finding: str = ""
 
     def row(self) -> dict:
         def fmt(x):
@@ -208,7 +217,8 @@ class Claim:
         return {"id": self.id, "chapter": self.chapter, "source": self.source, "quantity": self.quantity,
                 "unit": self.unit, "thesis_value": fmt(self.thesis_value),
                 "reproduced_value": fmt(self.reproduced_value), "rel_error": fmt(self.rel_error),
-                "tolerance": self.tolerance, "status": self.status, "basis": self.basis, "cause": self.cause, "note": self.note}
+                "tolerance": self.tolerance, "status": self.status, "basis": self.basis, "cause": self.cause, "note": self.note,
+                "finding": self.finding}
 
     def __str__(self):
         rep = "no value" if self.reproduced_value is None else f"reproduced {self.reproduced_value:.6g}"
@@ -315,7 +325,8 @@ class Ledger:
     def claim(self, claim_id: str, *, reproduced=None, thesis=None, expect: str = "reproduced",
               rel_tol: float | None = None, abs_tol: float | None = None, note: str = "",
               source: str | None = None, unit: str | None = None, quantity: str | None = None,
-              spread: float | None = None, basis: str | None = None, cause: str | None = None) -> Claim:
+              spread: float | None = None, basis: str | None = None, cause: str | None = None,
+              finding: str | None = None) -> Claim:
         """Record one thesis number and check it.
 
         Parameters
@@ -349,6 +360,9 @@ class Ledger:
             What the recomputation rests on (:data:`BASES`); default: the ledger's ``basis``.
         cause : str, optional
             Required for a discrepancy in a thesis run: its cause category (:data:`CAUSES`), which the note shows.
+        finding : str, optional
+            For a discrepancy that shows an error found at another claim (a printed number that misses for the same
+            reason, the same printed number judged on another basis): that claim's id. Default: its own id.
 
         Returns
         -------
@@ -372,6 +386,11 @@ class Ledger:
                              f"what exactly, got {basis!r}")
         if cause is not None and cause not in CAUSES:
             raise ClaimError(f"claim {claim_id!r}: cause must be one of {CAUSES}, got {cause!r}")
+        if finding is not None and (not isinstance(finding, str) or not _ID.match(finding)):
+            raise ClaimError(f"claim {claim_id!r}: finding must be the id of the claim the finding starts at, "
+                             f"got {finding!r}")
+        if finding is not None and expect != "discrepancy":
+            raise ClaimError(f"claim {claim_id!r}: only a discrepancy belongs to a finding (expect={expect!r})")
         if spread is not None and (isinstance(spread, bool) or not isinstance(spread, numbers.Real)
                                    or not math.isfinite(spread) or spread < 0):
             raise ClaimError(f"claim {claim_id!r}: spread must be a finite number >= 0, got {spread!r}")
@@ -446,8 +465,9 @@ class Ledger:
         if not self.enforcing:
             note = self._variant_note() + (f": {note}" if note else "")
             status = _IN_A_VARIANT[status]
+        found = status == "discrepancy"            # a variant's difference is the run's, no cause nor finding
         c = Claim(claim_id, str(self.chapter), str(src), quantity, unit, thesis_value, value, rel, tol_text,
-                  status, note, basis, (cause or "") if status == "discrepancy" else "")  # a variant's difference is the run's
+                  status, note, basis, (cause or "") if found else "", (finding or claim_id) if found else "")
         self.claims.append(c)
         self._recorded()
         return c
@@ -489,8 +509,9 @@ class Ledger:
             The claims' id, a format string over the selecting columns and ``k``, the cell's place in ``cells``
             (``"table-4.6-W-{input_V:g}V"``, ``"table-5.5-model{exp}-pole{k}"``).
         discrepancies : dict, optional
-            ``{claim id: (cause, note)}``: the cells expected to disagree, each with its cause category
-            (:data:`CAUSES`) and its note; every other cell is expected to reproduce.
+            ``{claim id: (cause, note)}`` or ``(cause, note, finding)``: the cells expected to disagree, each with
+            its cause category (:data:`CAUSES`), its note and, where the finding starts at another claim, that
+            claim's id; every other cell is expected to reproduce.
         spreads : sequence of float, optional
             Each cell's ``spread`` (:meth:`claim`), in the order of ``cells``.
         **kwargs
@@ -505,7 +526,7 @@ class Ledger:
         --------
         >>> L = Ledger("demo", chapter=4, output_dir="unused")
         >>> cs = L.claim_table("table_4_6", "loaded_viscous_torque_Nm", [({"input_V": 7}, 0.0336), ({"input_V": 8}, 0.038)],
-        ...                    "demo-{input_V:g}V", discrepancies={"demo-8V": ("arithmetic", "0.380 drops a zero")})
+        ...                    "demo-{input_V:g}V", discrepancies={"demo-8V": ("digit slip", "0.380 drops a zero")})
         >>> [(c.id, c.status) for c in cs]
         [('demo-7V', 'reproduced'), ('demo-8V', 'discrepancy')]
         """
@@ -521,9 +542,12 @@ class Ledger:
             if spreads is not None:
                 extra["spread"] = float(spreads[k])
             if note is not None:
-                if not (isinstance(note, tuple) and len(note) == 2):
-                    raise ClaimError(f"claim_table({table!r}): discrepancies[{cid!r}] must be (cause, note)")
+                if not (isinstance(note, tuple) and len(note) in (2, 3)):
+                    raise ClaimError(f"claim_table({table!r}): discrepancies[{cid!r}] must be (cause, note) or "
+                                     "(cause, note, finding)")
                 extra.update(expect="discrepancy", cause=note[0], note=note[1])
+                if len(note) == 3:
+                    extra["finding"] = note[2]
             out.append(self.claim(cid, thesis=_data.cell(table, column, **where), reproduced=value, **extra))
         if discrepancies:
             raise ClaimError(f"claim_table({table!r}): expected discrepancies {sorted(discrepancies)} name no cell")
@@ -896,6 +920,7 @@ def gather(parts, csv_out, md_out) -> list[dict]:
                 raise ClaimError(f"claim id {r['id']!r} appears in both {seen[r['id']]} and {part.name}")
             seen[r["id"]] = part.name
             rows.append(r)
+    check_findings(rows)
     csv_out, md_out = Path(csv_out), Path(md_out)
     csv_out.parent.mkdir(parents=True, exist_ok=True)
     with csv_out.open("w", newline="", encoding="utf-8") as fh:
@@ -904,6 +929,39 @@ def gather(parts, csv_out, md_out) -> list[dict]:
         w.writerows(rows)
     md_out.write_text(markdown(rows), encoding="utf-8")
     return rows
+
+
+def check_findings(rows) -> None:
+    """Every discrepancy's finding names a discrepancy of the ledger that is its own finding (where the error
+    starts); no other claim names one.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The ledger's rows.
+
+    Raises
+    ------
+    ClaimError
+        A finding names no discrepancy, or one that points on to another.
+
+    Examples
+    --------
+    >>> rows = [{"id": "a", "status": "discrepancy", "finding": "a"}, {"id": "b", "status": "discrepancy", "finding": "a"}]
+    >>> check_findings(rows)
+    >>> check_findings(rows + [{"id": "c", "status": "discrepancy", "finding": "b"}])
+    Traceback (most recent call last):
+    ...
+    rgo.workbook.ledger.ClaimError: claim 'c': its finding 'b' is not a discrepancy that starts a finding
+    """
+    origins = {r["id"] for r in rows if r["status"] == "discrepancy" and r["finding"] == r["id"]}
+    for r in rows:
+        if r["status"] != "discrepancy":
+            if r["finding"]:
+                raise ClaimError(f"claim {r['id']!r}: a {r['status']} claim names the finding {r['finding']!r}")
+        elif r["finding"] not in origins:
+            raise ClaimError(f"claim {r['id']!r}: its finding {r['finding']!r} is not a discrepancy that starts a "
+                             "finding")
 
 
 def _chapter_key(ch: str):

@@ -70,17 +70,29 @@ _KILLED = {1, 3, 24, -24, 36, 152, 255, 37}
 
 
 def _siblings(modules) -> list:
-    """The unmutated modules of the subpackages a mutated module lives in (rgo/course/grade.py beside a mutated
-    rgo/course/grading.py): mutmut copies only the mutated files, and a subpackage needs the rest of itself."""
+    """The unmutated modules of the subpackages a mutated module lives in, with their own subpackages
+    (rgo/course/grade.py and rgo/course/assignments beside a mutated rgo/course/grading.py): mutmut copies only the
+    mutated files, and a subpackage needs the rest of itself. A folder holding no mutated module is listed whole
+    (mutmut copies a folder with its tree, but a file only into a folder that exists); in one that holds some, its
+    other files one by one."""
+    mutated = {Path("rgo", f"{m}.py") for m in modules}
     out = []
+
+    def walk(folder):
+        for f in sorted((REPO / folder).iterdir()):
+            rel = f.relative_to(REPO)
+            if f.is_dir() and f.name != "__pycache__" and any((REPO / rel).rglob("*.py")):
+                if any(m.is_relative_to(rel) for m in mutated):
+                    walk(rel)
+                elif str(rel) not in out:
+                    out.append(str(rel))
+            elif f.suffix == ".py" and rel not in mutated and str(rel) not in out:
+                out.append(str(rel))
+
     for m in modules:
         parts = m.split("/")[:-1]
-        for k in range(1, len(parts) + 1):
-            pkg = Path("rgo", *parts[:k])
-            for f in sorted((REPO / pkg).glob("*.py")):
-                rel = str(f.relative_to(REPO))
-                if rel not in out and rel[len("rgo/"):-3] not in modules:
-                    out.append(rel)
+        if parts:
+            walk(Path("rgo", parts[0]))
     return out
 
 

@@ -76,17 +76,15 @@ def bases(rows: list[dict]) -> list[str]:
 FINDINGS = [
     ("Model 5 of Table 5.3 is unstable as printed (a pole outside the unit circle): its a2 has two digits swapped, and "
      "Table 5.5's poles and DC gain follow from the corrected model", ["table-5.5-model5-pole0", "table-5.5-model5-dc-gain"]),
-    ("The potentiometer gain used in §6.7 is 3.37 V/rad where the line above computes 3.707 V/rad: the step angle and "
-     "the step and cycle times inherit it (the gait frequency, printed to two digits, cannot show it)",
-     ["6.7-pot-gain-used", "6.7-step-angle", "6.7-cycle-time"]),
-    ("§3.13's stroke time uses the 70 mm lever radius in place of the 43 mm stroke, and the hip velocity derived from "
-     "it inherits the slip", ["3.13-stroke-time", "3.13-hip-velocity"]),
-    ("The worked example's minimal-order G0 prints g0 = -222.577 for -22.5774 (eq 6.31), and the six coefficients of "
-     "the cost function §6.5 expands are discrepancies too (each note says which g0 and which expansion it follows)",
-     ["6.5-G0-g0", "6.5-cost-constant", "6.5-cost-P0", "6.5-cost-P1", "6.5-cost-P0P0", "6.5-cost-P1P1",
-      "6.5-cost-P0P1"]),
+    ("The potentiometer gain used in §6.7 is 3.37 V/rad where the line above computes 3.707 V/rad (the step angle, "
+     "step and cycle times and gait frequency then follow from the printed 3.37 as printed)", ["6.7-pot-gain-used"]),
+    ("§3.13's stroke time uses the 70 mm lever radius in place of the 43 mm stroke (the hip velocity then follows "
+     "from the printed 0.47 s as printed)", ["3.13-stroke-time"]),
+    ("The worked example's minimal-order G0 prints g0 = -222.577 for -22.5774 (eq 6.31); §6.5's cost function, "
+     "expanded from that printed G0, has its constant and P0 terms right for it, and four of its other terms miss "
+     "at that step", ["6.5-G0-g0", "6.5-cost-P1", "6.5-cost-P0P0", "6.5-cost-P1P1", "6.5-cost-P0P1"]),
     ("Table 3.2's hip torques follow from an axial force of about 624 N, not the 574.5 N §3.13 computes",
-     ["table-3.2-R50", "3.13-hip-torque-chosen"]),
+     ["table-3.2-R50"]),
     ("Table 5.1's DC gains are the reciprocals A(1)/B(1) of the models' gains",
      ["table-5.1-test1-dc-gain", "table-5.1-test2-dc-gain", "table-5.1-test3-dc-gain"]),
     ("Table 5.5's poles, zeros and DC gain of model 3 belong to another model than its Table 5.3 row",
@@ -162,6 +160,72 @@ def findings(rows: list[dict]) -> list[str]:
     return out
 
 
+def twins(rows: list[dict]) -> set:
+    """The discrepancies that judge again a printed number another row judges (a reconstruction twin): their
+    finding is another row with the same source and printed value on another basis.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The ledger's rows.
+
+    Returns
+    -------
+    set of str
+        Their ids.
+
+    Examples
+    --------
+    >>> rows = [{"id": "p", "status": "discrepancy", "finding": "p", "source": "T6", "thesis_value": "0.1", "basis": "printed"},
+    ...         {"id": "r", "status": "discrepancy", "finding": "p", "source": "T6", "thesis_value": "0.1",
+    ...          "basis": "reconstruction: x"}]
+    >>> twins(rows)
+    {'r'}
+    """
+    by_id = {r["id"]: r for r in rows}
+    out = set()
+    for r in rows:
+        o = by_id.get(r["finding"]) if r["status"] == "discrepancy" else None
+        if o is not None and o["id"] != r["id"] and (o["source"], o["thesis_value"]) == (r["source"], r["thesis_value"]) \
+                and o["basis"] != r["basis"]:
+            out.add(r["id"])
+    return out
+
+
+def finding_counts(rows: list[dict]) -> str:
+    """The headline's count of what misses: distinct printed numbers and distinct findings, with how many ledger
+    rows they stand for.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The ledger's rows.
+
+    Returns
+    -------
+    str
+        The sentence.
+
+    Examples
+    --------
+    >>> rows = [{"id": "p", "status": "discrepancy", "finding": "p", "source": "T6", "thesis_value": "0.1", "basis": "printed"},
+    ...         {"id": "q", "status": "discrepancy", "finding": "p", "source": "T6", "thesis_value": "0.2", "basis": "printed"},
+    ...         {"id": "r", "status": "discrepancy", "finding": "p", "source": "T6", "thesis_value": "0.1",
+    ...          "basis": "reconstruction: x"}]
+    >>> finding_counts(rows)
+    '2 distinct printed numbers miss, in 1 finding; the 3 discrepancy rows count 1 reconstruction twin (a printed number judged again on another basis) and 1 more printed number of the same finding.'
+    """
+    d = [r for r in rows if r["status"] == "discrepancy"]
+    tw = twins(rows)
+    numbers = len(d) - len(tw)
+    found = len({r["finding"] for r in d})
+    same = numbers - found
+    return (f"{numbers} distinct printed numbers miss, in {found} finding{'s' if found != 1 else ''}; the {len(d)} "
+            f"discrepancy rows count {len(tw)} reconstruction twin{'s' if len(tw) != 1 else ''} (a printed number "
+            f"judged again on another basis) and {same} more printed number{'s' if same != 1 else ''} of the same "
+            f"finding{'s' if same != 1 else ''}.")
+
+
 def _counts(count) -> str:
     """"370 reproduced, 2 approximate, 102 discrepancies, ...": every status, the empty ones left out."""
     words = {"discrepancy": "discrepancies", "input": "inputs"}
@@ -184,7 +248,8 @@ def _chapter(r) -> str:
 
 
 def by_cause(rows: list[dict]) -> list[str]:
-    """A Markdown table of the discrepancies per cause category (:data:`rgo.workbook.ledger.CAUSES`) and thesis chapter.
+    """A Markdown table of the findings (each discrepancy that starts one, :func:`rgo.workbook.ledger.check_findings`)
+    per cause category (:data:`rgo.workbook.ledger.CAUSES`) and thesis chapter.
 
     Parameters
     ----------
@@ -196,7 +261,7 @@ def by_cause(rows: list[dict]) -> list[str]:
     list of str
         The table's lines.
     """
-    count = Counter((r["cause"], _chapter(r)) for r in rows if r["status"] == "discrepancy")
+    count = Counter((r["cause"], _chapter(r)) for r in rows if r["status"] == "discrepancy" and r["finding"] == r["id"])
     chapters = sorted({c for _, c in count}, key=ledger._chapter_key)
     return _count_table("cause", ledger.CAUSES, chapters, count, col_label=lambda c: f"ch. {c}")
 
@@ -242,15 +307,19 @@ def render(rows: list[dict], figures: list[str] | None = None) -> str:
     count = Counter(r["status"] for r in rows)
     out = ["# Reproducing *Design and implementation of a control system for a powered reciprocating gait orthosis* (Salford, 1997)",
            "", "Written by `make report` from `build/ledger.csv`; every number below is recomputed by the notebooks.", "",
-           f"**{len(rows)} claims: {_counts(count)}.**", "",
+           f"**{len(rows)} claims: {_counts(count)}.** {finding_counts(rows)}", "",
+           "A discrepancy is judged on the numbers the thesis printed for its own step: a printed number that follows "
+           "from an earlier printed slip is reproduced, and the slip is one finding, where it starts. Each "
+           "discrepancy row names its finding (the ledger's `finding` column); the tables below count rows.", "",
            "## Key findings", "",
            "The thesis's own errors, ranked by the workbook by their consequence for a reader, most first (each with "
            "the ledger's claims that show it; the sections below list every discrepancy):", "", *findings(rows), "",
            "## Claims per thesis chapter", "",
            "Counted by the chapter of the section, table, equation or figure each claim cites (a notebook may hold "
            "several chapters' numbers).", "", *per_chapter(rows), "",
-           "## Discrepancies by cause", "",
-           "Each discrepancy's cause category; its note shows the computation, or says what was ruled out.", "",
+           "## Findings by cause", "",
+           "Each finding's cause category, counted once where it starts (the rows it stands for are listed below); "
+           "its note shows the computation, or says what was ruled out.", "",
            *by_cause(rows), "",
            "## Environment", "", *env, "",
            "## What had to be reconstructed", "",
@@ -284,7 +353,8 @@ def render(rows: list[dict], figures: list[str] | None = None) -> str:
     for r in rows:
         if r["status"] == "discrepancy":
             out.append(f"- **{r['id']}** ({r['source']}): thesis {r['thesis_value']}, reproduced {r['reproduced_value']}; "
-                       f"cause: {r['cause']}. {r['note']}")
+                       f"cause: {r['cause']}" + ("" if r["finding"] == r["id"] else f", finding {r['finding']}")
+                       + f". {r['note']}")
     out += ["", "## Approximate claims: agreeing within a wider tolerance, and why", ""]
     for r in rows:
         if r["status"] == "approximate":
