@@ -315,8 +315,9 @@ def render(rows: list[dict], figures: list[str] | None = None) -> str:
            "The thesis's own errors, ranked by the workbook by their consequence for a reader, most first (each with "
            "the ledger's claims that show it; the sections below list every discrepancy):", "", *findings(rows), "",
            "## Claims per thesis chapter", "",
-           "Counted by the chapter of the section, table, equation or figure each claim cites (a notebook may hold "
-           "several chapters' numbers).", "", *per_chapter(rows), "",
+           "Ledger rows, counted by the chapter of the section, table, equation or figure each claim cites (a notebook "
+           "may hold several chapters' numbers); the headline above counts the distinct printed numbers and findings "
+           "the discrepancy rows stand for.", "", *per_chapter(rows), "",
            "## Findings by cause", "",
            "Each finding's cause category, counted once where it starts (the rows it stands for are listed below); "
            "its note shows the computation, or says what was ruled out.", "",
@@ -349,12 +350,19 @@ def render(rows: list[dict], figures: list[str] | None = None) -> str:
             for r in items:
                 out.append(f"| {r['id']} | {r['thesis_value']} {r['unit'] if r['unit'] not in ('', '-') else ''} | "
                            f"{r['reproduced_value']} | {r['tolerance']} | {r['status']} | {r['basis']} |")
-    out += ["", "## Every discrepancy and its cause", ""]
+    out += ["", "## Every discrepancy and its cause", "",
+            "Each finding where it starts, with the discrepancies that show it again under it (a reconstruction twin, "
+            "a printed number that misses for the same reason).", ""]
+    tw = twins(rows)
     for r in rows:
-        if r["status"] == "discrepancy":
+        if r["status"] == "discrepancy" and r["finding"] == r["id"]:
             out.append(f"- **{r['id']}** ({r['source']}): thesis {r['thesis_value']}, reproduced {r['reproduced_value']}; "
-                       f"cause: {r['cause']}" + ("" if r["finding"] == r["id"] else f", finding {r['finding']}")
-                       + f". {r['note']}")
+                       f"cause: {r['cause']}. {r['note']}")
+            for o in rows:
+                if o["status"] == "discrepancy" and o["finding"] == r["id"] and o["id"] != r["id"]:
+                    kind = "the same printed number on another basis" if o["id"] in tw else "the same finding"
+                    out.append(f"  - **{o['id']}** ({o['source']}, {kind}): thesis {o['thesis_value']}, reproduced "
+                               f"{o['reproduced_value']}; cause: {o['cause']}. {o['note']}")
     out += ["", "## Approximate claims: agreeing within a wider tolerance, and why", ""]
     for r in rows:
         if r["status"] == "approximate":
