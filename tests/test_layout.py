@@ -225,3 +225,37 @@ def test_make_figures_starts_the_longest_runs_first_on_an_empty_build(tmp_path):
     assert names[:5] == longest and names[-1] == "08_your_recording-exchanger"
     assert sorted(names[:-1]) == chapters, "every chapter runs once, the second run of Chapter 8 besides"
     assert not (tmp_path / "build").exists(), "a dry run built nothing"
+
+
+#: words that speak to a maintainer (the build, its tools, its tests), not to a student reading a page of the book
+MAINTAINER_WORDS = ("nbclient", "papermill", "make figures", "make test", "make html", "make check", "pytest",
+                    "mutmut", "jupytext", "build/ledger", "RGO_BUILD")
+
+
+def test_no_word_meant_for_a_maintainer_on_a_students_page():
+    """The book's front page and every chapter's and assignment's prose (their Markdown cells) speak to the
+    reader: no build command, build path or test tool in them (README.md and the maintainers' pages say those)."""
+    import nbformat
+    pages = {"rgo/workbook/book_src/index.md": (ROOT / "rgo" / "workbook" / "book_src" / "index.md").read_text()}
+    for nb_path in sorted(ROOT.glob("notebooks/*.ipynb")) + sorted(ROOT.glob("notebooks/exercises/*.ipynb")):
+        nb = nbformat.read(nb_path, as_version=4)
+        pages[str(nb_path.relative_to(ROOT))] = "\n".join(c.source for c in nb.cells if c.cell_type == "markdown")
+    found = [f"{name}: {w!r}" for name, text in pages.items() for w in MAINTAINER_WORDS if w in text]
+    assert not found, "maintainers' words on students' pages:\n" + "\n".join(found)
+
+
+def test_every_chapter_says_near_its_top_what_a_reader_may_change():
+    """A chapter's opening cell names its parameters cell and every parameter in it (the folder it writes to
+    aside), or says it has nothing to change; the names are the shipped parameters (rgo/workbook/parameters.json)."""
+    import json
+
+    import nbformat
+    shipped = json.loads((ROOT / "rgo" / "workbook" / "parameters.json").read_text())
+    missing = []
+    for nb_path in sorted(ROOT.glob("notebooks/[0-9][0-9]*.ipynb")):
+        top = nbformat.read(nb_path, as_version=4).cells[0].source
+        names = [p["name"] for p in shipped[nb_path.stem] if p["name"] != "output_dir"]
+        if "parameters cell" not in top or (not names and "Nothing here is a setting" not in top):
+            missing.append(f"{nb_path.name}: no word of its parameters cell at the top")
+        missing += [f"{nb_path.name}: `{n}` not named at the top" for n in names if f"`{n}`" not in top]
+    assert not missing, "\n".join(missing)

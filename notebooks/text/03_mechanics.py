@@ -10,6 +10,9 @@
 # Every number goes to the claims ledger. The inputs are read from `data/thesis/chapter3_inputs.csv`, the printed
 # results from `data/thesis/printed_values.csv` and `data/thesis/table_3_2.csv`; nothing printed is typed here.
 # Several printed numbers do not follow from their own inputs; each is recorded as a `discrepancy` with its likely cause.
+#
+# Nothing here is a setting: every number is the thesis's arithmetic on its printed inputs, so the parameters cell
+# below holds only the folder the chapter writes to.
 
 # %% tags=["parameters"]
 output_dir = "../build"  # the thesis build folder
@@ -356,8 +359,7 @@ print(f"pot gain {k_pot:.4f} V/rad, step {step:.3f} rad, {t_step:.3f} s, cycle {
 # %% [markdown]
 # ## The ledger of this chapter
 #
-# Every claim above, with its status; the part is written to `build/ledger.d/03_mechanics.csv` and gathered into
-# `build/ledger.csv` by `make figures`.
+# Every claim above, with its status; with the other chapters' claims it makes the claims ledger.
 
 # %%
 L.save()

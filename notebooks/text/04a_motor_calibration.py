@@ -6,6 +6,9 @@
 # least squares from Tables 4.4 and 4.5, eq 4.5–4.6; the open-loop state-space motor model eq 4.4 from Table 4.3, without
 # and with the gearbox) and **§4.12** (Table 4.6, Figs 4.27 and 4.27b; Tables 4.7–4.9 under the PI driver, Figs 4.29–4.34,
 # and the claims about the no-load current). All inputs are the thesis's printed tables (`data/thesis/`); no synthetic data.
+#
+# Nothing here is a setting: every number comes from the thesis's printed tables and inputs, so the parameters cell
+# below holds only the folder the chapter writes to.
 
 # %% tags=["parameters"]
 output_dir = "../build"  # the thesis build folder

@@ -11,6 +11,10 @@
 # 0.5 ms through the 28 Hz filter (`data/synthetic/synthetic_tacho_*.csv`, whose headers give every setting). So the
 # trials below show how the thesis's procedure behaves, and the least-squares fit is checked against the generating
 # gains; neither can confirm the thesis's gains against its real motor.
+#
+# What you may change, in the parameters cell below: `trials`, the (K_P, K_I) pairs simulated for Figs 4.14–4.18, and
+# `contour_points`, the grid of the gain contours. A run with values other than the thesis's is marked VARIANT at the
+# top and wherever its numbers appear; its claims are reported beside the printed numbers, not enforced.
 
 # %% tags=["parameters"]
 output_dir = "../build"  # the thesis build folder

@@ -11,6 +11,11 @@
 # nonlinear pendulum with the identified eq 4.47 (k = P/M = 14.5 s⁻², c = N/M = 0.7 s⁻¹) plus Coulomb friction and
 # stiction, read through a pot with offset, gain and noise at 10 ms; its header gives every setting. Fitting it tests the
 # method, and cannot confirm eq 4.47, which generated it.
+#
+# What you may change, in the parameters cell below: `fit_window_s`, the length of the release fitted, and
+# `release_angles_deg`, the angles the small-angle model is tried from. A run with values other than the thesis's is
+# marked VARIANT at the top and wherever its numbers appear; its claims are reported beside the printed numbers, not
+# enforced.
 
 # %% tags=["parameters"]
 output_dir = "../build"  # the thesis build folder

@@ -9,6 +9,10 @@
 # **The bench recordings are SYNTHETIC** (`data/synthetic/synthetic_bench_test*.csv`): generated from the Chapter 4
 # motor + gearbox + PI driver model with output noise, at 10 ms. The output is the filtered speed signal H3·y, whose DC
 # gain is 1 by construction; the thesis's output scaling is not stated, so its models' gains cannot be matched.
+#
+# What you may change, in the parameters cell below: `confidence_level`, the level of the residual tests' bands, and
+# `max_lag`, their largest lag. A run with values other than the thesis's is marked VARIANT at the top and wherever
+# its numbers appear; its claims are reported beside the printed numbers, not enforced.
 
 # %% tags=["parameters"]
 output_dir = "../build"  # the thesis build folder

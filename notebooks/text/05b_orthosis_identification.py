@@ -11,6 +11,11 @@
 # **The orthosis recordings are SYNTHETIC** (`data/synthetic/synthetic_orthosis_exp*.csv`): PRBS at the printed
 # amplitudes (4, 3, 2, 2, 3 V), 40 ms sampling, the printed models as ARX truth with equation noise, except model 5,
 # which is unstable as printed and is replaced by the corrected model found below.
+#
+# What you may change, in the parameters cell below: `seed` (the draws of the rounding and sampling studies),
+# `rounding_draws` (the rounding study's draws), `confidence_level` (the residual bands) and `sampling_repeats` (the
+# sampling study's repeats). A run with values other than the thesis's is marked VARIANT at the top and wherever its
+# numbers appear; its claims are reported beside the printed numbers, not enforced.
 
 # %% tags=["parameters"]
 output_dir = "../build"  # the thesis build folder

@@ -8,6 +8,10 @@
 # Chapter 3 notebook) and **§6.8** (model 1 of Table 5.3 with an integrator and T with roots 0.86, 0.77, −0.5,
 # 0.6 ± 0.5j: the step response of Fig 6.6, Tables 6.1–6.3 for the minimal-order controller and n_p = 0…7, Figs 6.3–6.5).
 # Everything is computed with `rgo.design` from the printed numbers; no recordings are involved.
+#
+# What you may change, in the parameters cell below: `closed_loop_roots`, the roots of T as [re, im] pairs, and
+# `max_np`, the highest Youla order of the tables. A run with values other than the thesis's is marked VARIANT at the
+# top and wherever its numbers appear; its claims are reported beside the printed numbers, not enforced.
 
 # %% tags=["parameters"]
 output_dir = "../build"  # the thesis build folder
@@ -314,7 +318,7 @@ figures.save_figure(fig, "6.x1", output_dir);
 # controller is sensitive to the rounding of the model, whose A(1) is only 0.0073. The thesis designed on its unrounded
 # identified model. `rgo.design.reconstruct_plant` finds a model that prints exactly as Table 5.3's row 1 (every
 # coefficient within ±0.00005) and whose minimal-order design gives the printed F0 and G0; those nine numbers are then
-# *used*, and recorded as `unverifiable`. The reconstruction concerns the plant, so it always uses the thesis's T; the
+# *used*, and recorded as `input` (used, not checked). The reconstruction concerns the plant, so it always uses the thesis's T; the
 # controllers are then designed for the roots of the parameters cell (the thesis's, unless you changed them). Everything else in Tables 6.1–6.3 — the Youla parameters P, F, G and ‖G‖₂
 # for n_p = 0…7, 196 printed numbers — is *predicted* from that model and checked to the printed digit and the
 # rounding of the nine numbers it is fitted to.

@@ -12,6 +12,11 @@
 # The controllers are those of the Chapter 6 notebook (`rgo.robust.thesis_design()`: model 1 as reconstructed there,
 # which prints as Table 5.3 and reproduces Tables 6.1–6.3). The thesis counts orders "above the minimum": the degree of
 # F and G grows by n_p + 1, so "2 above" is n_p = 1 and the selected "7 above" is **n_p = 6**, which the margins confirm.
+#
+# What you may change, in the parameters cell below: `seed` and `monte_carlo_plants` (the Monte Carlo's draws),
+# `covariance_scales` (how far the plants stray from the model) and `quantisation_noise_V` (the noise of §7.2). A run
+# with values other than the thesis's is marked VARIANT at the top and wherever its numbers appear; its claims are
+# reported beside the printed numbers, not enforced.
 
 # %% tags=["parameters"]
 output_dir = "../build"  # the thesis build folder

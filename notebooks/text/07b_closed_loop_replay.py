@@ -12,6 +12,11 @@
 # `if(ref1>0) refl=4; if(ref1<=0) ref1=-4;`, so as printed the "square" is the positive half of the sine and −4 V
 # (`kind="as_printed"` reproduces it); the D/A routine writes `output_voltage * 2048/−10 + 2048`, an inverted output
 # that the hardware must have inverted back; and the OCR has merged `u1` and `ul` in the integrator line.
+#
+# What you may change, in the parameters cell below: `seed`, `duration_s`, `sine_amplitude_V`, `square_amplitude_V`
+# and `frequencies_Hz` (the replayed runs), and `coulomb_V`, `stiction_V` and `noise_V` (the simulated rig's friction
+# and noise). A run with values other than the thesis's is marked VARIANT at the top and wherever its numbers appear;
+# its claims are reported beside the printed numbers, not enforced.
 
 # %% tags=["parameters"]
 output_dir = "../build"  # the thesis build folder

@@ -23,7 +23,10 @@
 # time, so the chapter counts time in samples (Ts = 1) and says so. Nothing of the thesis is assumed: every setting
 # below is this chapter's parameter, and `python -m rgo recording FILE ...` runs it on a file of your own. In the live
 # book, upload your CSV beside this notebook (the file browser's Upload button: File ▸ Open…), set `recording` to its
-# name and `columns`, `t_column` or `Ts` to its own, and run all cells.
+# name and `columns`, `t_column` or `Ts` to its own, and run all cells. The parameters cell below holds the rest:
+# `detrend` (the offsets removed), `validation` (the fraction kept at the end for validation), `orders` or the `scan`
+# of ARX structures, `method` (`"arx"` or `"oe"`), the closed-loop `roots`, `keep_plant_poles` and `integral` for
+# the design, and `monte_carlo_plants` and `seed` for the Monte Carlo.
 #
 # A model is called **validated** only when its fit reaches the stated threshold *and* both residual tests pass; a
 # model that fails says which test failed, and its controller is then a design on an unvalidated model.

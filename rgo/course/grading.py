@@ -370,7 +370,8 @@ def _as_array(answer, what):
     return a
 
 
-def numeric(answer, expected, *, name="", what="the value", rtol=1e-3, atol=1e-9, unordered=False, hint="") -> Feedback:
+def numeric(answer, expected, *, name="", what="the value", rtol=1e-3, atol=1e-9, unordered=False, hint="",
+            unit="") -> Feedback:
     """Grade a number or an array of numbers against the value the toolkit computes.
 
     Parameters
@@ -389,6 +390,9 @@ def numeric(answer, expected, *, name="", what="the value", rtol=1e-3, atol=1e-9
         Compare as a set of numbers (roots, poles): both sorted first.
     hint : str
         A hint given when the value is wrong.
+    unit : str
+        The unit of ``atol`` as the feedback names it (``"s"``); the tolerance reads "to 0.1 % of its value",
+        "to within 0.04 s" (``rtol=0``) or "exactly" (``rtol=0`` and ``atol`` at most 1e-9).
 
     Returns
     -------
@@ -409,6 +413,9 @@ def numeric(answer, expected, *, name="", what="the value", rtol=1e-3, atol=1e-9
     >>> print(numeric(2.005, 2.0, name="(c)", what="the gain"))
     (c): not yet
       - the gain: it is close, but too large (each number is checked to 0.1 % of its value): keep more digits
+    >>> print(numeric(1.2, 0.4, name="(d)", what="the settling time", rtol=0, atol=0.04, unit="s"))
+    (d): not yet
+      - the settling time: it is too large (each number is checked to within 0.04 s)
     """
     if answer is None:
         return no_answer(name)
@@ -434,7 +441,10 @@ def numeric(answer, expected, *, name="", what="the value", rtol=1e-3, atol=1e-9
         close = "close, but " if (near[ix] if e.ndim else near) else ""
         words.append(f"entry {list(ix)} is {close}{side}" if e.ndim else f"it is {close}{side}")
     more = f" (and {len(bad) - 6} more)" if len(bad) > 6 else ""
-    tolerance = f"each number is checked to {100 * rtol:g} % of its value" + (f" or {atol:g}" if atol > 1e-9 else "")
+    u = f" {unit}" if unit else ""
+    tolerance = ("each number is checked exactly" if rtol == 0 and atol <= 1e-9 else
+                 f"each number is checked to within {atol:g}{u}" if rtol == 0 else
+                 f"each number is checked to {100 * rtol:g} % of its value" + (f" or {atol:g}{u}" if atol > 1e-9 else ""))
     all_near = all((near[ix] if e.ndim else near) for ix in bad)
     fb.wrong.append(f"{what}: " + ", ".join(words) + more + f" ({tolerance})" + (": keep more digits" if all_near else ""))
     if not np.all(np.abs(e.imag) <= 1e-12) and unordered:

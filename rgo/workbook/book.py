@@ -154,7 +154,7 @@ def claim_pages(build) -> dict:
 
 def _gallery(build, figs) -> str:
     lines = ["# Figure gallery", "",
-             f"Every figure `make figures` draws ({len(figs)} of them), under its thesis number, in the order of the "
+             f"Every figure the chapters draw ({len(figs)} of them), under its thesis number, in the order of the "
              "thesis. A thumbnail opens its chapter at the cell that draws it. Figures marked **SYNTHETIC** draw the "
              "synthetic recordings of `data/synthetic/` (the thesis's own recordings are lost); **SIMULATION** marks "
              "a simulation. A number with an `x` is a figure the thesis does not have.", ""]
@@ -229,6 +229,9 @@ def ledger_table(build, pages) -> str:
                 "bottomEnd": None},
         searchPanes={"columns": [columns.index("chapter"), columns.index("status")], "layout": "columns-2",
                      "cascadePanes": False, "initCollapsed": False, "threshold": 1},
+        # each row in its status's colour (rgo.css), as the chapters' folds show them
+        createdRow=itables.JavascriptFunction(
+            f"function (row, data) {{ row.classList.add('rgo-' + String(data[{columns.index('status')}]).trim()); }}"),
         columnDefs=[{"targets": [columns.index("note")], "className": "rgo-note rgo-more"},
                     {"targets": [columns.index(c) for c in ("reproduced", "error [%]")], "type": "num"},
                     # on a phone the key columns only (rgo.css), the others on demand (the button above the table)
@@ -248,7 +251,7 @@ def _ledger_page(build, pages) -> str:
     import pandas as pd
     df = pd.read_csv(Path(build) / "ledger.csv", dtype=str, keep_default_na=False)
     counts = df.status.value_counts()
-    from .ledger import STATUSES
+    from .ledger import STATUSES, meanings_markdown
     summary = ", ".join(f"{counts.get(s, 0)} {s}" for s in STATUSES if counts.get(s, 0))
     return "\n".join([
         "---", "html_theme.sidebar_primary.remove: true", "html_theme.sidebar_secondary.remove: true", "---", "",
@@ -261,6 +264,7 @@ def _ledger_page(build, pages) -> str:
         "by it; a long note opens with a click. On a narrow screen the table shows the claim, the thesis's and the "
         "reproduced value and the status; the button above it brings the other columns. The same ledger as "
         "{download}`CSV <_extra/ledger.csv>` and {download}`Markdown <_extra/ledger.md>`.", "",
+        *meanings_markdown(),
         "```{raw} html", ledger_table(build, pages), "```", ""])
 
 

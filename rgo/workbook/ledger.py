@@ -76,6 +76,52 @@ STATUSES = ("reproduced", "approximate", "discrepancy", "unverifiable", "input")
 VARIANT_STATUSES = ("agrees", "agrees approximately", "differs", "unverifiable", "input")
 _IN_A_VARIANT = {"reproduced": "agrees", "approximate": "agrees approximately", "discrepancy": "differs",
                  "unverifiable": "unverifiable", "input": "input"}
+#: What each status means, in the words the ledger page and the reviewer's report define it with.
+STATUS_MEANINGS = {
+    "reproduced": "the recomputed value lies within the tolerance: half a unit in the printed value's last digit, "
+                  "plus the spread the rounding of the step's printed inputs allows (the `tolerance` column)",
+    "approximate": "it agrees only within a wider tolerance the chapter states, for a number its printing cannot "
+                   "judge (read off a plot, \"approximately\" in the text); the note gives the reason",
+    "discrepancy": "the recomputed value lies outside that tolerance, judged on the numbers the thesis printed for "
+                   "that step; `cause` gives its category, `finding` where its error starts, the note the "
+                   "computation that shows it",
+    "unverifiable": "stated by the thesis, but nothing it prints allows the number to be recomputed (a design "
+                    "choice, a lost measurement, a data sheet)",
+    "input": "a printed number the workbook uses as an input, so it cannot check it; the note says what uses it",
+}
+#: What each basis means (a claim's ``basis`` starts with one of them).
+BASIS_MEANINGS = {
+    "printed": "recomputed from the numbers the thesis prints, and nothing else",
+    "reconstruction": "recomputed from a named reconstruction (what it is fitted to follows the colon)",
+    "synthetic": "recomputed from a synthetic recording generated from the thesis's own models: a consistency "
+                 "check of the method, not a validation of the thesis",
+    "simulation": "recomputed from a simulation of the thesis's models",
+}
+#: How the ``tolerance`` column reads.
+TOLERANCE_MEANING = ("half a unit in the printed value's last digit (\"printed precision\"), plus the spread from the "
+                     "rounding of the printed inputs of that step (\"rounding of the printed inputs\", or \"inputs "
+                     "exact\"), or a wider tolerance a chapter states (\"wider: see note\")")
+
+
+def meanings_markdown() -> list:
+    """The statuses, bases and tolerance defined, as Markdown lines (the ledger page and the report open with them).
+
+    Returns
+    -------
+    list of str
+        The lines.
+
+    Examples
+    --------
+    >>> lines = meanings_markdown()
+    >>> all(any(line.startswith(f"- **{s}**") for line in lines) for s in STATUSES)
+    True
+    """
+    return (["The statuses:", ""] + [f"- **{s}**: {STATUS_MEANINGS[s]};" for s in STATUSES] + [""] +
+            ["What a claim rests on (`basis`):", ""] + [f"- **{b}**: {BASIS_MEANINGS[b]};" for b in BASES] + [""] +
+            [f"The tolerance: {TOLERANCE_MEANING}.", ""])
+
+
 #: How a claim line says each status.
 STATUS_WORDS = {"approximate": "approximate (within a wider tolerance, see its note)",
                 "agrees": "agrees with the printed value",

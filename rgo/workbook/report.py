@@ -311,6 +311,7 @@ def render(rows: list[dict], figures: list[str] | None = None) -> str:
            "A discrepancy is judged on the numbers the thesis printed for its own step: a printed number that follows "
            "from an earlier printed slip is reproduced, and the slip is one finding, where it starts. Each "
            "discrepancy row names its finding (the ledger's `finding` column); the tables below count rows.", "",
+           *ledger.meanings_markdown(),
            "## Key findings", "",
            "The thesis's own errors, ranked by the workbook by their consequence for a reader, most first (each with "
            "the ledger's claims that show it; the sections below list every discrepancy):", "", *findings(rows), "",

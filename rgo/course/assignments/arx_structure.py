@@ -131,7 +131,7 @@ def _05b(ans, exp, others, split):
 def _05c(ans, exp, others, split):
     fits = _fits05(exp, tuple(others), split)
     return numeric(dict_answer(ans, others), [fits[e] for e in sorted(others)], what="the fits",
-                   rtol=0, atol=0.5, hint="simulate the model (rgo.ident.simulate) on each recording's u and "
+                   rtol=0, atol=0.5, unit="percentage points", hint="simulate the model (rgo.ident.simulate) on each recording's u and "
                                           "compare with its y (rgo.ident.fit_percent)")
 
 

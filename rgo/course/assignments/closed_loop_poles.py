@@ -172,7 +172,7 @@ def _06b_a(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
     how = "the closed loop r -> y of the minimal-order design (rgo.design.closed_loop) over 400 samples"
     bw = numeric(ans[0], m["bandwidth_Hz"], what="the bandwidth", rtol=0.01,
                  hint=f"rgo.design.bandwidth_Hz of {how}")
-    st = numeric(ans[1], m["settling_s"], what="the settling time", rtol=0, atol=Ts * 1.01,
+    st = numeric(ans[1], m["settling_s"], what="the settling time", rtol=0, atol=Ts * 1.01, unit="s (one sample)",
                  hint=f"rgo.design.settling_time of the step response of {how}: a time, in seconds")
     return Feedback("", right=bw.right + st.right, wrong=bw.wrong + st.wrong,
                     hint="; ".join(h for h, f in ((bw.hint, bw), (st.hint, st)) if not f.ok))
