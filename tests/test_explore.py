@@ -422,3 +422,18 @@ def test_the_margins_line_a_student_reads_is_the_reviewed_text():
     import difflib
     want, got = RECORDED_LINES.read_text(encoding="utf-8"), _line_cases()
     assert got == want, "".join(difflib.unified_diff(want.splitlines(True), got.splitlines(True), "recorded", "now"))
+
+
+def test_the_browser_rounding_the_given_roots_to_the_sliders_steps_redraws_nothing():
+    """The browser's slider holds a value on its step and sends it back when it is drawn (0.6 + 0.5j's 39.8056
+    degrees comes back as 39.8, its |z| 0.78102 as 0.781): the design stays the given one, and nothing is redrawn;
+    a move by one step is a move."""
+    explorer = explore.widget(ROOTS, n_p=6, model=1)
+    drawn, png = explorer.drawn, explorer.plot.value
+    for name, s in explorer.sliders.items():
+        if isinstance(s, explore.W.FloatSlider):
+            s.value = round(s.value / s.step) * s.step          # what the browser sends back
+    assert explorer.design() == drawn and explorer.plot.value is png
+    assert list(explorer.design()[0]) == [complex(z) for z in ROOTS]
+    explorer.sliders["ang1"].value = explorer.sliders["ang1"].value + explorer.sliders["ang1"].step
+    assert explorer.design() != drawn and explorer.drawn == explorer.design()

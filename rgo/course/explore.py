@@ -684,7 +684,8 @@ class Explorer(W.VBox):
 
     def design(self) -> tuple:
         """The design the sliders show now: a slider still on the step its given value was rounded to stands for
-        the given value itself (the first design is the given one exactly).
+        the given value itself (the first design is the given one exactly, and stays so when the browser's slider
+        sends back the given value rounded to its step).
 
         Returns
         -------
@@ -692,7 +693,10 @@ class Explorer(W.VBox):
             (roots as a tuple of complex, n_p, model).
         """
         v = {k: s.value for k, s in self.sliders.items()}
-        still = lambda k: v[k] == self._at[k]
+
+        def still(k):             # on the given value, or on the step the browser's slider rounded it to
+            step = getattr(self.sliders[k], "step", None) if isinstance(self.sliders[k], W.FloatSlider) else None
+            return v[k] == self._at[k] or (step is not None and abs(v[k] - self._at[k]) <= 0.5 * step * (1 + 1e-9))
         roots = [self._given[k] if still(k) else complex(v[k]) for k in v if k.startswith("r")]
         for k in range(1, self._pairs + 1):
             if still(f"mag{k}") and still(f"ang{k}"):
