@@ -430,7 +430,7 @@ def test_the_browser_rounding_the_given_roots_to_the_sliders_steps_redraws_nothi
     a move by one step is a move."""
     explorer = explore.widget(ROOTS, n_p=6, model=1)
     drawn, png = explorer.drawn, explorer.plot.value
-    for name, s in explorer.sliders.items():
+    for s in explorer.sliders.values():
         if isinstance(s, explore.W.FloatSlider):
             s.value = round(s.value / s.step) * s.step          # what the browser sends back
     assert explorer.design() == drawn and explorer.plot.value is png
