@@ -437,3 +437,15 @@ def test_the_browser_rounding_the_given_roots_to_the_sliders_steps_redraws_nothi
     assert list(explorer.design()[0]) == [complex(z) for z in ROOTS]
     explorer.sliders["ang1"].value = explorer.sliders["ang1"].value + explorer.sliders["ang1"].step
     assert explorer.design() != drawn and explorer.drawn == explorer.design()
+
+
+def test_after_a_faster_design_the_curves_still_reach_the_end_of_the_time_axis_that_stays():
+    """A root dragged from 0.96 to 0.91 halves the horizon the step needs (20 s to 10 s), but the time axis keeps
+    its limits (so the frame holds still): the step and effort curves then run to the axis's end, not half-way."""
+    explorer = explore.widget([0.96, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], n_p=6, model=1)
+    end = explorer.picture.axes["y"].get_xlim()[1]
+    explorer.sliders["r1"].value = 0.91
+    assert explorer.picture.axes["y"].get_xlim()[1] == end
+    for key in ("y", "u"):
+        t = explorer.picture.lines[key].get_data()[0]
+        assert t[-1] >= end - 0.04 - 1e-9, (key, t[-1], end)

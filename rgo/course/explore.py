@@ -481,6 +481,8 @@ class Picture:
         F, G, H, B = K.F, K.G, K.H, K.B
         T = design.poly_from_roots(kept)
         seconds = _nice(rst.horizon(kept, Ts)) if seconds is None else seconds
+        if self.sticky and self._frame is not None and _keeps(self.axes["y"].get_xlim(), (0, seconds)):
+            seconds = self.axes["y"].get_xlim()[1]     # the time axis stays: the curves reach its end
         step = K.step(seconds=seconds)                  # u itself: the controller holds the integrator
         t, y, u = step["t"], step["y"], step["u"]
         L = K.loop()
