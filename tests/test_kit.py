@@ -11,7 +11,7 @@ import pytest
 from conftest import NOTEBOOK_DIR, solution_answers, variant_line
 
 from rgo import data, design, robust
-from rgo.course import grade, grading, release
+from rgo.course import explore, grade, grading, release
 from rgo.workbook import book
 
 EXERCISES = release.assignments(NOTEBOOK_DIR / "exercises")
@@ -952,3 +952,43 @@ def test_require_passes_a_right_answer_and_raises_the_feedback_itself_on_a_wrong
     with pytest.raises(AssertionError) as raised:
         wrong.require()
     assert str(raised.value) == str(wrong) and "the gain: it is too large" in str(raised.value)
+
+
+def test_a_plant_setting_is_read_from_its_hashable_form_and_refused_by_its_own_name():
+    """grading.plant: a variant's plant made hashable (grading.hashable: a tuple of (key, value) pairs) is the plant
+    its dict gives; a plant that is not one is refused under the setting's name, explore.plant_of's own 'model: '
+    prefix replaced by it ('model' when no name is given)."""
+    own = {"A": [1, -0.5], "B": [0, 1], "Ts": 0.1}
+    A, B, Ts = grading.plant(grading.hashable(own))
+    assert (A.tolist(), B.tolist(), Ts) == ([1.0, -0.5], [0.0, 1.0], 0.1)
+    bad = {"A": [1], "B": [0]}
+    with pytest.raises(ValueError) as exc:
+        explore.plant_of(bad)
+    told = str(exc.value)
+    assert told.startswith("model: ")
+    with pytest.raises(ValueError) as exc:
+        grading.plant(bad, what="design_model")
+    assert str(exc.value) == "design_model: " + told[len("model: "):]
+    with pytest.raises(ValueError) as exc:
+        grading.plant(grading.hashable(bad))
+    assert str(exc.value) == told
+    with pytest.raises(ValueError) as exc:
+        grading.plant(7, what="design_model")
+    assert str(exc.value) == "design_model: model must be one of 1-5 (Table 5.3) or an explore.Plant of your own, got 7"
+
+
+def test_roots_are_read_in_every_format_and_anything_else_is_named_with_its_item():
+    """grading.as_roots: an n x 2 float array is [re, im] pairs; a pair holding a bool, an n x 2 array of bools or
+    of complex numbers, and a NaN are refused, each with the item or the reason named."""
+    head = f"answer must be a list of closed-loop roots: {grading.ROOT_FORMATS}"
+    assert grading.as_roots(np.array([[0.5, 0.2], [0.7, 0.0]])).tolist() == [0.5 + 0.2j, 0.7 + 0j]
+    assert grading.as_roots(np.array([[1, 0], [0, 1]])).tolist() == [1 + 0j, 1j]     # integers, as pairs
+    cases = [([[True, 0.5]], f"{head}; item 0 is [True, 0.5]"),
+             (np.array([[True, False]]), f"{head}; item 0 is [True, False]"),
+             (np.array([[0.5 + 0j, 0.2]]), f"{head}; item 0 is array([0.5+0.j, 0.2+0.j])"),
+             ([0.5, "x"], f"{head}; item 1 is 'x'"),
+             ([float("nan"), 0.5], "answer must hold finite roots (no NaN or inf)")]
+    for answer, told in cases:
+        with pytest.raises(grading.AnswerError) as exc:
+            grading.as_roots(answer)
+        assert str(exc.value) == told, answer
