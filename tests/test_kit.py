@@ -992,3 +992,79 @@ def test_roots_are_read_in_every_format_and_anything_else_is_named_with_its_item
         with pytest.raises(grading.AnswerError) as exc:
             grading.as_roots(answer)
         assert str(exc.value) == told, answer
+
+
+#: what the grading helpers say when called directly, as reviewed (a teacher's own check cell calls them so): each
+#: call, and its text (or its error's)
+DIRECT_FEEDBACK = [
+    (lambda: grading.numeric(1.0, 1.0), ": correct\n  + the value is right"),
+    (lambda: grading.numeric(None, 1.0, name="(a)"),
+     "(a): not yet\n  - no answer yet: fill in the answer cell\n  hint: replace the None in the answer cell"),
+    (lambda: grading.no_answer(),
+     ": not yet\n  - no answer yet: fill in the answer cell\n  hint: replace the None in the answer cell"),
+    (lambda: grading.numeric("x", 1.0, what="the gain"), "the gain must be a number or an array of numbers, got str"),
+    (lambda: grading.numeric([1, 2, 3], [[1, 2], [3, 4]]),
+     ": not yet\n  - the value: 3 number(s) given, 4 expected (shape (2, 2))"),
+    (lambda: grading.numeric([1, 2], [1, 3]), ": not yet\n  - the value: entry [1] is too small (each number is "
+                                              "checked to 0.1 % of its value)"),
+    (lambda: grading.numeric([1, 2, 3, 4], [[1, 2], [3, 4]]), ": correct\n  + the value: all 4 entries are right"),
+    # ten times the tolerance is still close; a little more is not
+    (lambda: grading.numeric(2.0, 1.0, rtol=0, atol=0.1), ": not yet\n  - the value: it is close, but too large "
+                                                          "(each number is checked to within 0.1): keep more digits"),
+    (lambda: grading.numeric(2.05, 1.0, rtol=0, atol=0.1),
+     ": not yet\n  - the value: it is too large (each number is checked to within 0.1)"),
+    (lambda: grading.numeric([-1.0], [-2.0]),
+     ": not yet\n  - the value: entry [0] is too large (each number is checked to 0.1 % of its value)"),
+    (lambda: grading.numeric(2 + 1j, 1 + 0j),      # as far off in both parts: said by its real part
+     ": not yet\n  - the value: it is too large (each number is checked to 0.1 % of its value)"),
+    (lambda: grading.numeric(list(range(10, 16)), list(range(6))),
+     ": not yet\n  - the value: entry [0] is too large, entry [1] is too large, entry [2] is too large, entry [3] is "
+     "too large, entry [4] is too large, entry [5] is too large (each number is checked to 0.1 % of its value)"),
+    (lambda: grading.numeric(list(range(10, 17)), list(range(7))),
+     ": not yet\n  - the value: entry [0] is too large, entry [1] is too large, entry [2] is too large, entry [3] is "
+     "too large, entry [4] is too large, entry [5] is too large (and 1 more) (each number is checked to 0.1 % of its "
+     "value)"),
+    (lambda: grading.numeric([0.5 + 0.1j, 0.5 - 0.1j], [0.5 + 0.2j, 0.5 - 0.2j], unordered=True),
+     ": not yet\n  - the value: entry [0] is off in its imaginary part, entry [1] is off in its imaginary part (each "
+     "number is checked to 0.1 % of its value)\n  hint: complex values come in conjugate pairs"),
+    (lambda: grading.numeric([0.5 + 0.1j, 0.5 - 0.1j], [0.5 + 0.2j, 0.5 - 0.2j]),
+     ": not yet\n  - the value: entry [0] is off in its imaginary part, entry [1] is off in its imaginary part (each "
+     "number is checked to 0.1 % of its value)"),
+    (lambda: grading.numeric([0.5, 0.4], [0.5, 0.6], unordered=True),     # sorted first: 0.4 0.5 against 0.5 0.6
+     ": not yet\n  - the value: entry [0] is too small, entry [1] is too small (each number is checked to 0.1 % of "
+     "its value)"),
+    (lambda: grading.trend_choice(None, [1, 2, 3], name="(d)"),
+     "(d): not yet\n  - no answer yet: fill in the answer cell\n  hint: replace the None in the answer cell"),
+    (lambda: grading.trend_choice("rises", [1, 2, 3], name="(d)"),
+     "(d): correct\n  + rises: it rises at every step up in order"),
+    (lambda: grading.trend_choice("rises", [1, 2, 3]), ": correct\n  + rises: it rises at every step up in order"),
+    (lambda: grading.flat("x", "answer"), "answer must be a pair of arrays of numbers"),
+    (lambda: grading.dict_answer(5, ["a"]), "answer must be a dict with keys ['a'], got 5"),
+    (lambda: str(grading.Variant({"model": 2, "roots": [0.5]}, student="alice")),
+     "the variant of student 'alice': model = 2; roots = [0.5]"),
+]
+
+
+@pytest.mark.parametrize("k", range(len(DIRECT_FEEDBACK)))
+def test_the_grading_helpers_called_directly_say_the_reviewed_text(k):
+    call, said = DIRECT_FEEDBACK[k]
+    try:
+        out = str(call())
+    except (grading.AnswerError, ValueError, TypeError) as exc:
+        out = str(exc)
+    assert out == said
+
+
+def test_pick_gives_a_python_number_and_the_plant_defaults_are_model_1():
+    """grading.pick hands back a Python float, not a numpy scalar (a variant's value prints as the student typed
+    it); the design plant and the family default to model 1 of Table 5.3, with n_p up to 7."""
+    rng = np.random.default_rng(0)
+    assert type(grading.pick(rng, np.array([0.1, 0.2]))) is float
+    A, B, Ts = grading.design_plant()
+    A1, B1 = data.table_5_3_model(1)
+    assert np.allclose(A, np.convolve(A1, [1, -1])) and np.allclose(B, B1) and Ts == 0.04
+    roots = data.closed_loop_roots()
+    assert grading.placeable(roots) == grading.placeable(roots, 1)
+    Ai, B_, T, controllers = grading.family(roots)
+    assert list(controllers) == ["min"] + [f"np{k}" for k in range(8)] == list(grading.family(roots, 1, 7)[3])
+    assert np.allclose(Ai, np.convolve(A1, [1, -1]))
