@@ -18,9 +18,9 @@
 # given one exactly (the sliders move from it).
 #
 # The sliders work wherever this notebook runs with a live kernel: in the live book (this page's "Open the live
-# explorer" opens them in your browser with one click) and in JupyterLab (`make lab`); under papermill the same
-# plots are drawn for the parameter values given (poles as [re, im] pairs). A batch run passes `-p live False`: it has no one to move the sliders, and
-# executing a cell that shows live widgets can hang nbclient (papermill's executor) once in a while.
+# explorer" opens them in your browser with one click) and in JupyterLab. Run without a live kernel, the same plots
+# are drawn for the parameter values given (poles as [re, im] pairs), with `live = False` (no sliders, since no one
+# is there to move them).
 
 # %% tags=["parameters"]
 output_dir = "../../build"  # the thesis build folder
@@ -51,7 +51,7 @@ print(explore.margins_line(metrics, n_p, plant))
 print(explore.coefficients_text(metrics["F"], metrics["G"], metrics["H"]))
 
 # %% [markdown]
-# ## The controls (live in JupyterLab)
+# ## The controls (live: in your browser or in JupyterLab)
 #
 # The plant menu offers your plant beside the five models of Table 5.3. Another plant can be typed into the box
 # "your plant", as `A=[1, -1.5, 0.7]; B=[0, 1, 0.5]; Ts=0.1` or as a python-control transfer function,
