@@ -735,6 +735,34 @@ def test_a_students_variant_stays_the_one_recorded_at_release(name):
     assert drawn == recorded
 
 
+@pytest.mark.parametrize("scale", [1 - 1e-14, 1 + 1e-14])
+def test_a_06b_variant_does_not_hang_on_the_rounding_of_a_step_that_settles_on_one(monkeypatch, scale):
+    """06b's specification is drawn from a step response's overshoot; a step that settles on 1 ends within rounding
+    of it, above on one machine and below on another (their BLAS sums in other orders). Every step response scaled
+    by 1 +- 1e-14 (that rounding) must draw the same variants for the first 20 recorded students: a draw that read
+    the noise gave a recorded student (s0037) another overshoot limit on one machine than on the one that recorded
+    it."""
+    import json
+
+    import control
+
+    from rgo.course.assignments import closed_loop_poles
+    name = "06b_closed_loop_poles"
+    students = sorted(json.loads((NOTEBOOK_DIR.parent / "tests" / "recorded_variants.json").read_text())[name])[:20]
+    clean = {s: repr(grading.hashable(grade.variant(name, s))) for s in students}
+    step = control.step_response
+
+    def noisy(*args, **kwargs):
+        t, y = step(*args, **kwargs)
+        return t, np.asarray(y) * scale
+    monkeypatch.setattr(control, "step_response", noisy)
+    closed_loop_poles._metrics.cache_clear()
+    try:
+        assert {s: repr(grading.hashable(grade.variant(name, s))) for s in students} == clean
+    finally:
+        closed_loop_poles._metrics.cache_clear()
+
+
 def test_a_ranking_says_place_by_place_which_are_right_and_which_are_not():
     """07b (b) on the solution's ranking with its first two swapped: places 1 and 2 are said to be wrong, each with
     the controller the student put there, the rest right, and the hint points back to part (a); an answer that is

@@ -34,7 +34,9 @@ from ..grading import (
 def _metrics(roots, model=1):
     """Bandwidth (-3 dB, Hz), 2 % settling time (s) and overshoot (%) of r -> y for closed-loop ``roots`` on
     ``model`` with an integrator, computed with the chapter's own tools (:func:`rgo.design.closed_loop`,
-    :func:`rgo.design.settling_time`, :func:`rgo.design.bandwidth_Hz`) over 400 samples."""
+    :func:`rgo.design.settling_time`, :func:`rgo.design.bandwidth_Hz`) over 400 samples. The overshoot is rounded to
+    1e-6 %: a step that settles on 1 ends within rounding of it (±1e-14 here, with another sign on a machine whose
+    BLAS sums in another order), which is no overshoot."""
     import control
     Ai, B, Ts = design_plant(model)
     T = design.poly_from_roots(list(roots))
@@ -43,7 +45,7 @@ def _metrics(roots, model=1):
     t, y = control.step_response(r_y, T=np.arange(400) * Ts)
     y = np.ravel(y)
     return {"bandwidth_Hz": design.bandwidth_Hz(r_y, Ts), "settling_s": design.settling_time(t, y),
-            "overshoot_pct": float(max(0.0, 100 * (y.max() - 1)))}
+            "overshoot_pct": float(max(0.0, round(100 * (float(y.max()) - 1), 6)))}
 
 
 def _step_metrics(roots, model=1):
@@ -232,17 +234,20 @@ def _06b_d(ans, bandwidth_Hz, settling_s, overshoot_pct, model, factor):
 
 
 def _draw06b(rng):
-    """A specification that some roots of the thesis's kind meet and the thesis's roots miss, on a drawn model."""
+    """A specification that some roots of the thesis's kind meet and the thesis's roots miss, on a drawn model. The
+    roots of the thesis's kind barely overshoot (a hundredth of a percent at most), so the overshoot limit is drawn
+    (1, 2 or 5 %), last, and raised above any overshoot those roots have."""
     model = pick(rng, [1, 2, 3, 4, 5])
     thesis = _step_metrics(THESIS_ROOTS, model)
     for _ in range(50):
         r, th = pick(rng, [round(0.55 + 0.01 * i, 2) for i in range(21)]), pick(rng, [0.3, 0.4, 0.5])
         m = _step_metrics([r, r - 0.05, -0.5, 0.6 * np.exp(1j * th), 0.6 * np.exp(-1j * th)], model)
         band = (math.floor(m["bandwidth_Hz"] / 1.1 * 20) / 20, math.ceil(m["bandwidth_Hz"] * 1.1 * 20) / 20)
-        spec = {"bandwidth_Hz": band, "settling_s": math.ceil(m["settling_s"] * 1.2 * 10) / 10,
-                "overshoot_pct": float(max(1, math.ceil(m["overshoot_pct"] + 1)))}
+        spec = {"bandwidth_Hz": band, "settling_s": math.ceil(m["settling_s"] * 1.2 * 10) / 10}
         if not band[0] <= thesis["bandwidth_Hz"] <= band[1] or thesis["settling_s"] > spec["settling_s"]:
-            return {**spec, "model": model, "factor": pick(rng, [0.8, 0.85, 0.9, 0.95])}
+            factor = pick(rng, [0.8, 0.85, 0.9, 0.95])
+            overshoot = float(max(pick(rng, [1.0, 2.0, 5.0]), math.ceil(m["overshoot_pct"] + 1)))
+            return {**spec, "overshoot_pct": overshoot, "model": model, "factor": factor}
     raise RuntimeError(f"no specification found for model {model}")   # pragma: no cover -- every model has one
 
 
