@@ -635,6 +635,14 @@ def test_a_trend_is_read_from_the_signs_of_its_steps(values, trend):
         assert not fb.ok and fb.hint, (values, other)
 
 
+def test_a_trend_of_complex_values_is_refused_by_name_and_a_real_one_kept_in_complex_dtype():
+    """Complex values (roots) have no order: a teacher's trend part on them is refused, naming ``values``, where the
+    imaginary parts were dropped without a word; complex-typed values with no imaginary part are read as real."""
+    with pytest.raises(ValueError, match=r"^values: complex numbers have no order"):
+        grading.trend_choice("rises", [0.5 + 0.1j, 0.6 + 0.1j, 0.7])
+    assert grading.trend_choice("falls", np.array([3, 2, 1], dtype=complex)).ok
+
+
 # ---------------------------------------------------------------- what the feedback says, in the task's words
 def _words(text):
     """A text's words, case kept, a plural's s dropped, the joining words (and, the, of, for) left out."""

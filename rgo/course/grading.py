@@ -521,7 +521,10 @@ _TREND_HINTS = {"falls": "a step goes up somewhere: compare each value with the 
 def _trend(values, rtol=1e-6) -> str:
     """The key of :data:`TRENDS` that describes a sequence (steps smaller than ``rtol`` of its largest value: no
     move)."""
-    v = np.asarray(values, dtype=float)
+    if np.iscomplexobj(values) and np.any(np.imag(values) != 0):
+        raise ValueError("values: complex numbers have no order, so no trend; pass real values (their magnitudes, "
+                         "np.abs, for roots)")
+    v = np.asarray(np.real(values), dtype=float)
     d = np.diff(v)
     s = np.where(np.abs(d) <= rtol * np.max(np.abs(v)), 0, np.sign(d))    # each step's sign, 0 for no move
     if np.all(s == 0):
