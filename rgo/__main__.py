@@ -20,7 +20,7 @@ COMMANDS = {
     "data": ("rgo.workbook.synthetic", "main", "regenerate data/synthetic/ (make data)"),
     "parameters": ("rgo.workbook.notebook", "main", "ship the notebooks' parameters cells as rgo/workbook/parameters.json "
                                                     "(make sync)"),
-    "recording": ("rgo.recording", "main", "run Chapter 8 (identification, design, export) on a CSV recording"),
+    "recording": ("rgo.workbook.runner", "recording_main", "run Chapter 8 (identification, design, export) on a CSV recording"),
     "bench": ("rgo.workbook.bench", "main", "time the workbook against a trivial notebook (make bench)"),
     "mutation": ("rgo.workbook.mutation", "main", "mutation-test the method modules (make mutation)"),
 }

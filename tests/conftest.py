@@ -174,8 +174,10 @@ def shared_kernel(path, timeout_s=600):
     about 4.5 s of its own before its work; the thesis runs (``make figures``) still get a fresh kernel each."""
     import nbformat
     from nbclient import NotebookClient
+
+    from rgo.workbook.kernels import IPCKernelManager
     client = NotebookClient(nbformat.v4.new_notebook(), kernel_name="python3", timeout=timeout_s,
-                            resources={"metadata": {"path": str(path)}})
+                            kernel_manager_class=IPCKernelManager, resources={"metadata": {"path": str(path)}})
     with client.setup_kernel():
         yield client
 

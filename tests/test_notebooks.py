@@ -781,3 +781,26 @@ def test_a_sample_of_claims_is_judged_on_the_printed_inputs_of_its_own_step(exec
         if r["status"] != status:
             wrong.append(f"{cid}: {r['status']} in the ledger, {status} on its step's printed inputs")
     assert not wrong, "\n".join(wrong)
+
+
+def test_the_runners_kernel_talks_over_unix_sockets(tmp_path):
+    """``make figures``'s runner starts each notebook's kernel on Unix sockets named after its own connection file
+    (rgo.workbook.kernels): on TCP, a port another process takes between jupyter_client's choice and the kernel's
+    bind killed the kernel ("Address already in use") when two notebooks started at once."""
+    from rgo.workbook import kernels, runner
+    nb = nbformat.v4.new_notebook()
+    params = nbformat.v4.new_code_cell('output_dir = "."')
+    params.metadata["tags"] = ["parameters"]
+    nb.cells = [params, nbformat.v4.new_code_cell(
+        "import json, ipykernel.connect\n"
+        "info = json.load(open(ipykernel.connect.get_connection_file()))\n"
+        "print(info['transport'], info['ip'])")]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    src = tmp_path / "transport.ipynb"
+    nbformat.write(nb, src)
+    assert runner.run(src, tmp_path / "build" / "notebooks" / "transport.ipynb", tmp_path / "build") == 0
+    out = nbformat.read(tmp_path / "build" / "notebooks" / "transport.ipynb", as_version=4)
+    out.cells = [c for c in out.cells if "import json" in c.source]
+    transport, ip = out.cells[-1].outputs[0]["text"].split()
+    assert transport == kernels.TRANSPORT == "ipc"
+    assert Path(ip).name.startswith("rgo-kernel-") and ip.endswith("-ipc")

@@ -24,6 +24,7 @@ from papermill.translators import PythonTranslator
 
 from rgo.course import release
 from rgo.workbook import ledger, notebook, rules
+from rgo.workbook.kernels import IPCKernelManager
 from rgo.workbook.notebook import ParameterError
 
 NOTEBOOKS = chapter_notebooks()
@@ -284,7 +285,8 @@ def test_every_invalid_value_is_refused_clearly():
     must be a ParameterError that names the parameter and says what is allowed.
     """
     shell = nbformat.v4.new_notebook()
-    client = NotebookClient(shell, kernel_name="python3", timeout=120, resources={"metadata": {"path": str(NOTEBOOK_DIR)}})
+    client = NotebookClient(shell, kernel_name="python3", timeout=120, kernel_manager_class=IPCKernelManager,
+                            resources={"metadata": {"path": str(NOTEBOOK_DIR)}})
     problems, n = [], 0
     with client.setup_kernel():
         # the error's name and message are what is checked; IPython's verbose traceback of each refusal (source

@@ -31,6 +31,9 @@ c = get_config()
 c.CourseDirectory.course_id = "rgo-workbook"
 c.ClearSolutions.code_stub = {CODE_STUB!r}
 c.Execute.timeout = 300
+# the submissions' kernels on Unix sockets (rgo.workbook.kernels): a TCP port taken by another process between
+# jupyter_client's choice and the kernel's bind kills the kernel before it runs a cell
+c.Execute.kernel_manager_class = "rgo.workbook.kernels.IPCKernelManager"
 # nbgrader's gradebook, on SQLAlchemy 2, warns at each autograde that a submission is "not in session" (its own
 # autoflush; the grades are stored all the same): kept out of the teacher's terminal
 import warnings

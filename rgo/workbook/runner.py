@@ -5,10 +5,13 @@
 under a temporary name and renamed only on success.  It adds one last cell to the run that writes
 ``BUILD/deps/<name>.mk`` (:func:`rgo.workbook.runner.write_deps`: the ``rgo`` modules the run imported, the data it read,
 the files it wrote) and removes that cell again from the executed notebook.  The kernel's own chatter on stderr
-(its TCP warning, the interrupt it logs while shutting down) is kept out of the terminal; on success the runner
+(the interrupt it logs while shutting down) is kept out of the terminal; on success the runner
 prints one line, on failure the failing cell's traceback and whatever the kernel printed.
 
 ``python -m rgo runner summary BUILD`` prints the totals over every notebook run recorded in ``BUILD/runs/``.
+
+``python -m rgo recording FILE ...`` (:func:`recording_main`) runs Chapter 8's notebook through papermill on a recording
+of one's own. Every kernel runs on Unix sockets (:mod:`rgo.workbook.kernels`).
 """
 
 from __future__ import annotations
@@ -155,6 +158,8 @@ def run(notebook, target, build, *, timeout=900, parameters=None) -> int:
     """
     import nbformat
     import papermill as pm
+
+    from .kernels import IPCKernelManager
     notebook, target, build = Path(notebook).resolve(), Path(target).resolve(), Path(build).resolve()
     repo = _repo()
     name = target.stem if parameters else notebook.stem     # a second run is named by its target
@@ -176,7 +181,7 @@ def run(notebook, target, build, *, timeout=900, parameters=None) -> int:
         os.dup2(err.fileno(), 2)           # the kernel inherits this stderr
         try:
             pm.execute_notebook(nb, str(tmp), parameters={"output_dir": output_dir, **(parameters or {})},
-                                kernel_name="python3",
+                                kernel_name="python3", kernel_manager_class=IPCKernelManager,
                                 cwd=str(notebook.parent), execution_timeout=timeout, progress_bar=False,
                                 log_output=False, request_save_on_cell_execute=False)
         except pm.PapermillExecutionError as exc:
@@ -366,3 +371,78 @@ def write_deps(name: str, target, deps_dir, repo=None) -> Path:
     tmp.replace(p)
     (d / f"{name}.json").write_text(json.dumps(rec, indent=1) + "\n", encoding="utf-8")
     return p
+
+
+def recording_main(argv=None, prog="python -m rgo recording") -> int:
+    """``python -m rgo recording FILE --u COL --y COL (--t COL | --Ts SECONDS) ...``: run Chapter 8 on a recording.
+
+    The recording is read and checked first (a fault: one line naming the file, the row or column and the problem,
+    exit status 2); then ``notebooks/08_your_recording.ipynb`` runs through papermill with the options as its
+    parameters, and writes into ``--out``: the executed notebook, its figures (``figures/``), ``model.json``,
+    ``controller.json`` and ``controller.h``.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line after ``recording`` (default: ``sys.argv[1:]``).
+    prog : str
+        The command's name, for its messages.
+
+    Returns
+    -------
+    int
+        0 when the chapter ran; 2 for a recording or an option refused; 1 when the chapter stopped (its one line).
+    """
+    import argparse
+    import sys
+
+    from .. import recording
+
+    p = argparse.ArgumentParser(prog=prog, description="the thesis's chain (Chapters 5-7) on a recording of yours")
+    p.add_argument("file", help="a CSV file: one header line, comma-separated numbers")
+    p.add_argument("--u", required=True, help="the input column")
+    p.add_argument("--y", required=True, help="the output column")
+    when = p.add_mutually_exclusive_group(required=True)
+    when.add_argument("--t", help="the time column (s)")
+    when.add_argument("--Ts", type=float, help="the sampling time (s), where the file has no time column")
+    p.add_argument("--orders", type=int, nargs=3, metavar=("NA", "NB", "NK"), help="the ARX structure (default: "
+                   "a scan of na, nb in 2..6 and nk in 1..2, chosen on the validation part)")
+    p.add_argument("--validation", type=float, default=0.5, help="the fraction kept for validation (default 0.5)")
+    p.add_argument("--roots", type=float, nargs="+", help="real closed-loop roots added to the model's own poles "
+                   "(default 0.8 0.7)")
+    p.add_argument("--method", choices=("arx", "oe"), default="arx")
+    p.add_argument("--detrend", choices=("mean", "linear", "none"), default="mean")
+    p.add_argument("--no-integral", action="store_true", help="design without integral action")
+    p.add_argument("--out", default="recording-out", help="the folder written (default recording-out)")
+    a = p.parse_args(argv)
+    try:
+        recording.read(a.file, u=a.u, y=a.y, t=a.t, Ts=a.Ts, detrend=a.detrend)
+    except (recording.RecordingError, ValueError, TypeError, OSError) as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
+        return 2
+    import papermill
+
+    from .kernels import IPCKernelManager
+    notebooks = Path(__file__).resolve().parents[2] / "notebooks"
+    out = Path(a.out).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    params = {"output_dir": str(out), "recording": str(Path(a.file).resolve()), "columns": [a.u, a.y],
+              "t_column": a.t or "", "Ts": a.Ts or 1.0, "detrend": a.detrend,
+              "validation": a.validation, "orders": list(a.orders or []), "method": a.method,
+              "integral": not a.no_integral}
+    if a.roots:
+        params["roots"] = list(a.roots)
+    try:
+        papermill.execute_notebook(str(notebooks / "08_your_recording.ipynb"), str(out / "08_your_recording.ipynb"),
+                                   parameters=params, cwd=str(notebooks), kernel_name="python3", progress_bar=False,
+                                   kernel_manager_class=IPCKernelManager)
+    except papermill.PapermillExecutionError as exc:
+        print(f"{prog}: {a.file}: {exc.ename}: {str(exc.evalue).splitlines()[0] if exc.evalue else ''}",
+              file=sys.stderr)
+        return 1
+    for f in ("model.json", "controller.json", "controller.h"):     # the chapter's exports, into the folder itself
+        (out / "recording" / f).replace(out / f)
+    (out / "recording").rmdir()
+    print(f"{prog}: {a.file}: the chapter ran; {', '.join(sorted(f.name for f in out.iterdir() if f.is_file()))} "
+          f"in {out}")
+    return 0
