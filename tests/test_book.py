@@ -345,3 +345,14 @@ def test_chapter_8_on_the_heat_exchanger_has_a_page_that_says_its_model_does_not
     assert "lite/notebooks/index.html?path=chapters/08_your_recording.ipynb" in page.read_text(encoding="utf-8")
     arm = re.sub(r"<[^>]+>", " ", (BOOK / "chapters" / "08_your_recording.html").read_text(encoding="utf-8"))
     assert "robot-arm.csv" in arm and "exchanger.csv" not in arm
+
+
+def test_the_ledger_table_is_built_without_a_warning():
+    """``make html`` prints no warning of itables': the ledger table's row colours use a DataTables option
+    (``createdRow``) that itables passes on without documenting, and warned about at every build."""
+    import warnings
+
+    from rgo.workbook import book
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert 'id="ledger"' in book.ledger_table(BUILD, {})

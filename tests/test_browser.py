@@ -72,7 +72,7 @@ def _make_lab(target, make_args, work, extra_args=""):
             if proc.poll() is not None or time.monotonic() > deadline:
                 log.flush()
                 pytest.fail(f"`make {target}` did not start:\n{log_path.read_text()[-3000:]}", pytrace=False)
-            time.sleep(0.5)
+            time.sleep(0.1)
     try:
         yield base
     finally:
@@ -192,7 +192,7 @@ def _poll(page, condition, arg=None, timeout_ms=RUN_TIMEOUT_MS, what="the condit
             page.screenshot(path=str(shot))
             pytest.fail(f"timed out after {timeout_ms / 1000:g} s waiting for {what} (screenshot: {shot}; dialogs "
                         f"answered: {getattr(page, 'dialogs_seen', [])})", pytrace=False)
-        page.wait_for_timeout(300)
+        page.wait_for_timeout(100)
 
 
 PANEL = "document.querySelector('.jp-NotebookPanel:not(.lm-mod-hidden)')"

@@ -221,6 +221,8 @@ def ledger_table(build, pages) -> str:
     columns = list(table.columns)
     body = itables.to_html_datatable(
         table, connected=False, allow_html=True, table_id="ledger", maxBytes=0, paging=False, showIndex=False,
+        # createdRow is a DataTables option itables passes on without documenting it: no warning for it
+        warn_on_undocumented_option=False,
         classes="display compact rgo-ledger", style="width:100%", order=[], text_in_header_can_be_selected=False,
         # the browser's own table layout sizes the columns (DataTables' measuring of 492 rows took 0.7 s a load), and
         # each pane counts all claims (cascading the panes cost 1.2 s a load and more at every filter and sort)
