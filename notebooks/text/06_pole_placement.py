@@ -56,21 +56,23 @@ L.claim("6.2-ng", reproduced=case["ng"])
 L.claim("6.2-nt-max", reproduced=case["equations"]);
 
 # %% [markdown]
-# The printed matrix against the one `rgo.design.sylvester` builds, row by row:
+# The printed matrix against the one `rgo.design.sylvester` builds, row by row (rows counted from 1, as in the text:
+# row k holds z⁻ᵏ):
 
 # %%
 M = design.sylvester(A62, B62)
 printed = rgo.data.thesis_table("sylvester_6_2")[[f"c{k}" for k in range(8)]].to_numpy()
 match = []
-for i, row in enumerate(printed):
+for i, row in enumerate(printed, start=1):
     d = np.abs(M - row).max(axis=1)
-    j = int(np.argmin(d))
+    j = int(np.argmin(d)) + 1
     match.append(
-        {"printed row [-]": i, "best matching true row [-]": j, "max difference [-]": d[j], "same position [-]": i == j}
+        {"printed row [-]": i, "best matching true row [-]": j, "max difference [-]": d[j - 1],
+         "same position [-]": i == j}
     )
-missing = sorted(set(range(8)) - {m["best matching true row [-]"] for m in match})
+missing = sorted(set(range(1, 9)) - {m["best matching true row [-]"] for m in match})
 print(case, "\ntrue rows never printed:", missing)
-pd.DataFrame(match)
+pd.DataFrame(match).set_index("printed row [-]")
 
 # %% [markdown]
 # The row-by-row comparison is a finding about the printed matrix, so it goes into the ledger too: how many of the
@@ -87,8 +89,8 @@ L.claim(
     spread=0.0,  # a count
     expect="discrepancy",
     cause="arithmetic",
-    note=f"counting rows from 1 (row k holds z^-k): printed row {repeated[0] + 1} repeats row {repeated[0]} and the "
-    f"row of z^-{missing[0] + 1} is missing, so the rows after the repeat sit one place low",
+    note=f"counting rows from 1 (row k holds z^-k): printed row {repeated[0]} repeats row {repeated[0] - 1} and the "
+    f"row of z^-{missing[0]} is missing, so the rows after the repeat sit one place low",
 )
 L.claim(
     "6.2-sylvester-b4",
@@ -280,11 +282,11 @@ L.claim("6.6-pole-F2-re2", reproduced=pair[1].real)
 L.claim("6.6-pole-F2-im2", reproduced=pair[1].imag)
 pd.DataFrame(
     {
-        "F0, G0 (eq 6.36)": pd.Series(np.round(cl0, 3)),
-        "printed F2, G2 (eq 6.37)": pd.Series(np.round(np.sort_complex(cl2), 3)),
-        "L2-optimal F2, G2": pd.Series(np.round(np.sort_complex(cl2_opt), 3)),
+        "F0, G0 (eq 6.36)": pd.Series([f"{z:.3f}" for z in cl0]),
+        "printed F2, G2 (eq 6.37)": pd.Series([f"{z:.3f}" for z in np.sort_complex(cl2)]),
+        "L2-optimal F2, G2": pd.Series([f"{z:.3f}" for z in np.sort_complex(cl2_opt)]),
     }
-)
+).fillna("").set_axis(range(1, 1 + max(len(cl0), len(cl2), len(cl2_opt)))).rename_axis("pole")
 
 # %% [markdown]
 # Both high-order controllers keep the mismatched loop stable where the minimal-order one does not (a pole at 3.03),
