@@ -9,6 +9,7 @@ figure.  Without a built book or without Chromium the tests are skipped and say 
 set by ``.ci/run``, makes a missing book or browser a failure).
 """
 import functools
+import html
 import html.parser
 import http.server
 import json
@@ -356,3 +357,20 @@ def test_the_ledger_table_is_built_without_a_warning():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert 'id="ledger"' in book.ledger_table(BUILD, {})
+
+
+def test_the_ledger_page_and_the_report_define_every_status_and_basis_where_they_count_them():
+    """The ledger's page and the reviewer's report say what each status and each basis means (``ledger``'s own
+    definitions, the ones the verdicts are made by), beside the counts; and every status and basis the ledger
+    uses is one of those defined."""
+    from rgo.workbook import ledger
+    page = re.sub(r"<[^>]+>", "", (BOOK / "ledger.html").read_text(encoding="utf-8"))
+    page = " ".join(html.unescape(page).replace("\u2019", "'").replace("\u201c", '"').replace("\u201d", '"').split())
+    report = " ".join((BUILD / "REPRODUCING.md").read_text(encoding="utf-8").replace("**", "").split())
+    for name, meaning in {**ledger.STATUS_MEANINGS, **ledger.BASIS_MEANINGS}.items():
+        said = " ".join(f"{name}: {meaning}".replace("`", "").split())
+        assert said in page.replace("`", ""), f"the ledger page does not define {name!r}"
+        assert said in report.replace("`", ""), f"REPRODUCING.md does not define {name!r}"
+    rows = ledger.read(BUILD / "ledger.csv")
+    assert {r["status"] for r in rows} <= set(ledger.STATUS_MEANINGS)
+    assert {r["basis"].split(":")[0] for r in rows} <= set(ledger.BASIS_MEANINGS)

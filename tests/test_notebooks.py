@@ -804,3 +804,62 @@ def test_the_runners_kernel_talks_over_unix_sockets(tmp_path):
     transport, ip = out.cells[-1].outputs[0]["text"].split()
     assert transport == kernels.TRANSPORT == "ipc"
     assert Path(ip).name.startswith("rgo-kernel-") and ip.endswith("-ipc")
+
+
+#: Every sentence of a chapter that states a status (or a count) of claims, and what the ledger must then hold:
+#: (notebook, a phrase of the sentence, the claims it speaks of (a regular expression on the id, or a chapter's
+#: claims other than its reproduced ones: "chapter N, not reproduced"), the status each of them has, their number)
+STATED = [
+    ("03_mechanics", "each is recorded as a `discrepancy` with its likely cause", "chapter 3, not reproduced",
+     "discrepancy", None),
+    ("04b_pi_gains", "so they are\n`unverifiable`", r"4\.8-current-overrun-time", "unverifiable", 1),
+    ("04c_leg_pendulum", "so the ledger records them as unverifiable", r"4\.11-am2[12]-identified", "unverifiable", 2),
+    ("05b_orthosis_identification", "their coefficients are `input`s", r"table-5\.3-model[2-5]-", "input", 36),
+    ("06_pole_placement", "recorded as `input` (used, not checked)", r"table-6-min-[FG]\d$", "input", 10),
+    ("06_pole_placement", "195 printed numbers — is *predicted*",
+     r"table-6-(np\d-[PFG]\d+|np\d-normG|min-normG)\d*$", ("reproduced", "discrepancy"), 195),
+    ("07a_robustness", "edges the thesis quotes are therefore `unverifiable`", r"7\.3-band-(low|high)$",
+     "unverifiable", 2),
+]
+_STATUS_WORDS = re.compile(r"`(reproduced|approximate|discrepancy|unverifiable|input)`s?|records? (them|it|\w+) as "
+                           r"(reproduced|approximate|a discrepancy|discrepancy|unverifiable|input)|\b\d+ printed numbers")
+
+
+def _stated_markdown(stem):
+    return [" ".join(c.source.split()) for c in _read(NOTEBOOK_DIR / f"{stem}.ipynb").cells if c.cell_type == "markdown"]
+
+
+@pytest.mark.notebook
+def test_every_status_a_chapter_states_is_the_ledgers(executed):
+    """A chapter that says in words what the ledger records of some claims (their status, how many) says what the
+    ledger of its thesis run holds: each such sentence is listed in :data:`STATED` with the claims it speaks of, and
+    a chapter's sentence naming a status in backticks, "records them as ..." or a count of printed numbers that is
+    not listed fails too, so that a new one is checked from the start."""
+    out, _ = executed
+    rows = [r for p in sorted((out / "ledger.d").glob("*.csv")) if not p.name.endswith(".run.csv")
+            for r in ledger.read(p)]
+    by_stem = {}
+    for stem, phrase, which, status, count in STATED:
+        by_stem.setdefault(stem, []).append(" ".join(phrase.split()))
+        text = " ".join(_stated_markdown(stem))
+        assert " ".join(phrase.split()) in text, f"{stem}: no longer says {phrase!r}"
+        if which.startswith("chapter "):
+            chapter = which.split()[1].rstrip(",")
+            chosen = [r for r in rows if r["chapter"] == chapter and r["status"] != "reproduced"]
+        else:
+            chosen = [r for r in rows if re.match(which, r["id"])]
+        assert chosen, f"{stem}: no claim matches {which!r}"
+        statuses = (status,) if isinstance(status, str) else status
+        wrong = [(r["id"], r["status"]) for r in chosen if r["status"] not in statuses]
+        assert not wrong, f"{stem} says {phrase!r}, but the ledger has {wrong[:5]}"
+        if status == "discrepancy":
+            assert all(r["cause"] for r in chosen), f"{stem}: a discrepancy without a cause"
+        if count is not None:
+            assert len(chosen) == count, f"{stem} says {phrase!r} of {count} claims; the ledger has {len(chosen)}"
+    for p in NOTEBOOKS:
+        if p.parent != NOTEBOOK_DIR:
+            continue
+        for cell in _stated_markdown(p.stem):
+            if _STATUS_WORDS.search(cell):
+                assert any(ph in cell for ph in by_stem.get(p.stem, [])), \
+                    f"{p.stem} states a status the test does not check (add it to STATED): {cell[:200]!r}"

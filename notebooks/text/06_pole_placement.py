@@ -319,10 +319,10 @@ figures.save_figure(fig, "6.x1", output_dir);
 # printed four-decimal model, the minimal-order G0 comes out within 1.5·10⁻³ of Table 6.1 but not digit for digit: the
 # controller is sensitive to the rounding of the model, whose A(1) is only 0.0073. The thesis designed on its unrounded
 # identified model. `rgo.design.reconstruct_plant` finds a model that prints exactly as Table 5.3's row 1 (every
-# coefficient within ±0.00005) and whose minimal-order design gives the printed F0 and G0; those nine numbers are then
-# *used*, and recorded as `input` (used, not checked). The reconstruction concerns the plant, so it always uses the thesis's T; the
+# coefficient within ±0.00005) and whose minimal-order design gives the printed F0 and G0; those nine numbers (ten
+# entries of Table 6.1 with F0's leading 1) are then *used*, and recorded as `input` (used, not checked). The reconstruction concerns the plant, so it always uses the thesis's T; the
 # controllers are then designed for the roots of the parameters cell (the thesis's, unless you changed them). Everything else in Tables 6.1–6.3 — the Youla parameters P, F, G and ‖G‖₂
-# for n_p = 0…7, 196 printed numbers — is *predicted* from that model and checked to the printed digit and the
+# for n_p = 0…7 and ‖G0‖₂, 195 printed numbers — is *predicted* from that model and checked to the printed digit and the
 # rounding of the nine numbers it is fitted to.
 
 # %%
