@@ -449,3 +449,15 @@ def test_after_a_faster_design_the_curves_still_reach_the_end_of_the_time_axis_t
     for key in ("y", "u"):
         t = explorer.picture.lines[key].get_data()[0]
         assert t[-1] >= end - 0.04 - 1e-9, (key, t[-1], end)
+
+
+def test_the_sliders_span_the_area_name_their_unit_and_take_a_typed_value():
+    """A slider's track spans the explorer's width (at its old 124 px, 3 px moved a root by 0.05), its name is
+    shown in full beside it, the angle says it is in degrees, and its number is one a student can type into
+    (ipywidgets' readout)."""
+    e = explore.Explorer(data.closed_loop_roots(), 6, 1)
+    sliders = [s for k, s in e.sliders.items() if k != "model"]
+    assert all(s.layout.width == "95%" and s.style.description_width == "8em" and s.readout for s in sliders)
+    assert [s.description for k, s in e.sliders.items() if k.startswith("ang")] == ["pair 1 angle (°)"]
+    e.sliders["r1"].value = 0.905                      # a typed value is the design's
+    assert e.drawn[0][0] == pytest.approx(0.905)

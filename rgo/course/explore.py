@@ -638,14 +638,18 @@ class Explorer(W.VBox):
         roots = [complex(r) for r in roots]
         real = [r.real for r in roots if abs(r.imag) < 1e-12]
         pairs = [r for r in roots if r.imag > 1e-12]
+        # a track as wide as the area (a root's step of 0.01 is then a few pixels, not a third of one), the name
+        # in full beside it; a slider's number is typed into (ipywidgets' readout takes a value), the angle in degrees
+        def wide():
+            return dict(layout=W.Layout(width="95%"), style={"description_width": "8em"})
         sliders = {f"r{i + 1}": W.FloatSlider(value=v, min=-ROOT_MAX, max=ROOT_MAX, step=0.01,
-                                              description=f"real root {i + 1}") for i, v in enumerate(real)}
+                                              description=f"real root {i + 1}", **wide()) for i, v in enumerate(real)}
         for k, z in enumerate(pairs, start=1):
             sliders[f"mag{k}"] = W.FloatSlider(value=abs(z), min=0.0, max=ROOT_MAX, step=0.001, readout_format=".3f",
-                                               description=f"pair {k} |z|")
+                                               description=f"pair {k} |z|", **wide())
             sliders[f"ang{k}"] = W.FloatSlider(value=float(np.degrees(np.angle(z))), min=0, max=180, step=0.1,
-                                               readout_format=".1f", description=f"pair {k} angle")
-        sliders["n_p"] = W.IntSlider(value=n_p, min=-1, max=max(7, n_p), description="n_p")
+                                               readout_format=".1f", description=f"pair {k} angle (°)", **wide())
+        sliders["n_p"] = W.IntSlider(value=n_p, min=-1, max=max(7, n_p), description="n_p", **wide())
         options = ([(plant.name, plant)] if plant is not None else []) + [(f"model {k}", k) for k in range(1, 6)]
         sliders["model"] = W.Dropdown(options=options, value=model, description="plant")
         self.sliders, self._pairs = sliders, len(pairs)

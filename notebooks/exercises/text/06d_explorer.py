@@ -15,7 +15,8 @@
 # give keeps the dominant (slowest) ones, leaves the fastest at the origin, greys their sliders out and says so. An
 # open-loop unstable plant is fine: the margins line then says how many poles lie outside the unit circle and how
 # often the Nyquist curve encircles −1. The step plot's length follows the slowest root, and the first design is the
-# given one exactly (the sliders move from it).
+# given one exactly (the sliders move from it). A slider's number can be typed into: click it, type a value, press
+# Enter (the angles are in degrees).
 #
 # The sliders work wherever this notebook runs with a live kernel: in the live book (this page's "Open the live
 # explorer" opens them in your browser with one click) and in JupyterLab. Run without a live kernel, the same plots
