@@ -445,3 +445,16 @@ def test_work_in_a_live_notebook_is_kept_across_a_reload_and_goes_home_by_downlo
     assert any(marker in "".join(c["source"]) for c in nb["cells"]), "the downloaded notebook lacks the edit"
     _record("kept", saved_s=saved_s)
 
+
+
+def test_the_live_notebooks_show_no_trust_button_and_no_checkpoint_line():
+    """Every settings file of the live book switches off Notebook's "Not Trusted" button and its "Last Checkpoint"
+    line (the build's time, kept after every autosave, read by a student as "not saved"), and the plugins it names
+    are the live book's own (a renamed plugin would leave them on without a word)."""
+    names = ("@jupyter-notebook/notebook-extension:trusted", "@jupyter-notebook/notebook-extension:checkpoints")
+    for p in LITE.rglob("jupyter-lite.json"):
+        disabled = json.loads(p.read_text(encoding="utf-8")).get("jupyter-config-data", {}).get("disabledExtensions")
+        if disabled is not None:
+            assert set(names) <= set(disabled), p
+    bundles = " ".join(f.read_text(encoding="utf-8", errors="replace") for f in (LITE / "build").glob("*.js"))
+    assert all(f'"{n}"' in bundles for n in names)

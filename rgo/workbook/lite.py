@@ -539,7 +539,12 @@ def assemble(parts, repo, static, cache) -> dict:
 
 #: The kernel's settings: Pyodide from the site, never from PyPI, and everything a notebook needs loaded as it starts.
 SETTINGS = {"jupyter-lite-schema-version": 0, "jupyter-config-data": {
-    "appName": "rgo workbook, live", "disabledExtensions": ["@jupyterlite/application-extension:logo"],
+    # no "Not Trusted" button (the book's own notebooks, whose outputs a reader's kernel makes, need no trust) and no
+    # "Last Checkpoint" line (it gives the build's time and keeps it after every autosave: a reader took it to mean
+    # their edits were not saved)
+    "appName": "rgo workbook, live", "disabledExtensions": ["@jupyterlite/application-extension:logo",
+                                                            "@jupyter-notebook/notebook-extension:trusted",
+                                                            "@jupyter-notebook/notebook-extension:checkpoints"],
     # every cell stays on the page (JupyterLab's windowing would drop those out of view): find-in-page works; an edit
     # is saved into the browser's storage within two seconds (autosave; JupyterLab's default is two minutes); and
     # the File menu has Download, which takes the notebook home (only the file browser's context menu had it)
