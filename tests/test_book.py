@@ -240,6 +240,11 @@ def test_ledger_is_the_library_table_full_width_and_filters_to_its_discrepancies
     assert page.locator("table#ledger tbody tr").count() == len(rows), "every claim on one page"
     width = page.evaluate("() => [document.querySelector('table#ledger').getBoundingClientRect().width, innerWidth]")
     assert width[0] > 0.85 * width[1], f"the table is {width[0]:.0f} px wide in a {width[1]} px window"
+    # every column on screen, none off to the right behind a sideways scrollbar below all the rows
+    right = page.evaluate("""() => [Math.max(...[...document.querySelectorAll('table#ledger thead th')].map(
+        th => th.getBoundingClientRect().right)), document.querySelector('table#ledger').parentElement
+        .getBoundingClientRect().right]""")
+    assert right[0] <= right[1] + 1, f"the ledger's last column ends at {right[0]:.0f} px, its box at {right[1]:.0f}"
     _pane_pick(page, "status", "discrepancy")
     shown = page.locator("table#ledger tbody tr").count()
     assert shown == sum(r["status"] == "discrepancy" for r in rows) > 0
