@@ -33,6 +33,7 @@ from test_browser import ALL_RUN, CHECK_TEXT, PANEL, STARTED, _explorer_js, _exp
 
 from rgo import data
 from rgo.course import explore
+from rgo.workbook import lite
 
 BUILD = Path(os.environ["RGO_BUILD"]) if os.environ.get("RGO_BUILD") else None
 LITE = BUILD / "html" / "lite" if BUILD else None
@@ -76,7 +77,7 @@ def served():
 
 def _context(chromium, served):
     """A browser context on the served book that records, in ``outside``, every request to another host."""
-    ctx = chromium.new_context(viewport={"width": 1300, "height": 950})
+    ctx = chromium.new_context(viewport={"width": 1400, "height": 900})
     ctx.outside = []
     ctx.on("request", lambda r: ctx.outside.append(r.url)
            if not r.url.startswith((served, "data:", "blob:", "about:")) else None)
@@ -141,6 +142,8 @@ def lab_kernel(chromium, served):
     _poll(page, f"() => !!{PANEL}", timeout_ms=60_000, what=f"{ASSIGNMENT} to open in the live book")
     assert page.evaluate("() => !!window.jupyterapp"), "the live book's page has no window.jupyterapp"
     _poll(page, IDLE, timeout_ms=90_000, what=f"the Pyodide kernel of {ASSIGNMENT} to be ready")
+    _poll(page, f"() => !document.getElementById('{lite.WAIT_MARK}')", timeout_ms=10_000,
+          what="the live notebook's loading message to go once its kernel is idle")
     page.remove_listener("console", record)
     state = {"page": page, "ready_s": time.monotonic() - t0, "used": False, "context": ctx,
              "dirty_at_open": page.evaluate(DIRTY), "open_errors": errors}
@@ -209,6 +212,18 @@ def _run_on_lab_kernel(lab, notebook):
     return cells, lab["page"].evaluate(RUN_CELLS, [cells, _folder(notebook)])
 
 
+def _waiting_said(page, t0, words):
+    """Within 3 s of the click on a live link, the page says in a box of its own what it is loading and how long
+    that takes (rgo.workbook.lite.WAITING), not only in the notebook's status bar."""
+    box = page.locator(f"#{lite.WAIT_MARK}")
+    box.wait_for(state="visible", timeout=30_000)
+    seen = time.monotonic() - t0
+    text = box.inner_text()
+    assert words in text and " s " in text.replace(",", " "), f"the loading message says {text!r}"
+    assert seen <= 3.0, f"the loading message showed {seen:.1f} s after the click"
+    _record(f"loading message {page.viewport_size['width']} px", shown_s=seen)
+
+
 def test_the_book_links_each_page_to_its_live_notebook():
     """Every chapter, assignment and the explorer: its page links its notebook in the live book, which has it (a
     chapter's second run on other data, 08_your_recording-exchanger, links its chapter)."""
@@ -255,6 +270,7 @@ def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live
     page.goto(base + "exercises/06d_explorer.html")
     t0 = time.monotonic()
     page.get_by_role("link", name="▶ Open the live explorer").click()
+    _waiting_said(page, t0, "then the explorer")
     # the explorer, or an error: a traceback in the console's output ends the wait at once (matplotlib's note
     # that it builds its font cache comes on stderr too, and is no error)
     failed = f"[...{CONSOLE}.querySelectorAll('.jp-OutputArea-output')].some(e => /Traceback|Error:/.test(e.innerText))"
@@ -263,6 +279,8 @@ def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live
     assert not page.evaluate(f"() => {failed}"), "the live explorer failed: " + \
         page.locator(".jp-CodeConsole .jp-OutputArea").last.inner_text()[-1500:]
     ready = time.monotonic() - t0
+    _poll(page, f"() => !document.getElementById('{lite.WAIT_MARK}')", timeout_ms=10_000,
+          what="the live explorer's loading message to go once the explorer is drawn")
     console = page.locator(".jp-CodeConsole")
     line = console.locator(".rgo-explorer .widget-html").first
     _poll(page, _explorer_js(CONSOLE)["line"], "margins:", what="the live explorer's margins line")
@@ -353,7 +371,9 @@ def test_a_live_notebook_is_readable_on_a_phone(chromium, served):
     try:
         page = ctx.new_page()
         page.goto(served + "chapters/06_pole_placement.html")
+        t0 = time.monotonic()
         page.get_by_role("link", name="▶ Run this chapter in your browser").click()
+        _waiting_said(page, t0, "Starting Python in your browser")
         page.wait_for_url("**/lite/notebooks/index.html?path=chapters/06_pole_placement.ipynb")
         _poll(page, f"() => !!{PANEL} && {PANEL}.querySelectorAll('.jp-Cell').length > 10", timeout_ms=60_000,
               what="the live chapter's cells on a phone")

@@ -652,6 +652,53 @@ def _boot_from_the_site(out):
             p.write_text(json.dumps(config, indent=1), encoding="utf-8")
 
 
+#: What a live page says from its first paint until it is ready (the notebook's kernel idle, the explorer drawn, or
+#: an error shown): what is loading and roughly how long it takes, where the reader looks, not only in the status
+#: bar. (app folder -> (the message, the JavaScript expression that is true once the page is ready))
+WAITING = {
+    "notebooks": ("Starting Python in your browser: numpy, scipy, matplotlib, python-control and rgo load into "
+                  "this page, usually in 10–30 s the first time, less on a later visit. You can read and edit "
+                  "meanwhile.",
+                  # idle with a kernel: the notebook says "No Kernel", idle, for a moment before its kernel starts
+                  "(function () { var i = document.querySelector('.jp-Notebook-ExecutionIndicator'), "
+                  "n = document.querySelector('.jp-Toolbar-kernelName'); return !!i && !!n && "
+                  "i.getAttribute('data-status') === 'idle' && /\\S/.test(n.textContent) && "
+                  "!/No Kernel/.test(n.textContent); })()"),
+    "repl": ("Starting Python in your browser, then the explorer: numpy, scipy, matplotlib, python-control and "
+             "rgo load into this page, usually in 15–40 s the first time, less on a later visit.",
+             "!!document.querySelector(\".rgo-explorer img, "
+             ".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']\")"),
+}
+WAIT_MARK = "rgo-wait"
+
+
+def _waiting_message(out):
+    """Put :data:`WAITING`'s message into each live app's page (``notebooks/index.html``, ``repl/index.html``): a box
+    in the page from its first paint, which says how long the reader has waited and goes once the page is ready."""
+    import html as _html
+    for app, (message, ready) in WAITING.items():
+        page = Path(out) / app / "index.html"
+        if not page.is_file():
+            continue
+        text = page.read_text(encoding="utf-8")
+        if WAIT_MARK in text:
+            continue
+        box = (f'<div id="{WAIT_MARK}" role="status" aria-live="polite" style="position:fixed;left:50%;bottom:1.2em;'
+               "transform:translateX(-50%);z-index:10000;max-width:min(92vw,34em);background:#fffbe6;color:#222;"
+               "border:1px solid #d9b400;border-radius:6px;padding:0.7em 1em;font:14px/1.45 system-ui,sans-serif;"
+               f'box-shadow:0 2px 10px rgba(0,0,0,.18)"><b>Loading…</b> {_html.escape(message)} '
+               '<span class="rgo-wait-s"></span></div>\n'
+               "<script>(function () {\n"
+               f"  var box = document.getElementById({WAIT_MARK!r}), t0 = Date.now();\n"
+               f"  var ready = function () {{ return {ready}; }};\n"
+               "  var timer = setInterval(function () {\n"
+               "    if (ready()) { box.remove(); clearInterval(timer); return; }\n"
+               "    box.querySelector('.rgo-wait-s').textContent = '(' + Math.round((Date.now() - t0) / 1000) + ' s)';\n"
+               "  }, 250);\n"
+               "})();</script>\n")
+        page.write_text(text.replace("</body>", box + "</body>", 1), encoding="utf-8")
+
+
 def build(repo, build_dir, out, cache) -> Path:
     """Build the live book into ``out`` (``build/html/lite``).
 
@@ -700,6 +747,7 @@ def build(repo, build_dir, out, cache) -> Path:
         raise LiteError("jupyter lite build failed: " + " | ".join(tail))
     _no_outside_fonts(out)
     _boot_from_the_site(out)
+    _waiting_message(out)
     return out
 
 
