@@ -245,6 +245,12 @@ def test_the_live_kernel_starts_on_the_sites_own_start_and_matplotlib_has_its_fo
     assert urls == {"./static/pyodide/rgo-boot.js"}, urls
     boot = (LITE / "static" / "pyodide" / "rgo-boot.js").read_text(encoding="utf-8")
     assert "importScripts(options.indexURL + \"pyodide.js\")" in boot
+    # once loaded, the stack a chapter's first cell imports is imported too (that cell took 3.7-8.9 s after the
+    # load), in a namespace of its own (the notebook's stays empty)
+    options = [s["jupyter-config-data"]["litePluginSettings"][plugin]["loadPyodideOptions"] for s in settings
+               if plugin in s.get("jupyter-config-data", {}).get("litePluginSettings", {})]
+    assert options and all(o["backgroundImports"] == lite.BACKGROUND_IMPORTS for o in options)
+    assert "{ globals: pyodide.toPy({}) }" in boot and "backgroundImports = []" in boot
     lock = json.loads((LITE / "static" / "pyodide" / "pyodide-lock.json").read_text(encoding="utf-8"))
     wheel = LITE / "static" / "pyodide" / lock["packages"]["matplotlib"]["file_name"]
     with zipfile.ZipFile(wheel) as z:

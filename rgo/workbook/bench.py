@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
 import os
 import subprocess
 import sys
@@ -321,13 +322,54 @@ def _live_click(context, base, page_path, ready_js, limit_s=300.0) -> float:
         page.close()
 
 
+#: run one cell's code on the live notebook's kernel; its status and seconds (window.jupyterapp: exposeAppInBrowser)
+_RUN_ONE = """async ([code]) => { const k = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
+    const t0 = performance.now(); const reply = await k.requestExecute({code, store_history: false}).done;
+    return [reply.content.status, (performance.now() - t0) / 1000]; }"""
+
+
+def _first_cell(context, base, limit_s=300.0) -> float:
+    """Seconds Chapter 6's first computing cell (its imports) takes in the live book once the stack has loaded (the
+    console's "imported in" line of the site's start of Pyodide), its parameters cell run before it."""
+    import nbformat
+
+    def expose(route):
+        response = route.fetch()
+        config = json.loads(response.text())
+        config.setdefault("jupyter-config-data", {})["exposeAppInBrowser"] = "true"
+        route.fulfill(response=response, body=json.dumps(config))
+    code = [c.source for c in nbformat.read(REPO / "notebooks" / "06_pole_placement.ipynb", as_version=4).cells
+            if c.cell_type == "code"][:2]
+    page = context.new_page()
+    try:
+        page.route("**/jupyter-lite.json", expose)
+        said = []
+        page.on("console", lambda m: said.append(m.text) if m.text.startswith("rgo: ") else None)
+        page.goto(base + "lite/notebooks/index.html?path=chapters/06_pole_placement.ipynb")
+        deadline = time.monotonic() + limit_s
+        while not any(" imported in " in t or " failed" in t for t in said):
+            if time.monotonic() > deadline:
+                raise RuntimeError("the live book's stack did not load")
+            page.wait_for_timeout(100)
+        page.wait_for_function("() => window.jupyterapp.shell.currentWidget.sessionContext.kernelDisplayStatus "
+                               "=== 'idle'", timeout=limit_s * 1000)
+        status, _ = page.evaluate(_RUN_ONE, [code[0]])
+        status2, seconds = page.evaluate(_RUN_ONE, [code[1]])
+        if (status, status2) != ("ok", "ok"):
+            raise RuntimeError(f"Chapter 6's first cells failed live: {status}, {status2}")
+        return seconds
+    finally:
+        page.close()
+
+
 def live_times(html, runs=3) -> dict:
     """The live book's start times in Debian's Chromium (Playwright), the book served from 127.0.0.1.
 
     Each run starts a browser profile of its own (an empty cache): the click on Chapter 6's live link to its kernel
     idle (``kernel``), then the same click again in the same profile (``warm``: a second visit, the cache warm),
     then, in another fresh profile, the click on the explorer's page to the live explorer's first picture
-    (``explorer``).
+    (``explorer``); then, in a third, Chapter 6's first computing cell once the stack has loaded (``first``,
+    :func:`_first_cell`; issue 46's target: 2 T0).
 
     Parameters
     ----------
@@ -339,7 +381,7 @@ def live_times(html, runs=3) -> dict:
     Returns
     -------
     dict
-        ``kernel``, ``warm``, ``explorer``: lists of seconds.
+        ``kernel``, ``warm``, ``explorer``, ``first``: lists of seconds.
 
     Raises
     ------
@@ -369,7 +411,7 @@ def live_times(html, runs=3) -> dict:
     server = Server(("127.0.0.1", 0), functools.partial(Quiet, directory=str(html)))
     threading.Thread(target=server.serve_forever, daemon=True).start()
     base = f"http://127.0.0.1:{server.server_address[1]}/"
-    times = {"kernel": [], "warm": [], "explorer": []}
+    times = {"kernel": [], "warm": [], "explorer": [], "first": []}
     try:
         with sync_playwright() as p, tempfile.TemporaryDirectory() as tmp:
             def profile(name):
@@ -385,6 +427,9 @@ def live_times(html, runs=3) -> dict:
                 page_path, ready, _ = LIVE["explorer"]
                 times["explorer"].append(_live_click(ctx, base, page_path, ready))
                 ctx.close()
+                ctx = profile(f"first{i}")
+                times["first"].append(_first_cell(ctx, base))
+                ctx.close()
     finally:
         server.shutdown()
     return times
@@ -393,7 +438,8 @@ def live_times(html, runs=3) -> dict:
 def live_rows(html, t0, runs=3) -> list[dict]:
     """The live book's start times (:func:`live_times`) on a quiet machine and with the other core busy (a second
     process spinning), as rows of bench.csv: the median of ``runs`` with every run in the note, and the target
-    (issue 34: kernel ready 10 s, the explorer's first picture 12 s, a warm second visit 6 s; twice that busy).
+    (issue 34: kernel ready 10 s, the explorer's first picture 12 s, a warm second visit 6 s; issue 46: Chapter 6's
+    first cell once the stack has loaded 2 T0; twice that busy).
 
     Parameters
     ----------
@@ -412,8 +458,10 @@ def live_rows(html, t0, runs=3) -> list[dict]:
     import statistics
     names = {"kernel": "live: kernel ready, from the click on Chapter 6's live link",
              "warm": "live: kernel ready, a second visit (the browser's cache warm)",
-             "explorer": "live: the explorer's first picture, from the click on its page"}
-    targets = {"kernel": LIVE["kernel"][2], "warm": LIVE_WARM_TARGET_S, "explorer": LIVE["explorer"][2]}
+             "explorer": "live: the explorer's first picture, from the click on its page",
+             "first": "live: Chapter 6's first computing cell (its imports), the stack loaded"}
+    targets = {"kernel": LIVE["kernel"][2], "warm": LIVE_WARM_TARGET_S, "explorer": LIVE["explorer"][2],
+               "first": 2 * t0}
     rows = []
     for busy in (False, True):
         spinner = subprocess.Popen([sys.executable, "-c", "while True: pass"]) if busy else None
@@ -428,11 +476,12 @@ def live_rows(html, t0, runs=3) -> list[dict]:
         for key, name in names.items():
             median = statistics.median(times[key])
             target = targets[key] * (2 if busy else 1)
-            runs_text = ", ".join(f"{x:.1f}" for x in times[key])
+            runs_text = ", ".join(f"{x:.2f}" if key == "first" else f"{x:.1f}" for x in times[key])
             rows.append(_row(f"{name}, {'the other core busy' if busy else 'quiet'}", median, t0,
-                             target=f"{target:g}", note=f"median of {len(times[key])} runs ({runs_text} s) in "
-                             f"Chromium; target {target:g} s (issue 34)"))
-            print(f"{rows[-1]['what']}: {median:.1f} s = {median / t0:.2f} T0 (runs {runs_text} s; target {target:g} s)")
+                             target=f"{target:.3g}", note=f"median of {len(times[key])} runs ({runs_text} s) in "
+                             f"Chromium; target {target:.3g} s (issue {46 if key == 'first' else 34})"))
+            print(f"{rows[-1]['what']}: {median:.2f} s = {median / t0:.2f} T0 (runs {runs_text} s; "
+                  f"target {target:.3g} s)")
     return rows
 
 

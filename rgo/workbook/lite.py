@@ -64,6 +64,13 @@ PRELOAD = ["micropip", "piplite", "ssl", "sqlite3", "ipykernel", "comm", "pyodid
 #: the load is done waits for it (Pyodide's package loader takes one load at a time), as it would have waited for
 #: its own load.
 BACKGROUND = ["rgo"]
+#: What the kernel imports once :data:`BACKGROUND` is loaded, still while the student reads: what a chapter's first
+#: cell and the explorer import (the kernel has set matplotlib's inline backend by then, in ``MPLBACKEND``). A cell
+#: run before that waits for it, as it would have waited for its own imports.
+BACKGROUND_IMPORTS = ["numpy", "scipy.linalg", "scipy.signal", "scipy.optimize", "pandas", "matplotlib.pyplot",
+                      "control", "rgo", "rgo.design", "rgo.robust", "rgo.poly", "rgo.workbook.figures",
+                      "rgo.workbook.ledger", "rgo.workbook.notebook", "ipywidgets", "rgo.course.explore",
+                      "rgo.course.grade"]
 #: The site's start of Pyodide (``static/pyodide/rgo-boot.js``, the kernel's ``pyodideUrl``): the kernel's worker
 #: runs it in place of ``pyodide.js``. Its ``loadPyodide`` loads Pyodide's own script beside it and starts Pyodide
 #: with the kernel's packages (:data:`PRELOAD`); once the kernel has imported itself (its ``import pyodide_kernel``
@@ -78,7 +85,7 @@ BOOT_SCRIPT = r"""// rgo.workbook.lite: Pyodide for the live book's kernel, rgo'
 (function () {
   self.loadPyodide = async function (options) {
     importScripts(options.indexURL + "pyodide.js");     // Pyodide's own loadPyodide, in place of this one
-    const { backgroundPackages = [], ...rest } = options;
+    const { backgroundPackages = [], backgroundImports = [], ...rest } = options;
     const pyodide = await self.loadPyodide(rest);
     if (!backgroundPackages.length) return pyodide;
     const run = pyodide.runPythonAsync.bind(pyodide);
@@ -90,8 +97,21 @@ BOOT_SCRIPT = r"""// rgo.workbook.lite: Pyodide for the live book's kernel, rgo'
         setTimeout(() => {
           const t0 = performance.now();
           pyodide.loadPackage(backgroundPackages, { messageCallback: () => {} }).then(
-            () => console.info(`rgo: ${backgroundPackages.join(", ")} and what they import loaded in ` +
-                               `${((performance.now() - t0) / 1000).toFixed(1)} s, after the kernel's start`),
+            () => {
+              console.info(`rgo: ${backgroundPackages.join(", ")} and what they import loaded in ` +
+                           `${((performance.now() - t0) / 1000).toFixed(1)} s, after the kernel's start`);
+              if (!backgroundImports.length) return;
+              // then imported, in a namespace of their own (the notebook's stays empty): a first cell's imports
+              // are then found in sys.modules instead of being run (4-9 s of module code in Pyodide)
+              const t1 = performance.now();
+              const code = "import importlib\nfor _m in " + JSON.stringify(backgroundImports) +
+                           ":\n    importlib.import_module(_m)\n";
+              return run(code, { globals: pyodide.toPy({}) }).then(
+                () => console.info(`rgo: ${backgroundImports.join(", ")} imported in ` +
+                                   `${((performance.now() - t1) / 1000).toFixed(1)} s, after the load`),
+                (e) => console.warn(`rgo: importing ${backgroundImports.join(", ")} failed (an import will say ` +
+                                    `why): ${e}`));
+            },
             (e) => console.warn(`rgo: loading ${backgroundPackages.join(", ")} failed (an import will say why): ${e}`));
         }, 0);
       }
@@ -554,7 +574,8 @@ SETTINGS = {"jupyter-lite-schema-version": 0, "jupyter-config-data": {
                               {"id": "jp-mainmenu-file", "items": [{"command": "docmanager:download", "rank": 3}]}]}},
     "litePluginSettings": {KERNEL_PLUGIN: {
         "pyodideUrl": BOOT_URL, "disablePyPIFallback": True,
-        "loadPyodideOptions": {"packages": PRELOAD, "backgroundPackages": BACKGROUND}}}}}
+        "loadPyodideOptions": {"packages": PRELOAD, "backgroundPackages": BACKGROUND,
+                               "backgroundImports": BACKGROUND_IMPORTS}}}}}
 
 
 def contents(repo, build, into) -> list[Path]:
