@@ -144,6 +144,7 @@ def lab_kernel(chromium, served):
     _poll(page, IDLE, timeout_ms=90_000, what=f"the Pyodide kernel of {ASSIGNMENT} to be ready")
     _poll(page, f"() => !document.getElementById('{lite.WAIT_MARK}')", timeout_ms=10_000,
           what="the live notebook's loading message to go once its kernel is idle")
+    assert not page.locator(f"#{lite.STATE_MARK}").is_visible(), "the phone's kernel line shows on a desktop"
     page.remove_listener("console", record)
     state = {"page": page, "ready_s": time.monotonic() - t0, "used": False, "context": ctx,
              "dirty_at_open": page.evaluate(DIRTY), "open_errors": errors}
@@ -385,6 +386,13 @@ def test_a_live_notebook_is_readable_on_a_phone(chromium, served):
               what="the live chapter's cells on a phone")
         assert page.evaluate("() => document.documentElement.scrollWidth") <= 390, "the live notebook scrolls sideways"
         assert page.locator(".jp-FileBrowser:visible").count() == 0, "a file browser takes the phone's width"
+        # the notebook's name and its kernel's state, on screen (Notebook's toolbar folds them away on a phone)
+        state = page.locator(f"#{lite.STATE_MARK}")
+        _poll(page, f"() => /Python (starting|idle|busy)$/.test(document.getElementById('{lite.STATE_MARK}')"
+              ".textContent)", timeout_ms=30_000, what="the kernel's state on the phone")
+        assert state.is_visible() and state.inner_text().startswith("06_pole_placement · Python "), state.inner_text()
+        box = state.bounding_box()
+        assert 0 <= box["x"] and box["x"] + box["width"] <= 390 and box["y"] + box["height"] <= 844, box
         left, width = page.evaluate(f"""() => {{ const r = {PANEL}.querySelector('.jp-Cell .jp-InputArea')
             .getBoundingClientRect(); return [r.left, r.width]; }}""")
         assert left >= 0 and width >= 0.8 * 390 - 40, f"the cells are {width:.0f} px wide at {left:.0f} px"

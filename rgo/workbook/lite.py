@@ -717,7 +717,33 @@ def _waiting_message(out):
                "    box.querySelector('.rgo-wait-s').textContent = '(' + Math.round((Date.now() - t0) / 1000) + ' s)';\n"
                "  }, 250);\n"
                "})();</script>\n")
+        if app == "notebooks":
+            box += STATE_PILL
         page.write_text(text.replace("</body>", box + "</body>", 1), encoding="utf-8")
+
+
+#: On a phone, Notebook's toolbar folds the kernel's state into its "..." menu and shows no title: a line of the
+#: page's own, at its foot, names the notebook and says what its kernel is doing (its execution indicator's state).
+STATE_MARK = "rgo-state"
+STATE_PILL = (f'<style>#{STATE_MARK} {{ display: none; }} @media (max-width: 700px) {{ #{STATE_MARK} {{ display: block; '
+              "position: fixed; right: 6px; bottom: 6px; z-index: 9999; max-width: 70vw; overflow: hidden; "
+              "text-overflow: ellipsis; white-space: nowrap; background: #f3f3f3; color: #222; border: 1px solid "
+              "#bbb; border-radius: 10px; padding: 2px 8px; font: 12px/1.4 system-ui, sans-serif; } }</style>\n"
+              f'<div id="{STATE_MARK}" role="status"></div>\n'
+              "<script>(function () {\n"
+              f"  var pill = document.getElementById({STATE_MARK!r});\n"
+              "  var path = new URLSearchParams(location.search).get('path') || '';\n"
+              "  var name = path.split('/').pop().replace(/[.]ipynb$/, '');\n"
+              "  var words = {idle: 'idle', busy: 'busy', connecting: 'starting', unknown: 'starting', "
+              "starting: 'starting', restarting: 'restarting', dead: 'stopped'};\n"
+              "  setInterval(function () {\n"
+              "    var i = document.querySelector('.jp-Notebook-ExecutionIndicator');\n"
+              "    var n = document.querySelector('.jp-Toolbar-kernelName');\n"
+              "    var s = i ? i.getAttribute('data-status') : null;\n"
+              "    var state = !n || /No Kernel/.test(n.textContent) || !s ? 'starting' : (words[s] || s);\n"
+              "    pill.textContent = name + ' · Python ' + state;\n"
+              "  }, 500);\n"
+              "})();</script>\n")
 
 
 def build(repo, build_dir, out, cache) -> Path:
