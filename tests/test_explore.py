@@ -461,3 +461,14 @@ def test_the_sliders_span_the_area_name_their_unit_and_take_a_typed_value():
     assert [s.description for k, s in e.sliders.items() if k.startswith("ang")] == ["pair 1 angle (°)"]
     e.sliders["r1"].value = 0.905                      # a typed value is the design's
     assert e.drawn[0][0] == pytest.approx(0.905)
+
+
+def test_on_a_phone_the_picture_keeps_a_readable_width_and_the_controls_the_screen():
+    """The explorer's last child styles it on a narrow screen: the six plots' picture keeps 720 px (shrunk to a
+    phone's 360 px its labels could not be read) in an area that scrolls sideways, the sliders and the plant menu
+    stay within the screen's width (95 %), and the line stays the explorer's first HTML widget."""
+    e = explore.Explorer(data.closed_loop_roots(), 6, 1)
+    last = e.children[-1]
+    assert last.value == explore.PHONE_CSS and "@media (max-width: 700px)" in last.value and "720px" in last.value
+    assert [c for c in e.children if type(c).__name__ == "HTML"][0] is e.line
+    assert e.sliders["model"].layout.width == "95%" and e.own.layout.width == "95%"

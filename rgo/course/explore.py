@@ -592,6 +592,14 @@ def draw(roots, n_p=None, model=1, seconds=None):
 _PRE = "<pre style='white-space: pre-wrap; word-break: normal; overflow-wrap: break-word'>"
 
 
+#: The explorer on a narrow screen (a phone): its picture of six plots keeps a readable width (at the screen's 360 px
+#: its labels could not be read) and the explorer's area scrolls sideways to it, its controls staying within the
+#: screen; the plant box's example and the menu keep their width. (The last child of the explorer, an HTML widget.)
+PHONE_CSS = ("<style>@media (max-width: 700px) { .rgo-explorer { overflow-x: auto; } "
+             ".rgo-explorer img.widget-image { width: 720px; max-width: none; height: auto; } "
+             ".rgo-explorer .widget-text input { min-width: 0; } }</style>")
+
+
 class Explorer(W.VBox):
     """The explorer's controls in front of :func:`draw`: a slider per real root, magnitude and angle per complex
     pair, n_p and the plant; its plots (an ``ipywidgets.Image``), its margins line and the controller's
@@ -667,7 +675,10 @@ class Explorer(W.VBox):
         self.coefficients = W.HTML()
         self.drawn = None
         self._lock = threading.Lock()
-        super().__init__([*sliders.values(), self.own, self.plot, self.line, self.coefficients])
+        self.own.style = {"description_width": "8em"}
+        sliders["model"].layout, sliders["model"].style = W.Layout(width="95%", max_width="30em"), \
+            {"description_width": "8em"}
+        super().__init__([*sliders.values(), self.own, self.plot, self.line, self.coefficients, W.HTML(PHONE_CSS)])
         self.add_class("rgo-explorer")
         for s in sliders.values():
             s.observe(self.redraw, names="value")
