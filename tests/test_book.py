@@ -24,7 +24,7 @@ from conftest import REQUIRED
 
 BUILD = Path(os.environ["RGO_BUILD"]) if os.environ.get("RGO_BUILD") else None
 BOOK = BUILD / "html" if BUILD else None
-if REQUIRED and not (BOOK and (BOOK / "index.html").is_file()):
+if REQUIRED and BUILD and not (BOOK / "index.html").is_file():
     raise RuntimeError("RGO_REQUIRE_BROWSER=1 but there is no built book: run make test (it runs make html)")
 pytestmark = [pytest.mark.skipif(not (BOOK and (BOOK / "index.html").is_file()),
                                  reason="book tests skipped: no $RGO_BUILD/html (make test builds it with make html)"),
