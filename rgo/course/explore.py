@@ -659,7 +659,8 @@ class Explorer(W.VBox):
                                                readout_format=".1f", description=f"pair {k} angle (°)", **wide())
         sliders["n_p"] = W.IntSlider(value=n_p, min=-1, max=max(7, n_p), description="n_p", **wide())
         options = ([(plant.name, plant)] if plant is not None else []) + [(f"model {k}", k) for k in range(1, 6)]
-        sliders["model"] = W.Dropdown(options=options, value=model, description="plant")
+        sliders["model"] = W.Dropdown(options=options, value=model, description="plant",
+                                      layout=W.Layout(width="95%", max_width="30em"), style={"description_width": "8em"})
         self.sliders, self._pairs = sliders, len(pairs)
         # the given design, exactly: a slider stands for its given value until it is moved off the step it was
         # rounded to (the slider's own value is rounded to its step, in the browser too)
@@ -667,7 +668,7 @@ class Explorer(W.VBox):
                        **{f"pair{k}": z for k, z in enumerate(pairs, start=1)}}
         self._at = {k: s.value for k, s in sliders.items()}
         self.own = W.Text(value="", placeholder="A=[1, -1.5, 0.7]; B=[0, 1, 0.5]; Ts=0.1   or   tf([12], [0.25, 1, 0]); Ts=0.04",
-                          description="your plant", continuous_update=False, layout=W.Layout(width="95%"))
+                          description="your plant", continuous_update=False, **wide())
         self.own.observe(self._own_plant, names="value")
         self.plot = W.Image(format="png")
         self.picture = Picture(sticky=True)
@@ -675,9 +676,6 @@ class Explorer(W.VBox):
         self.coefficients = W.HTML()
         self.drawn = None
         self._lock = threading.Lock()
-        self.own.style = {"description_width": "8em"}
-        sliders["model"].layout, sliders["model"].style = W.Layout(width="95%", max_width="30em"), \
-            {"description_width": "8em"}
         super().__init__([*sliders.values(), self.own, self.plot, self.line, self.coefficients, W.HTML(PHONE_CSS)])
         self.add_class("rgo-explorer")
         for s in sliders.values():
