@@ -27,12 +27,13 @@ import time
 import zipfile
 from pathlib import Path
 
+import numpy as np
 import pytest
 from conftest import REQUIRED
 from test_browser import ALL_RUN, CHECK_TEXT, PANEL, STARTED, _explorer_js, _explorer_redraws, _poll
 
 from rgo import data
-from rgo.course import explore
+from rgo.course import explore, grade
 from rgo.workbook import lite
 
 BUILD = Path(os.environ["RGO_BUILD"]) if os.environ.get("RGO_BUILD") else None
@@ -49,8 +50,11 @@ pytestmark = [pytest.mark.skipif(not BUILT, reason="live book tests skipped: " +
 #: how long a live notebook may take to run to the end here (Pyodide on a 2-core machine; Chapter 6 takes about 40 s)
 RUN_MS = 300_000
 #: the kernel is idle (the notebook's status bar says so)
-#: the assignment the live lab opens on (its live link), and whose part (c) the student answers there
-ASSIGNMENT = "exercises/06a_sylvester_by_hand.ipynb"
+#: the assignment the live lab opens on (its live link), whose part (b) the student answers there, and whose part (d)
+#: they answer unquoted
+ASSIGNMENT = "exercises/06b_closed_loop_poles.ipynb"
+#: the live link on a page of the book
+LIVE_LINK = "▶ Run this notebook in your browser"
 IDLE = """() => {
     const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;
     return !!w && !!w.sessionContext && w.sessionContext.kernelDisplayStatus === 'idle';
@@ -75,9 +79,15 @@ def served():
     server.shutdown()
 
 
-def _context(chromium, served):
-    """A browser context on the served book that records, in ``outside``, every request to another host."""
-    ctx = chromium.new_context(viewport={"width": 1400, "height": 900})
+#: the two screens a student reads the live book on: a laptop's and a phone's
+DESKTOP = {"viewport": {"width": 1400, "height": 900}}
+PHONE = {"viewport": {"width": 390, "height": 844}, "is_mobile": True, "has_touch": True}
+
+
+def _context(chromium, served, size=DESKTOP):
+    """A browser context on the served book, at ``size``, that records, in ``outside``, every request to another
+    host."""
+    ctx = chromium.new_context(**size)
     ctx.outside = []
     ctx.on("request", lambda r: ctx.outside.append(r.url)
            if not r.url.startswith((served, "data:", "blob:", "about:")) else None)
@@ -90,6 +100,15 @@ def reader(chromium, served):
     wheels, compiled once) and its origin storage are shared by the checks, each in a page of its own. Every request
     to another host is recorded."""
     ctx = _context(chromium, served)
+    yield ctx
+    ctx.close()
+
+
+@pytest.fixture(scope="module")
+def phone(chromium, served):
+    """One phone's browser (390 x 844, touch) for the module's phone checks, its cache shared by them as
+    :func:`reader`'s is; every request to another host recorded."""
+    ctx = _context(chromium, served, PHONE)
     yield ctx
     ctx.close()
 
@@ -137,8 +156,10 @@ def lab_kernel(chromium, served):
     errors = []                          # the console's errors while the notebook opens and its kernel starts
     record = lambda m: errors.append(m.text[:300]) if m.type == "error" else None     # noqa: E731
     page.on("console", record)
+    page.goto(served + ASSIGNMENT.replace(".ipynb", ".html"))
     t0 = time.monotonic()
-    page.goto(served + f"lite/notebooks/index.html?path={ASSIGNMENT}")
+    page.get_by_role("link", name=LIVE_LINK).click()
+    _waiting_said(page, t0, "Starting Python in your browser")
     _poll(page, f"() => !!{PANEL}", timeout_ms=60_000, what=f"{ASSIGNMENT} to open in the live book")
     assert page.evaluate("() => !!window.jupyterapp"), "the live book's page has no window.jupyterapp"
     _poll(page, IDLE, timeout_ms=90_000, what=f"the Pyodide kernel of {ASSIGNMENT} to be ready")
@@ -269,11 +290,10 @@ def test_the_live_kernel_starts_on_the_sites_own_start_and_matplotlib_has_its_fo
 CONSOLE = "document.querySelector('.jp-CodeConsole')"
 
 
-def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live):
-    """One click on the explorer's page opens the live explorer (the live book's console runs it as it opens): its
-    plots, margins line and coefficients come up on the given design exactly; a second-order plant typed in is drawn
-    with the roots it can place; and a slider dragged by the mouse redraws the plot and the line."""
-    page, base = live
+def _open_live_explorer(page, base):
+    """One click on the explorer's page opens the live explorer (the live book's console runs it as it opens), which
+    says it is loading until it comes up on the given design exactly. Returns its console, its margins line and
+    the time it took."""
     page.goto(base + "exercises/06d_explorer.html")
     t0 = time.monotonic()
     page.get_by_role("link", name="▶ Open the live explorer").click()
@@ -291,8 +311,49 @@ def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live
     console = page.locator(".jp-CodeConsole")
     line = console.locator(".rgo-explorer .widget-html").first
     _poll(page, _explorer_js(CONSOLE)["line"], "margins:", what="the live explorer's margins line")
+    _poll(page, _explorer_js(CONSOLE)["plot"], timeout_ms=30_000, what="the live explorer's first picture")
     given = explore.margins_line(explore.draw(data.closed_loop_roots(), 6, 1)[1], 6, 1)
     assert given in line.inner_text(), f"the live explorer's first design is not the given one: {line.inner_text()!r}"
+    return console, line, ready
+
+
+def _explorer_state(console):
+    """What the explorer shows of its design: its margins line, its coefficients and its picture."""
+    return (console.locator(".rgo-explorer .widget-html").first.inner_text(),
+            console.locator(".rgo-explorer .rgo-coefficients").inner_text(),
+            console.locator(".rgo-explorer img").get_attribute("src"))
+
+
+#: how long the explorer's design must hold still with nothing touched (issue 46: its digits moved within 4 s)
+STILL_S = 10.0
+
+
+def _holds_still(page, console, first, since):
+    """The explorer still shows ``first`` at least :data:`STILL_S` after ``since``, nothing touched on its page (the
+    browser's sliders sent their values back rounded to their steps, which redrew a design a digit off the given
+    one: F = [1, 0.3867, ...] became [1, 0.3866, ...] while the line kept the given roots)."""
+    page.wait_for_timeout(max(0.0, STILL_S - (time.monotonic() - since)) * 1000)
+    assert _explorer_state(console) == first, "the explorer's design changed by itself after its first picture"
+
+
+def test_a_student_at_a_desktop_opens_chapter_6_the_explorer_and_a_plant_of_their_own_live(live):
+    """At 1400 x 900: Chapter 6's live link says within 3 s what it is loading; one click on the explorer's page
+    opens the live explorer, which says it is loading until its plots, margins line and coefficients come up on
+    the given design exactly, and they hold still; a second-order plant typed in is drawn with the roots it can
+    place; and a slider dragged by the mouse redraws the plot, its line naming the slider's value."""
+    page, base = live
+    console, line, ready = _open_live_explorer(page, base)
+    first, since = _explorer_state(console), time.monotonic()
+    assert "F = [1, " in first[1], first[1]
+    chapter = page.context.new_page()        # meanwhile (the explorer untouched): Chapter 6's live link
+    try:
+        chapter.goto(base + "chapters/06_pole_placement.html")
+        t0 = time.monotonic()
+        chapter.get_by_role("link", name="▶ Run this chapter in your browser").click()
+        _waiting_said(chapter, t0, "Starting Python in your browser")
+    finally:
+        chapter.close()
+    _holds_still(page, console, first, since)
     # a second-order plant of one's own, typed in: the explorer draws it with the four roots it can place, and
     # redraws when a slider is dragged
     before = console.locator(".rgo-explorer img").get_attribute("src")
@@ -315,9 +376,45 @@ def test_the_live_explorer_opens_from_its_page_and_redraws_on_a_slider_move(live
     _record("explorer", open_s=ready, slider_redraw_s=redraw)
 
 
+def test_a_student_on_a_phone_opens_the_explorer_and_06b_live(phone, served):
+    """At 390 x 844 (touch): the explorer's page opens the live explorer, which says it is loading until it comes
+    up on the given design, and holds still; meanwhile 06b's live link says within 3 s what it is loading, the
+    notebook's name and kernel state are on screen, and an unquoted answer stops Run All with the busy indicator
+    idle and the state line saying so (:func:`_unquoted_answer`); then a finger's drag on the explorer's first
+    slider redraws it, its line naming the slider's value."""
+    seen = len(phone.outside)
+    page = phone.new_page()
+    try:
+        console, line, ready = _open_live_explorer(page, served)
+        first, since = _explorer_state(console), time.monotonic()
+        notebook = phone.new_page()
+        try:
+            notebook.goto(served + ASSIGNMENT.replace(".ipynb", ".html"))
+            t0 = time.monotonic()
+            notebook.get_by_role("link", name=LIVE_LINK).click()
+            _waiting_said(notebook, t0, "Starting Python in your browser")
+            _poll(notebook, f"() => !document.getElementById('{lite.WAIT_MARK}')", timeout_ms=RUN_MS,
+                  what="06b's kernel to be ready on the phone")
+            _unquoted_answer(notebook)
+            state = notebook.locator(f"#{lite.STATE_MARK}")
+            _poll(notebook, f"() => document.getElementById('{lite.STATE_MARK}').textContent.endsWith('Python idle')",
+                  timeout_ms=5_000, what="the phone's state line to say idle after the error")
+            assert state.is_visible() and state.inner_text() == f"{Path(ASSIGNMENT).stem} · Python idle"
+        finally:
+            notebook.close()
+        page.bring_to_front()
+        _holds_still(page, console, first, since)
+        redraw = _explorer_redraws(page, console, 0.86, "model 1, n_p = 6", drag=True, root=CONSOLE)
+        _record("explorer on a phone", open_s=ready, slider_redraw_s=redraw)
+    finally:
+        page.close()
+    assert not phone.outside[seen:], f"the live book asked another host: {phone.outside[seen:][:5]}"
+
+
 def test_a_live_assignment_grades_in_the_browser(lab):
     """The assignment's live link opens its students' version on a Pyodide kernel; Run All runs it unanswered, and
-    part (c) answered in its cell says correct."""
+    part (b) answered in its cell with roots that meet the standard variant's specification says correct, as the
+    desktop's grader does."""
     page = lab["page"]
     if lab["used"]:                     # a check ran before this one on the shared kernel: start from where it began
         page.evaluate(RUN_CELLS, [[], _folder(ASSIGNMENT)])
@@ -326,15 +423,57 @@ def test_a_live_assignment_grades_in_the_browser(lab):
     _poll(page, STARTED, timeout_ms=30_000, what=f"Run All to start {ASSIGNMENT}")
     panel = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)")
     _poll(page, ALL_RUN, timeout_ms=RUN_MS, what="the live assignment to run")
-    assert "no answer yet" in page.evaluate(CHECK_TEXT, "c")
-    editor = panel.locator(".jp-CodeCell", has_text="answer_c = None").locator(".cm-content")
+    assert "no answer yet" in page.evaluate(CHECK_TEXT, "b")
+    name = Path(ASSIGNMENT).stem
+    typed = [f"[{r}, {r - 0.05:.2f}, -0.5, 0.6 * np.exp({th}j), 0.6 * np.exp(-{th}j)]"
+             for r in (0.85, 0.8, 0.75, 0.7, 0.65, 0.6, 0.55) for th in (0.3, 0.4, 0.5)]
+    right = next(t for t in typed if grade.check(name, "b", eval(t, {"np": np})).ok)
+    editor = panel.locator(".jp-CodeCell", has_text="answer_b = None").locator(".cm-content")
     editor.click()
     page.keyboard.press("Control+a")
-    page.keyboard.type("answer_c = (9, 9)")      # the standard variant's model 2 with its integrator: 9 x 9
+    page.keyboard.type(f"answer_b = {right}")
     page.keyboard.press("Shift+Enter")
     page.keyboard.press("Shift+Enter")
-    _poll(page, f"() => ({CHECK_TEXT})('c').includes(': correct')", timeout_ms=60_000, what="part (c)'s live check")
+    _poll(page, f"() => ({CHECK_TEXT})('b').includes(': correct')", timeout_ms=60_000, what="part (b)'s live check")
     _record("lab", kernel_ready_s=lab["ready_s"])
+
+
+#: the notebook's busy indicator (its toolbar's progress circle) says idle
+INDICATOR_IDLE = ("() => document.querySelector('.jp-Notebook-ExecutionIndicator').getAttribute('data-status') "
+                  "=== 'idle'")
+#: the code cells' prompts ("[3]:", "[*]:", "[ ]:") and sources, in order
+PROMPTS = f"""() => [...{PANEL}.querySelectorAll('.jp-CodeCell')].map(c => [
+    c.querySelector('.jp-InputPrompt').textContent.trim(), c.querySelector('.jp-InputArea-editor').textContent])"""
+
+
+def _unquoted_answer(page):
+    """In the live 06b on ``page`` (its kernel ready), part (d) answered unquoted, ``answer_d = falls``, and Run All:
+    the run stops at that cell with Python's NameError, the cells after it not run, as Jupyter does on the
+    desktop, and the busy indicator is idle at once (JupyterLite dropped the requests it cancelled without a
+    word, and the indicator waited for them: ``rgo.workbook.lite.CANCELLED``)."""
+    panel = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden)")
+    editor = panel.locator(".jp-CodeCell", has_text="answer_d = None").locator(".cm-content")
+    editor.scroll_into_view_if_needed()
+    editor.click()
+    page.keyboard.press("Control+a")
+    page.keyboard.type("answer_d = falls")
+    page.get_by_role("menuitem", name="Run", exact=True).click()
+    page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
+    shown = f"""() => [...{PANEL}.querySelectorAll('.jp-CodeCell')].some(c => c.innerText.includes('answer_d = falls')
+        && /NameError: name 'falls' is not defined/.test(c.querySelector('.jp-OutputArea').innerText))"""
+    _poll(page, shown, timeout_ms=RUN_MS, what="Run All to reach the unquoted answer and show its NameError")
+    _poll(page, INDICATOR_IDLE, timeout_ms=30_000, what="the busy indicator to be idle after the error")
+    cells = page.evaluate(PROMPTS)
+    at = next(i for i, (_, source) in enumerate(cells) if "answer_d = falls" in source)
+    prompts = [p for p, _ in cells]
+    assert prompts[at] not in ("[*]:", "[ ]:") and prompts[at + 1:] and all(p == "[ ]:" for p in prompts[at + 1:]), \
+        f"the prompts after Run All stopped at the unquoted answer (cell {at}): {prompts}"
+
+
+def test_an_error_in_an_answer_stops_run_all_and_leaves_the_kernel_idle(lab):
+    """At 1400 x 900: an unquoted answer in 06b stops Run All at its cell and the busy indicator goes idle
+    (:func:`_unquoted_answer`)."""
+    _unquoted_answer(lab["page"])
 
 
 #: a claim's row in a chapter's output: its id and its status (the row's second cell)
@@ -368,15 +507,13 @@ def test_a_live_chapter_gives_every_claim_the_builds_status(lab, stem):
     assert not differ, f"{len(differ)} claims have another status live: {dict(list(differ.items())[:5])}"
 
 
-def test_a_live_notebook_is_readable_on_a_phone(chromium, served):
-    """At 390 x 844 the book's live link opens the Notebook interface: no file browser beside the notebook, the
-    page does not scroll sideways, and the cells take the screen's width (the kernel is not waited for)."""
-    ctx = chromium.new_context(viewport={"width": 390, "height": 844}, is_mobile=True, has_touch=True)
-    ctx.outside = []
-    ctx.on("request", lambda r: ctx.outside.append(r.url)
-           if not r.url.startswith((served, "data:", "blob:", "about:")) else None)
+def test_a_live_notebook_is_readable_on_a_phone(phone, served):
+    """At 390 x 844 Chapter 6's live link says within 3 s what it is loading and opens the Notebook interface: no
+    file browser beside the notebook, the page does not scroll sideways, the notebook's name and its kernel's state
+    are on screen, and the cells take the screen's width (the kernel is not waited for)."""
+    ctx, seen = phone, len(phone.outside)
+    page = ctx.new_page()
     try:
-        page = ctx.new_page()
         page.goto(served + "chapters/06_pole_placement.html")
         t0 = time.monotonic()
         page.get_by_role("link", name="▶ Run this chapter in your browser").click()
@@ -396,9 +533,9 @@ def test_a_live_notebook_is_readable_on_a_phone(chromium, served):
         left, width = page.evaluate(f"""() => {{ const r = {PANEL}.querySelector('.jp-Cell .jp-InputArea')
             .getBoundingClientRect(); return [r.left, r.width]; }}""")
         assert left >= 0 and width >= 0.8 * 390 - 40, f"the cells are {width:.0f} px wide at {left:.0f} px"
-        assert not ctx.outside, f"the live book asked another host: {ctx.outside[:5]}"
+        assert not ctx.outside[seen:], f"the live book asked another host: {ctx.outside[seen:][:5]}"
     finally:
-        ctx.close()
+        page.close()
 
 
 #: what the live book's Upload button does with a student's file: JupyterLite's contents service saves it on the
@@ -414,7 +551,6 @@ def test_the_live_chapter_8_runs_on_a_recording_a_student_uploads(lab):
     here: an ARX(2, 2, 1) plant under a ±1 input, with noise) and names in its parameters cell: every cell runs on
     Pyodide, the chapter reads the upload (its sample count and Ts, from the time column, in the recording's table),
     identifies the plant's structure and says its verdict, and writes no error."""
-    import numpy as np
     from scipy import signal
     rng = np.random.default_rng(5)
     u = rng.choice([-1.0, 1.0], 400)

@@ -673,6 +673,52 @@ def _boot_from_the_site(out):
             p.write_text(json.dumps(config, indent=1), encoding="utf-8")
 
 
+#: JupyterLite's kernel service (jupyterlite-core 0.6.4), where a message waits for the kernel: when an execute
+#: request ends in an error it cancels every request still waiting, so that Run All stops there (its pull request
+#: 1671), but it drops them without a word. The notebook had counted each as scheduled and waits for its "idle"
+#: forever: its busy indicator stayed at 10 of 12 after an error in 06b's part (d). ``\1`` is the message,
+#: ``\3`` the kernel (the error caught, ``\4``, may have the message's name: it gets a name of its own).
+CANCELLED = re.compile(r'\(async (\w+)=>\{try\{await (\w+)\.runExclusive\(\(async\(\)=>\{await (\w+)\.ready,await '
+                       r'\3\.handleMessage\(\1\)\}\)\)\}catch\((\w+)\)\{if\(!\(\4 instanceof Error&&\4\.message'
+                       r'\.includes\("request for lock canceled"\)\)\)throw \4\}\}\)')
+#: What the kernel service does instead with a cancelled request, as ipykernel does with a request it aborts after an
+#: error: the kernel says busy, replies "aborted" (no error, so nothing more is cancelled) and says idle.
+ABORTED = (r'(async \1=>{try{await \2.runExclusive((async()=>{await \3.ready,await \3.handleMessage(\1)}))}'
+           r'catch(rgo_cancel){if(!(rgo_cancel instanceof Error&&rgo_cancel.message.includes("request for lock '
+           r'canceled")))throw rgo_cancel;'
+           r'if(\1.header.msg_type==="execute_request"){\3._busy(\1);'
+           r'\3._sendMessage({header:{msg_id:\1.header.msg_id+"-aborted",msg_type:"execute_reply",'
+           r'username:\1.header.username,session:\1.header.session,date:new Date().toISOString(),'
+           r'version:\1.header.version},parent_header:\1.header,metadata:{},'
+           r'content:{status:"aborted",execution_count:null},channel:"shell",buffers:[]});\3._idle(\1)}}})')
+ABORTED_MARK = 'content:{status:"aborted",execution_count:null}'
+
+
+def _aborted_replies(out):
+    """Make the live book's kernel service answer the requests it cancels after an error (:data:`CANCELLED`,
+    :data:`ABORTED`), so that a notebook's busy indicator goes idle when Run All stops at an error.
+
+    Raises
+    ------
+    LiteError
+        The service's code is not found once in the site's scripts (another JupyterLite, whose code this does not
+        know: the indicator would stay busy again).
+    """
+    found = []
+    for p in sorted((Path(out) / "build").glob("*.js")):
+        text = p.read_text(encoding="utf-8", errors="surrogateescape")
+        if ABORTED_MARK in text:
+            found.append(p)
+            continue
+        patched, n = CANCELLED.subn(ABORTED, text)
+        if n:
+            p.write_text(patched, encoding="utf-8", errors="surrogateescape")
+            found += [p] * n
+    if len(found) != 1:
+        raise LiteError(f"the live book's kernel service was found {len(found)} times, not once, in "
+                        f"{Path(out) / 'build'}: the answer to a request cancelled after an error cannot be added")
+
+
 #: What a live page says from its first paint until it is ready (the notebook's kernel idle, the explorer drawn, or
 #: an error shown): what is loading and roughly how long it takes, where the reader looks, not only in the status
 #: bar. (app folder -> (the message, the JavaScript expression that is true once the page is ready))
@@ -795,6 +841,7 @@ def build(repo, build_dir, out, cache) -> Path:
     _no_outside_fonts(out)
     _boot_from_the_site(out)
     _waiting_message(out)
+    _aborted_replies(out)
     return out
 
 
