@@ -324,11 +324,11 @@ _SETTLED = """start => {
 }"""
 
 
-# the explorer's image holds a picture (an ipywidgets Image: a blob URL, loaded, of non-zero size)
+# the explorer's images each hold their plot (an ipywidgets Image: a blob URL, loaded, of non-zero size)
 _PLOT_SHOWN = """() => {
-    const img = ROOT.querySelector('.rgo-explorer img');
-    return !!img && !!img.getAttribute('src') && img.complete && img.naturalWidth > 0;
-}"""
+    const imgs = [...ROOT.querySelectorAll('.rgo-explorer img')];
+    return imgs.length === PANELS && imgs.every(img => !!img.getAttribute('src') && img.complete && img.naturalWidth > 0);
+}""".replace("PANELS", str(sum(map(len, explore.PANELS))))
 
 
 # the first slider's handle, brought to the middle of the screen: its centre on the page
@@ -354,10 +354,10 @@ def _explorer_redraws(page, panel, start, says, drag=False, root=PANEL):
     _poll(page, js["line"], "margins:", what="the explorer's margins line")
     assert says in line.inner_text(), f"the explorer's line {line.inner_text()!r} does not name {says!r}"
     plot = explorer.locator("img")
-    assert plot.count() == 1, "the explorer shows no plot right after Run All"
+    assert plot.count() == sum(map(len, explore.PANELS)), "the explorer does not show its plots right after Run All"
     _poll(page, js["plot"], timeout_ms=30_000, what="the explorer's plot to load (right after Run All, no slider moved)")
     assert "F = [1, " in explorer.locator(".rgo-coefficients").inner_text(), "no controller coefficients shown"
-    before_text, before_img = line.inner_text(), plot.get_attribute("src")
+    before_text, before_img = line.inner_text(), plot.first.get_attribute("src")
     t0 = time.monotonic()
     if drag:
         x, y = page.evaluate(HANDLE)                          # the first real root's slider, dragged left
@@ -384,7 +384,7 @@ def _explorer_redraws(page, panel, start, says, drag=False, root=PANEL):
     after_text = line.inner_text()
     assert after_text != before_text and "gain margin" in after_text and "||G||_2" in after_text and says in after_text
     assert after_text.count("gain margin") == 1, "the margins are said more than once"
-    assert plot.count() == 1, "the explorer lost its plot when the slider moved"
+    assert plot.count() == sum(map(len, explore.PANELS)), "the explorer lost a plot when the slider moved"
     return seconds
 
 
@@ -403,7 +403,8 @@ def test_explorer_slider_redraws_plots_and_margins(lab_page):
     explorer = panel.locator(".rgo-explorer")
     _poll(page, _explorer_js(PANEL)["plot"], timeout_ms=RUN_TIMEOUT_MS, what="the explorer's first picture")
     state = lambda: (explorer.locator(".widget-html").first.inner_text(),            # noqa: E731
-                     explorer.locator(".rgo-coefficients").inner_text(), explorer.locator("img").get_attribute("src"))
+                     explorer.locator(".rgo-coefficients").inner_text(),
+                     [i.get_attribute("src") for i in explorer.locator("img").all()])
     first = state()
     assert "F = [1, " in first[1], first[1]
     page.wait_for_timeout(10_000)

@@ -26,7 +26,7 @@ def test_the_explorer_draws_at_once_names_what_it_drew_and_leaves_pyplot_alone()
     before = plt.get_fignums()
     explorer = explore.widget(ROOTS, n_p=1, model=1)
     assert plt.get_fignums() == before, "the explorer's figure entered pyplot's registry (plt.show would take it)"
-    assert explorer.plot.value[:8] == b"\x89PNG\r\n\x1a\n"
+    assert explorer.panels["y"].value[:8] == b"\x89PNG\r\n\x1a\n"
     assert explorer.drawn == explorer.design()
     assert explorer.line.value.startswith(explore._PRE + "margins: model 1, n_p = 1: gain margin ")
     assert explorer.line.value.count("gain margin") == 1 and "closed loop stable" in explorer.line.value
@@ -53,6 +53,9 @@ class _Labels:
 
     def png(self):
         return figures.png_bytes(self.fig, dpi=80, crop=False)
+
+    def panel_pngs(self):
+        return {"y": self.png()}
 
 
 @pytest.fixture
@@ -116,7 +119,7 @@ def test_overlapping_slider_moves_end_on_the_last_design(explorer, monkeypatch):
     assert explorer.drawn == explorer.design()
     assert explorer.design()[1:] == (3, 1) and explorer.design()[0][0] == pytest.approx(0.7)
     assert "n_p = 3:" in explorer.line.value and "(roots 0.7, " in explorer.line.value
-    assert explorer.plot.value == figures.png_bytes(_label(*explorer.design())[0], dpi=80, crop=False), \
+    assert explorer.panels["y"].value == figures.png_bytes(_label(*explorer.design())[0], dpi=80, crop=False), \
         "the plot is not the design the line names"
     assert len(calls) == 2, f"{calls}: the moves that arrived during a drawing must give one drawing, of the last"
 
@@ -272,7 +275,7 @@ SECOND = explore.Plant([1, -1.5, 0.7], [0, 1, 0.5], Ts=0.1, name="second order")
 
 def test_a_second_order_plant_takes_the_roots_it_can_and_says_which_went_to_the_origin():
     explorer = explore.widget(ROOTS, n_p=6, model=SECOND)
-    assert explorer.plot.value[:4] == b"\x89PNG", "no plot for a second-order plant"
+    assert explorer.panels["y"].value[:4] == b"\x89PNG", "no plot for a second-order plant"
     line = explorer.line.value
     assert "this plant places at most 4 roots" in line and "-0.5 left at the origin" in line, line
     assert explorer.sliders["r3"].disabled and not explorer.sliders["r1"].disabled
@@ -429,11 +432,11 @@ def test_the_browser_rounding_the_given_roots_to_the_sliders_steps_redraws_nothi
     degrees comes back as 39.8, its |z| 0.78102 as 0.781): the design stays the given one, and nothing is redrawn;
     a move by one step is a move."""
     explorer = explore.widget(ROOTS, n_p=6, model=1)
-    drawn, png = explorer.drawn, explorer.plot.value
+    drawn, png = explorer.drawn, explorer.panels["y"].value
     for s in explorer.sliders.values():
         if isinstance(s, explore.W.FloatSlider):
             s.value = round(s.value / s.step) * s.step          # what the browser sends back
-    assert explorer.design() == drawn and explorer.plot.value is png
+    assert explorer.design() == drawn and explorer.panels["y"].value is png
     assert list(explorer.design()[0]) == [complex(z) for z in ROOTS]
     explorer.sliders["ang1"].value = explorer.sliders["ang1"].value + explorer.sliders["ang1"].step
     assert explorer.design() != drawn and explorer.drawn == explorer.design()
@@ -463,12 +466,35 @@ def test_the_sliders_span_the_area_name_their_unit_and_take_a_typed_value():
     assert e.drawn[0][0] == pytest.approx(0.905)
 
 
-def test_on_a_phone_the_picture_keeps_a_readable_width_and_the_controls_the_screen():
-    """The explorer's last child styles it on a narrow screen: the six plots' picture keeps 720 px (shrunk to a
-    phone's 360 px its labels could not be read) in an area that scrolls sideways, the sliders and the plant menu
-    stay within the screen's width (95 %), and the line stays the explorer's first HTML widget."""
+def test_the_plots_are_the_picture_cut_into_its_panels_which_a_phone_stacks():
+    """The explorer shows the picture as its seven plots, each an image, a row of the picture side by side: each
+    image is the picture's pixels inside that plot's tile (decoded here from the whole picture's PNG), the tiles
+    covering the picture once, and each holding its whole plot frame; on a narrow screen the rows wrap, so the
+    plots stack, and the sensitivities' (the picture's width) scroll sideways in a box of their own. The line stays
+    the explorer's first HTML widget and the controls keep within the screen (95 %)."""
+    import io
+
+    from PIL import Image
     e = explore.Explorer(data.closed_loop_roots(), 6, 1)
-    last = e.children[-1]
-    assert last.value == explore.PHONE_CSS and "@media (max-width: 700px)" in last.value and "720px" in last.value
+    rows = e.plot.children
+    assert [[c for c in row.children] for row in rows] == [[e.panels[k] for k in r] for r in explore.PANELS]
+    assert all("rgo-plots-row" in row._dom_classes for row in rows) and "rgo-plots-wide" in rows[-1]._dom_classes
+    whole = np.asarray(Image.open(io.BytesIO(e.picture.png())).convert("RGB"))
+    tiles = e.picture.tiles()
+    covered = np.zeros(whole.shape[:2], dtype=int)
+    renderer = e.picture.fig.canvas.get_renderer()
+    for key, (top, bottom, left, right) in tiles.items():
+        panel = np.asarray(Image.open(io.BytesIO(e.panels[key].value)).convert("RGB"))
+        assert np.array_equal(panel, whole[top:bottom, left:right]), key
+        covered[top:bottom, left:right] += 1
+        frame = e.picture.axes[key].get_window_extent(renderer)
+        assert left <= frame.x0 and frame.x1 <= right and top <= whole.shape[0] - frame.y1 \
+            and whole.shape[0] - frame.y0 <= bottom, key
+    assert (covered == 1).all(), "the tiles do not cover the picture once"
+    css = e.children[-1].value
+    assert css == explore.PHONE_CSS and "flex-flow: row wrap" in css and "@media (max-width: 700px)" in css
+    assert ".rgo-plots-wide { overflow-x: auto; }" in css
     assert [c for c in e.children if type(c).__name__ == "HTML"][0] is e.line
     assert e.sliders["model"].layout.width == "95%" and e.own.layout.width == "95%"
+
+

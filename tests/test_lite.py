@@ -321,7 +321,32 @@ def _explorer_state(console):
     """What the explorer shows of its design: its margins line, its coefficients and its picture."""
     return (console.locator(".rgo-explorer .widget-html").first.inner_text(),
             console.locator(".rgo-explorer .rgo-coefficients").inner_text(),
-            console.locator(".rgo-explorer img").get_attribute("src"))
+            [i.get_attribute("src") for i in console.locator(".rgo-explorer img").all()])
+
+
+#: each of the explorer's plots as the page lays it out: [left, top, width, its picture's own width] (px), and the
+#: right edge of its row's box
+PANEL_BOXES = f"""() => [...{CONSOLE}.querySelectorAll('.rgo-explorer img')].map(i => {{
+    const r = i.getBoundingClientRect(), row = i.parentElement.getBoundingClientRect();
+    return [r.left, r.top, r.width, i.naturalWidth, row.right]; }})"""
+
+
+def _laid_out(page, width):
+    """The explorer's plots, each at its own size (none shrunk): at a desktop's ``width`` a row of the picture
+    side by side, on a phone's one below another within the screen, the sensitivities' (the picture's width) in a
+    box that scrolls sideways within the screen; the page never scrolls sideways."""
+    boxes = page.evaluate(PANEL_BOXES)
+    assert len(boxes) == sum(map(len, explore.PANELS)) and all(abs(w - n) <= 1 for _, _, w, n, _ in boxes), boxes
+    assert page.evaluate("() => document.documentElement.scrollWidth") <= width, "the page scrolls sideways"
+    if width < 700:
+        small = boxes[:-1]
+        assert all(0 <= left and left + w <= width for left, _, w, _, _ in small), small
+        assert all(b[1] >= a[1] + a[2] * 0.5 for a, b in zip(small, small[1:])), f"the plots are not stacked: {small}"
+        assert boxes[-1][4] <= width, f"the sensitivities' box reaches {boxes[-1][4]:.0f} px"
+    else:
+        for row in ((0, 1, 2), (3, 4, 5)):
+            tops, lefts = [boxes[i][1] for i in row], [boxes[i][0] for i in row]
+            assert max(tops) - min(tops) < 1 and lefts == sorted(lefts), f"a row of plots is not side by side: {boxes}"
 
 
 #: how long the explorer's design must hold still with nothing touched (issue 46: its digits moved within 4 s)
@@ -338,13 +363,14 @@ def _holds_still(page, console, first, since):
 
 def test_a_student_at_a_desktop_opens_chapter_6_the_explorer_and_a_plant_of_their_own_live(live):
     """At 1400 x 900: Chapter 6's live link says within 3 s what it is loading; one click on the explorer's page
-    opens the live explorer, which says it is loading until its plots, margins line and coefficients come up on
-    the given design exactly, and they hold still; a second-order plant typed in is drawn with the roots it can
+    opens the live explorer, which says it is loading until its plots (side by side, as the picture has them),
+    margins line and coefficients come up on the given design exactly, and they hold still; a second-order plant typed in is drawn with the roots it can
     place; and a slider dragged by the mouse redraws the plot, its line naming the slider's value."""
     page, base = live
     console, line, ready = _open_live_explorer(page, base)
     first, since = _explorer_state(console), time.monotonic()
     assert "F = [1, " in first[1], first[1]
+    _laid_out(page, DESKTOP["viewport"]["width"])
     chapter = page.context.new_page()        # meanwhile (the explorer untouched): Chapter 6's live link
     try:
         chapter.goto(base + "chapters/06_pole_placement.html")
@@ -356,7 +382,7 @@ def test_a_student_at_a_desktop_opens_chapter_6_the_explorer_and_a_plant_of_thei
     _holds_still(page, console, first, since)
     # a second-order plant of one's own, typed in: the explorer draws it with the four roots it can place, and
     # redraws when a slider is dragged
-    before = console.locator(".rgo-explorer img").get_attribute("src")
+    before = console.locator(".rgo-explorer img").first.get_attribute("src")
     box = console.locator(".rgo-explorer .widget-text input")
     # the box takes typing once it is laid out and enabled: waited for in the test's budget, not Playwright's 30 s
     # (seen under heavy load: the explorer drawn, its box not yet editable within 30 s)
@@ -371,14 +397,14 @@ def test_a_student_at_a_desktop_opens_chapter_6_the_explorer_and_a_plant_of_thei
     first = explore.margins_line(explore.draw(data.closed_loop_roots(), 6, typed)[1], 6, typed)
     assert f"margins: {first}" in line.inner_text(), f"not the given design on the typed plant: {line.inner_text()!r}"
     assert "-0.5 left at the origin" in first
-    assert console.locator(".rgo-explorer img").get_attribute("src") != before, "the plot stayed model 1's"
+    assert console.locator(".rgo-explorer img").first.get_attribute("src") != before, "the plot stayed model 1's"
     redraw = _explorer_redraws(page, console, 0.86, "A=[1, -2.5, 1.2]", drag=True, root=CONSOLE)
     _record("explorer", open_s=ready, slider_redraw_s=redraw)
 
 
 def test_a_student_on_a_phone_opens_the_explorer_and_06b_live(phone, served):
     """At 390 x 844 (touch): the explorer's page opens the live explorer, which says it is loading until it comes
-    up on the given design, and holds still; meanwhile 06b's live link says within 3 s what it is loading, the
+    up on the given design, its plots stacked at their own size, and holds still; meanwhile 06b's live link says within 3 s what it is loading, the
     notebook's name and kernel state are on screen, and an unquoted answer stops Run All with the busy indicator
     idle and the state line saying so (:func:`_unquoted_answer`); then a finger's drag on the explorer's first
     slider redraws it, its line naming the slider's value."""
@@ -387,6 +413,7 @@ def test_a_student_on_a_phone_opens_the_explorer_and_06b_live(phone, served):
     try:
         console, line, ready = _open_live_explorer(page, served)
         first, since = _explorer_state(console), time.monotonic()
+        _laid_out(page, PHONE["viewport"]["width"])
         notebook = phone.new_page()
         try:
             notebook.goto(served + ASSIGNMENT.replace(".ipynb", ".html"))

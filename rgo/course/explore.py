@@ -381,7 +381,7 @@ class Picture:
 
     def __init__(self, dpi=80, sticky=False):
         from matplotlib.backends.backend_agg import FigureCanvasAgg
-        self.sticky, self.redrawn, self._frame, self._stale = bool(sticky), True, None, True
+        self.sticky, self.redrawn, self._frame, self._stale, self._tiles = bool(sticky), True, None, True, None
         self.fig = fig = Figure(figsize=(11, 8.6), dpi=dpi)       # not pyplot's: see the module's docstring
         FigureCanvasAgg(fig)
         grid = fig.add_gridspec(3, 3)
@@ -415,7 +415,7 @@ class Picture:
         self.lines["mag_pc_at"] = a["mag"].plot([], [], color="C3", lw=0.6, ls=":",
                                                 transform=a["mag"].get_xaxis_transform())[0]
         a["mag"].set(title="loop gain |B G / (Â F)|", xlabel="frequency [Hz]", ylabel="[dB]")
-        a["ph"].set(title="phase of the loop gain (o: |L| = 1, s: -180°)", xlabel="frequency [Hz]", ylabel="[deg]")
+        a["ph"].set(title="phase of the loop gain\n(o: |L| = 1, s: -180°)", xlabel="frequency [Hz]", ylabel="[deg]")
         for key in ("mag", "ph"):
             _plain_log_ticks(a[key])
         self.lines["ny"] = line("ny", color="C0")
@@ -535,6 +535,26 @@ class Picture:
         return {"||G||_2": design.l2_norm(G), "margins": m, "F": F, "G": G, "H": H, "roots": kept, "dropped": dropped,
                 "peaks_dB": {k: float(db(sens[k]).max()) for k in _SENS}}
 
+    def _pixels(self) -> np.ndarray:
+        """The picture drawn: its pixels (rows from the top, RGBA), a view of the canvas's buffer. With ``sticky``
+        the frame is drawn again only where an axis changed its limits, and then its panels' tiles are measured
+        again (:meth:`tiles`)."""
+        canvas = self.fig.canvas
+        self.redrawn = not self.sticky or self._stale or self._frame is None
+        if not self.sticky:
+            canvas.draw()
+        elif self.redrawn:
+            canvas.draw()                                      # the frame: axes, ticks, labels, static lines
+            self._frame, self._stale = canvas.copy_from_bbox(self.fig.bbox), False
+        else:
+            canvas.restore_region(self._frame)
+        if self.sticky:
+            for artist in self._moving:
+                self.fig.draw_artist(artist)
+        if self.redrawn:
+            self._tiles = None
+        return np.asarray(canvas.buffer_rgba())
+
     def png(self) -> bytes:
         """The picture as PNG: with ``sticky``, the frame drawn again only where an axis changed its limits.
 
@@ -545,22 +565,71 @@ class Picture:
         """
         if not self.sticky:
             return figures.png_bytes(self.fig, crop=False)
-        import io
+        return _png(self._pixels())
 
-        from PIL import Image
-        canvas = self.fig.canvas
-        self.redrawn = self._stale or self._frame is None
-        if self.redrawn:
-            canvas.draw()                                      # the frame: axes, ticks, labels, static lines
-            self._frame, self._stale = canvas.copy_from_bbox(self.fig.bbox), False
-        else:
-            canvas.restore_region(self._frame)
-        for artist in self._moving:
-            self.fig.draw_artist(artist)
-        buf = io.BytesIO()
-        Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1) \
-            .convert("RGB").save(buf, format="png", compress_level=1)
-        return buf.getvalue()
+    def tiles(self) -> dict:
+        """Where each plot lies in the picture, with its title, tick labels and axis labels: the picture cut into
+        :data:`PANELS`' rows at the top of each row's titles, and each row at the right edge of each plot's frame
+        or of its last tick label (a plot's other labels sit to its left and below it). The tiles cover the
+        picture, each pixel once.
+
+        Returns
+        -------
+        dict
+            Plot's key -> (top, bottom, left, right) in pixels, rows from the picture's top.
+
+        Examples
+        --------
+        >>> pic = Picture(sticky=True)
+        >>> _ = pic.show([0.86, 0.77, -0.5, 0.6 + 0.5j, 0.6 - 0.5j], 6, 1)
+        >>> _ = pic.panel_pngs()
+        >>> t = pic.tiles()
+        >>> list(t) == [k for row in PANELS for k in row]
+        True
+        >>> sum((bottom - top) * (right - left) for top, bottom, left, right in t.values()) == 880 * 688
+        True
+        """
+        if self._tiles is None:
+            width, height = self.fig.canvas.get_width_height()
+            renderer = self.fig.canvas.get_renderer()
+            tops = [0] + [min(height - self.axes[k].title.get_window_extent(renderer).y1 for k in row) - 2
+                          for row in PANELS[1:]] + [height]
+            tiles = {}
+            for (top, bottom), row in zip(zip(tops, tops[1:]), PANELS):
+                cuts = [0] + [max(self.axes[k].get_window_extent(renderer).x1,
+                                  self.axes[k].xaxis.get_tightbbox(renderer).x1) + 2 for k in row[:-1]] + [width]
+                for (left, right), key in zip(zip(cuts, cuts[1:]), row):
+                    tiles[key] = tuple(int(round(v)) for v in (top, bottom, left, right))
+            self._tiles = tiles
+        return self._tiles
+
+    def panel_pngs(self) -> dict:
+        """The picture drawn, as one PNG per plot (:meth:`tiles`): a narrow screen stacks them, a wide one sets
+        them side by side as the picture has them.
+
+        Returns
+        -------
+        dict
+            Plot's key (:data:`PANELS`) -> PNG.
+        """
+        pixels = self._pixels()
+        return {k: _png(pixels[top:bottom, left:right]) for k, (top, bottom, left, right) in self.tiles().items()}
+
+
+#: the picture's plots, row by row as it sets them: step response, effort, pole-zero map; loop gain, its phase,
+#: Nyquist; the sensitivity functions (the whole width)
+PANELS = (("y", "u", "pz"), ("mag", "ph", "ny"), ("sens",))
+
+
+def _png(pixels) -> bytes:
+    """RGBA pixels (rows from the top) as an RGB PNG, quickly (zlib's fastest level: a slider's redraw waits for
+    it)."""
+    import io
+
+    from PIL import Image
+    buf = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(pixels[..., :3])).save(buf, format="png", compress_level=1)
+    return buf.getvalue()
 
 
 def draw(roots, n_p=None, model=1, seconds=None):
@@ -592,17 +661,23 @@ def draw(roots, n_p=None, model=1, seconds=None):
 _PRE = "<pre style='white-space: pre-wrap; word-break: normal; overflow-wrap: break-word'>"
 
 
-#: The explorer on a narrow screen (a phone): its picture of six plots keeps a readable width (at the screen's 360 px
-#: its labels could not be read) and the explorer's area scrolls sideways to it, its controls staying within the
-#: screen; the plant box's example and the menu keep their width. (The last child of the explorer, an HTML widget.)
-PHONE_CSS = ("<style>@media (max-width: 700px) { .rgo-explorer { overflow-x: auto; } "
-             ".rgo-explorer img.widget-image { width: 720px; max-width: none; height: auto; } "
+#: The explorer's plots: each at its own size, a row of the picture side by side, wrapped onto the next line where
+#: the area is narrower than the row; so on a narrow screen (a phone) they stack, one below another, each at its
+#: size (its labels as readable as on a desktop), and the sensitivities' plot, the picture's whole width, scrolls
+#: sideways in a box of its own rather than shrink; the output's prompt column gives them its width there, and the
+#: plant box's example keeps within the screen. (The last child of the explorer, an HTML widget.)
+PHONE_CSS = ("<style>.rgo-explorer .rgo-plots-row { flex-flow: row wrap; } "
+             ".rgo-explorer .rgo-plots-row img.widget-image { flex: 0 0 auto; max-width: 100%; height: auto; "
+             "margin: 0; } "
+             "@media (max-width: 700px) { .jp-OutputArea-child:has(.rgo-explorer) > .jp-OutputPrompt { display: none; } "
+             ".rgo-explorer .rgo-plots-wide { overflow-x: auto; } "
+             ".rgo-explorer .rgo-plots-wide img.widget-image { max-width: none; } "
              ".rgo-explorer .widget-text input { min-width: 0; } }</style>")
 
 
 class Explorer(W.VBox):
     """The explorer's controls in front of :func:`draw`: a slider per real root, magnitude and angle per complex
-    pair, n_p and the plant; its plots (an ``ipywidgets.Image``), its margins line and the controller's
+    pair, n_p and the plant; its plots (an ``ipywidgets.Image`` each), its margins line and the controller's
     coefficients (``ipywidgets.HTML``).
 
     Every slider move calls :meth:`redraw`, which draws the design the sliders show when it runs: redraws are
@@ -624,8 +699,10 @@ class Explorer(W.VBox):
     ----------
     sliders : dict
         Name -> control (``r1``..., ``mag1``/``ang1``..., ``n_p``, ``model``).
-    plot : ipywidgets.Image
-        The six plots, as PNG.
+    plot : ipywidgets.VBox
+        The plots, a row of the picture each (:data:`PANELS`), side by side or stacked as the screen allows.
+    panels : dict
+        Plot's key -> its ``ipywidgets.Image`` (PNG, :meth:`Picture.panel_pngs`).
     picture : Picture
         The figure behind it, whose axes stay still while a slider's steps fit them.
     line : ipywidgets.HTML
@@ -670,7 +747,13 @@ class Explorer(W.VBox):
         self.own = W.Text(value="", placeholder="A=[1, -1.5, 0.7]; B=[0, 1, 0.5]; Ts=0.1   or   tf([12], [0.25, 1, 0]); Ts=0.04",
                           description="your plant", continuous_update=False, **wide())
         self.own.observe(self._own_plant, names="value")
-        self.plot = W.Image(format="png")
+        self.panels = {k: W.Image(format="png") for row in PANELS for k in row}
+        rows = [W.HBox([self.panels[k] for k in row]) for row in PANELS]
+        for row in rows:
+            row.add_class("rgo-plots-row")
+        rows[-1].add_class("rgo-plots-wide")
+        self.plot = W.VBox(rows)
+        self.plot.add_class("rgo-plots")
         self.picture = Picture(sticky=True)
         self.line = W.HTML()
         self.coefficients = W.HTML()
@@ -746,7 +829,8 @@ class Explorer(W.VBox):
                 self.coefficients.value = ""
             else:
                 self._offer(metrics.get("dropped", []))
-                self.plot.value = self.picture.png()
+                for key, png in self.picture.panel_pngs().items():
+                    self.panels[key].value = png
                 self.line.value = (f"{_PRE}margins: {html.escape(margins_line(metrics, n_p, model))} "
                                    f"(roots {design.roots_text(roots)})</pre>")
                 if "F" in metrics:
