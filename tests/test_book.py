@@ -189,6 +189,16 @@ def test_index_loads_without_console_errors(site, page):
     toc = page.locator("nav.bd-links a").all_inner_texts()
     assert any("Chapter 3" in t for t in toc) and any("Claims ledger" in t for t in toc), toc
     assert not page.errors, page.errors
+    # one search box on a page, at a desktop's width and a phone's (the header bar held a second at 1400 px), the
+    # ledger's too, which has no sidebar
+    for name in ("index.html", "ledger.html"):
+        page.goto(site + name)
+        for width, height in ((1400, 900), (390, 844)):
+            page.set_viewport_size({"width": width, "height": height})
+            page.wait_for_timeout(100)
+            shown = page.evaluate("""() => [...document.querySelectorAll('.search-button, .search-button-field')]
+                .filter(e => { const r = e.getBoundingClientRect(); return r.width > 0 && r.height > 0; }).length""")
+            assert shown == 1, f"{shown} search boxes on {name} at {width} px"
 
 
 @needs_browser
