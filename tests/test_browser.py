@@ -397,18 +397,8 @@ def test_explorer_slider_redraws_plots_and_margins(lab_page):
     then checks that the plot is there and changed.
     """
     page, panel = _open_and_run_all(lab_page, "exercises/06d_explorer.ipynb")
-    # the design holds still: its picture, line and coefficients at the first picture are those 10 s later, with
-    # nothing touched (the browser's sliders send their values back rounded to their steps, which redrew a design
-    # a digit off the given one, F = [1, 0.3867, ...] becoming [1, 0.3866, ...] while the line kept the given roots)
-    explorer = panel.locator(".rgo-explorer")
-    _poll(page, _explorer_js(PANEL)["plot"], timeout_ms=RUN_TIMEOUT_MS, what="the explorer's first picture")
-    state = lambda: (explorer.locator(".widget-html").first.inner_text(),            # noqa: E731
-                     explorer.locator(".rgo-coefficients").inner_text(),
-                     [i.get_attribute("src") for i in explorer.locator("img").all()])
-    first = state()
-    assert "F = [1, " in first[1], first[1]
-    page.wait_for_timeout(10_000)
-    assert state() == first, "the explorer's design changed by itself within 10 s of its first picture"
+    # that its design holds still with nothing touched is checked in the live book at both screen sizes
+    # (test_lite, test_lite_phone), on the same widget code
     _explorer_redraws(page, panel, 0.86, "model 1, n_p = 6")
 
 

@@ -14,6 +14,9 @@ a running kernel, so the chapters' cells go to the kernel through JupyterLab's o
 the test's page asks for with the ``exposeAppInBrowser`` option, as ``test_browser`` does), and their claims are read
 from the outputs the kernel sent. Where the live book could not be built (``build/lite-missing.txt`` says why) the tests
 are skipped with that reason, and ``RGO_REQUIRE_BROWSER=1`` (``.ci/run``) makes it a failure.
+
+At 1400 x 900 here, at 390 x 844 in ``test_lite_phone``: Chapter 6's live link, the explorer (its loading message,
+its first design held still, a drag) and 06b with an unquoted answer (Run All stops there, the busy indicator idle).
 """
 import csv
 import functools
@@ -104,15 +107,6 @@ def reader(chromium, served):
     ctx.close()
 
 
-@pytest.fixture(scope="module")
-def phone(chromium, served):
-    """One phone's browser (390 x 844, touch) for the module's phone checks, its cache shared by them as
-    :func:`reader`'s is; every request to another host recorded."""
-    ctx = _context(chromium, served, PHONE)
-    yield ctx
-    ctx.close()
-
-
 @pytest.fixture
 def live(reader, served):
     """A new page of the reader's browser on the served book; a request outside it during the test fails the
@@ -128,10 +122,15 @@ def live(reader, served):
 def _record(what, **seconds):
     """Note how long the live book took (``build/lite-timings.json``, for the README and the closing note): a
     measurement, not a pass mark; the targets are judged over repeated runs, not by one test under load."""
+    import fcntl
     f = BUILD / "lite-timings.json"
-    times = json.loads(f.read_text(encoding="utf-8")) if f.is_file() else {}
-    times[what] = {k: round(v, 2) for k, v in seconds.items()}
-    f.write_text(json.dumps(times, indent=1, sort_keys=True) + "\n", encoding="utf-8")
+    with open(BUILD / "lite-timings.lock", "w") as lock:     # the phone's checks run beside these, on another worker
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        times = json.loads(f.read_text(encoding="utf-8")) if f.is_file() else {}
+        times[what] = {k: round(v, 2) for k, v in seconds.items()}
+        part = f.with_suffix(f".{os.getpid()}.part")
+        part.write_text(json.dumps(times, indent=1, sort_keys=True) + "\n", encoding="utf-8")
+        os.replace(part, f)
 
 
 def _expose_app(route):
@@ -402,42 +401,6 @@ def test_a_student_at_a_desktop_opens_chapter_6_the_explorer_and_a_plant_of_thei
     _record("explorer", open_s=ready, slider_redraw_s=redraw)
 
 
-def test_a_student_on_a_phone_opens_the_explorer_and_06b_live(phone, served):
-    """At 390 x 844 (touch): the explorer's page opens the live explorer, which says it is loading until it comes
-    up on the given design, its plots stacked at their own size, and holds still; meanwhile 06b's live link says within 3 s what it is loading, the
-    notebook's name and kernel state are on screen, and an unquoted answer stops Run All with the busy indicator
-    idle and the state line saying so (:func:`_unquoted_answer`); then a finger's drag on the explorer's first
-    slider redraws it, its line naming the slider's value."""
-    seen = len(phone.outside)
-    page = phone.new_page()
-    try:
-        console, line, ready = _open_live_explorer(page, served)
-        first, since = _explorer_state(console), time.monotonic()
-        _laid_out(page, PHONE["viewport"]["width"])
-        notebook = phone.new_page()
-        try:
-            notebook.goto(served + ASSIGNMENT.replace(".ipynb", ".html"))
-            t0 = time.monotonic()
-            notebook.get_by_role("link", name=LIVE_LINK).click()
-            _waiting_said(notebook, t0, "Starting Python in your browser")
-            _poll(notebook, f"() => !document.getElementById('{lite.WAIT_MARK}')", timeout_ms=RUN_MS,
-                  what="06b's kernel to be ready on the phone")
-            _unquoted_answer(notebook)
-            state = notebook.locator(f"#{lite.STATE_MARK}")
-            _poll(notebook, f"() => document.getElementById('{lite.STATE_MARK}').textContent.endsWith('Python idle')",
-                  timeout_ms=5_000, what="the phone's state line to say idle after the error")
-            assert state.is_visible() and state.inner_text() == f"{Path(ASSIGNMENT).stem} · Python idle"
-        finally:
-            notebook.close()
-        page.bring_to_front()
-        _holds_still(page, console, first, since)
-        redraw = _explorer_redraws(page, console, 0.86, "model 1, n_p = 6", drag=True, root=CONSOLE)
-        _record("explorer on a phone", open_s=ready, slider_redraw_s=redraw)
-    finally:
-        page.close()
-    assert not phone.outside[seen:], f"the live book asked another host: {phone.outside[seen:][:5]}"
-
-
 def test_a_live_assignment_grades_in_the_browser(lab):
     """The assignment's live link opens its students' version on a Pyodide kernel; Run All runs it unanswered, and
     part (b) answered in its cell with roots that meet the standard variant's specification says correct, as the
@@ -534,37 +497,6 @@ def test_a_live_chapter_gives_every_claim_the_builds_status(lab, stem):
     assert not differ, f"{len(differ)} claims have another status live: {dict(list(differ.items())[:5])}"
 
 
-def test_a_live_notebook_is_readable_on_a_phone(phone, served):
-    """At 390 x 844 Chapter 6's live link says within 3 s what it is loading and opens the Notebook interface: no
-    file browser beside the notebook, the page does not scroll sideways, the notebook's name and its kernel's state
-    are on screen, and the cells take the screen's width (the kernel is not waited for)."""
-    ctx, seen = phone, len(phone.outside)
-    page = ctx.new_page()
-    try:
-        page.goto(served + "chapters/06_pole_placement.html")
-        t0 = time.monotonic()
-        page.get_by_role("link", name="▶ Run this chapter in your browser").click()
-        _waiting_said(page, t0, "Starting Python in your browser")
-        page.wait_for_url("**/lite/notebooks/index.html?path=chapters/06_pole_placement.ipynb")
-        _poll(page, f"() => !!{PANEL} && {PANEL}.querySelectorAll('.jp-Cell').length > 10", timeout_ms=60_000,
-              what="the live chapter's cells on a phone")
-        assert page.evaluate("() => document.documentElement.scrollWidth") <= 390, "the live notebook scrolls sideways"
-        assert page.locator(".jp-FileBrowser:visible").count() == 0, "a file browser takes the phone's width"
-        # the notebook's name and its kernel's state, on screen (Notebook's toolbar folds them away on a phone)
-        state = page.locator(f"#{lite.STATE_MARK}")
-        _poll(page, f"() => /Python (starting|idle|busy)$/.test(document.getElementById('{lite.STATE_MARK}')"
-              ".textContent)", timeout_ms=30_000, what="the kernel's state on the phone")
-        assert state.is_visible() and state.inner_text().startswith("06_pole_placement · Python "), state.inner_text()
-        box = state.bounding_box()
-        assert 0 <= box["x"] and box["x"] + box["width"] <= 390 and box["y"] + box["height"] <= 844, box
-        left, width = page.evaluate(f"""() => {{ const r = {PANEL}.querySelector('.jp-Cell .jp-InputArea')
-            .getBoundingClientRect(); return [r.left, r.width]; }}""")
-        assert left >= 0 and width >= 0.8 * 390 - 40, f"the cells are {width:.0f} px wide at {left:.0f} px"
-        assert not ctx.outside[seen:], f"the live book asked another host: {ctx.outside[seen:][:5]}"
-    finally:
-        page.close()
-
-
 #: what the live book's Upload button does with a student's file: JupyterLite's contents service saves it on the
 #: browser's drive, in the folder the file browser shows
 UPLOAD = """async ([path, text]) => {
@@ -630,8 +562,11 @@ def test_work_in_a_live_notebook_is_kept_across_a_reload_and_goes_home_by_downlo
     page.reload()
     assert page.url == url, f"a reload left the notebook: {page.url}"
     assert not asked, f"a reload asked {asked} (a leave-page question means unsaved work)"
-    _poll(page, f"() => !!{PANEL} && {PANEL}.innerText.includes({json.dumps(marker)})", timeout_ms=60_000,
-          what="the reloaded notebook to show the edit")
+    # the edit in the reloaded notebook's first code cell, on screen (its text, not the page's innerText, which
+    # missed it once under load with the cell in view)
+    shown = f"""() => [...document.querySelectorAll('.jp-NotebookPanel .jp-CodeCell .cm-content')]
+        .some(e => e.textContent.includes({json.dumps(marker)}) && e.getBoundingClientRect().height > 0)"""
+    _poll(page, shown, timeout_ms=60_000, what="the reloaded notebook to show the edit")
     page.get_by_role("menuitem", name="File", exact=True).click()
     with page.expect_download(timeout=30_000) as download:
         page.get_by_role("menuitem", name="Download", exact=True).click()
