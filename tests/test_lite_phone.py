@@ -1,7 +1,10 @@
 """The live book on a phone (390 x 844, touch), as ``test_lite`` drives it on a desktop (its docstring says how):
-Chapter 6's live link, the explorer and 06b with an unquoted answer. A module of its own, in a group of its own,
-so that pytest's other worker runs it beside the desktop's checks (each starts Pyodide kernels of its own; the two
-cores are not both busy while a kernel starts)."""
+Chapter 6's live link, the explorer and 06b with an unquoted answer. A module of its own, in a group of its own
+(its browser context and kernels share nothing with the desktop's), which pytest may give to either worker.
+
+Chapter 6's notebook on a phone is checked only for its loading message; the checks of a notebook a phone reads
+(no file browser, no sideways scrolling, its name and kernel state on screen) run on 06b's, whose kernel the test
+waits for anyway."""
 import time
 from pathlib import Path
 
@@ -46,10 +49,10 @@ def phone(chromium, served):
 
 def test_a_student_on_a_phone_opens_the_explorer_and_06b_live(phone, served):
     """At 390 x 844 (touch): the explorer's page opens the live explorer, which says it is loading until it comes
-    up on the given design, its plots stacked at their own size, and holds still; meanwhile 06b's live link says within 3 s what it is loading, the
-    notebook's name and kernel state are on screen, and an unquoted answer stops Run All with the busy indicator
-    idle and the state line saying so (:func:`_unquoted_answer`); then a finger's drag on the explorer's first
-    slider redraws it, its line naming the slider's value."""
+    up on the given design, its plots stacked at their own size, and holds still; meanwhile 06b's live link says
+    within 3 s what it is loading and opens a notebook a phone can read (:func:`_readable`), and an unquoted
+    answer stops Run All with the busy indicator idle and the state line saying so (:func:`_unquoted_answer`);
+    then a finger's drag on the explorer's first slider redraws it, its line naming the slider's value."""
     seen = len(phone.outside)
     page = phone.new_page()
     try:
@@ -64,6 +67,7 @@ def test_a_student_on_a_phone_opens_the_explorer_and_06b_live(phone, served):
             _waiting_said(notebook, t0, "Starting Python in your browser")
             _poll(notebook, f"() => !document.getElementById('{lite.WAIT_MARK}')", timeout_ms=RUN_MS,
                   what="06b's kernel to be ready on the phone")
+            _readable(notebook, ASSIGNMENT)
             _unquoted_answer(notebook)
             state = notebook.locator(f"#{lite.STATE_MARK}")
             _poll(notebook, f"() => document.getElementById('{lite.STATE_MARK}').textContent.endsWith('Python idle')",
@@ -80,32 +84,37 @@ def test_a_student_on_a_phone_opens_the_explorer_and_06b_live(phone, served):
     assert not phone.outside[seen:], f"the live book asked another host: {phone.outside[seen:][:5]}"
 
 
-def test_a_live_notebook_is_readable_on_a_phone(phone, served):
-    """At 390 x 844 Chapter 6's live link says within 3 s what it is loading and opens the Notebook interface: no
-    file browser beside the notebook, the page does not scroll sideways, the notebook's name and its kernel's state
-    are on screen, and the cells take the screen's width (the kernel is not waited for)."""
-    ctx, seen = phone, len(phone.outside)
-    page = ctx.new_page()
+def _readable(page, path):
+    """The live notebook ``path`` (under the site's files) on a phone: the Notebook interface at its address, no file browser beside the
+    notebook, the page not scrolling sideways, the notebook's name and its kernel's state on screen (Notebook's
+    toolbar folds them away on a phone), and the cells the screen's width."""
+    page.wait_for_url(f"**/lite/notebooks/index.html?path={path}")
+    _poll(page, f"() => !!{PANEL} && {PANEL}.querySelectorAll('.jp-Cell').length > 10", timeout_ms=60_000,
+          what="the live notebook's cells on a phone")
+    assert page.evaluate("() => document.documentElement.scrollWidth") <= 390, "the live notebook scrolls sideways"
+    assert page.locator(".jp-FileBrowser:visible").count() == 0, "a file browser takes the phone's width"
+    state = page.locator(f"#{lite.STATE_MARK}")
+    _poll(page, f"() => /Python (starting|idle|busy)$/.test(document.getElementById('{lite.STATE_MARK}')"
+          ".textContent)", timeout_ms=30_000, what="the kernel's state on the phone")
+    assert state.is_visible() and state.inner_text().startswith(Path(path).stem + " · Python "), state.inner_text()
+    box = state.bounding_box()
+    assert 0 <= box["x"] and box["x"] + box["width"] <= 390 and box["y"] + box["height"] <= 844, box
+    left, width = page.evaluate(f"""() => {{ const r = {PANEL}.querySelector('.jp-Cell .jp-InputArea')
+        .getBoundingClientRect(); return [r.left, r.width]; }}""")
+    assert left >= 0 and width >= 0.8 * 390 - 40, f"the cells are {width:.0f} px wide at {left:.0f} px"
+
+
+def test_chapter_6s_live_link_says_at_once_on_a_phone_what_it_loads(phone, served):
+    """At 390 x 844 Chapter 6's live link says within 3 s, in the page, what it is loading and how long it takes
+    (the notebook itself is checked on 06b's page, :func:`_readable`)."""
+    seen = len(phone.outside)
+    page = phone.new_page()
     try:
         page.goto(served + "chapters/06_pole_placement.html")
         t0 = time.monotonic()
         page.get_by_role("link", name="▶ Run this chapter in your browser").click()
         _waiting_said(page, t0, "Starting Python in your browser")
         page.wait_for_url("**/lite/notebooks/index.html?path=chapters/06_pole_placement.ipynb")
-        _poll(page, f"() => !!{PANEL} && {PANEL}.querySelectorAll('.jp-Cell').length > 10", timeout_ms=60_000,
-              what="the live chapter's cells on a phone")
-        assert page.evaluate("() => document.documentElement.scrollWidth") <= 390, "the live notebook scrolls sideways"
-        assert page.locator(".jp-FileBrowser:visible").count() == 0, "a file browser takes the phone's width"
-        # the notebook's name and its kernel's state, on screen (Notebook's toolbar folds them away on a phone)
-        state = page.locator(f"#{lite.STATE_MARK}")
-        _poll(page, f"() => /Python (starting|idle|busy)$/.test(document.getElementById('{lite.STATE_MARK}')"
-              ".textContent)", timeout_ms=30_000, what="the kernel's state on the phone")
-        assert state.is_visible() and state.inner_text().startswith("06_pole_placement · Python "), state.inner_text()
-        box = state.bounding_box()
-        assert 0 <= box["x"] and box["x"] + box["width"] <= 390 and box["y"] + box["height"] <= 844, box
-        left, width = page.evaluate(f"""() => {{ const r = {PANEL}.querySelector('.jp-Cell .jp-InputArea')
-            .getBoundingClientRect(); return [r.left, r.width]; }}""")
-        assert left >= 0 and width >= 0.8 * 390 - 40, f"the cells are {width:.0f} px wide at {left:.0f} px"
-        assert not ctx.outside[seen:], f"the live book asked another host: {ctx.outside[seen:][:5]}"
     finally:
         page.close()
+    assert not phone.outside[seen:], f"the live book asked another host: {phone.outside[seen:][:5]}"

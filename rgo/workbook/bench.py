@@ -547,7 +547,7 @@ def main(argv=None, prog="python -m rgo bench") -> int:
     return 0
 
 
-@timing("explorer: one slider move redrawn natively (design, six plots, the picture)", 0.15,
+@timing("explorer: one slider move redrawn natively (design, the picture, cut into its seven panels' PNGs)", 0.15,
         "issue 23: a redraw in at most 150 ms natively (the live book's browser figure: tests/test_lite.py)")
 def _bench_explorer():
     # what Explorer.redraw does: the next design of a slider's small steps into the explorer's picture
@@ -558,7 +558,7 @@ def _bench_explorer():
     _bench_explorer.k = (_bench_explorer.k + 1) % 5                      # another root at every move
     roots = data.closed_loop_roots()
     _bench_explorer.picture.show([roots[0] - 0.01 * _bench_explorer.k, *roots[1:]], 6, 1)
-    _bench_explorer.picture.png()
+    _bench_explorer.picture.panel_pngs()
 
 
 @timing("design the 8 controllers of Tables 6.1-6.3", 0.01, "issue: minimal order + n_p = 0..7 under 10 ms")
