@@ -107,18 +107,6 @@ def reader(chromium, served):
     ctx.close()
 
 
-@pytest.fixture
-def live(reader, served):
-    """A new page of the reader's browser on the served book; a request outside it during the test fails the
-    test."""
-    seen = len(reader.outside)
-    page = reader.new_page()
-    page.dialogs_seen = []
-    yield page, served
-    page.close()
-    assert not reader.outside[seen:], f"the live book asked another host: {reader.outside[seen:][:5]}"
-
-
 def _record(what, **seconds):
     """Note how long the live book took (``build/lite-timings.json``, for the README and the closing note): a
     measurement, not a pass mark; the targets are judged over repeated runs, not by one test under load."""
@@ -360,45 +348,39 @@ def _holds_still(page, console, first, since):
     assert _explorer_state(console) == first, "the explorer's design changed by itself after its first picture"
 
 
-def test_a_student_at_a_desktop_opens_chapter_6_the_explorer_and_a_plant_of_their_own_live(live):
-    """At 1400 x 900: Chapter 6's live link says within 3 s what it is loading; one click on the explorer's page
-    opens the live explorer, which says it is loading until its plots (side by side, as the picture has them),
-    margins line and coefficients come up on the given design exactly, and they hold still; a second-order plant typed in is drawn with the roots it can
-    place; and a slider dragged by the mouse redraws the plot, its line naming the slider's value."""
-    page, base = live
-    console, line, ready = _open_live_explorer(page, base)
-    first, since = _explorer_state(console), time.monotonic()
+@pytest.fixture(scope="module")
+def desktop_explorer(reader, served):
+    """The live explorer at 1400 x 900, opened by the module's first desktop check and left untouched while the
+    lab's checks run (so that it holds still for :data:`STILL_S` with no test waiting for it): its page, console,
+    line, the time it took to open, what it showed first and when. A request outside the book fails its last
+    check."""
+    seen = len(reader.outside)
+    page = reader.new_page()
+    page.dialogs_seen = []
+    state = {"page": page, "seen": seen}
+    yield state
+    page.close()
+
+
+def test_a_student_at_a_desktop_opens_chapter_6_and_the_explorer_live(desktop_explorer, served):
+    """At 1400 x 900: one click on the explorer's page opens the live explorer, which says it is loading until its
+    plots (side by side, as the picture has them), margins line and coefficients come up on the given design
+    exactly; and Chapter 6's live link says within 3 s what it is loading. (The explorer is left as it is until
+    :func:`test_the_live_explorer_held_still_and_takes_a_plant_of_ones_own_and_a_drag`.)"""
+    page = desktop_explorer["page"]
+    console, line, ready = _open_live_explorer(page, served)
+    first = _explorer_state(console)
+    desktop_explorer.update(console=console, line=line, ready=ready, first=first, since=time.monotonic())
     assert "F = [1, " in first[1], first[1]
     _laid_out(page, DESKTOP["viewport"]["width"])
-    chapter = page.context.new_page()        # meanwhile (the explorer untouched): Chapter 6's live link
+    chapter = page.context.new_page()
     try:
-        chapter.goto(base + "chapters/06_pole_placement.html")
+        chapter.goto(served + "chapters/06_pole_placement.html")
         t0 = time.monotonic()
         chapter.get_by_role("link", name="▶ Run this chapter in your browser").click()
         _waiting_said(chapter, t0, "Starting Python in your browser")
     finally:
         chapter.close()
-    _holds_still(page, console, first, since)
-    # a second-order plant of one's own, typed in: the explorer draws it with the four roots it can place, and
-    # redraws when a slider is dragged
-    before = console.locator(".rgo-explorer img").first.get_attribute("src")
-    box = console.locator(".rgo-explorer .widget-text input")
-    # the box takes typing once it is laid out and enabled: waited for in the test's budget, not Playwright's 30 s
-    # (seen under heavy load: the explorer drawn, its box not yet editable within 30 s)
-    _poll(page, f"""() => {{ const i = {CONSOLE}.querySelector('.rgo-explorer .widget-text input');
-        return !!i && !i.disabled && !i.readOnly && i.getBoundingClientRect().height > 0; }}""",
-          timeout_ms=RUN_MS, what="the live explorer's plant box to take typing")
-    box.fill("A=[1, -2.5, 1.2]; B=[0, 1, 0.5]; Ts=0.1")
-    box.press("Enter")
-    _poll(page, _explorer_js(CONSOLE)["line"], "places at most 4 roots", timeout_ms=60_000,
-          what="the live explorer to draw the plant typed in")
-    typed = explore.parse_plant("A=[1, -2.5, 1.2]; B=[0, 1, 0.5]; Ts=0.1")
-    first = explore.margins_line(explore.draw(data.closed_loop_roots(), 6, typed)[1], 6, typed)
-    assert f"margins: {first}" in line.inner_text(), f"not the given design on the typed plant: {line.inner_text()!r}"
-    assert "-0.5 left at the origin" in first
-    assert console.locator(".rgo-explorer img").first.get_attribute("src") != before, "the plot stayed model 1's"
-    redraw = _explorer_redraws(page, console, 0.86, "A=[1, -2.5, 1.2]", drag=True, root=CONSOLE)
-    _record("explorer", open_s=ready, slider_redraw_s=redraw)
 
 
 def test_a_live_assignment_grades_in_the_browser(lab):
@@ -534,6 +516,38 @@ def test_the_live_chapter_8_runs_on_a_recording_a_student_uploads(lab):
     assert "ARX(2, 2, 1) is validated" in shown or "ARX(2, 2, 1) is NOT validated" in shown, shown[-2000:]
     errors = [_text(o) for r in done for o in r["outputs"] if o["type"] == "stream" and o["content"]["name"] == "stderr"]
     assert not [e for e in errors if "Error" in e or "Traceback" in e], errors[:1]
+
+
+def test_the_live_explorer_held_still_and_takes_a_plant_of_ones_own_and_a_drag(desktop_explorer, reader):
+    """The desktop's live explorer (:func:`desktop_explorer`), untouched since its first picture while the lab's
+    checks ran, still shows that design; a second-order plant typed in is drawn with the roots it can place; and a
+    slider dragged by the mouse redraws the plot, its line naming the slider's value."""
+    if "console" not in desktop_explorer:
+        pytest.fail("the desktop's live explorer did not open (test_a_student_at_a_desktop_opens_chapter_6_and_the_"
+                    "explorer_live failed)", pytrace=False)
+    page, console, line = desktop_explorer["page"], desktop_explorer["console"], desktop_explorer["line"]
+    page.bring_to_front()
+    _holds_still(page, console, desktop_explorer["first"], desktop_explorer["since"])
+    before = console.locator(".rgo-explorer img").first.get_attribute("src")
+    box = console.locator(".rgo-explorer .widget-text input")
+    # the box takes typing once it is laid out and enabled: waited for in the test's budget, not Playwright's 30 s
+    # (seen under heavy load: the explorer drawn, its box not yet editable within 30 s)
+    _poll(page, f"""() => {{ const i = {CONSOLE}.querySelector('.rgo-explorer .widget-text input');
+        return !!i && !i.disabled && !i.readOnly && i.getBoundingClientRect().height > 0; }}""",
+          timeout_ms=RUN_MS, what="the live explorer's plant box to take typing")
+    box.fill("A=[1, -2.5, 1.2]; B=[0, 1, 0.5]; Ts=0.1")
+    box.press("Enter")
+    _poll(page, _explorer_js(CONSOLE)["line"], "places at most 4 roots", timeout_ms=60_000,
+          what="the live explorer to draw the plant typed in")
+    typed = explore.parse_plant("A=[1, -2.5, 1.2]; B=[0, 1, 0.5]; Ts=0.1")
+    first = explore.margins_line(explore.draw(data.closed_loop_roots(), 6, typed)[1], 6, typed)
+    assert f"margins: {first}" in line.inner_text(), f"not the given design on the typed plant: {line.inner_text()!r}"
+    assert "-0.5 left at the origin" in first
+    assert console.locator(".rgo-explorer img").first.get_attribute("src") != before, "the plot stayed model 1's"
+    redraw = _explorer_redraws(page, console, 0.86, "A=[1, -2.5, 1.2]", drag=True, root=CONSOLE)
+    _record("explorer", open_s=desktop_explorer["ready"], slider_redraw_s=redraw)
+    outside = reader.outside[desktop_explorer["seen"]:]
+    assert not outside, f"the live book asked another host: {outside[:5]}"
 
 
 def test_work_in_a_live_notebook_is_kept_across_a_reload_and_goes_home_by_download(lab, tmp_path):
