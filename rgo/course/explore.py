@@ -8,7 +8,9 @@ magnitude and phase with its crossings marked, and its Nyquist plot, fitted to
 the curve around -1, with the modulus-margin circle.  :func:`margins_line` says
 the margins in plain words and :func:`coefficients_text` gives the controller.
 :class:`Explorer` (also called ``widget``) puts ipywidgets controls in front
-of it; under papermill only :func:`draw` needs to run.
+of it, and shows the figure cut into its seven panels (:data:`PANELS`, with the
+sensitivity functions under the six), an image each, so that a narrow screen
+stacks them; under papermill only :func:`draw` needs to run.
 
 The controls redraw one at a time and always end on the design the sliders
 show.  In JupyterLab 4.6 with ipykernel 7 a slider's messages can be handled
