@@ -492,7 +492,7 @@ def test_the_plots_are_the_picture_cut_into_its_panels_which_a_phone_stacks():
             and whole.shape[0] - frame.y0 <= bottom, key
     assert (covered == 1).all(), "the tiles do not cover the picture once"
     css = e.children[-1].value
-    assert css == explore.PHONE_CSS and "flex-flow: row wrap" in css and "@media (max-width: 700px)" in css
+    assert css == explore.LAYOUT_CSS and "flex-flow: row wrap" in css and "@media (max-width: 700px)" in css
     assert ".rgo-plots-wide { overflow-x: auto; }" in css
     assert [c for c in e.children if type(c).__name__ == "HTML"][0] is e.line
     assert e.sliders["model"].layout.width == "95%" and e.own.layout.width == "95%"

@@ -121,14 +121,6 @@ def _record(what, **seconds):
         os.replace(part, f)
 
 
-def _expose_app(route):
-    """The live lab's settings with ``exposeAppInBrowser`` on (``window.jupyterapp``), for this test's page only."""
-    response = route.fetch()
-    config = json.loads(response.text())
-    config.setdefault("jupyter-config-data", {})["exposeAppInBrowser"] = "true"
-    route.fulfill(response=response, body=json.dumps(config))
-
-
 @pytest.fixture(scope="module")
 def lab_kernel(chromium, served):
     """One page of the live book, opened on the assignment's live link (its Notebook interface), and its Pyodide
@@ -139,7 +131,7 @@ def lab_kernel(chromium, served):
     ctx = _context(chromium, served)
     page = ctx.new_page()
     page.dialogs_seen = []
-    page.route("**/jupyter-lite.json", _expose_app)
+    page.route("**/jupyter-lite.json", lite.expose_app)
     errors = []                          # the console's errors while the notebook opens and its kernel starts
     record = lambda m: errors.append(m.text[:300]) if m.type == "error" else None     # noqa: E731
     page.on("console", record)

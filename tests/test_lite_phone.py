@@ -85,23 +85,24 @@ def test_a_student_on_a_phone_opens_the_explorer_and_06b_live(phone, served):
 
 
 def _readable(page, path):
-    """The live notebook ``path`` (under the site's files) on a phone: the Notebook interface at its address, no file browser beside the
-    notebook, the page not scrolling sideways, the notebook's name and its kernel's state on screen (Notebook's
-    toolbar folds them away on a phone), and the cells the screen's width."""
+    """The live notebook ``path`` (under the site's files) on a phone: the Notebook interface at its address, no
+    file browser beside the notebook, the page not scrolling sideways, the notebook's name and its kernel's state
+    on screen (Notebook's toolbar folds them away on a phone), and the cells the screen's width."""
+    width, height = PHONE["viewport"]["width"], PHONE["viewport"]["height"]
     page.wait_for_url(f"**/lite/notebooks/index.html?path={path}")
     _poll(page, f"() => !!{PANEL} && {PANEL}.querySelectorAll('.jp-Cell').length > 10", timeout_ms=60_000,
           what="the live notebook's cells on a phone")
-    assert page.evaluate("() => document.documentElement.scrollWidth") <= 390, "the live notebook scrolls sideways"
+    assert page.evaluate("() => document.documentElement.scrollWidth") <= width, "the live notebook scrolls sideways"
     assert page.locator(".jp-FileBrowser:visible").count() == 0, "a file browser takes the phone's width"
     state = page.locator(f"#{lite.STATE_MARK}")
     _poll(page, f"() => /Python (starting|idle|busy)$/.test(document.getElementById('{lite.STATE_MARK}')"
           ".textContent)", timeout_ms=30_000, what="the kernel's state on the phone")
     assert state.is_visible() and state.inner_text().startswith(Path(path).stem + " · Python "), state.inner_text()
     box = state.bounding_box()
-    assert 0 <= box["x"] and box["x"] + box["width"] <= 390 and box["y"] + box["height"] <= 844, box
-    left, width = page.evaluate(f"""() => {{ const r = {PANEL}.querySelector('.jp-Cell .jp-InputArea')
+    assert 0 <= box["x"] and box["x"] + box["width"] <= width and box["y"] + box["height"] <= height, box
+    left, cells = page.evaluate(f"""() => {{ const r = {PANEL}.querySelector('.jp-Cell .jp-InputArea')
         .getBoundingClientRect(); return [r.left, r.width]; }}""")
-    assert left >= 0 and width >= 0.8 * 390 - 40, f"the cells are {width:.0f} px wide at {left:.0f} px"
+    assert left >= 0 and cells >= 0.8 * width - 40, f"the cells are {cells:.0f} px wide at {left:.0f} px"
 
 
 def test_chapter_6s_live_link_says_at_once_on_a_phone_what_it_loads(phone, served):

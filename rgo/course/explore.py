@@ -543,18 +543,16 @@ class Picture:
         again (:meth:`tiles`)."""
         canvas = self.fig.canvas
         self.redrawn = not self.sticky or self._stale or self._frame is None
-        if not self.sticky:
-            canvas.draw()
-        elif self.redrawn:
-            canvas.draw()                                      # the frame: axes, ticks, labels, static lines
-            self._frame, self._stale = canvas.copy_from_bbox(self.fig.bbox), False
-        else:
-            canvas.restore_region(self._frame)
+        if self.redrawn:
+            canvas.draw()                       # sticky: the frame (axes, ticks, labels, static lines) only
+            self._tiles = None
         if self.sticky:
+            if self.redrawn:
+                self._frame, self._stale = canvas.copy_from_bbox(self.fig.bbox), False
+            else:
+                canvas.restore_region(self._frame)
             for artist in self._moving:
                 self.fig.draw_artist(artist)
-        if self.redrawn:
-            self._tiles = None
         return np.asarray(canvas.buffer_rgba())
 
     def png(self) -> bytes:
@@ -668,7 +666,7 @@ _PRE = "<pre style='white-space: pre-wrap; word-break: normal; overflow-wrap: br
 #: size (its labels as readable as on a desktop), and the sensitivities' plot, the picture's whole width, scrolls
 #: sideways in a box of its own rather than shrink; the output's prompt column gives them its width there, and the
 #: plant box's example keeps within the screen. (The last child of the explorer, an HTML widget.)
-PHONE_CSS = ("<style>.rgo-explorer .rgo-plots-row { flex-flow: row wrap; } "
+LAYOUT_CSS = ("<style>.rgo-explorer .rgo-plots-row { flex-flow: row wrap; } "
              ".rgo-explorer .rgo-plots-row img.widget-image { flex: 0 0 auto; max-width: 100%; height: auto; "
              "margin: 0; } "
              "@media (max-width: 700px) { .jp-OutputArea-child:has(.rgo-explorer) > .jp-OutputPrompt { display: none; } "
@@ -761,7 +759,7 @@ class Explorer(W.VBox):
         self.coefficients = W.HTML()
         self.drawn = None
         self._lock = threading.Lock()
-        super().__init__([*sliders.values(), self.own, self.plot, self.line, self.coefficients, W.HTML(PHONE_CSS)])
+        super().__init__([*sliders.values(), self.own, self.plot, self.line, self.coefficients, W.HTML(LAYOUT_CSS)])
         self.add_class("rgo-explorer")
         for s in sliders.values():
             s.observe(self.redraw, names="value")

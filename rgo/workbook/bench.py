@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 import os
 import subprocess
 import sys
@@ -333,16 +332,12 @@ def _first_cell(context, base, limit_s=300.0) -> float:
     console's "imported in" line of the site's start of Pyodide), its parameters cell run before it."""
     import nbformat
 
-    def expose(route):
-        response = route.fetch()
-        config = json.loads(response.text())
-        config.setdefault("jupyter-config-data", {})["exposeAppInBrowser"] = "true"
-        route.fulfill(response=response, body=json.dumps(config))
+    from .lite import expose_app
     code = [c.source for c in nbformat.read(REPO / "notebooks" / "06_pole_placement.ipynb", as_version=4).cells
             if c.cell_type == "code"][:2]
     page = context.new_page()
     try:
-        page.route("**/jupyter-lite.json", expose)
+        page.route("**/jupyter-lite.json", expose_app)
         said = []
         page.on("console", lambda m: said.append(m.text) if m.text.startswith("rgo: ") else None)
         page.goto(base + "lite/notebooks/index.html?path=chapters/06_pole_placement.ipynb")

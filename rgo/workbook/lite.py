@@ -673,6 +673,26 @@ def _boot_from_the_site(out):
             p.write_text(json.dumps(config, indent=1), encoding="utf-8")
 
 
+def expose_app(route) -> None:
+    """A Playwright route handler for ``**/jupyter-lite.json``: the live book's settings with JupyterLite's
+    ``exposeAppInBrowser`` on (``window.jupyterapp``), for the one page that routes them (a test's or the bench's).
+
+    Parameters
+    ----------
+    route : playwright.sync_api.Route
+        The request for the settings.
+
+    Returns
+    -------
+    None
+        The request is answered with the settings changed.
+    """
+    response = route.fetch()
+    config = json.loads(response.text())
+    config.setdefault("jupyter-config-data", {})["exposeAppInBrowser"] = "true"
+    route.fulfill(response=response, body=json.dumps(config))
+
+
 #: JupyterLite's kernel service (jupyterlite-core 0.6.4), where a message waits for the kernel: when an execute
 #: request ends in an error it cancels every request still waiting, so that Run All stops there (its pull request
 #: 1671), but it drops them without a word. The notebook had counted each as scheduled and waits for its "idle"
